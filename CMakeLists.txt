@@ -1,0 +1,74 @@
+cmake_minimum_required(VERSION 3.16)
+# C is required: VTK's MPI lookup (pulled in by PCL) fails to generate without it.
+project(pcl_fan_mesh VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(PCL_FAN_MESH_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(PCL_FAN_MESH_BUILD_APPS "Build the command-line tools and benchmarks" ON)
+option(PCL_FAN_MESH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+if(PCL_FAN_MESH_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(OpenMP)
+find_package(PCL 1.13 REQUIRED COMPONENTS common search kdtree surface io features)
+
+include(GNUInstallDirs)
+include(GenerateExportHeader)
+
+# One translation unit per concept; explicit instantiations live in src/.
+file(GLOB PCL_FAN_MESH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(pcl_fan_mesh SHARED ${PCL_FAN_MESH_SOURCES})
+add_library(pcl_fan_mesh::pcl_fan_mesh ALIAS pcl_fan_mesh)
+generate_export_header(pcl_fan_mesh
+  BASE_NAME PCL_FAN_MESH
+  EXPORT_MACRO_NAME PCL_FAN_MESH_EXPORTS
+  EXPORT_FILE_NAME ${CMAKE_CURRENT_BINARY_DIR}/include/pcl/surface/fan_mesh_exports.h)
+target_include_directories(pcl_fan_mesh PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_include_directories(pcl_fan_mesh SYSTEM PUBLIC ${PCL_INCLUDE_DIRS})
+target_compile_definitions(pcl_fan_mesh PUBLIC ${PCL_DEFINITIONS})
+target_link_libraries(pcl_fan_mesh PUBLIC pcl_common pcl_search pcl_kdtree pcl_surface)
+if(OpenMP_CXX_FOUND)
+  target_link_libraries(pcl_fan_mesh PUBLIC OpenMP::OpenMP_CXX)
+endif()
+target_compile_options(pcl_fan_mesh PRIVATE -Wall -Wextra)
+set_target_properties(pcl_fan_mesh PROPERTIES
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+
+install(TARGETS pcl_fan_mesh EXPORT pcl_fan_meshTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/include/pcl/surface/fan_mesh_exports.h
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pcl/surface)
+set(PCL_FAN_MESH_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/pcl_fan_mesh)
+install(EXPORT pcl_fan_meshTargets NAMESPACE pcl_fan_mesh:: DESTINATION ${PCL_FAN_MESH_CMAKE_DIR})
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/pcl_fan_meshConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/pcl_fan_meshConfig.cmake
+  INSTALL_DESTINATION ${PCL_FAN_MESH_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/pcl_fan_meshConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/pcl_fan_meshConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/pcl_fan_meshConfigVersion.cmake
+  DESTINATION ${PCL_FAN_MESH_CMAKE_DIR})
+
+if(PCL_FAN_MESH_BUILD_APPS OR PCL_FAN_MESH_BUILD_TESTS)
+  add_subdirectory(apps)
+endif()
+if(PCL_FAN_MESH_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(test)
+endif()

@@ -1,0 +1,26 @@
+# Support code shared by the tools, the benchmarks and the tests: a virtual range scanner for
+# scan-like clouds of known surfaces, and mesh quality metrics (the C++ twin of eval_mesh.py).
+file(GLOB FAN_MESH_TOOLS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/common/*.cpp)
+add_library(pcl_fan_mesh_tools STATIC ${FAN_MESH_TOOLS_SOURCES})
+target_include_directories(pcl_fan_mesh_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
+target_link_libraries(pcl_fan_mesh_tools PUBLIC pcl_fan_mesh pcl_io pcl_features)
+set_target_properties(pcl_fan_mesh_tools PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+if(NOT PCL_FAN_MESH_BUILD_APPS)
+  return()
+endif()
+
+# Every apps/<name>.cpp is one program; pcl_* programs are installed, bench_* are not.
+file(GLOB FAN_MESH_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+foreach(source ${FAN_MESH_APP_SOURCES})
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE pcl_fan_mesh_tools)
+  target_compile_options(${name} PRIVATE -Wall -Wextra)
+  if(name STREQUAL "pcl_fan_mesh_cli")
+    set_target_properties(${name} PROPERTIES OUTPUT_NAME pcl_fan_mesh)  # the library owns the target name
+  endif()
+  if(name MATCHES "^pcl_")
+    install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  endif()
+endforeach()

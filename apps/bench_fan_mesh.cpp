@@ -1,0 +1,180 @@
+/*
+ * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
+ * bench_fan_mesh: times FanMeshReconstruction side by side with PCL's GreedyProjectionTriangulation
+ * (normal estimation included) on one cloud, in one run, one thread, file I/O excluded; prints the
+ * medians, their ratio, triangle counts and the share of centres. With --gt, also coverage and
+ * accuracy against a ground-truth mesh (the project's C++ metrics).
+ */
+
+#include "mesh_io.h"
+#include "mesh_metrics.h"
+
+#include <pcl/surface/fan_mesh.h>
+#include <pcl/surface/gp3.h>
+#include <pcl/features/normal_3d.h>
+#include <pcl/search/kdtree.h>
+#include <pcl/common/io.h>
+#include <pcl/common/time.h>
+#include <pcl/console/parse.h>
+#include <pcl/console/print.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace
+{
+  using Cloud = pcl::PointCloud<pcl::PointXYZ>;
+
+  /** Median wall time of \a runs calls of \a job (seconds). */
+  double
+  medianSeconds (int runs, const std::function<void ()>& job)
+  {
+    std::vector<double> times;
+    for (int r = 0; r < runs; ++r)
+    {
+      pcl::StopWatch watch;
+      job ();
+      times.push_back (watch.getTimeSeconds ());
+    }
+    std::sort (times.begin (), times.end ());
+    return (times[times.size () / 2]);
+  }
+
+  /** GP3 as a PCL user runs it: normals from the 16 nearest neighbours, then greedy projection with
+    * mu = 2.5 and a search radius of 6 h (sparse patches on scans need edges of several h). */
+  void
+  greedyProjection (const Cloud::ConstPtr& cloud, double h, pcl::PolygonMesh& mesh)
+  {
+    pcl::search::KdTree<pcl::PointXYZ>::Ptr tree (new pcl::search::KdTree<pcl::PointXYZ>);
+    pcl::NormalEstimation<pcl::PointXYZ, pcl::Normal> estimation;
+    pcl::PointCloud<pcl::Normal> normals;
+    estimation.setInputCloud (cloud);
+    estimation.setSearchMethod (tree);
+    estimation.setKSearch (16);
+    estimation.compute (normals);
+    pcl::PointCloud<pcl::PointNormal>::Ptr with_normals (new pcl::PointCloud<pcl::PointNormal>);
+    pcl::concatenateFields (*cloud, normals, *with_normals);
+
+    pcl::GreedyProjectionTriangulation<pcl::PointNormal> gp3;
+    gp3.setInputCloud (with_normals);
+    gp3.setSearchMethod (pcl::search::KdTree<pcl::PointNormal>::Ptr (new pcl::search::KdTree<pcl::PointNormal>));
+    gp3.setSearchRadius (6.0 * h);
+    gp3.setMu (2.5);
+    gp3.setMaximumNearestNeighbors (100);
+    gp3.setMaximumSurfaceAngle (M_PI / 4.0);
+    gp3.setMinimumAngle (M_PI / 18.0);
+    gp3.setMaximumAngle (2.0 * M_PI / 3.0);
+    gp3.setNormalConsistency (false);
+    gp3.reconstruct (mesh);
+  }
+
+  struct Row
+  {
+    std::string method;
+    double seconds;
+    const pcl::PolygonMesh* mesh;
+    std::string centers;
+  };
+
+  void
+  printRow (const Row& row, double reference, std::size_t points,
+            const fan_mesh_tools::TriangleSoup* gt, double h)
+  {
+    std::printf ("| %s | %.3f | %.2fx | %zu | %.2f | %s |", row.method.c_str (), row.seconds,
+                 reference / row.seconds, row.mesh->polygons.size (),
+                 static_cast<double> (row.mesh->polygons.size ()) / static_cast<double> (points), row.centers.c_str ());
+    if (gt)
+    {
+      const auto q = fan_mesh_tools::evaluateAgainstMesh (fan_mesh_tools::toTriangleSoup (*row.mesh), *gt, 200000, 0.0);
+      std::printf (" %.2f | %.2f | %.1f | %zu | %.3f |", q.coverage_01h_pct, q.coverage_025h_pct, q.regular_pct,
+                   q.duplicate_triangles, q.accuracy_mean_h);
+    }
+    (void) h;
+    std::printf ("\n");
+  }
+} // namespace
+
+int
+main (int argc, char** argv)
+{
+  if (argc < 2 || pcl::console::find_switch (argc, argv, "-h") || pcl::console::find_switch (argc, argv, "--help"))
+  {
+    std::printf ("usage: %s cloud.{ply,pcd,obj,xyz} [--runs N (5)] [--k K (8)] [--gt mesh.ply] [--out dir] [--no-gp3]\n"
+                 "Times FanMeshReconstruction and PCL GP3 (with normal estimation) on the same cloud, one thread.\n", argv[0]);
+    return (argc < 2 ? 1 : 0);
+  }
+  int runs = 5, k = 8;
+  std::string gt_path, out_dir;
+  pcl::console::parse_argument (argc, argv, "--runs", runs);
+  pcl::console::parse_argument (argc, argv, "--k", k);
+  pcl::console::parse_argument (argc, argv, "--gt", gt_path);
+  pcl::console::parse_argument (argc, argv, "--out", out_dir);
+  const bool run_gp3 = !pcl::console::find_switch (argc, argv, "--no-gp3");
+  if (runs < 1 || runs > 1000)
+  {
+    std::fprintf (stderr, "error: --runs must be 1 to 1000\n");
+    return (1);
+  }
+  pcl::console::setVerbosityLevel (pcl::console::L_ERROR);
+
+  Cloud::Ptr cloud (new Cloud);
+  std::string error;
+  if (!fan_mesh_tools::loadCloud (argv[1], *cloud, error))
+  {
+    std::fprintf (stderr, "error: %s\n", error.c_str ());
+    return (1);
+  }
+  fan_mesh_tools::TriangleSoup gt;
+  if (!gt_path.empty () && !fan_mesh_tools::loadTriangleMesh (gt_path, gt))
+  {
+    std::fprintf (stderr, "error: cannot read ground-truth mesh '%s'\n", gt_path.c_str ());
+    return (1);
+  }
+  std::vector<Eigen::Vector3f> positions;
+  for (const auto& p : *cloud)
+    positions.push_back (p.getVector3fMap ());
+  const double h = fan_mesh_tools::meanSpacing (positions);
+
+  pcl::FanMeshReconstruction<pcl::PointXYZ> fan_mesh;
+  fan_mesh.setInputCloud (cloud);
+  fan_mesh.setK (k);
+  pcl::PolygonMesh fm_mesh, gp3_mesh;
+  const double fm_seconds = medianSeconds (runs, [&] { fan_mesh.reconstruct (fm_mesh); });
+  const double gp3_seconds = run_gp3 ? medianSeconds (runs, [&] { greedyProjection (cloud, h, gp3_mesh); }) : 0.0;
+
+  std::printf ("cloud %s: %zu points, h = %.6g, %d runs each (median), one thread\n\n", argv[1], cloud->size (), h, runs);
+  std::printf ("| method | time s | speed-up vs GP3 | triangles | tri/point | centers |%s\n",
+               gt.triangles.empty () ? "" : " cov@0.1h % | cov@0.25h % | regular % | duplicates | accuracy h |");
+  std::printf ("|---|---|---|---|---|---|%s\n", gt.triangles.empty () ? "" : "---|---|---|---|---|");
+  char centers[64];
+  std::snprintf (centers, sizeof (centers), "%.1f %%", 100.0 * fan_mesh.getStatistics ().centerFraction ());
+  const double reference = run_gp3 ? gp3_seconds : fm_seconds;
+  const fan_mesh_tools::TriangleSoup* gt_ptr = gt.triangles.empty () ? nullptr : &gt;
+  printRow ({"FanMeshReconstruction (FLANN)", fm_seconds, &fm_mesh, centers}, reference, cloud->size (), gt_ptr, h);
+  if (run_gp3)
+    printRow ({"GreedyProjectionTriangulation", gp3_seconds, &gp3_mesh, "-"}, reference, cloud->size (), gt_ptr, h);
+  std::printf ("\nFanMeshReconstruction statistics:\n");
+  std::cout << fan_mesh.getStatistics ();
+  if (run_gp3)
+    std::printf ("\nspeed-up of FanMeshReconstruction over GP3: %.2fx\n", gp3_seconds / fm_seconds);
+
+  if (!out_dir.empty ())
+  {
+    for (const auto& [name, mesh] : {std::make_pair ("fan_mesh.ply", &fm_mesh), std::make_pair ("gp3.ply", &gp3_mesh)})
+    {
+      if (mesh->polygons.empty () && mesh == &gp3_mesh && !run_gp3)
+        continue;
+      if (!fan_mesh_tools::saveMesh (out_dir + "/" + name, *mesh, false, error))
+      {
+        std::fprintf (stderr, "error: %s\n", error.c_str ());
+        return (1);
+      }
+    }
+  }
+  return (0);
+}

@@ -1,0 +1,128 @@
+/*
+ * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+
+#include "mesh_io.h"
+
+#include <pcl/io/obj_io.h>
+#include <pcl/io/pcd_io.h>
+#include <pcl/io/ply_io.h>
+#include <pcl/io/vtk_lib_io.h>
+#include <pcl/common/point_tests.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <unistd.h>
+
+namespace
+{
+  bool
+  loadXyzText (const std::string& path, pcl::PointCloud<pcl::PointXYZ>& cloud, std::string& error)
+  {
+    std::ifstream in (path);
+    std::string line;
+    std::size_t line_number = 0;
+    while (std::getline (in, line))
+    {
+      ++line_number;
+      if (line.empty () || line[0] == '#')
+        continue;
+      std::istringstream fields (line);
+      pcl::PointXYZ p;
+      if (!(fields >> p.x >> p.y >> p.z))
+      {
+        error = "line " + std::to_string (line_number) + " does not start with three numbers";
+        return (false);
+      }
+      cloud.push_back (p);
+    }
+    return (true);
+  }
+} // namespace
+
+std::string
+fan_mesh_tools::extensionOf (const std::string& path)
+{
+  std::string ext = std::filesystem::path (path).extension ().string ();
+  if (!ext.empty ())
+    ext.erase (0, 1);
+  std::transform (ext.begin (), ext.end (), ext.begin (), [] (unsigned char c) { return (std::tolower (c)); });
+  return (ext);
+}
+
+bool
+fan_mesh_tools::loadCloud (const std::string& path, pcl::PointCloud<pcl::PointXYZ>& cloud, std::string& error)
+{
+  cloud.clear ();
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file (path, ec) || access (path.c_str (), R_OK) != 0)
+  {
+    error = "cannot read '" + path + "': no such readable file";
+    return (false);
+  }
+  const std::string ext = extensionOf (path);
+  int result = -1;
+  if (ext == "pcd")
+    result = pcl::io::loadPCDFile (path, cloud);
+  else if (ext == "ply")
+    result = pcl::io::loadPLYFile (path, cloud);
+  else if (ext == "obj")
+    result = pcl::io::loadOBJFile (path, cloud);
+  else if (ext == "xyz" || ext == "txt")
+    result = loadXyzText (path, cloud, error) ? 0 : -1;
+  else
+  {
+    error = "unsupported input extension '." + ext + "' (use .pcd, .ply, .obj or .xyz)";
+    return (false);
+  }
+  if (result < 0)
+  {
+    error = "cannot parse '" + path + "' as " + ext + (error.empty () ? "" : ": " + error);
+    return (false);
+  }
+  cloud.is_dense = std::all_of (cloud.begin (), cloud.end (), [] (const pcl::PointXYZ& p) { return (pcl::isFinite (p)); });
+  return (true);
+}
+
+bool
+fan_mesh_tools::saveMesh (const std::string& path, const pcl::PolygonMesh& mesh, bool ascii, std::string& error)
+{
+  const std::string ext = extensionOf (path);
+  if (ext != "ply" && ext != "vtk" && ext != "obj" && ext != "stl")
+  {
+    error = "unsupported output extension '." + ext + "' (use .ply, .vtk, .obj or .stl)";
+    return (false);
+  }
+  const std::filesystem::path target (path);
+  const std::filesystem::path folder = target.has_parent_path () ? target.parent_path () : ".";
+  // The temporary keeps the extension: the VTK writers choose the format by it.
+  const std::filesystem::path temporary =
+      folder / ("." + target.stem ().string () + ".tmp" + std::to_string (getpid ()) + "." + ext);
+  int result = -1;
+  if (ext == "ply")
+    result = ascii ? pcl::io::savePLYFile (temporary.string (), mesh) : pcl::io::savePLYFileBinary (temporary.string (), mesh);
+  else if (ext == "obj")
+    result = pcl::io::saveOBJFile (temporary.string (), mesh);
+  else
+    result = pcl::io::savePolygonFile (temporary.string (), mesh, !ascii) ? 0 : -1;
+  std::error_code ec;
+  if (result < 0 || !std::filesystem::exists (temporary, ec))
+  {
+    std::filesystem::remove (temporary, ec);
+    error = "cannot write '" + path + "'";
+    return (false);
+  }
+  std::filesystem::rename (temporary, target, ec);
+  if (ec)
+  {
+    std::filesystem::remove (temporary, ec);
+    error = "cannot write '" + path + "': " + ec.message ();
+    return (false);
+  }
+  return (true);
+}

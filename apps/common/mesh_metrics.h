@@ -1,0 +1,101 @@
+/*
+ * Mesh quality metrics: the C++ twin of tools/eval_mesh.py (same definitions, same units).
+ */
+#pragma once
+
+#include "scan_simulator.h"
+
+#include <pcl/PolygonMesh.h>
+
+#include <Eigen/Core>
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace fan_mesh_tools {
+
+using Triangle = std::array<std::uint32_t, 3>;
+
+struct TriangleSoup {
+  std::vector<Eigen::Vector3f> vertices;
+  std::vector<Triangle> triangles;
+};
+
+/** \brief xyz of mesh.cloud (any point type with x, y, z) and its 3-vertex polygons. */
+TriangleSoup
+toTriangleSoup (const pcl::PolygonMesh& mesh);
+
+/** \brief Reads a PLY mesh (ascii or binary, with faces); false on failure. */
+bool
+loadTriangleMesh (const std::string& path, TriangleSoup& out);
+
+/** \brief h: mean distance of each point to its nearest other point (0 for exact duplicates), as
+  * Open3D's compute_nearest_neighbor_distance; exact, through a grid of the points. 0 for fewer than
+  * two points.
+  */
+double
+meanSpacing (const std::vector<Eigen::Vector3f>& points);
+
+/** \brief n points uniformly by area on the triangles (sqrt(r1) barycentrics, as eval_mesh.py). */
+std::vector<Eigen::Vector3f>
+sampleTriangles (const TriangleSoup& mesh, std::size_t n, std::uint32_t seed);
+
+/** \brief Exact point-to-triangle-set distance through a uniform hashed grid (cells about one
+  * median edge long, wider when a few huge triangles would cover too many). A triangle is registered
+  * in every cell of its bounding box that its plane crosses; queries visit rings of cells until no
+  * nearer triangle can exist, so results are exact for any triangle sizes. Queries still open after
+  * two rings (far from the surface) visit the occupied cells by distance through a k-d tree of cell
+  * centres, built on first need. Thread-safe queries; cheap to copy. Distance +inf without triangles.
+  */
+class TriangleDistance {
+public:
+  explicit TriangleDistance (const TriangleSoup& mesh);
+
+  /** \brief Distance of p to the nearest triangle (float input, double math). */
+  double
+  distance (const Eigen::Vector3f& p) const;
+
+  /** \brief True when some triangle lies within radius of p. */
+  bool
+  within (const Eigen::Vector3f& p, double radius) const;
+
+private:
+  struct Grid;
+  std::shared_ptr<const Grid> grid_;
+};
+
+struct MeshQuality {
+  std::size_t vertices = 0, triangles = 0, duplicate_triangles = 0, degenerate_triangles = 0,
+              edges = 0;
+  double tri_per_point = 0, regular_pct = 0, min_angle_median_deg = 0, boundary_edge_pct = 0,
+         nonmanifold_edge_pct = 0, area = 0;
+  // filled by evaluateAgainst* only:
+  double spacing_h = 0, area_ratio = 0;
+  double coverage_005h_pct = 0, coverage_01h_pct = 0, coverage_025h_pct = 0;
+  double accuracy_mean_h = 0, accuracy_p99_h = 0, accuracy_max_h = 0, completeness_p99_h = 0;
+};
+
+/** \brief Counts, angles, edge usage and area (tri_per_point = triangles / vertices). */
+MeshQuality
+evaluateTopology (const TriangleSoup& mesh);
+
+/** \brief Against a ground-truth mesh; h = meanSpacing of the ground truth's vertices, or h_override
+  * when > 0 (e.g. the reconstruction's spacing for scans). Recon samples use seed 1, GT samples seed 2.
+  * Without triangles, as eval_mesh.py: coverage 0, accuracy and completeness +inf, boundary 100 %.
+  */
+MeshQuality
+evaluateAgainstMesh (const TriangleSoup& recon, const TriangleSoup& ground_truth,
+                     std::size_t samples = 200000, double h_override = 0.0);
+
+/** \brief Against an analytic shape: coverage from shape.sampleSurface (seed 2), accuracy from
+  * |signedDistance| of recon samples (seed 1), all in units of the given h.
+  */
+MeshQuality
+evaluateAgainstShape (const TriangleSoup& recon, const Shape& shape, double h,
+                      std::size_t samples = 200000);
+
+} // namespace fan_mesh_tools

@@ -1,0 +1,90 @@
+/*
+ * Virtual range scanner over analytic shapes: scan-like clouds (a regular angular grid per view,
+ * density jumps where views overlap, optional range noise) of surfaces whose truth is known.
+ */
+#pragma once
+
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+namespace fan_mesh_tools {
+
+/** \brief A closed surface given by a signed distance (negative inside). signedDistance () is exact
+  * or a conservative lower bound, so it can be used for sphere tracing.
+  */
+class Shape {
+public:
+  using ConstPtr = std::shared_ptr<const Shape>;
+
+  virtual ~Shape () = default;
+
+  virtual double
+  signedDistance (const Eigen::Vector3d& p) const = 0;
+
+  /** \brief Exact surface area. */
+  virtual double
+  area () const = 0;
+
+  virtual Eigen::AlignedBox3d
+  bounds () const = 0;
+
+  /** \brief n points uniformly distributed by area on the true surface (deterministic for a seed). */
+  virtual std::vector<Eigen::Vector3d>
+  sampleSurface (std::size_t n, std::uint32_t seed) const = 0;
+};
+
+Shape::ConstPtr
+makeSphere (const Eigen::Vector3d& center, double radius);
+
+/** \brief Torus around the z axis through center. */
+Shape::ConstPtr
+makeTorus (const Eigen::Vector3d& center, double major_radius, double minor_radius);
+
+/** \brief Axis-aligned box with sharp edges. */
+Shape::ConstPtr
+makeBox (const Eigen::Vector3d& center, const Eigen::Vector3d& half_extents);
+
+struct ScanView {
+  Eigen::Vector3d position;
+  Eigen::Vector3d target;
+};
+
+struct ScanSettings {
+  int rows = 200;                   ///< regular angular grid per view (elevation steps)
+  int cols = 200;                   ///< regular angular grid per view (azimuth steps)
+  double field_of_view_deg = 40.0;  ///< full angle of the square view frustum
+  double range_noise_sigma = 0.0;   ///< Gaussian noise along the ray (absolute units)
+  std::uint32_t seed = 1;
+};
+
+/** \brief Views aimed at the centre of the shape's bounding box, at distance_factor x its diagonal.
+  * The first six are the +x,-x,+y,-y,+z,-z views (fewer when count < 6); views beyond six lie on a
+  * Fibonacci sphere. Deterministic.
+  */
+std::vector<ScanView>
+viewsAround (const Shape& shape, int count, double distance_factor = 2.0);
+
+/** \brief Casts rows x cols rays per view and keeps the first hit of each ray (occluded parts are not
+  * seen), located by sphere tracing and root refinement to ~1e-9 of the bounding-box diagonal, then
+  * moved along the ray by the range noise. Points are ordered by view, row, column. The noise of a
+  * ray depends only on (seed, view, row, column), so the cloud is the same for any thread count.
+  */
+pcl::PointCloud<pcl::PointXYZ>
+scan (const Shape& shape, const std::vector<ScanView>& views, const ScanSettings& settings);
+
+/** \brief scan () with rows = cols chosen (from a coarse pilot scan) so that the whole scan has about
+  * target_points points over the views.
+  */
+pcl::PointCloud<pcl::PointXYZ>
+scanToSize (const Shape& shape, const std::vector<ScanView>& views, std::size_t target_points,
+            double range_noise_sigma = 0.0, std::uint32_t seed = 1);
+
+} // namespace fan_mesh_tools

@@ -1,0 +1,91 @@
+/*
+ * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
+ * pcl_fan_mesh_scan: writes a scan-like cloud of an analytic shape (a virtual range scanner: several
+ * views, a regular angular grid per view, optional range noise), for demos, tests and benchmarks.
+ */
+
+#include "mesh_io.h"
+#include "scan_simulator.h"
+
+#include <pcl/console/parse.h>
+#include <pcl/console/print.h>
+#include <pcl/io/pcd_io.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <unistd.h>
+
+namespace
+{
+  void
+  printHelp (const char* name)
+  {
+    std::printf ("usage: %s sphere|torus|box output.pcd [options]\n"
+                 "  -points N   about N points in all (default 200000)\n"
+                 "  -views V    views around the shape, 1 to 64 (default 6: +-x, +-y, +-z)\n"
+                 "  -noise S    range noise sigma as a fraction of the shape size (default 0)\n"
+                 "  -seed S     noise seed (default 1)\n", name);
+  }
+} // namespace
+
+int
+main (int argc, char** argv)
+{
+  if (pcl::console::find_switch (argc, argv, "-h") || pcl::console::find_switch (argc, argv, "--help"))
+  {
+    printHelp (argv[0]);
+    return (0);
+  }
+  if (argc < 3)
+  {
+    printHelp (argv[0]);
+    return (1);
+  }
+  const std::string shape_name = argv[1], output = argv[2];
+  int points = 200000, views = 6, seed = 1;
+  double noise = 0.0;
+  pcl::console::parse_argument (argc, argv, "-points", points);
+  pcl::console::parse_argument (argc, argv, "-views", views);
+  pcl::console::parse_argument (argc, argv, "-noise", noise);
+  pcl::console::parse_argument (argc, argv, "-seed", seed);
+  if (points < 100 || points > 100000000 || views < 1 || views > 64 || !(noise >= 0.0 && noise < 0.5))
+  {
+    std::fprintf (stderr, "error: -points must be 100 to 1e8, -views 1 to 64, -noise 0 to 0.5\n");
+    return (1);
+  }
+  fan_mesh_tools::Shape::ConstPtr shape;
+  if (shape_name == "sphere")
+    shape = fan_mesh_tools::makeSphere (Eigen::Vector3d::Zero (), 1.0);
+  else if (shape_name == "torus")
+    shape = fan_mesh_tools::makeTorus (Eigen::Vector3d::Zero (), 1.0, 0.35);
+  else if (shape_name == "box")
+    shape = fan_mesh_tools::makeBox (Eigen::Vector3d::Zero (), Eigen::Vector3d::Constant (1.0));
+  else
+  {
+    std::fprintf (stderr, "error: unknown shape '%s' (use sphere, torus or box)\n", shape_name.c_str ());
+    return (1);
+  }
+  if (fan_mesh_tools::extensionOf (output) != "pcd")
+  {
+    std::fprintf (stderr, "error: the output must be a .pcd file\n");
+    return (1);
+  }
+  const pcl::PointCloud<pcl::PointXYZ> cloud = fan_mesh_tools::scanToSize (
+      *shape, fan_mesh_tools::viewsAround (*shape, views), static_cast<std::size_t> (points), noise, static_cast<std::uint32_t> (seed));
+  const std::filesystem::path target (output);
+  const std::filesystem::path temporary = (target.has_parent_path () ? target.parent_path () : ".") /
+                                          ("." + target.stem ().string () + ".tmp" + std::to_string (getpid ()) + ".pcd");
+  std::error_code ec;
+  if (pcl::io::savePCDFileBinary (temporary.string (), cloud) < 0 || (std::filesystem::rename (temporary, target, ec), ec))
+  {
+    std::filesystem::remove (temporary, ec);
+    std::fprintf (stderr, "error: cannot write '%s'\n", output.c_str ());
+    return (1);
+  }
+  pcl::console::print_info ("wrote %s: %zu points of a %s scanned from %d views\n", output.c_str (), cloud.size (),
+                            shape_name.c_str (), views);
+  return (0);
+}

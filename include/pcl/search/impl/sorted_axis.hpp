@@ -1,0 +1,551 @@
+/*
+ * pcl_fan_mesh — the sorted-axis K-nearest-neighbour search of the Fan-Meshes paper (§3.3).
+ */
+
+#pragma once
+
+#include <pcl/search/sorted_axis.h>
+#include <pcl/common/point_tests.h>  // pcl::isFinite
+#include <pcl/console/print.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <utility>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
+namespace pcl
+{
+  namespace search
+  {
+    namespace detail
+    {
+      /** \brief Largest k kept in a SortedBest; larger k use a HeapBest. */
+      constexpr int sorted_best_capacity = 32;
+
+      /** \brief The k (≤ sorted_best_capacity) closest candidates so far, insertion-sorted in
+        * arrays of its own (a local object: the compiler keeps its state in registers). Only
+        * squared distances strictly below worst () are accepted. A candidate is an id: the
+        * cloud index, or (one table scanned) the rank in that table, mapped to the cloud index
+        * by write (), so the hot loop never touches the index array. */
+      class SortedBest
+      {
+        public:
+          SortedBest (int k, float sqr_bound) : k_ (k), worst_ (sqr_bound) {}
+
+          inline float
+          worst () const { return (worst_); }
+
+          /** \pre sqr_distance < worst () */
+          inline float
+          insert (float sqr_distance, index_t id)
+          {
+            int j = count_ < k_ ? count_++ : k_ - 1;
+            for (; j > 0 && dist_[j - 1] > sqr_distance; --j)
+            {
+              dist_[j] = dist_[j - 1];
+              id_[j] = id_[j - 1];
+            }
+            dist_[j] = sqr_distance;
+            id_[j] = id;
+            if (count_ == k_)
+              worst_ = dist_[k_ - 1];
+            return (worst_);
+          }
+
+          /** \brief As insert, but ignores an id already held. */
+          inline void
+          insertUnique (float sqr_distance, index_t id)
+          {
+            if (std::find (id_, id_ + count_, id) == id_ + count_)
+              insert (sqr_distance, id);
+          }
+
+          /** \brief Ascending results, ids mapped through id_to_index unless it is null. */
+          int
+          write (const index_t* id_to_index, Indices& k_indices, std::vector<float>& k_sqr_distances) const
+          {
+            k_indices.resize (count_);
+            k_sqr_distances.assign (dist_, dist_ + count_);
+            for (int i = 0; i < count_; ++i)
+              k_indices[i] = id_to_index ? id_to_index[id_[i]] : id_[i];
+            return (count_);
+          }
+
+        private:
+          float dist_[sorted_best_capacity];
+          index_t id_[sorted_best_capacity];
+          int k_;
+          int count_{0};
+          float worst_;
+      };
+
+      /** \brief As SortedBest for any k: a max-heap of (squared distance, id); in
+        * src/sorted_axis.cpp. */
+      class PCL_FAN_MESH_EXPORTS HeapBest
+      {
+        public:
+          HeapBest (int k, float sqr_bound) : k_ (k), bound_ (sqr_bound) { heap_.reserve (k); }
+
+          inline float
+          worst () const { return (static_cast<int> (heap_.size ()) == k_ ? heap_.front ().first : bound_); }
+
+          float
+          insert (float sqr_distance, index_t id);
+
+          void
+          insertUnique (float sqr_distance, index_t id);
+
+          int
+          write (const index_t* id_to_index, Indices& k_indices, std::vector<float>& k_sqr_distances);
+
+        private:
+          std::vector<std::pair<float, index_t> > heap_;
+          int k_;
+          float bound_;
+      };
+
+      /** \brief Points scanned between two checks of the stopping gap (≤ 32: a bit mask). */
+      constexpr std::ptrdiff_t sorted_axis_chunk = 32;
+
+      /** \brief Squared distances of count (≤ sorted_axis_chunk) points (x, y, z arrays) to the
+        * query into out, summed x, y, z in that order as FLANN's L2_Simple does, so distances
+        * agree to the bit. Returns the mask of those below bound (bit i: point i). */
+      inline std::uint32_t
+      closerMask (const float* x, const float* y, const float* z, const float query[3],
+                  std::ptrdiff_t count, float bound, float* out)
+      {
+        std::ptrdiff_t i = 0;
+        std::uint32_t mask = 0;
+#if defined(__SSE2__)
+        const __m128 qx = _mm_set1_ps (query[0]), qy = _mm_set1_ps (query[1]);
+        const __m128 qz = _mm_set1_ps (query[2]), b = _mm_set1_ps (bound);
+        for (; i + 4 <= count; i += 4)
+        {
+          const __m128 dx = _mm_sub_ps (qx, _mm_loadu_ps (x + i));
+          const __m128 dy = _mm_sub_ps (qy, _mm_loadu_ps (y + i));
+          const __m128 dz = _mm_sub_ps (qz, _mm_loadu_ps (z + i));
+          const __m128 d2 = _mm_add_ps (_mm_add_ps (_mm_mul_ps (dx, dx), _mm_mul_ps (dy, dy)),
+                                        _mm_mul_ps (dz, dz));
+          _mm_storeu_ps (out + i, d2);
+          mask |= static_cast<std::uint32_t> (_mm_movemask_ps (_mm_cmplt_ps (d2, b))) << i;
+        }
+#endif
+        for (; i < count; ++i)
+        {
+          const float dx = query[0] - x[i];
+          const float dy = query[1] - y[i];
+          const float dz = query[2] - z[i];
+          out[i] = dx * dx + dy * dy + dz * dz;
+          mask |= static_cast<std::uint32_t> (out[i] < bound) << i;
+        }
+        return (mask);
+      }
+
+      /** \brief Position of the lowest set bit of mask (≠ 0). */
+      inline int
+      lowestBit (std::uint32_t mask)
+      {
+#if defined(__GNUC__)
+        return (__builtin_ctz (mask));
+#else
+        int bit = 0;
+        for (; !(mask & 1u); mask >>= 1)
+          ++bit;
+        return (bit);
+#endif
+      }
+    } // namespace detail
+  } // namespace search
+} // namespace pcl
+
+///////////////////////////////////////////////////////////////////////////////////////////
+template <typename PointT>
+pcl::search::SortedAxis<PointT>::SortedAxis (bool sorted)
+  : pcl::search::Search<PointT> ("SortedAxis", sorted)
+{
+}
+
+///////////////////////////////////////////////////////////////////////////////////////////
+template <typename PointT> void
+pcl::search::SortedAxis<PointT>::setWindowSize (int window_size)
+{
+  if (window_size < 1)
+  {
+    PCL_ERROR ("[pcl::search::%s::setWindowSize] Window size must be ≥ 1, got %d; keeping %d.\n",
+               getName ().c_str (), window_size, window_size_);
+    return;
+  }
+  window_size_ = window_size;
+}
+
+///////////////////////////////////////////////////////////////////////////////////////////
+template <typename PointT> void
+pcl::search::SortedAxis<PointT>::setInputCloud (const PointCloudConstPtr& cloud,
+                                                const IndicesConstPtr& indices)
+{
+  input_ = cloud;
+  indices_ = indices;
+  for (auto& table : tables_)
+    table = AxisTable ();
+  spacing_ = 0.0f;
+  if (!cloud)
+  {
+    PCL_ERROR ("[pcl::search::%s::setInputCloud] Invalid (null) input cloud!\n",
+               getName ().c_str ());
+    return;
+  }
+
+  // One index space for the tables: cloud indices of the finite points.
+  std::vector<detail::SortedAxisRecord> points;
+  points.reserve (indices ? indices->size () : cloud->size ());
+  const auto add = [&] (index_t i) {
+    if (i >= 0 && static_cast<std::size_t> (i) < cloud->size () && pcl::isFinite ((*cloud)[i]))
+      points.push_back ({{(*cloud)[i].x, (*cloud)[i].y, (*cloud)[i].z}, i});
+  };
+  if (indices)
+    std::for_each (indices->cbegin (), indices->cend (), add);
+  else
+    for (index_t i = 0; i < static_cast<index_t> (cloud->size ()); ++i)
+      add (i);
+  if (points.empty ())
+  {
+    PCL_ERROR ("[pcl::search::%s::setInputCloud] Cannot search an input cloud without finite points!\n",
+               getName ().c_str ());
+    return;
+  }
+  // Sorted in turn by x, y and z (stable: the order of ties is deterministic).
+  std::vector<detail::SortedAxisRecord> buffer;
+  for (int axis = 0; axis < 3; ++axis)
+  {
+    detail::sortByCoordinate (points, axis, buffer);
+    buildTable (axis, points);
+  }
+  estimateSpacing ();
+}
+
+///////////////////////////////////////////////////////////////////////////////////////////
+template <typename PointT> void
+pcl::search::SortedAxis<PointT>::buildTable (int axis,
+                                             const std::vector<detail::SortedAxisRecord>& sorted)
+{
+  const std::size_t n = sorted.size ();
+  AxisTable& table = tables_[axis];
+  table.index.resize (n);
+  for (auto& c : table.coord)
+    c.resize (n);
+  for (std::size_t rank = 0; rank < n; ++rank)
+  {
+    for (int c = 0; c < 3; ++c)
+      table.coord[c][rank] = sorted[rank].xyz[c];
+    table.index[rank] = sorted[rank].index;
+  }
+
+  // About 4 points per bucket; bucketOf is monotone, so a value's rank lies in its bucket.
+  const float* key = table.coord[axis].data ();
+  const std::size_t buckets = std::max<std::size_t> (1, n / 4);
+  const float extent = key[n - 1] - key[0];
+  table.origin = key[0];
+  table.inv_bucket_width = extent > 0.0f ? static_cast<float> (buckets) / extent : 0.0f;
+  table.bucket_start.assign (buckets + 1, static_cast<uindex_t> (n));
+  for (std::size_t rank = n; rank-- > 0;)
+    table.bucket_start[bucketOf (table, key[rank])] = static_cast<uindex_t> (rank);
+  for (std::size_t b = buckets; b-- > 0;)  // empty buckets start where the next one does
+    table.bucket_start[b] = std::min (table.bucket_start[b], table.bucket_start[b + 1]);
+}
+
+///////////////////////////////////////////////////////////////////////////////////////////
+template <typename PointT> void
+pcl::search::SortedAxis<PointT>::estimateSpacing ()
+{
+  // Median distance to the nearest other point over an evenly spread sample of ranks.
+  const std::size_t n = size ();
+  if (n < 2)
+    return;
+  const std::size_t samples = std::min<std::size_t> (n, 101);
+  std::vector<float> nearest;
+  nearest.reserve (samples);
+  Indices k_indices;
+  std::vector<float> k_sqr_distances;
+  const AxisTable& table = tables_[0];
+  const float inf = std::numeric_limits<float>::infinity ();
+  for (std::size_t s = 0; s < samples; ++s)
+  {
+    const std::size_t rank = s * (n - 1) / std::max<std::size_t> (1, samples - 1);
+    const float query[3] = {table.coord[0][rank], table.coord[1][rank], table.coord[2][rank]};
+    const int axis = chooseAxis (query, 0.0f);
+    const auto scan = [&] (auto& best) { scanOutward (query, axis, best); };
+    if (keepBest (2, inf, nullptr, k_indices, k_sqr_distances, scan) == 2)
+      nearest.push_back (k_sqr_distances[1]);
+  }
+  if (nearest.empty ())
+    return;
+  auto median = nearest.begin () + nearest.size () / 2;
+  std::nth_element (nearest.begin (), median, nearest.end ());
+  spacing_ = std::sqrt (*median);
+}
+
+///////////////////////////////////////////////////////////////////////////////////////////
+template <typename PointT> inline std::size_t
+pcl::search::SortedAxis<PointT>::bucketOf (const AxisTable& table, float value) const
+{
+  const float b = (value - table.origin) * table.inv_bucket_width;
+  const std::size_t last = table.bucket_start.size () - 2;
+  if (!(b > 0.0f))
+    return (0);
+  return (b >= static_cast<float> (last) ? last : static_cast<std::size_t> (b));
+}
+
+///////////////////////////////////////////////////////////////////////////////////////////
+template <typename PointT> inline std::size_t
+pcl::search::SortedAxis<PointT>::rankOf (int axis, float value) const
+{
+  const AxisTable& table = tables_[axis];
+  const std::size_t b = bucketOf (table, value);
+  const float* key = table.coord[axis].data ();
+  return (std::lower_bound (key + table.bucket_start[b], key + table.bucket_start[b + 1], value) - key);
+}
+
+///////////////////////////////////////////////////////////////////////////////////////////
+template <typename PointT> inline std::size_t
+pcl::search::SortedAxis<PointT>::slabPopulation (int axis, float lo, float hi) const
+{
+  const AxisTable& table = tables_[axis];
+  return (table.bucket_start[bucketOf (table, hi) + 1] - table.bucket_start[bucketOf (table, lo)]);
+}
+
+///////////////////////////////////////////////////////////////////////////////////////////
+template <typename PointT> inline int
+pcl::search::SortedAxis<PointT>::chooseAxis (const float query[3], float half_width) const
+{
+  int best_axis = 0;
+  std::size_t best_population = std::numeric_limits<std::size_t>::max ();
+  for (int axis = 0; axis < 3; ++axis)
+  {
+    const std::size_t population =
+        slabPopulation (axis, query[axis] - half_width, query[axis] + half_width);
+    if (population < best_population)
+    {
+      best_population = population;
+      best_axis = axis;
+    }
+  }
+  return (best_axis);
+}
+
+///////////////////////////////////////////////////////////////////////////////////////////
+template <typename PointT> bool
+pcl::search::SortedAxis<PointT>::checkQuery (const PointT& point, const char* method) const
+{
+  if (size () == 0)
+  {
+    PCL_ERROR ("[pcl::search::%s::%s] No input cloud with finite points was given!\n",
+               getName ().c_str (), method);
+    return (false);
+  }
+  if (!pcl::isFinite (point))
+  {
+    PCL_ERROR ("[pcl::search::%s::%s] Invalid (NaN, Inf) query point!\n", getName ().c_str (), method);
+    return (false);
+  }
+  return (true);
+}
+
+///////////////////////////////////////////////////////////////////////////////////////////
+template <typename PointT> template <typename ScanT> int
+pcl::search::SortedAxis<PointT>::keepBest (int k, float sqr_bound, const index_t* id_to_index,
+                                           Indices& k_indices, std::vector<float>& k_sqr_distances,
+                                           const ScanT& scan) const
+{
+  if (k <= detail::sorted_best_capacity)
+  {
+    detail::SortedBest best (k, sqr_bound);
+    scan (best);
+    return (best.write (id_to_index, k_indices, k_sqr_distances));
+  }
+  detail::HeapBest best (k, sqr_bound);
+  scan (best);
+  return (best.write (id_to_index, k_indices, k_sqr_distances));
+}
+
+///////////////////////////////////////////////////////////////////////////////////////////
+template <typename PointT> template <typename BestT> void
+pcl::search::SortedAxis<PointT>::scanOutward (const float query[3], int axis, BestT& best) const
+{
+  // Ranks are visited in order of increasing gap |key - q| (two fronts, a chunk at a time).
+  // Every point has sqr distance ≥ its sqr gap (float sums of non-negative terms are
+  // monotone), so once the nearer front's sqr gap reaches worst () nothing closer is left.
+  constexpr std::ptrdiff_t chunk = detail::sorted_axis_chunk;
+  constexpr float inf = std::numeric_limits<float>::infinity ();
+  const AxisTable& table = tables_[axis];
+  const float* x = table.coord[0].data ();
+  const float* y = table.coord[1].data ();
+  const float* z = table.coord[2].data ();
+  const float* key = table.coord[axis].data ();
+  const float q = query[axis];
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t> (size ());
+  std::ptrdiff_t up = static_cast<std::ptrdiff_t> (rankOf (axis, q));  // next rank upward
+  std::ptrdiff_t down = up;                                              // one past next downward
+  float d2[chunk];
+  float worst = best.worst ();
+  while (true)
+  {
+    const float gap_up = up < n ? key[up] - q : inf;
+    const float gap_down = down > 0 ? q - key[down - 1] : inf;
+    std::ptrdiff_t begin, end;
+    if (gap_up <= gap_down)
+    {
+      if (gap_up * gap_up >= worst)
+        break;
+      begin = up;
+      end = up = std::min (up + chunk, n);
+    }
+    else
+    {
+      if (gap_down * gap_down >= worst)
+        break;
+      end = down;
+      begin = down = std::max<std::ptrdiff_t> (down - chunk, 0);
+    }
+    for (std::uint32_t mask = detail::closerMask (x + begin, y + begin, z + begin, query,
+                                                  end - begin, worst, d2);
+         mask != 0; mask &= mask - 1)
+    {
+      const int i = detail::lowestBit (mask);
+      if (d2[i] < worst)
+        worst = best.insert (d2[i], static_cast<index_t> (begin + i));  // a rank: see SortedBest
+    }
+  }
+}
+
+///////////////////////////////////////////////////////////////////////////////////////////
+template <typename PointT> template <typename BestT> void
+pcl::search::SortedAxis<PointT>::scanWindows (const float query[3], BestT& best) const
+{
+  constexpr std::ptrdiff_t chunk = detail::sorted_axis_chunk;
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t> (size ());
+  const std::ptrdiff_t w = std::min<std::ptrdiff_t> (window_size_, n);
+  float d2[chunk];
+  for (int axis = 0; axis < 3; ++axis)
+  {
+    const AxisTable& table = tables_[axis];
+    const std::ptrdiff_t rank = static_cast<std::ptrdiff_t> (rankOf (axis, query[axis]));
+    const std::ptrdiff_t first = std::clamp<std::ptrdiff_t> (rank - w / 2, 0, n - w);
+    for (std::ptrdiff_t begin = first; begin < first + w; begin += chunk)
+    {
+      const std::ptrdiff_t count = std::min (chunk, first + w - begin);
+      for (std::uint32_t mask = detail::closerMask (table.coord[0].data () + begin,
+                                                    table.coord[1].data () + begin,
+                                                    table.coord[2].data () + begin, query,
+                                                    count, best.worst (), d2);
+           mask != 0; mask &= mask - 1)
+      {
+        const int i = detail::lowestBit (mask);
+        if (d2[i] >= best.worst ())
+          continue;
+        if (axis == 0)  // the first window cannot repeat a point
+          best.insert (d2[i], table.index[begin + i]);
+        else  // the windows overlap
+          best.insertUnique (d2[i], table.index[begin + i]);
+      }
+    }
+  }
+}
+
+///////////////////////////////////////////////////////////////////////////////////////////
+template <typename PointT> int
+pcl::search::SortedAxis<PointT>::nearestKSearch (const PointT& point, int k, Indices& k_indices,
+                                                 std::vector<float>& k_sqr_distances) const
+{
+  k_indices.clear ();
+  k_sqr_distances.clear ();
+  if (k < 1 || !checkQuery (point, "nearestKSearch"))
+    return (0);
+  k = static_cast<int> (std::min<std::size_t> (static_cast<std::size_t> (k), size ()));
+
+  const float query[3] = {point.x, point.y, point.z};
+  const float inf = std::numeric_limits<float>::infinity ();
+  if (mode_ == Mode::paper)
+    return (keepBest (k, inf, nullptr, k_indices, k_sqr_distances,
+                      [&] (auto& best) { scanWindows (query, best); }));
+  // Slab half-width where about k points lie on a surface sampled at spacing_.
+  const float half_width = spacing_ * std::sqrt (static_cast<float> (k) / 3.0f);
+  const int axis = chooseAxis (query, half_width);
+  return (keepBest (k, inf, tables_[axis].index.data (), k_indices, k_sqr_distances,
+                    [&] (auto& best) { scanOutward (query, axis, best); }));
+}
+
+///////////////////////////////////////////////////////////////////////////////////////////
+template <typename PointT> void
+pcl::search::SortedAxis<PointT>::collectSlab (const float query[3], int axis, float sqr_radius,
+                                              Indices& k_indices,
+                                              std::vector<float>& k_sqr_distances) const
+{
+  const AxisTable& table = tables_[axis];
+  const float* key = table.coord[axis].data ();
+  const float q = query[axis];
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t> (size ());
+  const std::ptrdiff_t rank = static_cast<std::ptrdiff_t> (rankOf (axis, q));
+  // The slab: the same gap test as scanOutward, so no point closer than the radius is missed.
+  std::ptrdiff_t begin = rank, end = rank;
+  while (begin > 0 && (q - key[begin - 1]) * (q - key[begin - 1]) < sqr_radius)
+    --begin;
+  while (end < n && (key[end] - q) * (key[end] - q) < sqr_radius)
+    ++end;
+  constexpr std::ptrdiff_t chunk = detail::sorted_axis_chunk;
+  float d2[chunk];
+  for (std::ptrdiff_t first = begin; first < end; first += chunk)
+  {
+    for (std::uint32_t mask = detail::closerMask (table.coord[0].data () + first,
+                                                  table.coord[1].data () + first,
+                                                  table.coord[2].data () + first, query,
+                                                  std::min (chunk, end - first), sqr_radius, d2);
+         mask != 0; mask &= mask - 1)
+    {
+      const int i = detail::lowestBit (mask);
+      k_indices.push_back (table.index[first + i]);
+      k_sqr_distances.push_back (d2[i]);
+    }
+  }
+}
+
+///////////////////////////////////////////////////////////////////////////////////////////
+template <typename PointT> int
+pcl::search::SortedAxis<PointT>::radiusSearch (const PointT& point, double radius,
+                                               Indices& k_indices,
+                                               std::vector<float>& k_sqr_distances,
+                                               unsigned int max_nn) const
+{
+  k_indices.clear ();
+  k_sqr_distances.clear ();
+  if (!(radius > 0.0) || !checkQuery (point, "radiusSearch"))
+    return (0);
+  const float query[3] = {point.x, point.y, point.z};
+  const float sqr_radius = static_cast<float> (radius * radius);
+  const int axis = chooseAxis (query, static_cast<float> (radius));
+
+  if (max_nn > 0 && max_nn < size ())
+  {
+    // The max_nn closest within the radius (as FLANN): an exact k-NN bounded by the radius.
+    return (keepBest (static_cast<int> (max_nn), sqr_radius, tables_[axis].index.data (),
+                      k_indices, k_sqr_distances,
+                      [&] (auto& best) { scanOutward (query, axis, best); }));
+  }
+
+  collectSlab (query, axis, sqr_radius, k_indices, k_sqr_distances);
+  if (sorted_results_ && k_indices.size () > 1)
+  {
+    std::vector<std::pair<float, index_t> > order (k_indices.size ());
+    for (std::size_t i = 0; i < order.size (); ++i)
+      order[i] = {k_sqr_distances[i], k_indices[i]};
+    std::sort (order.begin (), order.end ());
+    for (std::size_t i = 0; i < order.size (); ++i)
+      std::tie (k_sqr_distances[i], k_indices[i]) = order[i];
+  }
+  return (static_cast<int> (k_indices.size ()));
+}
+
+#define PCL_INSTANTIATE_SortedAxis(T) template class PCL_FAN_MESH_EXPORTS pcl::search::SortedAxis<T>;

@@ -1,0 +1,209 @@
+/*
+ * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+
+#pragma once
+
+#include <pcl/surface/fan_mesh_exports.h>
+#include <pcl/surface/fan_mesh/fan_mesh_statistics.h>
+#include <pcl/surface/fan_mesh/triangle_fan.h>
+#include <pcl/surface/triangle_selection_record.h>
+#include <pcl/surface/reconstruction.h>
+#include <pcl/PolygonMesh.h>
+#include <pcl/Vertices.h>
+#include <pcl/memory.h>
+#include <pcl/point_cloud.h>
+#include <pcl/types.h>
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace pcl
+{
+  /** \brief Fan-Meshes surface reconstruction (Yan, Meng, Zha): a fast, local triangulation of dense
+    * scanned point clouds by triangle fans around selected centre points.
+    *
+    * For each centre P0 (chosen by the paper's rule: a point stops being a centre once it has been a
+    * neighbour in K-2 fans), its K nearest neighbours are ordered by angle around the best-fit plane
+    * and joined into the fan of triangles (P0, Pi, Pi+1). Local remeshing drops a neighbour at a vertex
+    * angle below the minimum angle and inserts a further neighbour into one above the maximum angle;
+    * a gap that cannot be closed is a boundary and emits no triangle. The Triangle Selection Record
+    * then removes duplicate (and, optionally, overlapping) triangles among the fans.
+    *
+    * Use it as pcl::GreedyProjectionTriangulation, without normals:
+    * \code
+    * pcl::FanMeshReconstruction<pcl::PointXYZ> fan_mesh;
+    * fan_mesh.setInputCloud (cloud);
+    * fan_mesh.setK (8);
+    * pcl::PolygonMesh mesh;
+    * fan_mesh.reconstruct (mesh);
+    * \endcode
+    * Neighbours come from the search set with setSearchMethod (any pcl::search::Search); without one, a
+    * pcl::search::KdTree (FLANN) is used. Non-finite points, and indices outside the cloud, take no part.
+    *
+    * \author pcl_fan_mesh developers
+    * \ingroup surface
+    */
+  template <typename PointInT>
+  class FanMeshReconstruction : public MeshConstruction<PointInT>
+  {
+    public:
+      using Ptr = shared_ptr<FanMeshReconstruction<PointInT> >;
+      using ConstPtr = shared_ptr<const FanMeshReconstruction<PointInT> >;
+
+      using MeshConstruction<PointInT>::reconstruct;
+      using PointCloudIn = pcl::PointCloud<PointInT>;
+      using SearchPtr = typename pcl::search::Search<PointInT>::Ptr;
+      using Triangle = std::array<index_t, 3>;
+
+      FanMeshReconstruction () { check_tree_ = false; }  // the search is set up by performReconstruction
+
+      /** \brief Mesh the input cloud; the output cloud is the input converted, its polygons the triangles.
+        * Without an input cloud: an error and an empty mesh (the base class would dereference it). */
+      void reconstruct (pcl::PolygonMesh& output) override;
+
+      /** \brief Number of nearest neighbours of a fan (K of the paper), 3 to 64. Default 8. */
+      inline void setK (int k) { k_ = k; }
+      inline int getK () const { return (k_); }
+
+      /** \brief Vertex angle (radians) below which a fan drops a neighbour (§4.2). Default 30°. */
+      inline void setMinimumAngle (double angle) { parameters_.min_angle = static_cast<float> (angle); }
+      inline double getMinimumAngle () const { return (parameters_.min_angle); }
+
+      /** \brief Vertex angle (radians) above which a fan inserts a further neighbour (§4.3) and, failing
+        * that, leaves the gap open. Default 135°. */
+      inline void setMaximumAngle (double angle) { parameters_.max_angle = static_cast<float> (angle); }
+      inline double getMaximumAngle () const { return (parameters_.max_angle); }
+
+      /** \brief How many nearest neighbours (counting the K of the fan) are searched for a neighbour to
+        * insert into a wide vertex angle: the paper's "threshold number of neighbours". Default 200 (reaches about 10 h on a scan). */
+      inline void setInsertionLimit (int limit) { insertion_limit_ = limit; }
+      inline int getInsertionLimit () const { return (insertion_limit_); }
+
+      /** \brief Largest angle (radians) to the fan's plane at which a neighbour may be inserted, so that
+        * an insertion never reaches across to another sheet of the surface. Default 45°. */
+      inline void setMaximumInsertionElevation (double angle) { parameters_.max_elevation = static_cast<float> (angle); }
+      inline double getMaximumInsertionElevation () const { return (parameters_.max_elevation); }
+
+      /** \brief A point is no longer a centre once fans gave it this many edges (§3.2: a neighbour gains
+        * one to three edges per fan); 0 means the paper's K-2. Default 0. */
+      inline void setCenterUseLimit (int limit) { center_use_limit_ = limit; }
+      inline int getCenterUseLimit () const { return (center_use_limit_); }
+
+      /** \brief When a point stops being a centre (§3.2). */
+      enum class CenterRule
+      {
+        edge_count,      ///< the paper: once fans gave it the centre-use limit (K-2) of edges
+        closed_umbrella  ///< as edge_count, and only once its umbrella is closed and it is not next to a sparse patch
+      };
+      inline void setCenterRule (CenterRule rule) { center_rule_ = rule; }
+      inline CenterRule getCenterRule () const { return (center_rule_); }
+
+      /** \brief How a wide vertex angle is filled (§4.3). Default empty_circle. */
+      inline void setInsertionRule (fan_mesh::InsertionRule rule) { parameters_.insertion_rule = rule; }
+      inline fan_mesh::InsertionRule getInsertionRule () const { return (parameters_.insertion_rule); }
+
+      /** \brief Retry a fan whose gap cannot be closed on the plane of the largest eigenvalue (the
+        * paper's sharp-edge rule, §4.3). Default on. */
+      inline void setSharpEdgeRebuild (bool enabled) { parameters_.sharp_edge_rebuild = enabled; }
+      inline bool getSharpEdgeRebuild () const { return (parameters_.sharp_edge_rebuild); }
+
+      /** \brief Remove duplicate triangles among the fans with the Triangle Selection Record. Default on. */
+      inline void setUseTriangleSelectionRecord (bool enabled) { use_tsr_ = enabled; }
+      inline bool getUseTriangleSelectionRecord () const { return (use_tsr_); }
+
+      /** \brief Also skip a triangle that shares its first edge with a recorded one on the same side
+        * (the paper's partial overlap step, §5). Default off: it costs coverage (see README). */
+      inline void setSkipOverlaps (bool enabled) { skip_overlaps_ = enabled; }
+      inline bool getSkipOverlaps () const { return (skip_overlaps_); }
+
+      /** \brief Figures of the last reconstruction. */
+      inline const FanMeshStatistics& getStatistics () const { return (statistics_); }
+
+    protected:
+      using MeshConstruction<PointInT>::input_;
+      using MeshConstruction<PointInT>::indices_;
+      using MeshConstruction<PointInT>::tree_;
+      using MeshConstruction<PointInT>::check_tree_;
+
+      std::string getClassName () const override { return ("FanMeshReconstruction"); }
+
+      void performReconstruction (pcl::PolygonMesh& output) override;
+      void performReconstruction (std::vector<pcl::Vertices>& polygons) override;
+
+    private:
+      /** \brief Scratch space of one fan under construction, reused from fan to fan. */
+      struct FanWorkspace
+      {
+        explicit FanWorkspace (const fan_mesh::FanParameters& parameters) : fan (parameters) {}
+        fan_mesh::TriangleFan fan;
+        std::vector<fan_mesh::Neighbor> neighbors;
+        Indices search_indices;
+        std::vector<float> search_sqr_distances;
+        bool searched_far = false;  ///< the fan searched up to the insertion limit
+      };
+
+      /** \brief What the walk knows of every point, to tell whether it may still be a centre (§3.2). */
+      struct CenterRecord
+      {
+        explicit CenterRecord (std::size_t n) : edges (n, 0), umbrella (n, 0.0f), near_sparse (n, 0) {}
+        std::vector<std::int32_t> edges;       ///< per cloud index: edges that fans gave it
+        std::vector<float> umbrella;           ///< per cloud index: angle its fans' triangles cover there
+        std::vector<std::uint8_t> near_sparse; ///< per cloud index: in a fan that searched far
+      };
+
+      /** \brief Reject parameters out of range with a PCL_ERROR; true when all are usable. */
+      bool checkParameters () const;
+
+      /** \brief Cloud indices of the points taking part: indices_ (or all) that are in range and finite. */
+      bool collectValidPoints (Indices& valid) const;
+
+      /** \brief The order in which centres are tried: a Morton (Z-order) walk, cache friendly and
+        * independent of the input order's quirks; deterministic. */
+      Indices spatialWalkOrder (const Indices& valid) const;
+
+      /** \brief §3.2-§5: walk the points, build a fan at each point still eligible as a centre, and
+        * keep the triangles the Triangle Selection Record accepts. */
+      void buildFans (const pcl::search::Search<PointInT>& search, const Indices& walk,
+                      std::vector<pcl::Vertices>& polygons);
+
+      /** \brief §3.2: whether \a point may still be a centre under the centre rule. */
+      bool isCenterCandidate (const CenterRecord& record, index_t point) const;
+
+      /** \brief §3.2: count the edges the fan just built gives its neighbours. */
+      void recordEdges (const FanWorkspace& workspace, CenterRecord& record) const;
+
+      /** \brief §3.3: the \a count nearest neighbours of \a center (itself excluded) with their offsets,
+        * sorted by (distance, index) whatever order the search returns. */
+      void searchNeighbors (const pcl::search::Search<PointInT>& search, index_t center, int count,
+                            FanWorkspace& workspace) const;
+
+      /** \brief §3.4-§4.3 for one centre: organise, remesh, adjust neighbours, rebuild the plane,
+        * mark the boundary. \return false when no fan could be built. */
+      bool buildFan (const pcl::search::Search<PointInT>& search, index_t center, FanWorkspace& workspace);
+
+      /** \brief §5: offer the fan's triangles to the Triangle Selection Record; keep the accepted ones
+        * and add their corner angles to the umbrellas of their vertices. */
+      void selectTriangles (index_t center, const fan_mesh::TriangleFan& fan, TriangleSelectionRecord& selection,
+                            CenterRecord& record, std::vector<pcl::Vertices>& polygons);
+
+      int k_ {8};
+      int insertion_limit_ {200};
+      int center_use_limit_ {0};
+      CenterRule center_rule_ {CenterRule::closed_umbrella};
+      bool use_tsr_ {true};
+      bool skip_overlaps_ {false};
+      fan_mesh::FanParameters parameters_;
+      FanMeshStatistics statistics_;
+
+      /** \brief Neighbours fetched in the first search beyond the K of the fan, for cheap insertions. */
+      static constexpr int first_search_margin_ = 4;
+
+  };
+} // namespace pcl
+
+#ifdef PCL_NO_PRECOMPILE
+#include <pcl/surface/impl/fan_mesh.hpp>
+#endif

@@ -1,0 +1,295 @@
+/*
+ * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+
+#ifndef PCL_SURFACE_IMPL_FAN_MESH_HPP_
+#define PCL_SURFACE_IMPL_FAN_MESH_HPP_
+
+#include <pcl/surface/fan_mesh.h>
+#include <pcl/surface/triangle_selection_record.h>
+#include <pcl/common/point_tests.h>
+#include <pcl/search/kdtree.h>
+#include <pcl/console/print.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <utility>
+
+template <typename PointInT> void
+pcl::FanMeshReconstruction<PointInT>::reconstruct (pcl::PolygonMesh& output)
+{
+  if (!input_)
+  {
+    PCL_ERROR ("[pcl::%s::reconstruct] no input cloud set.\n", getClassName ().c_str ());
+    output = pcl::PolygonMesh ();
+    return;
+  }
+  MeshConstruction<PointInT>::reconstruct (output);
+}
+
+template <typename PointInT> void
+pcl::FanMeshReconstruction<PointInT>::performReconstruction (pcl::PolygonMesh& output)
+{
+  performReconstruction (output.polygons);
+}
+
+template <typename PointInT> void
+pcl::FanMeshReconstruction<PointInT>::performReconstruction (std::vector<pcl::Vertices>& polygons)
+{
+  polygons.clear ();
+  statistics_ = FanMeshStatistics ();
+  Indices valid;
+  if (!checkParameters () || !collectValidPoints (valid))
+    return;
+  statistics_.points = valid.size ();
+
+  // The user's search is given the points taking part; without one, a local FLANN tree serves
+  // (tree_ is the user's parameter and is not replaced).
+  SearchPtr search = tree_;
+  if (!search)
+    search.reset (new pcl::search::KdTree<PointInT> (false));
+  search->setInputCloud (input_, pcl::make_shared<const Indices> (valid));
+  buildFans (*search, spatialWalkOrder (valid), polygons);
+  statistics_.triangles = polygons.size ();
+}
+
+template <typename PointInT> bool
+pcl::FanMeshReconstruction<PointInT>::checkParameters () const
+{
+  const std::string prefix = "[pcl::" + getClassName () + "::performReconstruction] ";
+  const double pi = M_PI;
+  const double min_angle = parameters_.min_angle, max_angle = parameters_.max_angle;
+  if (k_ < 3 || k_ > 64)
+    PCL_ERROR ("%sK = %d is out of range: use 3 to 64.\n", prefix.c_str (), k_);
+  else if (!(min_angle >= 0.0 && min_angle < max_angle && max_angle <= pi))
+    PCL_ERROR ("%sangle bounds [%g, %g] rad are unusable: need 0 <= minimum < maximum <= pi.\n",
+               prefix.c_str (), min_angle, max_angle);
+  else if (insertion_limit_ < k_ || insertion_limit_ > 1024)
+    PCL_ERROR ("%sinsertion limit %d is out of range: use K (%d) to 1024.\n", prefix.c_str (), insertion_limit_, k_);
+  else if (!(parameters_.max_elevation >= 0.0f && parameters_.max_elevation <= pi / 2.0))
+    PCL_ERROR ("%smaximum insertion elevation %g rad is out of range: use 0 to pi/2.\n",
+               prefix.c_str (), static_cast<double> (parameters_.max_elevation));
+  else if (center_use_limit_ < 0 || center_use_limit_ > 1024)
+    PCL_ERROR ("%scenter use limit %d is out of range: use 0 (K-2) to 1024.\n", prefix.c_str (), center_use_limit_);
+  else
+    return (true);
+  return (false);
+}
+
+template <typename PointInT> bool
+pcl::FanMeshReconstruction<PointInT>::collectValidPoints (Indices& valid) const
+{
+  const std::string name = getClassName ();
+  valid.clear ();
+  valid.reserve (indices_->size ());
+  std::size_t out_of_range = 0;
+  for (const index_t index : *indices_)
+  {
+    if (index < 0 || static_cast<std::size_t> (index) >= input_->size ())
+      ++out_of_range;
+    else if (pcl::isXYZFinite ((*input_)[index]))
+      valid.push_back (index);
+  }
+  if (out_of_range > 0)
+  {
+    PCL_ERROR ("[pcl::%s::performReconstruction] %zu of %zu indices lie outside the cloud of %zu points.\n",
+               name.c_str (), out_of_range, indices_->size (), static_cast<std::size_t> (input_->size ()));
+    return (false);
+  }
+  if (valid.empty ())
+  {
+    PCL_ERROR ("[pcl::%s::performReconstruction] no finite point to mesh (%zu points given).\n",
+               name.c_str (), indices_->size ());
+    return (false);
+  }
+  return (true);
+}
+
+template <typename PointInT> pcl::Indices
+pcl::FanMeshReconstruction<PointInT>::spatialWalkOrder (const Indices& valid) const
+{
+  Eigen::Vector3d lower = Eigen::Vector3d::Constant (std::numeric_limits<double>::max ());
+  Eigen::Vector3d upper = -lower;
+  for (const index_t index : valid)
+  {
+    const Eigen::Vector3d p = (*input_)[index].getVector3fMap ().template cast<double> ();
+    lower = lower.cwiseMin (p);
+    upper = upper.cwiseMax (p);
+  }
+  constexpr double cells = (1u << 21) - 1;  // 21 bits per axis fill a 63-bit Morton code
+  const double extent = (upper - lower).maxCoeff ();
+  const double scale = extent > 0.0 ? cells / extent : 0.0;
+  const auto spread = [] (std::uint64_t v)
+  {
+    v &= 0x1fffff;
+    v = (v | v << 32) & 0x1f00000000ffffULL;
+    v = (v | v << 16) & 0x1f0000ff0000ffULL;
+    v = (v | v << 8) & 0x100f00f00f00f00fULL;
+    v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
+    v = (v | v << 2) & 0x1249249249249249ULL;
+    return (v);
+  };
+  std::vector<std::pair<std::uint64_t, index_t>> keyed;
+  keyed.reserve (valid.size ());
+  for (const index_t index : valid)
+  {
+    const Eigen::Vector3d cell = ((*input_)[index].getVector3fMap ().template cast<double> () - lower) * scale;
+    keyed.emplace_back (spread (static_cast<std::uint64_t> (cell.x ())) |
+                        spread (static_cast<std::uint64_t> (cell.y ())) << 1 |
+                        spread (static_cast<std::uint64_t> (cell.z ())) << 2, index);
+  }
+  std::sort (keyed.begin (), keyed.end ());
+  Indices walk (keyed.size ());
+  std::transform (keyed.begin (), keyed.end (), walk.begin (), [] (const auto& k) { return (k.second); });
+  return (walk);
+}
+
+template <typename PointInT> void
+pcl::FanMeshReconstruction<PointInT>::buildFans (const pcl::search::Search<PointInT>& search,
+                                                 const Indices& walk, std::vector<pcl::Vertices>& polygons)
+{
+  CenterRecord record (input_->size ());
+  TriangleSelectionRecord selection;
+  selection.reserve (input_->size (), walk.size () * 4);
+  FanWorkspace workspace (parameters_);
+  polygons.reserve (walk.size () * 3);
+  for (const index_t center : walk)
+  {
+    if (!isCenterCandidate (record, center) || !buildFan (search, center, workspace))
+      continue;
+    ++statistics_.centers;
+    recordEdges (workspace, record);
+    selectTriangles (center, workspace.fan, selection, record, polygons);
+  }
+}
+
+template <typename PointInT> bool
+pcl::FanMeshReconstruction<PointInT>::isCenterCandidate (const CenterRecord& record, index_t point) const
+{
+  const int use_limit = center_use_limit_ > 0 ? center_use_limit_ : k_ - 2;
+  if (record.edges[point] < use_limit)
+    return (true);
+  // closed_umbrella: a point is spent only once the triangles around it close its umbrella, and a
+  // point next to a sparse patch (in a fan that had to reach far) stays a centre.
+  return (center_rule_ == CenterRule::closed_umbrella &&
+          (record.near_sparse[point] || record.umbrella[point] < static_cast<float> (2.0 * M_PI)));
+}
+
+template <typename PointInT> void
+pcl::FanMeshReconstruction<PointInT>::recordEdges (const FanWorkspace& workspace, CenterRecord& record) const
+{
+  const fan_mesh::TriangleFan& fan = workspace.fan;
+  for (std::size_t i = 0; i < fan.size (); ++i)
+  {
+    const index_t neighbor = fan.neighborIndex (i);
+    record.edges[neighbor] += static_cast<std::int32_t> (fan.edgesAt (i));
+    record.near_sparse[neighbor] |= workspace.searched_far;
+  }
+}
+
+template <typename PointInT> void
+pcl::FanMeshReconstruction<PointInT>::searchNeighbors (const pcl::search::Search<PointInT>& search,
+                                                       index_t center, int count, FanWorkspace& workspace) const
+{
+  const PointInT& query = (*input_)[center];
+  search.nearestKSearch (query, count + 1, workspace.search_indices, workspace.search_sqr_distances);
+  const Eigen::Vector3f origin = query.getVector3fMap ();
+  std::vector<fan_mesh::Neighbor>& neighbors = workspace.neighbors;
+  neighbors.clear ();
+  for (const index_t index : workspace.search_indices)
+  {
+    if (index == center)
+      continue;
+    const Eigen::Vector3f offset = (*input_)[index].getVector3fMap () - origin;
+    neighbors.push_back ({index, offset, offset.squaredNorm ()});
+  }
+  // Distances are recomputed from the offsets and ties broken by index, so that every search
+  // method that finds the same neighbours yields the same fan.
+  std::sort (neighbors.begin (), neighbors.end (), [] (const fan_mesh::Neighbor& a, const fan_mesh::Neighbor& b)
+             { return (a.sqr_distance < b.sqr_distance || (a.sqr_distance == b.sqr_distance && a.index < b.index)); });
+  if (neighbors.size () > static_cast<std::size_t> (count))
+    neighbors.resize (count);
+}
+
+template <typename PointInT> bool
+pcl::FanMeshReconstruction<PointInT>::buildFan (const pcl::search::Search<PointInT>& search, index_t center,
+                                                FanWorkspace& workspace)
+{
+  fan_mesh::TriangleFan& fan = workspace.fan;
+  const std::vector<fan_mesh::Neighbor>& neighbors = workspace.neighbors;
+  searchNeighbors (search, center, std::min (k_ + first_search_margin_, insertion_limit_), workspace);
+  // An exact copy of a point with a smaller index stands for this one: no second fan at one place.
+  for (const fan_mesh::Neighbor& neighbor : neighbors)
+    if (neighbor.sqr_distance == 0.0f && neighbor.index < center)
+      return (false);
+  if (!fan.organizeNeighbors (neighbors, static_cast<std::size_t> (k_)))
+    return (false);
+  const bool dropped = fan.remeshWithinFan ();
+  std::size_t inserted = 0;
+  workspace.searched_far = false;
+  if (fan.hasWideGap ())
+  {
+    inserted += fan.adjustNeighbors (neighbors, static_cast<std::size_t> (k_));
+    const std::size_t searched = neighbors.size ();
+    if (fan.hasWideGap () && insertion_limit_ > k_ + first_search_margin_)
+    {
+      searchNeighbors (search, center, insertion_limit_, workspace);
+      workspace.searched_far = true;
+      ++statistics_.fans_searched_far;
+      inserted += fan.adjustNeighbors (neighbors, std::min (searched, neighbors.size ()));
+    }
+  }
+  const bool sharp_edge_tried = parameters_.sharp_edge_rebuild && fan.hasWideGap ();
+  const bool sharp_edge = sharp_edge_tried && fan.rebuildPlane ();
+  if (sharp_edge)
+    fan.remeshWithinFan ();
+  const bool boundary = fan.markBoundary () > 0;
+  statistics_.fans_dropped += dropped;
+  statistics_.fans_inserted += inserted > 0;
+  statistics_.fans_sharp_edge_tried += sharp_edge_tried;
+  statistics_.fans_sharp_edge += sharp_edge;
+  statistics_.fans_boundary += boundary;
+  return (true);
+}
+
+template <typename PointInT> void
+pcl::FanMeshReconstruction<PointInT>::selectTriangles (index_t center, const fan_mesh::TriangleFan& fan,
+                                                       TriangleSelectionRecord& selection, CenterRecord& record,
+                                                       std::vector<pcl::Vertices>& polygons)
+{
+  const PointCloudIn& cloud = *input_;
+  const auto same_side = [&cloud] (index_t x, index_t y, index_t z_recorded, index_t z_new)
+  {
+    return (TriangleSelectionRecord::sameSide (cloud[x].getVector3fMap (), cloud[y].getVector3fMap (),
+                                               cloud[z_recorded].getVector3fMap (), cloud[z_new].getVector3fMap ()));
+  };
+  const auto never = [] (index_t, index_t, index_t, index_t) { return (false); };
+  for (std::size_t i = 0; i < fan.size (); ++i)
+  {
+    if (!fan.emits (i))
+      continue;
+    ++statistics_.triangles_before_tsr;
+    const Triangle t = fan.triangle (center, i);
+    auto outcome = TriangleSelectionRecord::Outcome::inserted;
+    if (use_tsr_)
+      outcome = skip_overlaps_ ? selection.insert (t[0], t[1], t[2], same_side)
+                               : selection.insert (t[0], t[1], t[2], never);
+    statistics_.duplicates_removed += outcome == TriangleSelectionRecord::Outcome::duplicate;
+    statistics_.overlaps_skipped += outcome == TriangleSelectionRecord::Outcome::overlap;
+    if (outcome != TriangleSelectionRecord::Outcome::inserted)
+      continue;
+    // Only a triangle new to the mesh adds to the umbrellas of its corners.
+    const std::array<float, 3> corners = fan.cornerAngles (i);
+    for (int c = 0; c < 3; ++c)
+      record.umbrella[t[c]] += corners[c];
+    pcl::Vertices polygon;
+    polygon.vertices.assign (t.begin (), t.end ());
+    polygons.push_back (std::move (polygon));
+  }
+}
+
+#define PCL_INSTANTIATE_FanMeshReconstruction(T) template class PCL_FAN_MESH_EXPORTS pcl::FanMeshReconstruction<T>;
+
+#endif  // PCL_SURFACE_IMPL_FAN_MESH_HPP_

@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# Installs what pcl_fan_mesh needs on Debian 12 (as root, or with sudo), skipping what is present.
+set -euo pipefail
+packages=(cmake g++ make libpcl-dev libgtest-dev libeigen3-dev libflann-dev libboost-dev libvtk9-dev)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "installing: ${missing[*]}"
+  sudo_cmd=""
+  [ "$(id -u)" -ne 0 ] && sudo_cmd="sudo"
+  $sudo_cmd apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi

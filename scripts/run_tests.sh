@@ -1,0 +1,8 @@
+#!/usr/bin/env bash
+# Builds everything with the tests and runs them (the data tests skip without ../shared/data).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/install_dependencies.sh
+cmake -S . -B build-test -DCMAKE_BUILD_TYPE=Release -DPCL_FAN_MESH_BUILD_TESTS=ON
+cmake --build build-test -j2
+ctest --test-dir build-test --output-on-failure -j2
