@@ -15,6 +15,7 @@
 #include <pcl/surface/gp3.h>
 #include <pcl/features/normal_3d.h>
 #include <pcl/search/kdtree.h>
+#include <pcl/search/sorted_axis.h>
 #include <pcl/common/io.h>
 #include <pcl/common/time.h>
 #include <pcl/console/parse.h>
@@ -30,7 +31,7 @@ namespace
 {
   using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 
-  /** Median wall time of \a runs calls of \a job (seconds). */
+  /** Median wall time of \a runs calls of \a job (seconds). I/O is never inside a job. */
   double
   medianSeconds (int runs, const std::function<void ()>& job)
   {
@@ -140,12 +141,24 @@ main (int argc, char** argv)
     positions.push_back (p.getVector3fMap ());
   const double h = fan_mesh_tools::meanSpacing (positions);
 
-  pcl::FanMeshReconstruction<pcl::PointXYZ> fan_mesh;
+  pcl::FanMeshReconstruction<pcl::PointXYZ> fan_mesh, fan_mesh_sorted;
   fan_mesh.setInputCloud (cloud);
   fan_mesh.setK (k);
-  pcl::PolygonMesh fm_mesh, gp3_mesh;
-  const double fm_seconds = medianSeconds (runs, [&] { fan_mesh.reconstruct (fm_mesh); });
-  const double gp3_seconds = run_gp3 ? medianSeconds (runs, [&] { greedyProjection (cloud, h, gp3_mesh); }) : 0.0;
+  fan_mesh_sorted.setInputCloud (cloud);
+  fan_mesh_sorted.setK (k);
+  fan_mesh_sorted.setSearchMethod (pcl::search::SortedAxis<pcl::PointXYZ>::Ptr (new pcl::search::SortedAxis<pcl::PointXYZ> (false)));
+  pcl::PolygonMesh fm_mesh, sorted_mesh, gp3_mesh;
+  // Interleaved repetitions, so that a load change on the machine hits every method alike.
+  std::vector<double> fm_times, sorted_times, gp3_times;
+  for (int r = 0; r < runs; ++r)
+  {
+    fm_times.push_back (medianSeconds (1, [&] { fan_mesh.reconstruct (fm_mesh); }));
+    sorted_times.push_back (medianSeconds (1, [&] { fan_mesh_sorted.reconstruct (sorted_mesh); }));
+    if (run_gp3)
+      gp3_times.push_back (medianSeconds (1, [&] { greedyProjection (cloud, h, gp3_mesh); }));
+  }
+  const auto median = [] (std::vector<double> v) { std::sort (v.begin (), v.end ()); return (v.empty () ? 0.0 : v[v.size () / 2]); };
+  const double fm_seconds = median (fm_times), sorted_seconds = median (sorted_times), gp3_seconds = median (gp3_times);
 
   std::printf ("cloud %s: %zu points, h = %.6g, %d runs each (median), one thread\n\n", argv[1], cloud->size (), h, runs);
   std::printf ("| method | time s | speed-up vs GP3 | triangles | tri/point | centers |%s\n",
@@ -156,12 +169,14 @@ main (int argc, char** argv)
   const double reference = run_gp3 ? gp3_seconds : fm_seconds;
   const fan_mesh_tools::TriangleSoup* gt_ptr = gt.triangles.empty () ? nullptr : &gt;
   printRow ({"FanMeshReconstruction (FLANN)", fm_seconds, &fm_mesh, centers}, reference, cloud->size (), gt_ptr, h);
+  printRow ({"FanMeshReconstruction (SortedAxis)", sorted_seconds, &sorted_mesh, centers}, reference, cloud->size (), gt_ptr, h);
   if (run_gp3)
     printRow ({"GreedyProjectionTriangulation", gp3_seconds, &gp3_mesh, "-"}, reference, cloud->size (), gt_ptr, h);
   std::printf ("\nFanMeshReconstruction statistics:\n");
   std::cout << fan_mesh.getStatistics ();
   if (run_gp3)
-    std::printf ("\nspeed-up of FanMeshReconstruction over GP3: %.2fx\n", gp3_seconds / fm_seconds);
+    std::printf ("\nspeed-up of FanMeshReconstruction over GP3: %.2fx with FLANN, %.2fx with SortedAxis\n",
+                 gp3_seconds / fm_seconds, gp3_seconds / sorted_seconds);
 
   if (!out_dir.empty ())
   {

@@ -26,6 +26,36 @@ namespace
 {
   using Reconstruction = pcl::FanMeshReconstruction<pcl::PointXYZ>;
 
+  /** Prints the stages as pcl_gp3_surface does, unless quiet (PCL's print_highlight and print_value
+    * ignore the verbosity level). */
+  class Stages
+  {
+    public:
+      explicit Stages (bool quiet) : quiet_ (quiet) {}
+
+      void
+      begin (const std::string& what)
+      {
+        if (!quiet_)
+          print_highlight ("%s ", what.c_str ());
+        tt_.tic ();
+      }
+
+      void
+      end (const std::string& result = "")
+      {
+        if (quiet_)
+          return;
+        print_info ("[done, ");
+        print_value ("%g", tt_.toc ());
+        print_info (" ms%s%s]\n", result.empty () ? "" : " : ", result.c_str ());
+      }
+
+    private:
+      bool quiet_;
+      pcl::console::TicToc tt_;
+  };
+
   void
   printHelp (const char* name)
   {
@@ -124,7 +154,7 @@ main (int argc, char** argv)
   }
   const std::string input = argv[1], output = argv[2];
   if (find_switch (argc, argv, "-q"))
-    setVerbosityLevel (L_ERROR);
+    setVerbosityLevel (L_ERROR);  // PCL's own warnings (e.g. the PLY reader's) too
 
   Reconstruction fan_mesh;
   std::string search = "flann";
@@ -139,20 +169,15 @@ main (int argc, char** argv)
 
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud (new pcl::PointCloud<pcl::PointXYZ>);
   std::string error;
-  pcl::console::TicToc tt;
-  print_highlight ("Loading ");
-  print_value ("%s ", input.c_str ());
-  tt.tic ();
+  const bool quiet = find_switch (argc, argv, "-q");
+  Stages stages (quiet);
+  stages.begin ("Loading " + input);
   if (!fan_mesh_tools::loadCloud (input, *cloud, error))
   {
-    print_error ("\nerror: %s\n", error.c_str ());
+    print_error ("%serror: %s\n", quiet ? "" : "\n", error.c_str ());
     return (EXIT_FAILURE);
   }
-  print_info ("[done, ");
-  print_value ("%g", tt.toc ());
-  print_info (" ms : ");
-  print_value ("%zu", static_cast<std::size_t> (cloud->size ()));
-  print_info (" points]\n");
+  stages.end (std::to_string (cloud->size ()) + " points");
   if (cloud->empty ())
   {
     print_error ("error: '%s' holds no point\n", input.c_str ());
@@ -170,32 +195,23 @@ main (int argc, char** argv)
   }
   fan_mesh.setInputCloud (cloud);
   pcl::PolygonMesh mesh;
-  print_highlight ("Meshing with FanMeshReconstruction (K = %d, search %s) ", fan_mesh.getK (), search.c_str ());
-  tt.tic ();
+  stages.begin ("Meshing with FanMeshReconstruction (K = " + std::to_string (fan_mesh.getK ()) + ", search " + search + ")");
   fan_mesh.reconstruct (mesh);
-  print_info ("[done, ");
-  print_value ("%g", tt.toc ());
-  print_info (" ms : ");
-  print_value ("%zu", mesh.polygons.size ());
-  print_info (" polygons]\n");
+  stages.end (std::to_string (mesh.polygons.size ()) + " polygons");
   if (mesh.polygons.empty ())
   {
     print_error ("error: no triangle could be built from '%s' (too few, collinear or non-finite points)\n", input.c_str ());
     return (EXIT_FAILURE);
   }
-  if (getVerbosityLevel () >= L_INFO)
+  if (!quiet)
     std::cout << fan_mesh.getStatistics ();
 
-  print_highlight ("Saving ");
-  print_value ("%s ", output.c_str ());
-  tt.tic ();
+  stages.begin ("Saving " + output);
   if (!fan_mesh_tools::saveMesh (output, mesh, find_switch (argc, argv, "-ascii"), error))
   {
-    print_error ("\nerror: %s\n", error.c_str ());
+    print_error ("%serror: %s\n", quiet ? "" : "\n", error.c_str ());
     return (EXIT_FAILURE);
   }
-  print_info ("[done, ");
-  print_value ("%g", tt.toc ());
-  print_info (" ms]\n");
+  stages.end ();
   return (EXIT_SUCCESS);
 }

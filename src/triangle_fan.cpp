@@ -346,9 +346,12 @@ pcl::fan_mesh::TriangleFan::edgesAt (std::size_t i) const
 std::array<float, 3>
 pcl::fan_mesh::TriangleFan::cornerAngles (std::size_t i) const
 {
-  const auto angle = [] (const Eigen::Vector3f& a, const Eigen::Vector3f& b)
-  { return (fastAtan2 (a.cross (b).norm (), a.dot (b))); };
+  // On the plane the three angles sum to pi: one atan2 besides the vertex angle.
   const Eigen::Vector3f& a = ring_[i].offset;
   const Eigen::Vector3f& b = ring_[(i + 1) % ring_.size ()].offset;
-  return {angle (a, b), angle (-a, b - a), angle (-b, a - b)};
+  const Eigen::Vector2f pa (a.dot (axis_u_), a.dot (axis_v_)), pb (b.dot (axis_u_), b.dot (axis_v_));
+  const Eigen::Vector2f to_center = -pa, to_b = pb - pa;
+  const float at_center = gapAngle (i);
+  const float at_a = fastAtan2 (std::abs (to_center.x () * to_b.y () - to_center.y () * to_b.x ()), to_center.dot (to_b));
+  return {at_center, at_a, std::max (0.0f, static_cast<float> (M_PI) - at_center - at_a)};
 }

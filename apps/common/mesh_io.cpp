@@ -100,6 +100,12 @@ fan_mesh_tools::saveMesh (const std::string& path, const pcl::PolygonMesh& mesh,
   }
   const std::filesystem::path target (path);
   const std::filesystem::path folder = target.has_parent_path () ? target.parent_path () : ".";
+  std::error_code ec;
+  if (!std::filesystem::is_directory (folder, ec) || access (folder.c_str (), W_OK) != 0)
+  {
+    error = "cannot write '" + path + "': folder '" + folder.string () + "' is missing or not writable";
+    return (false);
+  }
   // The temporary keeps the extension: the VTK writers choose the format by it.
   const std::filesystem::path temporary =
       folder / ("." + target.stem ().string () + ".tmp" + std::to_string (getpid ()) + "." + ext);
@@ -110,7 +116,6 @@ fan_mesh_tools::saveMesh (const std::string& path, const pcl::PolygonMesh& mesh,
     result = pcl::io::saveOBJFile (temporary.string (), mesh);
   else
     result = pcl::io::savePolygonFile (temporary.string (), mesh, !ascii) ? 0 : -1;
-  std::error_code ec;
   if (result < 0 || !std::filesystem::exists (temporary, ec))
   {
     std::filesystem::remove (temporary, ec);

@@ -4,26 +4,18 @@
 #pragma once
 
 #include "scan_simulator.h"
+#include "triangle_distance.h"
 
 #include <pcl/PolygonMesh.h>
 
 #include <Eigen/Core>
 
-#include <array>
 #include <cstddef>
 #include <cstdint>
-#include <memory>
 #include <string>
 #include <vector>
 
 namespace fan_mesh_tools {
-
-using Triangle = std::array<std::uint32_t, 3>;
-
-struct TriangleSoup {
-  std::vector<Eigen::Vector3f> vertices;
-  std::vector<Triangle> triangles;
-};
 
 /** \brief xyz of mesh.cloud (any point type with x, y, z) and its 3-vertex polygons. */
 TriangleSoup
@@ -43,30 +35,6 @@ meanSpacing (const std::vector<Eigen::Vector3f>& points);
 /** \brief n points uniformly by area on the triangles (sqrt(r1) barycentrics, as eval_mesh.py). */
 std::vector<Eigen::Vector3f>
 sampleTriangles (const TriangleSoup& mesh, std::size_t n, std::uint32_t seed);
-
-/** \brief Exact point-to-triangle-set distance through a uniform hashed grid (cells about one
-  * median edge long, wider when a few huge triangles would cover too many). A triangle is registered
-  * in every cell of its bounding box that its plane crosses; queries visit rings of cells until no
-  * nearer triangle can exist, so results are exact for any triangle sizes. Queries still open after
-  * two rings (far from the surface) visit the occupied cells by distance through a k-d tree of cell
-  * centres, built on first need. Thread-safe queries; cheap to copy. Distance +inf without triangles.
-  */
-class TriangleDistance {
-public:
-  explicit TriangleDistance (const TriangleSoup& mesh);
-
-  /** \brief Distance of p to the nearest triangle (float input, double math). */
-  double
-  distance (const Eigen::Vector3f& p) const;
-
-  /** \brief True when some triangle lies within radius of p. */
-  bool
-  within (const Eigen::Vector3f& p, double radius) const;
-
-private:
-  struct Grid;
-  std::shared_ptr<const Grid> grid_;
-};
 
 struct MeshQuality {
   std::size_t vertices = 0, triangles = 0, duplicate_triangles = 0, degenerate_triangles = 0,

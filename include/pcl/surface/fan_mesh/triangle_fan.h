@@ -110,7 +110,9 @@ namespace pcl
         std::size_t
         edgesAt (std::size_t i) const;
 
-        /** \brief The three corner angles (radians) of triangle i, (centre, Pi, Pi+1), in that order. */
+        /** \brief The three corner angles (radians) of triangle i, (centre, Pi, Pi+1), in that order, on
+          * the fan's plane. Summed around a vertex they reach 2 pi when its umbrella is closed, on a
+          * curved surface too (angles in space sum to less there, by the vertex's angle defect). */
         std::array<float, 3>
         cornerAngles (std::size_t i) const;
 

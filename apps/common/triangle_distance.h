@@ -1,0 +1,46 @@
+/*
+ * Exact distance of points to a triangle set, for the mesh metrics and the tests.
+ */
+#pragma once
+
+#include <Eigen/Core>
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+namespace fan_mesh_tools {
+
+using Triangle = std::array<std::uint32_t, 3>;
+
+struct TriangleSoup {
+  std::vector<Eigen::Vector3f> vertices;
+  std::vector<Triangle> triangles;
+};
+
+/** \brief Exact point-to-triangle-set distance through a uniform hashed grid (cells about one
+  * median edge long, wider when a few huge triangles would cover too many). A triangle is registered
+  * in every cell of its bounding box that its plane crosses; queries visit rings of cells until no
+  * nearer triangle can exist, so results are exact for any triangle sizes. Queries still open after
+  * two rings (far from the surface) visit the occupied cells by distance through a k-d tree of cell
+  * centres, built on first need. Thread-safe queries; cheap to copy. Distance +inf without triangles.
+  */
+class TriangleDistance {
+public:
+  explicit TriangleDistance (const TriangleSoup& mesh);
+
+  /** \brief Distance of p to the nearest triangle (float input, double math). */
+  double
+  distance (const Eigen::Vector3f& p) const;
+
+  /** \brief True when some triangle lies within radius of p. */
+  bool
+  within (const Eigen::Vector3f& p, double radius) const;
+
+private:
+  struct Grid;
+  std::shared_ptr<const Grid> grid_;
+};
+
+} // namespace fan_mesh_tools
