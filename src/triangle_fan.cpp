@@ -117,9 +117,11 @@ pcl::fan_mesh::TriangleFan::organizeNeighbors (const std::vector<Neighbor>& neig
     return (false);
   const Eigen::Vector3f mean = sum / static_cast<float> (count);
   const Eigen::Matrix3f covariance = second_moment / static_cast<float> (count) - mean * mean.transpose ();
-  Eigen::Vector3f eigenvalues;
-  pcl::eigen33 (covariance, eigenvectors_, eigenvalues);
-  setPlane (eigenvectors_.col (0));
+  covariance_ = covariance;
+  float smallest;
+  Eigen::Vector3f normal;
+  pcl::eigen33 (covariance, smallest, normal);
+  setPlane (normal);
 
   const float no_elevation_limit = static_cast<float> (M_PI / 2.0);
   for (std::size_t i = 0; i < k; ++i)
@@ -310,7 +312,10 @@ pcl::fan_mesh::TriangleFan::rebuildPlane ()
     return (false);
   saved_ring_ = ring_;
   const Eigen::Vector3f saved_normal = normal_;
-  setPlane (eigenvectors_.col (2));
+  Eigen::Matrix3f eigenvectors;
+  Eigen::Vector3f eigenvalues;
+  pcl::eigen33 (covariance_, eigenvectors, eigenvalues);  // increasing eigenvalues
+  setPlane (eigenvectors.col (2));
   orderByAngle ();
   if (!hasWideGap ())
     return (true);

@@ -22,12 +22,6 @@ pcl::TriangleSelectionFilter::performProcessing (pcl::PolygonMesh& output)
   pcl::PointCloud<pcl::PointXYZ> positions;
   pcl::fromPCLPointCloud2 (input.cloud, positions);
   const std::size_t num_vertices = positions.size ();
-  const auto same_side = [&positions] (index_t x, index_t y, index_t z_recorded, index_t z_new)
-  {
-    return (TriangleSelectionRecord::sameSide (positions[x].getVector3fMap (), positions[y].getVector3fMap (),
-                                               positions[z_recorded].getVector3fMap (), positions[z_new].getVector3fMap ()));
-  };
-  const auto never = [] (index_t, index_t, index_t, index_t) { return (false); };
 
   TriangleSelectionRecord record;
   record.reserve (num_vertices, input.polygons.size ());
@@ -44,8 +38,7 @@ pcl::TriangleSelectionFilter::performProcessing (pcl::PolygonMesh& output)
       ++invalid_removed_;
       continue;
     }
-    const auto outcome = skip_overlaps_ ? record.insert (v[0], v[1], v[2], same_side)
-                                        : record.insert (v[0], v[1], v[2], never);
+    const auto outcome = record.insert (v[0], v[1], v[2], positions, skip_overlaps_);
     switch (outcome)
     {
       case TriangleSelectionRecord::Outcome::inserted: output.polygons.push_back (polygon); break;

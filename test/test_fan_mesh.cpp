@@ -72,6 +72,16 @@ namespace
                                                            spacingOf (*cloud), 100000);
     return (result);
   }
+
+  /** A 60k-point scan of \a shape from the six axis views is covered at 0.1 h, accurately, once. */
+  void
+  expectCoveredScan (const fan_mesh_tools::Shape& shape)
+  {
+    const ShapeResult r = meshScan (shape, 6, 60000);
+    EXPECT_GE (r.quality.coverage_01h_pct, 99.0);
+    EXPECT_LE (r.quality.accuracy_mean_h, 0.05);
+    EXPECT_EQ (r.quality.duplicate_triangles, 0u);
+  }
 } // namespace
 
 TEST (FanMeshReconstruction, RegularPlaneGivesRegularFans)
@@ -162,29 +172,17 @@ TEST (FanMeshReconstruction, SparsePatchIsSpannedByFarInsertion)
 
 TEST (FanMeshReconstruction, SphereScanIsCovered)
 {
-  const auto sphere = fan_mesh_tools::makeSphere (Eigen::Vector3d::Zero (), 1.0);
-  const ShapeResult r = meshScan (*sphere, 6, 60000);
-  EXPECT_GE (r.quality.coverage_01h_pct, 99.0);
-  EXPECT_LE (r.quality.accuracy_mean_h, 0.05);
-  EXPECT_EQ (r.quality.duplicate_triangles, 0u);
+  expectCoveredScan (*fan_mesh_tools::makeSphere (Eigen::Vector3d::Zero (), 1.0));
 }
 
 TEST (FanMeshReconstruction, TorusScanIsCovered)
 {
-  const auto torus = fan_mesh_tools::makeTorus (Eigen::Vector3d::Zero (), 1.0, 0.35);
-  const ShapeResult r = meshScan (*torus, 6, 60000);
-  EXPECT_GE (r.quality.coverage_01h_pct, 99.0);
-  EXPECT_LE (r.quality.accuracy_mean_h, 0.05);
-  EXPECT_EQ (r.quality.duplicate_triangles, 0u);
+  expectCoveredScan (*fan_mesh_tools::makeTorus (Eigen::Vector3d::Zero (), 1.0, 0.35));
 }
 
 TEST (FanMeshReconstruction, CubeScanKeepsSharpEdgesCovered)
 {
-  const auto cube = fan_mesh_tools::makeBox (Eigen::Vector3d::Zero (), Eigen::Vector3d::Constant (1.0));
-  const ShapeResult r = meshScan (*cube, 6, 60000);
-  EXPECT_GE (r.quality.coverage_01h_pct, 99.0);
-  EXPECT_LE (r.quality.accuracy_mean_h, 0.05);
-  EXPECT_EQ (r.quality.duplicate_triangles, 0u);
+  expectCoveredScan (*fan_mesh_tools::makeBox (Eigen::Vector3d::Zero (), Eigen::Vector3d::Constant (1.0)));
 }
 
 TEST (FanMeshReconstruction, SharpEdgeRuleRunsOnCubeAndCostsNoCoverage)

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <pcl/surface/fan_mesh_exports.h>
+#include <pcl/point_cloud.h>
 #include <pcl/types.h>
 
 #include <Eigen/Core>
@@ -69,6 +70,20 @@ namespace pcl
         */
       template <typename SameSide> Outcome
       insert (index_t a, index_t b, index_t c, SameSide&& same_side);
+
+      /** \brief Record triangle {a, b, c} of \a cloud's points unless it is a duplicate or, when
+        * \a skip_overlaps is set, overlaps a recorded triangle (sides decided on the points' positions). */
+      template <typename PointT> Outcome
+      insert (index_t a, index_t b, index_t c, const pcl::PointCloud<PointT>& cloud, bool skip_overlaps)
+      {
+        if (!skip_overlaps)
+          return (insert (a, b, c, [] (index_t, index_t, index_t, index_t) { return (false); }));
+        return (insert (a, b, c, [&cloud] (index_t x, index_t y, index_t z_recorded, index_t z_new)
+        {
+          return (sameSide (cloud[x].getVector3fMap (), cloud[y].getVector3fMap (),
+                            cloud[z_recorded].getVector3fMap (), cloud[z_new].getVector3fMap ()));
+        }));
+      }
 
       /** \brief Whether the vertex set {a, b, c} is recorded. */
       bool

@@ -178,7 +178,7 @@ namespace pcl
         static constexpr std::size_t max_gap_insertions_ = 16;
 
         FanParameters parameters_;
-        Eigen::Matrix3f eigenvectors_;    ///< columns sorted by increasing eigenvalue
+        Eigen::Matrix3f covariance_;      ///< of the centre and the neighbours the plane was fitted to
         Eigen::Vector3f normal_ {Eigen::Vector3f::UnitZ ()};
         Eigen::Vector3f axis_u_ {Eigen::Vector3f::UnitX ()};
         Eigen::Vector3f axis_v_ {Eigen::Vector3f::UnitY ()};

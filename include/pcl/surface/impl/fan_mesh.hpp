@@ -259,13 +259,6 @@ pcl::FanMeshReconstruction<PointInT>::selectTriangles (index_t center, const fan
                                                        TriangleSelectionRecord& selection, CenterRecord& record,
                                                        std::vector<pcl::Vertices>& polygons)
 {
-  const PointCloudIn& cloud = *input_;
-  const auto same_side = [&cloud] (index_t x, index_t y, index_t z_recorded, index_t z_new)
-  {
-    return (TriangleSelectionRecord::sameSide (cloud[x].getVector3fMap (), cloud[y].getVector3fMap (),
-                                               cloud[z_recorded].getVector3fMap (), cloud[z_new].getVector3fMap ()));
-  };
-  const auto never = [] (index_t, index_t, index_t, index_t) { return (false); };
   for (std::size_t i = 0; i < fan.size (); ++i)
   {
     if (!fan.emits (i))
@@ -274,8 +267,7 @@ pcl::FanMeshReconstruction<PointInT>::selectTriangles (index_t center, const fan
     const Triangle t = fan.triangle (center, i);
     auto outcome = TriangleSelectionRecord::Outcome::inserted;
     if (use_tsr_)
-      outcome = skip_overlaps_ ? selection.insert (t[0], t[1], t[2], same_side)
-                               : selection.insert (t[0], t[1], t[2], never);
+      outcome = selection.insert (t[0], t[1], t[2], *input_, skip_overlaps_);
     statistics_.duplicates_removed += outcome == TriangleSelectionRecord::Outcome::duplicate;
     statistics_.overlaps_skipped += outcome == TriangleSelectionRecord::Outcome::overlap;
     if (outcome != TriangleSelectionRecord::Outcome::inserted)
