@@ -48,9 +48,11 @@ pcl::TriangleSelectionRecord::findOrAddSecond (index_t x, index_t y)
   for (; *link != none_; link = &level2_[*link].next_second)
     if (level2_[*link].vertex == y)
       return (*link);
-  *link = static_cast<std::int32_t> (level2_.size ());
+  // link may point into level2_, which push_back can move: write it before, never read it after.
+  const auto added = static_cast<std::int32_t> (level2_.size ());
+  *link = added;
   level2_.push_back ({y, none_, none_});
-  return (*link);
+  return (added);
 }
 
 void
