@@ -2,6 +2,7 @@
  * Mesh quality metrics, the C++ twin of tools/eval_mesh.py.
  */
 #include "mesh_metrics.h"
+#include "mesh_io.h"
 
 #include "bucket_grid.h"
 
@@ -25,26 +26,6 @@ triangleArea (const std::vector<Eigen::Vector3f>& v, const Triangle& t)
 {
   const Eigen::Vector3d a = vertex (v, t[0]);
   return 0.5 * (vertex (v, t[1]) - a).cross (vertex (v, t[2]) - a).norm ();
-}
-
-/** A numeric field of a PCLPointCloud2 point, whatever its type (PLY vertices may be double). */
-float
-readField (const std::uint8_t* point, const pcl::PCLPointField& field)
-{
-  const auto get = [point, &field] (auto value) {
-    std::memcpy (&value, point + field.offset, sizeof (value));
-    return static_cast<float> (value);
-  };
-  switch (field.datatype) {
-  case pcl::PCLPointField::FLOAT64: return get (double ());
-  case pcl::PCLPointField::INT8: return get (std::int8_t ());
-  case pcl::PCLPointField::UINT8: return get (std::uint8_t ());
-  case pcl::PCLPointField::INT16: return get (std::int16_t ());
-  case pcl::PCLPointField::UINT16: return get (std::uint16_t ());
-  case pcl::PCLPointField::INT32: return get (std::int32_t ());
-  case pcl::PCLPointField::UINT32: return get (std::uint32_t ());
-  default: return get (float ());
-  }
 }
 
 /** numpy.percentile (linear interpolation) of values, which it reorders. */
@@ -259,19 +240,7 @@ TriangleSoup
 toTriangleSoup (const pcl::PolygonMesh& mesh)
 {
   TriangleSoup soup;
-  const pcl::PCLPointCloud2& c = mesh.cloud;
-  const pcl::PCLPointField* xyz[3] = {nullptr, nullptr, nullptr};
-  for (const auto& f : c.fields)
-    for (int a = 0; a < 3; ++a)
-      if (f.name == std::string (1, static_cast<char> ('x' + a)))
-        xyz[a] = &f;
-  if (xyz[0] && xyz[1] && xyz[2])
-    for (std::size_t row = 0; row < c.height; ++row)
-      for (std::size_t col = 0; col < c.width; ++col) {
-        const std::uint8_t* point = c.data.data () + row * c.row_step + col * c.point_step;
-        soup.vertices.emplace_back (readField (point, *xyz[0]), readField (point, *xyz[1]),
-                                    readField (point, *xyz[2]));
-      }
+  soup.vertices = positionsOf (mesh.cloud);
   soup.triangles.reserve (mesh.polygons.size ());
   for (const auto& poly : mesh.polygons) {
     if (poly.vertices.size () != 3)
