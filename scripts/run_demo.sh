@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The main job on a fresh Debian 12 machine: install what is missing, build, make a scan-like cloud
-# of a torus (6 views, ~200k points, no download) and mesh it; the PLY opens in pcl_viewer.
+# of a torus (6 views, ~200k points, no download) and mesh it into a PLY and a VTK (pcl_viewer
+# opens .pcd and .vtk files).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_dependencies.sh
@@ -9,4 +10,5 @@ cmake --build build -j2 --target pcl_fan_mesh_scan pcl_fan_mesh_cli
 mkdir -p build/demo
 build/apps/pcl_fan_mesh_scan torus build/demo/torus_scan.pcd -points 200000 -views 6
 build/apps/pcl_fan_mesh build/demo/torus_scan.pcd build/demo/torus_mesh.ply
-echo "view it with: pcl_viewer build/demo/torus_mesh.ply (apt-get install pcl-tools)"
+build/apps/pcl_fan_mesh build/demo/torus_scan.pcd build/demo/torus_mesh.vtk -q
+echo "view it with: pcl_viewer build/demo/torus_mesh.vtk (apt-get install pcl-tools)"
