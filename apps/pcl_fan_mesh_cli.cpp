@@ -70,6 +70,7 @@ namespace
         "    -max_elevation DEG   steepest angle to the fan plane of an inserted neighbour (default %.0f)\n"
         "    -center_use_limit N  edges after which a point is no longer a centre, 0 = K-2 (default %d)\n"
         "    -center_rule R       closed-umbrella | edge-count (the paper's) (default closed-umbrella)\n"
+        "    -umbrella_closure T  turns of corner angles that close an umbrella, 0.5 to 4 (default %.2g)\n"
         "    -insertion_rule R    empty-circle | regular-split (the paper's) (default empty-circle)\n"
         "    -search S            flann | sorted-axis | sorted-axis-paper (default flann)\n"
         "    -no_sharp_edge       do not retry fans on the largest-eigenvalue plane\n"
@@ -79,7 +80,7 @@ namespace
         "    -q                   print errors only\n"
         "    -h, --help           this help\n",
         d.getK (), d.getMinimumAngle () * 180.0 / M_PI, d.getMaximumAngle () * 180.0 / M_PI, d.getInsertionLimit (),
-        d.getMaximumInsertionElevation () * 180.0 / M_PI, d.getCenterUseLimit ());
+        d.getMaximumInsertionElevation () * 180.0 / M_PI, d.getCenterUseLimit (), d.getUmbrellaClosure ());
   }
 
   /** Parses the options into \a r; false (with a message) on a malformed or unknown value. */
@@ -89,7 +90,10 @@ namespace
     int k = r.getK (), limit = r.getInsertionLimit (), use = r.getCenterUseLimit ();
     double min_angle = r.getMinimumAngle () * 180.0 / M_PI, max_angle = r.getMaximumAngle () * 180.0 / M_PI;
     double elevation = r.getMaximumInsertionElevation () * 180.0 / M_PI;
+    double closure = r.getUmbrellaClosure ();
     std::string center_rule = "closed-umbrella", insertion_rule = "empty-circle";
+    parse_argument (argc, argv, "-umbrella_closure", closure);
+    r.setUmbrellaClosure (closure);
     parse_argument (argc, argv, "-k", k);
     parse_argument (argc, argv, "-insertion_limit", limit);
     parse_argument (argc, argv, "-center_use_limit", use);
@@ -129,10 +133,11 @@ namespace
       return (false);
     }
     if (k < 3 || k > 64 || limit < k || limit > 1024 || use < 0 || use > 1024 || !(min_angle >= 0.0) ||
-        !(min_angle < max_angle) || !(max_angle <= 180.0) || !(elevation >= 0.0 && elevation <= 90.0))
+        !(min_angle < max_angle) || !(max_angle <= 180.0) || !(elevation >= 0.0 && elevation <= 90.0) ||
+        !(closure >= 0.5 && closure <= 4.0))
     {
       print_error ("error: out of range: need 3 <= k <= 64, k <= insertion_limit <= 1024, 0 <= center_use_limit <= 1024, "
-                   "0 <= min_angle < max_angle <= 180, 0 <= max_elevation <= 90\n");
+                   "0 <= min_angle < max_angle <= 180, 0 <= max_elevation <= 90, 0.5 <= umbrella_closure <= 4\n");
       return (false);
     }
     return (true);

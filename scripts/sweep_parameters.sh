@@ -20,6 +20,8 @@ variants=(
   "max_elevation=60|-max_elevation 60"
   "max_elevation=80|-max_elevation 80"
   "center_rule=edge-count|-center_rule edge-count"
+  "umbrella_closure=1.0|-umbrella_closure 1.0"
+  "umbrella_closure=1.5|-umbrella_closure 1.5"
   "insertion_rule=regular-split|-insertion_rule regular-split"
   "no_sharp_edge|-no_sharp_edge"
   "skip_overlaps|-skip_overlaps"

@@ -184,6 +184,7 @@ TEST (FanMeshBadInput, OutOfRangeParametersGiveErrorAndEmptyMesh)
       [] (Reconstruction& r) { r.setInsertionLimit (4); },              // below K
       [] (Reconstruction& r) { r.setMaximumInsertionElevation (2.0); }, // above pi/2
       [] (Reconstruction& r) { r.setCenterUseLimit (-1); },
+      [] (Reconstruction& r) { r.setUmbrellaClosure (0.1); },
   };
   for (std::size_t i = 0; i < bad.size (); ++i)
   {

@@ -96,10 +96,16 @@ namespace pcl
       enum class CenterRule
       {
         edge_count,      ///< the paper: once fans gave it the centre-use limit (K-2) of edges
-        closed_umbrella  ///< as edge_count, and only once its umbrella is closed and it is not next to a sparse patch
+        closed_umbrella  ///< edge_count, then a second walk where umbrellas are still open or next to a sparse patch
       };
       inline void setCenterRule (CenterRule rule) { center_rule_ = rule; }
       inline CenterRule getCenterRule () const { return (center_rule_); }
+
+      /** \brief closed_umbrella: the corner angles (in turns of 2 pi) that a point's triangles must sum to
+        * before the umbrella pass spends it. Above one turn because overlapping triangles of
+        * neighbouring fans count twice. 0.5 to 4. Default 1.2. */
+      inline void setUmbrellaClosure (double turns) { umbrella_closure_ = static_cast<float> (turns); }
+      inline double getUmbrellaClosure () const { return (umbrella_closure_); }
 
       /** \brief How a wide vertex angle is filled (§4.3). Default empty_circle. */
       inline void setInsertionRule (fan_mesh::InsertionRule rule) { parameters_.insertion_rule = rule; }
@@ -169,8 +175,9 @@ namespace pcl
       void buildFans (const pcl::search::Search<PointInT>& search, const Indices& walk,
                       std::vector<pcl::Vertices>& polygons);
 
-      /** \brief §3.2: whether \a point may still be a centre under the centre rule. */
-      bool isCenterCandidate (const CenterRecord& record, index_t point) const;
+      /** \brief §3.2: whether \a point may still be a centre: the paper's edge count, and in the
+        * umbrella pass of closed_umbrella also an open umbrella or a sparse neighbourhood. */
+      bool isCenterCandidate (const CenterRecord& record, index_t point, bool umbrella_pass) const;
 
       /** \brief §3.2: count the edges the fan just built gives its neighbours. */
       void recordEdges (const FanWorkspace& workspace, CenterRecord& record) const;
@@ -193,6 +200,7 @@ namespace pcl
       int insertion_limit_ {200};
       int center_use_limit_ {0};
       CenterRule center_rule_ {CenterRule::closed_umbrella};
+      float umbrella_closure_ {1.2f};
       bool use_tsr_ {true};
       bool skip_overlaps_ {false};
       fan_mesh::FanParameters parameters_;

@@ -71,6 +71,8 @@ pcl::FanMeshReconstruction<PointInT>::checkParameters () const
   else if (!(parameters_.max_elevation >= 0.0f && parameters_.max_elevation <= pi / 2.0))
     PCL_ERROR ("%smaximum insertion elevation %g rad is out of range: use 0 to pi/2.\n",
                prefix.c_str (), static_cast<double> (parameters_.max_elevation));
+  else if (!(umbrella_closure_ >= 0.5f && umbrella_closure_ <= 4.0f))
+    PCL_ERROR ("%sumbrella closure %g is out of range: use 0.5 to 4 turns.\n", prefix.c_str (), static_cast<double> (umbrella_closure_));
   else if (center_use_limit_ < 0 || center_use_limit_ > 1024)
     PCL_ERROR ("%scenter use limit %d is out of range: use 0 (K-2) to 1024.\n", prefix.c_str (), center_use_limit_);
   else
@@ -154,27 +156,35 @@ pcl::FanMeshReconstruction<PointInT>::buildFans (const pcl::search::Search<Point
   TriangleSelectionRecord selection;
   selection.reserve (input_->size (), walk.size () * 4);
   FanWorkspace workspace (parameters_);
-  polygons.reserve (walk.size () * 3);
-  for (const index_t center : walk)
-  {
-    if (!isCenterCandidate (record, center) || !buildFan (search, center, workspace))
-      continue;
-    ++statistics_.centers;
-    recordEdges (workspace, record);
-    selectTriangles (center, workspace.fan, selection, record, polygons);
-  }
+  polygons.reserve (walk.size () * 4);
+  std::vector<std::uint8_t> is_center (input_->size (), 0);
+  // closed_umbrella walks twice: the paper's rule first, then only where umbrellas are still open,
+  // so that no fan is built at a point the first pass would still have closed.
+  const int passes = center_rule_ == CenterRule::closed_umbrella ? 2 : 1;
+  for (int pass = 0; pass < passes; ++pass)
+    for (const index_t center : walk)
+    {
+      if (is_center[center] || !isCenterCandidate (record, center, pass > 0) || !buildFan (search, center, workspace))
+        continue;
+      is_center[center] = 1;
+      ++statistics_.centers;
+      recordEdges (workspace, record);
+      selectTriangles (center, workspace.fan, selection, record, polygons);
+    }
 }
 
 template <typename PointInT> bool
-pcl::FanMeshReconstruction<PointInT>::isCenterCandidate (const CenterRecord& record, index_t point) const
+pcl::FanMeshReconstruction<PointInT>::isCenterCandidate (const CenterRecord& record, index_t point,
+                                                         bool umbrella_pass) const
 {
   const int use_limit = center_use_limit_ > 0 ? center_use_limit_ : k_ - 2;
   if (record.edges[point] < use_limit)
     return (true);
-  // closed_umbrella: a point is spent only once the triangles around it close its umbrella, and a
-  // point next to a sparse patch (in a fan that had to reach far) stays a centre.
-  return (center_rule_ == CenterRule::closed_umbrella &&
-          (record.near_sparse[point] || record.umbrella[point] < static_cast<float> (2.0 * M_PI)));
+  // The umbrella pass: a point is spent only once the triangles around it close its umbrella (their
+  // corner angles there sum to umbrella_closure_ turns: more than one, since overlapping triangles of
+  // neighbouring fans count twice), and a point next to a sparse patch (in a fan that had to reach
+  // far) stays a centre.
+  return (umbrella_pass && (record.near_sparse[point] || record.umbrella[point] < static_cast<float> (2.0 * M_PI) * umbrella_closure_));
 }
 
 template <typename PointInT> void
