@@ -38,17 +38,6 @@ namespace
   }
 }
 
-float
-pcl::fan_mesh::TriangleFan::gapAngle (std::size_t i) const
-{
-  const std::size_t n = ring_.size ();
-  if (n < 2)
-    return (two_pi);
-  if (i + 1 < n)
-    return (ring_[i + 1].angle - ring_[i].angle);
-  return (ring_[0].angle + two_pi - ring_[n - 1].angle);
-}
-
 void
 pcl::fan_mesh::TriangleFan::setPlane (const Eigen::Vector3f& normal)
 {
@@ -195,13 +184,25 @@ pcl::fan_mesh::TriangleFan::adjustNeighbors (const std::vector<Neighbor>& candid
   if (parameters_.insertion_rule == InsertionRule::regular_split)
     inserted = insertRegularSplits (candidates, begin);
   else
+  {
+    // The plane stays while gaps are filled: project the usable candidates once.
+    projected_.clear ();
+    for (std::size_t j = begin; j < candidates.size (); ++j)
+    {
+      const Neighbor& candidate = candidates[j];
+      float angle;
+      if (candidate.sqr_distance > coincident_sqr_distance_ &&
+          projectedAngle (candidate.offset, parameters_.max_elevation, angle))
+        projected_.push_back ({&candidate, Eigen::Vector2f (candidate.offset.dot (axis_u_), candidate.offset.dot (axis_v_)), angle});
+    }
     for (std::size_t gap = 0; gap < ring_.size (); ++gap)
       if (gapAngle (gap) > parameters_.max_angle)
       {
-        const std::size_t added = insertEmptyCircle (gap, candidates, begin);
+        const std::size_t added = insertEmptyCircle (gap);
         inserted += added;
         gap += added;
       }
+  }
   if (inserted > 0)
     emit_.clear ();
   return (inserted);
@@ -240,8 +241,7 @@ pcl::fan_mesh::TriangleFan::insertRegularSplits (const std::vector<Neighbor>& ca
 }
 
 std::size_t
-pcl::fan_mesh::TriangleFan::insertEmptyCircle (std::size_t gap, const std::vector<Neighbor>& candidates,
-                                               std::size_t begin)
+pcl::fan_mesh::TriangleFan::insertEmptyCircle (std::size_t gap)
 {
   // Work on the plane: p = projection of an offset; the centre is the origin.
   const auto planar = [this] (const Eigen::Vector3f& o) { return (Eigen::Vector2f (o.dot (axis_u_), o.dot (axis_v_))); };
@@ -263,33 +263,27 @@ pcl::fan_mesh::TriangleFan::insertEmptyCircle (std::size_t gap, const std::vecto
     const Eigen::Vector2f start = planar (ring_[current].offset);
     // The gap's own end closes it when it lies left of the edge (centre, start), i.e. within 180°.
     float best_score = remaining < static_cast<float> (M_PI) ? seen (end, start) : -1.0f;
-    const Neighbor* best = nullptr;
-    float best_angle = 0.0f;
-    for (std::size_t j = begin; j < candidates.size (); ++j)
+    const ProjectedCandidate* best = nullptr;
+    const float open_until = std::min (remaining, static_cast<float> (M_PI)) - degenerate_angle;
+    for (const ProjectedCandidate& candidate : projected_)
     {
-      const Neighbor& candidate = candidates[j];
-      float angle;
-      if (!(candidate.sqr_distance > coincident_sqr_distance_) ||
-          !projectedAngle (candidate.offset, parameters_.max_elevation, angle))
-        continue;
-      float from_start = angle - start_angle;
+      float from_start = candidate.angle - start_angle;
       if (from_start < 0.0f)
         from_start += two_pi;
-      if (!(from_start > degenerate_angle && from_start < std::min (remaining, static_cast<float> (M_PI)) - degenerate_angle))
+      if (!(from_start > degenerate_angle && from_start < open_until))
         continue;
-      const float score = seen (planar (candidate.offset), start);
+      const float score = seen (candidate.planar, start);
       if (score > best_score)
       {
         best_score = score;
         best = &candidate;
-        best_angle = angle;
       }
     }
     if (!best)
       break;
-    const auto position = std::upper_bound (ring_.begin (), ring_.end (), best_angle,
+    const auto position = std::upper_bound (ring_.begin (), ring_.end (), best->angle,
                                             [] (float a, const Member& m) { return (a < m.angle); });
-    const auto at = ring_.insert (position, {best->index, best->offset, best_angle});
+    const auto at = ring_.insert (position, {best->neighbor->index, best->neighbor->offset, best->angle});
     current = static_cast<std::size_t> (at - ring_.begin ()) - 1;  // the loop steps onto the new member
     ++inserted;
   }

@@ -136,8 +136,16 @@ namespace pcl
         normal () const { return (normal_); }
 
         /** \brief Vertex angle between neighbour i and neighbour i+1 (cyclic), radians. */
-        float
-        gapAngle (std::size_t i) const;
+        inline float
+        gapAngle (std::size_t i) const
+        {
+          const std::size_t n = ring_.size ();
+          if (n < 2)
+            return (static_cast<float> (2.0 * M_PI));
+          if (i + 1 < n)
+            return (ring_[i + 1].angle - ring_[i].angle);
+          return (ring_[0].angle + static_cast<float> (2.0 * M_PI) - ring_[n - 1].angle);
+        }
 
       private:
         /** \brief A neighbour in the fan: its cloud index, offset and projected angle. */
@@ -166,9 +174,9 @@ namespace pcl
         std::size_t
         insertRegularSplits (const std::vector<Neighbor>& candidates, std::size_t begin);
 
-        /** \brief empty_circle insertion into gap \a gap (see adjustNeighbors). */
+        /** \brief empty_circle insertion into gap \a gap from projected_ (see adjustNeighbors). */
         std::size_t
-        insertEmptyCircle (std::size_t gap, const std::vector<Neighbor>& candidates, std::size_t begin);
+        insertEmptyCircle (std::size_t gap);
 
         /** \brief Position in ring_ after which angle \a angle falls (the gap that contains it). */
         std::size_t
@@ -176,6 +184,14 @@ namespace pcl
 
         /** \brief At most this many neighbours are inserted into one gap. */
         static constexpr std::size_t max_gap_insertions_ = 16;
+
+        /** \brief A candidate for insertion, projected on the current plane. */
+        struct ProjectedCandidate
+        {
+          const Neighbor* neighbor;
+          Eigen::Vector2f planar;
+          float angle;
+        };
 
         FanParameters parameters_;
         Eigen::Matrix3f covariance_;      ///< of the centre and the neighbours the plane was fitted to
@@ -186,6 +202,7 @@ namespace pcl
         std::vector<Member> ring_;        ///< neighbours in increasing angle
         std::vector<std::uint8_t> emit_;  ///< per gap (ring_[i], ring_[i+1]): its triangle is emitted
         std::vector<Member> saved_ring_;  ///< ring before rebuildPlane, to restore on failure
+        std::vector<ProjectedCandidate> projected_;  ///< adjustNeighbors' candidates
 
       public:
         PCL_MAKE_ALIGNED_OPERATOR_NEW
