@@ -15,7 +15,10 @@
 #include <pcl/console/parse.h>
 #include <pcl/console/print.h>
 
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
+#include <type_traits>
 #include <cstdio>
 #include <iostream>
 #include <string>
@@ -83,6 +86,29 @@ namespace
         d.getMaximumInsertionElevation () * 180.0 / M_PI, d.getCenterUseLimit (), d.getUmbrellaClosure ());
   }
 
+  /** Reads the value after option \a name into \a value when the option is given; false (with a
+    * message) when it is given without a whole number or finite real after it. */
+  template <typename T> bool
+  parseNumber (int argc, char** argv, const char* name, T& value)
+  {
+    for (int i = 1; i < argc; ++i)
+    {
+      if (std::string (argv[i]) != name)
+        continue;
+      char* end = nullptr;
+      const char* text = i + 1 < argc ? argv[i + 1] : "";
+      errno = 0;
+      const double parsed = std::is_integral<T>::value ? static_cast<double> (std::strtol (text, &end, 10)) : std::strtod (text, &end);
+      if (end == text || *end != '\0' || errno != 0 || !std::isfinite (parsed))
+      {
+        print_error ("error: %s needs a %s, not '%s'\n", name, std::is_integral<T>::value ? "whole number" : "number", text);
+        return (false);
+      }
+      value = static_cast<T> (parsed);
+    }
+    return (true);
+  }
+
   /** Parses the options into \a r; false (with a message) on a malformed or unknown value. */
   bool
   configure (int argc, char** argv, Reconstruction& r, std::string& search)
@@ -92,14 +118,12 @@ namespace
     double elevation = r.getMaximumInsertionElevation () * 180.0 / M_PI;
     double closure = r.getUmbrellaClosure ();
     std::string center_rule = "closed-umbrella", insertion_rule = "empty-circle";
-    parse_argument (argc, argv, "-umbrella_closure", closure);
+    if (!parseNumber (argc, argv, "-umbrella_closure", closure) || !parseNumber (argc, argv, "-k", k) ||
+        !parseNumber (argc, argv, "-insertion_limit", limit) || !parseNumber (argc, argv, "-center_use_limit", use) ||
+        !parseNumber (argc, argv, "-min_angle", min_angle) || !parseNumber (argc, argv, "-max_angle", max_angle) ||
+        !parseNumber (argc, argv, "-max_elevation", elevation))
+      return (false);
     r.setUmbrellaClosure (closure);
-    parse_argument (argc, argv, "-k", k);
-    parse_argument (argc, argv, "-insertion_limit", limit);
-    parse_argument (argc, argv, "-center_use_limit", use);
-    parse_argument (argc, argv, "-min_angle", min_angle);
-    parse_argument (argc, argv, "-max_angle", max_angle);
-    parse_argument (argc, argv, "-max_elevation", elevation);
     parse_argument (argc, argv, "-center_rule", center_rule);
     parse_argument (argc, argv, "-insertion_rule", insertion_rule);
     parse_argument (argc, argv, "-search", search);

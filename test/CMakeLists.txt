@@ -26,3 +26,13 @@ add_test(NAME DownstreamFindPackage
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/downstream
     -P ${CMAKE_CURRENT_SOURCE_DIR}/downstream/run_downstream.cmake)
 set_tests_properties(DownstreamFindPackage PROPERTIES TIMEOUT 900)
+
+# The command-line tool on bad input (exit 1, one line, no output file) and on a good one.
+if(PCL_FAN_MESH_BUILD_APPS)
+  add_test(NAME CommandLineBadInputAndRoundTrip
+    COMMAND ${CMAKE_COMMAND}
+      -DTOOL=$<TARGET_FILE:pcl_fan_mesh_cli>
+      -DSCAN=$<TARGET_FILE:pcl_fan_mesh_scan>
+      -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_cli_cases.cmake)
+endif()

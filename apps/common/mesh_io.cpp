@@ -11,6 +11,7 @@
 #include <pcl/io/vtk_lib_io.h>
 #include <pcl/common/point_tests.h>
 #include <pcl/common/io.h>
+#include <pcl/console/print.h>
 
 #include <algorithm>
 #include <cctype>
@@ -23,6 +24,20 @@
 
 namespace
 {
+  /** Silences PCL's console while a reader or writer runs: the tools report failures in one line of
+    * their own, and PCL's readers print several (or warnings about fields they skip). */
+  class QuietPcl
+  {
+    public:
+      QuietPcl () : level_ (pcl::console::getVerbosityLevel ()) { pcl::console::setVerbosityLevel (pcl::console::L_ALWAYS); }
+      ~QuietPcl () { pcl::console::setVerbosityLevel (level_); }
+      QuietPcl (const QuietPcl&) = delete;
+      QuietPcl& operator= (const QuietPcl&) = delete;
+
+    private:
+      pcl::console::VERBOSITY_LEVEL level_;
+  };
+
   /** A numeric field of a PCLPointCloud2 point, whatever its type. */
   float
   readField (const std::uint8_t* point, const pcl::PCLPointField& field)
@@ -113,6 +128,7 @@ fan_mesh_tools::loadCloud (const std::string& path, pcl::PointCloud<pcl::PointXY
   const std::string ext = extensionOf (path);
   int result = -1;
   pcl::PCLPointCloud2 blob;
+  const QuietPcl quiet;
   if (ext == "pcd")
     result = pcl::io::loadPCDFile (path, blob);
   else if (ext == "ply")
@@ -172,6 +188,7 @@ fan_mesh_tools::saveMesh (const std::string& path, const pcl::PolygonMesh& mesh,
   const std::filesystem::path temporary =
       folder / ("." + target.stem ().string () + ".tmp" + std::to_string (getpid ()) + "." + ext);
   int result = -1;
+  const QuietPcl quiet;
   if (ext == "ply")
     result = ascii ? pcl::io::savePLYFile (temporary.string (), mesh) : pcl::io::savePLYFileBinary (temporary.string (), mesh);
   else if (ext == "obj")
