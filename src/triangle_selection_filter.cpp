@@ -5,9 +5,12 @@
 
 #include <pcl/surface/triangle_selection_filter.h>
 #include <pcl/surface/triangle_selection_record.h>
-#include <pcl/conversions.h>
+#include <pcl/surface/fan_mesh/cloud_positions.h>
+#include <pcl/console/print.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
+
+#include <algorithm>
 
 void
 pcl::TriangleSelectionFilter::performProcessing (pcl::PolygonMesh& output)
@@ -19,9 +22,16 @@ pcl::TriangleSelectionFilter::performProcessing (pcl::PolygonMesh& output)
   output.polygons.clear ();
   output.polygons.reserve (input.polygons.size ());
 
+  const std::size_t num_vertices = static_cast<std::size_t> (input.cloud.width) * input.cloud.height;
+  // Positions only for the overlap test, read whatever the coordinates' type (doubles too).
   pcl::PointCloud<pcl::PointXYZ> positions;
-  pcl::fromPCLPointCloud2 (input.cloud, positions);
-  const std::size_t num_vertices = positions.size ();
+  if (skip_overlaps_)
+    for (const Eigen::Vector3f& p : fan_mesh::positionsOf (input.cloud))
+      positions.push_back (pcl::PointXYZ (p.x (), p.y (), p.z ()));
+  const bool check_overlaps = skip_overlaps_ && positions.size () == num_vertices;
+  if (skip_overlaps_ && !check_overlaps)
+    PCL_WARN ("[pcl::%s::performProcessing] the mesh's cloud has no usable x, y, z: overlaps are not checked.\n",
+              getClassName ().c_str ());
 
   TriangleSelectionRecord record;
   record.reserve (num_vertices, input.polygons.size ());
@@ -38,7 +48,7 @@ pcl::TriangleSelectionFilter::performProcessing (pcl::PolygonMesh& output)
       ++invalid_removed_;
       continue;
     }
-    const auto outcome = record.insert (v[0], v[1], v[2], positions, skip_overlaps_);
+    const auto outcome = record.insert (v[0], v[1], v[2], positions, check_overlaps);
     switch (outcome)
     {
       case TriangleSelectionRecord::Outcome::inserted: output.polygons.push_back (polygon); break;

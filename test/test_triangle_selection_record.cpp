@@ -170,3 +170,50 @@ TEST (TriangleSelectionFilter, OverlapSkippingRemovesFoldedTriangles)
   EXPECT_EQ (filter.getOverlapsSkipped (), static_cast<std::size_t> ((n - 1) * (n - 1)));
   EXPECT_EQ (out.polygons.size (), clean->polygons.size ());
 }
+
+TEST (TriangleSelectionFilter, OverlapsAreFoundOnDoubleCoordinates)
+{
+  // The folded grid of OverlapSkippingRemovesFoldedTriangles, its cloud stored as doubles (as meshes
+  // written by other tools are): the side test must read them.
+  const int n = 10;
+  pcl::PolygonMesh::Ptr folded (new pcl::PolygonMesh (*gridMesh (n)));
+  const std::size_t clean_size = folded->polygons.size ();
+  for (int j = 0; j + 1 < n; ++j)
+    for (int i = 0; i + 1 < n; ++i)
+    {
+      const pcl::index_t a = j * n + i, b = a + 1, c = a + n;
+      folded->polygons.push_back (polygon ({a, b, c}));
+    }
+  pcl::PCLPointCloud2& cloud = folded->cloud;
+  pcl::PCLPointCloud2 doubles;
+  doubles.width = cloud.width;
+  doubles.height = cloud.height;
+  doubles.point_step = 24;
+  doubles.row_step = doubles.point_step * doubles.width;
+  for (int a = 0; a < 3; ++a)
+  {
+    pcl::PCLPointField field;
+    field.name = std::string (1, static_cast<char> ('x' + a));
+    field.offset = 8 * a;
+    field.datatype = pcl::PCLPointField::FLOAT64;
+    field.count = 1;
+    doubles.fields.push_back (field);
+  }
+  pcl::PointCloud<pcl::PointXYZ> points;
+  pcl::fromPCLPointCloud2 (cloud, points);
+  for (const auto& p : points)
+    for (const double value : {static_cast<double> (p.x), static_cast<double> (p.y), static_cast<double> (p.z)})
+    {
+      const auto* bytes = reinterpret_cast<const std::uint8_t*> (&value);
+      doubles.data.insert (doubles.data.end (), bytes, bytes + sizeof (value));
+    }
+  cloud = doubles;
+
+  pcl::TriangleSelectionFilter filter;
+  filter.setSkipOverlaps (true);
+  filter.setInputMesh (folded);
+  pcl::PolygonMesh out;
+  filter.process (out);
+  EXPECT_EQ (filter.getOverlapsSkipped (), static_cast<std::size_t> ((n - 1) * (n - 1)));
+  EXPECT_EQ (out.polygons.size (), clean_size);
+}

@@ -5,6 +5,7 @@
 
 #include "mesh_io.h"
 
+#include <pcl/surface/fan_mesh/cloud_positions.h>
 #include <pcl/io/obj_io.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/io/ply_io.h>
@@ -15,7 +16,6 @@
 
 #include <algorithm>
 #include <cctype>
-#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -37,28 +37,6 @@ namespace
     private:
       pcl::console::VERBOSITY_LEVEL level_;
   };
-
-  /** A numeric field of a PCLPointCloud2 point, whatever its type. */
-  float
-  readField (const std::uint8_t* point, const pcl::PCLPointField& field)
-  {
-    const auto get = [point, &field] (auto value)
-    {
-      std::memcpy (&value, point + field.offset, sizeof (value));
-      return (static_cast<float> (value));
-    };
-    switch (field.datatype)
-    {
-      case pcl::PCLPointField::FLOAT64: return (get (double ()));
-      case pcl::PCLPointField::INT8: return (get (std::int8_t ()));
-      case pcl::PCLPointField::UINT8: return (get (std::uint8_t ()));
-      case pcl::PCLPointField::INT16: return (get (std::int16_t ()));
-      case pcl::PCLPointField::UINT16: return (get (std::uint16_t ()));
-      case pcl::PCLPointField::INT32: return (get (std::int32_t ()));
-      case pcl::PCLPointField::UINT32: return (get (std::uint32_t ()));
-      default: return (get (float ()));
-    }
-  }
 
   bool
   loadXyzText (const std::string& path, pcl::PointCloud<pcl::PointXYZ>& cloud, std::string& error)
@@ -83,27 +61,6 @@ namespace
     return (true);
   }
 } // namespace
-
-std::vector<Eigen::Vector3f>
-fan_mesh_tools::positionsOf (const pcl::PCLPointCloud2& cloud)
-{
-  const pcl::PCLPointField* xyz[3] = {nullptr, nullptr, nullptr};
-  for (const auto& f : cloud.fields)
-    for (int a = 0; a < 3; ++a)
-      if (f.name == std::string (1, static_cast<char> ('x' + a)) && f.count >= 1)
-        xyz[a] = &f;
-  std::vector<Eigen::Vector3f> positions;
-  if (!xyz[0] || !xyz[1] || !xyz[2] || cloud.data.size () < static_cast<std::size_t> (cloud.row_step) * cloud.height)
-    return (positions);
-  positions.reserve (static_cast<std::size_t> (cloud.width) * cloud.height);
-  for (std::size_t row = 0; row < cloud.height; ++row)
-    for (std::size_t col = 0; col < cloud.width; ++col)
-    {
-      const std::uint8_t* point = cloud.data.data () + row * cloud.row_step + col * cloud.point_step;
-      positions.emplace_back (readField (point, *xyz[0]), readField (point, *xyz[1]), readField (point, *xyz[2]));
-    }
-  return (positions);
-}
 
 std::string
 fan_mesh_tools::extensionOf (const std::string& path)
@@ -137,7 +94,7 @@ fan_mesh_tools::loadCloud (const std::string& path, pcl::PointCloud<pcl::PointXY
   {
     if (result >= 0)
     {
-      const std::vector<Eigen::Vector3f> positions = positionsOf (blob);
+      const std::vector<Eigen::Vector3f> positions = pcl::fan_mesh::positionsOf (blob);
       const bool has_xyz = pcl::getFieldIndex (blob, "x") >= 0 && pcl::getFieldIndex (blob, "y") >= 0 &&
                            pcl::getFieldIndex (blob, "z") >= 0;
       if (!has_xyz || (positions.empty () && blob.width * blob.height > 0))

@@ -8,24 +8,14 @@
 
 #pragma once
 
-#include <pcl/PCLPointCloud2.h>
 #include <pcl/PolygonMesh.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
-#include <Eigen/Core>
-
 #include <string>
-#include <vector>
 
 namespace fan_mesh_tools
 {
-  /** \brief The x, y, z of every point of \a cloud, whatever their numeric type (PLY files written by
-    * other tools often hold doubles, which pcl::fromPCLPointCloud2 cannot map to float fields);
-    * empty when a coordinate field is missing. */
-  std::vector<Eigen::Vector3f>
-  positionsOf (const pcl::PCLPointCloud2& cloud);
-
   /** \brief Lower-case extension of \a path without the dot ("" when none). */
   std::string
   extensionOf (const std::string& path);

@@ -2,7 +2,7 @@
  * Mesh quality metrics, the C++ twin of tools/eval_mesh.py.
  */
 #include "mesh_metrics.h"
-#include "mesh_io.h"
+#include <pcl/surface/fan_mesh/cloud_positions.h>
 
 #include "bucket_grid.h"
 
@@ -240,7 +240,7 @@ TriangleSoup
 toTriangleSoup (const pcl::PolygonMesh& mesh)
 {
   TriangleSoup soup;
-  soup.vertices = positionsOf (mesh.cloud);
+  soup.vertices = pcl::fan_mesh::positionsOf (mesh.cloud);
   soup.triangles.reserve (mesh.polygons.size ());
   for (const auto& poly : mesh.polygons) {
     if (poly.vertices.size () != 3)

@@ -1,0 +1,56 @@
+/*
+ * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+
+#include <pcl/surface/fan_mesh/cloud_positions.h>
+
+#include <cstdint>
+#include <cstring>
+#include <string>
+
+namespace
+{
+  /** A numeric field of a PCLPointCloud2 point, whatever its type. */
+  float
+  readField (const std::uint8_t* point, const pcl::PCLPointField& field)
+  {
+    const auto get = [point, &field] (auto value)
+    {
+      std::memcpy (&value, point + field.offset, sizeof (value));
+      return (static_cast<float> (value));
+    };
+    switch (field.datatype)
+    {
+      case pcl::PCLPointField::FLOAT64: return (get (double ()));
+      case pcl::PCLPointField::INT8: return (get (std::int8_t ()));
+      case pcl::PCLPointField::UINT8: return (get (std::uint8_t ()));
+      case pcl::PCLPointField::INT16: return (get (std::int16_t ()));
+      case pcl::PCLPointField::UINT16: return (get (std::uint16_t ()));
+      case pcl::PCLPointField::INT32: return (get (std::int32_t ()));
+      case pcl::PCLPointField::UINT32: return (get (std::uint32_t ()));
+      default: return (get (float ()));
+    }
+  }
+} // namespace
+
+std::vector<Eigen::Vector3f>
+pcl::fan_mesh::positionsOf (const pcl::PCLPointCloud2& cloud)
+{
+  const pcl::PCLPointField* xyz[3] = {nullptr, nullptr, nullptr};
+  for (const auto& f : cloud.fields)
+    for (int a = 0; a < 3; ++a)
+      if (f.name == std::string (1, static_cast<char> ('x' + a)) && f.count >= 1)
+        xyz[a] = &f;
+  std::vector<Eigen::Vector3f> positions;
+  if (!xyz[0] || !xyz[1] || !xyz[2] || cloud.data.size () < static_cast<std::size_t> (cloud.row_step) * cloud.height)
+    return (positions);
+  positions.reserve (static_cast<std::size_t> (cloud.width) * cloud.height);
+  for (std::size_t row = 0; row < cloud.height; ++row)
+    for (std::size_t col = 0; col < cloud.width; ++col)
+    {
+      const std::uint8_t* point = cloud.data.data () + row * cloud.row_step + col * cloud.point_step;
+      positions.emplace_back (readField (point, *xyz[0]), readField (point, *xyz[1]), readField (point, *xyz[2]));
+    }
+  return (positions);
+}
