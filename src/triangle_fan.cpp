@@ -53,9 +53,8 @@ bool
 pcl::fan_mesh::TriangleFan::projectedAngle (const Eigen::Vector3f& offset, float max_elevation,
                                             float& angle) const
 {
-  const float u = offset.dot (axis_u_);
-  const float v = offset.dot (axis_v_);
-  const float planar_sqr = u * u + v * v;
+  const Eigen::Vector2f on_plane = planar (offset);
+  const float planar_sqr = on_plane.squaredNorm ();
   if (!(planar_sqr > 1e-10f * offset.squaredNorm ()))
     return (false);
   if (max_elevation < static_cast<float> (M_PI / 2.0))
@@ -65,7 +64,7 @@ pcl::fan_mesh::TriangleFan::projectedAngle (const Eigen::Vector3f& offset, float
     if (height * height > limit * limit * planar_sqr)
       return (false);
   }
-  angle = fastAtan2 (v, u);
+  angle = fastAtan2 (on_plane.y (), on_plane.x ());
   return (true);
 }
 
@@ -73,7 +72,10 @@ void
 pcl::fan_mesh::TriangleFan::orderByAngle ()
 {
   for (Member& member : ring_)
-    member.angle = fastAtan2 (member.offset.dot (axis_v_), member.offset.dot (axis_u_));
+  {
+    const Eigen::Vector2f on_plane = planar (member.offset);
+    member.angle = fastAtan2 (on_plane.y (), on_plane.x ());
+  }
   std::sort (ring_.begin (), ring_.end (),
              [] (const Member& a, const Member& b) { return (a.angle < b.angle || (a.angle == b.angle && a.index < b.index)); });
   emit_.clear ();
@@ -193,7 +195,7 @@ pcl::fan_mesh::TriangleFan::adjustNeighbors (const std::vector<Neighbor>& candid
       float angle;
       if (candidate.sqr_distance > coincident_sqr_distance_ &&
           projectedAngle (candidate.offset, parameters_.max_elevation, angle))
-        projected_.push_back ({&candidate, Eigen::Vector2f (candidate.offset.dot (axis_u_), candidate.offset.dot (axis_v_)), angle});
+        projected_.push_back ({&candidate, planar (candidate.offset), angle});
     }
     for (std::size_t gap = 0; gap < ring_.size (); ++gap)
       if (gapAngle (gap) > parameters_.max_angle)
@@ -243,8 +245,7 @@ pcl::fan_mesh::TriangleFan::insertRegularSplits (const std::vector<Neighbor>& ca
 std::size_t
 pcl::fan_mesh::TriangleFan::insertEmptyCircle (std::size_t gap)
 {
-  // Work on the plane: p = projection of an offset; the centre is the origin.
-  const auto planar = [this] (const Eigen::Vector3f& o) { return (Eigen::Vector2f (o.dot (axis_u_), o.dot (axis_v_))); };
+  // Work on the plane, the centre at the origin.
   // Angle under which point c sees the segment from the centre to a.
   const auto seen = [] (const Eigen::Vector2f& c, const Eigen::Vector2f& a)
   {
@@ -348,7 +349,7 @@ pcl::fan_mesh::TriangleFan::cornerAngles (std::size_t i) const
   // On the plane the three angles sum to pi: one atan2 besides the vertex angle.
   const Eigen::Vector3f& a = ring_[i].offset;
   const Eigen::Vector3f& b = ring_[(i + 1) % ring_.size ()].offset;
-  const Eigen::Vector2f pa (a.dot (axis_u_), a.dot (axis_v_)), pb (b.dot (axis_u_), b.dot (axis_v_));
+  const Eigen::Vector2f pa = planar (a), pb = planar (b);
   const Eigen::Vector2f to_center = -pa, to_b = pb - pa;
   const float at_center = gapAngle (i);
   const float at_a = fastAtan2 (std::abs (to_center.x () * to_b.y () - to_center.y () * to_b.x ()), to_center.dot (to_b));

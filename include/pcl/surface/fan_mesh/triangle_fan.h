@@ -161,6 +161,13 @@ namespace pcl
         void
         setPlane (const Eigen::Vector3f& normal);
 
+        /** \brief Coordinates of an offset projected on the plane (axis_u_, axis_v_). */
+        inline Eigen::Vector2f
+        planar (const Eigen::Vector3f& offset) const
+        {
+          return (Eigen::Vector2f (offset.dot (axis_u_), offset.dot (axis_v_)));
+        }
+
         /** \brief Angle of an offset in the plane; false when it projects (almost) onto the centre or
           * rises more steeply than \a max_elevation. */
         bool
