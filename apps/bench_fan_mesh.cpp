@@ -31,17 +31,21 @@ namespace
 {
   using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 
-  /** Median wall time of \a runs calls of \a job (seconds). I/O is never inside a job. */
+  /** Wall time of one call of \a job (seconds). I/O is never inside a job. */
   double
-  medianSeconds (int runs, const std::function<void ()>& job)
+  secondsOf (const std::function<void ()>& job)
   {
-    std::vector<double> times;
-    for (int r = 0; r < runs; ++r)
-    {
-      pcl::StopWatch watch;
-      job ();
-      times.push_back (watch.getTimeSeconds ());
-    }
+    pcl::StopWatch watch;
+    job ();
+    return (watch.getTimeSeconds ());
+  }
+
+  /** Median of \a times (0 when empty). */
+  double
+  median (std::vector<double> times)
+  {
+    if (times.empty ())
+      return (0.0);
     std::sort (times.begin (), times.end ());
     return (times[times.size () / 2]);
   }
@@ -83,8 +87,7 @@ namespace
   };
 
   void
-  printRow (const Row& row, double reference, std::size_t points,
-            const fan_mesh_tools::TriangleSoup* gt, double h)
+  printRow (const Row& row, double reference, std::size_t points, const fan_mesh_tools::TriangleSoup* gt)
   {
     std::printf ("| %s | %.3f | %.2fx | %zu | %.2f | %s |", row.method.c_str (), row.seconds,
                  reference / row.seconds, row.mesh->polygons.size (),
@@ -95,7 +98,6 @@ namespace
       std::printf (" %.2f | %.2f | %.1f | %zu | %.3f |", q.coverage_01h_pct, q.coverage_025h_pct, q.regular_pct,
                    q.duplicate_triangles, q.accuracy_mean_h);
     }
-    (void) h;
     std::printf ("\n");
   }
 } // namespace
@@ -152,12 +154,11 @@ main (int argc, char** argv)
   std::vector<double> fm_times, sorted_times, gp3_times;
   for (int r = 0; r < runs; ++r)
   {
-    fm_times.push_back (medianSeconds (1, [&] { fan_mesh.reconstruct (fm_mesh); }));
-    sorted_times.push_back (medianSeconds (1, [&] { fan_mesh_sorted.reconstruct (sorted_mesh); }));
+    fm_times.push_back (secondsOf ([&] { fan_mesh.reconstruct (fm_mesh); }));
+    sorted_times.push_back (secondsOf ([&] { fan_mesh_sorted.reconstruct (sorted_mesh); }));
     if (run_gp3)
-      gp3_times.push_back (medianSeconds (1, [&] { greedyProjection (cloud, h, gp3_mesh); }));
+      gp3_times.push_back (secondsOf ([&] { greedyProjection (cloud, h, gp3_mesh); }));
   }
-  const auto median = [] (std::vector<double> v) { std::sort (v.begin (), v.end ()); return (v.empty () ? 0.0 : v[v.size () / 2]); };
   const double fm_seconds = median (fm_times), sorted_seconds = median (sorted_times), gp3_seconds = median (gp3_times);
 
   std::printf ("cloud %s: %zu points, h = %.6g, %d runs each (median), one thread\n\n", argv[1], cloud->size (), h, runs);
@@ -168,10 +169,10 @@ main (int argc, char** argv)
   std::snprintf (centers, sizeof (centers), "%.1f %%", 100.0 * fan_mesh.getStatistics ().centerFraction ());
   const double reference = run_gp3 ? gp3_seconds : fm_seconds;
   const fan_mesh_tools::TriangleSoup* gt_ptr = gt.triangles.empty () ? nullptr : &gt;
-  printRow ({"FanMeshReconstruction (FLANN)", fm_seconds, &fm_mesh, centers}, reference, cloud->size (), gt_ptr, h);
-  printRow ({"FanMeshReconstruction (SortedAxis)", sorted_seconds, &sorted_mesh, centers}, reference, cloud->size (), gt_ptr, h);
+  printRow ({"FanMeshReconstruction (FLANN)", fm_seconds, &fm_mesh, centers}, reference, cloud->size (), gt_ptr);
+  printRow ({"FanMeshReconstruction (SortedAxis)", sorted_seconds, &sorted_mesh, centers}, reference, cloud->size (), gt_ptr);
   if (run_gp3)
-    printRow ({"GreedyProjectionTriangulation", gp3_seconds, &gp3_mesh, "-"}, reference, cloud->size (), gt_ptr, h);
+    printRow ({"GreedyProjectionTriangulation", gp3_seconds, &gp3_mesh, "-"}, reference, cloud->size (), gt_ptr);
   std::printf ("\nFanMeshReconstruction statistics:\n");
   std::cout << fan_mesh.getStatistics ();
   if (run_gp3)
