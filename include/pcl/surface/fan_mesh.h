@@ -9,6 +9,7 @@
 #include <pcl/surface/fan_mesh/fan_mesh_statistics.h>
 #include <pcl/surface/fan_mesh/triangle_fan.h>
 #include <pcl/surface/triangle_selection_record.h>
+#include <pcl/surface/laplacian_smoothing.h>
 #include <pcl/surface/reconstruction.h>
 #include <pcl/PolygonMesh.h>
 #include <pcl/Vertices.h>
@@ -57,6 +58,8 @@ namespace pcl
       using PointCloudIn = pcl::PointCloud<PointInT>;
       using SearchPtr = typename pcl::search::Search<PointInT>::Ptr;
       using Triangle = std::array<index_t, 3>;
+      using Smoothing = LaplacianSmoothing<PointInT>;
+      using SmoothingPtr = typename Smoothing::Ptr;
 
       FanMeshReconstruction () { check_tree_ = false; }  // the search is set up by performReconstruction
 
@@ -125,6 +128,12 @@ namespace pcl
       inline void setSkipOverlaps (bool enabled) { skip_overlaps_ = enabled; }
       inline bool getSkipOverlaps () const { return (skip_overlaps_); }
 
+      /** \brief Smooth the points first (§4.1) with a copy of \a smoothing, configured by the caller;
+        * null turns smoothing off. Default off. The fans are built on the smoothed positions, and the
+        * output mesh's cloud holds them (the triangles' indices are still the input's). */
+      inline void setSmoothing (const SmoothingPtr& smoothing) { smoothing_ = smoothing; }
+      inline SmoothingPtr getSmoothing () const { return (smoothing_); }
+
       /** \brief Figures of the last reconstruction. */
       inline const FanMeshStatistics& getStatistics () const { return (statistics_); }
 
@@ -159,6 +168,9 @@ namespace pcl
         std::vector<float> umbrella;           ///< per cloud index: angle its fans' triangles cover there
         std::vector<std::uint8_t> near_sparse; ///< per cloud index: in a fan that searched far
       };
+
+      /** \brief §4.1: the input with the valid points smoothed by a copy of smoothing_. */
+      typename PointCloudIn::ConstPtr smoothPoints (const Indices& valid) const;
 
       /** \brief Reject parameters out of range with a PCL_ERROR; true when all are usable. */
       bool checkParameters () const;
@@ -204,6 +216,8 @@ namespace pcl
       bool use_tsr_ {true};
       bool skip_overlaps_ {false};
       fan_mesh::FanParameters parameters_;
+      SmoothingPtr smoothing_;
+      typename PointCloudIn::ConstPtr smoothed_;  ///< the smoothed cloud of the last reconstruction
       FanMeshStatistics statistics_;
 
       /** \brief Neighbours fetched in the first search beyond the K of the fan, for cheap insertions. */

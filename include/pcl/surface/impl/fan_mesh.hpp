@@ -9,6 +9,7 @@
 #include <pcl/surface/fan_mesh.h>
 #include <pcl/surface/triangle_selection_record.h>
 #include <pcl/common/point_tests.h>
+#include <pcl/conversions.h>
 #include <pcl/search/kdtree.h>
 #include <pcl/console/print.h>
 
@@ -33,6 +34,8 @@ template <typename PointInT> void
 pcl::FanMeshReconstruction<PointInT>::performReconstruction (pcl::PolygonMesh& output)
 {
   performReconstruction (output.polygons);
+  if (smoothed_)
+    pcl::toPCLPointCloud2 (*smoothed_, output.cloud);
 }
 
 template <typename PointInT> void
@@ -40,10 +43,22 @@ pcl::FanMeshReconstruction<PointInT>::performReconstruction (std::vector<pcl::Ve
 {
   polygons.clear ();
   statistics_ = FanMeshStatistics ();
+  smoothed_.reset ();
   Indices valid;
   if (!checkParameters () || !collectValidPoints (valid))
     return;
   statistics_.points = valid.size ();
+
+  // With smoothing, the steps below see the smoothed cloud as input_; the user's cloud is restored
+  // on the way out, whatever happens.
+  struct InputRestorer
+  {
+    typename PointCloudIn::ConstPtr& input;
+    const typename PointCloudIn::ConstPtr original;
+    ~InputRestorer () { input = original; }
+  } restorer {input_, input_};
+  if (smoothing_)
+    input_ = smoothed_ = smoothPoints (valid);
 
   // The user's search is given the points taking part; without one, a local FLANN tree serves
   // (tree_ is the user's parameter and is not replaced).
@@ -53,6 +68,17 @@ pcl::FanMeshReconstruction<PointInT>::performReconstruction (std::vector<pcl::Ve
   search->setInputCloud (input_, pcl::make_shared<const Indices> (valid));
   buildFans (*search, spatialWalkOrder (valid), polygons);
   statistics_.triangles = polygons.size ();
+}
+
+template <typename PointInT> typename pcl::PointCloud<PointInT>::ConstPtr
+pcl::FanMeshReconstruction<PointInT>::smoothPoints (const Indices& valid) const
+{
+  Smoothing smoothing (*smoothing_);  // the caller's object keeps its own input
+  smoothing.setInputCloud (input_);
+  smoothing.setIndices (pcl::make_shared<Indices> (valid));
+  typename PointCloudIn::Ptr smoothed (new PointCloudIn);
+  smoothing.process (*smoothed);
+  return (smoothed);
 }
 
 template <typename PointInT> bool

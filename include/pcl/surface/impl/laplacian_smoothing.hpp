@@ -1,0 +1,115 @@
+/*
+ * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+
+#ifndef PCL_SURFACE_IMPL_LAPLACIAN_SMOOTHING_HPP_
+#define PCL_SURFACE_IMPL_LAPLACIAN_SMOOTHING_HPP_
+
+#include <pcl/surface/laplacian_smoothing.h>
+#include <pcl/surface/impl/processing.hpp>
+#include <pcl/common/point_tests.h>
+#include <pcl/search/kdtree.h>
+#include <pcl/console/print.h>
+
+#include <cmath>
+#include <cstdint>
+
+template <typename PointT> void
+pcl::LaplacianSmoothing<PointT>::performProcessing (PointCloud& output)
+{
+  output = *input_;  // every point and field; only the positions of the smoothed points change
+  if (!checkParameters ())
+    return;
+  Indices members;
+  members.reserve (indices_->size ());
+  for (const index_t index : *indices_)
+    if (index >= 0 && static_cast<std::size_t> (index) < input_->size () && pcl::isXYZFinite ((*input_)[index]))
+      members.push_back (index);
+  if (members.size () < 2 || iterations_ == 0)
+    return;
+
+  Eigen::Vector3d origin;
+  fan_mesh::NeighborhoodLaplacian laplacian = collectNeighborhoods (members, origin);
+  smooth (laplacian);
+  const auto& positions = laplacian.positions ();
+  for (std::size_t m = 0; m < members.size (); ++m)
+    output[members[m]].getVector3fMap () = (positions[m] + origin).template cast<float> ();
+}
+
+template <typename PointT> bool
+pcl::LaplacianSmoothing<PointT>::checkParameters () const
+{
+  const std::string prefix = "[pcl::" + getClassName () + "::process] ";
+  if (k_ < 2 || k_ > 256)
+    PCL_ERROR ("%sK = %d is out of range: use 2 to 256.\n", prefix.c_str (), k_);
+  else if (iterations_ < 0 || iterations_ > 10000)
+    PCL_ERROR ("%s%d iterations is out of range: use 0 to 10000.\n", prefix.c_str (), iterations_);
+  else if (!(lambda_ > 0.0 && lambda_ <= 1.0))
+    PCL_ERROR ("%slambda = %g is out of range: use (0, 1].\n", prefix.c_str (), lambda_);
+  else if (scheme_ == Scheme::taubin && !(mu_ >= -1.0 && mu_ < -lambda_))
+    PCL_ERROR ("%smu = %g is out of range: use [-1, -lambda) = [-1, %g).\n", prefix.c_str (), mu_, -lambda_);
+  else if (!(distance_sigma_ >= 0.1 && distance_sigma_ <= 10.0))
+    PCL_ERROR ("%sdistance sigma %g is out of range: use 0.1 to 10.\n", prefix.c_str (), distance_sigma_);
+  else if (!(normal_sigma_ >= 0.01 && normal_sigma_ <= M_PI))
+    PCL_ERROR ("%snormal sigma %g rad is out of range: use 0.01 to pi.\n", prefix.c_str (), normal_sigma_);
+  else
+    return (true);
+  return (false);
+}
+
+template <typename PointT> pcl::fan_mesh::NeighborhoodLaplacian
+pcl::LaplacianSmoothing<PointT>::collectNeighborhoods (const Indices& members, Eigen::Vector3d& origin) const
+{
+  origin = Eigen::Vector3d::Zero ();
+  for (const index_t index : members)
+    origin += (*input_)[index].getVector3fMap ().template cast<double> ();
+  origin /= static_cast<double> (members.size ());
+
+  // Member positions by cloud index, to turn the search's cloud indices into positions' indices.
+  std::vector<std::uint32_t> member_of (input_->size (), 0);
+  fan_mesh::NeighborhoodLaplacian::Positions positions (members.size ());
+  for (std::size_t m = 0; m < members.size (); ++m)
+  {
+    member_of[members[m]] = static_cast<std::uint32_t> (m);
+    positions[m] = (*input_)[members[m]].getVector3fMap ().template cast<double> () - origin;
+  }
+
+  SearchPtr search = search_;  // the user's parameter is set up, never replaced
+  if (!search)
+    search.reset (new pcl::search::KdTree<PointT> (false));
+  search->setInputCloud (input_, pcl::make_shared<const Indices> (members));
+  std::vector<std::uint32_t> offsets (1, 0), neighbors;
+  neighbors.reserve (members.size () * static_cast<std::size_t> (k_));
+  Indices found;
+  std::vector<float> sqr_distances;
+  for (const index_t index : members)
+  {
+    search->nearestKSearch ((*input_)[index], k_ + 1, found, sqr_distances);
+    int kept = 0;
+    for (const index_t neighbor : found)
+      if (neighbor != index && kept < k_)
+        neighbors.push_back (member_of[neighbor]), ++kept;
+    offsets.push_back (static_cast<std::uint32_t> (neighbors.size ()));
+  }
+  fan_mesh::NeighborhoodLaplacian laplacian (std::move (positions), std::move (offsets), std::move (neighbors));
+  laplacian.setGeometricSigmas (distance_sigma_, normal_sigma_);
+  return (laplacian);
+}
+
+template <typename PointT> void
+pcl::LaplacianSmoothing<PointT>::smooth (fan_mesh::NeighborhoodLaplacian& laplacian) const
+{
+  for (int iteration = 0; iteration < iterations_; ++iteration)
+  {
+    if (weighting_ == Weighting::geometric)
+      laplacian.estimateNormals ();
+    laplacian.step (lambda_, weighting_);
+    if (scheme_ == Scheme::taubin)
+      laplacian.step (mu_, weighting_);
+  }
+}
+
+#define PCL_INSTANTIATE_LaplacianSmoothing(T) template class PCL_FAN_MESH_EXPORTS pcl::LaplacianSmoothing<T>;
+
+#endif // PCL_SURFACE_IMPL_LAPLACIAN_SMOOTHING_HPP_

@@ -1,0 +1,141 @@
+/*
+ * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+
+#include <pcl/surface/fan_mesh/neighborhood_laplacian.h>
+#include <pcl/common/eigen.h>
+
+#include <cmath>
+#include <limits>
+#include <utility>
+
+pcl::fan_mesh::NeighborhoodLaplacian::NeighborhoodLaplacian (Positions positions, std::vector<std::uint32_t> offsets,
+                                                             std::vector<std::uint32_t> neighbors)
+  : positions_ (std::move (positions)), offsets_ (std::move (offsets)), neighbors_ (std::move (neighbors))
+{
+  next_.resize (positions_.size ());
+  setGeometricSigmas (distance_sigma_, 0.35);
+}
+
+void
+pcl::fan_mesh::NeighborhoodLaplacian::setGeometricSigmas (double distance_sigma, double normal_sigma)
+{
+  distance_sigma_ = distance_sigma;
+  normal_inverse_variance_ = 1.0 / (normal_sigma * normal_sigma);
+  // The distance scale of a point is its mean neighbour distance in the original positions, so the
+  // weights adapt to density jumps where scan views overlap.
+  inverse_distance_variance_.assign (positions_.size (), 0.0);
+  for (std::size_t i = 0; i + 1 < offsets_.size (); ++i)
+  {
+    double sum = 0.0;
+    for (std::uint32_t n = offsets_[i]; n < offsets_[i + 1]; ++n)
+      sum += (positions_[neighbors_[n]] - positions_[i]).norm ();
+    const std::uint32_t count = offsets_[i + 1] - offsets_[i];
+    const double sigma = distance_sigma_ * (count > 0 ? sum / count : 0.0);
+    inverse_distance_variance_[i] = sigma > 0.0 ? 1.0 / (2.0 * sigma * sigma) : 0.0;
+  }
+}
+
+Eigen::Vector3d
+pcl::fan_mesh::NeighborhoodLaplacian::laplacianOf (std::size_t i, LaplacianWeighting weighting) const
+{
+  const Eigen::Vector3d& p = positions_[i];
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero ();
+  double weights = 0.0;
+  for (std::uint32_t n = offsets_[i]; n < offsets_[i + 1]; ++n)
+  {
+    const std::uint32_t j = neighbors_[n];
+    const Eigen::Vector3d offset = positions_[j] - p;
+    double w = 1.0;
+    if (weighting == LaplacianWeighting::geometric)
+    {
+      const double deviation = 1.0 - std::abs (normals_[i].dot (normals_[j]));
+      w = std::exp (-offset.squaredNorm () * inverse_distance_variance_[i] - deviation * normal_inverse_variance_);
+    }
+    sum += w * offset;
+    weights += w;
+  }
+  if (!(weights > 0.0))
+    return (Eigen::Vector3d::Zero ());
+  const Eigen::Vector3d mean = sum / weights;
+  if (weighting == LaplacianWeighting::uniform)
+    return (mean);
+  return (normals_[i].dot (mean) * normals_[i]);
+}
+
+void
+pcl::fan_mesh::NeighborhoodLaplacian::step (double factor, LaplacianWeighting weighting)
+{
+  if (weighting == LaplacianWeighting::geometric && normals_.size () != positions_.size ())
+    estimateNormals ();
+  for (std::size_t i = 0; i < positions_.size (); ++i)
+    next_[i] = positions_[i] + factor * laplacianOf (i, weighting);
+  positions_.swap (next_);
+}
+
+void
+pcl::fan_mesh::NeighborhoodLaplacian::estimateNormals ()
+{
+  const std::size_t n = positions_.size ();
+  planes_.assign (n, LocalPlane ());
+  for (std::size_t i = 0; i < n; ++i)
+    planes_[i] = fitPlane (i);
+  normals_.resize (n);
+  for (std::size_t i = 0; i < n; ++i)
+    normals_[i] = planes_[selectPlane (i)].normal;
+}
+
+pcl::fan_mesh::NeighborhoodLaplacian::LocalPlane
+pcl::fan_mesh::NeighborhoodLaplacian::fitPlane (std::size_t i) const
+{
+  LocalPlane plane;
+  const std::uint32_t count = offsets_[i + 1] - offsets_[i];
+  plane.centroid = positions_[i];
+  if (count < 2)
+    return (plane);
+  for (std::uint32_t k = offsets_[i]; k < offsets_[i + 1]; ++k)
+    plane.centroid += positions_[neighbors_[k]];
+  plane.centroid /= static_cast<double> (count + 1);
+  Eigen::Matrix3d covariance = (positions_[i] - plane.centroid) * (positions_[i] - plane.centroid).transpose ();
+  for (std::uint32_t k = offsets_[i]; k < offsets_[i + 1]; ++k)
+  {
+    const Eigen::Vector3d d = positions_[neighbors_[k]] - plane.centroid;
+    covariance += d * d.transpose ();
+  }
+  double eigen_value;
+  Eigen::Vector3d eigen_vector;
+  pcl::eigen33 (covariance, eigen_value, eigen_vector);
+  const double trace = covariance.trace ();
+  if (trace > 0.0 && std::isfinite (eigen_vector.squaredNorm ()))
+  {
+    plane.normal = eigen_vector;
+    plane.variation = eigen_value / trace;
+    plane.mean_sqr_spread = trace / static_cast<double> (count + 1);
+  }
+  return (plane);
+}
+
+std::size_t
+pcl::fan_mesh::NeighborhoodLaplacian::selectPlane (std::size_t i) const
+{
+  // Among the planes of i's neighbourhood and of its neighbours' neighbourhoods, the one that is flat
+  // and that i lies on: surface variation plus i's squared distance to the plane relative to the
+  // plane's spread. Next to a sharp edge this is a plane inside i's own face.
+  const auto score = [&] (std::size_t j) {
+    const LocalPlane& plane = planes_[j];
+    if (!(plane.mean_sqr_spread > 0.0))
+      return (std::numeric_limits<double>::infinity ());
+    const double distance = plane.normal.dot (positions_[i] - plane.centroid);
+    return (plane.variation + distance * distance / plane.mean_sqr_spread);
+  };
+  std::size_t best = i;
+  double best_score = score (i);
+  for (std::uint32_t k = offsets_[i]; k < offsets_[i + 1]; ++k)
+  {
+    const double s = score (neighbors_[k]);
+    if (s < best_score)
+      best = neighbors_[k], best_score = s;
+  }
+  return (best);
+}
