@@ -14,27 +14,31 @@ pcl::fan_mesh::NeighborhoodLaplacian::NeighborhoodLaplacian (Positions positions
                                                              std::vector<std::uint32_t> neighbors)
   : positions_ (std::move (positions)), offsets_ (std::move (offsets)), neighbors_ (std::move (neighbors))
 {
+  original_ = positions_;
   next_.resize (positions_.size ());
-  setGeometricSigmas (distance_sigma_, 0.35);
+  setGeometricSigmas (1.0, 0.35);
 }
 
 void
 pcl::fan_mesh::NeighborhoodLaplacian::setGeometricSigmas (double distance_sigma, double normal_sigma)
 {
-  distance_sigma_ = distance_sigma;
   normal_inverse_variance_ = 1.0 / (normal_sigma * normal_sigma);
-  // The distance scale of a point is its mean neighbour distance in the original positions, so the
-  // weights adapt to density jumps where scan views overlap.
-  inverse_distance_variance_.assign (positions_.size (), 0.0);
+  // The distance weights come from the original positions, as a mesh's weights from its first
+  // shape; the scale of a point is its mean neighbour distance, so that they adapt to density jumps
+  // where scan views overlap.
+  distance_weights_.assign (neighbors_.size (), 0.0f);
   for (std::size_t i = 0; i + 1 < offsets_.size (); ++i)
   {
     double sum = 0.0;
     for (std::uint32_t n = offsets_[i]; n < offsets_[i + 1]; ++n)
-      sum += (positions_[neighbors_[n]] - positions_[i]).norm ();
+      sum += (original_[neighbors_[n]] - original_[i]).norm ();
     const std::uint32_t count = offsets_[i + 1] - offsets_[i];
-    const double sigma = distance_sigma_ * (count > 0 ? sum / count : 0.0);
-    inverse_distance_variance_[i] = sigma > 0.0 ? 1.0 / (2.0 * sigma * sigma) : 0.0;
+    const double sigma = distance_sigma * (count > 0 ? sum / count : 0.0);
+    const double inverse_variance = sigma > 0.0 ? 1.0 / (2.0 * sigma * sigma) : 0.0;
+    for (std::uint32_t n = offsets_[i]; n < offsets_[i + 1]; ++n)
+      distance_weights_[n] = static_cast<float> (std::exp (-(original_[neighbors_[n]] - original_[i]).squaredNorm () * inverse_variance));
   }
+  normals_.clear ();  // the weights of the next geometric step need new normals
 }
 
 Eigen::Vector3d
@@ -43,23 +47,17 @@ pcl::fan_mesh::NeighborhoodLaplacian::laplacianOf (std::size_t i, LaplacianWeigh
   const Eigen::Vector3d& p = positions_[i];
   Eigen::Vector3d sum = Eigen::Vector3d::Zero ();
   double weights = 0.0;
+  const bool uniform = weighting == LaplacianWeighting::uniform;
   for (std::uint32_t n = offsets_[i]; n < offsets_[i + 1]; ++n)
   {
-    const std::uint32_t j = neighbors_[n];
-    const Eigen::Vector3d offset = positions_[j] - p;
-    double w = 1.0;
-    if (weighting == LaplacianWeighting::geometric)
-    {
-      const double deviation = 1.0 - std::abs (normals_[i].dot (normals_[j]));
-      w = std::exp (-offset.squaredNorm () * inverse_distance_variance_[i] - deviation * normal_inverse_variance_);
-    }
-    sum += w * offset;
+    const double w = uniform ? 1.0 : weights_[n];
+    sum += w * (positions_[neighbors_[n]] - p);
     weights += w;
   }
   if (!(weights > 0.0))
     return (Eigen::Vector3d::Zero ());
   const Eigen::Vector3d mean = sum / weights;
-  if (weighting == LaplacianWeighting::uniform)
+  if (uniform)
     return (mean);
   return (normals_[i].dot (mean) * normals_[i]);
 }
@@ -84,6 +82,13 @@ pcl::fan_mesh::NeighborhoodLaplacian::estimateNormals ()
   normals_.resize (n);
   for (std::size_t i = 0; i < n; ++i)
     normals_[i] = planes_[selectPlane (i)].normal;
+  weights_.resize (neighbors_.size ());
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t k = offsets_[i]; k < offsets_[i + 1]; ++k)
+    {
+      const double deviation = 1.0 - std::abs (normals_[i].dot (normals_[neighbors_[k]]));
+      weights_[k] = distance_weights_[k] * std::exp (static_cast<float> (-deviation * normal_inverse_variance_));
+    }
 }
 
 pcl::fan_mesh::NeighborhoodLaplacian::LocalPlane
@@ -103,13 +108,14 @@ pcl::fan_mesh::NeighborhoodLaplacian::fitPlane (std::size_t i) const
     const Eigen::Vector3d d = positions_[neighbors_[k]] - plane.centroid;
     covariance += d * d.transpose ();
   }
-  double eigen_value;
-  Eigen::Vector3d eigen_vector;
-  pcl::eigen33 (covariance, eigen_value, eigen_vector);
+  // Float eigen-analysis of the centred covariance: the normal needs no more, and it is twice as fast.
+  float eigen_value;
+  Eigen::Vector3f eigen_vector;
+  pcl::eigen33 (Eigen::Matrix3f (covariance.cast<float> ()), eigen_value, eigen_vector);
   const double trace = covariance.trace ();
   if (trace > 0.0 && std::isfinite (eigen_vector.squaredNorm ()))
   {
-    plane.normal = eigen_vector;
+    plane.normal = eigen_vector.cast<double> ();
     plane.variation = eigen_value / trace;
     plane.mean_sqr_spread = trace / static_cast<double> (count + 1);
   }

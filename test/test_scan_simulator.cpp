@@ -1,6 +1,7 @@
 // Virtual range scanner: hits lie on the true surface, range noise has the requested sigma, the views
 // see what they should (and only that), sizes and seeds behave.
 #include "scan_simulator.h"
+#include "mesh_ray_caster.h"
 
 #include <pcl/search/kdtree.h>
 
@@ -221,4 +222,31 @@ TEST (ScanSimulator, ViewsAroundStartOnTheAxesAtTwiceTheDiagonal)
     EXPECT_NEAR ((v.position - v.target).norm (), distance, 1e-9);
     EXPECT_TRUE (v.target.isApprox (Eigen::Vector3d (1.0, 2.0, 3.0)));
   }
+}
+
+TEST (ScanSimulator, MeshTargetSeesWhatTheAnalyticShapeSees)
+{
+  // The box as 12 triangles, scanned through the mesh ray caster and as the analytic box.
+  const Eigen::Vector3d half (1.0, 0.7, 0.4), center (0.1, 0.2, 0.3);
+  TriangleSoup mesh;
+  for (int i = 0; i < 8; ++i)
+    mesh.vertices.emplace_back ((center + half.cwiseProduct (Eigen::Vector3d (i & 1 ? 1 : -1, i & 2 ? 1 : -1, i & 4 ? 1 : -1))).cast<float> ());
+  const int quads[6][4] = {{0, 1, 3, 2}, {4, 6, 7, 5}, {0, 4, 5, 1}, {2, 3, 7, 6}, {0, 2, 6, 4}, {1, 5, 7, 3}};
+  for (const auto& q : quads) {
+    mesh.triangles.push_back ({std::uint32_t (q[0]), std::uint32_t (q[1]), std::uint32_t (q[2])});
+    mesh.triangles.push_back ({std::uint32_t (q[0]), std::uint32_t (q[2]), std::uint32_t (q[3])});
+  }
+  const MeshRayCaster caster (mesh);
+  const auto box = makeBox (center, half);
+  const auto views = viewsAround (*box, 10);
+  ScanSettings settings;
+  settings.rows = settings.cols = 120;
+  const auto from_mesh = scan (targetOf (caster), views, settings);
+  const auto analytic = scan (*box, views, settings);
+  ASSERT_GT (from_mesh.size (), 20000u);
+  EXPECT_NEAR (static_cast<double> (from_mesh.size ()), static_cast<double> (analytic.size ()), 0.001 * analytic.size ());
+  double worst = 0.0;
+  for (const auto& p : from_mesh)
+    worst = std::max (worst, std::abs (box->signedDistance (toEigen (p))));
+  EXPECT_LT (worst, 1e-6);
 }

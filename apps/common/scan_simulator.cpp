@@ -1,4 +1,5 @@
 #include "scan_simulator.h"
+#include "ray_box.h"
 
 #include <algorithm>
 #include <cmath>
@@ -178,27 +179,6 @@ makeFrame (const ScanView& view)
   return f;
 }
 
-/** Entry and exit of the ray o + t d in box; false when it misses. */
-bool
-clipToBox (const Eigen::AlignedBox3d& box, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
-           double& t0, double& t1)
-{
-  t0 = 0.0;
-  t1 = std::numeric_limits<double>::infinity ();
-  for (int a = 0; a < 3; ++a) {
-    const double inv = 1.0 / d[a];
-    double lo = (box.min ()[a] - o[a]) * inv;
-    double hi = (box.max ()[a] - o[a]) * inv;
-    if (lo > hi)
-      std::swap (lo, hi);
-    if (std::isnan (lo) || std::isnan (hi))
-      continue;  // parallel to the slab, origin inside it (0 * inf)
-    t0 = std::max (t0, lo);
-    t1 = std::min (t1, hi);
-  }
-  return t0 <= t1;
-}
-
 /** Ray-tracing tolerances, in absolute units of the shape. */
 struct TraceParams {
   double tolerance;  ///< |signed distance| accepted as a hit
@@ -297,8 +277,7 @@ struct AngleTable {
 };
 
 void
-scanRow (const Shape& shape, const Eigen::AlignedBox3d& box, const TraceParams& params,
-         const ScanView& view, std::size_t view_index, int row, const ScanSettings& settings,
+scanRow (const ScanTarget& target, const ScanView& view, std::size_t view_index, int row, const ScanSettings& settings,
          const AngleTable& elevations, const AngleTable& azimuths, std::vector<pcl::PointXYZ>& out)
 {
   const Frame f = makeFrame (view);
@@ -309,7 +288,7 @@ scanRow (const Shape& shape, const Eigen::AlignedBox3d& box, const TraceParams& 
     const Eigen::Vector3d d =
         (ce * (azimuths.cos[col] * f.forward + azimuths.sin[col] * f.right) + vertical).normalized ();
     double t;
-    if (!traceRay (shape, box, params, view.position, d, t))
+    if (!target.first_hit (view.position, d, t))
       continue;
     if (sigma > 0.0)
       t += sigma * rayGaussian (settings.seed, view_index, row, col);
@@ -342,7 +321,12 @@ makeBox (const Eigen::Vector3d& center, const Eigen::Vector3d& half_extents)
 std::vector<ScanView>
 viewsAround (const Shape& shape, int count, double distance_factor)
 {
-  const Eigen::AlignedBox3d box = shape.bounds ();
+  return viewsAround (shape.bounds (), count, distance_factor);
+}
+
+std::vector<ScanView>
+viewsAround (const Eigen::AlignedBox3d& box, int count, double distance_factor)
+{
   const Eigen::Vector3d center = box.center ();
   const double distance = distance_factor * box.diagonal ().norm ();
   std::vector<ScanView> views;
@@ -363,16 +347,24 @@ viewsAround (const Shape& shape, int count, double distance_factor)
   return views;
 }
 
-pcl::PointCloud<pcl::PointXYZ>
-scan (const Shape& shape, const std::vector<ScanView>& views, const ScanSettings& settings)
+ScanTarget
+targetOf (const Shape& shape)
 {
-  if (settings.rows <= 0 || settings.cols <= 0)
-    throw std::invalid_argument ("scan: rows and cols must be positive");
   const Eigen::AlignedBox3d tight = shape.bounds ();
   const double diag = tight.diagonal ().norm ();
   const TraceParams params{1e-9 * diag, 1e-4 * diag, 4096};
   const Eigen::AlignedBox3d box (tight.min ().array () - 1e-3 * diag,
                                  tight.max ().array () + 1e-3 * diag);
+  return {tight, [&shape, box, params] (const Eigen::Vector3d& o, const Eigen::Vector3d& d, double& t) {
+            return traceRay (shape, box, params, o, d, t);
+          }};
+}
+
+pcl::PointCloud<pcl::PointXYZ>
+scan (const ScanTarget& target, const std::vector<ScanView>& views, const ScanSettings& settings)
+{
+  if (settings.rows <= 0 || settings.cols <= 0)
+    throw std::invalid_argument ("scan: rows and cols must be positive");
   const long long lines = static_cast<long long> (views.size ()) * settings.rows;
   const double fov = settings.field_of_view_deg * kPi / 180.0;
   const AngleTable elevations (settings.rows, fov), azimuths (settings.cols, fov);
@@ -380,8 +372,8 @@ scan (const Shape& shape, const std::vector<ScanView>& views, const ScanSettings
 #pragma omp parallel for schedule(dynamic, 4)
   for (long long line = 0; line < lines; ++line) {
     const std::size_t v = static_cast<std::size_t> (line / settings.rows);
-    scanRow (shape, box, params, views[v], v, static_cast<int> (line % settings.rows), settings,
-             elevations, azimuths, per_line[static_cast<std::size_t> (line)]);
+    scanRow (target, views[v], v, static_cast<int> (line % settings.rows), settings, elevations,
+             azimuths, per_line[static_cast<std::size_t> (line)]);
   }
   pcl::PointCloud<pcl::PointXYZ> cloud;
   std::size_t total = 0;
@@ -397,25 +389,38 @@ scan (const Shape& shape, const std::vector<ScanView>& views, const ScanSettings
 }
 
 pcl::PointCloud<pcl::PointXYZ>
+scan (const Shape& shape, const std::vector<ScanView>& views, const ScanSettings& settings)
+{
+  return scan (targetOf (shape), views, settings);
+}
+
+pcl::PointCloud<pcl::PointXYZ>
 scanToSize (const Shape& shape, const std::vector<ScanView>& views, std::size_t target_points,
+            double range_noise_sigma, std::uint32_t seed)
+{
+  return scanToSize (targetOf (shape), views, target_points, range_noise_sigma, seed);
+}
+
+pcl::PointCloud<pcl::PointXYZ>
+scanToSize (const ScanTarget& target, const std::vector<ScanView>& views, std::size_t target_points,
             double range_noise_sigma, std::uint32_t seed)
 {
   ScanSettings settings;
   settings.rows = settings.cols = 128;
   settings.seed = seed;
   const double pilot_rays = 128.0 * 128.0 * static_cast<double> (views.size ());
-  const double hit_fraction = scan (shape, views, settings).size () / std::max (pilot_rays, 1.0);
+  const double hit_fraction = scan (target, views, settings).size () / std::max (pilot_rays, 1.0);
   if (hit_fraction <= 0.0 || target_points == 0)
     return {};
   const double per_view = static_cast<double> (target_points) / (hit_fraction * views.size ());
   settings.rows = settings.cols = std::max (1, static_cast<int> (std::lround (std::sqrt (per_view))));
   settings.range_noise_sigma = range_noise_sigma;
-  pcl::PointCloud<pcl::PointXYZ> cloud = scan (shape, views, settings);
+  pcl::PointCloud<pcl::PointXYZ> cloud = scan (target, views, settings);
   const double ratio = static_cast<double> (target_points) / std::max<std::size_t> (cloud.size (), 1);
   if (std::abs (ratio - 1.0) > 0.03) {  // pilot estimate too coarse (tiny targets): one correction
     const double n = settings.rows * std::sqrt (ratio);
     settings.rows = settings.cols = std::max (1, static_cast<int> (std::lround (n)));
-    cloud = scan (shape, views, settings);
+    cloud = scan (target, views, settings);
   }
   return cloud;
 }

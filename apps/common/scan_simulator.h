@@ -12,6 +12,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -65,6 +66,18 @@ struct ScanSettings {
   std::uint32_t seed = 1;
 };
 
+/** \brief What a scanner sees: a bounding box and the first hit of a ray. */
+struct ScanTarget {
+  Eigen::AlignedBox3d bounds;
+  /** First hit of origin + t direction (|direction| = 1) at t >= 0; false when the ray misses. */
+  std::function<bool (const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double& t)> first_hit;
+};
+
+/** \brief Sphere tracing of the shape's signed distance, with root refinement to ~1e-9 of the
+  * bounding-box diagonal. The target refers to shape, which must outlive it. */
+ScanTarget
+targetOf (const Shape& shape);
+
 /** \brief Views aimed at the centre of the shape's bounding box, at distance_factor x its diagonal.
   * The first six are the +x,-x,+y,-y,+z,-z views (fewer when count < 6); views beyond six lie on a
   * Fibonacci sphere. Deterministic.
@@ -72,17 +85,28 @@ struct ScanSettings {
 std::vector<ScanView>
 viewsAround (const Shape& shape, int count, double distance_factor = 2.0);
 
+/** \brief viewsAround () for the shape bounded by box. */
+std::vector<ScanView>
+viewsAround (const Eigen::AlignedBox3d& box, int count, double distance_factor = 2.0);
+
 /** \brief Casts rows x cols rays per view and keeps the first hit of each ray (occluded parts are not
-  * seen), located by sphere tracing and root refinement to ~1e-9 of the bounding-box diagonal, then
-  * moved along the ray by the range noise. Points are ordered by view, row, column. The noise of a
+  * seen), then moves it along the ray by the range noise. Points are ordered by view, row, column. The noise of a
   * ray depends only on (seed, view, row, column), so the cloud is the same for any thread count.
   */
+pcl::PointCloud<pcl::PointXYZ>
+scan (const ScanTarget& target, const std::vector<ScanView>& views, const ScanSettings& settings);
+
+/** \brief scan () of targetOf (shape). */
 pcl::PointCloud<pcl::PointXYZ>
 scan (const Shape& shape, const std::vector<ScanView>& views, const ScanSettings& settings);
 
 /** \brief scan () with rows = cols chosen (from a coarse pilot scan) so that the whole scan has about
   * target_points points over the views.
   */
+pcl::PointCloud<pcl::PointXYZ>
+scanToSize (const ScanTarget& target, const std::vector<ScanView>& views, std::size_t target_points,
+            double range_noise_sigma = 0.0, std::uint32_t seed = 1);
+
 pcl::PointCloud<pcl::PointXYZ>
 scanToSize (const Shape& shape, const std::vector<ScanView>& views, std::size_t target_points,
             double range_noise_sigma = 0.0, std::uint32_t seed = 1);

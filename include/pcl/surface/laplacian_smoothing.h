@@ -41,7 +41,6 @@ namespace pcl
     * \code
     * pcl::LaplacianSmoothing<pcl::PointXYZ> smoothing;
     * smoothing.setInputCloud (cloud);
-    * smoothing.setIterations (10);
     * pcl::PointCloud<pcl::PointXYZ> smoothed;
     * smoothing.process (smoothed);
     * \endcode
@@ -69,11 +68,12 @@ namespace pcl
       inline void setSearchMethod (const SearchPtr& search) { search_ = search; }
       inline SearchPtr getSearchMethod () const { return (search_); }
 
-      /** \brief Neighbours of a point (the point itself not counted), 2 to 256. Default 12. */
+      /** \brief Neighbours of a point (the point itself not counted), 2 to 256. Default 12 (with 8,
+        * the noisy horse needs 30 iterations for the accuracy 12 gives in 20; README). */
       inline void setKSearch (int k) { k_ = k; }
       inline int getKSearch () const { return (k_); }
 
-      /** \brief Iterations, 0 to 10000 (0 copies the input). Default 10. */
+      /** \brief Iterations, 0 to 10000 (0 copies the input). Default 20. */
       inline void setIterations (int iterations) { iterations_ = iterations; }
       inline int getIterations () const { return (iterations_); }
 
@@ -81,7 +81,9 @@ namespace pcl
       inline void setScheme (Scheme scheme) { scheme_ = scheme; }
       inline Scheme getScheme () const { return (scheme_); }
 
-      /** \brief Default Weighting::geometric. */
+      /** \brief Default Weighting::uniform: on the noisy horse scan it is the more accurate and
+        * the cheaper (README); Weighting::geometric keeps sharp edges (a noisy cube's stay at 89
+        * degrees where uniform weights round them to 67). */
       inline void setWeighting (Weighting weighting) { weighting_ = weighting; }
       inline Weighting getWeighting () const { return (weighting_); }
 
@@ -126,9 +128,9 @@ namespace pcl
 
       SearchPtr search_;
       int k_ {12};
-      int iterations_ {10};
+      int iterations_ {20};
       Scheme scheme_ {Scheme::taubin};
-      Weighting weighting_ {Weighting::geometric};
+      Weighting weighting_ {Weighting::uniform};
       double lambda_ {0.6307};
       double mu_ {-0.6732};
       double distance_sigma_ {1.0};

@@ -53,7 +53,8 @@ namespace pcl
           * normals of the last estimateNormals (). */
         void step (double factor, LaplacianWeighting weighting);
 
-        /** \brief Normals from the current positions, as described above; needed by geometric steps. */
+        /** \brief Normals from the current positions, as described above, and the geometric weights
+          * from them; geometric steps use the last ones (estimated on first need). */
         void estimateNormals ();
 
         inline const Positions& positions () const { return (positions_); }
@@ -78,12 +79,12 @@ namespace pcl
         /** \brief L(p_i) of point i: the weighted mean offset of its neighbours. */
         Eigen::Vector3d laplacianOf (std::size_t i, LaplacianWeighting weighting) const;
 
-        Positions positions_, next_;
+        Positions positions_, next_, original_;
         Positions normals_;
         std::vector<LocalPlane, Eigen::aligned_allocator<LocalPlane> > planes_;
-        std::vector<double> inverse_distance_variance_;  ///< 1 / (2 sigma_d^2) per point
         std::vector<std::uint32_t> offsets_, neighbors_;
-        double distance_sigma_ {1.0};
+        std::vector<float> distance_weights_;  ///< per neighbour entry, from the original positions
+        std::vector<float> weights_;           ///< per neighbour entry: distance and normal weight
         double normal_inverse_variance_ {1.0};  ///< 1 / sigma_n^2 on (1 - |cos|) ~ angle^2 / 2
     };
   } // namespace fan_mesh

@@ -102,7 +102,8 @@ pcl::LaplacianSmoothing<PointT>::smooth (fan_mesh::NeighborhoodLaplacian& laplac
 {
   for (int iteration = 0; iteration < iterations_; ++iteration)
   {
-    if (weighting_ == Weighting::geometric)
+    // Normals settle as the noise goes: they are estimated before iterations 1, 2, 3, 5, 9, 17, ...
+    if (weighting_ == Weighting::geometric && (iteration & (iteration - 1)) == 0)
       laplacian.estimateNormals ();
     laplacian.step (lambda_, weighting_);
     if (scheme_ == Scheme::taubin)
