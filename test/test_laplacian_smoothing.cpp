@@ -75,6 +75,18 @@ namespace
     return (fan_mesh_tools::meanSpacing (positions));
   }
 
+  /** An n x n grid of the given spacing at z = 0, z replaced by Gaussian noise of sigma (fixed seed). */
+  Cloud::Ptr
+  noisyGrid (int n, double spacing, float sigma, std::uint32_t seed)
+  {
+    Cloud::Ptr cloud = fan_mesh_test::makeGrid (n, n, spacing);
+    std::mt19937 rng (seed);
+    std::normal_distribution<float> noise (0.0f, sigma);
+    for (auto& p : *cloud)
+      p.z = noise (rng);
+    return (cloud);
+  }
+
   Cloud::Ptr
   noisyScan (const fan_mesh_tools::Shape& shape, std::size_t points, double sigma_in_h, int views = 8)
   {
@@ -116,11 +128,7 @@ namespace
 
 TEST (LaplacianSmoothing, NoisyPlaneComesAtLeastTwiceCloser)
 {
-  Cloud::Ptr cloud = fan_mesh_test::makeGrid (120, 120, 0.01);
-  std::mt19937 rng (3);
-  std::normal_distribution<float> noise (0.0f, 0.005f);  // 0.5 spacing
-  for (auto& p : *cloud)
-    p.z = noise (rng);
+  Cloud::Ptr cloud = noisyGrid (120, 0.01, 0.005f, 3);  // 0.5 spacing
   const auto meanAbsZ = [] (const Cloud& c) {
     double sum = 0.0;
     for (const auto& p : c)
@@ -213,11 +221,7 @@ TEST (LaplacianSmoothing, KeepsOrderOtherFieldsAndNaNPoints)
 
 TEST (LaplacianSmoothing, OnlyIndexedPointsMoveAndAreNeighbours)
 {
-  Cloud::Ptr cloud = fan_mesh_test::makeGrid (30, 30, 0.01);
-  std::mt19937 rng (9);
-  std::normal_distribution<float> noise (0.0f, 0.004f);
-  for (auto& p : *cloud)
-    p.z = noise (rng);
+  Cloud::Ptr cloud = noisyGrid (30, 0.01, 0.004f, 9);
   (*cloud)[0].z = 1000.0f;  // outside the indices: must neither move nor pull anyone
   pcl::IndicesPtr indices (new pcl::Indices);
   for (int i = 1; i < static_cast<int> (cloud->size ()); i += 1)
@@ -242,11 +246,7 @@ TEST (LaplacianSmoothing, OnlyIndexedPointsMoveAndAreNeighbours)
 TEST (LaplacianSmoothing, UtmOffsetGivesTheSameResult)
 {
   // Grid steps of 1 are exact floats at 5e6 (float spacing 0.5 there), so both clouds hold the same geometry.
-  Cloud::Ptr near_grid = fan_mesh_test::makeGrid (40, 40, 1.0);
-  std::mt19937 rng (4);
-  std::normal_distribution<float> noise (0.0f, 0.4f);
-  for (auto& p : *near_grid)
-    p.z = noise (rng);
+  Cloud::Ptr near_grid = noisyGrid (40, 1.0, 0.4f, 4);
   Cloud::Ptr far_grid (new Cloud (*near_grid));
   for (auto& p : *far_grid)
     p.x += 5.0e6f, p.y += 5.0e6f;
