@@ -221,5 +221,12 @@ main (int argc, char** argv)
       }
     }
   }
+  // The yardstick: the reconstruction itself at the smoothing's K, on the same cloud.
+  pcl::FanMeshReconstruction<pcl::PointXYZ> same_k;
+  same_k.setInputCloud (noisy);
+  same_k.setK (smoothing_k);
+  pcl::PolygonMesh same_k_mesh;
+  std::printf ("\nFanMeshReconstruction with K = %d (the smoothing's K) on the unsmoothed cloud: %.3f s\n", smoothing_k,
+               medianSeconds (runs, [&] { same_k.reconstruct (same_k_mesh); }));
   return (0);
 }
