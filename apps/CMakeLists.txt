@@ -1,9 +1,19 @@
 # Support code shared by the tools, the benchmarks and the tests: a virtual range scanner for
-# scan-like clouds of known surfaces, and mesh quality metrics (the C++ twin of eval_mesh.py).
+# scan-like clouds of known surfaces, mesh quality metrics (the C++ twin of eval_mesh.py), mesh I/O,
+# GP3 as the peer, off-screen rendering and the viewer.
+find_package(PCL 1.13 REQUIRED COMPONENTS visualization)
+find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel RenderingCore RenderingOpenGL2
+             RenderingFreeType InteractionStyle IOImage)
+find_package(X11 REQUIRED)
 file(GLOB FAN_MESH_TOOLS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/common/*.cpp)
 add_library(pcl_fan_mesh_tools STATIC ${FAN_MESH_TOOLS_SOURCES})
 target_include_directories(pcl_fan_mesh_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
 target_link_libraries(pcl_fan_mesh_tools PUBLIC pcl_fan_mesh pcl_io pcl_features)
+target_link_libraries(pcl_fan_mesh_tools PRIVATE pcl_visualization VTK::CommonCore VTK::CommonDataModel
+  VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingFreeType VTK::InteractionStyle VTK::IOImage X11::X11)
+# Registers VTK's OpenGL and FreeType implementations of the render window and text (object factories).
+vtk_module_autoinit(TARGETS pcl_fan_mesh_tools
+  MODULES VTK::RenderingOpenGL2 VTK::RenderingFreeType VTK::InteractionStyle)
 set_target_properties(pcl_fan_mesh_tools PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 if(NOT PCL_FAN_MESH_BUILD_APPS)

@@ -8,75 +8,24 @@
  * accuracy against a ground-truth mesh (the project's C++ metrics).
  */
 
+#include "greedy_projection.h"
 #include "mesh_io.h"
 #include "mesh_metrics.h"
+#include "run_timing.h"
 
 #include <pcl/surface/fan_mesh.h>
-#include <pcl/surface/gp3.h>
-#include <pcl/features/normal_3d.h>
 #include <pcl/search/kdtree.h>
 #include <pcl/search/sorted_axis.h>
-#include <pcl/common/io.h>
-#include <pcl/common/time.h>
 #include <pcl/console/parse.h>
 #include <pcl/console/print.h>
 
-#include <algorithm>
 #include <cstdio>
-#include <functional>
 #include <string>
 #include <vector>
 
 namespace
 {
   using Cloud = pcl::PointCloud<pcl::PointXYZ>;
-
-  /** Wall time of one call of \a job (seconds). I/O is never inside a job. */
-  double
-  secondsOf (const std::function<void ()>& job)
-  {
-    pcl::StopWatch watch;
-    job ();
-    return (watch.getTimeSeconds ());
-  }
-
-  /** Median of \a times (0 when empty). */
-  double
-  median (std::vector<double> times)
-  {
-    if (times.empty ())
-      return (0.0);
-    std::sort (times.begin (), times.end ());
-    return (times[times.size () / 2]);
-  }
-
-  /** GP3 as a PCL user runs it: normals from the 16 nearest neighbours, then greedy projection with
-    * mu = 2.5 and a search radius of 6 h (sparse patches on scans need edges of several h). */
-  void
-  greedyProjection (const Cloud::ConstPtr& cloud, double h, pcl::PolygonMesh& mesh)
-  {
-    pcl::search::KdTree<pcl::PointXYZ>::Ptr tree (new pcl::search::KdTree<pcl::PointXYZ>);
-    pcl::NormalEstimation<pcl::PointXYZ, pcl::Normal> estimation;
-    pcl::PointCloud<pcl::Normal> normals;
-    estimation.setInputCloud (cloud);
-    estimation.setSearchMethod (tree);
-    estimation.setKSearch (16);
-    estimation.compute (normals);
-    pcl::PointCloud<pcl::PointNormal>::Ptr with_normals (new pcl::PointCloud<pcl::PointNormal>);
-    pcl::concatenateFields (*cloud, normals, *with_normals);
-
-    pcl::GreedyProjectionTriangulation<pcl::PointNormal> gp3;
-    gp3.setInputCloud (with_normals);
-    gp3.setSearchMethod (pcl::search::KdTree<pcl::PointNormal>::Ptr (new pcl::search::KdTree<pcl::PointNormal>));
-    gp3.setSearchRadius (6.0 * h);
-    gp3.setMu (2.5);
-    gp3.setMaximumNearestNeighbors (100);
-    gp3.setMaximumSurfaceAngle (M_PI / 4.0);
-    gp3.setMinimumAngle (M_PI / 18.0);
-    gp3.setMaximumAngle (2.0 * M_PI / 3.0);
-    gp3.setNormalConsistency (false);
-    gp3.reconstruct (mesh);
-  }
 
   struct Row
   {
@@ -142,6 +91,7 @@ main (int argc, char** argv)
   for (const auto& p : *cloud)
     positions.push_back (p.getVector3fMap ());
   const double h = fan_mesh_tools::meanSpacing (positions);
+  const auto gp3_parameters = fan_mesh_tools::greedyProjectionParametersFor (h);
 
   pcl::FanMeshReconstruction<pcl::PointXYZ> fan_mesh, fan_mesh_sorted;
   fan_mesh.setInputCloud (cloud);
@@ -154,12 +104,14 @@ main (int argc, char** argv)
   std::vector<double> fm_times, sorted_times, gp3_times;
   for (int r = 0; r < runs; ++r)
   {
-    fm_times.push_back (secondsOf ([&] { fan_mesh.reconstruct (fm_mesh); }));
-    sorted_times.push_back (secondsOf ([&] { fan_mesh_sorted.reconstruct (sorted_mesh); }));
+    fm_times.push_back (fan_mesh_tools::secondsOf ([&] { fan_mesh.reconstruct (fm_mesh); }));
+    sorted_times.push_back (fan_mesh_tools::secondsOf ([&] { fan_mesh_sorted.reconstruct (sorted_mesh); }));
     if (run_gp3)
-      gp3_times.push_back (secondsOf ([&] { greedyProjection (cloud, h, gp3_mesh); }));
+      gp3_times.push_back (
+          fan_mesh_tools::secondsOf ([&] { fan_mesh_tools::greedyProjection (cloud, gp3_parameters, gp3_mesh); }));
   }
-  const double fm_seconds = median (fm_times), sorted_seconds = median (sorted_times), gp3_seconds = median (gp3_times);
+  const double fm_seconds = fan_mesh_tools::median (fm_times), sorted_seconds = fan_mesh_tools::median (sorted_times);
+  const double gp3_seconds = fan_mesh_tools::median (gp3_times);
 
   std::printf ("cloud %s: %zu points, h = %.6g, %d runs each (median), one thread\n\n", argv[1], cloud->size (), h, runs);
   std::printf ("| method | time s | speed-up vs GP3 | triangles | tri/point | centers |%s\n",

@@ -3,9 +3,12 @@
  * SPDX-License-Identifier: BSD-3-Clause
  *
  * pcl_fan_mesh: mesh a point cloud file with FanMeshReconstruction, in the manner of pcl_gp3_surface.
+ * Every field of the input (colour, intensity, normals ...) is kept in the output mesh's cloud.
  */
 
 #include "mesh_io.h"
+#include "mesh_render.h"
+#include "progress_display.h"
 
 #include <pcl/surface/fan_mesh.h>
 #include <pcl/search/kdtree.h>
@@ -22,6 +25,7 @@
 #include <cstdio>
 #include <iostream>
 #include <string>
+#include <vector>
 
 using namespace pcl::console;
 
@@ -30,17 +34,24 @@ namespace
   using Reconstruction = pcl::FanMeshReconstruction<pcl::PointXYZ>;
 
   /** Prints the stages as pcl_gp3_surface does, unless quiet (PCL's print_highlight and print_value
-    * ignore the verbosity level). */
+    * ignore the verbosity level). With a progress bar, a stage's line is printed whole when it ends,
+    * so that the bar never shares a terminal line with it. */
   class Stages
   {
     public:
       explicit Stages (bool quiet) : quiet_ (quiet) {}
 
       void
-      begin (const std::string& what)
+      showProgress (fan_mesh_tools::ProgressDisplay* progress) { progress_ = progress; }
+
+      void
+      begin (const std::string& what, std::size_t stage)
       {
-        if (!quiet_)
+        what_ = what;
+        if (!quiet_ && !bar ())
           print_highlight ("%s ", what.c_str ());
+        if (bar ())
+          progress_->beginStage (stage);
         tt_.tic ();
       }
 
@@ -49,15 +60,38 @@ namespace
       {
         if (quiet_)
           return;
+        const double ms = tt_.toc ();
+        if (bar ())
+        {
+          progress_->clear ();
+          print_highlight ("%s ", what_.c_str ());
+        }
         print_info ("[done, ");
-        print_value ("%g", tt_.toc ());
+        print_value ("%g", ms);
         print_info (" ms%s%s]\n", result.empty () ? "" : " : ", result.c_str ());
       }
 
+      /** Prints "error: ..." on its own line: after a stage's unfinished line, or over the bar. */
+      void
+      fail (const std::string& message)
+      {
+        if (bar ())
+          progress_->clear ();
+        print_error ("%serror: %s\n", quiet_ || bar () ? "" : "\n", message.c_str ());
+      }
+
     private:
+      bool
+      bar () const { return (progress_ && progress_->enabled ()); }
+
       bool quiet_;
+      std::string what_;
+      fan_mesh_tools::ProgressDisplay* progress_ = nullptr;
       pcl::console::TicToc tt_;
   };
+
+  /** The progress bar's stages (a stage boundary is all FanMeshReconstruction reports today). */
+  enum Stage : std::size_t { load_stage, mesh_stage, write_stage, render_stage };
 
   void
   printHelp (const char* name)
@@ -80,7 +114,12 @@ namespace
         "    -no_tsr              keep duplicate triangles (no Triangle Selection Record)\n"
         "    -skip_overlaps       also skip triangles overlapping across their first edge\n"
         "    -ascii               write PLY/VTK as text (default binary)\n"
-        "    -q                   print errors only\n"
+        "    -png FILE.png        also render the mesh off screen into FILE.png (needs an X display,\n"
+        "                         e.g. xvfb-run -a; default none)\n"
+        "    -png_size WxH        size of the -png image in pixels (default 1280x960)\n"
+        "    -view                show the mesh in PCLVisualizer when done (default off)\n"
+        "    -q                   print errors only, no progress bar (default: stage lines on stdout and,\n"
+        "                         for clouds over 200000 points, a progress bar on stderr when it is a terminal)\n"
         "    -h, --help           this help\n",
         d.getK (), d.getMinimumAngle () * 180.0 / M_PI, d.getMaximumAngle () * 180.0 / M_PI, d.getInsertionLimit (),
         d.getMaximumInsertionElevation () * 180.0 / M_PI, d.getCenterUseLimit (), d.getUmbrellaClosure ());
@@ -195,15 +234,35 @@ main (int argc, char** argv)
     print_error ("error: unsupported output extension '.%s' (use .ply, .vtk, .obj or .stl)\n", out_ext.c_str ());
     return (EXIT_FAILURE);
   }
+  std::string png, png_size = "1280x960", error;
+  int png_width = 0, png_height = 0;
+  parse_argument (argc, argv, "-png", png);
+  parse_argument (argc, argv, "-png_size", png_size);
+  const bool view = find_switch (argc, argv, "-view");
+  if (!fan_mesh_tools::parseImageSize (png_size, png_width, png_height))
+  {
+    print_error ("error: -png_size must be WxH with 16 to 8192 pixels each, not '%s'\n", png_size.c_str ());
+    return (EXIT_FAILURE);
+  }
+  if (find_argument (argc, argv, "-png") >= 0 && (png.empty () || fan_mesh_tools::extensionOf (png) != "png"))
+  {
+    print_error ("error: -png needs a file name ending in .png, not '%s'\n", png.c_str ());
+    return (EXIT_FAILURE);
+  }
+  if ((!png.empty () || view) && !fan_mesh_tools::displayAvailable (error))
+  {
+    print_error ("error: %s\n", error.c_str ());
+    return (EXIT_FAILURE);
+  }
 
+  pcl::PCLPointCloud2 fields;  // every field of the input, kept in the mesh
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud (new pcl::PointCloud<pcl::PointXYZ>);
-  std::string error;
   const bool quiet = find_switch (argc, argv, "-q");
   Stages stages (quiet);
-  stages.begin ("Loading " + input);
-  if (!fan_mesh_tools::loadCloud (input, *cloud, error))
+  stages.begin ("Loading " + input, load_stage);
+  if (!fan_mesh_tools::loadCloud (input, fields, *cloud, error))
   {
-    print_error ("%serror: %s\n", quiet ? "" : "\n", error.c_str ());
+    stages.fail (error);
     return (EXIT_FAILURE);
   }
   stages.end (std::to_string (cloud->size ()) + " points");
@@ -212,6 +271,11 @@ main (int argc, char** argv)
     print_error ("error: '%s' holds no point\n", input.c_str ());
     return (EXIT_FAILURE);
   }
+  std::vector<std::string> stage_names = {"load", "mesh (search, fans, TSR)", "write"};
+  if (!png.empty ())
+    stage_names.push_back ("render");
+  fan_mesh_tools::ProgressDisplay progress (fan_mesh_tools::ProgressDisplay::wanted (quiet, cloud->size ()), stage_names);
+  stages.showProgress (&progress);
 
   if (search == "flann")
     fan_mesh.setSearchMethod (pcl::search::KdTree<pcl::PointXYZ>::Ptr (new pcl::search::KdTree<pcl::PointXYZ> (false)));
@@ -224,23 +288,45 @@ main (int argc, char** argv)
   }
   fan_mesh.setInputCloud (cloud);
   pcl::PolygonMesh mesh;
-  stages.begin ("Meshing with FanMeshReconstruction (K = " + std::to_string (fan_mesh.getK ()) + ", search " + search + ")");
+  stages.begin ("Meshing with FanMeshReconstruction (K = " + std::to_string (fan_mesh.getK ()) + ", search " + search + ")",
+                mesh_stage);
   fan_mesh.reconstruct (mesh);
   stages.end (std::to_string (mesh.polygons.size ()) + " polygons");
   if (mesh.polygons.empty ())
   {
-    print_error ("error: no triangle could be built from '%s' (too few, collinear or non-finite points)\n", input.c_str ());
+    stages.fail ("no triangle could be built from '" + input + "' (too few, collinear or non-finite points)");
     return (EXIT_FAILURE);
   }
-  if (!quiet)
+  // The triangles index the points of the input in its order, so the input's own fields (colour,
+  // intensity, normals ..., non-finite points included) become the mesh's cloud.
+  mesh.cloud = std::move (fields);
+  if (!quiet && !progress.enabled ())
     std::cout << fan_mesh.getStatistics ();
 
-  stages.begin ("Saving " + output);
+  stages.begin ("Saving " + output, write_stage);
   if (!fan_mesh_tools::saveMesh (output, mesh, find_switch (argc, argv, "-ascii"), error))
   {
-    print_error ("%serror: %s\n", quiet ? "" : "\n", error.c_str ());
+    stages.fail (error);
     return (EXIT_FAILURE);
   }
   stages.end ();
+  if (!png.empty ())
+  {
+    stages.begin ("Rendering " + png, render_stage);
+    if (!fan_mesh_tools::renderToPng ({{&mesh, ""}}, png_width, png_height, png, error))
+    {
+      stages.fail (error);
+      return (EXIT_FAILURE);
+    }
+    stages.end (std::to_string (png_width) + "x" + std::to_string (png_height));
+  }
+  progress.clear ();
+  if (progress.enabled ())
+    std::cout << fan_mesh.getStatistics ();
+  if (view && !fan_mesh_tools::viewMeshes ({{&mesh, output}}, error))
+  {
+    print_error ("error: %s\n", error.c_str ());
+    return (EXIT_FAILURE);
+  }
   return (EXIT_SUCCESS);
 }

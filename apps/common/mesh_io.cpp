@@ -4,6 +4,7 @@
  */
 
 #include "mesh_io.h"
+#include "ply_mesh_writer.h"
 
 #include <pcl/surface/fan_mesh/cloud_positions.h>
 #include <pcl/io/obj_io.h>
@@ -12,6 +13,7 @@
 #include <pcl/io/vtk_lib_io.h>
 #include <pcl/common/point_tests.h>
 #include <pcl/common/io.h>
+#include <pcl/conversions.h>
 #include <pcl/console/print.h>
 
 #include <algorithm>
@@ -73,9 +75,11 @@ fan_mesh_tools::extensionOf (const std::string& path)
 }
 
 bool
-fan_mesh_tools::loadCloud (const std::string& path, pcl::PointCloud<pcl::PointXYZ>& cloud, std::string& error)
+fan_mesh_tools::loadCloud (const std::string& path, pcl::PCLPointCloud2& blob, pcl::PointCloud<pcl::PointXYZ>& cloud,
+                           std::string& error)
 {
   cloud.clear ();
+  blob = pcl::PCLPointCloud2 ();
   std::error_code ec;
   if (!std::filesystem::is_regular_file (path, ec) || access (path.c_str (), R_OK) != 0)
   {
@@ -84,32 +88,18 @@ fan_mesh_tools::loadCloud (const std::string& path, pcl::PointCloud<pcl::PointXY
   }
   const std::string ext = extensionOf (path);
   int result = -1;
-  pcl::PCLPointCloud2 blob;
   const QuietPcl quiet;
   if (ext == "pcd")
     result = pcl::io::loadPCDFile (path, blob);
   else if (ext == "ply")
     result = pcl::io::loadPLYFile (path, blob);
-  if (ext == "pcd" || ext == "ply")
-  {
-    if (result >= 0)
-    {
-      const std::vector<Eigen::Vector3f> positions = pcl::fan_mesh::positionsOf (blob);
-      const bool has_xyz = pcl::getFieldIndex (blob, "x") >= 0 && pcl::getFieldIndex (blob, "y") >= 0 &&
-                           pcl::getFieldIndex (blob, "z") >= 0;
-      if (!has_xyz || (positions.empty () && blob.width * blob.height > 0))
-      {
-        error = "'" + path + "' has no x, y, z fields";
-        return (false);
-      }
-      for (const Eigen::Vector3f& p : positions)
-        cloud.push_back (pcl::PointXYZ (p.x (), p.y (), p.z ()));
-    }
-  }
   else if (ext == "obj")
-    result = pcl::io::loadOBJFile (path, cloud);
+    result = pcl::io::loadOBJFile (path, blob);
   else if (ext == "xyz" || ext == "txt")
+  {
     result = loadXyzText (path, cloud, error) ? 0 : -1;
+    pcl::toPCLPointCloud2 (cloud, blob);
+  }
   else
   {
     error = "unsupported input extension '." + ext + "' (use .pcd, .ply, .obj or .xyz)";
@@ -120,8 +110,28 @@ fan_mesh_tools::loadCloud (const std::string& path, pcl::PointCloud<pcl::PointXY
     error = "cannot parse '" + path + "' as " + ext + (error.empty () ? "" : ": " + error);
     return (false);
   }
+  const std::size_t size = static_cast<std::size_t> (blob.width) * blob.height;
+  const std::vector<Eigen::Vector3f> positions = pcl::fan_mesh::positionsOf (blob);
+  const bool has_xyz = pcl::getFieldIndex (blob, "x") >= 0 && pcl::getFieldIndex (blob, "y") >= 0 &&
+                       pcl::getFieldIndex (blob, "z") >= 0;
+  if (!has_xyz || positions.size () != size)
+  {
+    error = "'" + path + "' has no x, y, z fields" + (has_xyz ? " for each of its points" : "");
+    return (false);
+  }
+  cloud.clear ();
+  cloud.reserve (size);
+  for (const Eigen::Vector3f& p : positions)
+    cloud.push_back (pcl::PointXYZ (p.x (), p.y (), p.z ()));
   cloud.is_dense = std::all_of (cloud.begin (), cloud.end (), [] (const pcl::PointXYZ& p) { return (pcl::isFinite (p)); });
   return (true);
+}
+
+bool
+fan_mesh_tools::loadCloud (const std::string& path, pcl::PointCloud<pcl::PointXYZ>& cloud, std::string& error)
+{
+  pcl::PCLPointCloud2 blob;
+  return (loadCloud (path, blob, cloud, error));
 }
 
 bool
@@ -146,8 +156,9 @@ fan_mesh_tools::saveMesh (const std::string& path, const pcl::PolygonMesh& mesh,
       folder / ("." + target.stem ().string () + ".tmp" + std::to_string (getpid ()) + "." + ext);
   int result = -1;
   const QuietPcl quiet;
+  std::string detail;
   if (ext == "ply")
-    result = ascii ? pcl::io::savePLYFile (temporary.string (), mesh) : pcl::io::savePLYFileBinary (temporary.string (), mesh);
+    result = writePlyMesh (temporary.string (), mesh, ascii, detail) ? 0 : -1;
   else if (ext == "obj")
     result = pcl::io::saveOBJFile (temporary.string (), mesh);
   else
@@ -155,7 +166,7 @@ fan_mesh_tools::saveMesh (const std::string& path, const pcl::PolygonMesh& mesh,
   if (result < 0 || !std::filesystem::exists (temporary, ec))
   {
     std::filesystem::remove (temporary, ec);
-    error = "cannot write '" + path + "'";
+    error = "cannot write '" + path + "'" + (detail.empty () ? "" : ": " + detail);
     return (false);
   }
   std::filesystem::rename (temporary, target, ec);

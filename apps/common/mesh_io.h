@@ -8,6 +8,7 @@
 
 #pragma once
 
+#include <pcl/PCLPointCloud2.h>
 #include <pcl/PolygonMesh.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
@@ -20,11 +21,19 @@ namespace fan_mesh_tools
   std::string
   extensionOf (const std::string& path);
 
+  /** \brief Load a PCD, PLY, OBJ or XYZ-text file: \a blob gets every field of the file (colour,
+    * intensity, normals ...), \a cloud the x, y, z of every point of \a blob in the same order (non-finite
+    * points kept, so that an index into one is an index into the other). \a error tells what failed. */
+  bool
+  loadCloud (const std::string& path, pcl::PCLPointCloud2& blob, pcl::PointCloud<pcl::PointXYZ>& cloud,
+             std::string& error);
+
   /** \brief Load the xyz of a PCD, PLY, OBJ or XYZ-text file. \a error tells what failed. */
   bool
   loadCloud (const std::string& path, pcl::PointCloud<pcl::PointXYZ>& cloud, std::string& error);
 
-  /** \brief Save a mesh as PLY (binary unless \a ascii), VTK, OBJ or STL by extension, atomically. */
+  /** \brief Save a mesh as PLY (binary unless \a ascii; every field of mesh.cloud kept), VTK (colour and
+    * normals kept), OBJ or STL by extension, atomically: a failed write leaves no file. */
   bool
   saveMesh (const std::string& path, const pcl::PolygonMesh& mesh, bool ascii, std::string& error);
 } // namespace fan_mesh_tools

@@ -1,0 +1,22 @@
+/*
+ * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
+ * Timing of the methods the benchmarks and the compare tool run side by side.
+ */
+
+#pragma once
+
+#include <functional>
+#include <vector>
+
+namespace fan_mesh_tools
+{
+  /** \brief Wall time of one call of \a job (seconds). */
+  double
+  secondsOf (const std::function<void ()>& job);
+
+  /** \brief Median of \a times (the upper one of an even count; 0 when empty). */
+  double
+  median (std::vector<double> times);
+} // namespace fan_mesh_tools

@@ -1,0 +1,228 @@
+/*
+ * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
+ * pcl_fan_mesh_compare: meshes one cloud with FanMeshReconstruction (FLANN and SortedAxis search) and
+ * PCL's GreedyProjectionTriangulation (normals estimated, radius and mu from the spacing) in one
+ * process, and prints one Markdown table of time, triangles and the project's mesh metrics (with a
+ * ground truth: coverage and accuracy). Optionally writes the meshes and a side-by-side picture.
+ */
+
+#include "greedy_projection.h"
+#include "mesh_io.h"
+#include "mesh_metrics.h"
+#include "mesh_render.h"
+#include "run_timing.h"
+
+#include <pcl/surface/fan_mesh.h>
+#include <pcl/search/kdtree.h>
+#include <pcl/search/sorted_axis.h>
+#include <pcl/common/point_tests.h>
+#include <pcl/console/parse.h>
+#include <pcl/console/print.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace
+{
+  using Cloud = pcl::PointCloud<pcl::PointXYZ>;
+
+  void
+  printHelp (const char* name)
+  {
+    std::printf (
+        "Syntax is: %s cloud.{pcd,ply,obj,xyz} [options]\n"
+        "Meshes the cloud with FanMeshReconstruction (FLANN, SortedAxis) and PCL GP3 and prints one Markdown table.\n"
+        "  where options are:\n"
+        "    --gt MESH.ply   ground-truth mesh: adds coverage at 0.05/0.1/0.25 h and accuracy mean/p99 (default none)\n"
+        "    --runs N        repetitions of each method, 1 to 1000; times are medians (default 3)\n"
+        "    --out DIR       write fan_mesh_flann.ply, fan_mesh_sorted_axis.ply and gp3.ply into DIR (default none)\n"
+        "    --png FILE.png  render FanMeshReconstruction (FLANN) and GP3 side by side (needs an X display) (default none)\n"
+        "    --png_size WxH  size of the --png image (default 1920x960)\n"
+        "    -h, --help      this help\n",
+        name);
+  }
+
+  struct Method
+  {
+    std::string name;
+    std::vector<double> times;
+    pcl::PolygonMesh mesh;
+  };
+
+  /** One table row: time, speed-up, counts and the metrics of fan_mesh_tools (with \a gt, against it). */
+  void
+  printRow (const Method& method, double gp3_seconds, std::size_t points, const fan_mesh_tools::TriangleSoup* gt)
+  {
+    const double seconds = fan_mesh_tools::median (method.times);
+    const fan_mesh_tools::TriangleSoup soup = fan_mesh_tools::toTriangleSoup (method.mesh);
+    const auto q = gt ? fan_mesh_tools::evaluateAgainstMesh (soup, *gt) : fan_mesh_tools::evaluateTopology (soup);
+    std::printf ("| %s | %.3f | %.2fx | %zu | %.2f | %.1f | %zu | %.3f | %.2f |", method.name.c_str (), seconds,
+                 gp3_seconds / seconds, q.triangles, static_cast<double> (q.triangles) / static_cast<double> (points),
+                 q.regular_pct, q.duplicate_triangles, q.nonmanifold_edge_pct, q.boundary_edge_pct);
+    if (gt)
+      std::printf (" %.2f | %.2f | %.2f | %.3f | %.2f |", q.coverage_005h_pct, q.coverage_01h_pct, q.coverage_025h_pct,
+                   q.accuracy_mean_h, q.accuracy_p99_h);
+    std::printf ("\n");
+  }
+
+  bool
+  parseRuns (int argc, char** argv, int& runs)
+  {
+    const int at = pcl::console::find_argument (argc, argv, "--runs");
+    if (at < 0)
+      return (true);
+    const char* text = at + 1 < argc ? argv[at + 1] : "";
+    char* end = nullptr;
+    errno = 0;
+    const long value = std::strtol (text, &end, 10);
+    if (end == text || *end != '\0' || errno != 0 || value < 1 || value > 1000)
+    {
+      std::fprintf (stderr, "error: --runs needs a whole number from 1 to 1000, not '%s'\n", text);
+      return (false);
+    }
+    runs = static_cast<int> (value);
+    return (true);
+  }
+
+  /** The value after \a name, when given; false (with a message) when given without one. */
+  bool
+  parsePath (int argc, char** argv, const char* name, std::string& value)
+  {
+    const int at = pcl::console::find_argument (argc, argv, name);
+    if (at < 0)
+      return (true);
+    if (at + 1 >= argc || argv[at + 1][0] == '\0' || argv[at + 1][0] == '-')
+    {
+      std::fprintf (stderr, "error: %s needs a value\n", name);
+      return (false);
+    }
+    value = argv[at + 1];
+    return (true);
+  }
+} // namespace
+
+int
+main (int argc, char** argv)
+{
+  if (pcl::console::find_switch (argc, argv, "-h") || pcl::console::find_switch (argc, argv, "--help"))
+  {
+    printHelp (argv[0]);
+    return (EXIT_SUCCESS);
+  }
+  if (argc < 2 || argv[1][0] == '-')
+  {
+    std::fprintf (stderr, "error: no input cloud (usage: %s cloud [--gt mesh.ply] [--out dir] [--png file.png] [--runs N])\n",
+                  argv[0]);
+    return (EXIT_FAILURE);
+  }
+  int runs = 3, png_width = 1920, png_height = 960;
+  std::string gt_path, out_dir, png, png_size = "1920x960", error;
+  if (!parseRuns (argc, argv, runs) || !parsePath (argc, argv, "--gt", gt_path) ||
+      !parsePath (argc, argv, "--out", out_dir) || !parsePath (argc, argv, "--png", png) ||
+      !parsePath (argc, argv, "--png_size", png_size))
+    return (EXIT_FAILURE);
+  if (!fan_mesh_tools::parseImageSize (png_size, png_width, png_height))
+  {
+    std::fprintf (stderr, "error: --png_size must be WxH with 16 to 8192 pixels each, not '%s'\n", png_size.c_str ());
+    return (EXIT_FAILURE);
+  }
+  if (!png.empty () && fan_mesh_tools::extensionOf (png) != "png")
+  {
+    std::fprintf (stderr, "error: --png needs a file name ending in .png, not '%s'\n", png.c_str ());
+    return (EXIT_FAILURE);
+  }
+  std::error_code ec;
+  if (!out_dir.empty () && !std::filesystem::is_directory (out_dir, ec))
+  {
+    std::fprintf (stderr, "error: --out '%s' is not a folder\n", out_dir.c_str ());
+    return (EXIT_FAILURE);
+  }
+  if (!png.empty () && !fan_mesh_tools::displayAvailable (error))
+  {
+    std::fprintf (stderr, "error: %s\n", error.c_str ());
+    return (EXIT_FAILURE);
+  }
+  pcl::console::setVerbosityLevel (pcl::console::L_ALWAYS);  // GP3's and the readers' own messages
+
+  Cloud::Ptr cloud (new Cloud);
+  if (!fan_mesh_tools::loadCloud (argv[1], *cloud, error))
+  {
+    std::fprintf (stderr, "error: %s\n", error.c_str ());
+    return (EXIT_FAILURE);
+  }
+  fan_mesh_tools::TriangleSoup gt;
+  if (!gt_path.empty () && (!fan_mesh_tools::loadTriangleMesh (gt_path, gt) || gt.triangles.empty ()))
+  {
+    std::fprintf (stderr, "error: cannot read '%s' as a PLY mesh with triangles\n", gt_path.c_str ());
+    return (EXIT_FAILURE);
+  }
+  std::vector<Eigen::Vector3f> positions;
+  for (const auto& p : *cloud)
+    if (pcl::isFinite (p))
+      positions.push_back (p.getVector3fMap ());
+  const double h = fan_mesh_tools::meanSpacing (positions);
+  if (positions.size () < 3 || !(h > 0.0))
+  {
+    std::fprintf (stderr, "error: '%s' holds fewer than three distinct finite points\n", argv[1]);
+    return (EXIT_FAILURE);
+  }
+
+  pcl::FanMeshReconstruction<pcl::PointXYZ> flann, sorted_axis;
+  flann.setInputCloud (cloud);
+  sorted_axis.setInputCloud (cloud);
+  sorted_axis.setSearchMethod (pcl::search::SortedAxis<pcl::PointXYZ>::Ptr (new pcl::search::SortedAxis<pcl::PointXYZ> (false)));
+  const auto gp3_parameters = fan_mesh_tools::greedyProjectionParametersFor (h);
+  std::vector<Method> methods = {{"FanMeshReconstruction (FLANN)", {}, {}},
+                                 {"FanMeshReconstruction (SortedAxis)", {}, {}},
+                                 {"GreedyProjectionTriangulation", {}, {}}};
+  // Interleaved repetitions, so that a load change on the machine hits every method alike.
+  for (int r = 0; r < runs; ++r)
+  {
+    methods[0].times.push_back (fan_mesh_tools::secondsOf ([&] { flann.reconstruct (methods[0].mesh); }));
+    methods[1].times.push_back (fan_mesh_tools::secondsOf ([&] { sorted_axis.reconstruct (methods[1].mesh); }));
+    methods[2].times.push_back (fan_mesh_tools::secondsOf (
+        [&] { fan_mesh_tools::greedyProjection (cloud, gp3_parameters, methods[2].mesh); }));
+  }
+  if (methods[0].mesh.polygons.empty ())
+  {
+    std::fprintf (stderr, "error: no triangle could be built from '%s' (too few, collinear or non-finite points)\n", argv[1]);
+    return (EXIT_FAILURE);
+  }
+
+  std::printf ("cloud %s: %zu points, h = %.6g; median of %d run%s each, one process, file I/O excluded\n", argv[1],
+               cloud->size (), h, runs, runs == 1 ? "" : "s");
+  std::printf ("FanMeshReconstruction: K = %d, defaults; GP3: %s\n\n", flann.getK (), gp3_parameters.describe (h).c_str ());
+  std::printf ("| method | time s | speed-up vs GP3 | triangles | tri/point | regular %% | duplicates | non-manifold edge %% "
+               "| boundary edge %% |%s\n",
+               gt_path.empty () ? "" : " cov@0.05h % | cov@0.1h % | cov@0.25h % | accuracy mean h | accuracy p99 h |");
+  std::printf ("|---|---:|---:|---:|---:|---:|---:|---:|---:|%s\n", gt_path.empty () ? "" : "---:|---:|---:|---:|---:|");
+  const double gp3_seconds = fan_mesh_tools::median (methods[2].times);
+  for (const Method& method : methods)
+    printRow (method, gp3_seconds, cloud->size (), gt_path.empty () ? nullptr : &gt);
+  std::fflush (stdout);
+
+  if (!out_dir.empty ())
+  {
+    const char* files[] = {"fan_mesh_flann.ply", "fan_mesh_sorted_axis.ply", "gp3.ply"};
+    for (std::size_t i = 0; i < methods.size (); ++i)
+      if (!fan_mesh_tools::saveMesh ((std::filesystem::path (out_dir) / files[i]).string (), methods[i].mesh, false, error))
+      {
+        std::fprintf (stderr, "error: %s\n", error.c_str ());
+        return (EXIT_FAILURE);
+      }
+  }
+  if (!png.empty () &&
+      !fan_mesh_tools::renderToPng ({{&methods[0].mesh, methods[0].name}, {&methods[2].mesh, methods[2].name}}, png_width,
+                                    png_height, png, error))
+  {
+    std::fprintf (stderr, "error: %s\n", error.c_str ());
+    return (EXIT_FAILURE);
+  }
+  return (EXIT_SUCCESS);
+}
