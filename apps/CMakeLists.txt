@@ -31,6 +31,8 @@ foreach(source ${FAN_MESH_APP_SOURCES})
     set_target_properties(${name} PROPERTIES OUTPUT_NAME pcl_fan_mesh)  # the library owns the target name
   endif()
   if(name MATCHES "^pcl_")
+    # Installed tools find the installed library beside them, wherever the prefix is.
+    set_target_properties(${name} PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
     install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   endif()
 endforeach()

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs what pcl_fan_mesh needs on Debian 12 (as root, or with sudo), skipping what is present.
 set -euo pipefail
-packages=(cmake g++ make libpcl-dev libgtest-dev libeigen3-dev libflann-dev libboost-dev libvtk9-dev)
+# xvfb: the off-screen rendering tests (xvfb-run); they skip without it.
+packages=(cmake g++ make libpcl-dev libgtest-dev libeigen3-dev libflann-dev libboost-dev libvtk9-dev libx11-dev xvfb)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -1,9 +1,16 @@
 find_package(GTest REQUIRED)
+find_package(VTK REQUIRED COMPONENTS CommonDataModel IOImage)  # reading the PNGs the tools render
 include(GoogleTest)
 
 # Data shared beside the checkout (absent in a user's clone: data tests skip with a message).
 set(FAN_MESH_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
     "Folder holding horse.ply; tests that need it skip when it is absent")
+
+# The tests of the tools run the installed programs, from this scratch prefix.
+set(FAN_MESH_INSTALL_PREFIX ${CMAKE_CURRENT_BINARY_DIR}/installed)
+add_test(NAME InstallIntoScratchPrefix
+  COMMAND ${CMAKE_COMMAND} --install ${PROJECT_BINARY_DIR} --prefix ${FAN_MESH_INSTALL_PREFIX})
+set_tests_properties(InstallIntoScratchPrefix PROPERTIES FIXTURES_SETUP installed_tree)
 
 # Every test/test_<name>.cpp is one GoogleTest program.
 file(GLOB FAN_MESH_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
@@ -15,7 +22,14 @@ foreach(source ${FAN_MESH_TEST_SOURCES})
     FAN_MESH_SHARED_DATA_DIR="${FAN_MESH_SHARED_DATA_DIR}"
     FAN_MESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     FAN_MESH_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  if(name STREQUAL "test_installed_tools_render")
+    # Runs the installed tools: after InstallIntoScratchPrefix.
+    target_link_libraries(${name} PRIVATE VTK::IOImage VTK::CommonDataModel)
+    target_compile_definitions(${name} PRIVATE FAN_MESH_INSTALLED_BIN_DIR="${FAN_MESH_INSTALL_PREFIX}/bin")
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED installed_tree)
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  endif()
 endforeach()
 
 # A downstream project finds the installed module with find_package(pcl_fan_mesh) and runs.
@@ -27,12 +41,22 @@ add_test(NAME DownstreamFindPackage
     -P ${CMAKE_CURRENT_SOURCE_DIR}/downstream/run_downstream.cmake)
 set_tests_properties(DownstreamFindPackage PROPERTIES TIMEOUT 900)
 
-# The command-line tool on bad input (exit 1, one line, no output file) and on a good one.
+# The installed command-line tools on bad input (exit 1, one line, no output file) and on good ones.
 if(PCL_FAN_MESH_BUILD_APPS)
   add_test(NAME CommandLineBadInputAndRoundTrip
     COMMAND ${CMAKE_COMMAND}
-      -DTOOL=$<TARGET_FILE:pcl_fan_mesh_cli>
-      -DSCAN=$<TARGET_FILE:pcl_fan_mesh_scan>
+      -DBIN_DIR=${FAN_MESH_INSTALL_PREFIX}/bin
       -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli
       -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_cli_cases.cmake)
+  set_tests_properties(CommandLineBadInputAndRoundTrip PROPERTIES FIXTURES_REQUIRED installed_tree TIMEOUT 600)
+
+  # The "use it from C++" block of README.md, built against the installed tree and run.
+  add_test(NAME ReadmeSnippetBuildsAndRuns
+    COMMAND ${CMAKE_COMMAND}
+      -DREADME=${PROJECT_SOURCE_DIR}/README.md
+      -DPREFIX=${FAN_MESH_INSTALL_PREFIX}
+      -DPROJECT_DIR=${CMAKE_CURRENT_SOURCE_DIR}/readme
+      -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/readme
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/readme/run_readme_snippet.cmake)
+  set_tests_properties(ReadmeSnippetBuildsAndRuns PROPERTIES FIXTURES_REQUIRED installed_tree TIMEOUT 900)
 endif()

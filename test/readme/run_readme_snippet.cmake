@@ -1,0 +1,36 @@
+# Extracts the C++ block between the readme-snippet markers of README.md, builds it against the
+# installed tree (PREFIX) and runs it on a scan made by the installed pcl_fan_mesh_scan: the program
+# must write a PLY mesh with faces.
+file(REMOVE_RECURSE ${WORK_DIR})
+file(MAKE_DIRECTORY ${WORK_DIR})
+file(READ ${README} readme)
+string(REGEX MATCH "<!-- readme-snippet: begin -->[\r\n]+```cpp[\r\n]+(.*)```[\r\n]+<!-- readme-snippet: end -->" block "${readme}")
+if(NOT block)
+  message(FATAL_ERROR "README.md has no ```cpp block between <!-- readme-snippet: begin --> and <!-- readme-snippet: end -->")
+endif()
+file(WRITE ${WORK_DIR}/main.cpp "${CMAKE_MATCH_1}")
+execute_process(COMMAND ${CMAKE_COMMAND} -S ${PROJECT_DIR} -B ${WORK_DIR}/build -DSNIPPET=${WORK_DIR}/main.cpp
+                        -DCMAKE_PREFIX_PATH=${PREFIX} -DCMAKE_BUILD_TYPE=Release
+                RESULT_VARIABLE result OUTPUT_QUIET)
+if(result)
+  message(FATAL_ERROR "configuring the README snippet failed")
+endif()
+execute_process(COMMAND ${CMAKE_COMMAND} --build ${WORK_DIR}/build RESULT_VARIABLE result OUTPUT_VARIABLE out ERROR_VARIABLE out)
+if(result)
+  message(FATAL_ERROR "the README snippet does not compile:\n${out}")
+endif()
+execute_process(COMMAND ${PREFIX}/bin/pcl_fan_mesh_scan sphere ${WORK_DIR}/sphere.pcd -points 20000 RESULT_VARIABLE result OUTPUT_QUIET)
+if(result)
+  message(FATAL_ERROR "pcl_fan_mesh_scan failed")
+endif()
+execute_process(COMMAND ${WORK_DIR}/build/readme_snippet ${WORK_DIR}/sphere.pcd ${WORK_DIR}/sphere_mesh.ply
+                RESULT_VARIABLE result OUTPUT_VARIABLE out)
+if(result OR NOT EXISTS ${WORK_DIR}/sphere_mesh.ply)
+  message(FATAL_ERROR "the README snippet failed (exit ${result}):\n${out}")
+endif()
+file(READ ${WORK_DIR}/sphere_mesh.ply header LIMIT 600)
+string(REGEX MATCH "element face ([0-9]+)" match "${header}")
+if(NOT CMAKE_MATCH_1 GREATER 10000)
+  message(FATAL_ERROR "the README snippet wrote ${CMAKE_MATCH_1} faces for 20000 points")
+endif()
+message(STATUS "README snippet built against the installed tree, meshed 20000 points into ${CMAKE_MATCH_1} triangles")
