@@ -253,8 +253,6 @@ fan_mesh_tools::viewMeshes (const std::vector<MeshView>& views, std::string& err
     viewer.createViewPort (share * i, 0.0, share * (i + 1), 1.0, viewport);
     const std::string id = "mesh" + std::to_string (i);
     viewer.addPolygonMesh (*views[i].mesh, id, viewport);
-    viewer.setShapeRenderingProperties (pcl::visualization::PCL_VISUALIZER_REPRESENTATION,
-                                        pcl::visualization::PCL_VISUALIZER_REPRESENTATION_SURFACE, id, viewport);
     viewer.addText (views[i].title, 10, 10, 18, 0.0, 0.0, 0.0, id + "_title", viewport);
   }
   viewer.resetCamera ();
