@@ -205,6 +205,88 @@ namespace
     }
     return (true);
   }
+
+  /** What the tool writes and shows besides the mesh statistics. */
+  struct Outputs
+  {
+    std::string mesh, png;
+    int png_width = 1280, png_height = 960;
+    bool ascii = false, view = false;
+  };
+
+  /** Parses and checks the output options; false (with a message) when one is bad or when -png or
+    * -view is asked for without a display. */
+  bool
+  parseOutputs (int argc, char** argv, Outputs& out)
+  {
+    out.mesh = argv[2];
+    out.ascii = find_switch (argc, argv, "-ascii");
+    out.view = find_switch (argc, argv, "-view");
+    const std::string ext = fan_mesh_tools::extensionOf (out.mesh);
+    if (ext != "ply" && ext != "vtk" && ext != "obj" && ext != "stl")
+    {
+      print_error ("error: unsupported output extension '.%s' (use .ply, .vtk, .obj or .stl)\n", ext.c_str ());
+      return (false);
+    }
+    std::string png_size = "1280x960", error;
+    parse_argument (argc, argv, "-png", out.png);
+    parse_argument (argc, argv, "-png_size", png_size);
+    if (!fan_mesh_tools::parseImageSize (png_size, out.png_width, out.png_height))
+    {
+      print_error ("error: -png_size must be WxH with 16 to 8192 pixels each, not '%s'\n", png_size.c_str ());
+      return (false);
+    }
+    if (find_argument (argc, argv, "-png") >= 0 && (out.png.empty () || fan_mesh_tools::extensionOf (out.png) != "png"))
+    {
+      print_error ("error: -png needs a file name ending in .png, not '%s'\n", out.png.c_str ());
+      return (false);
+    }
+    if ((!out.png.empty () || out.view) && !fan_mesh_tools::displayAvailable (error))
+    {
+      print_error ("error: %s\n", error.c_str ());
+      return (false);
+    }
+    return (true);
+  }
+
+  /** The neighbour search named by -search. */
+  void
+  useSearch (Reconstruction& fan_mesh, const std::string& search)
+  {
+    if (search == "flann")
+    {
+      fan_mesh.setSearchMethod (pcl::search::KdTree<pcl::PointXYZ>::Ptr (new pcl::search::KdTree<pcl::PointXYZ> (false)));
+      return;
+    }
+    pcl::search::SortedAxis<pcl::PointXYZ>::Ptr sorted_axis (new pcl::search::SortedAxis<pcl::PointXYZ> (false));
+    if (search == "sorted-axis-paper")
+      sorted_axis->setMode (pcl::search::SortedAxis<pcl::PointXYZ>::Mode::paper);
+    fan_mesh.setSearchMethod (sorted_axis);
+  }
+
+  /** Writes the mesh, then the picture; false (with a message) on failure. */
+  bool
+  writeOutputs (const Outputs& out, const pcl::PolygonMesh& mesh, Stages& stages)
+  {
+    std::string error;
+    stages.begin ("Saving " + out.mesh, write_stage);
+    if (!fan_mesh_tools::saveMesh (out.mesh, mesh, out.ascii, error))
+    {
+      stages.fail (error);
+      return (false);
+    }
+    stages.end ();
+    if (out.png.empty ())
+      return (true);
+    stages.begin ("Rendering " + out.png, render_stage);
+    if (!fan_mesh_tools::renderToPng ({{&mesh, ""}}, out.png_width, out.png_height, out.png, error))
+    {
+      stages.fail (error);
+      return (false);
+    }
+    stages.end (std::to_string (out.png_width) + "x" + std::to_string (out.png_height));
+    return (true);
+  }
 } // namespace
 
 int
@@ -220,44 +302,18 @@ main (int argc, char** argv)
     printHelp (argv[0]);
     return (EXIT_FAILURE);
   }
-  const std::string input = argv[1], output = argv[2];
-  if (find_switch (argc, argv, "-q"))
+  const std::string input = argv[1];
+  const bool quiet = find_switch (argc, argv, "-q");
+  if (quiet)
     setVerbosityLevel (L_ERROR);  // PCL's own warnings (e.g. the PLY reader's) too
-
   Reconstruction fan_mesh;
-  std::string search = "flann";
-  if (!configure (argc, argv, fan_mesh, search))
+  std::string search = "flann", error;
+  Outputs out;
+  if (!configure (argc, argv, fan_mesh, search) || !parseOutputs (argc, argv, out))
     return (EXIT_FAILURE);
-  const std::string out_ext = fan_mesh_tools::extensionOf (output);
-  if (out_ext != "ply" && out_ext != "vtk" && out_ext != "obj" && out_ext != "stl")
-  {
-    print_error ("error: unsupported output extension '.%s' (use .ply, .vtk, .obj or .stl)\n", out_ext.c_str ());
-    return (EXIT_FAILURE);
-  }
-  std::string png, png_size = "1280x960", error;
-  int png_width = 0, png_height = 0;
-  parse_argument (argc, argv, "-png", png);
-  parse_argument (argc, argv, "-png_size", png_size);
-  const bool view = find_switch (argc, argv, "-view");
-  if (!fan_mesh_tools::parseImageSize (png_size, png_width, png_height))
-  {
-    print_error ("error: -png_size must be WxH with 16 to 8192 pixels each, not '%s'\n", png_size.c_str ());
-    return (EXIT_FAILURE);
-  }
-  if (find_argument (argc, argv, "-png") >= 0 && (png.empty () || fan_mesh_tools::extensionOf (png) != "png"))
-  {
-    print_error ("error: -png needs a file name ending in .png, not '%s'\n", png.c_str ());
-    return (EXIT_FAILURE);
-  }
-  if ((!png.empty () || view) && !fan_mesh_tools::displayAvailable (error))
-  {
-    print_error ("error: %s\n", error.c_str ());
-    return (EXIT_FAILURE);
-  }
 
   pcl::PCLPointCloud2 fields;  // every field of the input, kept in the mesh
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud (new pcl::PointCloud<pcl::PointXYZ>);
-  const bool quiet = find_switch (argc, argv, "-q");
   Stages stages (quiet);
   stages.begin ("Loading " + input, load_stage);
   if (!fan_mesh_tools::loadCloud (input, fields, *cloud, error))
@@ -272,20 +328,12 @@ main (int argc, char** argv)
     return (EXIT_FAILURE);
   }
   std::vector<std::string> stage_names = {"load", "mesh (search, fans, TSR)", "write"};
-  if (!png.empty ())
+  if (!out.png.empty ())
     stage_names.push_back ("render");
   fan_mesh_tools::ProgressDisplay progress (fan_mesh_tools::ProgressDisplay::wanted (quiet, cloud->size ()), stage_names);
   stages.showProgress (&progress);
 
-  if (search == "flann")
-    fan_mesh.setSearchMethod (pcl::search::KdTree<pcl::PointXYZ>::Ptr (new pcl::search::KdTree<pcl::PointXYZ> (false)));
-  else
-  {
-    pcl::search::SortedAxis<pcl::PointXYZ>::Ptr sorted_axis (new pcl::search::SortedAxis<pcl::PointXYZ> (false));
-    if (search == "sorted-axis-paper")
-      sorted_axis->setMode (pcl::search::SortedAxis<pcl::PointXYZ>::Mode::paper);
-    fan_mesh.setSearchMethod (sorted_axis);
-  }
+  useSearch (fan_mesh, search);
   fan_mesh.setInputCloud (cloud);
   pcl::PolygonMesh mesh;
   stages.begin ("Meshing with FanMeshReconstruction (K = " + std::to_string (fan_mesh.getK ()) + ", search " + search + ")",
@@ -300,30 +348,12 @@ main (int argc, char** argv)
   // The triangles index the points of the input in its order, so the input's own fields (colour,
   // intensity, normals ..., non-finite points included) become the mesh's cloud.
   mesh.cloud = std::move (fields);
-  if (!quiet && !progress.enabled ())
-    std::cout << fan_mesh.getStatistics ();
-
-  stages.begin ("Saving " + output, write_stage);
-  if (!fan_mesh_tools::saveMesh (output, mesh, find_switch (argc, argv, "-ascii"), error))
-  {
-    stages.fail (error);
+  if (!writeOutputs (out, mesh, stages))
     return (EXIT_FAILURE);
-  }
-  stages.end ();
-  if (!png.empty ())
-  {
-    stages.begin ("Rendering " + png, render_stage);
-    if (!fan_mesh_tools::renderToPng ({{&mesh, ""}}, png_width, png_height, png, error))
-    {
-      stages.fail (error);
-      return (EXIT_FAILURE);
-    }
-    stages.end (std::to_string (png_width) + "x" + std::to_string (png_height));
-  }
   progress.clear ();
-  if (progress.enabled ())
+  if (!quiet)
     std::cout << fan_mesh.getStatistics ();
-  if (view && !fan_mesh_tools::viewMeshes ({{&mesh, output}}, error))
+  if (out.view && !fan_mesh_tools::viewMeshes ({{&mesh, out.mesh}}, error))
   {
     print_error ("error: %s\n", error.c_str ());
     return (EXIT_FAILURE);

@@ -105,6 +105,67 @@ namespace
     value = argv[at + 1];
     return (true);
   }
+  struct Options
+  {
+    int runs = 3, png_width = 1920, png_height = 960;
+    std::string gt_path, out_dir, png;
+  };
+
+  /** Parses and checks the options; false (with a message) when one is bad, or when --png is asked
+    * for without a display. */
+  bool
+  parseOptions (int argc, char** argv, Options& o)
+  {
+    std::string png_size = "1920x960", error;
+    if (!parseRuns (argc, argv, o.runs) || !parsePath (argc, argv, "--gt", o.gt_path) ||
+        !parsePath (argc, argv, "--out", o.out_dir) || !parsePath (argc, argv, "--png", o.png) ||
+        !parsePath (argc, argv, "--png_size", png_size))
+      return (false);
+    if (!fan_mesh_tools::parseImageSize (png_size, o.png_width, o.png_height))
+    {
+      std::fprintf (stderr, "error: --png_size must be WxH with 16 to 8192 pixels each, not '%s'\n", png_size.c_str ());
+      return (false);
+    }
+    if (!o.png.empty () && fan_mesh_tools::extensionOf (o.png) != "png")
+    {
+      std::fprintf (stderr, "error: --png needs a file name ending in .png, not '%s'\n", o.png.c_str ());
+      return (false);
+    }
+    std::error_code ec;
+    if (!o.out_dir.empty () && !std::filesystem::is_directory (o.out_dir, ec))
+    {
+      std::fprintf (stderr, "error: --out '%s' is not a folder\n", o.out_dir.c_str ());
+      return (false);
+    }
+    if (!o.png.empty () && !fan_mesh_tools::displayAvailable (error))
+    {
+      std::fprintf (stderr, "error: %s\n", error.c_str ());
+      return (false);
+    }
+    return (true);
+  }
+
+  /** Writes the meshes into --out and the picture of FLANN's and GP3's into --png, when asked. */
+  bool
+  writeOutputs (const Options& o, const std::vector<Method>& methods)
+  {
+    std::string error;
+    const char* files[] = {"fan_mesh_flann.ply", "fan_mesh_sorted_axis.ply", "gp3.ply"};
+    for (std::size_t i = 0; i < methods.size () && !o.out_dir.empty (); ++i)
+      if (!fan_mesh_tools::saveMesh ((std::filesystem::path (o.out_dir) / files[i]).string (), methods[i].mesh, false, error))
+      {
+        std::fprintf (stderr, "error: %s\n", error.c_str ());
+        return (false);
+      }
+    if (!o.png.empty () &&
+        !fan_mesh_tools::renderToPng ({{&methods[0].mesh, methods[0].name}, {&methods[2].mesh, methods[2].name}},
+                                      o.png_width, o.png_height, o.png, error))
+    {
+      std::fprintf (stderr, "error: %s\n", error.c_str ());
+      return (false);
+    }
+    return (true);
+  }
 } // namespace
 
 int
@@ -121,33 +182,10 @@ main (int argc, char** argv)
                   argv[0]);
     return (EXIT_FAILURE);
   }
-  int runs = 3, png_width = 1920, png_height = 960;
-  std::string gt_path, out_dir, png, png_size = "1920x960", error;
-  if (!parseRuns (argc, argv, runs) || !parsePath (argc, argv, "--gt", gt_path) ||
-      !parsePath (argc, argv, "--out", out_dir) || !parsePath (argc, argv, "--png", png) ||
-      !parsePath (argc, argv, "--png_size", png_size))
+  Options o;
+  std::string error;
+  if (!parseOptions (argc, argv, o))
     return (EXIT_FAILURE);
-  if (!fan_mesh_tools::parseImageSize (png_size, png_width, png_height))
-  {
-    std::fprintf (stderr, "error: --png_size must be WxH with 16 to 8192 pixels each, not '%s'\n", png_size.c_str ());
-    return (EXIT_FAILURE);
-  }
-  if (!png.empty () && fan_mesh_tools::extensionOf (png) != "png")
-  {
-    std::fprintf (stderr, "error: --png needs a file name ending in .png, not '%s'\n", png.c_str ());
-    return (EXIT_FAILURE);
-  }
-  std::error_code ec;
-  if (!out_dir.empty () && !std::filesystem::is_directory (out_dir, ec))
-  {
-    std::fprintf (stderr, "error: --out '%s' is not a folder\n", out_dir.c_str ());
-    return (EXIT_FAILURE);
-  }
-  if (!png.empty () && !fan_mesh_tools::displayAvailable (error))
-  {
-    std::fprintf (stderr, "error: %s\n", error.c_str ());
-    return (EXIT_FAILURE);
-  }
   pcl::console::setVerbosityLevel (pcl::console::L_ALWAYS);  // GP3's and the readers' own messages
 
   Cloud::Ptr cloud (new Cloud);
@@ -157,9 +195,9 @@ main (int argc, char** argv)
     return (EXIT_FAILURE);
   }
   fan_mesh_tools::TriangleSoup gt;
-  if (!gt_path.empty () && (!fan_mesh_tools::loadTriangleMesh (gt_path, gt) || gt.triangles.empty ()))
+  if (!o.gt_path.empty () && (!fan_mesh_tools::loadTriangleMesh (o.gt_path, gt) || gt.triangles.empty ()))
   {
-    std::fprintf (stderr, "error: cannot read '%s' as a PLY mesh with triangles\n", gt_path.c_str ());
+    std::fprintf (stderr, "error: cannot read '%s' as a PLY mesh with triangles\n", o.gt_path.c_str ());
     return (EXIT_FAILURE);
   }
   std::vector<Eigen::Vector3f> positions;
@@ -182,7 +220,7 @@ main (int argc, char** argv)
                                  {"FanMeshReconstruction (SortedAxis)", {}, {}},
                                  {"GreedyProjectionTriangulation", {}, {}}};
   // Interleaved repetitions, so that a load change on the machine hits every method alike.
-  for (int r = 0; r < runs; ++r)
+  for (int r = 0; r < o.runs; ++r)
   {
     methods[0].times.push_back (fan_mesh_tools::secondsOf ([&] { flann.reconstruct (methods[0].mesh); }));
     methods[1].times.push_back (fan_mesh_tools::secondsOf ([&] { sorted_axis.reconstruct (methods[1].mesh); }));
@@ -196,33 +234,16 @@ main (int argc, char** argv)
   }
 
   std::printf ("cloud %s: %zu points, h = %.6g; median of %d run%s each, one process, file I/O excluded\n", argv[1],
-               cloud->size (), h, runs, runs == 1 ? "" : "s");
+               cloud->size (), h, o.runs, o.runs == 1 ? "" : "s");
   std::printf ("FanMeshReconstruction: K = %d, defaults; GP3: %s\n\n", flann.getK (), gp3_parameters.describe (h).c_str ());
   std::printf ("| method | time s | speed-up vs GP3 | triangles | tri/point | regular %% | duplicates | non-manifold edge %% "
                "| boundary edge %% |%s\n",
-               gt_path.empty () ? "" : " cov@0.05h % | cov@0.1h % | cov@0.25h % | accuracy mean h | accuracy p99 h |");
-  std::printf ("|---|---:|---:|---:|---:|---:|---:|---:|---:|%s\n", gt_path.empty () ? "" : "---:|---:|---:|---:|---:|");
+               o.gt_path.empty () ? "" : " cov@0.05h % | cov@0.1h % | cov@0.25h % | accuracy mean h | accuracy p99 h |");
+  std::printf ("|---|---:|---:|---:|---:|---:|---:|---:|---:|%s\n", o.gt_path.empty () ? "" : "---:|---:|---:|---:|---:|");
   const double gp3_seconds = fan_mesh_tools::median (methods[2].times);
   for (const Method& method : methods)
-    printRow (method, gp3_seconds, cloud->size (), gt_path.empty () ? nullptr : &gt);
+    printRow (method, gp3_seconds, cloud->size (), o.gt_path.empty () ? nullptr : &gt);
   std::fflush (stdout);
 
-  if (!out_dir.empty ())
-  {
-    const char* files[] = {"fan_mesh_flann.ply", "fan_mesh_sorted_axis.ply", "gp3.ply"};
-    for (std::size_t i = 0; i < methods.size (); ++i)
-      if (!fan_mesh_tools::saveMesh ((std::filesystem::path (out_dir) / files[i]).string (), methods[i].mesh, false, error))
-      {
-        std::fprintf (stderr, "error: %s\n", error.c_str ());
-        return (EXIT_FAILURE);
-      }
-  }
-  if (!png.empty () &&
-      !fan_mesh_tools::renderToPng ({{&methods[0].mesh, methods[0].name}, {&methods[2].mesh, methods[2].name}}, png_width,
-                                    png_height, png, error))
-  {
-    std::fprintf (stderr, "error: %s\n", error.c_str ());
-    return (EXIT_FAILURE);
-  }
-  return (EXIT_SUCCESS);
+  return (writeOutputs (o, methods) ? EXIT_SUCCESS : EXIT_FAILURE);
 }
