@@ -11,6 +11,7 @@
 #include "progress_display.h"
 
 #include <pcl/surface/fan_mesh.h>
+#include <pcl/surface/laplacian_smoothing.h>
 #include <pcl/search/kdtree.h>
 #include <pcl/search/sorted_axis.h>
 #include <pcl/common/time.h>
@@ -32,6 +33,7 @@ using namespace pcl::console;
 namespace
 {
   using Reconstruction = pcl::FanMeshReconstruction<pcl::PointXYZ>;
+  using Smoothing = pcl::LaplacianSmoothing<pcl::PointXYZ>;
 
   /** Prints the stages as pcl_gp3_surface does, unless quiet (PCL's print_highlight and print_value
     * ignore the verbosity level). With a progress bar, a stage's line is printed whole when it ends,
@@ -90,13 +92,14 @@ namespace
       pcl::console::TicToc tt_;
   };
 
-  /** The progress bar's stages (a stage boundary is all FanMeshReconstruction reports today). */
-  enum Stage : std::size_t { load_stage, mesh_stage, write_stage, render_stage };
+  /** The progress bar's stages; within the mesh stage the bar follows FanMeshReconstruction's progress. */
+  enum Stage : std::size_t { load_stage, smooth_stage, mesh_stage, write_stage, render_stage };
 
   void
   printHelp (const char* name)
   {
     const Reconstruction d;
+    const Smoothing ds;
     print_error ("Syntax is: %s input.{pcd,ply,obj,xyz} output.{ply,vtk,obj,stl} <options>\n", name);
     std::printf (
         "  where options are:\n"
@@ -113,6 +116,13 @@ namespace
         "    -no_sharp_edge       do not retry fans on the largest-eigenvalue plane (default off)\n"
         "    -no_tsr              keep duplicate triangles (no Triangle Selection Record) (default off)\n"
         "    -skip_overlaps       also skip triangles overlapping across their first edge (default off)\n"
+        "    -smooth N            smooth the points first with N iterations (paper §4.1), 0 = off (default 0)\n"
+        "    -smooth_k K          neighbours of a point in smoothing, 2 to 256 (default %d)\n"
+        "    -smooth_scheme S     taubin | laplacian (the paper's; shrinks) (default taubin)\n"
+        "    -smooth_weights W    uniform | geometric (distance and normal aware: keeps sharp edges) (default uniform)\n"
+        "    -smooth_lambda L     step factor lambda, (0, 1] (default %.4g)\n"
+        "    -smooth_mu M         Taubin's mu, [-1, -lambda) (default %.4g)\n"
+        "    -smooth_normal_sigma DEG  geometric weights: normal deviation sigma (default %.0f)\n"
         "    -ascii               write PLY/VTK as text (default binary)\n"
         "    -png FILE.png        also render the mesh off screen into FILE.png (needs an X display,\n"
         "                         e.g. xvfb-run -a; default none)\n"
@@ -122,7 +132,8 @@ namespace
         "                         for clouds over 200000 points, a progress bar on stderr when it is a terminal)\n"
         "    -h, --help           this help\n",
         d.getK (), d.getMinimumAngle () * 180.0 / M_PI, d.getMaximumAngle () * 180.0 / M_PI, d.getInsertionLimit (),
-        d.getMaximumInsertionElevation () * 180.0 / M_PI, d.getCenterUseLimit (), d.getUmbrellaClosure ());
+        d.getMaximumInsertionElevation () * 180.0 / M_PI, d.getCenterUseLimit (), d.getUmbrellaClosure (),
+        ds.getKSearch (), ds.getLambda (), ds.getMu (), ds.getNormalSigma () * 180.0 / M_PI);
   }
 
   /** Reads the value after option \a name into \a value when the option is given; false (with a
@@ -203,6 +214,48 @@ namespace
                    "0 <= min_angle < max_angle <= 180, 0 <= max_elevation <= 90, 0.5 <= umbrella_closure <= 4\n");
       return (false);
     }
+    return (true);
+  }
+
+  /** Parses the -smooth* options into \a smoothing; \a iterations is 0 when smoothing is off. False
+    * (with a message) on a malformed or out-of-range value. */
+  bool
+  configureSmoothing (int argc, char** argv, Smoothing& smoothing, int& iterations)
+  {
+    int k = smoothing.getKSearch ();
+    double lambda = smoothing.getLambda (), mu = smoothing.getMu (), normal_sigma = smoothing.getNormalSigma () * 180.0 / M_PI;
+    std::string scheme = "taubin", weights = "uniform";
+    iterations = 0;
+    if (!parseNumber (argc, argv, "-smooth", iterations) || !parseNumber (argc, argv, "-smooth_k", k) ||
+        !parseNumber (argc, argv, "-smooth_lambda", lambda) || !parseNumber (argc, argv, "-smooth_mu", mu) ||
+        !parseNumber (argc, argv, "-smooth_normal_sigma", normal_sigma))
+      return (false);
+    parse_argument (argc, argv, "-smooth_scheme", scheme);
+    parse_argument (argc, argv, "-smooth_weights", weights);
+    if (scheme != "taubin" && scheme != "laplacian")
+    {
+      print_error ("error: -smooth_scheme must be taubin or laplacian, not '%s'\n", scheme.c_str ());
+      return (false);
+    }
+    if (weights != "uniform" && weights != "geometric")
+    {
+      print_error ("error: -smooth_weights must be uniform or geometric, not '%s'\n", weights.c_str ());
+      return (false);
+    }
+    if (iterations < 0 || iterations > 10000 || k < 2 || k > 256 || !(lambda > 0.0 && lambda <= 1.0) ||
+        (scheme == "taubin" && !(mu >= -1.0 && mu < -lambda)) || !(normal_sigma >= 0.5 && normal_sigma <= 180.0))
+    {
+      print_error ("error: out of range: need 0 <= smooth <= 10000, 2 <= smooth_k <= 256, 0 < smooth_lambda <= 1, "
+                   "-1 <= smooth_mu < -smooth_lambda, 0.5 <= smooth_normal_sigma <= 180\n");
+      return (false);
+    }
+    smoothing.setIterations (iterations);
+    smoothing.setKSearch (k);
+    smoothing.setLambda (lambda);
+    smoothing.setMu (mu);
+    smoothing.setNormalSigma (normal_sigma * M_PI / 180.0);
+    smoothing.setScheme (scheme == "taubin" ? Smoothing::Scheme::taubin : Smoothing::Scheme::laplacian);
+    smoothing.setWeighting (weights == "geometric" ? Smoothing::Weighting::geometric : Smoothing::Weighting::uniform);
     return (true);
   }
 
@@ -307,9 +360,12 @@ main (int argc, char** argv)
   if (quiet)
     setVerbosityLevel (L_ERROR);  // PCL's own warnings (e.g. the PLY reader's) too
   Reconstruction fan_mesh;
+  Smoothing smoothing;
+  int smoothing_iterations = 0;
   std::string search = "flann", error;
   Outputs out;
-  if (!configure (argc, argv, fan_mesh, search) || !parseOutputs (argc, argv, out))
+  if (!configure (argc, argv, fan_mesh, search) || !configureSmoothing (argc, argv, smoothing, smoothing_iterations) ||
+      !parseOutputs (argc, argv, out))
     return (EXIT_FAILURE);
 
   pcl::PCLPointCloud2 fields;  // every field of the input, kept in the mesh
@@ -327,14 +383,32 @@ main (int argc, char** argv)
     print_error ("error: '%s' holds no point\n", input.c_str ());
     return (EXIT_FAILURE);
   }
-  std::vector<std::string> stage_names = {"load", "mesh (search, fans, TSR)", "write"};
+  std::vector<std::string> stage_names = {"load", smoothing_iterations > 0 ? "smooth" : "smooth (off)",
+                                          "mesh (search, fans, TSR)", "write"};
   if (!out.png.empty ())
     stage_names.push_back ("render");
   fan_mesh_tools::ProgressDisplay progress (fan_mesh_tools::ProgressDisplay::wanted (quiet, cloud->size ()), stage_names);
   stages.showProgress (&progress);
 
+  if (smoothing_iterations > 0)
+  {
+    // The same as FanMeshReconstruction::setSmoothing, as a stage of its own for its timing.
+    stages.begin ("Smoothing (K = " + std::to_string (smoothing.getKSearch ()) + ", " + std::to_string (smoothing_iterations) +
+                  " iterations)", smooth_stage);
+    pcl::PointCloud<pcl::PointXYZ>::Ptr smoothed (new pcl::PointCloud<pcl::PointXYZ>);
+    smoothing.setInputCloud (cloud);
+    smoothing.process (*smoothed);
+    if (!fan_mesh_tools::movePositions (fields, *cloud, *smoothed))
+    {
+      stages.fail ("the smoothed positions do not fit the x, y, z fields of '" + input + "'");
+      return (EXIT_FAILURE);
+    }
+    cloud = smoothed;
+    stages.end ();
+  }
   useSearch (fan_mesh, search);
   fan_mesh.setInputCloud (cloud);
+  fan_mesh.setProgressCallback ([&progress] (float fraction) { progress.update (fraction); });
   pcl::PolygonMesh mesh;
   stages.begin ("Meshing with FanMeshReconstruction (K = " + std::to_string (fan_mesh.getK ()) + ", search " + search + ")",
                 mesh_stage);

@@ -11,6 +11,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -100,4 +102,43 @@ TEST (MeshIo, SavesAtomicallyAndRefusesBadTargets)
   EXPECT_FALSE (fan_mesh_tools::saveMesh (scratch ("mesh.xyz"), mesh, false, error));
   EXPECT_FALSE (fan_mesh_tools::saveMesh ("/nonexistent-folder/mesh.ply", mesh, false, error));
   EXPECT_FALSE (std::filesystem::exists ("/nonexistent-folder/mesh.ply"));
+}
+
+TEST (MeshIo, MovePositionsKeepsDoublePrecisionAndOtherFields)
+{
+  // UTM-like doubles: float holds 5000000.25 only to 0.5, the move must not round the field to it.
+  const std::string path = scratch ("utm.ply");
+  write (path, "ply\nformat ascii 1.0\nelement vertex 2\nproperty double x\nproperty double y\nproperty double z\n"
+               "property float intensity\nend_header\n5000000.25 4000000.125 10.5 7\n5000001.75 4000000.5 11 8\n");
+  pcl::PCLPointCloud2 blob;
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  std::string error;
+  ASSERT_TRUE (fan_mesh_tools::loadCloud (path, blob, cloud, error)) << error;
+  pcl::PointCloud<pcl::PointXYZ> moved = cloud;
+  moved[0].z += 0.25f;  // a smoothing step along z only
+  ASSERT_TRUE (fan_mesh_tools::movePositions (blob, cloud, moved));
+  const auto value = [&] (std::size_t point, const std::string& name) {
+    for (const auto& f : blob.fields)
+      if (f.name == name)
+      {
+        const std::uint8_t* at = blob.data.data () + point * blob.point_step + f.offset;
+        if (f.datatype == pcl::PCLPointField::FLOAT64)
+        {
+          double d;
+          std::memcpy (&d, at, sizeof (d));
+          return (d);
+        }
+        float v;
+        std::memcpy (&v, at, sizeof (v));
+        return (static_cast<double> (v));
+      }
+    return (std::nan (""));
+  };
+  EXPECT_EQ (value (0, "x"), 5000000.25);
+  EXPECT_EQ (value (0, "y"), 4000000.125);
+  EXPECT_EQ (value (0, "z"), 10.75);
+  EXPECT_EQ (value (1, "x"), 5000001.75);
+  EXPECT_EQ (value (1, "intensity"), 8.0);
+  moved.resize (1);
+  EXPECT_FALSE (fan_mesh_tools::movePositions (blob, cloud, moved));  // sizes differ
 }

@@ -18,6 +18,8 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -177,4 +179,44 @@ fan_mesh_tools::saveMesh (const std::string& path, const pcl::PolygonMesh& mesh,
     return (false);
   }
   return (true);
+}
+
+bool
+fan_mesh_tools::movePositions (pcl::PCLPointCloud2& blob, const pcl::PointCloud<pcl::PointXYZ>& from,
+                               const pcl::PointCloud<pcl::PointXYZ>& to)
+{
+  const std::size_t n = static_cast<std::size_t> (blob.width) * blob.height;
+  if (n != from.size () || n != to.size () || blob.data.size () < n * blob.point_step)
+    return false;
+  for (int axis = 0; axis < 3; ++axis)
+  {
+    const std::string name (1, "xyz"[axis]);
+    const auto field = std::find_if (blob.fields.begin (), blob.fields.end (),
+                                     [&] (const pcl::PCLPointField& f) { return f.name == name; });
+    if (field == blob.fields.end () ||
+        (field->datatype != pcl::PCLPointField::FLOAT32 && field->datatype != pcl::PCLPointField::FLOAT64))
+      return false;
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      const float shift = to[i].data[axis] - from[i].data[axis];
+      if (!std::isfinite (shift) || shift == 0.0f)
+        continue;
+      std::uint8_t* at = blob.data.data () + i * blob.point_step + field->offset;
+      if (field->datatype == pcl::PCLPointField::FLOAT32)
+      {
+        float value;
+        std::memcpy (&value, at, sizeof (value));
+        value = to[i].data[axis];  // the float field is what the points were read from
+        std::memcpy (at, &value, sizeof (value));
+      }
+      else
+      {
+        double value;
+        std::memcpy (&value, at, sizeof (value));
+        value += shift;
+        std::memcpy (at, &value, sizeof (value));
+      }
+    }
+  }
+  return true;
 }

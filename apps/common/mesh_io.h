@@ -32,6 +32,14 @@ namespace fan_mesh_tools
   bool
   loadCloud (const std::string& path, pcl::PointCloud<pcl::PointXYZ>& cloud, std::string& error);
 
+  /** \brief Move the points of \a blob by \a to - \a from (clouds of its size, e.g. positions before
+    * and after smoothing), in the numeric type of its x, y, z fields (float or double: a double
+    * field, e.g. UTM coordinates, keeps its precision); the other fields stay. False when the
+    * sizes or the fields do not fit. */
+  bool
+  movePositions (pcl::PCLPointCloud2& blob, const pcl::PointCloud<pcl::PointXYZ>& from,
+                 const pcl::PointCloud<pcl::PointXYZ>& to);
+
   /** \brief Save a mesh as PLY (binary unless \a ascii; every field of mesh.cloud kept), VTK (colour and
     * normals kept), OBJ or STL by extension, atomically: a failed write leaves no file. */
   bool

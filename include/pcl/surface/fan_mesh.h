@@ -18,6 +18,7 @@
 #include <pcl/types.h>
 
 #include <array>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -134,6 +135,12 @@ namespace pcl
       inline void setSmoothing (const SmoothingPtr& smoothing) { smoothing_ = smoothing; }
       inline SmoothingPtr getSmoothing () const { return (smoothing_); }
 
+      /** \brief Called on the thread running reconstruct () with the share of the walk over the
+        * centres done, rising from 0 to 1 about 100 times a run (e.g. for a progress bar); empty
+        * (default) for none. */
+      using ProgressCallback = std::function<void (float fraction)>;
+      inline void setProgressCallback (const ProgressCallback& callback) { progress_ = callback; }
+
       /** \brief Figures of the last reconstruction. */
       inline const FanMeshStatistics& getStatistics () const { return (statistics_); }
 
@@ -217,6 +224,7 @@ namespace pcl
       bool skip_overlaps_ {false};
       fan_mesh::FanParameters parameters_;
       SmoothingPtr smoothing_;
+      ProgressCallback progress_;
       typename PointCloudIn::ConstPtr smoothed_;  ///< the smoothed cloud of the last reconstruction
       FanMeshStatistics statistics_;
 

@@ -187,9 +187,13 @@ pcl::FanMeshReconstruction<PointInT>::buildFans (const pcl::search::Search<Point
   // closed_umbrella walks twice: the paper's rule first, then only where umbrellas are still open,
   // so that no fan is built at a point the first pass would still have closed.
   const int passes = center_rule_ == CenterRule::closed_umbrella ? 2 : 1;
+  const std::size_t steps = passes * walk.size (), report_every = std::max<std::size_t> (steps / 100, 1);
+  std::size_t step = 0;
   for (int pass = 0; pass < passes; ++pass)
     for (const index_t center : walk)
     {
+      if (progress_ && ++step % report_every == 0)
+        progress_ (static_cast<float> (step) / static_cast<float> (steps));
       if (is_center[center] || !isCenterCandidate (record, center, pass > 0) || !buildFan (search, center, workspace))
         continue;
       is_center[center] = 1;
@@ -197,6 +201,8 @@ pcl::FanMeshReconstruction<PointInT>::buildFans (const pcl::search::Search<Point
       recordEdges (workspace, record);
       selectTriangles (center, workspace.fan, selection, record, polygons);
     }
+  if (progress_)
+    progress_ (1.0f);
 }
 
 template <typename PointInT> bool
