@@ -1,0 +1,135 @@
+/*
+ * pcl_fan_mesh — exact k-NN and radius search for dense scans through a uniform grid of the points.
+ */
+
+#pragma once
+
+#include <pcl/search/uniform_grid.h>
+#include <pcl/common/point_tests.h>  // pcl::isFinite
+#include <pcl/console/print.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <tuple>
+#include <utility>
+
+///////////////////////////////////////////////////////////////////////////////////////////
+template <typename PointT>
+pcl::search::UniformGrid<PointT>::UniformGrid (bool sorted)
+  : pcl::search::Search<PointT> ("UniformGrid", sorted)
+{
+}
+
+///////////////////////////////////////////////////////////////////////////////////////////
+template <typename PointT> void
+pcl::search::UniformGrid<PointT>::setCellSize (double cell_size)
+{
+  if (!(cell_size >= 0.0) || !std::isfinite (cell_size))
+  {
+    PCL_ERROR ("[pcl::search::%s::setCellSize] Cell size must be finite and ≥ 0 (0: automatic), got %g; keeping %g.\n",
+               getName ().c_str (), cell_size, cell_size_);
+    return;
+  }
+  cell_size_ = cell_size;
+  if (input_)
+    setInputCloud (input_, indices_);
+}
+
+///////////////////////////////////////////////////////////////////////////////////////////
+template <typename PointT> void
+pcl::search::UniformGrid<PointT>::setInputCloud (const PointCloudConstPtr& cloud,
+                                                 const IndicesConstPtr& indices)
+{
+  input_ = cloud;
+  indices_ = indices;
+  grid_.clear ();
+  if (!cloud)
+  {
+    PCL_ERROR ("[pcl::search::%s::setInputCloud] Invalid (null) input cloud!\n",
+               getName ().c_str ());
+    return;
+  }
+  // One index space for the grid: cloud indices of the finite points.
+  std::vector<detail::UniformGridPoint> points;
+  points.reserve (indices ? indices->size () : cloud->size ());
+  const auto add = [&] (index_t i) {
+    if (i >= 0 && static_cast<std::size_t> (i) < cloud->size () && pcl::isFinite ((*cloud)[i]))
+      points.push_back ({{(*cloud)[i].x, (*cloud)[i].y, (*cloud)[i].z}, i});
+  };
+  if (indices)
+    std::for_each (indices->cbegin (), indices->cend (), add);
+  else
+    for (index_t i = 0; i < static_cast<index_t> (cloud->size ()); ++i)
+      add (i);
+  if (points.empty ())
+  {
+    PCL_ERROR ("[pcl::search::%s::setInputCloud] Cannot search an input cloud without finite points!\n",
+               getName ().c_str ());
+    return;
+  }
+  grid_.build (points, cell_size_);
+}
+
+///////////////////////////////////////////////////////////////////////////////////////////
+template <typename PointT> bool
+pcl::search::UniformGrid<PointT>::checkQuery (const PointT& point, const char* method) const
+{
+  if (size () == 0)
+  {
+    PCL_ERROR ("[pcl::search::%s::%s] No input cloud with finite points was given!\n",
+               getName ().c_str (), method);
+    return (false);
+  }
+  if (!pcl::isFinite (point))
+  {
+    PCL_ERROR ("[pcl::search::%s::%s] Invalid (NaN, Inf) query point!\n", getName ().c_str (), method);
+    return (false);
+  }
+  return (true);
+}
+
+///////////////////////////////////////////////////////////////////////////////////////////
+template <typename PointT> int
+pcl::search::UniformGrid<PointT>::nearestKSearch (const PointT& point, int k, Indices& k_indices,
+                                                  std::vector<float>& k_sqr_distances) const
+{
+  k_indices.clear ();
+  k_sqr_distances.clear ();
+  if (k < 1 || !checkQuery (point, "nearestKSearch"))
+    return (0);
+  k = static_cast<int> (std::min<std::size_t> (static_cast<std::size_t> (k), size ()));
+  const float query[3] = {point.x, point.y, point.z};
+  return (grid_.nearestK (query, k, std::numeric_limits<float>::infinity (), k_indices, k_sqr_distances));
+}
+
+///////////////////////////////////////////////////////////////////////////////////////////
+template <typename PointT> int
+pcl::search::UniformGrid<PointT>::radiusSearch (const PointT& point, double radius,
+                                                Indices& k_indices,
+                                                std::vector<float>& k_sqr_distances,
+                                                unsigned int max_nn) const
+{
+  k_indices.clear ();
+  k_sqr_distances.clear ();
+  if (!(radius > 0.0) || !checkQuery (point, "radiusSearch"))
+    return (0);
+  const float query[3] = {point.x, point.y, point.z};
+  const float sqr_radius = static_cast<float> (radius * radius);
+  if (max_nn > 0 && max_nn < size ())  // the max_nn closest within the radius (as FLANN)
+    return (grid_.nearestK (query, static_cast<int> (max_nn), sqr_radius, k_indices, k_sqr_distances));
+
+  grid_.collectRadius (query, sqr_radius, k_indices, k_sqr_distances);
+  if (sorted_results_ && k_indices.size () > 1)
+  {
+    std::vector<std::pair<float, index_t> > order (k_indices.size ());
+    for (std::size_t i = 0; i < order.size (); ++i)
+      order[i] = {k_sqr_distances[i], k_indices[i]};
+    std::sort (order.begin (), order.end ());
+    for (std::size_t i = 0; i < order.size (); ++i)
+      std::tie (k_sqr_distances[i], k_indices[i]) = order[i];
+  }
+  return (static_cast<int> (k_indices.size ()));
+}
+
+#define PCL_INSTANTIATE_UniformGrid(T) template class PCL_FAN_MESH_EXPORTS pcl::search::UniformGrid<T>;

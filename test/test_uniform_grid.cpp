@@ -1,0 +1,509 @@
+/*
+ * pcl::search::UniformGrid against pcl::search::KdTree (FLANN) on random, scan-like, duplicated
+ * and NaN-riddled clouds, full and index subsets, UTM-like offsets and huge outliers; bad input;
+ * a Fan-Meshes reconstruction through it.
+ */
+
+#include "fan_mesh_test_support.h"
+#include "mesh_metrics.h"
+#include "scan_simulator.h"
+
+#include <pcl/common/point_tests.h>
+#include <pcl/point_types.h>
+#include <pcl/search/kdtree.h>
+#include <pcl/search/uniform_grid.h>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace {
+
+using Point = pcl::PointXYZ;
+using Cloud = pcl::PointCloud<Point>;
+using UniformGrid = pcl::search::UniformGrid<Point>;
+using KdTree = pcl::search::KdTree<Point>;
+
+constexpr float not_a_number = std::numeric_limits<float>::quiet_NaN ();
+
+float
+sqrDistance (const Point& a, const Point& b)
+{
+  const float dx = a.x - b.x, dy = a.y - b.y, dz = a.z - b.z;
+  return dx * dx + dy * dy + dz * dz;
+}
+
+bool
+nearlyEqual (float a, float b)
+{
+  return std::abs (a - b) <= 1e-6f * std::max (1.0f, std::max (a, b));
+}
+
+Cloud::Ptr
+randomCloud (std::size_t n, std::uint32_t seed)
+{
+  std::mt19937 rng (seed);
+  std::uniform_real_distribution<float> u (-1.0f, 1.0f);
+  Cloud::Ptr cloud (new Cloud);
+  for (std::size_t i = 0; i < n; ++i)
+    cloud->push_back (Point (u (rng), 0.5f * u (rng), 2.0f * u (rng)));
+  return cloud;
+}
+
+/** \brief Scan-like: a regular angular grid per view, several overlapping views. */
+Cloud::Ptr
+scanCloud (const fan_mesh_tools::Shape& shape, std::size_t n, int views)
+{
+  return Cloud::Ptr (new Cloud (fan_mesh_tools::scanToSize (shape, fan_mesh_tools::viewsAround (shape, views), n)));
+}
+
+Cloud::Ptr
+torusScan (std::size_t n)
+{
+  const auto torus = fan_mesh_tools::makeTorus (Eigen::Vector3d (0.3, -0.2, 0.1), 1.0, 0.35);
+  return scanCloud (*torus, n, 8);
+}
+
+/** \brief Axis-aligned faces: thousands of points share each key of a table. */
+Cloud::Ptr
+boxScan (std::size_t n)
+{
+  const auto box = fan_mesh_tools::makeBox (Eigen::Vector3d::Zero (), Eigen::Vector3d (1.0, 0.6, 0.4));
+  return scanCloud (*box, n, 6);
+}
+
+/** \brief Every 7th point twice more (exact duplicates), every 11th NaN, every 13th +Inf. */
+Cloud::Ptr
+duplicatesAndNaNs (const Cloud& base)
+{
+  Cloud::Ptr cloud (new Cloud);
+  for (std::size_t i = 0; i < base.size (); ++i) {
+    Point p = base[i];
+    if (i % 11 == 0)
+      p.y = not_a_number;
+    else if (i % 13 == 0)
+      p.z = std::numeric_limits<float>::infinity ();
+    cloud->push_back (p);
+    if (i % 7 == 0) {
+      cloud->push_back (p);
+      cloud->push_back (p);
+    }
+  }
+  cloud->is_dense = false;
+  return cloud;
+}
+
+/** \brief Every other index, shuffled, plus a few indices of non-finite points. */
+pcl::IndicesPtr
+subset (const Cloud& cloud, std::uint32_t seed)
+{
+  pcl::IndicesPtr indices (new pcl::Indices);
+  for (pcl::index_t i = 0; i < static_cast<pcl::index_t> (cloud.size ()); i += 2)
+    indices->push_back (i);
+  std::mt19937 rng (seed);
+  std::shuffle (indices->begin (), indices->end (), rng);
+  return indices;
+}
+
+/** \brief Queries: cloud points (some non-finite ones skipped) and points off the cloud. */
+std::vector<Point>
+queries (const Cloud& cloud, std::size_t count, std::uint32_t seed)
+{
+  std::mt19937 rng (seed);
+  std::vector<Point> result;
+  for (std::size_t i = 0; i < count / 2; ++i) {
+    const Point& p = cloud[rng () % cloud.size ()];
+    if (pcl::isFinite (p))
+      result.push_back (p);
+  }
+  std::uniform_real_distribution<float> u (-2.5f, 2.5f);
+  while (result.size () < count)
+    result.emplace_back (u (rng), u (rng), u (rng));
+  return result;
+}
+
+/** \brief allowed[i]: the index may be returned (finite, in the subset). */
+std::vector<bool>
+allowedIndices (const Cloud& cloud, const pcl::IndicesConstPtr& indices)
+{
+  std::vector<bool> allowed (cloud.size (), indices == nullptr);
+  if (indices)
+    for (const auto i : *indices)
+      allowed[i] = true;
+  for (std::size_t i = 0; i < cloud.size (); ++i)
+    allowed[i] = allowed[i] && pcl::isFinite (cloud[i]);
+  return allowed;
+}
+
+/** \brief The same neighbours as the reference: same count and squared distances, sorted when
+  * required, each index allowed, distinct, at its reported distance; the same index set below
+  * the largest distance (at that distance, ties may be broken either way). */
+void
+expectSameNeighbours (const Cloud& cloud, const std::vector<bool>& allowed, const Point& query,
+                      const pcl::Indices& ref_indices, const std::vector<float>& ref_dists,
+                      const pcl::Indices& indices, const std::vector<float>& dists, bool sorted,
+                      const std::string& what)
+{
+  ASSERT_EQ (indices.size (), dists.size ()) << what;
+  ASSERT_EQ (ref_indices.size (), indices.size ()) << what;
+  std::vector<float> sorted_ref = ref_dists, sorted_got = dists;
+  std::sort (sorted_ref.begin (), sorted_ref.end ());
+  std::sort (sorted_got.begin (), sorted_got.end ());
+  for (std::size_t i = 0; i < dists.size (); ++i) {
+    ASSERT_TRUE (nearlyEqual (sorted_ref[i], sorted_got[i])) << what << " rank " << i;
+    ASSERT_TRUE (allowed[indices[i]]) << what << " returned index " << indices[i];
+    ASSERT_TRUE (nearlyEqual (dists[i], sqrDistance (cloud[indices[i]], query))) << what;
+    if (sorted && i > 0) {
+      ASSERT_LE (dists[i - 1], dists[i]) << what;
+    }
+  }
+  ASSERT_EQ (std::set<pcl::index_t> (indices.cbegin (), indices.cend ()).size (), indices.size ()) << what;
+  if (dists.empty ())
+    return;
+  const float last = sorted_ref.back ();
+  std::set<pcl::index_t> below_ref, below_got;
+  for (std::size_t i = 0; i < dists.size (); ++i) {
+    if (ref_dists[i] < last && !nearlyEqual (ref_dists[i], last))
+      below_ref.insert (ref_indices[i]);
+    if (dists[i] < last && !nearlyEqual (dists[i], last))
+      below_got.insert (indices[i]);
+  }
+  ASSERT_EQ (below_ref, below_got) << what;
+}
+
+/** \brief The grid equals KdTree for k-NN (k = 1, 8, 50, by point and by index) and radius
+  * search (all, max_nn) on cloud (or cloud[indices]); radii in units of spacing h. */
+void
+expectMatchesKdTree (const Cloud::ConstPtr& cloud, const pcl::IndicesConstPtr& indices, double h,
+                     const std::string& name, double cell_size = 0.0,
+                     const std::vector<Point>& extra_queries = {})
+{
+  KdTree kdtree;
+  kdtree.setInputCloud (cloud, indices);
+  UniformGrid grid;
+  grid.setCellSize (cell_size);
+  grid.setInputCloud (cloud, indices);
+  const std::vector<bool> allowed = allowedIndices (*cloud, indices);
+  ASSERT_EQ (grid.size (), static_cast<std::size_t> (std::count (allowed.cbegin (), allowed.cend (), true)));
+  ASSERT_GT (grid.getEffectiveCellSize (), 0.0) << name;
+
+  pcl::Indices ref_i, got_i;
+  std::vector<float> ref_d, got_d;
+  std::vector<Point> points = queries (*cloud, 300, 7);
+  points.insert (points.end (), extra_queries.cbegin (), extra_queries.cend ());
+  for (std::size_t q = 0; q < points.size (); ++q) {
+    for (const int k : {1, 8, 50}) {
+      const std::string what = name + " k=" + std::to_string (k) + " query " + std::to_string (q);
+      kdtree.nearestKSearch (points[q], k, ref_i, ref_d);
+      const int found = grid.nearestKSearch (points[q], k, got_i, got_d);
+      ASSERT_EQ (found, static_cast<int> (got_i.size ())) << what;
+      expectSameNeighbours (*cloud, allowed, points[q], ref_i, ref_d, got_i, got_d, true, what);
+    }
+    for (const double r : {0.7 * h, 2.3 * h, 6.1 * h}) {
+      for (const unsigned int max_nn : {0u, 5u}) {
+        const std::string what = name + " r=" + std::to_string (r / h) + "h max_nn=" +
+                                 std::to_string (max_nn) + " query " + std::to_string (q);
+        kdtree.radiusSearch (points[q], r, ref_i, ref_d, max_nn);
+        const int found = grid.radiusSearch (points[q], r, got_i, got_d, max_nn);
+        ASSERT_EQ (found, static_cast<int> (got_i.size ())) << what;
+        expectSameNeighbours (*cloud, allowed, points[q], ref_i, ref_d, got_i, got_d, true, what);
+      }
+    }
+  }
+  // The index overloads (through the using-declarations): position in indices, or cloud index.
+  const std::size_t positions = indices ? indices->size () : cloud->size ();
+  for (pcl::index_t i = 0; i < static_cast<pcl::index_t> (positions); i += 97) {
+    const pcl::index_t cloud_index = indices ? (*indices)[i] : i;
+    if (!allowed[cloud_index])
+      continue;
+    kdtree.nearestKSearch (i, 8, ref_i, ref_d);
+    grid.nearestKSearch (i, 8, got_i, got_d);
+    expectSameNeighbours (*cloud, allowed, (*cloud)[cloud_index], ref_i, ref_d, got_i, got_d, true,
+                          name + " index " + std::to_string (i));
+    EXPECT_EQ (got_d.front (), 0.0f) << "a cloud point is its own nearest neighbour";
+  }
+}
+
+double
+spacing (const Cloud& cloud)
+{
+  std::vector<Eigen::Vector3f> positions;
+  for (const Point& p : cloud)
+    if (pcl::isFinite (p))
+      positions.emplace_back (p.x, p.y, p.z);
+  return fan_mesh_tools::meanSpacing (positions);
+}
+
+} // namespace
+
+TEST (UniformGrid, EqualsKdTreeOnRandomCloud)
+{
+  const Cloud::Ptr cloud = randomCloud (5000, 1);
+  expectMatchesKdTree (cloud, nullptr, spacing (*cloud), "random");
+}
+
+TEST (UniformGrid, EqualsKdTreeOnScanOfTorus)
+{
+  const Cloud::Ptr cloud = torusScan (30000);
+  expectMatchesKdTree (cloud, nullptr, spacing (*cloud), "torus scan");
+}
+
+TEST (UniformGrid, EqualsKdTreeOnScanOfAxisAlignedBox)
+{
+  const Cloud::Ptr cloud = boxScan (20000);
+  expectMatchesKdTree (cloud, nullptr, spacing (*cloud), "box scan");
+}
+
+TEST (UniformGrid, EqualsKdTreeWithDuplicatesAndNaNs)
+{
+  const Cloud::Ptr random = duplicatesAndNaNs (*randomCloud (4000, 2));
+  expectMatchesKdTree (random, nullptr, spacing (*random), "random dup/NaN");
+  const Cloud::Ptr torus = duplicatesAndNaNs (*torusScan (10000));
+  expectMatchesKdTree (torus, nullptr, spacing (*torus), "torus dup/NaN");
+}
+
+TEST (UniformGrid, EqualsKdTreeOnIndexSubsets)
+{
+  const Cloud::Ptr random = duplicatesAndNaNs (*randomCloud (4000, 3));
+  expectMatchesKdTree (random, subset (*random, 4), spacing (*random), "random subset");
+  const Cloud::Ptr torus = torusScan (20000);
+  expectMatchesKdTree (torus, subset (*torus, 5), spacing (*torus), "torus subset");
+}
+
+TEST (UniformGrid, AnyCellSizeGivesTheSameNeighbours)
+{
+  // Cells much smaller than the spacing (rings run out: the all-columns path) and much larger.
+  const Cloud::Ptr torus = torusScan (10000);
+  const double h = spacing (*torus);
+  for (const double cell : {0.05 * h, 0.5 * h, 7.0 * h, 100.0 * h})
+    expectMatchesKdTree (torus, nullptr, h, "torus cell " + std::to_string (cell / h) + "h", cell);
+}
+
+TEST (UniformGrid, UtmOffsetGivesTheSameNeighboursAsTheCloudAtTheOrigin)
+{
+  // A torus of 100 m at UTM-like coordinates: the offset floats (ulp 0.5 m) and the same
+  // floats moved to the origin (exact) have the same differences, hence the same neighbours.
+  const Cloud::Ptr base = torusScan (20000);
+  Cloud::Ptr offset (new Cloud), local (new Cloud);
+  for (const Point& p : *base) {
+    const Point far (100.0f * p.x + 5.0e6f, 100.0f * p.y + 4.2e6f, 100.0f * p.z + 300.0f);
+    offset->push_back (far);
+    local->push_back (Point (far.x - 5.0e6f, far.y - 4.2e6f, far.z - 300.0f));
+  }
+  UniformGrid at_utm, at_origin;
+  at_utm.setInputCloud (offset);
+  at_origin.setInputCloud (local);
+  KdTree kdtree;
+  kdtree.setInputCloud (local);
+  const std::vector<bool> allowed = allowedIndices (*local, nullptr);
+  pcl::Indices utm_i, local_i, ref_i;
+  std::vector<float> utm_d, local_d, ref_d;
+  for (pcl::index_t i = 0; i < static_cast<pcl::index_t> (local->size ()); i += 37) {
+    for (const int k : {1, 8, 50}) {
+      at_utm.nearestKSearch (i, k, utm_i, utm_d);
+      at_origin.nearestKSearch (i, k, local_i, local_d);
+      kdtree.nearestKSearch (i, k, ref_i, ref_d);
+      expectSameNeighbours (*local, allowed, (*local)[i], ref_i, ref_d, local_i, local_d, true, "origin");
+      expectSameNeighbours (*local, allowed, (*local)[i], local_i, local_d, utm_i, utm_d, true, "utm");
+      ASSERT_EQ (utm_d, local_d) << "the same float differences, the same distances";
+    }
+  }
+  expectMatchesKdTree (offset, nullptr, spacing (*local), "utm");
+}
+
+TEST (UniformGrid, HugeOutlierKeepsSmallCellsAndExactAnswers)
+{
+  const Cloud::Ptr cloud = torusScan (20000);
+  const double h = spacing (*cloud);
+  cloud->push_back (Point (1.0e6f, -1.0e6f, 1.0e6f));
+  UniformGrid grid;
+  grid.setInputCloud (cloud);
+  EXPECT_LT (grid.getEffectiveCellSize (), 10.0 * h) << "the outlier does not blow up the cells";
+  // Queries: cloud points, near the outlier, half way, beyond it.
+  expectMatchesKdTree (cloud, nullptr, h, "outlier", 0.0,
+                       {Point (1.0e6f, -1.0e6f, 1.0e6f), Point (1.0e6f + 3.0f, -1.0e6f, 1.0e6f),
+                        Point (5.0e5f, -5.0e5f, 5.0e5f), Point (-3.0e7f, 2.0e7f, 1.0e7f),
+                        Point (1.0e15f, 0.0f, -1.0e15f)});
+  pcl::Indices indices;
+  std::vector<float> dists;
+  ASSERT_EQ (grid.nearestKSearch (Point (2.0e6f, -2.0e6f, 2.0e6f), 1, indices, dists), 1);
+  EXPECT_EQ (indices[0], static_cast<pcl::index_t> (cloud->size () - 1));
+  // Squared distances overflow (FLANN then returns index 0 three times at distance 0): k
+  // distinct neighbours at infinity.
+  ASSERT_EQ (grid.nearestKSearch (Point (1.0e30f, 0.0f, -1.0e30f), 3, indices, dists), 3);
+  EXPECT_EQ (std::set<pcl::index_t> (indices.cbegin (), indices.cend ()).size (), 3u);
+  EXPECT_EQ (std::count (dists.cbegin (), dists.cend (), std::numeric_limits<float>::infinity ()), 3);
+}
+
+TEST (UniformGrid, UnsortedRadiusSearchReturnsTheSameSet)
+{
+  const Cloud::Ptr cloud = torusScan (10000);
+  UniformGrid grid (false);
+  grid.setInputCloud (cloud);
+  KdTree kdtree;
+  kdtree.setInputCloud (cloud);
+  EXPECT_FALSE (grid.getSortedResults ());
+  pcl::Indices ref_i, got_i;
+  std::vector<float> ref_d, got_d;
+  const double r = 4.0 * spacing (*cloud);
+  const std::vector<bool> allowed = allowedIndices (*cloud, nullptr);
+  for (const Point& q : queries (*cloud, 200, 8)) {
+    kdtree.radiusSearch (q, r, ref_i, ref_d);
+    grid.radiusSearch (q, r, got_i, got_d);
+    expectSameNeighbours (*cloud, allowed, q, ref_i, ref_d, got_i, got_d, false, "unsorted radius");
+  }
+}
+
+TEST (UniformGrid, LargeKUsesTheWholeCloudInOrder)
+{
+  const Cloud::Ptr cloud = duplicatesAndNaNs (*randomCloud (600, 9));
+  UniformGrid grid;
+  grid.setInputCloud (cloud);
+  KdTree kdtree;
+  kdtree.setInputCloud (cloud);
+  const std::vector<bool> allowed = allowedIndices (*cloud, nullptr);
+  pcl::Indices ref_i, got_i;
+  std::vector<float> ref_d, got_d;
+  for (const int k : {33, 64, 200, static_cast<int> (grid.size ())}) {
+    for (const Point& q : queries (*cloud, 20, 10)) {
+      kdtree.nearestKSearch (q, k, ref_i, ref_d);
+      grid.nearestKSearch (q, k, got_i, got_d);
+      expectSameNeighbours (*cloud, allowed, q, ref_i, ref_d, got_i, got_d, true, "k=" + std::to_string (k));
+    }
+  }
+  EXPECT_EQ (grid.nearestKSearch (Point (0.0f, 0.0f, 0.0f), 100000, got_i, got_d),
+             static_cast<int> (grid.size ())) << "k > n is clamped to n";
+}
+
+TEST (UniformGrid, BadInputGivesNoNeighboursWithoutCrashing)
+{
+  UniformGrid grid;
+  pcl::Indices indices{1, 2};
+  std::vector<float> dists{1.0f, 2.0f};
+  const Point origin (0.0f, 0.0f, 0.0f);
+  EXPECT_EQ (grid.nearestKSearch (origin, 3, indices, dists), 0);
+  EXPECT_TRUE (indices.empty () && dists.empty ());
+  grid.setInputCloud (nullptr);
+  EXPECT_EQ (grid.radiusSearch (origin, 1.0, indices, dists), 0);
+  grid.setInputCloud (Cloud::Ptr (new Cloud));
+  EXPECT_EQ (grid.size (), 0u);
+  EXPECT_EQ (grid.nearestKSearch (origin, 3, indices, dists), 0);
+  Cloud::Ptr invalid (new Cloud);
+  invalid->push_back (Point (not_a_number, 0.0f, 0.0f));
+  grid.setInputCloud (invalid);
+  EXPECT_EQ (grid.nearestKSearch (origin, 1, indices, dists), 0);
+  EXPECT_TRUE (indices.empty () && dists.empty ());
+
+  const Cloud::Ptr cloud = randomCloud (100, 11);
+  grid.setInputCloud (cloud);
+  for (const int k : {0, -1, -1000}) {
+    indices = {1};
+    EXPECT_EQ (grid.nearestKSearch (origin, k, indices, dists), 0) << "k = " << k;
+    EXPECT_TRUE (indices.empty () && dists.empty ());
+  }
+  for (const double r : {0.0, -1.0, static_cast<double> (not_a_number)}) {
+    indices = {1};
+    EXPECT_EQ (grid.radiusSearch (origin, r, indices, dists), 0) << "radius = " << r;
+    EXPECT_TRUE (indices.empty () && dists.empty ());
+  }
+  for (const Point& bad : {Point (not_a_number, 0.0f, 0.0f), Point (0.0f, std::numeric_limits<float>::infinity (), 0.0f)}) {
+    EXPECT_EQ (grid.nearestKSearch (bad, 5, indices, dists), 0);
+    EXPECT_EQ (grid.radiusSearch (bad, 0.5, indices, dists), 0);
+    EXPECT_TRUE (indices.empty () && dists.empty ());
+  }
+  // k > n: all n points; max_nn ≥ n: all within the radius; a huge radius.
+  EXPECT_EQ (grid.nearestKSearch (origin, 1000, indices, dists), 100);
+  EXPECT_EQ (grid.radiusSearch (origin, 100.0, indices, dists, 1000), 100);
+  EXPECT_EQ (grid.radiusSearch (origin, 100.0, indices, dists, 7), 7);
+  EXPECT_EQ (grid.radiusSearch (origin, 1e30, indices, dists), 100);
+  // Bad cell sizes are refused.
+  for (const double cell : {-1.0, static_cast<double> (not_a_number), std::numeric_limits<double>::infinity ()}) {
+    grid.setCellSize (cell);
+    EXPECT_EQ (grid.getCellSize (), 0.0);
+  }
+}
+
+TEST (UniformGrid, SinglePointAndAllEqualPoints)
+{
+  Cloud::Ptr cloud (new Cloud);
+  cloud->push_back (Point (1.0f, 2.0f, 3.0f));
+  UniformGrid grid;
+  grid.setInputCloud (cloud);
+  pcl::Indices indices;
+  std::vector<float> dists;
+  EXPECT_EQ (grid.nearestKSearch (Point (0.0f, 0.0f, 0.0f), 4, indices, dists), 1);
+  EXPECT_EQ (indices, pcl::Indices{0});
+  EXPECT_FLOAT_EQ (dists[0], 14.0f);
+  for (int i = 0; i < 49; ++i)
+    cloud->push_back (Point (1.0f, 2.0f, 3.0f));
+  grid.setInputCloud (cloud);
+  EXPECT_EQ (grid.nearestKSearch ((*cloud)[0], 8, indices, dists), 8);
+  EXPECT_EQ (std::count (dists.cbegin (), dists.cend (), 0.0f), 8);
+  EXPECT_EQ (grid.radiusSearch ((*cloud)[0], 1e-3, indices, dists), 50);
+}
+
+TEST (UniformGrid, IsAPclSearchWithItsNameAndOtherPointTypes)
+{
+  pcl::search::Search<Point>::Ptr search (new UniformGrid);
+  EXPECT_EQ (search->getName (), "UniformGrid");
+  const Cloud::Ptr cloud = randomCloud (1000, 12);
+  search->setInputCloud (cloud);
+  EXPECT_EQ (search->getInputCloud (), cloud);
+
+  // PointNormal: the index overload must not turn an int into a point (BruteForce's bug).
+  pcl::PointCloud<pcl::PointNormal>::Ptr normals (new pcl::PointCloud<pcl::PointNormal>);
+  for (const Point& p : *cloud) {
+    pcl::PointNormal n;
+    n.x = p.x;
+    n.y = p.y;
+    n.z = p.z;
+    normals->push_back (n);
+  }
+  pcl::search::UniformGrid<pcl::PointNormal> by_normal;
+  by_normal.setInputCloud (normals);
+  pcl::Indices indices;
+  std::vector<float> dists;
+  ASSERT_EQ (by_normal.nearestKSearch (17, 3, indices, dists), 3);
+  EXPECT_EQ (indices[0], 17);
+  EXPECT_EQ (dists[0], 0.0f);
+}
+
+TEST (UniformGrid, ConcurrentQueriesGiveTheSameResults)
+{
+  const Cloud::Ptr cloud = torusScan (20000);
+  UniformGrid grid;
+  grid.setInputCloud (cloud);
+  const auto run = [&] (std::vector<pcl::Indices>& out) {
+    std::vector<float> dists;
+    out.resize (cloud->size () / 5);
+    for (std::size_t i = 0; i < out.size (); ++i)
+      grid.nearestKSearch (static_cast<pcl::index_t> (5 * i), 12, out[i], dists);
+  };
+  std::vector<pcl::Indices> serial, a, b;
+  run (serial);
+  std::thread first (run, std::ref (a)), second (run, std::ref (b));
+  first.join ();
+  second.join ();
+  EXPECT_EQ (serial, a);
+  EXPECT_EQ (serial, b);
+}
+
+TEST (UniformGrid, FanMeshGivesTheSameTrianglesAsWithFlann)
+{
+  // As test_fan_mesh_search: a scan without exact distance ties.
+  const auto torus = fan_mesh_tools::makeTorus (Eigen::Vector3d::Zero (), 1.0, 0.35);
+  const Cloud::Ptr cloud (new Cloud (fan_mesh_tools::scanToSize (*torus, fan_mesh_tools::viewsAround (*torus, 6), 40000)));
+  const pcl::PolygonMesh flann = fan_mesh_test::reconstruct (cloud, [] (fan_mesh_test::Reconstruction& r)
+  { r.setSearchMethod (KdTree::Ptr (new KdTree)); });
+  const pcl::PolygonMesh grid = fan_mesh_test::reconstruct (cloud, [] (fan_mesh_test::Reconstruction& r)
+  { r.setSearchMethod (UniformGrid::Ptr (new UniformGrid)); });
+  ASSERT_GT (flann.polygons.size (), cloud->size ());
+  EXPECT_EQ (fan_mesh_test::triangleSet (grid.polygons), fan_mesh_test::triangleSet (flann.polygons));
+}
