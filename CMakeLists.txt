@@ -18,7 +18,7 @@ if(PCL_FAN_MESH_SANITIZE)
 endif()
 
 find_package(OpenMP)
-find_package(PCL 1.13 REQUIRED COMPONENTS common search kdtree surface io features)
+find_package(PCL 1.13 REQUIRED COMPONENTS common search kdtree surface io features octree)
 
 include(GNUInstallDirs)
 include(GenerateExportHeader)

@@ -10,6 +10,9 @@ if(NOT PCL_FAN_MESH_BUILD_APPS)
   return()
 endif()
 
+# nanoflann (Debian: libnanoflann-dev, header only) is one of the searches bench_search compares.
+find_path(NANOFLANN_INCLUDE_DIR nanoflann.hpp)
+
 # Every apps/<name>.cpp is one program; pcl_* programs are installed, bench_* are not.
 file(GLOB FAN_MESH_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 foreach(source ${FAN_MESH_APP_SOURCES})
@@ -17,6 +20,13 @@ foreach(source ${FAN_MESH_APP_SOURCES})
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE pcl_fan_mesh_tools)
   target_compile_options(${name} PRIVATE -Wall -Wextra)
+  if(name STREQUAL "bench_search")
+    target_link_libraries(${name} PRIVATE pcl_octree)
+    if(NANOFLANN_INCLUDE_DIR)
+      target_include_directories(${name} SYSTEM PRIVATE ${NANOFLANN_INCLUDE_DIR})
+      target_compile_definitions(${name} PRIVATE FAN_MESH_HAVE_NANOFLANN)
+    endif()
+  endif()
   if(name STREQUAL "pcl_fan_mesh_cli")
     set_target_properties(${name} PROPERTIES OUTPUT_NAME pcl_fan_mesh)  # the library owns the target name
   endif()

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs what pcl_fan_mesh needs on Debian 12 (as root, or with sudo), skipping what is present.
 set -euo pipefail
-packages=(cmake g++ make libpcl-dev libgtest-dev libeigen3-dev libflann-dev libboost-dev libvtk9-dev)
+packages=(cmake g++ make libpcl-dev libgtest-dev libeigen3-dev libflann-dev libnanoflann-dev libboost-dev libvtk9-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
