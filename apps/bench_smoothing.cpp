@@ -11,13 +11,13 @@
 #include "mesh_io.h"
 #include "mesh_metrics.h"
 #include "mesh_ray_caster.h"
+#include "run_timing.h"
 #include "scan_simulator.h"
 
 #include <pcl/surface/fan_mesh.h>
 #include <pcl/surface/laplacian_smoothing.h>
 #include <pcl/surface/mls.h>
 #include <pcl/search/kdtree.h>
-#include <pcl/common/time.h>
 #include <pcl/console/parse.h>
 #include <pcl/console/print.h>
 
@@ -33,25 +33,14 @@ namespace
   using Cloud = pcl::PointCloud<pcl::PointXYZ>;
   using Smoothing = pcl::LaplacianSmoothing<pcl::PointXYZ>;
 
-  double
-  median (std::vector<double> values)
-  {
-    std::sort (values.begin (), values.end ());
-    return (values.empty () ? 0.0 : values[values.size () / 2]);
-  }
-
   /** Median wall time of \a runs calls of \a job, which leaves its result in place. */
   double
   medianSeconds (int runs, const std::function<void ()>& job)
   {
     std::vector<double> times;
     for (int r = 0; r < runs; ++r)
-    {
-      pcl::StopWatch watch;
-      job ();
-      times.push_back (watch.getTimeSeconds ());
-    }
-    return (median (times));
+      times.push_back (fan_mesh_tools::secondsOf (job));
+    return (fan_mesh_tools::median (times));
   }
 
   double

@@ -14,6 +14,7 @@
 #include <pcl/surface/laplacian_smoothing.h>
 #include <pcl/search/kdtree.h>
 #include <pcl/search/sorted_axis.h>
+#include <pcl/search/uniform_grid.h>
 #include <pcl/common/time.h>
 #include <pcl/console/time.h>
 #include <pcl/console/parse.h>
@@ -112,7 +113,7 @@ namespace
         "    -center_rule R       closed-umbrella | edge-count (the paper's) (default closed-umbrella)\n"
         "    -umbrella_closure T  turns of corner angles that close an umbrella, 0.5 to 4 (default %.2g)\n"
         "    -insertion_rule R    empty-circle | regular-split (the paper's) (default empty-circle)\n"
-        "    -search S            flann | sorted-axis | sorted-axis-paper (default flann)\n"
+        "    -search S            uniform-grid | flann | sorted-axis | sorted-axis-paper (default uniform-grid)\n"
         "    -no_sharp_edge       do not retry fans on the largest-eigenvalue plane (default off)\n"
         "    -no_tsr              keep duplicate triangles (no Triangle Selection Record) (default off)\n"
         "    -skip_overlaps       also skip triangles overlapping across their first edge (default off)\n"
@@ -201,9 +202,9 @@ namespace
       print_error ("error: -insertion_rule must be empty-circle or regular-split, not '%s'\n", insertion_rule.c_str ());
       return (false);
     }
-    if (search != "flann" && search != "sorted-axis" && search != "sorted-axis-paper")
+    if (search != "flann" && search != "uniform-grid" && search != "sorted-axis" && search != "sorted-axis-paper")
     {
-      print_error ("error: -search must be flann, sorted-axis or sorted-axis-paper, not '%s'\n", search.c_str ());
+      print_error ("error: -search must be uniform-grid, flann, sorted-axis or sorted-axis-paper, not '%s'\n", search.c_str ());
       return (false);
     }
     if (k < 3 || k > 64 || limit < k || limit > 1024 || use < 0 || use > 1024 || !(min_angle >= 0.0) ||
@@ -311,6 +312,11 @@ namespace
       fan_mesh.setSearchMethod (pcl::search::KdTree<pcl::PointXYZ>::Ptr (new pcl::search::KdTree<pcl::PointXYZ> (false)));
       return;
     }
+    if (search == "uniform-grid")
+    {
+      fan_mesh.setSearchMethod (pcl::search::UniformGrid<pcl::PointXYZ>::Ptr (new pcl::search::UniformGrid<pcl::PointXYZ> (false)));
+      return;
+    }
     pcl::search::SortedAxis<pcl::PointXYZ>::Ptr sorted_axis (new pcl::search::SortedAxis<pcl::PointXYZ> (false));
     if (search == "sorted-axis-paper")
       sorted_axis->setMode (pcl::search::SortedAxis<pcl::PointXYZ>::Mode::paper);
@@ -362,7 +368,7 @@ main (int argc, char** argv)
   Reconstruction fan_mesh;
   Smoothing smoothing;
   int smoothing_iterations = 0;
-  std::string search = "flann", error;
+  std::string search = "uniform-grid", error;
   Outputs out;
   if (!configure (argc, argv, fan_mesh, search) || !configureSmoothing (argc, argv, smoothing, smoothing_iterations) ||
       !parseOutputs (argc, argv, out))

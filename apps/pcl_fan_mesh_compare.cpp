@@ -2,7 +2,7 @@
  * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
  * SPDX-License-Identifier: BSD-3-Clause
  *
- * pcl_fan_mesh_compare: meshes one cloud with FanMeshReconstruction (FLANN and SortedAxis search) and
+ * pcl_fan_mesh_compare: meshes one cloud with FanMeshReconstruction (UniformGrid, FLANN and SortedAxis search) and
  * PCL's GreedyProjectionTriangulation (normals estimated, radius and mu from the spacing) in one
  * process, and prints one Markdown table of time, triangles and the project's mesh metrics (with a
  * ground truth: coverage and accuracy). Optionally writes the meshes and a side-by-side picture.
@@ -17,6 +17,7 @@
 #include <pcl/surface/fan_mesh.h>
 #include <pcl/search/kdtree.h>
 #include <pcl/search/sorted_axis.h>
+#include <pcl/search/uniform_grid.h>
 #include <pcl/common/point_tests.h>
 #include <pcl/console/parse.h>
 #include <pcl/console/print.h>
@@ -25,7 +26,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace
@@ -37,12 +40,16 @@ namespace
   {
     std::printf (
         "Syntax is: %s cloud.{pcd,ply,obj,xyz} [options]\n"
-        "Meshes the cloud with FanMeshReconstruction (FLANN, SortedAxis) and PCL GP3 and prints one Markdown table.\n"
+        "Meshes the cloud with FanMeshReconstruction (UniformGrid: the default search, FLANN, SortedAxis) and PCL GP3\n"
+        "and prints one Markdown table.\n"
         "  where options are:\n"
         "    --gt MESH.ply   ground-truth mesh: adds coverage at 0.05/0.1/0.25 h and accuracy mean/p99 (default none)\n"
         "    --runs N        repetitions of each method, 1 to 1000; times are medians (default 3)\n"
-        "    --out DIR       write fan_mesh_flann.ply, fan_mesh_sorted_axis.ply and gp3.ply into DIR (default none)\n"
-        "    --png FILE.png  render FanMeshReconstruction (FLANN) and GP3 side by side (needs an X display) (default none)\n"
+        "    --k K           neighbours per fan, 3 to 64 (default 8)\n"
+        "    --out DIR       write fan_mesh_uniform_grid.ply, fan_mesh_flann.ply, fan_mesh_sorted_axis.ply and gp3.ply\n"
+        "                    into DIR (default none)\n"
+        "    --png FILE.png  render FanMeshReconstruction (UniformGrid) and GP3 side by side (needs an X display)\n"
+        "                    (default none)\n"
         "    --png_size WxH  size of the --png image (default 1920x960)\n"
         "    -h, --help      this help\n",
         name);
@@ -50,7 +57,12 @@ namespace
 
   struct Method
   {
-    std::string name;
+    Method (std::string n, std::string f, std::function<void (pcl::PolygonMesh&)> r)
+      : name (std::move (n)), file (std::move (f)), run (std::move (r)) {}
+
+    std::string name, file;
+    std::function<void (pcl::PolygonMesh&)> run;
+    std::string centers = "-";  ///< share of points used as centres (FanMeshReconstruction)
     std::vector<double> times;
     pcl::PolygonMesh mesh;
   };
@@ -62,9 +74,9 @@ namespace
     const double seconds = fan_mesh_tools::median (method.times);
     const fan_mesh_tools::TriangleSoup soup = fan_mesh_tools::toTriangleSoup (method.mesh);
     const auto q = gt ? fan_mesh_tools::evaluateAgainstMesh (soup, *gt) : fan_mesh_tools::evaluateTopology (soup);
-    std::printf ("| %s | %.3f | %.2fx | %zu | %.2f | %.1f | %zu | %.3f | %.2f |", method.name.c_str (), seconds,
+    std::printf ("| %s | %.3f | %.2fx | %zu | %.2f | %s | %.1f | %zu | %.3f | %.2f |", method.name.c_str (), seconds,
                  gp3_seconds / seconds, q.triangles, static_cast<double> (q.triangles) / static_cast<double> (points),
-                 q.regular_pct, q.duplicate_triangles, q.nonmanifold_edge_pct, q.boundary_edge_pct);
+                 method.centers.c_str (), q.regular_pct, q.duplicate_triangles, q.nonmanifold_edge_pct, q.boundary_edge_pct);
     if (gt)
       std::printf (" %.2f | %.2f | %.2f | %.3f | %.2f |", q.coverage_005h_pct, q.coverage_01h_pct, q.coverage_025h_pct,
                    q.accuracy_mean_h, q.accuracy_p99_h);
@@ -107,7 +119,7 @@ namespace
   }
   struct Options
   {
-    int runs = 3, png_width = 1920, png_height = 960;
+    int runs = 3, k = 8, png_width = 1920, png_height = 960;
     std::string gt_path, out_dir, png;
   };
 
@@ -117,10 +129,22 @@ namespace
   parseOptions (int argc, char** argv, Options& o)
   {
     std::string png_size = "1920x960", error;
-    if (!parseRuns (argc, argv, o.runs) || !parsePath (argc, argv, "--gt", o.gt_path) ||
+    std::string k_text;
+    if (!parseRuns (argc, argv, o.runs) || !parsePath (argc, argv, "--k", k_text) || !parsePath (argc, argv, "--gt", o.gt_path) ||
         !parsePath (argc, argv, "--out", o.out_dir) || !parsePath (argc, argv, "--png", o.png) ||
         !parsePath (argc, argv, "--png_size", png_size))
       return (false);
+    if (!k_text.empty ())
+    {
+      char* end = nullptr;
+      const long k = std::strtol (k_text.c_str (), &end, 10);
+      if (*end != '\0' || k < 3 || k > 64)
+      {
+        std::fprintf (stderr, "error: --k needs a whole number from 3 to 64, not '%s'\n", k_text.c_str ());
+        return (false);
+      }
+      o.k = static_cast<int> (k);
+    }
     if (!fan_mesh_tools::parseImageSize (png_size, o.png_width, o.png_height))
     {
       std::fprintf (stderr, "error: --png_size must be WxH with 16 to 8192 pixels each, not '%s'\n", png_size.c_str ());
@@ -145,20 +169,20 @@ namespace
     return (true);
   }
 
-  /** Writes the meshes into --out and the picture of FLANN's and GP3's into --png, when asked. */
+  /** Writes the meshes into --out and the picture of the first (the default FanMeshReconstruction) and
+    * the last (GP3) into --png, when asked. */
   bool
   writeOutputs (const Options& o, const std::vector<Method>& methods)
   {
     std::string error;
-    const char* files[] = {"fan_mesh_flann.ply", "fan_mesh_sorted_axis.ply", "gp3.ply"};
     for (std::size_t i = 0; i < methods.size () && !o.out_dir.empty (); ++i)
-      if (!fan_mesh_tools::saveMesh ((std::filesystem::path (o.out_dir) / files[i]).string (), methods[i].mesh, false, error))
+      if (!fan_mesh_tools::saveMesh ((std::filesystem::path (o.out_dir) / methods[i].file).string (), methods[i].mesh, false, error))
       {
         std::fprintf (stderr, "error: %s\n", error.c_str ());
         return (false);
       }
     if (!o.png.empty () &&
-        !fan_mesh_tools::renderToPng ({{&methods[0].mesh, methods[0].name}, {&methods[2].mesh, methods[2].name}},
+        !fan_mesh_tools::renderToPng ({{&methods.front ().mesh, methods.front ().name}, {&methods.back ().mesh, methods.back ().name}},
                                       o.png_width, o.png_height, o.png, error))
     {
       std::fprintf (stderr, "error: %s\n", error.c_str ());
@@ -211,36 +235,45 @@ main (int argc, char** argv)
     return (EXIT_FAILURE);
   }
 
-  pcl::FanMeshReconstruction<pcl::PointXYZ> flann, sorted_axis;
-  flann.setInputCloud (cloud);
-  sorted_axis.setInputCloud (cloud);
+  using Reconstruction = pcl::FanMeshReconstruction<pcl::PointXYZ>;
+  Reconstruction uniform_grid, flann, sorted_axis;
+  uniform_grid.setSearchMethod (pcl::search::UniformGrid<pcl::PointXYZ>::Ptr (new pcl::search::UniformGrid<pcl::PointXYZ> (false)));
+  flann.setSearchMethod (pcl::search::KdTree<pcl::PointXYZ>::Ptr (new pcl::search::KdTree<pcl::PointXYZ> (false)));
   sorted_axis.setSearchMethod (pcl::search::SortedAxis<pcl::PointXYZ>::Ptr (new pcl::search::SortedAxis<pcl::PointXYZ> (false)));
+  for (Reconstruction* r : {&uniform_grid, &flann, &sorted_axis})
+  {
+    r->setInputCloud (cloud);
+    r->setK (o.k);
+  }
   const auto gp3_parameters = fan_mesh_tools::greedyProjectionParametersFor (h);
-  std::vector<Method> methods = {{"FanMeshReconstruction (FLANN)", {}, {}},
-                                 {"FanMeshReconstruction (SortedAxis)", {}, {}},
-                                 {"GreedyProjectionTriangulation", {}, {}}};
+  std::vector<Method> methods = {
+      {"FanMeshReconstruction (UniformGrid)", "fan_mesh_uniform_grid.ply", [&] (pcl::PolygonMesh& m) { uniform_grid.reconstruct (m); }},
+      {"FanMeshReconstruction (FLANN)", "fan_mesh_flann.ply", [&] (pcl::PolygonMesh& m) { flann.reconstruct (m); }},
+      {"FanMeshReconstruction (SortedAxis)", "fan_mesh_sorted_axis.ply", [&] (pcl::PolygonMesh& m) { sorted_axis.reconstruct (m); }},
+      {"GreedyProjectionTriangulation", "gp3.ply",
+       [&] (pcl::PolygonMesh& m) { fan_mesh_tools::greedyProjection (cloud, gp3_parameters, m); }}};
   // Interleaved repetitions, so that a load change on the machine hits every method alike.
   for (int r = 0; r < o.runs; ++r)
-  {
-    methods[0].times.push_back (fan_mesh_tools::secondsOf ([&] { flann.reconstruct (methods[0].mesh); }));
-    methods[1].times.push_back (fan_mesh_tools::secondsOf ([&] { sorted_axis.reconstruct (methods[1].mesh); }));
-    methods[2].times.push_back (fan_mesh_tools::secondsOf (
-        [&] { fan_mesh_tools::greedyProjection (cloud, gp3_parameters, methods[2].mesh); }));
-  }
+    for (Method& method : methods)
+      method.times.push_back (fan_mesh_tools::secondsOf ([&] { method.run (method.mesh); }));
   if (methods[0].mesh.polygons.empty ())
   {
     std::fprintf (stderr, "error: no triangle could be built from '%s' (too few, collinear or non-finite points)\n", argv[1]);
     return (EXIT_FAILURE);
   }
+  char centers[32];
+  std::snprintf (centers, sizeof (centers), "%.1f %%", 100.0 * uniform_grid.getStatistics ().centerFraction ());
+  for (std::size_t i = 0; i < 3; ++i)
+    methods[i].centers = centers;  // the same triangles whatever the search (exact searches)
 
   std::printf ("cloud %s: %zu points, h = %.6g; median of %d run%s each, one process, file I/O excluded\n", argv[1],
                cloud->size (), h, o.runs, o.runs == 1 ? "" : "s");
-  std::printf ("FanMeshReconstruction: K = %d, defaults; GP3: %s\n\n", flann.getK (), gp3_parameters.describe (h).c_str ());
-  std::printf ("| method | time s | speed-up vs GP3 | triangles | tri/point | regular %% | duplicates | non-manifold edge %% "
+  std::printf ("FanMeshReconstruction: K = %d, defaults; GP3: %s\n\n", o.k, gp3_parameters.describe (h).c_str ());
+  std::printf ("| method | time s | speed-up vs GP3 | triangles | tri/point | centers | regular %% | duplicates | non-manifold edge %% "
                "| boundary edge %% |%s\n",
                o.gt_path.empty () ? "" : " cov@0.05h % | cov@0.1h % | cov@0.25h % | accuracy mean h | accuracy p99 h |");
-  std::printf ("|---|---:|---:|---:|---:|---:|---:|---:|---:|%s\n", o.gt_path.empty () ? "" : "---:|---:|---:|---:|---:|");
-  const double gp3_seconds = fan_mesh_tools::median (methods[2].times);
+  std::printf ("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|%s\n", o.gt_path.empty () ? "" : "---:|---:|---:|---:|---:|");
+  const double gp3_seconds = fan_mesh_tools::median (methods.back ().times);
   for (const Method& method : methods)
     printRow (method, gp3_seconds, cloud->size (), o.gt_path.empty () ? nullptr : &gt);
   std::fflush (stdout);

@@ -153,7 +153,7 @@ if(NOT vertex STREQUAL "37 2 0 222 12 39 37.5")
 endif()
 message(STATUS "grid mesh: 1600 vertices with red, green, blue and intensity kept, ${CMAKE_MATCH_1} faces")
 
-# The compare tool: one table of three methods, the meshes written.
+# The compare tool: one table of four methods, the meshes written.
 execute_process(COMMAND ${COMPARE} ${WORK_DIR}/box.pcd --gt ${WORK_DIR}/good.ply --runs 1 --out ${WORK_DIR}/out_dir
                 RESULT_VARIABLE result OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(result OR NOT err STREQUAL "")
@@ -163,15 +163,15 @@ string(REGEX MATCHALL "\n\\| [A-Za-z]+[^\n]*" rows "${out}")
 list(LENGTH rows count)
 string(REGEX MATCHALL "\n\\|---" separators "${out}")
 list(LENGTH separators tables)
-if(NOT count EQUAL 4 OR NOT tables EQUAL 1 OR NOT out MATCHES "cov@0.1h" OR NOT out MATCHES "GreedyProjectionTriangulation")
-  message(FATAL_ERROR "compare: expected one table of a header and three rows, got:\n${out}")
+if(NOT count EQUAL 5 OR NOT tables EQUAL 1 OR NOT out MATCHES "cov@0.1h" OR NOT out MATCHES "GreedyProjectionTriangulation")
+  message(FATAL_ERROR "compare: expected one table of a header and four rows, got:\n${out}")
 endif()
-foreach(file fan_mesh_flann.ply fan_mesh_sorted_axis.ply gp3.ply)
+foreach(file fan_mesh_uniform_grid.ply fan_mesh_flann.ply fan_mesh_sorted_axis.ply gp3.ply)
   if(NOT EXISTS ${WORK_DIR}/out_dir/${file})
     message(FATAL_ERROR "compare: --out did not write ${file}")
   endif()
 endforeach()
-message(STATUS "compare: one table of three methods, three meshes written")
+message(STATUS "compare: one table of four methods, four meshes written")
 
 # Smoothing: a copy of the grid with z = +-0.05 comes out flatter, every vertex keeping its colour and
 # intensity, in the input's order.

@@ -42,8 +42,9 @@ namespace pcl
     * pcl::PolygonMesh mesh;
     * fan_mesh.reconstruct (mesh);
     * \endcode
-    * Neighbours come from the search set with setSearchMethod (any pcl::search::Search); without one, a
-    * pcl::search::KdTree (FLANN) is used. Non-finite points, and indices outside the cloud, take no part.
+    * Neighbours come from the search set with setSearchMethod (any pcl::search::Search, e.g.
+    * pcl::search::KdTree for FLANN); without one, a pcl::search::UniformGrid is used: exact, and on
+    * dense scans the fastest of those measured (README). Non-finite points, and indices outside the cloud, take no part.
     *
     * \author pcl_fan_mesh developers
     * \ingroup surface

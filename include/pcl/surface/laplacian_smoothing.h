@@ -37,7 +37,7 @@ namespace pcl
     * the input's order, with every field other than x, y, z untouched (colour, intensity, normals).
     * Only the finite points among the indices move, and only they are neighbours; the others are
     * copied unchanged. Neighbourhoods are searched once, on the input positions, with the search
-    * set by setSearchMethod () (a pcl::search::KdTree when none).
+    * set by setSearchMethod () (a pcl::search::UniformGrid, exact and the fastest on scans, when none).
     * \code
     * pcl::LaplacianSmoothing<pcl::PointXYZ> smoothing;
     * smoothing.setInputCloud (cloud);
@@ -64,7 +64,7 @@ namespace pcl
       };
       using Weighting = fan_mesh::LaplacianWeighting;
 
-      /** \brief Neighbour search; a pcl::search::KdTree when none is set. */
+      /** \brief Neighbour search; a pcl::search::UniformGrid when none is set. */
       inline void setSearchMethod (const SearchPtr& search) { search_ = search; }
       inline SearchPtr getSearchMethod () const { return (search_); }
 

@@ -10,7 +10,7 @@
 #include <pcl/surface/triangle_selection_record.h>
 #include <pcl/common/point_tests.h>
 #include <pcl/conversions.h>
-#include <pcl/search/kdtree.h>
+#include <pcl/search/uniform_grid.h>
 #include <pcl/console/print.h>
 
 #include <algorithm>
@@ -60,11 +60,11 @@ pcl::FanMeshReconstruction<PointInT>::performReconstruction (std::vector<pcl::Ve
   if (smoothing_)
     input_ = smoothed_ = smoothPoints (valid);
 
-  // The user's search is given the points taking part; without one, a local FLANN tree serves
+  // The user's search is given the points taking part; without one, a local uniform grid serves
   // (tree_ is the user's parameter and is not replaced).
   SearchPtr search = tree_;
   if (!search)
-    search.reset (new pcl::search::KdTree<PointInT> (false));
+    search.reset (new pcl::search::UniformGrid<PointInT> (false));
   search->setInputCloud (input_, pcl::make_shared<const Indices> (valid));
   buildFans (*search, spatialWalkOrder (valid), polygons);
   statistics_.triangles = polygons.size ();

@@ -9,7 +9,7 @@
 #include <pcl/surface/laplacian_smoothing.h>
 #include <pcl/surface/impl/processing.hpp>
 #include <pcl/common/point_tests.h>
-#include <pcl/search/kdtree.h>
+#include <pcl/search/uniform_grid.h>
 #include <pcl/console/print.h>
 
 #include <cmath>
@@ -77,7 +77,7 @@ pcl::LaplacianSmoothing<PointT>::collectNeighborhoods (const Indices& members, E
 
   SearchPtr search = search_;  // the user's parameter is set up, never replaced
   if (!search)
-    search.reset (new pcl::search::KdTree<PointT> (false));
+    search.reset (new pcl::search::UniformGrid<PointT> (false));
   search->setInputCloud (input_, pcl::make_shared<const Indices> (members));
   std::vector<std::uint32_t> offsets (1, 0), neighbors;
   neighbors.reserve (members.size () * static_cast<std::size_t> (k_));
