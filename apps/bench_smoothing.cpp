@@ -192,6 +192,7 @@ main (int argc, char** argv)
     pcl::FanMeshReconstruction<pcl::PointXYZ> fan_mesh;
     fan_mesh.setInputCloud (input);
     fan_mesh.setK (k);
+    fan_mesh.setNumberOfThreads (1);
     pcl::PolygonMesh mesh;
     const double fm_seconds = medianSeconds (runs, [&] { fan_mesh.reconstruct (mesh); });
     const auto q = fan_mesh_tools::evaluateAgainstMesh (fan_mesh_tools::toTriangleSoup (mesh), truth, 200000, h);
@@ -214,6 +215,7 @@ main (int argc, char** argv)
   pcl::FanMeshReconstruction<pcl::PointXYZ> same_k;
   same_k.setInputCloud (noisy);
   same_k.setK (smoothing_k);
+  same_k.setNumberOfThreads (1);
   pcl::PolygonMesh same_k_mesh;
   std::printf ("\nFanMeshReconstruction with K = %d (the smoothing's K) on the unsmoothed cloud: %.3f s\n", smoothing_k,
                medianSeconds (runs, [&] { same_k.reconstruct (same_k_mesh); }));

@@ -124,6 +124,9 @@ namespace
         "    -smooth_lambda L     step factor lambda, (0, 1] (default %.4g)\n"
         "    -smooth_mu M         Taubin's mu, [-1, -lambda) (default %.4g)\n"
         "    -smooth_normal_sigma DEG  geometric weights: normal deviation sigma (default %.0f)\n"
+        "    -threads N           threads, 0 = all cores; the mesh is the same for any N (default 0)\n"
+        "    -tile_points N       points per tile of the walk (tiles are meshed in parallel), 0 = one tile\n"
+        "                         (default %zu)\n"
         "    -ascii               write PLY/VTK as text (default binary)\n"
         "    -png FILE.png        also render the mesh off screen into FILE.png (needs an X display,\n"
         "                         e.g. xvfb-run -a; default none)\n"
@@ -134,7 +137,7 @@ namespace
         "    -h, --help           this help\n",
         d.getK (), d.getMinimumAngle () * 180.0 / M_PI, d.getMaximumAngle () * 180.0 / M_PI, d.getInsertionLimit (),
         d.getMaximumInsertionElevation () * 180.0 / M_PI, d.getCenterUseLimit (), d.getUmbrellaClosure (),
-        ds.getKSearch (), ds.getLambda (), ds.getMu (), ds.getNormalSigma () * 180.0 / M_PI);
+        ds.getKSearch (), ds.getLambda (), ds.getMu (), ds.getNormalSigma () * 180.0 / M_PI, d.getPointsPerTile ());
   }
 
   /** Reads the value after option \a name into \a value when the option is given; false (with a
@@ -164,7 +167,8 @@ namespace
   bool
   configure (int argc, char** argv, Reconstruction& r, std::string& search)
   {
-    int k = r.getK (), limit = r.getInsertionLimit (), use = r.getCenterUseLimit ();
+    int k = r.getK (), limit = r.getInsertionLimit (), use = r.getCenterUseLimit (), threads = 0;
+    long long tile_points = static_cast<long long> (r.getPointsPerTile ());
     double min_angle = r.getMinimumAngle () * 180.0 / M_PI, max_angle = r.getMaximumAngle () * 180.0 / M_PI;
     double elevation = r.getMaximumInsertionElevation () * 180.0 / M_PI;
     double closure = r.getUmbrellaClosure ();
@@ -172,8 +176,16 @@ namespace
     if (!parseNumber (argc, argv, "-umbrella_closure", closure) || !parseNumber (argc, argv, "-k", k) ||
         !parseNumber (argc, argv, "-insertion_limit", limit) || !parseNumber (argc, argv, "-center_use_limit", use) ||
         !parseNumber (argc, argv, "-min_angle", min_angle) || !parseNumber (argc, argv, "-max_angle", max_angle) ||
-        !parseNumber (argc, argv, "-max_elevation", elevation))
+        !parseNumber (argc, argv, "-max_elevation", elevation) || !parseNumber (argc, argv, "-threads", threads) ||
+        !parseNumber (argc, argv, "-tile_points", tile_points))
       return (false);
+    if (threads < 0 || threads > 1024 || tile_points < 0)
+    {
+      print_error ("error: out of range: need 0 <= threads <= 1024 and tile_points >= 0\n");
+      return (false);
+    }
+    r.setNumberOfThreads (static_cast<unsigned int> (threads));
+    r.setPointsPerTile (static_cast<std::size_t> (tile_points));
     r.setUmbrellaClosure (closure);
     parse_argument (argc, argv, "-center_rule", center_rule);
     parse_argument (argc, argv, "-insertion_rule", insertion_rule);

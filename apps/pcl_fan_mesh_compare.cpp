@@ -244,6 +244,7 @@ main (int argc, char** argv)
   {
     r->setInputCloud (cloud);
     r->setK (o.k);
+    r->setNumberOfThreads (1);  // one thread, as GP3
   }
   const auto gp3_parameters = fan_mesh_tools::greedyProjectionParametersFor (h);
   std::vector<Method> methods = {

@@ -25,7 +25,8 @@ namespace
   /** \brief Cells along an axis are kept within ±2^29 of the origin's (the cell side is raised). */
   constexpr double max_cells_per_axis = 536870912.0;
 
-  /** \brief Rings searched before a query falls back to visiting all columns by distance. */
+  /** \brief Rings always searched before a query may fall back to visiting all columns by distance;
+    * beyond, rings go on while a ring's columns are few against all the grid's (searchRings). */
   constexpr std::int64_t max_ring = 6;
 
   /** \brief Point-weighted mean points per cell that the automatic cell size aims at. */
@@ -405,7 +406,10 @@ pcl::search::detail::UniformGridIndex::searchRings (const float point[3], const 
   for (int a = 0; a < 3; ++a)
     inner = std::min ({inner, q.f[a], 1.0 - q.f[a]});
   inner = std::max (0.0, inner - q.slack);
-  for (std::int64_t r = 0; r <= max_ring; ++r)
+  // Large k (e.g. the reconstruction's far insertion searches, k = 201) needs more rings than a few;
+  // rings stay cheaper than visiting all columns while the square of rings covers a quarter of them.
+  const auto ring_limit = std::max<std::int64_t> (max_ring, static_cast<std::int64_t> (std::sqrt (columns_ / 4.0) / 2.0));
+  for (std::int64_t r = 0; r <= ring_limit; ++r)
   {
     for (std::int64_t dx = -r; dx <= r; ++dx)
     {

@@ -18,6 +18,7 @@
 #include <pcl/types.h>
 
 #include <array>
+#include <atomic>
 #include <functional>
 #include <string>
 #include <vector>
@@ -130,6 +131,19 @@ namespace pcl
       inline void setSkipOverlaps (bool enabled) { skip_overlaps_ = enabled; }
       inline bool getSkipOverlaps () const { return (skip_overlaps_); }
 
+      /** \brief Threads that build the tiles' fans (OpenMP); 0 means all cores. Default 0. The
+        * triangles are the same for any number of threads. */
+      void setNumberOfThreads (unsigned int threads = 0);
+      inline unsigned int getNumberOfThreads () const { return (threads_); }
+
+      /** \brief The walk over the centres (§3.2) is cut into tiles of this many consecutive points of
+        * its spatial order, meshed independently (in parallel) and merged with the Triangle Selection
+        * Record; a tile's fans see every point, but its centre rule counts only its own fans. The
+        * triangles depend on this size, never on the thread count. 0 means one tile. Default 131072
+        * (one tile up to there, so smaller clouds are meshed exactly as by one walk). */
+      inline void setPointsPerTile (std::size_t points) { points_per_tile_ = points; }
+      inline std::size_t getPointsPerTile () const { return (points_per_tile_); }
+
       /** \brief Smooth the points first (§4.1) with a copy of \a smoothing, configured by the caller;
         * null turns smoothing off. Default off. The fans are built on the smoothed positions, and the
         * output mesh's cloud holds them (the triangles' indices are still the input's). */
@@ -166,15 +180,33 @@ namespace pcl
         Indices search_indices;
         std::vector<float> search_sqr_distances;
         bool searched_far = false;  ///< the fan searched up to the insertion limit
+        FanMeshStatistics* statistics = nullptr;  ///< of the tile being meshed
       };
 
       /** \brief What the walk knows of every point, to tell whether it may still be a centre (§3.2). */
       struct CenterRecord
       {
-        explicit CenterRecord (std::size_t n) : edges (n, 0), umbrella (n, 0.0f), near_sparse (n, 0) {}
+        explicit CenterRecord (std::size_t n) : edges (n, 0), umbrella (n, 0.0f), near_sparse (n, 0), is_center (n, 0) {}
         std::vector<std::int32_t> edges;       ///< per cloud index: edges that fans gave it
         std::vector<float> umbrella;           ///< per cloud index: angle its fans' triangles cover there
         std::vector<std::uint8_t> near_sparse; ///< per cloud index: in a fan that searched far
+        std::vector<std::uint8_t> is_center;   ///< per cloud index: a centre already
+      };
+
+      /** \brief One thread's state while it meshes tiles; the record is reset tile by tile. */
+      struct TileState
+      {
+        TileState (std::size_t n, const fan_mesh::FanParameters& parameters) : record (n), workspace (parameters) {}
+        CenterRecord record;
+        TriangleSelectionRecord selection;
+        FanWorkspace workspace;
+        const std::vector<std::uint32_t>* tile_of = nullptr;  ///< per cloud index: its tile
+        std::uint32_t tile = 0;                               ///< the tile being meshed
+        std::atomic<std::size_t>* steps_done = nullptr;       ///< walk steps of all tiles, for the progress
+        std::size_t total_steps = 0;
+        bool reports_progress = false;                        ///< the thread that runs reconstruct ()
+
+        inline bool inTile (index_t point) const { return ((*tile_of)[point] == tile); }
       };
 
       /** \brief §4.1: the input with the valid points smoothed by a copy of smoothing_. */
@@ -190,17 +222,26 @@ namespace pcl
         * independent of the input order's quirks; deterministic. */
       Indices spatialWalkOrder (const Indices& valid) const;
 
-      /** \brief §3.2-§5: walk the points, build a fan at each point still eligible as a centre, and
-        * keep the triangles the Triangle Selection Record accepts. */
+      /** \brief §3.2-§5 over the tiles of the walk, in parallel, then mergeTiles. */
       void buildFans (const pcl::search::Search<PointInT>& search, const Indices& walk,
                       std::vector<pcl::Vertices>& polygons);
+
+      /** \brief §3.2-§5 for one tile (walk[begin, end)): walk its points, build a fan at each point
+        * still eligible as a centre, and keep the triangles the Triangle Selection Record accepts. */
+      void meshTile (const pcl::search::Search<PointInT>& search, const Indices& walk, std::size_t begin,
+                     std::size_t end, TileState& state, std::vector<Triangle>& triangles);
+
+      /** \brief Concatenate the tiles' triangles in tile order, dropping the duplicates between tiles
+        * (only a triangle with a vertex outside its tile can have one) and summing the statistics. */
+      void mergeTiles (const std::vector<std::uint32_t>& tile_of, std::vector<std::vector<Triangle> >& tiles,
+                       const std::vector<FanMeshStatistics>& statistics, std::vector<pcl::Vertices>& polygons);
 
       /** \brief §3.2: whether \a point may still be a centre: the paper's edge count, and in the
         * umbrella pass of closed_umbrella also an open umbrella or a sparse neighbourhood. */
       bool isCenterCandidate (const CenterRecord& record, index_t point, bool umbrella_pass) const;
 
-      /** \brief §3.2: count the edges the fan just built gives its neighbours. */
-      void recordEdges (const FanWorkspace& workspace, CenterRecord& record) const;
+      /** \brief §3.2: count the edges the fan just built gives its neighbours in the tile. */
+      void recordEdges (TileState& state) const;
 
       /** \brief §3.3: the \a count nearest neighbours of \a center (itself excluded) with their offsets,
         * sorted by (distance, index) whatever order the search returns. */
@@ -209,14 +250,15 @@ namespace pcl
 
       /** \brief §3.4-§4.3 for one centre: organise, remesh, adjust neighbours, rebuild the plane,
         * mark the boundary. \return false when no fan could be built. */
-      bool buildFan (const pcl::search::Search<PointInT>& search, index_t center, FanWorkspace& workspace);
+      bool buildFan (const pcl::search::Search<PointInT>& search, index_t center, FanWorkspace& workspace) const;
 
       /** \brief §5: offer the fan's triangles to the Triangle Selection Record; keep the accepted ones
-        * and add their corner angles to the umbrellas of their vertices. */
-      void selectTriangles (index_t center, const fan_mesh::TriangleFan& fan, TriangleSelectionRecord& selection,
-                            CenterRecord& record, std::vector<pcl::Vertices>& polygons);
+        * and add their corner angles to the umbrellas of their vertices in the tile. */
+      void selectTriangles (index_t center, TileState& state, std::vector<Triangle>& triangles) const;
 
       int k_ {8};
+      unsigned int threads_ {0};
+      std::size_t points_per_tile_ {131072};
       int insertion_limit_ {200};
       int center_use_limit_ {0};
       CenterRule center_rule_ {CenterRule::closed_umbrella};

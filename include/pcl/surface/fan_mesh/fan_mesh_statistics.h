@@ -24,7 +24,26 @@ namespace pcl
     std::size_t triangles_before_tsr = 0; ///< triangles of all fans
     std::size_t duplicates_removed = 0;   ///< rejected by the Triangle Selection Record as duplicates (§5)
     std::size_t overlaps_skipped = 0;     ///< rejected as overlapping (§5, when enabled)
+    std::size_t seam_duplicates_removed = 0; ///< duplicates between tiles removed when they were merged
+    std::size_t tiles = 0;                ///< tiles of the walk meshed independently (setPointsPerTile)
     std::size_t triangles = 0;            ///< triangles in the output
+
+    /** \brief Add the counts of a part (a tile) of the run; points and tiles are not counted. */
+    inline FanMeshStatistics&
+    operator+= (const FanMeshStatistics& part)
+    {
+      centers += part.centers;
+      fans_dropped += part.fans_dropped;
+      fans_inserted += part.fans_inserted;
+      fans_searched_far += part.fans_searched_far;
+      fans_sharp_edge_tried += part.fans_sharp_edge_tried;
+      fans_sharp_edge += part.fans_sharp_edge;
+      fans_boundary += part.fans_boundary;
+      triangles_before_tsr += part.triangles_before_tsr;
+      duplicates_removed += part.duplicates_removed;
+      overlaps_skipped += part.overlaps_skipped;
+      return (*this);
+    }
 
     /** \brief Share of the points used as centres (the paper: below 70 %). */
     inline double
@@ -50,6 +69,7 @@ namespace pcl
        << "triangles before TSR " << s.triangles_before_tsr << '\n'
        << "duplicates removed   " << s.duplicates_removed << " (" << pct (s.duplicates_removed, s.triangles_before_tsr) << " %)\n"
        << "overlaps skipped     " << s.overlaps_skipped << '\n'
+       << "tiles                " << s.tiles << " (seam duplicates removed " << s.seam_duplicates_removed << ")\n"
        << "triangles            " << s.triangles << '\n';
     return (os);
   }

@@ -13,7 +13,12 @@
 #include <pcl/search/uniform_grid.h>
 #include <pcl/console/print.h>
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <cstdint>
 #include <utility>
@@ -175,32 +180,140 @@ pcl::FanMeshReconstruction<PointInT>::spatialWalkOrder (const Indices& valid) co
 }
 
 template <typename PointInT> void
+pcl::FanMeshReconstruction<PointInT>::setNumberOfThreads (unsigned int threads)
+{
+#ifdef _OPENMP
+  threads_ = threads;
+#else
+  if (threads != 1)
+    PCL_WARN ("[pcl::%s::setNumberOfThreads] built without OpenMP: one thread.\n", getClassName ().c_str ());
+  threads_ = 1;
+#endif
+}
+
+template <typename PointInT> void
 pcl::FanMeshReconstruction<PointInT>::buildFans (const pcl::search::Search<PointInT>& search,
                                                  const Indices& walk, std::vector<pcl::Vertices>& polygons)
 {
-  CenterRecord record (input_->size ());
-  TriangleSelectionRecord selection;
-  selection.reserve (input_->size (), walk.size () * 4);
-  FanWorkspace workspace (parameters_);
-  polygons.reserve (walk.size () * 4);
-  std::vector<std::uint8_t> is_center (input_->size (), 0);
+  const std::size_t tile_points = points_per_tile_ > 0 ? points_per_tile_ : std::max<std::size_t> (walk.size (), 1);
+  const std::size_t tiles = (walk.size () + tile_points - 1) / tile_points;
+  std::vector<std::uint32_t> tile_of (input_->size (), std::numeric_limits<std::uint32_t>::max ());
+  for (std::size_t w = 0; w < walk.size (); ++w)
+    tile_of[walk[w]] = static_cast<std::uint32_t> (w / tile_points);
+  std::vector<std::vector<Triangle> > tile_triangles (tiles);
+  std::vector<FanMeshStatistics> tile_statistics (tiles);
+  std::atomic<std::size_t> steps_done {0};
+  const std::size_t passes = center_rule_ == CenterRule::closed_umbrella ? 2 : 1;
+  // A tile's result depends on the tile alone, so any thread may mesh it: the output does not
+  // depend on the thread count. Each thread keeps its own state; tiles write only their own slots.
+#ifdef _OPENMP
+  const int threads = threads_ > 0 ? static_cast<int> (threads_) : omp_get_num_procs ();
+#pragma omp parallel num_threads (std::min<int> (threads, static_cast<int> (std::max<std::size_t> (tiles, 1))))
+#endif
+  {
+    TileState state (input_->size (), parameters_);
+    state.tile_of = &tile_of;
+    state.steps_done = &steps_done;
+    state.total_steps = passes * walk.size ();
+#ifdef _OPENMP
+    state.reports_progress = omp_get_thread_num () == 0;
+#else
+    state.reports_progress = true;
+#endif
+    state.selection.reserve (input_->size (), std::min (walk.size (), tile_points) * 4);
+#ifdef _OPENMP
+#pragma omp for schedule (dynamic, 1)
+#endif
+    for (long long t = 0; t < static_cast<long long> (tiles); ++t)
+    {
+      state.tile = static_cast<std::uint32_t> (t);
+      state.workspace.statistics = &tile_statistics[t];
+      const std::size_t begin = static_cast<std::size_t> (t) * tile_points;
+      meshTile (search, walk, begin, std::min (begin + tile_points, walk.size ()), state, tile_triangles[t]);
+    }
+  }
+  mergeTiles (tile_of, tile_triangles, tile_statistics, polygons);
+}
+
+template <typename PointInT> void
+pcl::FanMeshReconstruction<PointInT>::meshTile (const pcl::search::Search<PointInT>& search, const Indices& walk,
+                                                std::size_t begin, std::size_t end, TileState& state,
+                                                std::vector<Triangle>& triangles)
+{
+  CenterRecord& record = state.record;
+  triangles.reserve ((end - begin) * 4);
+  const std::size_t passes = center_rule_ == CenterRule::closed_umbrella ? 2 : 1;
+  const std::size_t steps = passes * (end - begin);
+  const std::size_t report_every = std::max<std::size_t> (state.total_steps / 100, 1);
   // closed_umbrella walks twice: the paper's rule first, then only where umbrellas are still open,
   // so that no fan is built at a point the first pass would still have closed.
-  const int passes = center_rule_ == CenterRule::closed_umbrella ? 2 : 1;
-  const std::size_t steps = passes * walk.size (), report_every = std::max<std::size_t> (steps / 100, 1);
-  std::size_t step = 0;
-  for (int pass = 0; pass < passes; ++pass)
-    for (const index_t center : walk)
+  for (std::size_t step = 0; step < steps; ++step)
+  {
+    const index_t center = walk[begin + step % (end - begin)];
+    if (progress_ && (step + 1) % report_every == 0)
     {
-      if (progress_ && ++step % report_every == 0)
-        progress_ (static_cast<float> (step) / static_cast<float> (steps));
-      if (is_center[center] || !isCenterCandidate (record, center, pass > 0) || !buildFan (search, center, workspace))
-        continue;
-      is_center[center] = 1;
-      ++statistics_.centers;
-      recordEdges (workspace, record);
-      selectTriangles (center, workspace.fan, selection, record, polygons);
+      const std::size_t done = state.steps_done->fetch_add (report_every) + report_every;
+      if (state.reports_progress)
+        progress_ (std::min (1.0f, static_cast<float> (done) / static_cast<float> (state.total_steps)));
     }
+    if (record.is_center[center] || !isCenterCandidate (record, center, step >= end - begin) ||
+        !buildFan (search, center, state.workspace))
+      continue;
+    record.is_center[center] = 1;
+    ++state.workspace.statistics->centers;
+    recordEdges (state);
+    selectTriangles (center, state, triangles);
+  }
+  // Reset what this tile touched (its own points only), for the thread's next tile.
+  for (std::size_t w = begin; w < end; ++w)
+  {
+    const index_t point = walk[w];
+    record.edges[point] = 0, record.umbrella[point] = 0.0f, record.near_sparse[point] = 0, record.is_center[point] = 0;
+  }
+  state.selection.clear ();
+}
+
+template <typename PointInT> void
+pcl::FanMeshReconstruction<PointInT>::mergeTiles (const std::vector<std::uint32_t>& tile_of,
+                                                  std::vector<std::vector<Triangle> >& tiles,
+                                                  const std::vector<FanMeshStatistics>& statistics,
+                                                  std::vector<pcl::Vertices>& polygons)
+{
+  for (const FanMeshStatistics& s : statistics)
+    statistics_ += s;
+  statistics_.tiles = tiles.size ();
+  // Only a triangle with a vertex outside its tile can also come from another tile (every triangle
+  // holds the centre of its fan): those go through one record, in tile order; the first is kept.
+  TriangleSelectionRecord seams;
+  std::vector<std::size_t> offsets (tiles.size () + 1, 0);
+  for (std::size_t t = 0; t < tiles.size (); ++t)
+  {
+    std::vector<Triangle>& kept = tiles[t];
+    std::size_t out = 0;
+    for (const Triangle& v : kept)
+    {
+      const bool seam = tile_of[v[0]] != t || tile_of[v[1]] != t || tile_of[v[2]] != t;
+      if (seam && use_tsr_ && !seams.insert (v[0], v[1], v[2]))
+        ++statistics_.seam_duplicates_removed;
+      else
+        kept[out++] = v;
+    }
+    kept.resize (out);
+    offsets[t + 1] = offsets[t] + out;
+  }
+  // pcl::Vertices allocate one by one: filled by the threads, each tile into its own range.
+  polygons.resize (offsets.back ());
+#ifdef _OPENMP
+  const int threads = threads_ > 0 ? static_cast<int> (threads_) : omp_get_num_procs ();
+#pragma omp parallel for schedule (dynamic, 1) num_threads (threads)
+#endif
+  for (long long t = 0; t < static_cast<long long> (tiles.size ()); ++t)
+  {
+    std::size_t at = offsets[t];
+    for (const Triangle& v : tiles[t])
+      polygons[at++].vertices.assign (v.begin (), v.end ());
+    std::vector<Triangle> ().swap (tiles[t]);
+  }
   if (progress_)
     progress_ (1.0f);
 }
@@ -220,14 +333,16 @@ pcl::FanMeshReconstruction<PointInT>::isCenterCandidate (const CenterRecord& rec
 }
 
 template <typename PointInT> void
-pcl::FanMeshReconstruction<PointInT>::recordEdges (const FanWorkspace& workspace, CenterRecord& record) const
+pcl::FanMeshReconstruction<PointInT>::recordEdges (TileState& state) const
 {
-  const fan_mesh::TriangleFan& fan = workspace.fan;
+  const fan_mesh::TriangleFan& fan = state.workspace.fan;
   for (std::size_t i = 0; i < fan.size (); ++i)
   {
     const index_t neighbor = fan.neighborIndex (i);
-    record.edges[neighbor] += static_cast<std::int32_t> (fan.edgesAt (i));
-    record.near_sparse[neighbor] |= workspace.searched_far;
+    if (!state.inTile (neighbor))
+      continue;  // never a centre of this tile
+    state.record.edges[neighbor] += static_cast<std::int32_t> (fan.edgesAt (i));
+    state.record.near_sparse[neighbor] |= state.workspace.searched_far;
   }
 }
 
@@ -257,8 +372,9 @@ pcl::FanMeshReconstruction<PointInT>::searchNeighbors (const pcl::search::Search
 
 template <typename PointInT> bool
 pcl::FanMeshReconstruction<PointInT>::buildFan (const pcl::search::Search<PointInT>& search, index_t center,
-                                                FanWorkspace& workspace)
+                                                FanWorkspace& workspace) const
 {
+  FanMeshStatistics& statistics = *workspace.statistics;
   fan_mesh::TriangleFan& fan = workspace.fan;
   const std::vector<fan_mesh::Neighbor>& neighbors = workspace.neighbors;
   searchNeighbors (search, center, std::min (k_ + first_search_margin_, insertion_limit_), workspace);
@@ -279,7 +395,7 @@ pcl::FanMeshReconstruction<PointInT>::buildFan (const pcl::search::Search<PointI
     {
       searchNeighbors (search, center, insertion_limit_, workspace);
       workspace.searched_far = true;
-      ++statistics_.fans_searched_far;
+      ++statistics.fans_searched_far;
       inserted += fan.adjustNeighbors (neighbors, std::min (searched, neighbors.size ()));
     }
   }
@@ -288,39 +404,39 @@ pcl::FanMeshReconstruction<PointInT>::buildFan (const pcl::search::Search<PointI
   if (sharp_edge)
     fan.remeshWithinFan ();
   const bool boundary = fan.markBoundary () > 0;
-  statistics_.fans_dropped += dropped;
-  statistics_.fans_inserted += inserted > 0;
-  statistics_.fans_sharp_edge_tried += sharp_edge_tried;
-  statistics_.fans_sharp_edge += sharp_edge;
-  statistics_.fans_boundary += boundary;
+  statistics.fans_dropped += dropped;
+  statistics.fans_inserted += inserted > 0;
+  statistics.fans_sharp_edge_tried += sharp_edge_tried;
+  statistics.fans_sharp_edge += sharp_edge;
+  statistics.fans_boundary += boundary;
   return (true);
 }
 
 template <typename PointInT> void
-pcl::FanMeshReconstruction<PointInT>::selectTriangles (index_t center, const fan_mesh::TriangleFan& fan,
-                                                       TriangleSelectionRecord& selection, CenterRecord& record,
-                                                       std::vector<pcl::Vertices>& polygons)
+pcl::FanMeshReconstruction<PointInT>::selectTriangles (index_t center, TileState& state,
+                                                       std::vector<Triangle>& triangles) const
 {
+  const fan_mesh::TriangleFan& fan = state.workspace.fan;
+  FanMeshStatistics& statistics = *state.workspace.statistics;
   for (std::size_t i = 0; i < fan.size (); ++i)
   {
     if (!fan.emits (i))
       continue;
-    ++statistics_.triangles_before_tsr;
+    ++statistics.triangles_before_tsr;
     const Triangle t = fan.triangle (center, i);
     auto outcome = TriangleSelectionRecord::Outcome::inserted;
     if (use_tsr_)
-      outcome = selection.insert (t[0], t[1], t[2], *input_, skip_overlaps_);
-    statistics_.duplicates_removed += outcome == TriangleSelectionRecord::Outcome::duplicate;
-    statistics_.overlaps_skipped += outcome == TriangleSelectionRecord::Outcome::overlap;
+      outcome = state.selection.insert (t[0], t[1], t[2], *input_, skip_overlaps_);
+    statistics.duplicates_removed += outcome == TriangleSelectionRecord::Outcome::duplicate;
+    statistics.overlaps_skipped += outcome == TriangleSelectionRecord::Outcome::overlap;
     if (outcome != TriangleSelectionRecord::Outcome::inserted)
       continue;
     // Only a triangle new to the mesh adds to the umbrellas of its corners.
     const std::array<float, 3> corners = fan.cornerAngles (i);
     for (int c = 0; c < 3; ++c)
-      record.umbrella[t[c]] += corners[c];
-    pcl::Vertices polygon;
-    polygon.vertices.assign (t.begin (), t.end ());
-    polygons.push_back (std::move (polygon));
+      if (state.inTile (t[c]))
+        state.record.umbrella[t[c]] += corners[c];
+    triangles.push_back (t);
   }
 }
 

@@ -1,0 +1,112 @@
+/*
+ * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
+ * Threads and tiles: the triangles are the same for any thread count and from run to run; tiles
+ * change them only at their seams, leave no duplicate there, and cost no coverage.
+ */
+
+#include "fan_mesh_test_support.h"
+#include "scan_simulator.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <set>
+#include <vector>
+
+namespace
+{
+  using Cloud = pcl::PointCloud<pcl::PointXYZ>;
+  using Triangle = std::array<int, 3>;
+
+  const fan_mesh_tools::Shape&
+  torus ()
+  {
+    static const auto shape = fan_mesh_tools::makeTorus (Eigen::Vector3d::Zero (), 1.0, 0.35);
+    return (*shape);
+  }
+
+  const Cloud::ConstPtr&
+  torusScan ()
+  {
+    static const Cloud::ConstPtr cloud (new Cloud (fan_mesh_tools::scanToSize (torus (), fan_mesh_tools::viewsAround (torus (), 8), 240000)));
+    return (cloud);
+  }
+
+  pcl::PolygonMesh
+  mesh (unsigned int threads, std::size_t points_per_tile, pcl::FanMeshStatistics* statistics = nullptr)
+  {
+    return (fan_mesh_test::reconstruct (torusScan (), [&] (fan_mesh_test::Reconstruction& r) {
+      r.setNumberOfThreads (threads);
+      r.setPointsPerTile (points_per_tile);
+    }, statistics));
+  }
+
+  std::set<Triangle>
+  triangleSet (const pcl::PolygonMesh& m)
+  {
+    std::set<Triangle> set;
+    for (const auto& p : m.polygons)
+    {
+      Triangle t {p.vertices[0], p.vertices[1], p.vertices[2]};
+      std::sort (t.begin (), t.end ());
+      set.insert (t);
+    }
+    return (set);
+  }
+} // namespace
+
+TEST (FanMeshReconstruction, SameTrianglesForAnyThreadCountAndRun)
+{
+  pcl::FanMeshStatistics statistics;
+  const pcl::PolygonMesh one = mesh (1, 40000, &statistics);
+  ASSERT_GE (statistics.tiles, 6u);
+  ASSERT_GT (one.polygons.size (), 500000u);
+  for (const unsigned int threads : {2u, 3u, 0u, 2u})
+  {
+    const pcl::PolygonMesh other = mesh (threads, 40000);
+    ASSERT_EQ (other.polygons.size (), one.polygons.size ()) << threads << " threads";
+    for (std::size_t t = 0; t < one.polygons.size (); ++t)
+      ASSERT_EQ (other.polygons[t].vertices, one.polygons[t].vertices) << threads << " threads, triangle " << t;
+  }
+}
+
+TEST (FanMeshReconstruction, TilesChangeOnlyTheirSeamsAndLeaveNoDuplicate)
+{
+  pcl::FanMeshStatistics untiled_statistics, tiled_statistics;
+  const pcl::PolygonMesh untiled = mesh (2, 0, &untiled_statistics);
+  const pcl::PolygonMesh tiled = mesh (2, 40000, &tiled_statistics);
+  EXPECT_EQ (untiled_statistics.tiles, 1u);
+  const std::set<Triangle> a = triangleSet (untiled), b = triangleSet (tiled);
+  EXPECT_EQ (b.size (), tiled.polygons.size ());  // no duplicate survives the merge
+  std::size_t only_a = 0, only_b = 0;
+  for (const Triangle& t : a)
+    only_a += !b.count (t);
+  for (const Triangle& t : b)
+    only_b += !a.count (t);
+  const double changed = static_cast<double> (only_a + only_b) / static_cast<double> (a.size ());
+  RecordProperty ("tiles", std::to_string (tiled_statistics.tiles));
+  RecordProperty ("only_untiled", std::to_string (only_a));
+  RecordProperty ("only_tiled", std::to_string (only_b));
+  RecordProperty ("seam_duplicates_removed", std::to_string (tiled_statistics.seam_duplicates_removed));
+  RecordProperty ("changed_fraction", std::to_string (changed));
+  EXPECT_GT (tiled_statistics.seam_duplicates_removed, 0u);
+  EXPECT_LT (changed, 0.02);  // the seams' share of the fans (measured: see the README)
+
+  const std::vector<Eigen::Vector3f> positions = [] {
+    std::vector<Eigen::Vector3f> p;
+    for (const auto& q : *torusScan ())
+      p.push_back (q.getVector3fMap ());
+    return (p);
+  } ();
+  const double h = fan_mesh_tools::meanSpacing (positions);
+  const auto coverage = [&] (const pcl::PolygonMesh& m) {
+    return (fan_mesh_tools::evaluateAgainstShape (fan_mesh_tools::toTriangleSoup (m), torus (), h, 100000).coverage_01h_pct);
+  };
+  const double untiled_coverage = coverage (untiled), tiled_coverage = coverage (tiled);
+  RecordProperty ("coverage_untiled", std::to_string (untiled_coverage));
+  RecordProperty ("coverage_tiled", std::to_string (tiled_coverage));
+  EXPECT_GE (tiled_coverage, untiled_coverage - 0.1);
+}
