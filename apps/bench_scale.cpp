@@ -1,0 +1,232 @@
+/*
+ * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
+ * bench_scale: FanMeshReconstruction from 50k to millions of scan points, with 1 and 2 threads, and
+ * PCL's GreedyProjectionTriangulation on the same clouds. Each measurement runs in a child process of
+ * its own (this program again, with --child), so that its peak memory (getrusage of the child) is its
+ * own: the cloud, the search, the mesh. Times exclude file I/O; GP3's include its normal estimation.
+ * Prints one Markdown table, and with --plot writes the time-per-point curve as a PNG (gnuplot).
+ */
+
+#include "greedy_projection.h"
+#include "mesh_metrics.h"
+#include "run_timing.h"
+#include "scan_simulator.h"
+
+#include <pcl/surface/fan_mesh.h>
+#include <pcl/io/pcd_io.h>
+#include <pcl/console/parse.h>
+#include <pcl/console/print.h>
+
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace
+{
+  using Cloud = pcl::PointCloud<pcl::PointXYZ>;
+
+  /** What a child measured, and the peak resident memory the parent saw for it. */
+  struct Measurement
+  {
+    bool ok = false;
+    double seconds = 0.0;
+    std::size_t triangles = 0;
+    double peak_bytes = 0.0;
+  };
+
+  /** --child fm THREADS FILE | --child gp3 FILE: load, time the reconstruction, print "seconds triangles". */
+  int
+  runChild (int argc, char** argv, int at)
+  {
+    pcl::console::setVerbosityLevel (pcl::console::L_ERROR);
+    const std::string method = argv[at + 1];
+    const std::string file = argv[argc - 1];
+    Cloud::Ptr cloud (new Cloud);
+    if (pcl::io::loadPCDFile (file, *cloud) < 0)
+      return (1);
+    pcl::PolygonMesh mesh;
+    double seconds = 0.0;
+    if (method == "fm")
+    {
+      pcl::FanMeshReconstruction<pcl::PointXYZ> fan_mesh;
+      fan_mesh.setInputCloud (cloud);
+      fan_mesh.setNumberOfThreads (static_cast<unsigned int> (std::atoi (argv[at + 2])));
+      seconds = fan_mesh_tools::secondsOf ([&] { fan_mesh.reconstruct (mesh); });
+    }
+    else
+    {
+      std::vector<Eigen::Vector3f> positions;
+      for (const auto& p : *cloud)
+        positions.push_back (p.getVector3fMap ());
+      const auto parameters = fan_mesh_tools::greedyProjectionParametersFor (fan_mesh_tools::meanSpacing (positions));
+      seconds = fan_mesh_tools::secondsOf ([&] { fan_mesh_tools::greedyProjection (cloud, parameters, mesh); });
+    }
+    std::printf ("%.6f %zu\n", seconds, mesh.polygons.size ());
+    return (0);
+  }
+
+  /** Runs this program as a child with \a arguments; its printed figures and peak memory. */
+  Measurement
+  measure (const std::string& self, const std::vector<std::string>& arguments)
+  {
+    Measurement m;
+    int pipe_ends[2];
+    if (pipe (pipe_ends) != 0)
+      return (m);
+    const pid_t pid = fork ();
+    if (pid == 0)
+    {
+      dup2 (pipe_ends[1], STDOUT_FILENO);
+      close (pipe_ends[0]);
+      std::vector<char*> argv {const_cast<char*> (self.c_str ())};
+      for (const std::string& a : arguments)
+        argv.push_back (const_cast<char*> (a.c_str ()));
+      argv.push_back (nullptr);
+      execv (self.c_str (), argv.data ());
+      _exit (127);
+    }
+    close (pipe_ends[1]);
+    std::string text;
+    char buffer[256];
+    ssize_t got;
+    while ((got = read (pipe_ends[0], buffer, sizeof (buffer))) > 0)
+      text.append (buffer, static_cast<std::size_t> (got));
+    close (pipe_ends[0]);
+    int status = 0;
+    struct rusage usage {};
+    if (pid < 0 || wait4 (pid, &status, 0, &usage) < 0 || !WIFEXITED (status) || WEXITSTATUS (status) != 0)
+      return (m);
+    std::istringstream figures (text);
+    m.ok = static_cast<bool> (figures >> m.seconds >> m.triangles);
+    m.peak_bytes = static_cast<double> (usage.ru_maxrss) * 1024.0;
+    return (m);
+  }
+
+  std::vector<long long>
+  parseSizes (const std::string& text)
+  {
+    std::vector<long long> sizes;
+    std::stringstream stream (text);
+    std::string item;
+    while (std::getline (stream, item, ','))
+      sizes.push_back (std::stoll (item));
+    return (sizes);
+  }
+
+  /** The curve of microseconds per point against points (log scale), through gnuplot. */
+  bool
+  plot (const std::string& data, const std::string& png)
+  {
+    const std::string script = data + ".gp";
+    std::ofstream (script) << "set terminal pngcairo size 900,560\nset output '" << png << ".tmp'\n"
+                           << "set logscale x\nset xlabel 'scan points'\nset ylabel 'microseconds per point'\n"
+                           << "set key top left\nset grid\nset title 'FanMeshReconstruction against GP3, 2-core machine'\n"
+                           << "plot '" << data << "' using 1:2 with linespoints title 'FM, 1 thread', "
+                           << "'' using 1:3 with linespoints title 'FM, 2 threads', "
+                           << "'' using 1:4 with linespoints title 'GP3 (normals included)'\n";
+    const std::string command = "gnuplot '" + script + "' && mv '" + png + ".tmp' '" + png + "'";
+    return (std::system (command.c_str ()) == 0);
+  }
+} // namespace
+
+int
+main (int argc, char** argv)
+{
+  const int child = pcl::console::find_argument (argc, argv, "--child");
+  if (child >= 0 && child + 2 < argc)
+    return (runChild (argc, argv, child));
+  if (pcl::console::find_switch (argc, argv, "-h") || pcl::console::find_switch (argc, argv, "--help"))
+  {
+    std::printf ("usage: %s [--sizes 50000,500000,3000000] [--gp3-max 3000000] [--dir folder (/tmp/fan_mesh_scale)]\n"
+                 "       [--plot out.png]\n"
+                 "Meshes torus scans (6 views) of each size with FanMeshReconstruction (1 and 2 threads) and GP3.\n",
+                 argv[0]);
+    return (0);
+  }
+  std::string sizes_text = "50000,500000,3000000", dir = "/tmp/fan_mesh_scale", png;
+  long gp3_max = 3000000;
+  pcl::console::parse_argument (argc, argv, "--sizes", sizes_text);
+  pcl::console::parse_argument (argc, argv, "--gp3-max", gp3_max);
+  pcl::console::parse_argument (argc, argv, "--dir", dir);
+  pcl::console::parse_argument (argc, argv, "--plot", png);
+  std::vector<long long> sizes;
+  try
+  {
+    sizes = parseSizes (sizes_text);
+  }
+  catch (const std::exception&)
+  {
+    std::fprintf (stderr, "error: --sizes needs whole numbers separated by commas\n");
+    return (1);
+  }
+  std::error_code ec;
+  std::filesystem::create_directories (dir, ec);
+  const std::string self = std::filesystem::canonical ("/proc/self/exe", ec).string ();
+  if (ec)
+  {
+    std::fprintf (stderr, "error: cannot use folder '%s' or find this program\n", dir.c_str ());
+    return (1);
+  }
+  pcl::console::setVerbosityLevel (pcl::console::L_ERROR);
+
+  std::printf ("torus scans from 6 views; FanMeshReconstruction defaults (UniformGrid search, tiles of 131072 points);\n"
+               "time of reconstruct () without file I/O; peak = the child process's maximum resident memory\n\n");
+  std::printf ("| points | FM 1 thread s | FM 2 threads s | 2 threads speed-up | FM µs/point (2 thr.) | FM peak MB | FM bytes/point "
+               "| tri/point | GP3 s | GP3 / FM (2 thr.) | GP3 peak MB |\n|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  const std::string data = dir + "/scale.dat";
+  std::ofstream curve (data);
+  const auto torus = fan_mesh_tools::makeTorus (Eigen::Vector3d::Zero (), 1.0, 0.35);
+  for (const long long size : sizes)
+  {
+    const std::string file = dir + "/torus_" + std::to_string (size) + ".pcd";
+    const Cloud cloud = fan_mesh_tools::scanToSize (*torus, fan_mesh_tools::viewsAround (*torus, 6), static_cast<std::size_t> (size));
+    if (cloud.empty () || pcl::io::savePCDFileBinary (file, cloud) < 0)
+    {
+      std::fprintf (stderr, "error: cannot write '%s'\n", file.c_str ());
+      return (1);
+    }
+    const double n = static_cast<double> (cloud.size ());
+    const Measurement one = measure (self, {"--child", "fm", "1", file});
+    const Measurement two = measure (self, {"--child", "fm", "2", file});
+    Measurement gp3;
+    if (size <= gp3_max)
+      gp3 = measure (self, {"--child", "gp3", "-", file});
+    if (!one.ok || !two.ok)
+    {
+      std::fprintf (stderr, "error: the reconstruction of '%s' failed\n", file.c_str ());
+      return (1);
+    }
+    const double peak = std::max (one.peak_bytes, two.peak_bytes);
+    char gp3_cells[96] = "| - | - | - |";
+    if (gp3.ok)
+      std::snprintf (gp3_cells, sizeof (gp3_cells), "| %.2f | %.1fx | %.0f |", gp3.seconds, gp3.seconds / two.seconds,
+                     gp3.peak_bytes / 1e6);
+    std::printf ("| %zu | %.3f | %.3f | %.2fx | %.2f | %.0f | %.0f | %.2f %s\n", cloud.size (), one.seconds, two.seconds,
+                 one.seconds / two.seconds, 1e6 * two.seconds / n, peak / 1e6, peak / n,
+                 static_cast<double> (two.triangles) / n, gp3_cells);
+    std::fflush (stdout);
+    curve << cloud.size () << ' ' << 1e6 * one.seconds / n << ' ' << 1e6 * two.seconds / n << ' ';
+    if (gp3.ok)
+      curve << 1e6 * gp3.seconds / n << '\n';
+    else
+      curve << "NaN\n";
+    std::filesystem::remove (file, ec);
+  }
+  curve.close ();
+  if (!png.empty () && !plot (data, png))
+  {
+    std::fprintf (stderr, "error: gnuplot could not write '%s' (Debian: apt-get install gnuplot-nox)\n", png.c_str ());
+    return (1);
+  }
+  return (0);
+}
