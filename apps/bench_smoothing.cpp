@@ -155,6 +155,7 @@ main (int argc, char** argv)
       smoothing.setWeighting (weighting);
       smoothing.setLambda (lambda);
       smoothing.setNormalSigma (normal_sigma);
+      smoothing.setNumberOfThreads (1);  // as MLS below
       smoothing.process (out);
     };
   };

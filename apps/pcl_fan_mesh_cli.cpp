@@ -124,7 +124,8 @@ namespace
         "    -smooth_lambda L     step factor lambda, (0, 1] (default %.4g)\n"
         "    -smooth_mu M         Taubin's mu, [-1, -lambda) (default %.4g)\n"
         "    -smooth_normal_sigma DEG  geometric weights: normal deviation sigma (default %.0f)\n"
-        "    -threads N           threads, 0 = all cores; the mesh is the same for any N (default 0)\n"
+        "    -threads N           threads of smoothing and meshing, 0 = all cores; the mesh is the same for any N\n"
+        "                         (default 0)\n"
         "    -tile_points N       points per tile of the walk (tiles are meshed in parallel), 0 = one tile\n"
         "                         (default %zu)\n"
         "    -ascii               write PLY/VTK as text (default binary)\n"
@@ -385,6 +386,7 @@ main (int argc, char** argv)
   if (!configure (argc, argv, fan_mesh, search) || !configureSmoothing (argc, argv, smoothing, smoothing_iterations) ||
       !parseOutputs (argc, argv, out))
     return (EXIT_FAILURE);
+  smoothing.setNumberOfThreads (fan_mesh.getNumberOfThreads ());
 
   pcl::PCLPointCloud2 fields;  // every field of the input, kept in the mesh
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud (new pcl::PointCloud<pcl::PointXYZ>);

@@ -8,6 +8,25 @@
 
 #include <cmath>
 #include <limits>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace
+{
+  /** OpenMP threads for a setting where 0 means all cores. */
+  int
+  threadCount (unsigned int threads)
+  {
+#ifdef _OPENMP
+    return (threads > 0 ? static_cast<int> (threads) : omp_get_num_procs ());
+#else
+    (void) threads;
+    return (1);
+#endif
+  }
+} // namespace
 #include <utility>
 
 pcl::fan_mesh::NeighborhoodLaplacian::NeighborhoodLaplacian (Positions positions, std::vector<std::uint32_t> offsets,
@@ -67,8 +86,9 @@ pcl::fan_mesh::NeighborhoodLaplacian::step (double factor, LaplacianWeighting we
 {
   if (weighting == LaplacianWeighting::geometric && normals_.size () != positions_.size ())
     estimateNormals ();
-  for (std::size_t i = 0; i < positions_.size (); ++i)
-    next_[i] = positions_[i] + factor * laplacianOf (i, weighting);
+#pragma omp parallel for num_threads (threadCount (threads_))
+  for (long long i = 0; i < static_cast<long long> (positions_.size ()); ++i)
+    next_[i] = positions_[i] + factor * laplacianOf (static_cast<std::size_t> (i), weighting);
   positions_.swap (next_);
 }
 
@@ -77,13 +97,17 @@ pcl::fan_mesh::NeighborhoodLaplacian::estimateNormals ()
 {
   const std::size_t n = positions_.size ();
   planes_.assign (n, LocalPlane ());
-  for (std::size_t i = 0; i < n; ++i)
-    planes_[i] = fitPlane (i);
+  const int threads = threadCount (threads_);
+#pragma omp parallel for num_threads (threads)
+  for (long long i = 0; i < static_cast<long long> (n); ++i)
+    planes_[i] = fitPlane (static_cast<std::size_t> (i));
   normals_.resize (n);
-  for (std::size_t i = 0; i < n; ++i)
-    normals_[i] = planes_[selectPlane (i)].normal;
+#pragma omp parallel for num_threads (threads)
+  for (long long i = 0; i < static_cast<long long> (n); ++i)
+    normals_[i] = planes_[selectPlane (static_cast<std::size_t> (i))].normal;
   weights_.resize (neighbors_.size ());
-  for (std::size_t i = 0; i < n; ++i)
+#pragma omp parallel for num_threads (threads)
+  for (long long i = 0; i < static_cast<long long> (n); ++i)
     for (std::uint32_t k = offsets_[i]; k < offsets_[i + 1]; ++k)
     {
       const double deviation = 1.0 - std::abs (normals_[i].dot (normals_[neighbors_[k]]));

@@ -187,6 +187,26 @@ TEST (LaplacianSmoothing, GeometricWeightsKeepTheCubeEdgesUniformWeightsRoundThe
   EXPECT_LT (uniform, 80.0);
 }
 
+TEST (LaplacianSmoothing, SameResultForAnyThreadCount)
+{
+  const auto sphere = fan_mesh_tools::makeSphere (Eigen::Vector3d::Zero (), 1.0);
+  const Cloud::Ptr cloud = noisyScan (*sphere, 30000, 0.5);
+  for (const Weighting weighting : {Weighting::uniform, Weighting::geometric})
+  {
+    Cloud results[2];
+    for (int t = 0; t < 2; ++t)
+    {
+      Smoothing smoothing;
+      smoothing.setInputCloud (cloud);
+      smoothing.setWeighting (weighting);
+      smoothing.setNumberOfThreads (t == 0 ? 1 : 2);
+      smoothing.process (results[t]);
+    }
+    for (std::size_t i = 0; i < cloud->size (); ++i)
+      ASSERT_EQ (results[0][i].getVector3fMap (), results[1][i].getVector3fMap ()) << i;
+  }
+}
+
 TEST (LaplacianSmoothing, KeepsOrderOtherFieldsAndNaNPoints)
 {
   pcl::PointCloud<pcl::PointXYZRGB>::Ptr cloud (new pcl::PointCloud<pcl::PointXYZRGB>);

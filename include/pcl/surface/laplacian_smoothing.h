@@ -68,6 +68,11 @@ namespace pcl
       inline void setSearchMethod (const SearchPtr& search) { search_ = search; }
       inline SearchPtr getSearchMethod () const { return (search_); }
 
+      /** \brief Threads (OpenMP) for the search and the steps; 0 means all cores. Default 0. Every step
+        * moves all points from the previous positions, so the result is the same for any number. */
+      void setNumberOfThreads (unsigned int threads = 0);
+      inline unsigned int getNumberOfThreads () const { return (threads_); }
+
       /** \brief Neighbours of a point (the point itself not counted), 2 to 256. Default 12 (with 8,
         * the noisy horse needs 30 iterations for the accuracy 12 gives in 20; README). */
       inline void setKSearch (int k) { k_ = k; }
@@ -127,6 +132,7 @@ namespace pcl
       void smooth (fan_mesh::NeighborhoodLaplacian& laplacian) const;
 
       SearchPtr search_;
+      unsigned int threads_ {0};
       int k_ {12};
       int iterations_ {20};
       Scheme scheme_ {Scheme::taubin};

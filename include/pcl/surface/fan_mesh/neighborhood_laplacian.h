@@ -49,6 +49,9 @@ namespace pcl
           * neighbour distance, and of the normal deviation weight in radians. */
         void setGeometricSigmas (double distance_sigma, double normal_sigma);
 
+        /** \brief Threads of the loops over the points (OpenMP); 0 means all cores. */
+        inline void setNumberOfThreads (unsigned int threads) { threads_ = threads; }
+
         /** \brief One step: p += factor * L(p), for all points at once. Geometric weights use the
           * normals of the last estimateNormals (). */
         void step (double factor, LaplacianWeighting weighting);
@@ -85,7 +88,8 @@ namespace pcl
         std::vector<std::uint32_t> offsets_, neighbors_;
         std::vector<float> distance_weights_;  ///< per neighbour entry, from the original positions
         std::vector<float> weights_;           ///< per neighbour entry: distance and normal weight
-        double normal_inverse_variance_ {1.0};  ///< 1 / sigma_n^2 on (1 - |cos|) ~ angle^2 / 2
+        double normal_inverse_variance_ {1.0};
+        unsigned int threads_ {1};  ///< 1 / sigma_n^2 on (1 - |cos|) ~ angle^2 / 2
     };
   } // namespace fan_mesh
 } // namespace pcl

@@ -12,6 +12,10 @@
 #include <pcl/search/uniform_grid.h>
 #include <pcl/console/print.h>
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 #include <cmath>
 #include <cstdint>
 
@@ -35,6 +39,18 @@ pcl::LaplacianSmoothing<PointT>::performProcessing (PointCloud& output)
   const auto& positions = laplacian.positions ();
   for (std::size_t m = 0; m < members.size (); ++m)
     output[members[m]].getVector3fMap () = (positions[m] + origin).template cast<float> ();
+}
+
+template <typename PointT> void
+pcl::LaplacianSmoothing<PointT>::setNumberOfThreads (unsigned int threads)
+{
+#ifdef _OPENMP
+  threads_ = threads;
+#else
+  if (threads != 1)
+    PCL_WARN ("[pcl::%s::setNumberOfThreads] built without OpenMP: one thread.\n", getClassName ().c_str ());
+  threads_ = 1;
+#endif
 }
 
 template <typename PointT> bool
@@ -79,21 +95,36 @@ pcl::LaplacianSmoothing<PointT>::collectNeighborhoods (const Indices& members, E
   if (!search)
     search.reset (new pcl::search::UniformGrid<PointT> (false));
   search->setInputCloud (input_, pcl::make_shared<const Indices> (members));
-  std::vector<std::uint32_t> offsets (1, 0), neighbors;
-  neighbors.reserve (members.size () * static_cast<std::size_t> (k_));
-  Indices found;
-  std::vector<float> sqr_distances;
-  for (const index_t index : members)
+  // Up to k_ neighbours per point in fixed slots (filled in parallel), then packed.
+  const std::size_t k = static_cast<std::size_t> (k_);
+  std::vector<std::uint32_t> slots (members.size () * k), counts (members.size (), 0);
+#ifdef _OPENMP
+#pragma omp parallel num_threads (threads_ > 0 ? static_cast<int> (threads_) : omp_get_num_procs ())
+#endif
   {
-    search->nearestKSearch ((*input_)[index], k_ + 1, found, sqr_distances);
-    int kept = 0;
-    for (const index_t neighbor : found)
-      if (neighbor != index && kept < k_)
-        neighbors.push_back (member_of[neighbor]), ++kept;
+    Indices found;
+    std::vector<float> sqr_distances;
+#ifdef _OPENMP
+#pragma omp for schedule (dynamic, 1024)
+#endif
+    for (long long m = 0; m < static_cast<long long> (members.size ()); ++m)
+    {
+      search->nearestKSearch ((*input_)[members[m]], k_ + 1, found, sqr_distances);
+      for (const index_t neighbor : found)
+        if (neighbor != members[m] && counts[m] < k)
+          slots[m * k + counts[m]++] = member_of[neighbor];
+    }
+  }
+  std::vector<std::uint32_t> offsets (1, 0), neighbors;
+  neighbors.reserve (slots.size ());
+  for (std::size_t m = 0; m < members.size (); ++m)
+  {
+    neighbors.insert (neighbors.end (), slots.begin () + m * k, slots.begin () + m * k + counts[m]);
     offsets.push_back (static_cast<std::uint32_t> (neighbors.size ()));
   }
   fan_mesh::NeighborhoodLaplacian laplacian (std::move (positions), std::move (offsets), std::move (neighbors));
   laplacian.setGeometricSigmas (distance_sigma_, normal_sigma_);
+  laplacian.setNumberOfThreads (threads_);
   return (laplacian);
 }
 
