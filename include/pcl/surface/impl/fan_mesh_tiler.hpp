@@ -1,0 +1,295 @@
+/*
+ * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+
+#ifndef PCL_SURFACE_IMPL_FAN_MESH_TILER_HPP_
+#define PCL_SURFACE_IMPL_FAN_MESH_TILER_HPP_
+
+#include <pcl/surface/fan_mesh_tiler.h>
+#include <pcl/surface/triangle_selection_record.h>
+#include <pcl/common/point_tests.h>
+#include <pcl/conversions.h>
+#include <pcl/search/uniform_grid.h>
+#include <pcl/console/print.h>
+
+#include <algorithm>
+#include <unordered_map>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+template <typename PointInT> void
+pcl::FanMeshTiler<PointInT>::setNumberOfThreads (unsigned int threads)
+{
+#ifndef _OPENMP
+  if (threads != 1)
+    PCL_WARN ("[pcl::%s::setNumberOfThreads] built without OpenMP: the pieces run one at a time.\n",
+              getClassName ().c_str ());
+#endif
+  threads_ = threads;
+}
+
+template <typename PointInT> void
+pcl::FanMeshTiler<PointInT>::reconstruct (pcl::PolygonMesh& output)
+{
+  if (!input_ || !reconstruction_)
+  {
+    PCL_ERROR ("[pcl::%s::reconstruct] no %s set.\n", getClassName ().c_str (), input_ ? "reconstruction" : "input cloud");
+    output = pcl::PolygonMesh ();
+    statistics_ = Statistics ();
+    return;
+  }
+  MeshConstruction<PointInT>::reconstruct (output);
+}
+
+template <typename PointInT> void
+pcl::FanMeshTiler<PointInT>::performReconstruction (pcl::PolygonMesh& output)
+{
+  if (!reconstruction_->getSmoothing ())
+  {
+    performReconstruction (output.polygons);
+    return;
+  }
+  PointCloudIn smoothed (*input_);
+  runTiles (output.polygons, &smoothed);
+  pcl::toPCLPointCloud2 (smoothed, output.cloud);
+}
+
+template <typename PointInT> void
+pcl::FanMeshTiler<PointInT>::performReconstruction (std::vector<pcl::Vertices>& polygons)
+{
+  runTiles (polygons, nullptr);
+}
+
+template <typename PointInT> void
+pcl::FanMeshTiler<PointInT>::runTiles (std::vector<pcl::Vertices>& polygons, PointCloudIn* smoothed)
+{
+  polygons.clear ();
+  statistics_ = Statistics ();
+  if (!reconstruction_)
+  {
+    PCL_ERROR ("[pcl::%s::performReconstruction] no reconstruction set.\n", getClassName ().c_str ());
+    return;
+  }
+  Indices valid;
+  fan_mesh::TileGrid grid;
+  Eigen::Vector3f lower, upper;
+  if (!layTiles (valid, grid, lower, upper))
+    return;
+  statistics_.tile_size = grid.tileSize ();
+  statistics_.halo = grid.halo ();
+  const std::vector<Piece> pieces = cutPieces (valid, grid);
+  valid = Indices ();
+  statistics_.pieces = pieces.size ();
+  for (const Piece& piece : pieces)
+    statistics_.max_points_per_piece = std::max (statistics_.max_points_per_piece, piece.points.size ());
+
+  std::vector<std::vector<pcl::Vertices>> kept (pieces.size ());
+  std::vector<PointCloudIn> piece_smoothed (smoothed ? pieces.size () : 0);
+  // A search object set by the user is one object: the pieces cannot search it at once.
+  const bool shared_search = static_cast<bool> (reconstruction_->getSearchMethod ());
+  unsigned int threads = shared_search ? 1 : threads_;
+#ifdef _OPENMP
+  if (threads == 0)
+    threads = static_cast<unsigned int> (omp_get_num_procs ());
+#pragma omp parallel for num_threads(threads) schedule(dynamic, 1)
+#endif
+  for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t> (pieces.size ()); ++i)
+    meshPiece (pieces[i], lower, upper, kept[i], smoothed ? &piece_smoothed[i] : nullptr);
+  (void) threads;
+
+  // Merge: concatenation in tile order; a triangle two pieces kept (a seam) stays once.
+  std::size_t total = 0;
+  for (const auto& triangles : kept)
+    total += triangles.size ();
+  TriangleSelectionRecord record;
+  record.reserve (input_->size (), total);
+  polygons.reserve (total);
+  for (std::size_t i = 0; i < pieces.size (); ++i)
+  {
+    for (pcl::Vertices& triangle : kept[i])
+    {
+      const auto& v = triangle.vertices;
+      if (record.insert (v[0], v[1], v[2]))
+        polygons.push_back (std::move (triangle));
+      else
+        ++statistics_.seam_duplicates_removed;
+    }
+    kept[i] = std::vector<pcl::Vertices> ();
+    if (smoothed)
+      for (std::size_t p = 0; p < pieces[i].points.size (); ++p)
+        if (pieces[i].core[p])
+        {
+          auto& out = (*smoothed)[pieces[i].points[p]];
+          const auto& in = piece_smoothed[i][p];
+          out.x = in.x;
+          out.y = in.y;
+          out.z = in.z;
+        }
+  }
+  statistics_.triangles = polygons.size ();
+}
+
+template <typename PointInT> bool
+pcl::FanMeshTiler<PointInT>::layTiles (Indices& valid, fan_mesh::TileGrid& grid,
+                                        Eigen::Vector3f& lower, Eigen::Vector3f& upper) const
+{
+  const std::string prefix = "[pcl::" + getClassName () + "::performReconstruction] ";
+  if (!(tile_size_ >= 0.0) || !(halo_ >= 0.0) || !(halo_scale_ > 0.0) || (tile_size_ == 0.0 && points_per_tile_ == 0))
+  {
+    PCL_ERROR ("%sunusable layout: tile size %g, points per tile %zu, halo %g, halo scale %g "
+               "(need a tile size >= 0, points per tile > 0 without one, halo >= 0, halo scale > 0).\n",
+               prefix.c_str (), tile_size_, points_per_tile_, halo_, halo_scale_);
+    return (false);
+  }
+  valid.reserve (indices_->size ());
+  lower = Eigen::Vector3f::Constant (std::numeric_limits<float>::max ());
+  upper = -lower;
+  for (const index_t index : *indices_)
+  {
+    if (index < 0 || static_cast<std::size_t> (index) >= input_->size ())
+    {
+      PCL_ERROR ("%sindex %d lies outside the cloud of %zu points.\n", prefix.c_str (), index,
+                 static_cast<std::size_t> (input_->size ()));
+      return (false);
+    }
+    if (!pcl::isXYZFinite ((*input_)[index]))
+      continue;
+    valid.push_back (index);
+    lower = lower.cwiseMin ((*input_)[index].getVector3fMap ());
+    upper = upper.cwiseMax ((*input_)[index].getVector3fMap ());
+  }
+  if (valid.empty ())
+  {
+    PCL_ERROR ("%sno finite point to mesh (%zu points given).\n", prefix.c_str (), indices_->size ());
+    return (false);
+  }
+  double tile_size = tile_size_;
+  if (tile_size == 0.0)
+  {
+    const std::size_t stride = std::max<std::size_t> (1, valid.size () / 50000);
+    std::vector<Eigen::Vector3f> sample;
+    for (std::size_t i = 0; i < valid.size (); i += stride)
+      sample.push_back ((*input_)[valid[i]].getVector3fMap ());
+    const double sampled_per_tile = static_cast<double> (points_per_tile_) * sample.size () / valid.size ();
+    tile_size = fan_mesh::TileGrid::tileSizeFor (sample, sampled_per_tile);
+    if (tile_size == 0.0)  // all points at one place: one tile
+      tile_size = 1.0;
+  }
+  const double halo = halo_ > 0.0 ? halo_ : halo_scale_ * estimateNeighborDistance (input_, valid, reconstruction_->getK ());
+  if (!grid.setup (lower, upper, tile_size, halo))
+  {
+    PCL_ERROR ("%scannot lay tiles of %g with a halo of %g over the cloud's bounds (at most %zu tiles).\n",
+               prefix.c_str (), tile_size, halo, fan_mesh::TileGrid::maxTiles ());
+    return (false);
+  }
+  return (true);
+}
+
+template <typename PointInT> std::vector<typename pcl::FanMeshTiler<PointInT>::Piece>
+pcl::FanMeshTiler<PointInT>::cutPieces (const Indices& valid, const fan_mesh::TileGrid& grid) const
+{
+  // Only tiles with a core point make a piece; pieces in tile order.
+  std::vector<std::uint32_t> occupied;
+  occupied.reserve (valid.size ());
+  for (const index_t index : valid)
+    occupied.push_back (grid.coreTile ((*input_)[index].getVector3fMap ()));
+  std::sort (occupied.begin (), occupied.end ());
+  occupied.erase (std::unique (occupied.begin (), occupied.end ()), occupied.end ());
+  std::unordered_map<std::uint32_t, std::size_t> slot;
+  for (std::size_t i = 0; i < occupied.size (); ++i)
+    slot.emplace (occupied[i], i);
+  std::vector<Piece> pieces (occupied.size ());
+  // valid is ascending, so every piece lists its points in cloud order.
+  for (const index_t index : valid)
+    grid.forEachPiece ((*input_)[index].getVector3fMap (), [&] (std::uint32_t tile, bool core)
+    {
+      const auto found = slot.find (tile);
+      if (found == slot.end ())
+        return;
+      pieces[found->second].points.push_back (index);
+      pieces[found->second].core.push_back (core);
+    });
+  return (pieces);
+}
+
+template <typename PointInT> void
+pcl::FanMeshTiler<PointInT>::meshPiece (const Piece& piece, const Eigen::Vector3f& lower, const Eigen::Vector3f& upper,
+                                        std::vector<pcl::Vertices>& triangles, PointCloudIn* smoothed) const
+{
+  Reconstruction reconstruction (*reconstruction_);
+  reconstruction.setProgressCallback ({});
+  typename PointCloudIn::Ptr cloud (new PointCloudIn);
+  cloud->reserve (piece.points.size () + 2 * (reconstruction.getK () + 1));
+  for (const index_t index : piece.points)
+    cloud->push_back ((*input_)[index]);
+  for (const Eigen::Vector3f& anchor : fan_mesh::frameAnchors (lower, upper, reconstruction.getK ()))
+  {
+    PointInT point = cloud->front ();
+    point.getVector3fMap () = anchor;
+    cloud->push_back (point);
+  }
+  reconstruction.setInputCloud (cloud);
+  reconstruction.setIndices (IndicesPtr ());
+  std::vector<pcl::Vertices> polygons;
+  if (smoothed)
+  {
+    pcl::PolygonMesh mesh;
+    reconstruction.reconstruct (mesh);
+    polygons.swap (mesh.polygons);
+    pcl::fromPCLPointCloud2 (mesh.cloud, *smoothed);
+  }
+  else
+    reconstruction.reconstruct (polygons);
+
+  const std::size_t size = piece.points.size ();
+  triangles.clear ();
+  for (pcl::Vertices& polygon : polygons)
+  {
+    auto& v = polygon.vertices;
+    if (v.size () != 3 || std::any_of (v.begin (), v.end (), [size] (index_t i) { return (static_cast<std::size_t> (i) >= size); }))
+      continue;  // touches a frame anchor
+    const bool keep = seam_rule_ == SeamRule::core_center
+                      ? piece.core[v[0]] != 0
+                      : std::any_of (v.begin (), v.end (), [&] (index_t i) { return (piece.core[i] != 0); });
+    if (!keep)
+      continue;
+    for (index_t& i : v)
+      i = piece.points[i];
+    triangles.push_back (std::move (polygon));
+  }
+}
+
+template <typename PointInT> double
+pcl::FanMeshTiler<PointInT>::estimateNeighborDistance (const typename PointCloudIn::ConstPtr& cloud, const Indices& indices, int k,
+                                                       std::size_t samples)
+{
+  Indices finite;
+  if (!cloud)
+    return (0.0);
+  for (const index_t index : indices)
+    if (index >= 0 && static_cast<std::size_t> (index) < cloud->size () && pcl::isXYZFinite ((*cloud)[index]))
+      finite.push_back (index);
+  if (finite.size () < 2 || k < 1 || samples == 0)
+    return (0.0);
+  pcl::search::UniformGrid<PointInT> search (false);
+  search.setInputCloud (cloud, pcl::make_shared<const Indices> (finite));
+  const int count = std::min<int> (k + 1, static_cast<int> (finite.size ()));
+  const std::size_t stride = std::max<std::size_t> (1, finite.size () / samples);
+  std::vector<float> distances;
+  Indices found;
+  std::vector<float> sqr_distances;
+  for (std::size_t i = 0; i < finite.size (); i += stride)
+    if (search.nearestKSearch ((*cloud)[finite[i]], count, found, sqr_distances) > 0)
+      distances.push_back (sqr_distances.back ());
+  if (distances.empty ())
+    return (0.0);
+  std::nth_element (distances.begin (), distances.begin () + distances.size () / 2, distances.end ());
+  return (std::sqrt (static_cast<double> (distances[distances.size () / 2])));
+}
+
+#define PCL_INSTANTIATE_FanMeshTiler(T) template class PCL_FAN_MESH_EXPORTS pcl::FanMeshTiler<T>;
+
+#endif  // PCL_SURFACE_IMPL_FAN_MESH_TILER_HPP_
