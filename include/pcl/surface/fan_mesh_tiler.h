@@ -122,6 +122,15 @@ namespace pcl
       static double
       estimateNeighborDistance (const typename PointCloudIn::ConstPtr& cloud, const Indices& indices, int k, std::size_t samples = 2000);
 
+      /** \brief Mesh one piece as the tiler does, for a caller holding the pieces itself (e.g. on disk):
+        * \a piece holds the piece's points in cloud order, \a core tells which are its core, \a lower and
+        * \a upper are the bounds of the whole cloud. \a kept gets the triangles \a rule keeps, in indices
+        * into \a piece; \a smoothed, when not null, the piece's points as \a reconstruction smoothed them. */
+      static void
+      meshPiece (const Reconstruction& reconstruction, const PointCloudIn& piece, const std::vector<std::uint8_t>& core,
+                 const Eigen::Vector3f& lower, const Eigen::Vector3f& upper, SeamRule rule,
+                 std::vector<pcl::Vertices>& kept, PointCloudIn* smoothed = nullptr);
+
     protected:
       using MeshConstruction<PointInT>::input_;
       using MeshConstruction<PointInT>::indices_;

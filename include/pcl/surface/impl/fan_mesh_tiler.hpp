@@ -219,46 +219,60 @@ template <typename PointInT> void
 pcl::FanMeshTiler<PointInT>::meshPiece (const Piece& piece, const Eigen::Vector3f& lower, const Eigen::Vector3f& upper,
                                         std::vector<pcl::Vertices>& triangles, PointCloudIn* smoothed) const
 {
-  Reconstruction reconstruction (*reconstruction_);
-  reconstruction.setProgressCallback ({});
-  typename PointCloudIn::Ptr cloud (new PointCloudIn);
-  cloud->reserve (piece.points.size () + 2 * (reconstruction.getK () + 1));
+  PointCloudIn cloud;
+  cloud.reserve (piece.points.size ());
   for (const index_t index : piece.points)
-    cloud->push_back ((*input_)[index]);
-  for (const Eigen::Vector3f& anchor : fan_mesh::frameAnchors (lower, upper, reconstruction.getK ()))
+    cloud.push_back ((*input_)[index]);
+  meshPiece (*reconstruction_, cloud, piece.core, lower, upper, seam_rule_, triangles, smoothed);
+  for (pcl::Vertices& triangle : triangles)
+    for (index_t& i : triangle.vertices)
+      i = piece.points[i];
+}
+
+template <typename PointInT> void
+pcl::FanMeshTiler<PointInT>::meshPiece (const Reconstruction& reconstruction, const PointCloudIn& piece,
+                                        const std::vector<std::uint8_t>& core, const Eigen::Vector3f& lower,
+                                        const Eigen::Vector3f& upper, SeamRule rule,
+                                        std::vector<pcl::Vertices>& kept, PointCloudIn* smoothed)
+{
+  kept.clear ();
+  const std::size_t size = piece.size ();
+  if (size == 0 || core.size () != size)
+    return;
+  Reconstruction copy (reconstruction);
+  copy.setProgressCallback ({});
+  typename PointCloudIn::Ptr cloud (new PointCloudIn);
+  cloud->reserve (size + 2 * (copy.getK () + 1));
+  *cloud += piece;
+  for (const Eigen::Vector3f& anchor : fan_mesh::frameAnchors (lower, upper, copy.getK ()))
   {
-    PointInT point = cloud->front ();
+    PointInT point = piece.front ();
     point.getVector3fMap () = anchor;
     cloud->push_back (point);
   }
-  reconstruction.setInputCloud (cloud);
-  reconstruction.setIndices (IndicesPtr ());
+  copy.setInputCloud (cloud);
+  copy.setIndices (IndicesPtr ());
   std::vector<pcl::Vertices> polygons;
   if (smoothed)
   {
     pcl::PolygonMesh mesh;
-    reconstruction.reconstruct (mesh);
+    copy.reconstruct (mesh);
     polygons.swap (mesh.polygons);
     pcl::fromPCLPointCloud2 (mesh.cloud, *smoothed);
   }
   else
-    reconstruction.reconstruct (polygons);
-
-  const std::size_t size = piece.points.size ();
-  triangles.clear ();
+    copy.reconstruct (polygons);
+  cloud.reset ();
   for (pcl::Vertices& polygon : polygons)
   {
-    auto& v = polygon.vertices;
+    const auto& v = polygon.vertices;
     if (v.size () != 3 || std::any_of (v.begin (), v.end (), [size] (index_t i) { return (static_cast<std::size_t> (i) >= size); }))
       continue;  // touches a frame anchor
-    const bool keep = seam_rule_ == SeamRule::core_center
-                      ? piece.core[v[0]] != 0
-                      : std::any_of (v.begin (), v.end (), [&] (index_t i) { return (piece.core[i] != 0); });
-    if (!keep)
-      continue;
-    for (index_t& i : v)
-      i = piece.points[i];
-    triangles.push_back (std::move (polygon));
+    const bool keep = rule == SeamRule::core_center
+                      ? core[v[0]] != 0
+                      : std::any_of (v.begin (), v.end (), [&] (index_t i) { return (core[i] != 0); });
+    if (keep)
+      kept.push_back (std::move (polygon));
   }
 }
 
