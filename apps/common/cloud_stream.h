@@ -1,0 +1,71 @@
+/*
+ * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
+ * Reading the x, y, z of a binary PCD or binary little-endian PLY cloud in blocks with plain file
+ * reads, for clouds larger than memory (PCL's readers load the whole file).
+ */
+
+#pragma once
+
+#include <Eigen/Core>
+
+#include <cstddef>
+#include <cstdint>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace fan_mesh_tools
+{
+  /** \brief A binary cloud file read point by point in blocks: PCD with "DATA binary", or PLY
+    * "binary_little_endian" whose first element is "vertex" (further elements, e.g. faces, are not
+    * read). x, y, z may be float or double (read as float); other fields are skipped. */
+  class CloudStream
+  {
+    public:
+      /** \brief Read the header of \a path. \a error tells what failed. */
+      bool
+      open (const std::string& path, std::string& error);
+
+      /** \brief Points in the file. */
+      inline std::size_t
+      size () const { return (points_); }
+
+      /** \brief Up to \a max_points next points into \a block (resized to the count read: 0 at the end).
+        * \return false on a short or failed read (\a error tells). */
+      bool
+      read (std::vector<Eigen::Vector3f>& block, std::size_t max_points, std::string& error);
+
+      /** \brief Back to the first point. */
+      bool
+      rewind (std::string& error);
+
+    private:
+      bool
+      parsePcdHeader (std::string& error);
+
+      bool
+      parsePlyHeader (std::string& error);
+
+      /** \brief Next header line without its end of line; false at the end of the file. */
+      bool
+      headerLine (std::string& line);
+
+      struct FileCloser
+      {
+        void operator() (std::FILE* file) const { std::fclose (file); }
+      };
+
+      std::unique_ptr<std::FILE, FileCloser> file_;
+      std::string path_;
+      long data_offset_ {0};
+      std::size_t points_ {0};
+      std::size_t next_ {0};
+      std::size_t point_step_ {0};
+      std::size_t offset_[3] {0, 0, 0};
+      bool is_double_[3] {false, false, false};
+      std::vector<unsigned char> buffer_;
+  };
+} // namespace fan_mesh_tools
