@@ -22,6 +22,11 @@ foreach(source ${FAN_MESH_TEST_SOURCES})
     FAN_MESH_SHARED_DATA_DIR="${FAN_MESH_SHARED_DATA_DIR}"
     FAN_MESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     FAN_MESH_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  if(name STREQUAL "test_fan_mesh_tiles_tool")
+    # Runs the tool from the build tree.
+    add_dependencies(${name} pcl_fan_mesh_tiles)
+    target_compile_definitions(${name} PRIVATE FAN_MESH_TILES_TOOL="$<TARGET_FILE:pcl_fan_mesh_tiles>")
+  endif()
   if(name STREQUAL "test_installed_tools_render")
     # Runs the installed tools: after InstallIntoScratchPrefix.
     target_link_libraries(${name} PRIVATE VTK::IOImage VTK::CommonDataModel)

@@ -1,0 +1,343 @@
+/*
+ * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+
+#include "out_of_core_mesher.h"
+#include "cloud_stream.h"
+#include "piece_files.h"
+
+#include <pcl/surface/fan_mesh_tiler.h>
+#include <pcl/surface/fan_mesh/tile_grid.h>
+#include <pcl/surface/triangle_selection_record.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <limits>
+#include <memory>
+#include <system_error>
+#include <unistd.h>
+#include <unordered_map>
+
+namespace
+{
+  namespace fs = std::filesystem;
+  using Tiler = pcl::FanMeshTiler<pcl::PointXYZ>;
+  constexpr std::size_t block_points = 65536;
+
+  /** A triangle kept from a piece, in cloud indices; seam when it touches a halo point of the piece. */
+  struct TriangleRecord
+  {
+    std::int32_t v[3];
+    std::uint32_t seam;
+  };
+
+  struct FileCloser
+  {
+    void operator() (std::FILE* file) const { std::fclose (file); }
+  };
+  using File = std::unique_ptr<std::FILE, FileCloser>;
+
+  /** Removes its path (a folder and all in it) on the way out. */
+  struct TemporaryPath
+  {
+    fs::path path;
+    ~TemporaryPath () { std::error_code ignored; fs::remove_all (path, ignored); }
+  };
+
+  /** What the first pass learns: bounds of the finite points and every stride-th finite point. */
+  struct FirstPass
+  {
+    Eigen::Vector3f lower {Eigen::Vector3f::Constant (std::numeric_limits<float>::max ())};
+    Eigen::Vector3f upper {Eigen::Vector3f::Constant (-std::numeric_limits<float>::max ())};
+    std::size_t finite = 0, stride = 1;
+    pcl::PointCloud<pcl::PointXYZ>::Ptr sample {new pcl::PointCloud<pcl::PointXYZ>};
+  };
+
+  bool
+  scanCloud (fan_mesh_tools::CloudStream& stream, std::size_t max_sample, FirstPass& pass, std::string& error)
+  {
+    pass.stride = std::max<std::size_t> (1, (stream.size () + max_sample - 1) / max_sample);
+    std::vector<Eigen::Vector3f> block;
+    while (stream.read (block, block_points, error) && !block.empty ())
+      for (const Eigen::Vector3f& p : block)
+        if (p.allFinite ())
+        {
+          pass.lower = pass.lower.cwiseMin (p);
+          pass.upper = pass.upper.cwiseMax (p);
+          if (pass.finite++ % pass.stride == 0)
+            pass.sample->push_back (pcl::PointXYZ (p.x (), p.y (), p.z ()));
+        }
+    if (!error.empty ())
+      return (false);
+    if (pass.finite == 0)
+      error = "no finite point in the cloud";
+    return (pass.finite > 0 && stream.rewind (error));
+  }
+
+  /** The largest piece (core + halo) with tiles of \a side, estimated from the sample; only tiles
+    * with a core point count, so the count map is never larger than the sample. */
+  double
+  largestPiece (const FirstPass& pass, double side, double halo)
+  {
+    pcl::fan_mesh::TileGrid grid;
+    if (!grid.setup (pass.lower, pass.upper, side, halo))
+      return (std::numeric_limits<double>::infinity ());
+    std::unordered_map<std::uint32_t, std::size_t> counts;
+    for (const pcl::PointXYZ& p : *pass.sample)
+      counts.emplace (grid.coreTile (p.getVector3fMap ()), 0);
+    std::size_t largest = 0;
+    for (const pcl::PointXYZ& p : *pass.sample)
+      grid.forEachPiece (p.getVector3fMap (), [&] (std::uint32_t tile, bool)
+      {
+        const auto found = counts.find (tile);
+        if (found != counts.end ())
+          largest = std::max (largest, ++found->second);
+      });
+    return (static_cast<double> (largest) * static_cast<double> (pass.stride));
+  }
+
+  /** Halo from the sample's K-th neighbour distance (a surface: distances scale as 1 / sqrt (density)),
+    * tile side the largest whose pieces fit \a max_piece points, at least half the halo (smaller tiles
+    * would spend the budget on halos). */
+  bool
+  layTiles (const fan_mesh_tools::OutOfCoreSettings& settings, const FirstPass& pass, std::size_t max_piece,
+            pcl::fan_mesh::TileGrid& grid, std::string& error)
+  {
+    pcl::Indices all (pass.sample->size ());
+    for (std::size_t i = 0; i < all.size (); ++i)
+      all[i] = static_cast<pcl::index_t> (i);
+    const double halo = settings.halo > 0.0 ? settings.halo
+                        : settings.halo_scale * Tiler::estimateNeighborDistance (pass.sample, all, settings.k)
+                          / std::sqrt (static_cast<double> (pass.stride));
+    double side = settings.tile_size;
+    if (!(side > 0.0))
+    {
+      const double extent = std::max (static_cast<double> ((pass.upper - pass.lower).maxCoeff ()), 1e-30);
+      double low = std::log (std::max (halo / 2.0, extent * 1e-6)), high = std::log (extent * 1.01);
+      if (largestPiece (pass, std::exp (high), halo) <= static_cast<double> (max_piece))
+        low = high;
+      else if (largestPiece (pass, std::exp (low), halo) > static_cast<double> (max_piece))
+      {
+        error = "the memory budget is too small: pieces of " + std::to_string (max_piece) +
+                " points cannot hold a tile with its halo of " + std::to_string (halo);
+        return (false);
+      }
+      for (int step = 0; step < 30 && high - low > 1e-3; ++step)
+      {
+        const double middle = 0.5 * (low + high);
+        (largestPiece (pass, std::exp (middle), halo) <= static_cast<double> (max_piece) ? low : high) = middle;
+      }
+      side = std::exp (low);
+    }
+    if (!grid.setup (pass.lower, pass.upper, side, halo))
+    {
+      error = "cannot lay tiles of " + std::to_string (side) + " with a halo of " + std::to_string (halo);
+      return (false);
+    }
+    return (true);
+  }
+
+  /** Second pass: every finite point into its core piece and the halos it falls in. */
+  bool
+  distribute (fan_mesh_tools::CloudStream& stream, const pcl::fan_mesh::TileGrid& grid,
+              fan_mesh_tools::PieceWriter& pieces, std::string& error)
+  {
+    std::vector<Eigen::Vector3f> block;
+    std::uint32_t index = 0;
+    bool written = true;
+    while (written && stream.read (block, block_points, error) && !block.empty ())
+      for (const Eigen::Vector3f& p : block)
+      {
+        if (p.allFinite ())
+          grid.forEachPiece (p, [&] (std::uint32_t tile, bool core) { written = pieces.add (tile, index, p, core) && written; });
+        ++index;
+      }
+    written = pieces.flush () && written;
+    if (!written)
+      error = "cannot write the piece files";
+    return (written && error.empty () && stream.rewind (error));
+  }
+
+  /** Mesh the pieces one at a time in tile order; their kept triangles go to \a triangles. */
+  bool
+  meshPieces (const fan_mesh_tools::OutOfCoreSettings& settings, const fs::path& folder, const FirstPass& pass,
+              const fan_mesh_tools::PieceWriter& pieces, std::FILE* triangles, fan_mesh_tools::OutOfCoreReport& report,
+              std::string& error)
+  {
+    pcl::FanMeshReconstruction<pcl::PointXYZ> reconstruction;
+    reconstruction.setK (settings.k);
+    fan_mesh_tools::LoadedPiece piece;
+    std::vector<pcl::Vertices> kept;
+    for (const auto& [tile, count] : pieces.counts ())
+    {
+      const std::string path = fan_mesh_tools::PieceWriter::pathOf (folder.string (), tile);
+      const bool loaded = count.second == 0 || fan_mesh_tools::loadPiece (path, count.first, piece);
+      std::remove (path.c_str ());
+      if (!loaded)
+      {
+        error = "cannot read the piece file '" + path + "'";
+        return (false);
+      }
+      if (count.second == 0)  // only halo points: no piece
+        continue;
+      ++report.pieces;
+      report.max_piece_points = std::max (report.max_piece_points, count.first);
+      Tiler::meshPiece (reconstruction, piece.cloud, piece.core, pass.lower, pass.upper, Tiler::SeamRule::core_center, kept);
+      for (const pcl::Vertices& triangle : kept)
+      {
+        TriangleRecord record {};
+        for (int c = 0; c < 3; ++c)
+        {
+          record.v[c] = static_cast<std::int32_t> (piece.cloud_index[triangle.vertices[c]]);
+          record.seam |= !piece.core[triangle.vertices[c]];
+        }
+        if (std::fwrite (&record, sizeof (record), 1, triangles) != 1)
+        {
+          error = "cannot write the triangle file";
+          return (false);
+        }
+        ++report.triangles;
+        report.seam_triangles += record.seam;
+      }
+    }
+    return (std::fflush (triangles) == 0);
+  }
+
+  /** Seams: which seam triangles (in file order) are the first of their vertex set. The record is
+    * keyed by compact vertex ids, so memory follows the seams, not the cloud. */
+  std::vector<bool>
+  firstSeamTriangles (std::FILE* triangles, fan_mesh_tools::OutOfCoreReport& report)
+  {
+    std::rewind (triangles);
+    pcl::TriangleSelectionRecord record;
+    std::unordered_map<std::int32_t, pcl::index_t> compact;
+    std::vector<bool> first;
+    std::vector<TriangleRecord> block (block_points);
+    for (std::size_t count; (count = std::fread (block.data (), sizeof (TriangleRecord), block.size (), triangles)) > 0;)
+      for (std::size_t i = 0; i < count; ++i)
+      {
+        if (!block[i].seam)
+          continue;
+        pcl::index_t v[3];
+        for (int c = 0; c < 3; ++c)
+          v[c] = compact.emplace (block[i].v[c], static_cast<pcl::index_t> (compact.size ())).first->second;
+        first.push_back (record.insert (v[0], v[1], v[2]));
+        report.seam_duplicates_removed += !first.back ();
+      }
+    return (first);
+  }
+
+  /** The output PLY: the input's points in order, then the triangles but the seam duplicates. */
+  bool
+  writeMesh (fan_mesh_tools::CloudStream& stream, std::FILE* triangles, const fs::path& path,
+             fan_mesh_tools::OutOfCoreReport& report, std::string& error)
+  {
+    const std::vector<bool> first = firstSeamTriangles (triangles, report);
+    File out (std::fopen (path.c_str (), "wb"));
+    if (!out)
+    {
+      error = "cannot write '" + path.string () + "'";
+      return (false);
+    }
+    const std::size_t faces = report.triangles - report.seam_duplicates_removed;
+    bool good = std::fprintf (out.get (), "ply\nformat binary_little_endian 1.0\ncomment pcl_fan_mesh_tiles\n"
+                              "element vertex %zu\nproperty float x\nproperty float y\nproperty float z\n"
+                              "element face %zu\nproperty list uchar int vertex_indices\nend_header\n",
+                              stream.size (), faces) > 0;
+    std::vector<Eigen::Vector3f> block;
+    while (good && stream.read (block, block_points, error) && !block.empty ())
+      good = std::fwrite (block.data (), sizeof (Eigen::Vector3f), block.size (), out.get ()) == block.size ();
+    std::rewind (triangles);
+    std::vector<TriangleRecord> records (block_points);
+    std::vector<unsigned char> bytes;
+    std::size_t seam = 0;
+    for (std::size_t count; good && (count = std::fread (records.data (), sizeof (TriangleRecord), records.size (), triangles)) > 0;)
+    {
+      bytes.clear ();
+      for (std::size_t i = 0; i < count; ++i)
+      {
+        if (records[i].seam && !first[seam++])
+          continue;
+        bytes.push_back (3);
+        const auto* v = reinterpret_cast<const unsigned char*> (records[i].v);
+        bytes.insert (bytes.end (), v, v + sizeof (records[i].v));
+      }
+      good = std::fwrite (bytes.data (), 1, bytes.size (), out.get ()) == bytes.size ();
+    }
+    good = std::fclose (out.release ()) == 0 && good && error.empty ();
+    if (!good && error.empty ())
+      error = "cannot write '" + path.string () + "'";
+    return (good);
+  }
+} // namespace
+
+bool
+fan_mesh_tools::meshOutOfCore (const OutOfCoreSettings& settings, OutOfCoreReport& report, std::string& error)
+{
+  report = OutOfCoreReport ();
+  error.clear ();
+  if (!(settings.memory_mb >= 4.0 && settings.memory_mb <= 1e7) || settings.k < 3 || settings.k > 64 ||
+      !(settings.halo_scale > 0.0) || !(settings.tile_size >= 0.0) || !(settings.halo >= 0.0))
+  {
+    error = "-memory_mb must be 4 to 1e7, -k 3 to 64, -halo_scale above 0, -tile and -halo 0 or more";
+    return (false);
+  }
+  CloudStream stream;
+  if (!stream.open (settings.input, error))
+    return (false);
+  if (stream.size () >= (std::size_t (1) << 31))
+  {
+    error = "'" + settings.input + "' has more than 2^31 points";
+    return (false);
+  }
+  report.points = stream.size ();
+  const double budget = settings.memory_mb * 1024.0 * 1024.0;
+  FirstPass pass;
+  if (!scanCloud (stream, static_cast<std::size_t> (std::clamp (budget / 8.0 / 64.0, 1000.0, 200000.0)), pass, error))
+  {
+    error = "'" + settings.input + "': " + error;
+    return (false);
+  }
+  pcl::fan_mesh::TileGrid grid;
+  if (!layTiles (settings, pass, static_cast<std::size_t> (0.6 * budget / mesh_bytes_per_point), grid, error))
+    return (false);
+  report.tile_size = grid.tileSize ();
+  report.halo = grid.halo ();
+
+  const fs::path target (settings.output);
+  const fs::path folder = target.has_parent_path () ? target.parent_path () : fs::path (".");
+  const std::string tag = "." + target.stem ().string () + ".tiles" + std::to_string (getpid ());
+  TemporaryPath scratch {folder / tag};
+  TemporaryPath partial {folder / (tag + ".ply")};
+  std::error_code failure;
+  if (!fs::create_directory (scratch.path, failure))
+  {
+    error = "cannot create the folder '" + scratch.path.string () + "'";
+    return (false);
+  }
+  {
+    PieceWriter pieces (scratch.path.string (), static_cast<std::size_t> (budget / 4.0));
+    if (!distribute (stream, grid, pieces, error))
+      return (false);
+    pass.sample.reset (new pcl::PointCloud<pcl::PointXYZ>);
+    File triangles (std::fopen ((scratch.path / "triangles.bin").c_str (), "w+b"));
+    if (!triangles)
+    {
+      error = "cannot create the triangle file";
+      return (false);
+    }
+    if (!meshPieces (settings, scratch.path, pass, pieces, triangles.get (), report, error) ||
+        !writeMesh (stream, triangles.get (), partial.path, report, error))
+      return (false);
+  }
+  fs::rename (partial.path, target, failure);
+  if (failure)
+  {
+    error = "cannot write '" + settings.output + "': " + failure.message ();
+    return (false);
+  }
+  return (true);
+}

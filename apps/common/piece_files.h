@@ -1,0 +1,76 @@
+/*
+ * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
+ * The pieces of a tiled cloud on disk: one file per tile holding its core and halo points in cloud
+ * order, written through a bounded buffer, read back one piece at a time.
+ */
+
+#pragma once
+
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+#include <pcl/types.h>
+
+#include <Eigen/Core>
+
+#include <cstddef>
+#include <cstdint>
+#include <map>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+namespace fan_mesh_tools
+{
+  /** \brief One point of a piece file: its index in the whole cloud (the top bit set for a core
+    * point) and its position. */
+  struct PieceRecord
+  {
+    std::uint32_t index_and_core;
+    float xyz[3];
+  };
+
+  /** \brief A piece read back: its points in cloud order, which are core, their cloud indices. */
+  struct LoadedPiece
+  {
+    pcl::PointCloud<pcl::PointXYZ> cloud;
+    std::vector<std::uint8_t> core;
+    std::vector<std::uint32_t> cloud_index;
+  };
+
+  /** \brief Distributes points to the piece files of a folder; keeps at most about \a buffer_bytes of
+    * records in memory, appending them to the files when full. Points must come in cloud order. */
+  class PieceWriter
+  {
+    public:
+      PieceWriter (const std::string& folder, std::size_t buffer_bytes);
+
+      /** \brief Add point \a index at \a p to the piece of \a tile. False when a write failed. */
+      bool
+      add (std::uint32_t tile, std::uint32_t index, const Eigen::Vector3f& p, bool core);
+
+      /** \brief Write what is buffered. False when a write failed. */
+      bool
+      flush ();
+
+      /** \brief Per tile with a file: (points, core points). */
+      inline const std::map<std::uint32_t, std::pair<std::size_t, std::size_t>>&
+      counts () const { return (counts_); }
+
+      /** \brief The file of \a tile in \a folder. */
+      static std::string
+      pathOf (const std::string& folder, std::uint32_t tile);
+
+    private:
+      std::string folder_;
+      std::size_t buffer_records_;
+      std::size_t buffered_ {0};
+      std::unordered_map<std::uint32_t, std::vector<PieceRecord>> buffers_;
+      std::map<std::uint32_t, std::pair<std::size_t, std::size_t>> counts_;
+  };
+
+  /** \brief Read the piece file \a path (\a points records). False when it cannot be read. */
+  bool
+  loadPiece (const std::string& path, std::size_t points, LoadedPiece& piece);
+} // namespace fan_mesh_tools

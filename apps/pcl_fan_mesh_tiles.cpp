@@ -1,0 +1,83 @@
+/*
+ * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
+ * pcl_fan_mesh_tiles: Fan-Meshes of a cloud larger than memory, by pieces on disk (§6).
+ */
+
+#include "mesh_io.h"
+#include "out_of_core_mesher.h"
+
+#include <pcl/console/time.h>
+#include <pcl/console/parse.h>
+#include <pcl/console/print.h>
+
+#include <cstdio>
+#include <string>
+
+namespace
+{
+  void
+  printHelp (const char* name)
+  {
+    std::printf ("usage: %s input.{pcd,ply} output.ply -memory_mb M [options]\n"
+                 "  Streams a binary PCD or binary little-endian PLY cloud into pieces on disk (a tile grid,\n"
+                 "  each tile with a halo), meshes them one at a time with Fan-Meshes and streams the mesh out.\n"
+                 "  -memory_mb M   memory for the data, in MB (default 512; the program itself needs ~%s more)\n"
+                 "  -k K           neighbours of a fan, 3 to 64 (default 8)\n"
+                 "  -halo_scale S  halo in K-th neighbour distances (default 16)\n"
+                 "  -tile T        tile side (default: the largest whose pieces fit the budget)\n"
+                 "  -halo H        halo width (default: from -halo_scale)\n"
+                 "  -q             print nothing but errors\n", name, "30 MB");
+  }
+} // namespace
+
+int
+main (int argc, char** argv)
+{
+  if (pcl::console::find_switch (argc, argv, "-h") || pcl::console::find_switch (argc, argv, "--help"))
+  {
+    printHelp (argv[0]);
+    return (0);
+  }
+  if (argc < 3 || argv[1][0] == '-' || argv[2][0] == '-')
+  {
+    printHelp (argv[0]);
+    return (1);
+  }
+  fan_mesh_tools::OutOfCoreSettings settings;
+  settings.input = argv[1];
+  settings.output = argv[2];
+  pcl::console::parse_argument (argc, argv, "-memory_mb", settings.memory_mb);
+  pcl::console::parse_argument (argc, argv, "-k", settings.k);
+  pcl::console::parse_argument (argc, argv, "-halo_scale", settings.halo_scale);
+  pcl::console::parse_argument (argc, argv, "-tile", settings.tile_size);
+  pcl::console::parse_argument (argc, argv, "-halo", settings.halo);
+  const bool quiet = pcl::console::find_switch (argc, argv, "-q");
+  if (fan_mesh_tools::extensionOf (settings.output) != "ply")
+  {
+    std::fprintf (stderr, "error: the output must be a .ply file\n");
+    return (1);
+  }
+  if (!quiet)
+    pcl::console::print_highlight ("Meshing %s by pieces within %g MB ", settings.input.c_str (), settings.memory_mb);
+  pcl::console::TicToc timer;
+  timer.tic ();
+  fan_mesh_tools::OutOfCoreReport report;
+  std::string error;
+  if (!fan_mesh_tools::meshOutOfCore (settings, report, error))
+  {
+    if (!quiet)
+      std::printf ("\n");
+    std::fprintf (stderr, "error: %s\n", error.c_str ());
+    return (1);
+  }
+  if (!quiet)
+  {
+    pcl::console::print_info ("[done, %.0f ms : %zu polygons]\n", timer.toc (), report.triangles - report.seam_duplicates_removed);
+    std::printf ("points %zu, pieces %zu, largest piece %zu points, seam duplicates removed %zu\n"
+                 "layout: tile %.17g halo %.17g\n", report.points, report.pieces, report.max_piece_points,
+                 report.seam_duplicates_removed, report.tile_size, report.halo);
+  }
+  return (0);
+}

@@ -1,0 +1,200 @@
+/*
+ * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
+ * pcl_fan_mesh_tiles (out of core) against the in-memory FanMeshTiler, its memory, its bad input.
+ */
+
+#include "fan_mesh_test_support.h"
+#include "mesh_metrics.h"
+#include "scan_simulator.h"
+
+#include <pcl/io/pcd_io.h>
+#include <pcl/io/ply_io.h>
+#include <pcl/surface/fan_mesh_tiler.h>
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include <fcntl.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace
+{
+  namespace fs = std::filesystem;
+  using namespace fan_mesh_test;
+
+  struct ToolRun
+  {
+    int exit_code = -1;
+    long peak_rss_kb = 0;  ///< of the tool's process alone (wait4)
+    std::string out, err;
+  };
+
+  std::string
+  contentsOf (const fs::path& path)
+  {
+    std::ifstream in (path);
+    std::stringstream text;
+    text << in.rdbuf ();
+    return (text.str ());
+  }
+
+  /** ToolRun the tool with \a args, its stdout and stderr caught, its peak RSS measured. */
+  ToolRun
+  runTool (const std::vector<std::string>& args, const fs::path& folder)
+  {
+    const fs::path out = folder / "tool.stdout", err = folder / "tool.stderr";
+    std::vector<std::string> words {FAN_MESH_TILES_TOOL};
+    words.insert (words.end (), args.begin (), args.end ());
+    std::vector<char*> argv;
+    for (std::string& word : words)
+      argv.push_back (word.data ());
+    argv.push_back (nullptr);
+    ToolRun run;
+    const pid_t child = fork ();
+    if (child == 0)
+    {
+      const int out_fd = open (out.c_str (), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      const int err_fd = open (err.c_str (), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      dup2 (out_fd, 1);
+      dup2 (err_fd, 2);
+      execv (argv[0], argv.data ());
+      _exit (127);
+    }
+    int status = 0;
+    struct rusage usage {};
+    if (child > 0 && wait4 (child, &status, 0, &usage) == child && WIFEXITED (status))
+    {
+      run.exit_code = WEXITSTATUS (status);
+      run.peak_rss_kb = usage.ru_maxrss;
+    }
+    run.out = contentsOf (out);
+    run.err = contentsOf (err);
+    fs::remove (out);
+    fs::remove (err);
+    return (run);
+  }
+
+  /** A fresh folder for one test. */
+  fs::path
+  workFolder (const std::string& name)
+  {
+    const fs::path folder = fs::path (FAN_MESH_BINARY_DIR) / "test" / "tiles_tool" / name;
+    fs::remove_all (folder);
+    fs::create_directories (folder);
+    return (folder);
+  }
+
+  Cloud::Ptr
+  torusScan (std::size_t points)
+  {
+    const auto torus = fan_mesh_tools::makeTorus (Eigen::Vector3d::Zero (), 1.0, 0.35);
+    return (Cloud::Ptr (new Cloud (fan_mesh_tools::scanToSize (*torus, fan_mesh_tools::viewsAround (*torus, 6), points))));
+  }
+
+  std::vector<std::string>
+  filesIn (const fs::path& folder)
+  {
+    std::vector<std::string> names;
+    for (const auto& entry : fs::directory_iterator (folder))
+      names.push_back (entry.path ().filename ().string ());
+    std::sort (names.begin (), names.end ());
+    return (names);
+  }
+} // namespace
+
+TEST (FanMeshTilesTool, MeshesWithinTheBudgetAsTheInMemoryTiler)
+{
+  const fs::path folder = workFolder ("budget");
+  const Cloud::Ptr tiny = torusScan (2000), cloud = torusScan (300000);
+  ASSERT_EQ (pcl::io::savePCDFileBinary ((folder / "tiny.pcd").string (), *tiny), 0);
+  ASSERT_EQ (pcl::io::savePCDFileBinary ((folder / "torus.pcd").string (), *cloud), 0);
+
+  // The process's own footprint (code, libraries, small buffers): the tool on a tiny cloud.
+  const ToolRun baseline = runTool ({(folder / "tiny.pcd").string (), (folder / "tiny.ply").string (), "-memory_mb", "24"}, folder);
+  ASSERT_EQ (baseline.exit_code, 0) << baseline.err;
+  const double budget_mb = 24.0;
+  const ToolRun run = runTool ({(folder / "torus.pcd").string (), (folder / "torus.ply").string (), "-memory_mb", "24"}, folder);
+  ASSERT_EQ (run.exit_code, 0) << run.err;
+  std::cout << run.out << "peak RSS: tiny cloud " << baseline.peak_rss_kb / 1024.0 << " MB, " << cloud->size ()
+            << " points " << run.peak_rss_kb / 1024.0 << " MB (budget " << budget_mb << " MB)\n";
+  EXPECT_LE (run.peak_rss_kb, baseline.peak_rss_kb + static_cast<long> (budget_mb * 1024.0));
+
+  // The same layout in memory gives the same triangles.
+  const std::size_t at = run.out.find ("layout: tile ");
+  ASSERT_NE (at, std::string::npos) << run.out;
+  double tile = 0.0, halo = 0.0;
+  ASSERT_EQ (std::sscanf (run.out.c_str () + at, "layout: tile %lf halo %lf", &tile, &halo), 2);
+  pcl::FanMeshTiler<pcl::PointXYZ> tiler;
+  tiler.setInputCloud (cloud);
+  tiler.setTileSize (tile);
+  tiler.setHalo (halo);
+  pcl::PolygonMesh in_memory;
+  tiler.reconstruct (in_memory);
+  EXPECT_GE (tiler.getStatistics ().pieces, 16u);
+
+  fan_mesh_tools::TriangleSoup streamed;
+  ASSERT_TRUE (fan_mesh_tools::loadTriangleMesh ((folder / "torus.ply").string (), streamed));
+  ASSERT_EQ (streamed.vertices.size (), cloud->size ());
+  for (std::size_t i = 0; i < cloud->size (); i += 997)
+    EXPECT_EQ (streamed.vertices[i], (*cloud)[i].getVector3fMap ());
+  std::vector<pcl::Vertices> polygons (streamed.triangles.size ());
+  for (std::size_t i = 0; i < polygons.size (); ++i)
+    polygons[i].vertices.assign (streamed.triangles[i].begin (), streamed.triangles[i].end ());
+  const auto streamed_set = triangleSet (polygons), in_memory_set = triangleSet (in_memory.polygons);
+  EXPECT_EQ (streamed_set.size (), polygons.size ()) << "a duplicate triangle survived";
+  EXPECT_EQ (streamed_set, in_memory_set);
+  EXPECT_EQ (filesIn (folder), (std::vector<std::string> {"tiny.pcd", "tiny.ply", "torus.pcd", "torus.ply"}));
+}
+
+TEST (FanMeshTilesTool, BadInputFailsWithOneLineAndLeavesNothing)
+{
+  const fs::path folder = workFolder ("bad");
+  const Cloud::Ptr cloud = torusScan (2000);
+  ASSERT_EQ (pcl::io::savePCDFileASCII ((folder / "ascii.pcd").string (), *cloud), 0);
+  ASSERT_EQ (pcl::io::savePCDFileBinary ((folder / "binary.pcd").string (), *cloud), 0);
+  fs::copy_file (folder / "binary.pcd", folder / "truncated.pcd");
+  fs::resize_file (folder / "truncated.pcd", fs::file_size (folder / "binary.pcd") - 100);
+  std::ofstream (folder / "garbage.ply") << "ply\nformat ascii 1.0\nend_header\n";
+  const std::vector<std::string> inputs {"missing.pcd", "ascii.pcd", "truncated.pcd", "garbage.ply"};
+  for (const std::string& input : inputs)
+  {
+    const ToolRun run = runTool ({(folder / input).string (), (folder / "out.ply").string (), "-memory_mb", "16"}, folder);
+    EXPECT_EQ (run.exit_code, 1) << input;
+    EXPECT_EQ (std::count (run.err.begin (), run.err.end (), '\n'), 1) << input << ": " << run.err;
+  }
+  const ToolRun tiny_budget = runTool ({(folder / "binary.pcd").string (), (folder / "out.ply").string (), "-memory_mb", "1"}, folder);
+  EXPECT_EQ (tiny_budget.exit_code, 1);
+  EXPECT_EQ (filesIn (folder), (std::vector<std::string> {"ascii.pcd", "binary.pcd", "garbage.ply", "truncated.pcd"}));
+}
+
+TEST (FanMeshTilesTool, BinaryPlyInputMeshesAsPcd)
+{
+  const fs::path folder = workFolder ("ply");
+  const Cloud::Ptr cloud = torusScan (30000);
+  ASSERT_EQ (pcl::io::savePCDFileBinary ((folder / "torus.pcd").string (), *cloud), 0);
+  ASSERT_EQ (pcl::io::savePLYFileBinary ((folder / "torus.ply").string (), *cloud), 0);
+  std::set<std::array<pcl::index_t, 3>> sets[2];
+  const std::string inputs[2] = {"torus.pcd", "torus.ply"};
+  for (int i = 0; i < 2; ++i)
+  {
+    const ToolRun run = runTool ({(folder / inputs[i]).string (), (folder / "mesh.ply").string (), "-memory_mb", "16", "-q"}, folder);
+    ASSERT_EQ (run.exit_code, 0) << run.err;
+    EXPECT_TRUE (run.out.empty ()) << "-q prints nothing: " << run.out;
+    fan_mesh_tools::TriangleSoup mesh;
+    ASSERT_TRUE (fan_mesh_tools::loadTriangleMesh ((folder / "mesh.ply").string (), mesh));
+    std::vector<pcl::Vertices> polygons (mesh.triangles.size ());
+    for (std::size_t t = 0; t < polygons.size (); ++t)
+      polygons[t].vertices.assign (mesh.triangles[t].begin (), mesh.triangles[t].end ());
+    sets[i] = triangleSet (polygons);
+  }
+  EXPECT_GT (sets[0].size (), 2 * cloud->size ());
+  EXPECT_EQ (sets[0], sets[1]);
+}
