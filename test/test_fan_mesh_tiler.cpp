@@ -10,6 +10,7 @@
 #include "scan_simulator.h"
 
 #include <pcl/surface/fan_mesh_tiler.h>
+#include <pcl/conversions.h>
 
 #include <gtest/gtest.h>
 
@@ -123,4 +124,110 @@ TEST_F (TiledTorus, CoverageAsUntiled)
   const auto tiles = fan_mesh_tools::evaluateAgainstShape (fan_mesh_tools::toTriangleSoup (tiled (2)), *torus_, h);
   std::cout << "coverage@0.1h untiled " << untiled.coverage_01h_pct << " %, tiled " << tiles.coverage_01h_pct << " %\n";
   EXPECT_GE (tiles.coverage_01h_pct, untiled.coverage_01h_pct - 0.1);
+}
+
+TEST (FanMeshTiler, BadInputGivesAnEmptyMeshWithoutCrash)
+{
+  Tiler tiler;
+  pcl::PolygonMesh mesh;
+  tiler.reconstruct (mesh);  // no input
+  EXPECT_TRUE (mesh.polygons.empty ());
+  const Cloud::Ptr grid = makeGrid (40, 40, 0.01);
+  tiler.setInputCloud (grid);
+  tiler.setReconstruction (nullptr);
+  tiler.reconstruct (mesh);
+  EXPECT_TRUE (mesh.polygons.empty ());
+  tiler.setReconstruction (Tiler::ReconstructionPtr (new Tiler::Reconstruction));
+  tiler.setTileSize (-1.0);
+  tiler.reconstruct (mesh);
+  EXPECT_TRUE (mesh.polygons.empty ());
+  tiler.setTileSize (1e-9);  // far more than the largest grid of tiles
+  tiler.reconstruct (mesh);
+  EXPECT_TRUE (mesh.polygons.empty ());
+  tiler.setTileSize (0.1);
+  tiler.setIndices (pcl::IndicesPtr (new pcl::Indices {0, 1, 5000}));
+  tiler.reconstruct (mesh);
+  EXPECT_TRUE (mesh.polygons.empty ());
+  Cloud::Ptr nan (new Cloud);
+  nan->push_back (pcl::PointXYZ (std::nanf (""), 0.0f, 0.0f));
+  tiler.setInputCloud (nan);
+  tiler.setIndices (pcl::IndicesPtr ());
+  tiler.reconstruct (mesh);
+  EXPECT_TRUE (mesh.polygons.empty ());
+  tiler.setInputCloud (grid);  // and usable again
+  tiler.reconstruct (mesh);
+  EXPECT_GT (mesh.polygons.size (), grid->size ());
+}
+
+TEST (FanMeshTiler, SmoothedCorePositionsAsUntiled)
+{
+  const auto torus = fan_mesh_tools::makeTorus (Eigen::Vector3d::Zero (), 1.0, 0.35);
+  const double h = spacingOf (fan_mesh_tools::scanToSize (*torus, fan_mesh_tools::viewsAround (*torus, 6), 30000));
+  const Cloud::Ptr cloud (new Cloud (fan_mesh_tools::scanToSize (*torus, fan_mesh_tools::viewsAround (*torus, 6), 30000, 0.3 * h, 5)));
+  const Reconstruction::SmoothingPtr smoothing (new Reconstruction::Smoothing);
+  const pcl::PolygonMesh untiled = reconstruct (cloud, [&] (Reconstruction& r) { r.setSmoothing (smoothing); });
+  Tiler tiler;
+  tiler.setInputCloud (cloud);
+  tiler.setTileSize (0.6);
+  tiler.getReconstruction ()->setSmoothing (smoothing);
+  pcl::PolygonMesh tiled;
+  tiler.reconstruct (tiled);
+  Cloud untiled_points, tiled_points;
+  pcl::fromPCLPointCloud2 (untiled.cloud, untiled_points);
+  pcl::fromPCLPointCloud2 (tiled.cloud, tiled_points);
+  ASSERT_EQ (tiled_points.size (), cloud->size ());
+  // The same neighbours in another search order may round differently: equal up to 1e-3 h.
+  std::size_t moved = 0, same = 0;
+  float largest = 0.0f;
+  for (std::size_t i = 0; i < cloud->size (); ++i)
+  {
+    const float deviation = (tiled_points[i].getVector3fMap () - untiled_points[i].getVector3fMap ()).norm ();
+    largest = std::max (largest, deviation);
+    moved += tiled_points[i].getVector3fMap () != (*cloud)[i].getVector3fMap ();
+    same += deviation <= 1e-3 * h;
+  }
+  std::cout << "smoothed: " << moved << " of " << cloud->size () << " points moved, " << same
+            << " as untiled within 1e-3 h, largest deviation " << largest / h << " h\n";
+  EXPECT_GT (moved, cloud->size () * 9 / 10);
+  EXPECT_GE (same, cloud->size () * 999 / 1000);
+}
+
+TEST (TileGrid, EveryPointInOneCoreAndInTheHalosWithinReach)
+{
+  pcl::fan_mesh::TileGrid grid;
+  const Eigen::Vector3f lower (-1.0f, 0.0f, 2.0f), upper (1.0f, 0.5f, 2.8f);
+  ASSERT_TRUE (grid.setup (lower, upper, 0.3, 0.07));
+  EXPECT_EQ (grid.counts (), (std::array<int, 3> {7, 2, 3}));
+  EXPECT_FALSE (grid.setup (lower, upper, 0.0, 0.07));
+  EXPECT_FALSE (grid.setup (upper, lower, 0.3, 0.07));
+  ASSERT_TRUE (grid.setup (lower, upper, 0.3, 0.07));
+  std::mt19937 rng (3);
+  std::uniform_real_distribution<float> unit (0.0f, 1.0f);
+  for (int n = 0; n < 2000; ++n)
+  {
+    const Eigen::Vector3f p = lower + (upper - lower).cwiseProduct (Eigen::Vector3f (unit (rng), unit (rng), unit (rng)));
+    std::vector<std::uint32_t> visited, cores;
+    grid.forEachPiece (p, [&] (std::uint32_t tile, bool core) { visited.push_back (tile); if (core) cores.push_back (tile); });
+    ASSERT_EQ (cores, std::vector<std::uint32_t> {grid.coreTile (p)});
+    ASSERT_TRUE (std::is_sorted (visited.begin (), visited.end ()));
+    // Brute force: the tiles whose cell, grown by the halo, holds p (outer cells unbounded outwards).
+    std::vector<std::uint32_t> expected;
+    const auto& c = grid.counts ();
+    for (int z = 0; z < c[2]; ++z)
+      for (int y = 0; y < c[1]; ++y)
+        for (int x = 0; x < c[0]; ++x)
+        {
+          const int cell[3] = {x, y, z};
+          double sqr = 0.0;
+          for (int a = 0; a < 3; ++a)
+          {
+            const double low = lower[a] + cell[a] * 0.3, high = low + 0.3;
+            if (cell[a] > 0 && p[a] < low) sqr += (low - p[a]) * (low - p[a]);
+            if (cell[a] < c[a] - 1 && p[a] > high) sqr += (p[a] - high) * (p[a] - high);
+          }
+          if (sqr <= 0.07 * 0.07)
+            expected.push_back (static_cast<std::uint32_t> ((z * c[1] + y) * c[0] + x));
+        }
+    ASSERT_EQ (visited, expected);
+  }
 }
