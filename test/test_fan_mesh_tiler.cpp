@@ -126,6 +126,22 @@ TEST_F (TiledTorus, CoverageAsUntiled)
   EXPECT_GE (tiles.coverage_01h_pct, untiled.coverage_01h_pct - 0.1);
 }
 
+TEST_F (TiledTorus, PointsPerTileDerivesTheGrid)
+{
+  Tiler tiler;
+  tiler.setInputCloud (cloud_);
+  tiler.setPointsPerTile (20000);
+  pcl::PolygonMesh mesh;
+  tiler.reconstruct (mesh);
+  const Tiler::Statistics& statistics = tiler.getStatistics ();
+  const double core_points = static_cast<double> (cloud_->size ()) / static_cast<double> (statistics.pieces);
+  std::cout << "20000 points per tile asked: tile " << statistics.tile_size << ", " << statistics.pieces
+            << " pieces, " << core_points << " core points per piece on average\n";
+  EXPECT_GT (core_points, 10000.0);
+  EXPECT_LT (core_points, 40000.0);
+  EXPECT_EQ (triangleSet (mesh.polygons).size (), mesh.polygons.size ());
+}
+
 TEST (FanMeshTiler, BadInputGivesAnEmptyMeshWithoutCrash)
 {
   Tiler tiler;
