@@ -4,29 +4,12 @@
  */
 
 #include <pcl/surface/fan_mesh/neighborhood_laplacian.h>
+#include <pcl/surface/fan_mesh/thread_count.h>
 #include <pcl/common/eigen.h>
 
 #include <cmath>
 #include <limits>
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
-
-namespace
-{
-  /** OpenMP threads for a setting where 0 means all cores. */
-  int
-  threadCount (unsigned int threads)
-  {
-#ifdef _OPENMP
-    return (threads > 0 ? static_cast<int> (threads) : omp_get_num_procs ());
-#else
-    (void) threads;
-    return (1);
-#endif
-  }
-} // namespace
 #include <utility>
 
 pcl::fan_mesh::NeighborhoodLaplacian::NeighborhoodLaplacian (Positions positions, std::vector<std::uint32_t> offsets,
@@ -86,7 +69,7 @@ pcl::fan_mesh::NeighborhoodLaplacian::step (double factor, LaplacianWeighting we
 {
   if (weighting == LaplacianWeighting::geometric && normals_.size () != positions_.size ())
     estimateNormals ();
-#pragma omp parallel for num_threads (threadCount (threads_))
+#pragma omp parallel for num_threads (pcl::fan_mesh::threadCount (threads_))
   for (long long i = 0; i < static_cast<long long> (positions_.size ()); ++i)
     next_[i] = positions_[i] + factor * laplacianOf (static_cast<std::size_t> (i), weighting);
   positions_.swap (next_);
@@ -97,7 +80,7 @@ pcl::fan_mesh::NeighborhoodLaplacian::estimateNormals ()
 {
   const std::size_t n = positions_.size ();
   planes_.assign (n, LocalPlane ());
-  const int threads = threadCount (threads_);
+  const int threads = pcl::fan_mesh::threadCount (threads_);
 #pragma omp parallel for num_threads (threads)
   for (long long i = 0; i < static_cast<long long> (n); ++i)
     planes_[i] = fitPlane (static_cast<std::size_t> (i));

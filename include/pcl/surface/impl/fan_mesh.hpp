@@ -7,15 +7,13 @@
 #define PCL_SURFACE_IMPL_FAN_MESH_HPP_
 
 #include <pcl/surface/fan_mesh.h>
+#include <pcl/surface/fan_mesh/thread_count.h>
 #include <pcl/surface/triangle_selection_record.h>
 #include <pcl/common/point_tests.h>
 #include <pcl/conversions.h>
 #include <pcl/search/uniform_grid.h>
 #include <pcl/console/print.h>
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
 
 #include <algorithm>
 #include <limits>
@@ -182,13 +180,7 @@ pcl::FanMeshReconstruction<PointInT>::spatialWalkOrder (const Indices& valid) co
 template <typename PointInT> void
 pcl::FanMeshReconstruction<PointInT>::setNumberOfThreads (unsigned int threads)
 {
-#ifdef _OPENMP
-  threads_ = threads;
-#else
-  if (threads != 1)
-    PCL_WARN ("[pcl::%s::setNumberOfThreads] built without OpenMP: one thread.\n", getClassName ().c_str ());
-  threads_ = 1;
-#endif
+  threads_ = fan_mesh::acceptThreads (threads, getClassName ());
 }
 
 template <typename PointInT> void
@@ -206,10 +198,7 @@ pcl::FanMeshReconstruction<PointInT>::buildFans (const pcl::search::Search<Point
   const std::size_t passes = center_rule_ == CenterRule::closed_umbrella ? 2 : 1;
   // A tile's result depends on the tile alone, so any thread may mesh it: the output does not
   // depend on the thread count. Each thread keeps its own state; tiles write only their own slots.
-#ifdef _OPENMP
-  const int threads = threads_ > 0 ? static_cast<int> (threads_) : omp_get_num_procs ();
-#pragma omp parallel num_threads (std::min<int> (threads, static_cast<int> (std::max<std::size_t> (tiles, 1))))
-#endif
+#pragma omp parallel num_threads (std::min<int> (fan_mesh::threadCount (threads_), static_cast<int> (std::max<std::size_t> (tiles, 1))))
   {
     TileState state (input_->size (), parameters_);
     state.tile_of = &tile_of;
@@ -303,10 +292,7 @@ pcl::FanMeshReconstruction<PointInT>::mergeTiles (const std::vector<std::uint32_
   }
   // pcl::Vertices allocate one by one: filled by the threads, each tile into its own range.
   polygons.resize (offsets.back ());
-#ifdef _OPENMP
-  const int threads = threads_ > 0 ? static_cast<int> (threads_) : omp_get_num_procs ();
-#pragma omp parallel for schedule (dynamic, 1) num_threads (threads)
-#endif
+#pragma omp parallel for schedule (dynamic, 1) num_threads (fan_mesh::threadCount (threads_))
   for (long long t = 0; t < static_cast<long long> (tiles.size ()); ++t)
   {
     std::size_t at = offsets[t];

@@ -7,6 +7,7 @@
 #define PCL_SURFACE_IMPL_FAN_MESH_TILER_HPP_
 
 #include <pcl/surface/fan_mesh_tiler.h>
+#include <pcl/surface/fan_mesh/thread_count.h>
 #include <pcl/surface/triangle_selection_record.h>
 #include <pcl/common/point_tests.h>
 #include <pcl/conversions.h>
@@ -16,19 +17,11 @@
 #include <algorithm>
 #include <unordered_map>
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
 
 template <typename PointInT> void
 pcl::FanMeshTiler<PointInT>::setNumberOfThreads (unsigned int threads)
 {
-#ifndef _OPENMP
-  if (threads != 1)
-    PCL_WARN ("[pcl::%s::setNumberOfThreads] built without OpenMP: the pieces run one at a time.\n",
-              getClassName ().c_str ());
-#endif
-  threads_ = threads;
+  threads_ = fan_mesh::acceptThreads (threads, getClassName ());
 }
 
 template <typename PointInT> void
@@ -90,15 +83,9 @@ pcl::FanMeshTiler<PointInT>::runTiles (std::vector<pcl::Vertices>& polygons, Poi
   std::vector<PointCloudIn> piece_smoothed (smoothed ? pieces.size () : 0);
   // A search object set by the user is one object: the pieces cannot search it at once.
   const bool shared_search = static_cast<bool> (reconstruction_->getSearchMethod ());
-  unsigned int threads = shared_search ? 1 : threads_;
-#ifdef _OPENMP
-  if (threads == 0)
-    threads = static_cast<unsigned int> (omp_get_num_procs ());
-#pragma omp parallel for num_threads(threads) schedule(dynamic, 1)
-#endif
+#pragma omp parallel for num_threads (shared_search ? 1 : fan_mesh::threadCount (threads_)) schedule (dynamic, 1)
   for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t> (pieces.size ()); ++i)
     meshPiece (pieces[i], lower, upper, kept[i], smoothed ? &piece_smoothed[i] : nullptr);
-  (void) threads;
 
   // Merge: concatenation in tile order; a triangle two pieces kept (a seam) stays once.
   std::size_t total = 0;

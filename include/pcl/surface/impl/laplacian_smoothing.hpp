@@ -7,14 +7,12 @@
 #define PCL_SURFACE_IMPL_LAPLACIAN_SMOOTHING_HPP_
 
 #include <pcl/surface/laplacian_smoothing.h>
+#include <pcl/surface/fan_mesh/thread_count.h>
 #include <pcl/surface/impl/processing.hpp>
 #include <pcl/common/point_tests.h>
 #include <pcl/search/uniform_grid.h>
 #include <pcl/console/print.h>
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
 
 #include <cmath>
 #include <cstdint>
@@ -44,13 +42,7 @@ pcl::LaplacianSmoothing<PointT>::performProcessing (PointCloud& output)
 template <typename PointT> void
 pcl::LaplacianSmoothing<PointT>::setNumberOfThreads (unsigned int threads)
 {
-#ifdef _OPENMP
-  threads_ = threads;
-#else
-  if (threads != 1)
-    PCL_WARN ("[pcl::%s::setNumberOfThreads] built without OpenMP: one thread.\n", getClassName ().c_str ());
-  threads_ = 1;
-#endif
+  threads_ = fan_mesh::acceptThreads (threads, getClassName ());
 }
 
 template <typename PointT> bool
@@ -98,9 +90,7 @@ pcl::LaplacianSmoothing<PointT>::collectNeighborhoods (const Indices& members, E
   // Up to k_ neighbours per point in fixed slots (filled in parallel), then packed.
   const std::size_t k = static_cast<std::size_t> (k_);
   std::vector<std::uint32_t> slots (members.size () * k), counts (members.size (), 0);
-#ifdef _OPENMP
-#pragma omp parallel num_threads (threads_ > 0 ? static_cast<int> (threads_) : omp_get_num_procs ())
-#endif
+#pragma omp parallel num_threads (fan_mesh::threadCount (threads_))
   {
     Indices found;
     std::vector<float> sqr_distances;

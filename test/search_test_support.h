@@ -1,0 +1,180 @@
+/*
+ * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
+ * What the tests of the project's searches (SortedAxis, UniformGrid) share: reference results from
+ * pcl::search::KdTree, test clouds, and comparisons that allow for ties at the K-th distance.
+ */
+#pragma once
+
+#include "scan_simulator.h"
+
+#include <pcl/common/point_tests.h>
+#include <pcl/point_types.h>
+#include <pcl/search/kdtree.h>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace search_test {
+
+using Point = pcl::PointXYZ;
+using Cloud = pcl::PointCloud<Point>;
+using KdTree = pcl::search::KdTree<Point>;
+
+inline constexpr float not_a_number = std::numeric_limits<float>::quiet_NaN ();
+
+inline float
+sqrDistance (const Point& a, const Point& b)
+{
+  const float dx = a.x - b.x, dy = a.y - b.y, dz = a.z - b.z;
+  return dx * dx + dy * dy + dz * dz;
+}
+
+inline bool
+nearlyEqual (float a, float b)
+{
+  return std::abs (a - b) <= 1e-6f * std::max (1.0f, std::max (a, b));
+}
+
+inline Cloud::Ptr
+randomCloud (std::size_t n, std::uint32_t seed)
+{
+  std::mt19937 rng (seed);
+  std::uniform_real_distribution<float> u (-1.0f, 1.0f);
+  Cloud::Ptr cloud (new Cloud);
+  for (std::size_t i = 0; i < n; ++i)
+    cloud->push_back (Point (u (rng), 0.5f * u (rng), 2.0f * u (rng)));
+  return cloud;
+}
+
+/** \brief Scan-like: a regular angular grid per view, several overlapping views. */
+inline Cloud::Ptr
+scanCloud (const fan_mesh_tools::Shape& shape, std::size_t n, int views)
+{
+  return Cloud::Ptr (new Cloud (fan_mesh_tools::scanToSize (shape, fan_mesh_tools::viewsAround (shape, views), n)));
+}
+
+inline Cloud::Ptr
+torusScan (std::size_t n)
+{
+  const auto torus = fan_mesh_tools::makeTorus (Eigen::Vector3d (0.3, -0.2, 0.1), 1.0, 0.35);
+  return scanCloud (*torus, n, 8);
+}
+
+/** \brief Axis-aligned faces: thousands of points share each key of a table. */
+inline Cloud::Ptr
+boxScan (std::size_t n)
+{
+  const auto box = fan_mesh_tools::makeBox (Eigen::Vector3d::Zero (), Eigen::Vector3d (1.0, 0.6, 0.4));
+  return scanCloud (*box, n, 6);
+}
+
+/** \brief Every 7th point twice more (exact duplicates), every 11th NaN, every 13th +Inf. */
+inline Cloud::Ptr
+duplicatesAndNaNs (const Cloud& base)
+{
+  Cloud::Ptr cloud (new Cloud);
+  for (std::size_t i = 0; i < base.size (); ++i) {
+    Point p = base[i];
+    if (i % 11 == 0)
+      p.y = not_a_number;
+    else if (i % 13 == 0)
+      p.z = std::numeric_limits<float>::infinity ();
+    cloud->push_back (p);
+    if (i % 7 == 0) {
+      cloud->push_back (p);
+      cloud->push_back (p);
+    }
+  }
+  cloud->is_dense = false;
+  return cloud;
+}
+
+/** \brief Every other index, shuffled, plus a few indices of non-finite points. */
+inline pcl::IndicesPtr
+subset (const Cloud& cloud, std::uint32_t seed)
+{
+  pcl::IndicesPtr indices (new pcl::Indices);
+  for (pcl::index_t i = 0; i < static_cast<pcl::index_t> (cloud.size ()); i += 2)
+    indices->push_back (i);
+  std::mt19937 rng (seed);
+  std::shuffle (indices->begin (), indices->end (), rng);
+  return indices;
+}
+
+/** \brief Queries: cloud points (some non-finite ones skipped) and points off the cloud. */
+inline std::vector<Point>
+queries (const Cloud& cloud, std::size_t count, std::uint32_t seed)
+{
+  std::mt19937 rng (seed);
+  std::vector<Point> result;
+  for (std::size_t i = 0; i < count / 2; ++i) {
+    const Point& p = cloud[rng () % cloud.size ()];
+    if (pcl::isFinite (p))
+      result.push_back (p);
+  }
+  std::uniform_real_distribution<float> u (-2.5f, 2.5f);
+  while (result.size () < count)
+    result.emplace_back (u (rng), u (rng), u (rng));
+  return result;
+}
+
+/** \brief allowed[i]: the index may be returned (finite, in the subset). */
+inline std::vector<bool>
+allowedIndices (const Cloud& cloud, const pcl::IndicesConstPtr& indices)
+{
+  std::vector<bool> allowed (cloud.size (), indices == nullptr);
+  if (indices)
+    for (const auto i : *indices)
+      allowed[i] = true;
+  for (std::size_t i = 0; i < cloud.size (); ++i)
+    allowed[i] = allowed[i] && pcl::isFinite (cloud[i]);
+  return allowed;
+}
+
+/** \brief The same neighbours as the reference: same count and squared distances, sorted when
+  * required, each index allowed, distinct, at its reported distance; the same index set below
+  * the largest distance (at that distance, ties may be broken either way). */
+inline void
+expectSameNeighbours (const Cloud& cloud, const std::vector<bool>& allowed, const Point& query,
+                      const pcl::Indices& ref_indices, const std::vector<float>& ref_dists,
+                      const pcl::Indices& indices, const std::vector<float>& dists, bool sorted,
+                      const std::string& what)
+{
+  ASSERT_EQ (indices.size (), dists.size ()) << what;
+  ASSERT_EQ (ref_indices.size (), indices.size ()) << what;
+  std::vector<float> sorted_ref = ref_dists, sorted_got = dists;
+  std::sort (sorted_ref.begin (), sorted_ref.end ());
+  std::sort (sorted_got.begin (), sorted_got.end ());
+  for (std::size_t i = 0; i < dists.size (); ++i) {
+    ASSERT_TRUE (nearlyEqual (sorted_ref[i], sorted_got[i])) << what << " rank " << i;
+    ASSERT_TRUE (allowed[indices[i]]) << what << " returned index " << indices[i];
+    ASSERT_TRUE (nearlyEqual (dists[i], sqrDistance (cloud[indices[i]], query))) << what;
+    if (sorted && i > 0) {
+      ASSERT_LE (dists[i - 1], dists[i]) << what;
+    }
+  }
+  ASSERT_EQ (std::set<pcl::index_t> (indices.cbegin (), indices.cend ()).size (), indices.size ()) << what;
+  if (dists.empty ())
+    return;
+  const float last = sorted_ref.back ();
+  std::set<pcl::index_t> below_ref, below_got;
+  for (std::size_t i = 0; i < dists.size (); ++i) {
+    if (ref_dists[i] < last && !nearlyEqual (ref_dists[i], last))
+      below_ref.insert (ref_indices[i]);
+    if (dists[i] < last && !nearlyEqual (dists[i], last))
+      below_got.insert (indices[i]);
+  }
+  ASSERT_EQ (below_ref, below_got) << what;
+}
+
+} // namespace search_test
