@@ -171,7 +171,28 @@ pcl::FanMeshReconstruction<PointInT>::spatialWalkOrder (const Indices& valid) co
                         spread (static_cast<std::uint64_t> (cell.y ())) << 1 |
                         spread (static_cast<std::uint64_t> (cell.z ())) << 2, index);
   }
-  std::sort (keyed.begin (), keyed.end ());
+  // Stable LSD radix sort on the 63-bit key (several times faster than std::sort on millions of
+  // points), then equal keys (coincident points only) ordered by index: the (key, index) order.
+  std::vector<std::pair<std::uint64_t, index_t>> buffer (keyed.size ());
+  for (int shift = 0; shift < 64; shift += 8)
+  {
+    std::array<std::size_t, 257> start {};
+    for (const auto& k : keyed)
+      ++start[((k.first >> shift) & 0xff) + 1];
+    if (std::any_of (start.begin () + 1, start.end (), [&] (std::size_t c) { return (c == keyed.size ()); }))
+      continue;  // every key has the same byte here
+    for (std::size_t b = 1; b < start.size (); ++b)
+      start[b] += start[b - 1];
+    for (const auto& k : keyed)
+      buffer[start[(k.first >> shift) & 0xff]++] = k;
+    keyed.swap (buffer);
+  }
+  for (std::size_t i = 0, j; i < keyed.size (); i = j)
+  {
+    for (j = i + 1; j < keyed.size () && keyed[j].first == keyed[i].first; ++j) {}
+    if (j - i > 1)
+      std::sort (keyed.begin () + i, keyed.begin () + j);
+  }
   Indices walk (keyed.size ());
   std::transform (keyed.begin (), keyed.end (), walk.begin (), [] (const auto& k) { return (k.second); });
   return (walk);
@@ -272,23 +293,34 @@ pcl::FanMeshReconstruction<PointInT>::mergeTiles (const std::vector<std::uint32_
     statistics_ += s;
   statistics_.tiles = tiles.size ();
   // Only a triangle with a vertex outside its tile can also come from another tile (every triangle
-  // holds the centre of its fan): those go through one record, in tile order; the first is kept.
+  // holds the centre of its fan): the threads find those seam triangles, then one record takes them
+  // in tile order; the first of a duplicate is kept.
+  std::vector<std::vector<std::uint32_t> > seam_of (tiles.size ());
+#pragma omp parallel for schedule (dynamic, 1) num_threads (fan_mesh::threadCount (threads_))
+  for (long long t = 0; t < static_cast<long long> (tiles.size ()); ++t)
+    for (std::size_t i = 0; i < tiles[t].size (); ++i)
+    {
+      const Triangle& v = tiles[t][i];
+      const auto tile = static_cast<std::uint32_t> (t);
+      if (tile_of[v[0]] != tile || tile_of[v[1]] != tile || tile_of[v[2]] != tile)
+        seam_of[t].push_back (static_cast<std::uint32_t> (i));
+    }
   TriangleSelectionRecord seams;
   std::vector<std::size_t> offsets (tiles.size () + 1, 0);
   for (std::size_t t = 0; t < tiles.size (); ++t)
   {
     std::vector<Triangle>& kept = tiles[t];
-    std::size_t out = 0;
-    for (const Triangle& v : kept)
-    {
-      const bool seam = tile_of[v[0]] != t || tile_of[v[1]] != t || tile_of[v[2]] != t;
-      if (seam && use_tsr_ && !seams.insert (v[0], v[1], v[2]))
-        ++statistics_.seam_duplicates_removed;
-      else
-        kept[out++] = v;
-    }
-    kept.resize (out);
-    offsets[t + 1] = offsets[t] + out;
+    std::size_t removed = 0;
+    for (const std::uint32_t i : seam_of[t])
+      if (use_tsr_ && !seams.insert (kept[i][0], kept[i][1], kept[i][2]))
+      {
+        kept[i][0] = -1;  // marked; dropped below
+        ++removed;
+      }
+    if (removed > 0)
+      kept.erase (std::remove_if (kept.begin (), kept.end (), [] (const Triangle& v) { return (v[0] < 0); }), kept.end ());
+    statistics_.seam_duplicates_removed += removed;
+    offsets[t + 1] = offsets[t] + kept.size ();
   }
   // pcl::Vertices allocate one by one: filled by the threads, each tile into its own range.
   polygons.resize (offsets.back ());
