@@ -219,27 +219,43 @@ pcl::FanMeshReconstruction<PointInT>::buildFans (const pcl::search::Search<Point
   const std::size_t passes = center_rule_ == CenterRule::closed_umbrella ? 2 : 1;
   // A tile's result depends on the tile alone, so any thread may mesh it: the output does not
   // depend on the thread count. Each thread keeps its own state; tiles write only their own slots.
-#pragma omp parallel num_threads (std::min<int> (fan_mesh::threadCount (threads_), static_cast<int> (std::max<std::size_t> (tiles, 1))))
+  const auto meshTiles = [&] (bool reports_progress, bool shared)
   {
     TileState state (input_->size (), parameters_);
     state.tile_of = &tile_of;
     state.steps_done = &steps_done;
     state.total_steps = passes * walk.size ();
-#ifdef _OPENMP
-    state.reports_progress = omp_get_thread_num () == 0;
-#else
-    state.reports_progress = true;
-#endif
+    state.reports_progress = reports_progress;
     state.selection.reserve (input_->size (), std::min (walk.size (), tile_points) * 4);
-#ifdef _OPENMP
-#pragma omp for schedule (dynamic, 1)
-#endif
-    for (long long t = 0; t < static_cast<long long> (tiles); ++t)
+    const auto meshOne = [&] (long long t)
     {
       state.tile = static_cast<std::uint32_t> (t);
       state.workspace.statistics = &tile_statistics[t];
       const std::size_t begin = static_cast<std::size_t> (t) * tile_points;
       meshTile (search, walk, begin, std::min (begin + tile_points, walk.size ()), state, tile_triangles[t]);
+    };
+    if (!shared)
+    {
+      for (long long t = 0; t < static_cast<long long> (tiles); ++t)
+        meshOne (t);
+      return;
+    }
+#pragma omp for schedule (dynamic, 1)
+    for (long long t = 0; t < static_cast<long long> (tiles); ++t)
+      meshOne (t);
+  };
+  // One thread runs outside any OpenMP region: a search that opens regions of its own per query
+  // (FLANN does) would pay for nested ones at every query.
+  const int team = std::min<int> (fan_mesh::threadCount (threads_), static_cast<int> (std::max<std::size_t> (tiles, 1)));
+  if (team <= 1)
+    meshTiles (true, false);
+  else
+  {
+#pragma omp parallel num_threads (team)
+    {
+#ifdef _OPENMP
+      meshTiles (omp_get_thread_num () == 0, true);
+#endif
     }
   }
   mergeTiles (tile_of, tile_triangles, tile_statistics, polygons);
