@@ -177,4 +177,91 @@ expectSameNeighbours (const Cloud& cloud, const std::vector<bool>& allowed, cons
   ASSERT_EQ (below_ref, below_got) << what;
 }
 
+/** \brief The contract for bad input that every search of the project keeps: no input, null,
+  * empty and all non-finite input, k <= 0, radius <= 0 or NaN, a non-finite query (0 neighbours,
+  * outputs emptied), and k or max_nn beyond the cloud (all 100 points of a random cloud). */
+template <typename SearchT> void
+expectBadInputGivesNoNeighbours (SearchT& search)
+{
+  pcl::Indices indices{1, 2};
+  std::vector<float> dists{1.0f, 2.0f};
+  const Point origin (0.0f, 0.0f, 0.0f);
+  EXPECT_EQ (search.nearestKSearch (origin, 3, indices, dists), 0);
+  EXPECT_TRUE (indices.empty () && dists.empty ());
+  search.setInputCloud (nullptr);
+  EXPECT_EQ (search.radiusSearch (origin, 1.0, indices, dists), 0);
+  search.setInputCloud (Cloud::Ptr (new Cloud));
+  EXPECT_EQ (search.size (), 0u);
+  EXPECT_EQ (search.nearestKSearch (origin, 3, indices, dists), 0);
+  Cloud::Ptr invalid (new Cloud);
+  invalid->push_back (Point (not_a_number, 0.0f, 0.0f));
+  search.setInputCloud (invalid);
+  EXPECT_EQ (search.nearestKSearch (origin, 1, indices, dists), 0);
+  EXPECT_TRUE (indices.empty () && dists.empty ());
+
+  const Cloud::Ptr cloud = randomCloud (100, 11);
+  search.setInputCloud (cloud);
+  for (const int k : {0, -1, -1000}) {
+    indices = {1};
+    EXPECT_EQ (search.nearestKSearch (origin, k, indices, dists), 0) << "k = " << k;
+    EXPECT_TRUE (indices.empty () && dists.empty ());
+  }
+  for (const double r : {0.0, -1.0, static_cast<double> (not_a_number)}) {
+    indices = {1};
+    EXPECT_EQ (search.radiusSearch (origin, r, indices, dists), 0) << "radius = " << r;
+    EXPECT_TRUE (indices.empty () && dists.empty ());
+  }
+  for (const Point& bad : {Point (not_a_number, 0.0f, 0.0f), Point (0.0f, std::numeric_limits<float>::infinity (), 0.0f)}) {
+    EXPECT_EQ (search.nearestKSearch (bad, 5, indices, dists), 0);
+    EXPECT_EQ (search.radiusSearch (bad, 0.5, indices, dists), 0);
+    EXPECT_TRUE (indices.empty () && dists.empty ());
+  }
+  // k > n: all n points; max_nn >= n: all within the radius.
+  EXPECT_EQ (search.nearestKSearch (origin, 1000, indices, dists), 100);
+  EXPECT_EQ (search.radiusSearch (origin, 100.0, indices, dists, 1000), 100);
+  EXPECT_EQ (search.radiusSearch (origin, 100.0, indices, dists, 7), 7);
+}
+
+/** \brief One point (found whatever k), then 50 copies of it (any 8 at distance 0, all 50 within
+  * a small radius). \a search is left on the 50 copies. */
+template <typename SearchT> void
+expectSinglePointAndAllEqualPoints (SearchT& search)
+{
+  Cloud::Ptr cloud (new Cloud);
+  cloud->push_back (Point (1.0f, 2.0f, 3.0f));
+  search.setInputCloud (cloud);
+  pcl::Indices indices;
+  std::vector<float> dists;
+  EXPECT_EQ (search.nearestKSearch (Point (0.0f, 0.0f, 0.0f), 4, indices, dists), 1);
+  EXPECT_EQ (indices, pcl::Indices{0});
+  EXPECT_FLOAT_EQ (dists[0], 14.0f);
+  for (int i = 0; i < 49; ++i)
+    cloud->push_back (Point (1.0f, 2.0f, 3.0f));
+  search.setInputCloud (cloud);
+  EXPECT_EQ (search.nearestKSearch ((*cloud)[0], 8, indices, dists), 8);
+  EXPECT_EQ (std::count (dists.cbegin (), dists.cend (), 0.0f), 8);
+  EXPECT_EQ (search.radiusSearch ((*cloud)[0], 1e-3, indices, dists), 50);
+}
+
+/** \brief Two threads querying one search at once get what one thread gets alone. */
+template <typename SearchT> void
+expectConcurrentQueriesGiveTheSameResults (SearchT& search)
+{
+  const Cloud::Ptr cloud = torusScan (20000);
+  search.setInputCloud (cloud);
+  const auto run = [&] (std::vector<pcl::Indices>& out) {
+    std::vector<float> dists;
+    out.resize (cloud->size () / 5);
+    for (std::size_t i = 0; i < out.size (); ++i)
+      search.nearestKSearch (static_cast<pcl::index_t> (5 * i), 12, out[i], dists);
+  };
+  std::vector<pcl::Indices> serial, a, b;
+  run (serial);
+  std::thread first (run, std::ref (a)), second (run, std::ref (b));
+  first.join ();
+  second.join ();
+  EXPECT_EQ (serial, a);
+  EXPECT_EQ (serial, b);
+}
+
 } // namespace search_test

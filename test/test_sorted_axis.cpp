@@ -191,44 +191,7 @@ TEST (SortedAxis, PaperModeRecallOnDenseScanAtDefaultWindow)
 TEST (SortedAxis, BadInputGivesNoNeighboursWithoutCrashing)
 {
   SortedAxis sorted_axis;
-  pcl::Indices indices{1, 2};
-  std::vector<float> dists{1.0f, 2.0f};
-  const Point origin (0.0f, 0.0f, 0.0f);
-  // No input yet, null input, empty input, only non-finite points.
-  EXPECT_EQ (sorted_axis.nearestKSearch (origin, 3, indices, dists), 0);
-  EXPECT_TRUE (indices.empty () && dists.empty ());
-  sorted_axis.setInputCloud (nullptr);
-  EXPECT_EQ (sorted_axis.radiusSearch (origin, 1.0, indices, dists), 0);
-  sorted_axis.setInputCloud (Cloud::Ptr (new Cloud));
-  EXPECT_EQ (sorted_axis.size (), 0u);
-  EXPECT_EQ (sorted_axis.nearestKSearch (origin, 3, indices, dists), 0);
-  Cloud::Ptr invalid (new Cloud);
-  invalid->push_back (Point (not_a_number, 0.0f, 0.0f));
-  sorted_axis.setInputCloud (invalid);
-  EXPECT_EQ (sorted_axis.nearestKSearch (origin, 1, indices, dists), 0);
-  EXPECT_TRUE (indices.empty () && dists.empty ());
-
-  const Cloud::Ptr cloud = randomCloud (100, 11);
-  sorted_axis.setInputCloud (cloud);
-  for (const int k : {0, -1, -1000}) {
-    indices = {1};
-    EXPECT_EQ (sorted_axis.nearestKSearch (origin, k, indices, dists), 0) << "k = " << k;
-    EXPECT_TRUE (indices.empty () && dists.empty ());
-  }
-  for (const double r : {0.0, -1.0, static_cast<double> (not_a_number)}) {
-    indices = {1};
-    EXPECT_EQ (sorted_axis.radiusSearch (origin, r, indices, dists), 0) << "radius = " << r;
-    EXPECT_TRUE (indices.empty () && dists.empty ());
-  }
-  for (const Point& bad : {Point (not_a_number, 0.0f, 0.0f), Point (0.0f, std::numeric_limits<float>::infinity (), 0.0f)}) {
-    EXPECT_EQ (sorted_axis.nearestKSearch (bad, 5, indices, dists), 0);
-    EXPECT_EQ (sorted_axis.radiusSearch (bad, 0.5, indices, dists), 0);
-    EXPECT_TRUE (indices.empty () && dists.empty ());
-  }
-  // k > n: all n points; max_nn ≥ n: all within the radius.
-  EXPECT_EQ (sorted_axis.nearestKSearch (origin, 1000, indices, dists), 100);
-  EXPECT_EQ (sorted_axis.radiusSearch (origin, 100.0, indices, dists, 1000), 100);
-  EXPECT_EQ (sorted_axis.radiusSearch (origin, 100.0, indices, dists, 7), 7);
+  expectBadInputGivesNoNeighbours (sorted_axis);
   // A window < 1 is refused.
   sorted_axis.setWindowSize (0);
   EXPECT_EQ (sorted_axis.getWindowSize (), SortedAxis::default_window_size);
@@ -236,23 +199,9 @@ TEST (SortedAxis, BadInputGivesNoNeighboursWithoutCrashing)
 
 TEST (SortedAxis, SinglePointAndAllEqualPoints)
 {
-  Cloud::Ptr cloud (new Cloud);
-  cloud->push_back (Point (1.0f, 2.0f, 3.0f));
   SortedAxis sorted_axis;
-  sorted_axis.setInputCloud (cloud);
-  pcl::Indices indices;
-  std::vector<float> dists;
-  EXPECT_EQ (sorted_axis.nearestKSearch (Point (0.0f, 0.0f, 0.0f), 4, indices, dists), 1);
-  EXPECT_EQ (indices, pcl::Indices{0});
-  EXPECT_FLOAT_EQ (dists[0], 14.0f);
-  // 50 copies of one point: any 8 of them, at distance 0.
-  for (int i = 0; i < 49; ++i)
-    cloud->push_back (Point (1.0f, 2.0f, 3.0f));
-  sorted_axis.setInputCloud (cloud);
-  EXPECT_EQ (sorted_axis.getSpacingEstimate (), 0.0f);
-  EXPECT_EQ (sorted_axis.nearestKSearch ((*cloud)[0], 8, indices, dists), 8);
-  EXPECT_EQ (std::count (dists.cbegin (), dists.cend (), 0.0f), 8);
-  EXPECT_EQ (sorted_axis.radiusSearch ((*cloud)[0], 1e-3, indices, dists), 50);
+  expectSinglePointAndAllEqualPoints (sorted_axis);
+  EXPECT_EQ (sorted_axis.getSpacingEstimate (), 0.0f);  // 50 copies of one point
 }
 
 TEST (SortedAxis, IsAPclSearchWithItsNameAndOtherPointTypes)
@@ -285,20 +234,6 @@ TEST (SortedAxis, IsAPclSearchWithItsNameAndOtherPointTypes)
 
 TEST (SortedAxis, ConcurrentQueriesGiveTheSameResults)
 {
-  const Cloud::Ptr cloud = torusScan (20000);
   SortedAxis sorted_axis;
-  sorted_axis.setInputCloud (cloud);
-  const auto run = [&] (std::vector<pcl::Indices>& out) {
-    std::vector<float> dists;
-    out.resize (cloud->size () / 5);
-    for (std::size_t i = 0; i < out.size (); ++i)
-      sorted_axis.nearestKSearch (static_cast<pcl::index_t> (5 * i), 12, out[i], dists);
-  };
-  std::vector<pcl::Indices> serial, a, b;
-  run (serial);
-  std::thread first (run, std::ref (a)), second (run, std::ref (b));
-  first.join ();
-  second.join ();
-  EXPECT_EQ (serial, a);
-  EXPECT_EQ (serial, b);
+  expectConcurrentQueriesGiveTheSameResults (sorted_axis);
 }

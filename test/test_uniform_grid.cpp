@@ -237,44 +237,11 @@ TEST (UniformGrid, LargeKUsesTheWholeCloudInOrder)
 TEST (UniformGrid, BadInputGivesNoNeighboursWithoutCrashing)
 {
   UniformGrid grid;
-  pcl::Indices indices{1, 2};
-  std::vector<float> dists{1.0f, 2.0f};
-  const Point origin (0.0f, 0.0f, 0.0f);
-  EXPECT_EQ (grid.nearestKSearch (origin, 3, indices, dists), 0);
-  EXPECT_TRUE (indices.empty () && dists.empty ());
-  grid.setInputCloud (nullptr);
-  EXPECT_EQ (grid.radiusSearch (origin, 1.0, indices, dists), 0);
-  grid.setInputCloud (Cloud::Ptr (new Cloud));
-  EXPECT_EQ (grid.size (), 0u);
-  EXPECT_EQ (grid.nearestKSearch (origin, 3, indices, dists), 0);
-  Cloud::Ptr invalid (new Cloud);
-  invalid->push_back (Point (not_a_number, 0.0f, 0.0f));
-  grid.setInputCloud (invalid);
-  EXPECT_EQ (grid.nearestKSearch (origin, 1, indices, dists), 0);
-  EXPECT_TRUE (indices.empty () && dists.empty ());
-
-  const Cloud::Ptr cloud = randomCloud (100, 11);
-  grid.setInputCloud (cloud);
-  for (const int k : {0, -1, -1000}) {
-    indices = {1};
-    EXPECT_EQ (grid.nearestKSearch (origin, k, indices, dists), 0) << "k = " << k;
-    EXPECT_TRUE (indices.empty () && dists.empty ());
-  }
-  for (const double r : {0.0, -1.0, static_cast<double> (not_a_number)}) {
-    indices = {1};
-    EXPECT_EQ (grid.radiusSearch (origin, r, indices, dists), 0) << "radius = " << r;
-    EXPECT_TRUE (indices.empty () && dists.empty ());
-  }
-  for (const Point& bad : {Point (not_a_number, 0.0f, 0.0f), Point (0.0f, std::numeric_limits<float>::infinity (), 0.0f)}) {
-    EXPECT_EQ (grid.nearestKSearch (bad, 5, indices, dists), 0);
-    EXPECT_EQ (grid.radiusSearch (bad, 0.5, indices, dists), 0);
-    EXPECT_TRUE (indices.empty () && dists.empty ());
-  }
-  // k > n: all n points; max_nn ≥ n: all within the radius; a huge radius.
-  EXPECT_EQ (grid.nearestKSearch (origin, 1000, indices, dists), 100);
-  EXPECT_EQ (grid.radiusSearch (origin, 100.0, indices, dists, 1000), 100);
-  EXPECT_EQ (grid.radiusSearch (origin, 100.0, indices, dists, 7), 7);
-  EXPECT_EQ (grid.radiusSearch (origin, 1e30, indices, dists), 100);
+  expectBadInputGivesNoNeighbours (grid);
+  // A huge radius finds all 100 points of the random cloud left in place.
+  pcl::Indices indices;
+  std::vector<float> dists;
+  EXPECT_EQ (grid.radiusSearch (Point (0.0f, 0.0f, 0.0f), 1e30, indices, dists), 100);
   // Bad cell sizes are refused.
   for (const double cell : {-1.0, static_cast<double> (not_a_number), std::numeric_limits<double>::infinity ()}) {
     grid.setCellSize (cell);
@@ -284,21 +251,8 @@ TEST (UniformGrid, BadInputGivesNoNeighboursWithoutCrashing)
 
 TEST (UniformGrid, SinglePointAndAllEqualPoints)
 {
-  Cloud::Ptr cloud (new Cloud);
-  cloud->push_back (Point (1.0f, 2.0f, 3.0f));
   UniformGrid grid;
-  grid.setInputCloud (cloud);
-  pcl::Indices indices;
-  std::vector<float> dists;
-  EXPECT_EQ (grid.nearestKSearch (Point (0.0f, 0.0f, 0.0f), 4, indices, dists), 1);
-  EXPECT_EQ (indices, pcl::Indices{0});
-  EXPECT_FLOAT_EQ (dists[0], 14.0f);
-  for (int i = 0; i < 49; ++i)
-    cloud->push_back (Point (1.0f, 2.0f, 3.0f));
-  grid.setInputCloud (cloud);
-  EXPECT_EQ (grid.nearestKSearch ((*cloud)[0], 8, indices, dists), 8);
-  EXPECT_EQ (std::count (dists.cbegin (), dists.cend (), 0.0f), 8);
-  EXPECT_EQ (grid.radiusSearch ((*cloud)[0], 1e-3, indices, dists), 50);
+  expectSinglePointAndAllEqualPoints (grid);
 }
 
 TEST (UniformGrid, IsAPclSearchWithItsNameAndOtherPointTypes)
@@ -329,22 +283,8 @@ TEST (UniformGrid, IsAPclSearchWithItsNameAndOtherPointTypes)
 
 TEST (UniformGrid, ConcurrentQueriesGiveTheSameResults)
 {
-  const Cloud::Ptr cloud = torusScan (20000);
   UniformGrid grid;
-  grid.setInputCloud (cloud);
-  const auto run = [&] (std::vector<pcl::Indices>& out) {
-    std::vector<float> dists;
-    out.resize (cloud->size () / 5);
-    for (std::size_t i = 0; i < out.size (); ++i)
-      grid.nearestKSearch (static_cast<pcl::index_t> (5 * i), 12, out[i], dists);
-  };
-  std::vector<pcl::Indices> serial, a, b;
-  run (serial);
-  std::thread first (run, std::ref (a)), second (run, std::ref (b));
-  first.join ();
-  second.join ();
-  EXPECT_EQ (serial, a);
-  EXPECT_EQ (serial, b);
+  expectConcurrentQueriesGiveTheSameResults (grid);
 }
 
 TEST (UniformGrid, FanMeshGivesTheSameTrianglesAsWithFlann)
