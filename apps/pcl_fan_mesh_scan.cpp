@@ -14,9 +14,7 @@
 #include <pcl/io/pcd_io.h>
 
 #include <cstdio>
-#include <filesystem>
 #include <string>
-#include <unistd.h>
 
 namespace
 {
@@ -75,14 +73,12 @@ main (int argc, char** argv)
   }
   const pcl::PointCloud<pcl::PointXYZ> cloud = fan_mesh_tools::scanToSize (
       *shape, fan_mesh_tools::viewsAround (*shape, views), static_cast<std::size_t> (points), noise, static_cast<std::uint32_t> (seed));
-  const std::filesystem::path target (output);
-  const std::filesystem::path temporary = (target.has_parent_path () ? target.parent_path () : ".") /
-                                          ("." + target.stem ().string () + ".tmp" + std::to_string (getpid ()) + ".pcd");
-  std::error_code ec;
-  if (pcl::io::savePCDFileBinary (temporary.string (), cloud) < 0 || (std::filesystem::rename (temporary, target, ec), ec))
+  std::string error;
+  if (!fan_mesh_tools::writeAtomically (output, [&] (const std::string& temporary, std::string&) {
+        return (pcl::io::savePCDFileBinary (temporary, cloud) >= 0);
+      }, error))
   {
-    std::filesystem::remove (temporary, ec);
-    std::fprintf (stderr, "error: cannot write '%s'\n", output.c_str ());
+    std::fprintf (stderr, "error: %s\n", error.c_str ());
     return (1);
   }
   pcl::console::print_info ("wrote %s: %zu points of a %s scanned from %d views\n", output.c_str (), cloud.size (),

@@ -145,27 +145,43 @@ fan_mesh_tools::saveMesh (const std::string& path, const pcl::PolygonMesh& mesh,
     error = "unsupported output extension '." + ext + "' (use .ply, .vtk, .obj or .stl)";
     return (false);
   }
+  const QuietPcl quiet;
+  return (writeAtomically (path, [&] (const std::string& temporary, std::string& detail) {
+    if (ext == "ply")
+      return (writePlyMesh (temporary, mesh, ascii, detail));
+    if (ext == "obj")
+      return (pcl::io::saveOBJFile (temporary, mesh) >= 0);
+    return (pcl::io::savePolygonFile (temporary, mesh, !ascii));
+  }, error));
+}
+
+bool
+fan_mesh_tools::checkWritableFolder (const std::string& path, std::string& error)
+{
   const std::filesystem::path target (path);
   const std::filesystem::path folder = target.has_parent_path () ? target.parent_path () : ".";
   std::error_code ec;
-  if (!std::filesystem::is_directory (folder, ec) || access (folder.c_str (), W_OK) != 0)
-  {
-    error = "cannot write '" + path + "': folder '" + folder.string () + "' is missing or not writable";
+  if (std::filesystem::is_directory (folder, ec) && access (folder.c_str (), W_OK) == 0)
+    return (true);
+  error = "cannot write '" + path + "': folder '" + folder.string () + "' is missing or not writable";
+  return (false);
+}
+
+bool
+fan_mesh_tools::writeAtomically (const std::string& path,
+                                 const std::function<bool (const std::string& temporary, std::string& detail)>& write,
+                                 std::string& error)
+{
+  if (!checkWritableFolder (path, error))
     return (false);
-  }
-  // The temporary keeps the extension: the VTK writers choose the format by it.
+  const std::filesystem::path target (path);
+  const std::filesystem::path folder = target.has_parent_path () ? target.parent_path () : ".";
+  const std::string ext = extensionOf (path);  // lower case, as the writers compare it
   const std::filesystem::path temporary =
-      folder / ("." + target.stem ().string () + ".tmp" + std::to_string (getpid ()) + "." + ext);
-  int result = -1;
-  const QuietPcl quiet;
+      folder / ("." + target.stem ().string () + ".tmp" + std::to_string (getpid ()) + (ext.empty () ? "" : "." + ext));
+  std::error_code ec;
   std::string detail;
-  if (ext == "ply")
-    result = writePlyMesh (temporary.string (), mesh, ascii, detail) ? 0 : -1;
-  else if (ext == "obj")
-    result = pcl::io::saveOBJFile (temporary.string (), mesh);
-  else
-    result = pcl::io::savePolygonFile (temporary.string (), mesh, !ascii) ? 0 : -1;
-  if (result < 0 || !std::filesystem::exists (temporary, ec))
+  if (!write (temporary.string (), detail) || !std::filesystem::exists (temporary, ec))
   {
     std::filesystem::remove (temporary, ec);
     error = "cannot write '" + path + "'" + (detail.empty () ? "" : ": " + detail);

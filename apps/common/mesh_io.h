@@ -13,6 +13,7 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
+#include <functional>
 #include <string>
 
 namespace fan_mesh_tools
@@ -39,6 +40,18 @@ namespace fan_mesh_tools
   bool
   movePositions (pcl::PCLPointCloud2& blob, const pcl::PointCloud<pcl::PointXYZ>& from,
                  const pcl::PointCloud<pcl::PointXYZ>& to);
+
+  /** \brief Whether the folder of \a path exists and is writable; \a error says why not. */
+  bool
+  checkWritableFolder (const std::string& path, std::string& error);
+
+  /** \brief Write \a path atomically: \a write fills a temporary file beside it (with the extension,
+    * for writers that choose the format by it), which is then renamed into place; a failed
+    * write leaves no file. \a write returns false on failure, optionally with a detail. The
+    * temporary's extension is \a path's in lower case. */
+  bool
+  writeAtomically (const std::string& path, const std::function<bool (const std::string& temporary, std::string& detail)>& write,
+                   std::string& error);
 
   /** \brief Save a mesh as PLY (binary unless \a ascii; every field of mesh.cloud kept), VTK (colour and
     * normals kept), OBJ or STL by extension, atomically: a failed write leaves no file. */

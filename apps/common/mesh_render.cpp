@@ -4,6 +4,7 @@
  */
 
 #include "mesh_render.h"
+#include "mesh_io.h"
 
 #include <pcl/surface/fan_mesh/cloud_positions.h>
 #include <pcl/visualization/pcl_visualizer.h>
@@ -31,8 +32,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
-#include <unistd.h>
 
 namespace
 {
@@ -177,14 +176,8 @@ bool
 fan_mesh_tools::renderToPng (const std::vector<MeshView>& views, int width, int height, const std::string& path,
                              std::string& error)
 {
-  const std::filesystem::path target (path);
-  const std::filesystem::path folder = target.has_parent_path () ? target.parent_path () : ".";
-  std::error_code ec;
-  if (!std::filesystem::is_directory (folder, ec) || access (folder.c_str (), W_OK) != 0)
-  {
-    error = "cannot write '" + path + "': folder '" + folder.string () + "' is missing or not writable";
+  if (!checkWritableFolder (path, error))  // before the rendering, which takes a while
     return (false);
-  }
   if (views.empty ())
   {
     error = "nothing to render";
@@ -218,25 +211,13 @@ fan_mesh_tools::renderToPng (const std::vector<MeshView>& views, int width, int 
   image->SetInputBufferTypeToRGB ();
   image->ReadFrontBufferOff ();
   image->Update ();
-  const std::filesystem::path temporary = folder / ("." + target.stem ().string () + ".tmp" + std::to_string (getpid ()) + ".png");
-  vtkNew<vtkPNGWriter> writer;
-  writer->SetFileName (temporary.c_str ());
-  writer->SetInputConnection (image->GetOutputPort ());
-  writer->Write ();
-  if (writer->GetErrorCode () != 0 || !std::filesystem::exists (temporary, ec))
-  {
-    std::filesystem::remove (temporary, ec);
-    error = "cannot write '" + path + "'";
-    return (false);
-  }
-  std::filesystem::rename (temporary, target, ec);
-  if (ec)
-  {
-    std::filesystem::remove (temporary, ec);
-    error = "cannot write '" + path + "': " + ec.message ();
-    return (false);
-  }
-  return (true);
+  return (writeAtomically (path, [&] (const std::string& temporary, std::string&) {
+    vtkNew<vtkPNGWriter> writer;
+    writer->SetFileName (temporary.c_str ());
+    writer->SetInputConnection (image->GetOutputPort ());
+    writer->Write ();
+    return (writer->GetErrorCode () == 0);
+  }, error));
 }
 
 bool
