@@ -5,6 +5,7 @@
 #pragma once
 
 #include <pcl/point_cloud.h>
+#include <pcl/search/finite_points.h>
 #include <pcl/search/search.h>
 #include <pcl/surface/fan_mesh_exports.h>
 
@@ -18,11 +19,7 @@ namespace pcl
     namespace detail
     {
       /** \brief A finite point of a SortedAxis and its cloud index. */
-      struct SortedAxisRecord
-      {
-        float xyz[3];
-        index_t index;
-      };
+      using SortedAxisRecord = SearchPoint;
 
       /** \brief Stable sort of records by coordinate xyz[axis], ascending (LSD radix sort:
         * O(n), several times faster than std::sort on millions of points); buffer is scratch. */

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <pcl/point_cloud.h>
+#include <pcl/search/finite_points.h>
 #include <pcl/search/search.h>
 #include <pcl/surface/fan_mesh_exports.h>
 
@@ -17,12 +18,8 @@ namespace pcl
   {
     namespace detail
     {
-      /** \brief A finite input point (its own float coordinates) and its cloud index. */
-      struct UniformGridPoint
-      {
-        float xyz[3];
-        index_t index;
-      };
+      /** \brief A finite input point of a UniformGrid and its cloud index. */
+      using UniformGridPoint = SearchPoint;
 
       /** \brief The point-type independent engine of UniformGrid (src/uniform_grid.cpp).
         *

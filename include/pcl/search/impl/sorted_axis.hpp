@@ -200,17 +200,7 @@ pcl::search::SortedAxis<PointT>::setInputCloud (const PointCloudConstPtr& cloud,
   }
 
   // One index space for the tables: cloud indices of the finite points.
-  std::vector<detail::SortedAxisRecord> points;
-  points.reserve (indices ? indices->size () : cloud->size ());
-  const auto add = [&] (index_t i) {
-    if (i >= 0 && static_cast<std::size_t> (i) < cloud->size () && pcl::isFinite ((*cloud)[i]))
-      points.push_back ({{(*cloud)[i].x, (*cloud)[i].y, (*cloud)[i].z}, i});
-  };
-  if (indices)
-    std::for_each (indices->cbegin (), indices->cend (), add);
-  else
-    for (index_t i = 0; i < static_cast<index_t> (cloud->size ()); ++i)
-      add (i);
+  std::vector<detail::SortedAxisRecord> points = detail::finitePoints (*cloud, indices);
   if (points.empty ())
   {
     PCL_ERROR ("[pcl::search::%s::setInputCloud] Cannot search an input cloud without finite points!\n",

@@ -51,17 +51,7 @@ pcl::search::UniformGrid<PointT>::setInputCloud (const PointCloudConstPtr& cloud
     return;
   }
   // One index space for the grid: cloud indices of the finite points.
-  std::vector<detail::UniformGridPoint> points;
-  points.reserve (indices ? indices->size () : cloud->size ());
-  const auto add = [&] (index_t i) {
-    if (i >= 0 && static_cast<std::size_t> (i) < cloud->size () && pcl::isFinite ((*cloud)[i]))
-      points.push_back ({{(*cloud)[i].x, (*cloud)[i].y, (*cloud)[i].z}, i});
-  };
-  if (indices)
-    std::for_each (indices->cbegin (), indices->cend (), add);
-  else
-    for (index_t i = 0; i < static_cast<index_t> (cloud->size ()); ++i)
-      add (i);
+  std::vector<detail::UniformGridPoint> points = detail::finitePoints (*cloud, indices);
   if (points.empty ())
   {
     PCL_ERROR ("[pcl::search::%s::setInputCloud] Cannot search an input cloud without finite points!\n",

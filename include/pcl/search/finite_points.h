@@ -1,0 +1,51 @@
+/*
+ * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
+ * What the project's searches (SortedAxis, UniformGrid) build from: the finite points of the input.
+ */
+
+#pragma once
+
+#include <pcl/common/point_tests.h>
+#include <pcl/point_cloud.h>
+#include <pcl/pcl_base.h>
+#include <pcl/types.h>
+
+#include <algorithm>
+#include <vector>
+
+namespace pcl
+{
+  namespace search
+  {
+    namespace detail
+    {
+      /** \brief A finite input point (its own float coordinates) and its cloud index. */
+      struct SearchPoint
+      {
+        float xyz[3];
+        index_t index;
+      };
+
+      /** \brief The finite points of \a cloud (or of cloud[indices], indices out of range skipped),
+        * in the order of the cloud or of the indices: one index space, the cloud's. */
+      template <typename PointT> std::vector<SearchPoint>
+      finitePoints (const pcl::PointCloud<PointT>& cloud, const pcl::IndicesConstPtr& indices)
+      {
+        std::vector<SearchPoint> points;
+        points.reserve (indices ? indices->size () : cloud.size ());
+        const auto add = [&] (index_t i) {
+          if (i >= 0 && static_cast<std::size_t> (i) < cloud.size () && pcl::isFinite (cloud[i]))
+            points.push_back ({{cloud[i].x, cloud[i].y, cloud[i].z}, i});
+        };
+        if (indices)
+          std::for_each (indices->cbegin (), indices->cend (), add);
+        else
+          for (index_t i = 0; i < static_cast<index_t> (cloud.size ()); ++i)
+            add (i);
+        return (points);
+      }
+    } // namespace detail
+  } // namespace search
+} // namespace pcl
