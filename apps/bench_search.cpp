@@ -8,6 +8,7 @@
  *   bench_search [--sizes 50000,500000,3000000] [--reps 3] [--queries 100000|all] [--views 8]
  */
 
+#include "option_list.h"
 #include "scan_simulator.h"
 
 #include <pcl/console/parse.h>
@@ -220,16 +221,6 @@ printTable (const std::vector<Row>& rows, const std::vector<std::string>& names,
   std::printf ("\n");
 }
 
-template <typename T>
-std::vector<T>
-parseList (const std::string& text)
-{
-  std::vector<T> values;
-  std::stringstream stream (text);
-  for (std::string item; std::getline (stream, item, ',');)
-    values.push_back (static_cast<T> (std::stod (item)));
-  return values;
-}
 
 } // namespace
 
@@ -244,7 +235,7 @@ main (int argc, char** argv)
   std::string text;
   try {
     if (pcl::console::parse_argument (argc, argv, "--sizes", text) > 0)
-      options.sizes = parseList<std::size_t> (text);
+      options.sizes = fan_mesh_tools::parseList<std::size_t> (text);
     if (pcl::console::parse_argument (argc, argv, "--queries", text) > 0)
       options.queries = text == "all" ? 0 : static_cast<std::size_t> (std::stod (text));
   }

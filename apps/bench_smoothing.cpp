@@ -11,6 +11,7 @@
 #include "mesh_io.h"
 #include "mesh_metrics.h"
 #include "mesh_ray_caster.h"
+#include "option_list.h"
 #include "run_timing.h"
 #include "scan_simulator.h"
 
@@ -62,17 +63,6 @@ namespace
     return (fan_mesh_tools::meanSpacing (positions));
   }
 
-  std::vector<double>
-  parseList (const std::string& text)
-  {
-    std::vector<double> values;
-    std::stringstream stream (text);
-    std::string item;
-    while (std::getline (stream, item, ','))
-      values.push_back (std::stod (item));
-    return (values);
-  }
-
   /** One way of smoothing the noisy cloud (none: the cloud as it is). */
   struct Method
   {
@@ -109,7 +99,7 @@ main (int argc, char** argv)
   std::vector<double> mls_radii;
   try
   {
-    mls_radii = parseList (mls_radii_text);
+    mls_radii = fan_mesh_tools::parseList<double> (mls_radii_text);
   }
   catch (const std::exception&)
   {

@@ -8,6 +8,7 @@
  *                     [--windows 128,256,512,1024,2048] [--views 8]
  */
 
+#include "option_list.h"
 #include "scan_simulator.h"
 
 #include <pcl/console/parse.h>
@@ -43,16 +44,6 @@ struct Options {
   std::string input;
 };
 
-template <typename T>
-std::vector<T>
-parseList (const std::string& text)
-{
-  std::vector<T> values;
-  std::stringstream stream (text);
-  for (std::string item; std::getline (stream, item, ',');)
-    values.push_back (static_cast<T> (std::stod (item)));
-  return values;
-}
 
 double
 median (std::vector<double> values)
@@ -250,9 +241,9 @@ parseOptions (int argc, char** argv, Options& options)
 {
   std::string text;
   if (pcl::console::parse_argument (argc, argv, "--sizes", text) > 0)
-    options.sizes = parseList<std::size_t> (text);
+    options.sizes = fan_mesh_tools::parseList<std::size_t> (text);
   if (pcl::console::parse_argument (argc, argv, "--windows", text) > 0)
-    options.windows = parseList<int> (text);
+    options.windows = fan_mesh_tools::parseList<int> (text);
   if (pcl::console::parse_argument (argc, argv, "--queries", text) > 0)
     options.queries = text == "all" ? 0 : static_cast<std::size_t> (std::stod (text));
   if (pcl::console::parse_argument (argc, argv, "--order", text) > 0) {
