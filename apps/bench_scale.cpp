@@ -65,10 +65,7 @@ namespace
     }
     else
     {
-      std::vector<Eigen::Vector3f> positions;
-      for (const auto& p : *cloud)
-        positions.push_back (p.getVector3fMap ());
-      const auto parameters = fan_mesh_tools::greedyProjectionParametersFor (fan_mesh_tools::meanSpacing (positions));
+      const auto parameters = fan_mesh_tools::greedyProjectionParametersFor (fan_mesh_tools::meanSpacing (*cloud));
       seconds = fan_mesh_tools::secondsOf ([&] { fan_mesh_tools::greedyProjection (cloud, parameters, mesh); });
     }
     std::printf ("%.6f %zu\n", seconds, mesh.polygons.size ());

@@ -54,15 +54,6 @@ namespace
     return (sum / (3.0 * static_cast<double> (std::max<std::size_t> (mesh.triangles.size (), 1))));
   }
 
-  double
-  spacingOf (const Cloud& cloud)
-  {
-    std::vector<Eigen::Vector3f> positions;
-    for (const auto& p : cloud)
-      positions.push_back (p.getVector3fMap ());
-    return (fan_mesh_tools::meanSpacing (positions));
-  }
-
   /** One way of smoothing the noisy cloud (none: the cloud as it is). */
   struct Method
   {
@@ -127,12 +118,12 @@ main (int argc, char** argv)
   const Cloud::Ptr noisy (new Cloud (fan_mesh_tools::scanToSize (target, scan_views, static_cast<std::size_t> (points), sigma,
                                                                 static_cast<std::uint32_t> (seed))));
   // h of the cloud the methods are given, as eval_mesh.py --h-from recon on the unsmoothed mesh.
-  const double h = spacingOf (*noisy);
+  const double h = fan_mesh_tools::meanSpacing (*noisy);
   std::printf ("mesh %s: %zu triangles, mean edge %.5g; scan: %d views, %zu points, h = %.5g (noisy cloud; the\n"
                "noise-free scan's is %.5g); range noise sigma = %.2f mean edges = %.3f h (seed %d); FM K = %d;\n"
                "smoothing K = %d, %d iterations; accuracy and coverage against the mesh in units of h; one thread,\n"
                "median of %d runs\n\n",
-               argv[1], truth.triangles.size (), edge, views, noisy->size (), h, spacingOf (*clean), noise, sigma / h,
+               argv[1], truth.triangles.size (), edge, views, noisy->size (), h, fan_mesh_tools::meanSpacing (*clean), noise, sigma / h,
                seed, k, smoothing_k, iterations, runs);
 
   const auto laplacian = [&] (Smoothing::Scheme scheme, Smoothing::Weighting weighting, double lambda) {

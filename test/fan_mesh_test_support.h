@@ -81,10 +81,7 @@ namespace fan_mesh_test
   inline double
   spacingOf (const Cloud& cloud)
   {
-    std::vector<Eigen::Vector3f> positions;
-    for (const auto& p : cloud)
-      positions.push_back (p.getVector3fMap ());
-    return (fan_mesh_tools::meanSpacing (positions));
+    return (fan_mesh_tools::meanSpacing (cloud));
   }
 
   /** Folder of the shared data (horse.ply), or "" when it is absent. */

@@ -95,13 +95,7 @@ TEST (FanMeshReconstruction, TilesChangeOnlyTheirSeamsAndLeaveNoDuplicate)
   EXPECT_GT (tiled_statistics.seam_duplicates_removed, 0u);
   EXPECT_LT (changed, 0.02);  // the seams' share of the fans (measured: see the README)
 
-  const std::vector<Eigen::Vector3f> positions = [] {
-    std::vector<Eigen::Vector3f> p;
-    for (const auto& q : *torusScan ())
-      p.push_back (q.getVector3fMap ());
-    return (p);
-  } ();
-  const double h = fan_mesh_tools::meanSpacing (positions);
+  const double h = fan_mesh_tools::meanSpacing (*torusScan ());
   const auto coverage = [&] (const pcl::PolygonMesh& m) {
     return (fan_mesh_tools::evaluateAgainstShape (fan_mesh_tools::toTriangleSoup (m), torus (), h, 100000).coverage_01h_pct);
   };

@@ -65,16 +65,6 @@ namespace
     return (sum / static_cast<double> (cloud.size ()));
   }
 
-  double
-  spacingOf (const Cloud& cloud)
-  {
-    std::vector<Eigen::Vector3f> positions;
-    for (const auto& p : cloud)
-      if (pcl::isXYZFinite (p))
-        positions.push_back (p.getVector3fMap ());
-    return (fan_mesh_tools::meanSpacing (positions));
-  }
-
   /** An n x n grid of the given spacing at z = 0, z replaced by Gaussian noise of sigma (fixed seed). */
   Cloud::Ptr
   noisyGrid (int n, double spacing, float sigma, std::uint32_t seed)
@@ -91,7 +81,7 @@ namespace
   noisyScan (const fan_mesh_tools::Shape& shape, std::size_t points, double sigma_in_h, int views = 8)
   {
     const auto v = fan_mesh_tools::viewsAround (shape, views);
-    const double h = spacingOf (fan_mesh_tools::scanToSize (shape, v, points));
+    const double h = fan_mesh_test::spacingOf (fan_mesh_tools::scanToSize (shape, v, points));
     return (Cloud::Ptr (new Cloud (fan_mesh_tools::scanToSize (shape, v, points, sigma_in_h * h, 11))));
   }
 
@@ -174,7 +164,7 @@ TEST (LaplacianSmoothing, GeometricWeightsKeepTheCubeEdgesUniformWeightsRoundThe
   const auto cube = fan_mesh_tools::makeBox (Eigen::Vector3d::Zero (), Eigen::Vector3d::Constant (1.0));
   const auto views = fan_mesh_tools::viewsAround (*cube, 8);
   const Cloud clean = fan_mesh_tools::scanToSize (*cube, views, 60000);
-  const double h = spacingOf (clean);
+  const double h = fan_mesh_test::spacingOf (clean);
   const Cloud::Ptr noisy (new Cloud (fan_mesh_tools::scanToSize (*cube, views, 60000, 0.3 * h, 11)));
   ASSERT_EQ (noisy->size (), clean.size ());  // noise moves points along their rays only
   const double band = 4.0 * h;
@@ -354,7 +344,7 @@ TEST (FanMeshReconstruction, SmoothingOptionMeshesTheSmoothedPositionsAtTheInput
       ASSERT_EQ (vertices[i].getVector3fMap (), (*smoothed)[i].getVector3fMap ()) << i;
 
   // And closer to the sphere than the mesh of the noisy points.
-  const double h = spacingOf (*smoothed);
+  const double h = fan_mesh_test::spacingOf (*smoothed);
   const auto quality = [&] (const pcl::PolygonMesh& m) {
     return (fan_mesh_tools::evaluateAgainstShape (fan_mesh_tools::toTriangleSoup (m), *sphere, h, 50000));
   };

@@ -86,11 +86,7 @@ expectMatchesKdTree (const Cloud::ConstPtr& cloud, const pcl::IndicesConstPtr& i
 double
 spacing (const Cloud& cloud)
 {
-  std::vector<Eigen::Vector3f> positions;
-  for (const Point& p : cloud)
-    if (pcl::isFinite (p))
-      positions.emplace_back (p.x, p.y, p.z);
-  return fan_mesh_tools::meanSpacing (positions);
+  return fan_mesh_tools::meanSpacing (cloud);
 }
 
 } // namespace

@@ -2,6 +2,8 @@
  * Mesh quality metrics, the C++ twin of tools/eval_mesh.py.
  */
 #include "mesh_metrics.h"
+
+#include <pcl/common/point_tests.h>
 #include <pcl/surface/fan_mesh/cloud_positions.h>
 
 #include "bucket_grid.h"
@@ -262,6 +264,17 @@ loadTriangleMesh (const std::string& path, TriangleSoup& out)
     return false;
   out = toTriangleSoup (mesh);
   return true;
+}
+
+double
+meanSpacing (const pcl::PointCloud<pcl::PointXYZ>& cloud)
+{
+  std::vector<Eigen::Vector3f> positions;
+  positions.reserve (cloud.size ());
+  for (const auto& p : cloud)
+    if (pcl::isFinite (p))
+      positions.push_back (p.getVector3fMap ());
+  return meanSpacing (positions);
 }
 
 double

@@ -7,6 +7,8 @@
 #include "triangle_distance.h"
 
 #include <pcl/PolygonMesh.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
 
 #include <Eigen/Core>
 
@@ -31,6 +33,10 @@ loadTriangleMesh (const std::string& path, TriangleSoup& out);
   */
 double
 meanSpacing (const std::vector<Eigen::Vector3f>& points);
+
+/** \brief meanSpacing () of the cloud's finite points. */
+double
+meanSpacing (const pcl::PointCloud<pcl::PointXYZ>& cloud);
 
 /** \brief n points uniformly by area on the triangles (sqrt(r1) barycentrics, as eval_mesh.py). */
 std::vector<Eigen::Vector3f>
