@@ -18,29 +18,37 @@ pcl::fan_mesh::NeighborhoodLaplacian::NeighborhoodLaplacian (Positions positions
 {
   original_ = positions_;
   next_.resize (positions_.size ());
-  setGeometricSigmas (1.0, 0.35);
+  setGeometricSigmas (distance_sigma_, 0.35);
 }
 
 void
 pcl::fan_mesh::NeighborhoodLaplacian::setGeometricSigmas (double distance_sigma, double normal_sigma)
 {
+  distance_sigma_ = distance_sigma;
   normal_inverse_variance_ = 1.0 / (normal_sigma * normal_sigma);
+  distance_weights_.clear ();  // computed by the first geometric step that needs them
+  normals_.clear ();           // the weights of the next geometric step need new normals
+}
+
+void
+pcl::fan_mesh::NeighborhoodLaplacian::computeDistanceWeights ()
+{
   // The distance weights come from the original positions, as a mesh's weights from its first
   // shape; the scale of a point is its mean neighbour distance, so that they adapt to density jumps
   // where scan views overlap.
   distance_weights_.assign (neighbors_.size (), 0.0f);
-  for (std::size_t i = 0; i + 1 < offsets_.size (); ++i)
+#pragma omp parallel for num_threads (pcl::fan_mesh::threadCount (threads_))
+  for (long long i = 0; i < static_cast<long long> (positions_.size ()); ++i)
   {
     double sum = 0.0;
     for (std::uint32_t n = offsets_[i]; n < offsets_[i + 1]; ++n)
       sum += (original_[neighbors_[n]] - original_[i]).norm ();
     const std::uint32_t count = offsets_[i + 1] - offsets_[i];
-    const double sigma = distance_sigma * (count > 0 ? sum / count : 0.0);
+    const double sigma = distance_sigma_ * (count > 0 ? sum / count : 0.0);
     const double inverse_variance = sigma > 0.0 ? 1.0 / (2.0 * sigma * sigma) : 0.0;
     for (std::uint32_t n = offsets_[i]; n < offsets_[i + 1]; ++n)
       distance_weights_[n] = static_cast<float> (std::exp (-(original_[neighbors_[n]] - original_[i]).squaredNorm () * inverse_variance));
   }
-  normals_.clear ();  // the weights of the next geometric step need new normals
 }
 
 Eigen::Vector3d
@@ -79,6 +87,8 @@ void
 pcl::fan_mesh::NeighborhoodLaplacian::estimateNormals ()
 {
   const std::size_t n = positions_.size ();
+  if (distance_weights_.size () != neighbors_.size ())
+    computeDistanceWeights ();
   planes_.assign (n, LocalPlane ());
   const int threads = pcl::fan_mesh::threadCount (threads_);
 #pragma omp parallel for num_threads (threads)

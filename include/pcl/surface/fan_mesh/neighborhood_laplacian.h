@@ -73,6 +73,9 @@ namespace pcl
           EIGEN_MAKE_ALIGNED_OPERATOR_NEW
         };
 
+        /** \brief The distance part of the geometric weights, from the original positions. */
+        void computeDistanceWeights ();
+
         /** \brief The plane of point i's neighbourhood by pcl::eigen33. */
         LocalPlane fitPlane (std::size_t i) const;
 
@@ -88,6 +91,7 @@ namespace pcl
         std::vector<std::uint32_t> offsets_, neighbors_;
         std::vector<float> distance_weights_;  ///< per neighbour entry, from the original positions
         std::vector<float> weights_;           ///< per neighbour entry: distance and normal weight
+        double distance_sigma_ {1.0};
         double normal_inverse_variance_ {1.0};
         unsigned int threads_ {1};  ///< 1 / sigma_n^2 on (1 - |cos|) ~ angle^2 / 2
     };
