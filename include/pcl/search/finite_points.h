@@ -7,6 +7,7 @@
 
 #pragma once
 
+#include <pcl/surface/fan_mesh/huge_pages.h>
 #include <pcl/common/point_tests.h>
 #include <pcl/point_cloud.h>
 #include <pcl/pcl_base.h>
@@ -34,7 +35,7 @@ namespace pcl
       finitePoints (const pcl::PointCloud<PointT>& cloud, const pcl::IndicesConstPtr& indices)
       {
         std::vector<SearchPoint> points;
-        points.reserve (indices ? indices->size () : cloud.size ());
+        pcl::fan_mesh::reserveOnHugePages (points, indices ? indices->size () : cloud.size ());
         const auto add = [&] (index_t i) {
           if (i >= 0 && static_cast<std::size_t> (i) < cloud.size () && pcl::isFinite (cloud[i]))
             points.push_back ({{cloud[i].x, cloud[i].y, cloud[i].z}, i});

@@ -7,6 +7,7 @@
 #include <pcl/point_cloud.h>
 #include <pcl/search/finite_points.h>
 #include <pcl/search/search.h>
+#include <pcl/surface/fan_mesh/huge_pages.h>
 #include <pcl/surface/fan_mesh_exports.h>
 
 #include <cstdint>
@@ -143,11 +144,11 @@ namespace pcl
           double inv_cell_size_{0.0};
           std::int64_t cell_min_[3]{0, 0, 0};  ///< bounding box of the occupied cells
           std::int64_t cell_max_[3]{0, 0, 0};
-          std::vector<float> x_, y_, z_;       ///< by id
-          Indices index_;                      ///< cloud index of each id
-          std::vector<std::int32_t> cell_z_;   ///< iz of each cell, by column then iz
-          std::vector<std::uint32_t> cell_start_;  ///< first id of each cell; one past the end last
-          std::vector<Column> table_;          ///< hash table of the columns, power-of-two size
+          fan_mesh::LargeVector<float> x_, y_, z_;       ///< by id
+          fan_mesh::LargeVector<index_t> index_;         ///< cloud index of each id
+          fan_mesh::LargeVector<std::int32_t> cell_z_;   ///< iz of each cell, by column then iz
+          fan_mesh::LargeVector<std::uint32_t> cell_start_;  ///< first id of each cell; one past the end last
+          fan_mesh::LargeVector<Column> table_;          ///< hash table of the columns, power-of-two size
           int hash_shift_{64};
           std::size_t columns_{0};
       };
@@ -159,8 +160,8 @@ namespace pcl
       * Build: the finite points (of the cloud, or of the given indices) are sorted into cubic
       * cells by counting sort, O(n); a hash table over the occupied columns of cells makes
       * memory proportional to the points, whatever the extent of the cloud (huge outliers,
-      * UTM-like coordinates). The cell side is chosen from the points so that a cell holds a few
-      * points on a surface (setCellSize () overrides it). Coordinates are stored relative to an
+      * UTM-like coordinates). The cell side is chosen from the points so that a cell holds about 36
+      * points of a surface (setCellSize () overrides it). Coordinates are stored relative to an
       * origin chosen so that the subtraction is exact: distances equal pcl::search::KdTree's
       * to the bit for queries among the points.
       *

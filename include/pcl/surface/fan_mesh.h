@@ -7,6 +7,7 @@
 
 #include <pcl/surface/fan_mesh_exports.h>
 #include <pcl/surface/fan_mesh/fan_mesh_statistics.h>
+#include <pcl/surface/fan_mesh/huge_pages.h>
 #include <pcl/surface/fan_mesh/triangle_fan.h>
 #include <pcl/surface/triangle_selection_record.h>
 #include <pcl/surface/laplacian_smoothing.h>
@@ -61,6 +62,8 @@ namespace pcl
       using PointCloudIn = pcl::PointCloud<PointInT>;
       using SearchPtr = typename pcl::search::Search<PointInT>::Ptr;
       using Triangle = std::array<index_t, 3>;
+      using TriangleList = fan_mesh::LargeVector<Triangle>;
+      using TileOf = fan_mesh::LargeVector<std::uint32_t>;
       using Smoothing = LaplacianSmoothing<PointInT>;
       using SmoothingPtr = typename Smoothing::Ptr;
 
@@ -187,10 +190,10 @@ namespace pcl
       struct CenterRecord
       {
         explicit CenterRecord (std::size_t n) : edges (n, 0), umbrella (n, 0.0f), near_sparse (n, 0), is_center (n, 0) {}
-        std::vector<std::int32_t> edges;       ///< per cloud index: edges that fans gave it
-        std::vector<float> umbrella;           ///< per cloud index: angle its fans' triangles cover there
-        std::vector<std::uint8_t> near_sparse; ///< per cloud index: in a fan that searched far
-        std::vector<std::uint8_t> is_center;   ///< per cloud index: a centre already
+        fan_mesh::LargeVector<std::int32_t> edges;       ///< per cloud index: edges that fans gave it
+        fan_mesh::LargeVector<float> umbrella;           ///< per cloud index: angle its fans' triangles cover there
+        fan_mesh::LargeVector<std::uint8_t> near_sparse; ///< per cloud index: in a fan that searched far
+        fan_mesh::LargeVector<std::uint8_t> is_center;   ///< per cloud index: a centre already
       };
 
       /** \brief One thread's state while it meshes tiles; the record is reset tile by tile. */
@@ -200,7 +203,7 @@ namespace pcl
         CenterRecord record;
         TriangleSelectionRecord selection;
         FanWorkspace workspace;
-        const std::vector<std::uint32_t>* tile_of = nullptr;  ///< per cloud index: its tile
+        const TileOf* tile_of = nullptr;            ///< per cloud index: its tile
         std::uint32_t tile = 0;                               ///< the tile being meshed
         std::atomic<std::size_t>* steps_done = nullptr;       ///< walk steps of all tiles, for the progress
         std::size_t total_steps = 0;
@@ -229,11 +232,11 @@ namespace pcl
       /** \brief §3.2-§5 for one tile (walk[begin, end)): walk its points, build a fan at each point
         * still eligible as a centre, and keep the triangles the Triangle Selection Record accepts. */
       void meshTile (const pcl::search::Search<PointInT>& search, const Indices& walk, std::size_t begin,
-                     std::size_t end, TileState& state, std::vector<Triangle>& triangles);
+                     std::size_t end, TileState& state, TriangleList& triangles);
 
       /** \brief Concatenate the tiles' triangles in tile order, dropping the duplicates between tiles
         * (only a triangle with a vertex outside its tile can have one) and summing the statistics. */
-      void mergeTiles (const std::vector<std::uint32_t>& tile_of, std::vector<std::vector<Triangle> >& tiles,
+      void mergeTiles (const TileOf& tile_of, std::vector<TriangleList>& tiles,
                        const std::vector<FanMeshStatistics>& statistics, std::vector<pcl::Vertices>& polygons);
 
       /** \brief §3.2: whether \a point may still be a centre: the paper's edge count, and in the
@@ -254,7 +257,7 @@ namespace pcl
 
       /** \brief §5: offer the fan's triangles to the Triangle Selection Record; keep the accepted ones
         * and add their corner angles to the umbrellas of their vertices in the tile. */
-      void selectTriangles (index_t center, TileState& state, std::vector<Triangle>& triangles) const;
+      void selectTriangles (index_t center, TileState& state, TriangleList& triangles) const;
 
       int k_ {8};
       unsigned int threads_ {0};

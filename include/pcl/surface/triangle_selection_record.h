@@ -6,6 +6,7 @@
 #pragma once
 
 #include <pcl/surface/fan_mesh_exports.h>
+#include <pcl/surface/fan_mesh/huge_pages.h>
 #include <pcl/point_cloud.h>
 #include <pcl/types.h>
 
@@ -143,9 +144,9 @@ namespace pcl
       void
       appendThird (std::int32_t second, index_t z);
 
-      std::vector<std::int32_t> level1_;   ///< per first vertex index: its first level-2 node or none_
-      std::vector<SecondVertex> level2_;
-      std::vector<ThirdVertex> level3_;
+      fan_mesh::LargeVector<std::int32_t> level1_;   ///< per first vertex index: its first level-2 node or none_
+      fan_mesh::LargeVector<SecondVertex> level2_;
+      fan_mesh::LargeVector<ThirdVertex> level3_;
   };
 
   template <typename SameSide> TriangleSelectionRecord::Outcome

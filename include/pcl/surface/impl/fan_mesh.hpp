@@ -16,9 +16,10 @@
 
 
 #include <algorithm>
-#include <limits>
 #include <cmath>
 #include <cstdint>
+#include <iterator>
+#include <limits>
 #include <utility>
 
 template <typename PointInT> void
@@ -68,8 +69,26 @@ pcl::FanMeshReconstruction<PointInT>::performReconstruction (std::vector<pcl::Ve
   SearchPtr search = tree_;
   if (!search)
     search.reset (new pcl::search::UniformGrid<PointInT> (false));
-  search->setInputCloud (input_, pcl::make_shared<const Indices> (valid));
-  buildFans (*search, spatialWalkOrder (valid), polygons);
+  // The search's build and the walk's order are independent: with threads, side by side.
+  Indices walk;
+  const auto prepareSearch = [&] { search->setInputCloud (input_, pcl::make_shared<const Indices> (valid)); };
+  const auto prepareWalk = [&] { walk = spatialWalkOrder (valid); };
+  if (fan_mesh::threadCount (threads_) > 1)
+  {
+#pragma omp parallel sections num_threads (2)
+    {
+#pragma omp section
+      prepareSearch ();
+#pragma omp section
+      prepareWalk ();
+    }
+  }
+  else
+  {
+    prepareSearch ();
+    prepareWalk ();
+  }
+  buildFans (*search, walk, polygons);
   statistics_.triangles = polygons.size ();
 }
 
@@ -114,7 +133,7 @@ pcl::FanMeshReconstruction<PointInT>::collectValidPoints (Indices& valid) const
 {
   const std::string name = getClassName ();
   valid.clear ();
-  valid.reserve (indices_->size ());
+  fan_mesh::reserveOnHugePages (valid, indices_->size ());
   std::size_t out_of_range = 0;
   for (const index_t index : *indices_)
   {
@@ -162,7 +181,7 @@ pcl::FanMeshReconstruction<PointInT>::spatialWalkOrder (const Indices& valid) co
     v = (v | v << 2) & 0x1249249249249249ULL;
     return (v);
   };
-  std::vector<std::pair<std::uint64_t, index_t>> keyed;
+  fan_mesh::LargeVector<std::pair<std::uint64_t, index_t>> keyed;
   keyed.reserve (valid.size ());
   for (const index_t index : valid)
   {
@@ -173,7 +192,7 @@ pcl::FanMeshReconstruction<PointInT>::spatialWalkOrder (const Indices& valid) co
   }
   // Stable LSD radix sort on the 63-bit key (several times faster than std::sort on millions of
   // points), then equal keys (coincident points only) ordered by index: the (key, index) order.
-  std::vector<std::pair<std::uint64_t, index_t>> buffer (keyed.size ());
+  fan_mesh::LargeVector<std::pair<std::uint64_t, index_t>> buffer (keyed.size ());
   for (int shift = 0; shift < 64; shift += 8)
   {
     std::array<std::size_t, 257> start {};
@@ -193,8 +212,9 @@ pcl::FanMeshReconstruction<PointInT>::spatialWalkOrder (const Indices& valid) co
     if (j - i > 1)
       std::sort (keyed.begin () + i, keyed.begin () + j);
   }
-  Indices walk (keyed.size ());
-  std::transform (keyed.begin (), keyed.end (), walk.begin (), [] (const auto& k) { return (k.second); });
+  Indices walk;
+  fan_mesh::reserveOnHugePages (walk, keyed.size ());
+  std::transform (keyed.begin (), keyed.end (), std::back_inserter (walk), [] (const auto& k) { return (k.second); });
   return (walk);
 }
 
@@ -210,10 +230,10 @@ pcl::FanMeshReconstruction<PointInT>::buildFans (const pcl::search::Search<Point
 {
   const std::size_t tile_points = points_per_tile_ > 0 ? points_per_tile_ : std::max<std::size_t> (walk.size (), 1);
   const std::size_t tiles = (walk.size () + tile_points - 1) / tile_points;
-  std::vector<std::uint32_t> tile_of (input_->size (), std::numeric_limits<std::uint32_t>::max ());
+  TileOf tile_of (input_->size (), std::numeric_limits<std::uint32_t>::max ());
   for (std::size_t w = 0; w < walk.size (); ++w)
     tile_of[walk[w]] = static_cast<std::uint32_t> (w / tile_points);
-  std::vector<std::vector<Triangle> > tile_triangles (tiles);
+  std::vector<TriangleList> tile_triangles (tiles);
   std::vector<FanMeshStatistics> tile_statistics (tiles);
   std::atomic<std::size_t> steps_done {0};
   const std::size_t passes = center_rule_ == CenterRule::closed_umbrella ? 2 : 1;
@@ -264,7 +284,7 @@ pcl::FanMeshReconstruction<PointInT>::buildFans (const pcl::search::Search<Point
 template <typename PointInT> void
 pcl::FanMeshReconstruction<PointInT>::meshTile (const pcl::search::Search<PointInT>& search, const Indices& walk,
                                                 std::size_t begin, std::size_t end, TileState& state,
-                                                std::vector<Triangle>& triangles)
+                                                TriangleList& triangles)
 {
   CenterRecord& record = state.record;
   triangles.reserve ((end - begin) * 4);
@@ -300,8 +320,7 @@ pcl::FanMeshReconstruction<PointInT>::meshTile (const pcl::search::Search<PointI
 }
 
 template <typename PointInT> void
-pcl::FanMeshReconstruction<PointInT>::mergeTiles (const std::vector<std::uint32_t>& tile_of,
-                                                  std::vector<std::vector<Triangle> >& tiles,
+pcl::FanMeshReconstruction<PointInT>::mergeTiles (const TileOf& tile_of, std::vector<TriangleList>& tiles,
                                                   const std::vector<FanMeshStatistics>& statistics,
                                                   std::vector<pcl::Vertices>& polygons)
 {
@@ -325,7 +344,7 @@ pcl::FanMeshReconstruction<PointInT>::mergeTiles (const std::vector<std::uint32_
   std::vector<std::size_t> offsets (tiles.size () + 1, 0);
   for (std::size_t t = 0; t < tiles.size (); ++t)
   {
-    std::vector<Triangle>& kept = tiles[t];
+    TriangleList& kept = tiles[t];
     std::size_t removed = 0;
     for (const std::uint32_t i : seam_of[t])
       if (use_tsr_ && !seams.insert (kept[i][0], kept[i][1], kept[i][2]))
@@ -339,6 +358,7 @@ pcl::FanMeshReconstruction<PointInT>::mergeTiles (const std::vector<std::uint32_
     offsets[t + 1] = offsets[t] + kept.size ();
   }
   // pcl::Vertices allocate one by one: filled by the threads, each tile into its own range.
+  fan_mesh::reserveOnHugePages (polygons, offsets.back ());
   polygons.resize (offsets.back ());
 #pragma omp parallel for schedule (dynamic, 1) num_threads (fan_mesh::threadCount (threads_))
   for (long long t = 0; t < static_cast<long long> (tiles.size ()); ++t)
@@ -346,7 +366,7 @@ pcl::FanMeshReconstruction<PointInT>::mergeTiles (const std::vector<std::uint32_
     std::size_t at = offsets[t];
     for (const Triangle& v : tiles[t])
       polygons[at++].vertices.assign (v.begin (), v.end ());
-    std::vector<Triangle> ().swap (tiles[t]);
+    TriangleList ().swap (tiles[t]);
   }
   if (progress_)
     progress_ (1.0f);
@@ -448,7 +468,7 @@ pcl::FanMeshReconstruction<PointInT>::buildFan (const pcl::search::Search<PointI
 
 template <typename PointInT> void
 pcl::FanMeshReconstruction<PointInT>::selectTriangles (index_t center, TileState& state,
-                                                       std::vector<Triangle>& triangles) const
+                                                       TriangleList& triangles) const
 {
   const fan_mesh::TriangleFan& fan = state.workspace.fan;
   FanMeshStatistics& statistics = *state.workspace.statistics;
