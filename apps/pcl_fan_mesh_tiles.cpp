@@ -22,12 +22,15 @@ namespace
   {
     std::printf ("usage: %s input.{pcd,ply} output.ply -memory_mb M [options]\n"
                  "  Streams a binary PCD or binary little-endian PLY cloud into pieces on disk (a tile grid,\n"
-                 "  each tile with a halo), meshes them one at a time with Fan-Meshes and streams the mesh out.\n"
+                 "  each tile with a halo), meshes them (one per thread) with Fan-Meshes and streams the mesh out.\n"
                  "  -memory_mb M   memory for the data, in MB (default 512; the program itself needs ~%s more)\n"
                  "  -k K           neighbours of a fan, 3 to 64 (default 8)\n"
                  "  -halo_scale S  halo in K-th neighbour distances (default 16)\n"
                  "  -tile T        tile side (default: the largest whose pieces fit the budget)\n"
                  "  -halo H        halo width (default: from -halo_scale)\n"
+                 "  -threads N     pieces meshed side by side, one thread and a share of the budget each\n"
+                 "                 (default 0: all cores); with -tile and -halo given the file is the same\n"
+                 "                 for any N (without, each thread's share of the budget sizes the tiles)\n"
                  "  -q             print nothing but errors\n", name, "30 MB");
   }
 } // namespace
@@ -53,6 +56,7 @@ main (int argc, char** argv)
   pcl::console::parse_argument (argc, argv, "-halo_scale", settings.halo_scale);
   pcl::console::parse_argument (argc, argv, "-tile", settings.tile_size);
   pcl::console::parse_argument (argc, argv, "-halo", settings.halo);
+  pcl::console::parse_argument (argc, argv, "-threads", settings.threads);
   const bool quiet = pcl::console::find_switch (argc, argv, "-q");
   if (fan_mesh_tools::extensionOf (settings.output) != "ply")
   {
@@ -76,8 +80,10 @@ main (int argc, char** argv)
   {
     pcl::console::print_info ("[done, %.0f ms : %zu polygons]\n", timer.toc (), report.triangles - report.seam_duplicates_removed);
     std::printf ("points %zu, pieces %zu, largest piece %zu points, seam duplicates removed %zu\n"
-                 "layout: tile %.17g halo %.17g\n", report.points, report.pieces, report.max_piece_points,
-                 report.seam_duplicates_removed, report.tile_size, report.halo);
+                 "layout: tile %.17g halo %.17g\n"
+                 "stages: scan %.2f s, distribute %.2f s, mesh %.2f s, write %.2f s\n", report.points, report.pieces,
+                 report.max_piece_points, report.seam_duplicates_removed, report.tile_size, report.halo,
+                 report.scan_seconds, report.distribute_seconds, report.mesh_seconds, report.write_seconds);
   }
   return (0);
 }

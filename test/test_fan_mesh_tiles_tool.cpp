@@ -198,3 +198,37 @@ TEST (FanMeshTilesTool, BinaryPlyInputMeshesAsPcd)
   EXPECT_GT (sets[0].size (), 2 * cloud->size ());
   EXPECT_EQ (sets[0], sets[1]);
 }
+
+TEST (FanMeshTilesTool, SameFileForAnyThreadCountWithAGivenLayout)
+{
+  const fs::path folder = workFolder ("threads");
+  const Cloud::Ptr cloud = torusScan (60000);
+  ASSERT_EQ (pcl::io::savePCDFileBinary ((folder / "torus.pcd").string (), *cloud), 0);
+  const std::string input = (folder / "torus.pcd").string ();
+  const ToolRun layout = runTool ({input, (folder / "layout.ply").string (), "-memory_mb", "16", "-threads", "1"}, folder);
+  ASSERT_EQ (layout.exit_code, 0) << layout.err;
+  double tile = 0.0, halo = 0.0;
+  const std::size_t at = layout.out.find ("layout:");
+  ASSERT_NE (at, std::string::npos) << layout.out;
+  ASSERT_EQ (std::sscanf (layout.out.c_str () + at, "layout: tile %lf halo %lf", &tile, &halo), 2);
+  std::size_t pieces = 0;
+  ASSERT_EQ (std::sscanf (layout.out.c_str () + layout.out.find (", pieces") + 2, "pieces %zu", &pieces), 1);
+  EXPECT_GE (pieces, 4u) << "the test needs several pieces";
+  char tile_text[64], halo_text[64];
+  std::snprintf (tile_text, sizeof (tile_text), "%.17g", tile);
+  std::snprintf (halo_text, sizeof (halo_text), "%.17g", halo);
+  std::string contents[3];
+  const char* threads[3] = {"1", "2", "3"};
+  for (int i = 0; i < 3; ++i)
+  {
+    const fs::path out = folder / ("mesh" + std::to_string (i) + ".ply");
+    const ToolRun run = runTool ({input, out.string (), "-memory_mb", "16", "-tile", tile_text, "-halo", halo_text,
+                                  "-threads", threads[i], "-q"}, folder);
+    ASSERT_EQ (run.exit_code, 0) << run.err;
+    contents[i] = contentsOf (out);
+  }
+  EXPECT_GT (contents[0].size (), 13 * 2 * cloud->size ());
+  EXPECT_TRUE (contents[0] == contents[1]) << "2 threads wrote another file than 1";
+  EXPECT_TRUE (contents[0] == contents[2]) << "3 threads wrote another file than 1";
+  EXPECT_EQ (contentsOf (folder / "layout.ply"), contents[0]);
+}

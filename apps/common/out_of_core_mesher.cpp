@@ -6,18 +6,23 @@
 #include "out_of_core_mesher.h"
 #include "cloud_stream.h"
 #include "piece_files.h"
+#include "run_timing.h"
 
 #include <pcl/surface/fan_mesh_tiler.h>
 #include <pcl/surface/fan_mesh/tile_grid.h>
 #include <pcl/surface/triangle_selection_record.h>
 
+#include <algorithm>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <system_error>
+#include <thread>
 #include <unistd.h>
 #include <unordered_map>
 
@@ -161,49 +166,97 @@ namespace
     return (written && error.empty () && stream.rewind (error));
   }
 
-  /** Mesh the pieces one at a time in tile order; their kept triangles go to \a triangles. */
+  /** Mesh the pieces, \a workers at a time (each on one thread, with a piece file of its own), and
+    * append their kept triangles to \a triangles in tile order, whatever order they finish in: the
+    * output does not depend on the worker count. At most \a workers pieces are in memory at once
+    * (meshed or waiting for their turn to be written). */
   bool
   meshPieces (const fan_mesh_tools::OutOfCoreSettings& settings, const fs::path& folder, const FirstPass& pass,
-              const fan_mesh_tools::PieceWriter& pieces, std::FILE* triangles, fan_mesh_tools::OutOfCoreReport& report,
-              std::string& error)
+              const fan_mesh_tools::PieceWriter& pieces, int workers, std::FILE* triangles,
+              fan_mesh_tools::OutOfCoreReport& report, std::string& error)
   {
+    std::vector<std::pair<std::uint32_t, std::pair<std::size_t, std::size_t>>> jobs (pieces.counts ().begin (),
+                                                                                      pieces.counts ().end ());
     pcl::FanMeshReconstruction<pcl::PointXYZ> reconstruction;
     reconstruction.setK (settings.k);
-    fan_mesh_tools::LoadedPiece piece;
-    std::vector<pcl::Vertices> kept;
-    for (const auto& [tile, count] : pieces.counts ())
-    {
-      const std::string path = fan_mesh_tools::PieceWriter::pathOf (folder.string (), tile);
-      const bool loaded = count.second == 0 || fan_mesh_tools::loadPiece (path, count.first, piece);
-      std::remove (path.c_str ());
-      if (!loaded)
+    reconstruction.setNumberOfThreads (workers > 1 ? 1 : 0);
+    std::mutex mutex;
+    std::condition_variable turn;
+    std::size_t next_job = 0, next_write = 0;
+    bool failed = false;
+    std::vector<std::vector<TriangleRecord>> finished (jobs.size ());
+    std::vector<std::uint8_t> ready (jobs.size (), 0);
+    const auto fail = [&] (const std::string& what) {  // with the lock held
+      if (!failed)
+        error = what;
+      failed = true;
+      turn.notify_all ();
+    };
+    const auto work = [&] {
+      fan_mesh_tools::LoadedPiece piece;
+      std::vector<pcl::Vertices> kept;
+      for (;;)
       {
-        error = "cannot read the piece file '" + path + "'";
-        return (false);
-      }
-      if (count.second == 0)  // only halo points: no piece
-        continue;
-      ++report.pieces;
-      report.max_piece_points = std::max (report.max_piece_points, count.first);
-      Tiler::meshPiece (reconstruction, piece.cloud, piece.core, pass.lower, pass.upper, Tiler::SeamRule::core_center, kept);
-      for (const pcl::Vertices& triangle : kept)
-      {
-        TriangleRecord record {};
-        for (int c = 0; c < 3; ++c)
+        std::size_t job;
         {
-          record.v[c] = static_cast<std::int32_t> (piece.cloud_index[triangle.vertices[c]]);
-          record.seam |= !piece.core[triangle.vertices[c]];
+          std::unique_lock<std::mutex> lock (mutex);
+          turn.wait (lock, [&] { return (failed || next_job == jobs.size () || next_job < next_write + workers); });
+          if (failed || next_job == jobs.size ())
+            return;
+          job = next_job++;
         }
-        if (std::fwrite (&record, sizeof (record), 1, triangles) != 1)
+        const auto& [tile, count] = jobs[job];
+        const std::string path = fan_mesh_tools::PieceWriter::pathOf (folder.string (), tile);
+        const bool loaded = count.second == 0 || fan_mesh_tools::loadPiece (path, count.first, piece);
+        std::remove (path.c_str ());
+        std::vector<TriangleRecord> records;
+        if (loaded && count.second > 0)  // a file of halo points only is no piece
         {
-          error = "cannot write the triangle file";
-          return (false);
+          Tiler::meshPiece (reconstruction, piece.cloud, piece.core, pass.lower, pass.upper, Tiler::SeamRule::core_center, kept);
+          records.reserve (kept.size ());
+          for (const pcl::Vertices& triangle : kept)
+          {
+            TriangleRecord record {};
+            for (int c = 0; c < 3; ++c)
+            {
+              record.v[c] = static_cast<std::int32_t> (piece.cloud_index[triangle.vertices[c]]);
+              record.seam |= !piece.core[triangle.vertices[c]];
+            }
+            records.push_back (record);
+          }
         }
-        ++report.triangles;
-        report.seam_triangles += record.seam;
+        std::lock_guard<std::mutex> lock (mutex);
+        if (!loaded)
+        {
+          fail ("cannot read the piece file '" + path + "'");
+          return;
+        }
+        if (count.second > 0)
+        {
+          ++report.pieces;
+          report.max_piece_points = std::max (report.max_piece_points, count.first);
+        }
+        finished[job] = std::move (records);
+        ready[job] = 1;
+        for (; next_write < jobs.size () && ready[next_write] && !failed; ++next_write)
+        {
+          std::vector<TriangleRecord>& out = finished[next_write];
+          report.triangles += out.size ();
+          report.seam_triangles += std::count_if (out.begin (), out.end (), [] (const TriangleRecord& r) { return (r.seam != 0); });
+          if (std::fwrite (out.data (), sizeof (TriangleRecord), out.size (), triangles) != out.size ())
+            fail ("cannot write the triangle file");
+          std::vector<TriangleRecord> ().swap (out);
+        }
+        turn.notify_all ();
       }
-    }
-    return (std::fflush (triangles) == 0);
+    };
+    std::vector<std::thread> threads;
+    for (int w = 1; w < workers; ++w)
+      threads.emplace_back (work);
+    work ();
+    for (std::thread& thread : threads)
+      thread.join ();
+    return (!failed && std::fflush (triangles) == 0);
   }
 
   /** Seams: which seam triangles (in file order) are the first of their vertex set. The record is
@@ -280,9 +333,10 @@ fan_mesh_tools::meshOutOfCore (const OutOfCoreSettings& settings, OutOfCoreRepor
   report = OutOfCoreReport ();
   error.clear ();
   if (!(settings.memory_mb >= 4.0 && settings.memory_mb <= 1e7) || settings.k < 3 || settings.k > 64 ||
-      !(settings.halo_scale > 0.0) || !(settings.tile_size >= 0.0) || !(settings.halo >= 0.0))
+      !(settings.halo_scale > 0.0) || !(settings.tile_size >= 0.0) || !(settings.halo >= 0.0) ||
+      settings.threads < 0 || settings.threads > 1024)
   {
-    error = "-memory_mb must be 4 to 1e7, -k 3 to 64, -halo_scale above 0, -tile and -halo 0 or more";
+    error = "-memory_mb must be 4 to 1e7, -k 3 to 64, -halo_scale above 0, -tile and -halo 0 or more, -threads 0 to 1024";
     return (false);
   }
   CloudStream stream;
@@ -295,14 +349,18 @@ fan_mesh_tools::meshOutOfCore (const OutOfCoreSettings& settings, OutOfCoreRepor
   }
   report.points = stream.size ();
   const double budget = settings.memory_mb * 1024.0 * 1024.0;
+  // Pieces are meshed side by side, one per thread, each within its share of the budget.
+  const int workers = settings.threads > 0 ? settings.threads : std::max (1, static_cast<int> (std::thread::hardware_concurrency ()));
   FirstPass pass;
-  if (!scanCloud (stream, static_cast<std::size_t> (std::clamp (budget / 8.0 / 64.0, 1000.0, 200000.0)), pass, error))
-  {
-    error = "'" + settings.input + "': " + error;
-    return (false);
-  }
   pcl::fan_mesh::TileGrid grid;
-  if (!layTiles (settings, pass, static_cast<std::size_t> (0.6 * budget / mesh_bytes_per_point), grid, error))
+  bool laid = false;
+  report.scan_seconds = secondsOf ([&] {
+    if (!scanCloud (stream, static_cast<std::size_t> (std::clamp (budget / 8.0 / 64.0, 1000.0, 200000.0)), pass, error))
+      error = "'" + settings.input + "': " + error;
+    else
+      laid = layTiles (settings, pass, static_cast<std::size_t> (0.6 * budget / mesh_bytes_per_point / workers), grid, error);
+  });
+  if (!laid)
     return (false);
   report.tile_size = grid.tileSize ();
   report.halo = grid.halo ();
@@ -320,7 +378,9 @@ fan_mesh_tools::meshOutOfCore (const OutOfCoreSettings& settings, OutOfCoreRepor
   }
   {
     PieceWriter pieces (scratch.path.string (), static_cast<std::size_t> (budget / 4.0));
-    if (!distribute (stream, grid, pieces, error))
+    bool done = false;
+    report.distribute_seconds = secondsOf ([&] { done = distribute (stream, grid, pieces, error); });
+    if (!done)
       return (false);
     pass.sample.reset (new pcl::PointCloud<pcl::PointXYZ>);
     File triangles (std::fopen ((scratch.path / "triangles.bin").c_str (), "w+b"));
@@ -329,8 +389,11 @@ fan_mesh_tools::meshOutOfCore (const OutOfCoreSettings& settings, OutOfCoreRepor
       error = "cannot create the triangle file";
       return (false);
     }
-    if (!meshPieces (settings, scratch.path, pass, pieces, triangles.get (), report, error) ||
-        !writeMesh (stream, triangles.get (), partial.path, report, error))
+    report.mesh_seconds = secondsOf ([&] { done = meshPieces (settings, scratch.path, pass, pieces, workers, triangles.get (), report, error); });
+    if (!done)
+      return (false);
+    report.write_seconds = secondsOf ([&] { done = writeMesh (stream, triangles.get (), partial.path, report, error); });
+    if (!done)
       return (false);
   }
   fs::rename (partial.path, target, failure);

@@ -4,7 +4,7 @@
  *
  * Fan-Meshes of a cloud larger than memory (the core of pcl_fan_mesh_tiles): the cloud is streamed
  * into piece files on disk (pcl::fan_mesh::TileGrid, as pcl::FanMeshTiler), the pieces are meshed one
- * at a time, and the output PLY is streamed from the input and a triangle file, the seams
+ * per thread, and the output PLY is streamed from the input and a triangle file, the seams
  * deduplicated by a Triangle Selection Record over the seam triangles only.
  */
 
@@ -24,6 +24,7 @@ namespace fan_mesh_tools
     double halo_scale = 16.0;   ///< halo in K-th neighbour distances (as FanMeshTiler::setHaloScale)
     double tile_size = 0.0;     ///< tile side; 0 derives it from the budget
     double halo = 0.0;          ///< halo; 0 derives it from halo_scale
+    int threads = 0;            ///< pieces meshed side by side, one thread each; 0 = all cores
   };
 
   struct OutOfCoreReport
@@ -31,11 +32,14 @@ namespace fan_mesh_tools
     std::size_t points = 0, pieces = 0, max_piece_points = 0, triangles = 0, seam_triangles = 0,
                 seam_duplicates_removed = 0;
     double tile_size = 0.0, halo = 0.0;
+    /** Wall seconds of the stages: the first pass over the input (bounds, sample) and the tile layout,
+      * the distribution into piece files, the meshing of the pieces, the output's seams and file. */
+    double scan_seconds = 0.0, distribute_seconds = 0.0, mesh_seconds = 0.0, write_seconds = 0.0;
   };
 
   /** \brief Bytes a point of a piece takes while it is meshed (FanMeshReconstruction's records, the
     * search, the fans' triangles, the piece itself), measured with some margin. */
-  constexpr std::size_t mesh_bytes_per_point = 700;
+  constexpr std::size_t mesh_bytes_per_point = 400;
 
   /** \brief Mesh \a settings.input into \a settings.output within about \a settings.memory_mb of data.
     * \return false with \a error set (one line) on bad input or a failed write; no file is left then. */

@@ -33,10 +33,15 @@ fan_mesh_tools::PieceWriter::pathOf (const std::string& folder, std::uint32_t ti
 bool
 fan_mesh_tools::PieceWriter::add (std::uint32_t tile, std::uint32_t index, const Eigen::Vector3f& p, bool core)
 {
-  buffers_[tile].push_back ({index | (core ? core_bit : 0u), {p.x (), p.y (), p.z ()}});
-  auto& count = counts_[tile];
-  ++count.first;
-  count.second += core;
+  if (!last_buffer_ || tile != last_tile_)  // points of a scan come in runs of one tile
+  {
+    last_tile_ = tile;
+    last_buffer_ = &buffers_[tile];
+    last_count_ = &counts_[tile];
+  }
+  last_buffer_->push_back ({index | (core ? core_bit : 0u), {p.x (), p.y (), p.z ()}});
+  ++last_count_->first;
+  last_count_->second += core;
   return (++buffered_ < buffer_records_ || flush ());
 }
 
@@ -56,6 +61,7 @@ fan_mesh_tools::PieceWriter::flush ()
     good = good && std::fclose (file.release ()) == 0;
   }
   buffers_.clear ();  // frees the buffers: a tile's next points may not come for long
+  last_buffer_ = nullptr;
   buffered_ = 0;
   return (good);
 }

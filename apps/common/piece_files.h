@@ -68,6 +68,9 @@ namespace fan_mesh_tools
       std::size_t buffered_ {0};
       std::unordered_map<std::uint32_t, std::vector<PieceRecord>> buffers_;
       std::map<std::uint32_t, std::pair<std::size_t, std::size_t>> counts_;
+      std::uint32_t last_tile_ {0};                                   ///< the tile of the last add ()
+      std::vector<PieceRecord>* last_buffer_ {nullptr};               ///< its buffer; none after a flush
+      std::pair<std::size_t, std::size_t>* last_count_ {nullptr};     ///< its counts
   };
 
   /** \brief Read the piece file \a path (\a points records). False when it cannot be read. */
