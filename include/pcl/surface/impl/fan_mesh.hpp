@@ -7,6 +7,7 @@
 #define PCL_SURFACE_IMPL_FAN_MESH_HPP_
 
 #include <pcl/surface/fan_mesh.h>
+#include <pcl/surface/fan_mesh/morton_order.h>
 #include <pcl/surface/fan_mesh/thread_count.h>
 #include <pcl/surface/triangle_selection_record.h>
 #include <pcl/common/point_tests.h>
@@ -18,7 +19,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <iterator>
 #include <limits>
 #include <utility>
 
@@ -160,62 +160,7 @@ pcl::FanMeshReconstruction<PointInT>::collectValidPoints (Indices& valid) const
 template <typename PointInT> pcl::Indices
 pcl::FanMeshReconstruction<PointInT>::spatialWalkOrder (const Indices& valid) const
 {
-  Eigen::Vector3d lower = Eigen::Vector3d::Constant (std::numeric_limits<double>::max ());
-  Eigen::Vector3d upper = -lower;
-  for (const index_t index : valid)
-  {
-    const Eigen::Vector3d p = (*input_)[index].getVector3fMap ().template cast<double> ();
-    lower = lower.cwiseMin (p);
-    upper = upper.cwiseMax (p);
-  }
-  constexpr double cells = (1u << 21) - 1;  // 21 bits per axis fill a 63-bit Morton code
-  const double extent = (upper - lower).maxCoeff ();
-  const double scale = extent > 0.0 ? cells / extent : 0.0;
-  const auto spread = [] (std::uint64_t v)
-  {
-    v &= 0x1fffff;
-    v = (v | v << 32) & 0x1f00000000ffffULL;
-    v = (v | v << 16) & 0x1f0000ff0000ffULL;
-    v = (v | v << 8) & 0x100f00f00f00f00fULL;
-    v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
-    v = (v | v << 2) & 0x1249249249249249ULL;
-    return (v);
-  };
-  fan_mesh::LargeVector<std::pair<std::uint64_t, index_t>> keyed;
-  keyed.reserve (valid.size ());
-  for (const index_t index : valid)
-  {
-    const Eigen::Vector3d cell = ((*input_)[index].getVector3fMap ().template cast<double> () - lower) * scale;
-    keyed.emplace_back (spread (static_cast<std::uint64_t> (cell.x ())) |
-                        spread (static_cast<std::uint64_t> (cell.y ())) << 1 |
-                        spread (static_cast<std::uint64_t> (cell.z ())) << 2, index);
-  }
-  // Stable LSD radix sort on the 63-bit key (several times faster than std::sort on millions of
-  // points), then equal keys (coincident points only) ordered by index: the (key, index) order.
-  fan_mesh::LargeVector<std::pair<std::uint64_t, index_t>> buffer (keyed.size ());
-  for (int shift = 0; shift < 64; shift += 8)
-  {
-    std::array<std::size_t, 257> start {};
-    for (const auto& k : keyed)
-      ++start[((k.first >> shift) & 0xff) + 1];
-    if (std::any_of (start.begin () + 1, start.end (), [&] (std::size_t c) { return (c == keyed.size ()); }))
-      continue;  // every key has the same byte here
-    for (std::size_t b = 1; b < start.size (); ++b)
-      start[b] += start[b - 1];
-    for (const auto& k : keyed)
-      buffer[start[(k.first >> shift) & 0xff]++] = k;
-    keyed.swap (buffer);
-  }
-  for (std::size_t i = 0, j; i < keyed.size (); i = j)
-  {
-    for (j = i + 1; j < keyed.size () && keyed[j].first == keyed[i].first; ++j) {}
-    if (j - i > 1)
-      std::sort (keyed.begin () + i, keyed.begin () + j);
-  }
-  Indices walk;
-  fan_mesh::reserveOnHugePages (walk, keyed.size ());
-  std::transform (keyed.begin (), keyed.end (), std::back_inserter (walk), [] (const auto& k) { return (k.second); });
-  return (walk);
+  return (fan_mesh::mortonOrder (*input_, valid));
 }
 
 template <typename PointInT> void

@@ -7,6 +7,7 @@
 #define PCL_SURFACE_IMPL_LAPLACIAN_SMOOTHING_HPP_
 
 #include <pcl/surface/laplacian_smoothing.h>
+#include <pcl/surface/fan_mesh/morton_order.h>
 #include <pcl/surface/fan_mesh/thread_count.h>
 #include <pcl/surface/impl/processing.hpp>
 #include <pcl/common/point_tests.h>
@@ -30,6 +31,9 @@ pcl::LaplacianSmoothing<PointT>::performProcessing (PointCloud& output)
       members.push_back (index);
   if (members.size () < 2 || iterations_ == 0)
     return;
+  // In spatial order, the neighbourhoods of consecutive points share cache lines: in the search and
+  // in every iteration.
+  members = fan_mesh::mortonOrder (*input_, members);
 
   Eigen::Vector3d origin;
   fan_mesh::NeighborhoodLaplacian laplacian = collectNeighborhoods (members, origin);
