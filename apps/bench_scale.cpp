@@ -23,6 +23,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -43,6 +44,24 @@ namespace
     std::size_t triangles = 0;
     double peak_bytes = 0.0;
   };
+
+  /** The median time of \a runs with the largest peak; not ok if any failed. */
+  Measurement
+  medianOf (const std::vector<Measurement>& runs)
+  {
+    Measurement m;
+    m.ok = !runs.empty ();
+    std::vector<double> times;
+    for (const Measurement& run : runs)
+    {
+      m.ok = m.ok && run.ok;
+      times.push_back (run.seconds);
+      m.triangles = run.triangles;
+      m.peak_bytes = std::max (m.peak_bytes, run.peak_bytes);
+    }
+    m.seconds = fan_mesh_tools::median (times);
+    return (m);
+  }
 
   /** --child fm THREADS FILE | --child gp3 FILE: load, time the reconstruction, print "seconds triangles". */
   int
@@ -145,17 +164,25 @@ main (int argc, char** argv)
   if (pcl::console::find_switch (argc, argv, "-h") || pcl::console::find_switch (argc, argv, "--help"))
   {
     std::printf ("usage: %s [--sizes 50000,500000,3000000] [--gp3-max 3000000] [--dir folder (/tmp/fan_mesh_scale)]\n"
-                 "       [--plot out.png]\n"
-                 "Meshes torus scans (6 views) of each size with FanMeshReconstruction (1 and 2 threads) and GP3.\n",
+                 "       [--plot out.png] [--runs R (3)]\n"
+                 "Meshes torus scans (6 views) of each size with FanMeshReconstruction (1 and 2 threads, the median\n"
+                 "of R runs each, alternating) and GP3 (once).\n",
                  argv[0]);
     return (0);
   }
   std::string sizes_text = "50000,500000,3000000", dir = "/tmp/fan_mesh_scale", png;
   long gp3_max = 3000000;
+  int runs = 3;
   pcl::console::parse_argument (argc, argv, "--sizes", sizes_text);
   pcl::console::parse_argument (argc, argv, "--gp3-max", gp3_max);
   pcl::console::parse_argument (argc, argv, "--dir", dir);
   pcl::console::parse_argument (argc, argv, "--plot", png);
+  pcl::console::parse_argument (argc, argv, "--runs", runs);
+  if (runs < 1)
+  {
+    std::fprintf (stderr, "error: --runs needs a whole number of at least 1\n");
+    return (1);
+  }
   std::vector<long long> sizes;
   try
   {
@@ -177,7 +204,8 @@ main (int argc, char** argv)
   pcl::console::setVerbosityLevel (pcl::console::L_ERROR);
 
   std::printf ("torus scans from 6 views; FanMeshReconstruction defaults (UniformGrid search, tiles of 131072 points);\n"
-               "time of reconstruct () without file I/O; peak = the child process's maximum resident memory\n\n");
+               "time of reconstruct () without file I/O, FM the median of %d runs alternating 1 and 2 threads, GP3 one run;\n"
+               "peak = the child process's maximum resident memory\n\n", runs);
   std::printf ("| points | FM 1 thread s | FM 2 threads s | 2 threads speed-up | FM µs/point (2 thr.) | FM peak MB | FM bytes/point "
                "| tri/point | GP3 s | GP3 / FM (2 thr.) | GP3 peak MB |\n|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   const std::string data = dir + "/scale.dat";
@@ -193,8 +221,14 @@ main (int argc, char** argv)
       return (1);
     }
     const double n = static_cast<double> (cloud.size ());
-    const Measurement one = measure (self, {"--child", "fm", "1", file});
-    const Measurement two = measure (self, {"--child", "fm", "2", file});
+    // FM: runs alternating one and two threads, median times, the largest peak; GP3 once (minutes).
+    std::vector<Measurement> ones, twos;
+    for (int run = 0; run < runs; ++run)
+    {
+      ones.push_back (measure (self, {"--child", "fm", "1", file}));
+      twos.push_back (measure (self, {"--child", "fm", "2", file}));
+    }
+    const Measurement one = medianOf (ones), two = medianOf (twos);
     Measurement gp3;
     if (size <= gp3_max)
       gp3 = measure (self, {"--child", "gp3", "-", file});

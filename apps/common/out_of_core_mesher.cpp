@@ -14,7 +14,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <condition_variable>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -166,41 +165,39 @@ namespace
     return (written && error.empty () && stream.rewind (error));
   }
 
-  /** Mesh the pieces, \a workers at a time (each on one thread, with a piece file of its own), and
-    * append their kept triangles to \a triangles in tile order, whatever order they finish in: the
-    * output does not depend on the worker count. At most \a workers pieces are in memory at once
-    * (meshed or waiting for their turn to be written). */
+  /** Where a piece's triangles sit in the triangle file (records, in the order of its fans). */
+  struct Span
+  {
+    std::size_t first = 0, count = 0;
+  };
+
+  /** Mesh the pieces, \a workers at a time (each on one thread, with a piece file of its own); each
+    * appends its kept triangles to \a triangles when it is done, and \a spans (by piece, in tile
+    * order) says where: the file is read back in tile order, so the output does not depend on the
+    * order the pieces finish in. */
   bool
   meshPieces (const fan_mesh_tools::OutOfCoreSettings& settings, const fs::path& folder, const FirstPass& pass,
-              const fan_mesh_tools::PieceWriter& pieces, int workers, std::FILE* triangles,
+              const fan_mesh_tools::PieceWriter& pieces, int workers, std::FILE* triangles, std::vector<Span>& spans,
               fan_mesh_tools::OutOfCoreReport& report, std::string& error)
   {
-    std::vector<std::pair<std::uint32_t, std::pair<std::size_t, std::size_t>>> jobs (pieces.counts ().begin (),
-                                                                                      pieces.counts ().end ());
+    const std::vector<std::pair<std::uint32_t, std::pair<std::size_t, std::size_t>>> jobs (pieces.counts ().begin (),
+                                                                                            pieces.counts ().end ());
+    spans.assign (jobs.size (), Span ());
     pcl::FanMeshReconstruction<pcl::PointXYZ> reconstruction;
     reconstruction.setK (settings.k);
     reconstruction.setNumberOfThreads (workers > 1 ? 1 : 0);
     std::mutex mutex;
-    std::condition_variable turn;
-    std::size_t next_job = 0, next_write = 0;
+    std::size_t next_job = 0, written = 0;
     bool failed = false;
-    std::vector<std::vector<TriangleRecord>> finished (jobs.size ());
-    std::vector<std::uint8_t> ready (jobs.size (), 0);
-    const auto fail = [&] (const std::string& what) {  // with the lock held
-      if (!failed)
-        error = what;
-      failed = true;
-      turn.notify_all ();
-    };
     const auto work = [&] {
       fan_mesh_tools::LoadedPiece piece;
       std::vector<pcl::Vertices> kept;
+      std::vector<TriangleRecord> records;
       for (;;)
       {
         std::size_t job;
         {
-          std::unique_lock<std::mutex> lock (mutex);
-          turn.wait (lock, [&] { return (failed || next_job == jobs.size () || next_job < next_write + workers); });
+          std::lock_guard<std::mutex> lock (mutex);
           if (failed || next_job == jobs.size ())
             return;
           job = next_job++;
@@ -209,11 +206,10 @@ namespace
         const std::string path = fan_mesh_tools::PieceWriter::pathOf (folder.string (), tile);
         const bool loaded = count.second == 0 || fan_mesh_tools::loadPiece (path, count.first, piece);
         std::remove (path.c_str ());
-        std::vector<TriangleRecord> records;
+        records.clear ();
         if (loaded && count.second > 0)  // a file of halo points only is no piece
         {
           Tiler::meshPiece (reconstruction, piece.cloud, piece.core, pass.lower, pass.upper, Tiler::SeamRule::core_center, kept);
-          records.reserve (kept.size ());
           for (const pcl::Vertices& triangle : kept)
           {
             TriangleRecord record {};
@@ -226,9 +222,11 @@ namespace
           }
         }
         std::lock_guard<std::mutex> lock (mutex);
-        if (!loaded)
+        if (!loaded || failed)
         {
-          fail ("cannot read the piece file '" + path + "'");
+          if (!failed)
+            error = "cannot read the piece file '" + path + "'";
+          failed = true;
           return;
         }
         if (count.second > 0)
@@ -236,18 +234,16 @@ namespace
           ++report.pieces;
           report.max_piece_points = std::max (report.max_piece_points, count.first);
         }
-        finished[job] = std::move (records);
-        ready[job] = 1;
-        for (; next_write < jobs.size () && ready[next_write] && !failed; ++next_write)
+        report.triangles += records.size ();
+        report.seam_triangles += std::count_if (records.begin (), records.end (), [] (const TriangleRecord& r) { return (r.seam != 0); });
+        spans[job] = {written, records.size ()};
+        written += records.size ();
+        if (std::fwrite (records.data (), sizeof (TriangleRecord), records.size (), triangles) != records.size ())
         {
-          std::vector<TriangleRecord>& out = finished[next_write];
-          report.triangles += out.size ();
-          report.seam_triangles += std::count_if (out.begin (), out.end (), [] (const TriangleRecord& r) { return (r.seam != 0); });
-          if (std::fwrite (out.data (), sizeof (TriangleRecord), out.size (), triangles) != out.size ())
-            fail ("cannot write the triangle file");
-          std::vector<TriangleRecord> ().swap (out);
+          error = "cannot write the triangle file";
+          failed = true;
+          return;
         }
-        turn.notify_all ();
       }
     };
     std::vector<std::thread> threads;
@@ -259,17 +255,40 @@ namespace
     return (!failed && std::fflush (triangles) == 0);
   }
 
-  /** Seams: which seam triangles (in file order) are the first of their vertex set. The record is
-    * keyed by compact vertex ids, so memory follows the seams, not the cloud. */
-  std::vector<bool>
-  firstSeamTriangles (std::FILE* triangles, fan_mesh_tools::OutOfCoreReport& report)
+  /** Calls \a visit (records, count) on the triangle file's records block by block, piece by piece in
+    * tile order. False when the file cannot be read. */
+  template <typename Visit> bool
+  forEachTriangleBlock (std::FILE* triangles, const std::vector<Span>& spans, Visit&& visit)
   {
-    std::rewind (triangles);
+    std::vector<TriangleRecord> block (block_points);
+    for (const Span& span : spans)
+    {
+      if (span.count == 0)
+        continue;
+      if (std::fseek (triangles, static_cast<long> (span.first * sizeof (TriangleRecord)), SEEK_SET) != 0)
+        return (false);
+      for (std::size_t done = 0; done < span.count;)
+      {
+        const std::size_t count = std::min (block.size (), span.count - done);
+        if (std::fread (block.data (), sizeof (TriangleRecord), count, triangles) != count)
+          return (false);
+        visit (block.data (), count);
+        done += count;
+      }
+    }
+    return (true);
+  }
+
+  /** Seams: which seam triangles (in tile order) are the first of their vertex set. The record is
+    * keyed by compact vertex ids, so memory follows the seams, not the cloud. */
+  bool
+  firstSeamTriangles (std::FILE* triangles, const std::vector<Span>& spans, std::vector<bool>& first,
+                      fan_mesh_tools::OutOfCoreReport& report)
+  {
     pcl::TriangleSelectionRecord record;
     std::unordered_map<std::int32_t, pcl::index_t> compact;
-    std::vector<bool> first;
-    std::vector<TriangleRecord> block (block_points);
-    for (std::size_t count; (count = std::fread (block.data (), sizeof (TriangleRecord), block.size (), triangles)) > 0;)
+    first.clear ();
+    return (forEachTriangleBlock (triangles, spans, [&] (const TriangleRecord* block, std::size_t count) {
       for (std::size_t i = 0; i < count; ++i)
       {
         if (!block[i].seam)
@@ -280,15 +299,21 @@ namespace
         first.push_back (record.insert (v[0], v[1], v[2]));
         report.seam_duplicates_removed += !first.back ();
       }
-    return (first);
+    }));
   }
 
-  /** The output PLY: the input's points in order, then the triangles but the seam duplicates. */
+  /** The output PLY: the input's points in order, then the triangles in tile order but the seam
+    * duplicates. */
   bool
-  writeMesh (fan_mesh_tools::CloudStream& stream, std::FILE* triangles, const fs::path& path,
-             fan_mesh_tools::OutOfCoreReport& report, std::string& error)
+  writeMesh (fan_mesh_tools::CloudStream& stream, std::FILE* triangles, const std::vector<Span>& spans,
+             const fs::path& path, fan_mesh_tools::OutOfCoreReport& report, std::string& error)
   {
-    const std::vector<bool> first = firstSeamTriangles (triangles, report);
+    std::vector<bool> first;
+    if (!firstSeamTriangles (triangles, spans, first, report))
+    {
+      error = "cannot read the triangle file";
+      return (false);
+    }
     File out (std::fopen (path.c_str (), "wb"));
     if (!out)
     {
@@ -303,12 +328,9 @@ namespace
     std::vector<Eigen::Vector3f> block;
     while (good && stream.read (block, block_points, error) && !block.empty ())
       good = std::fwrite (block.data (), sizeof (Eigen::Vector3f), block.size (), out.get ()) == block.size ();
-    std::rewind (triangles);
-    std::vector<TriangleRecord> records (block_points);
     std::vector<unsigned char> bytes;
     std::size_t seam = 0;
-    for (std::size_t count; good && (count = std::fread (records.data (), sizeof (TriangleRecord), records.size (), triangles)) > 0;)
-    {
+    const bool read = good && forEachTriangleBlock (triangles, spans, [&] (const TriangleRecord* records, std::size_t count) {
       bytes.clear ();
       for (std::size_t i = 0; i < count; ++i)
       {
@@ -318,11 +340,11 @@ namespace
         const auto* v = reinterpret_cast<const unsigned char*> (records[i].v);
         bytes.insert (bytes.end (), v, v + sizeof (records[i].v));
       }
-      good = std::fwrite (bytes.data (), 1, bytes.size (), out.get ()) == bytes.size ();
-    }
-    good = std::fclose (out.release ()) == 0 && good && error.empty ();
+      good = good && std::fwrite (bytes.data (), 1, bytes.size (), out.get ()) == bytes.size ();
+    });
+    good = std::fclose (out.release ()) == 0 && good && read && error.empty ();
     if (!good && error.empty ())
-      error = "cannot write '" + path.string () + "'";
+      error = read ? "cannot write '" + path.string () + "'" : "cannot read the triangle file";
     return (good);
   }
 } // namespace
@@ -389,10 +411,11 @@ fan_mesh_tools::meshOutOfCore (const OutOfCoreSettings& settings, OutOfCoreRepor
       error = "cannot create the triangle file";
       return (false);
     }
-    report.mesh_seconds = secondsOf ([&] { done = meshPieces (settings, scratch.path, pass, pieces, workers, triangles.get (), report, error); });
+    std::vector<Span> spans;
+    report.mesh_seconds = secondsOf ([&] { done = meshPieces (settings, scratch.path, pass, pieces, workers, triangles.get (), spans, report, error); });
     if (!done)
       return (false);
-    report.write_seconds = secondsOf ([&] { done = writeMesh (stream, triangles.get (), partial.path, report, error); });
+    report.write_seconds = secondsOf ([&] { done = writeMesh (stream, triangles.get (), spans, partial.path, report, error); });
     if (!done)
       return (false);
   }

@@ -103,7 +103,7 @@ namespace pcl
         * status depends on the fans before it), so the truncated fans at a halo's outer edge change
         * fans further in: the wider the halo, the closer to the untiled result. Measured on a torus
         * scan (test_fan_mesh_tiler): triangles differing from untiled 1.6 % at 4, 1.2 % at 8, 0.33 %
-        * at 16, 0.09 % at 32. Default 16. */
+        * at 16, 0.09 % at 32. Default 32: within 0.1 % of untiled, at twice the halo's cost of 16. */
       inline void setHaloScale (double scale) { halo_scale_ = scale; }
       inline double getHaloScale () const { return (halo_scale_); }
 
@@ -167,7 +167,7 @@ namespace pcl
       double tile_size_ {0.0};
       std::size_t points_per_tile_ {100000};
       double halo_ {0.0};
-      double halo_scale_ {16.0};
+      double halo_scale_ {32.0};
       SeamRule seam_rule_ {SeamRule::core_center};
       unsigned int threads_ {0};
       Statistics statistics_;

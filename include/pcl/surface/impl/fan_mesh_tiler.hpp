@@ -250,17 +250,18 @@ pcl::FanMeshTiler<PointInT>::meshPiece (const Reconstruction& reconstruction, co
   else
     copy.reconstruct (polygons);
   cloud.reset ();
-  for (pcl::Vertices& polygon : polygons)
+  // Filtered in place (the triangles move, nothing is allocated), then handed over.
+  polygons.erase (std::remove_if (polygons.begin (), polygons.end (), [&] (const pcl::Vertices& polygon)
   {
     const auto& v = polygon.vertices;
     if (v.size () != 3 || std::any_of (v.begin (), v.end (), [size] (index_t i) { return (static_cast<std::size_t> (i) >= size); }))
-      continue;  // touches a frame anchor
+      return (true);  // touches a frame anchor
     const bool keep = rule == SeamRule::core_center
                       ? core[v[0]] != 0
                       : std::any_of (v.begin (), v.end (), [&] (index_t i) { return (core[i] != 0); });
-    if (keep)
-      kept.push_back (std::move (polygon));
-  }
+    return (!keep);
+  }), polygons.end ());
+  kept.swap (polygons);
 }
 
 template <typename PointInT> double
