@@ -11,6 +11,7 @@
 
 #include "greedy_projection.h"
 #include "mesh_metrics.h"
+#include "out_of_core_mesher.h"
 #include "run_timing.h"
 #include "scan_simulator.h"
 
@@ -63,13 +64,35 @@ namespace
     return (m);
   }
 
-  /** --child fm THREADS FILE | --child gp3 FILE: load, time the reconstruction, print "seconds triangles". */
+  /** --child fm THREADS FILE | --child gp3 - FILE: load, time the reconstruction; --child ooc THREADS
+    * MEMORY_MB FILE: time pcl_fan_mesh_tiles' whole run (file to file). Prints "seconds triangles". */
   int
   runChild (int argc, char** argv, int at)
   {
     pcl::console::setVerbosityLevel (pcl::console::L_ERROR);
     const std::string method = argv[at + 1];
     const std::string file = argv[argc - 1];
+    if (method == "ooc")
+    {
+      fan_mesh_tools::OutOfCoreSettings settings;
+      settings.input = file;
+      settings.output = file + ".mesh.ply";
+      settings.threads = std::atoi (argv[at + 2]);
+      settings.memory_mb = std::atof (argv[at + 3]);
+      fan_mesh_tools::OutOfCoreReport report;
+      std::string error;
+      bool done = false;
+      const double seconds = fan_mesh_tools::secondsOf ([&] { done = fan_mesh_tools::meshOutOfCore (settings, report, error); });
+      std::error_code ignored;
+      std::filesystem::remove (settings.output, ignored);
+      if (!done)
+      {
+        std::fprintf (stderr, "error: %s\n", error.c_str ());
+        return (1);
+      }
+      std::printf ("%.6f %zu\n", seconds, report.triangles - report.seam_duplicates_removed);
+      return (0);
+    }
     Cloud::Ptr cloud (new Cloud);
     if (pcl::io::loadPCDFile (file, *cloud) < 0)
       return (1);
@@ -164,23 +187,27 @@ main (int argc, char** argv)
   if (pcl::console::find_switch (argc, argv, "-h") || pcl::console::find_switch (argc, argv, "--help"))
   {
     std::printf ("usage: %s [--sizes 50000,500000,3000000] [--gp3-max 3000000] [--dir folder (/tmp/fan_mesh_scale)]\n"
-                 "       [--plot out.png] [--runs R (3)]\n"
+                 "       [--plot out.png] [--runs R (3)] [--in-memory-max N (3000000)] [--memory-mb M (2048)]\n"
                  "Meshes torus scans (6 views) of each size with FanMeshReconstruction (1 and 2 threads, the median\n"
-                 "of R runs each, alternating) and GP3 (once).\n",
+                 "of R runs each, alternating) and GP3 (once). Sizes above N are meshed out of core instead\n"
+                 "(pcl_fan_mesh_tiles' whole run within M MB, file to file, once per thread count).\n",
                  argv[0]);
     return (0);
   }
   std::string sizes_text = "50000,500000,3000000", dir = "/tmp/fan_mesh_scale", png;
   long gp3_max = 3000000;
-  int runs = 3;
+  long in_memory_max = 3000000;
+  int runs = 3, memory_mb = 2048;
   pcl::console::parse_argument (argc, argv, "--sizes", sizes_text);
   pcl::console::parse_argument (argc, argv, "--gp3-max", gp3_max);
   pcl::console::parse_argument (argc, argv, "--dir", dir);
   pcl::console::parse_argument (argc, argv, "--plot", png);
   pcl::console::parse_argument (argc, argv, "--runs", runs);
-  if (runs < 1)
+  pcl::console::parse_argument (argc, argv, "--in-memory-max", in_memory_max);
+  pcl::console::parse_argument (argc, argv, "--memory-mb", memory_mb);
+  if (runs < 1 || memory_mb < 4)
   {
-    std::fprintf (stderr, "error: --runs needs a whole number of at least 1\n");
+    std::fprintf (stderr, "error: --runs needs a whole number of at least 1, --memory-mb at least 4\n");
     return (1);
   }
   std::vector<long long> sizes;
@@ -204,10 +231,12 @@ main (int argc, char** argv)
   pcl::console::setVerbosityLevel (pcl::console::L_ERROR);
 
   std::printf ("torus scans from 6 views; FanMeshReconstruction defaults (UniformGrid search, tiles of 131072 points);\n"
-               "time of reconstruct () without file I/O, FM the median of %d runs alternating 1 and 2 threads, GP3 one run;\n"
-               "peak = the child process's maximum resident memory\n\n", runs);
-  std::printf ("| points | FM 1 thread s | FM 2 threads s | 2 threads speed-up | FM µs/point (2 thr.) | FM peak MB | FM bytes/point "
-               "| tri/point | GP3 s | GP3 / FM (2 thr.) | GP3 peak MB |\n|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+               "in memory: time of reconstruct () without file I/O, FM the median of %d runs alternating 1 and 2 threads,\n"
+               "GP3 one run; out of core (above %ld points): the whole pcl_fan_mesh_tiles run within %d MB, from the PCD\n"
+               "file to the PLY file, threads = pieces meshed side by side; peak = the child process's maximum resident memory\n\n",
+               runs, in_memory_max, memory_mb);
+  std::printf ("| points | FM | FM 1 thread s | FM 2 threads s | 2 threads speed-up | FM µs/point (2 thr.) | FM peak MB | FM bytes/point "
+               "| tri/point | GP3 s | GP3 / FM (2 thr.) | GP3 peak MB |\n|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   const std::string data = dir + "/scale.dat";
   std::ofstream curve (data);
   const auto torus = fan_mesh_tools::makeTorus (Eigen::Vector3d::Zero (), 1.0, 0.35);
@@ -222,15 +251,17 @@ main (int argc, char** argv)
     }
     const double n = static_cast<double> (cloud.size ());
     // FM: runs alternating one and two threads, median times, the largest peak; GP3 once (minutes).
+    // Above --in-memory-max, FM runs out of core (the whole pcl_fan_mesh_tiles run, file to file), once.
+    const bool out_of_core = size > in_memory_max;
+    const std::string budget = std::to_string (memory_mb);
     std::vector<Measurement> ones, twos;
-    for (int run = 0; run < runs; ++run)
-    {
-      ones.push_back (measure (self, {"--child", "fm", "1", file}));
-      twos.push_back (measure (self, {"--child", "fm", "2", file}));
-    }
+    for (int run = 0; run < (out_of_core ? 1 : runs); ++run)
+      for (const char* threads : {"1", "2"})
+        (threads[0] == '1' ? ones : twos).push_back (
+            out_of_core ? measure (self, {"--child", "ooc", threads, budget, file}) : measure (self, {"--child", "fm", threads, file}));
     const Measurement one = medianOf (ones), two = medianOf (twos);
     Measurement gp3;
-    if (size <= gp3_max)
+    if (size <= gp3_max && !out_of_core)
       gp3 = measure (self, {"--child", "gp3", "-", file});
     if (!one.ok || !two.ok)
     {
@@ -242,7 +273,8 @@ main (int argc, char** argv)
     if (gp3.ok)
       std::snprintf (gp3_cells, sizeof (gp3_cells), "| %.2f | %.1fx | %.0f |", gp3.seconds, gp3.seconds / two.seconds,
                      gp3.peak_bytes / 1e6);
-    std::printf ("| %zu | %.3f | %.3f | %.2fx | %.2f | %.0f | %.0f | %.2f %s\n", cloud.size (), one.seconds, two.seconds,
+    std::printf ("| %zu | %s | %.3f | %.3f | %.2fx | %.2f | %.0f | %.0f | %.2f %s\n", cloud.size (),
+                 out_of_core ? ("out of core, " + budget + " MB, 1 run").c_str () : "in memory", one.seconds, two.seconds,
                  one.seconds / two.seconds, 1e6 * two.seconds / n, peak / 1e6, peak / n,
                  static_cast<double> (two.triangles) / n, gp3_cells);
     std::fflush (stdout);

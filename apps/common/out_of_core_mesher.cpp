@@ -185,7 +185,7 @@ namespace
     spans.assign (jobs.size (), Span ());
     pcl::FanMeshReconstruction<pcl::PointXYZ> reconstruction;
     reconstruction.setK (settings.k);
-    reconstruction.setNumberOfThreads (workers > 1 ? 1 : 0);
+    reconstruction.setNumberOfThreads (1);  // the workers are the threads
     std::mutex mutex;
     std::size_t next_job = 0, written = 0;
     bool failed = false;

@@ -5,8 +5,11 @@
 
 #include "piece_files.h"
 
+#include <algorithm>
 #include <cstdio>
+#include <iterator>
 #include <memory>
+#include <utility>
 
 namespace
 {
@@ -20,8 +23,11 @@ namespace
 } // namespace
 
 fan_mesh_tools::PieceWriter::PieceWriter (const std::string& folder, std::size_t buffer_bytes)
-  : folder_ (folder), buffer_records_ (std::max<std::size_t> (buffer_bytes / sizeof (PieceRecord), 1024))
+  : folder_ (folder),
+    capacity_ (std::max<std::size_t> (buffer_bytes / (2 * sizeof (PieceRecord) + sizeof (std::uint32_t)), 1024))
 {
+  records_.reserve (capacity_);
+  tiles_.reserve (capacity_);
 }
 
 std::string
@@ -33,36 +39,49 @@ fan_mesh_tools::PieceWriter::pathOf (const std::string& folder, std::uint32_t ti
 bool
 fan_mesh_tools::PieceWriter::add (std::uint32_t tile, std::uint32_t index, const Eigen::Vector3f& p, bool core)
 {
-  if (!last_buffer_ || tile != last_tile_)  // points of a scan come in runs of one tile
+  if (!last_count_ || tile != last_tile_)  // points of a scan come in runs of one tile
   {
     last_tile_ = tile;
-    last_buffer_ = &buffers_[tile];
     last_count_ = &counts_[tile];
   }
-  last_buffer_->push_back ({index | (core ? core_bit : 0u), {p.x (), p.y (), p.z ()}});
+  records_.push_back ({index | (core ? core_bit : 0u), {p.x (), p.y (), p.z ()}});
+  tiles_.push_back (tile);
   ++last_count_->first;
   last_count_->second += core;
-  return (++buffered_ < buffer_records_ || flush ());
+  return (records_.size () < capacity_ || flush ());
 }
 
 bool
 fan_mesh_tools::PieceWriter::flush ()
 {
-  bool good = true;
-  for (auto& [tile, records] : buffers_)
+  // Counting sort of the buffer by tile (stable: cloud order within a tile), then a write per tile.
+  std::map<std::uint32_t, std::size_t> start;
+  for (const std::uint32_t tile : tiles_)
+    ++start[tile];
+  std::size_t offset = 0;
+  for (auto& [tile, count] : start)
+    offset += std::exchange (count, offset);
+  sorted_.resize (records_.size ());
   {
-    File file (std::fopen (pathOf (folder_, tile).c_str (), "ab"));
-    if (!file)
+    std::map<std::uint32_t, std::size_t> next (start);
+    auto hint = next.begin ();
+    for (std::size_t i = 0; i < records_.size (); ++i)
     {
-      good = false;
-      continue;
+      if (hint->first != tiles_[i])
+        hint = next.find (tiles_[i]);
+      sorted_[hint->second++] = records_[i];
     }
-    good = good && std::fwrite (records.data (), sizeof (PieceRecord), records.size (), file.get ()) == records.size ();
+  }
+  bool good = true;
+  for (auto it = start.begin (); it != start.end (); ++it)
+  {
+    const std::size_t first = it->second, last = std::next (it) == start.end () ? sorted_.size () : std::next (it)->second;
+    File file (std::fopen (pathOf (folder_, it->first).c_str (), "ab"));
+    good = good && file && std::fwrite (sorted_.data () + first, sizeof (PieceRecord), last - first, file.get ()) == last - first;
     good = good && std::fclose (file.release ()) == 0;
   }
-  buffers_.clear ();  // frees the buffers: a tile's next points may not come for long
-  last_buffer_ = nullptr;
-  buffered_ = 0;
+  records_.clear ();
+  tiles_.clear ();
   return (good);
 }
 

@@ -8,6 +8,7 @@
 
 #pragma once
 
+#include <pcl/surface/fan_mesh/huge_pages.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 #include <pcl/types.h>
@@ -39,8 +40,10 @@ namespace fan_mesh_tools
     std::vector<std::uint32_t> cloud_index;
   };
 
-  /** \brief Distributes points to the piece files of a folder; keeps at most about \a buffer_bytes of
-    * records in memory, appending them to the files when full. Points must come in cloud order. */
+  /** \brief Distributes points to the piece files of a folder through one buffer of about
+    * \a buffer_bytes (records and their tiles, then the same again to sort them by tile), allocated
+    * once: when it is full, the records go to the files, a tile's in one write. Points must come in
+    * cloud order. */
   class PieceWriter
   {
     public:
@@ -64,13 +67,12 @@ namespace fan_mesh_tools
 
     private:
       std::string folder_;
-      std::size_t buffer_records_;
-      std::size_t buffered_ {0};
-      std::unordered_map<std::uint32_t, std::vector<PieceRecord>> buffers_;
+      std::size_t capacity_;                         ///< records the buffer holds
+      pcl::fan_mesh::LargeVector<PieceRecord> records_, sorted_;
+      pcl::fan_mesh::LargeVector<std::uint32_t> tiles_;  ///< the tile of each buffered record
       std::map<std::uint32_t, std::pair<std::size_t, std::size_t>> counts_;
-      std::uint32_t last_tile_ {0};                                   ///< the tile of the last add ()
-      std::vector<PieceRecord>* last_buffer_ {nullptr};               ///< its buffer; none after a flush
-      std::pair<std::size_t, std::size_t>* last_count_ {nullptr};     ///< its counts
+      std::uint32_t last_tile_ {0};                               ///< the tile of the last add ()
+      std::pair<std::size_t, std::size_t>* last_count_ {nullptr};  ///< its counts
   };
 
   /** \brief Read the piece file \a path (\a points records). False when it cannot be read. */
