@@ -20,6 +20,7 @@
 #include <limits>
 #include <memory>
 #include <mutex>
+#include <numeric>
 #include <system_error>
 #include <thread>
 #include <unistd.h>
@@ -159,7 +160,7 @@ namespace
           grid.forEachPiece (p, [&] (std::uint32_t tile, bool core) { written = pieces.add (tile, index, p, core) && written; });
         ++index;
       }
-    written = pieces.flush () && written;
+    written = pieces.close () && written;
     if (!written)
       error = "cannot write the piece files";
     return (written && error.empty () && stream.rewind (error));
@@ -171,7 +172,8 @@ namespace
     std::size_t first = 0, count = 0;
   };
 
-  /** Mesh the pieces, \a workers at a time (each on one thread, with a piece file of its own); each
+  /** Mesh the pieces, \a workers at a time (each on one thread, with a piece file of its own, the
+    * largest pieces first); each
     * appends its kept triangles to \a triangles when it is done, and \a spans (by piece, in tile
     * order) says where: the file is read back in tile order, so the output does not depend on the
     * order the pieces finish in. */
@@ -187,6 +189,12 @@ namespace
     reconstruction.setK (settings.k);
     reconstruction.setNumberOfThreads (1);  // the workers are the threads
     std::mutex mutex;
+    // Largest pieces first (the workers finish together); the spans keep the tile order.
+    std::vector<std::size_t> schedule (jobs.size ());
+    std::iota (schedule.begin (), schedule.end (), std::size_t (0));
+    std::stable_sort (schedule.begin (), schedule.end (), [&] (std::size_t a, std::size_t b) {
+      return (jobs[a].second.first > jobs[b].second.first);
+    });
     std::size_t next_job = 0, written = 0;
     bool failed = false;
     const auto work = [&] {
@@ -200,7 +208,7 @@ namespace
           std::lock_guard<std::mutex> lock (mutex);
           if (failed || next_job == jobs.size ())
             return;
-          job = next_job++;
+          job = schedule[next_job++];
         }
         const auto& [tile, count] = jobs[job];
         const std::string path = fan_mesh_tools::PieceWriter::pathOf (folder.string (), tile);

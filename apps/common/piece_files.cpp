@@ -86,6 +86,16 @@ fan_mesh_tools::PieceWriter::flush ()
 }
 
 bool
+fan_mesh_tools::PieceWriter::close ()
+{
+  const bool good = flush ();
+  records_ = pcl::fan_mesh::LargeVector<PieceRecord> ();
+  sorted_ = pcl::fan_mesh::LargeVector<PieceRecord> ();
+  tiles_ = pcl::fan_mesh::LargeVector<std::uint32_t> ();
+  return (good);
+}
+
+bool
 fan_mesh_tools::loadPiece (const std::string& path, std::size_t points, LoadedPiece& piece)
 {
   piece = LoadedPiece ();

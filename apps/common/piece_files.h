@@ -57,6 +57,10 @@ namespace fan_mesh_tools
       bool
       flush ();
 
+      /** \brief Write what is buffered and free the buffer: the last call. False when a write failed. */
+      bool
+      close ();
+
       /** \brief Per tile with a file: (points, core points). */
       inline const std::map<std::uint32_t, std::pair<std::size_t, std::size_t>>&
       counts () const { return (counts_); }
