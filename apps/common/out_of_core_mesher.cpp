@@ -166,10 +166,31 @@ namespace
     return (written && error.empty () && stream.rewind (error));
   }
 
-  /** Where a piece's triangles sit in the triangle file (records, in the order of its fans). */
+  /** Where a piece's triangles sit in a triangle file (records, in the order of its fans). */
   struct Span
   {
     std::size_t first = 0, count = 0;
+  };
+
+  /** The kept triangles on disk: all of them, and the seam ones once more (the seam record reads only
+    * those), each file with a span per piece. */
+  struct TriangleFiles
+  {
+    File all, seams;
+    std::vector<Span> all_spans, seam_spans;
+    std::size_t all_written = 0, seams_written = 0;
+
+    /** Appends piece \a job's \a records and its \a seam ones. False when a write failed. */
+    bool
+    append (std::size_t job, const std::vector<TriangleRecord>& records, const std::vector<TriangleRecord>& seam)
+    {
+      all_spans[job] = {all_written, records.size ()};
+      seam_spans[job] = {seams_written, seam.size ()};
+      all_written += records.size ();
+      seams_written += seam.size ();
+      return (std::fwrite (records.data (), sizeof (TriangleRecord), records.size (), all.get ()) == records.size () &&
+              std::fwrite (seam.data (), sizeof (TriangleRecord), seam.size (), seams.get ()) == seam.size ());
+    }
   };
 
   /** Mesh the pieces, \a workers at a time (each on one thread, with a piece file of its own, the
@@ -179,12 +200,13 @@ namespace
     * order the pieces finish in. */
   bool
   meshPieces (const fan_mesh_tools::OutOfCoreSettings& settings, const fs::path& folder, const FirstPass& pass,
-              const fan_mesh_tools::PieceWriter& pieces, int workers, std::FILE* triangles, std::vector<Span>& spans,
+              const fan_mesh_tools::PieceWriter& pieces, int workers, TriangleFiles& triangles,
               fan_mesh_tools::OutOfCoreReport& report, std::string& error)
   {
     const std::vector<std::pair<std::uint32_t, std::pair<std::size_t, std::size_t>>> jobs (pieces.counts ().begin (),
                                                                                             pieces.counts ().end ());
-    spans.assign (jobs.size (), Span ());
+    triangles.all_spans.assign (jobs.size (), Span ());
+    triangles.seam_spans.assign (jobs.size (), Span ());
     pcl::FanMeshReconstruction<pcl::PointXYZ> reconstruction;
     reconstruction.setK (settings.k);
     reconstruction.setNumberOfThreads (1);  // the workers are the threads
@@ -195,12 +217,12 @@ namespace
     std::stable_sort (schedule.begin (), schedule.end (), [&] (std::size_t a, std::size_t b) {
       return (jobs[a].second.first > jobs[b].second.first);
     });
-    std::size_t next_job = 0, written = 0;
+    std::size_t next_job = 0;
     bool failed = false;
     const auto work = [&] {
       fan_mesh_tools::LoadedPiece piece;
       std::vector<pcl::Vertices> kept;
-      std::vector<TriangleRecord> records;
+      std::vector<TriangleRecord> records, seam;
       for (;;)
       {
         std::size_t job;
@@ -215,6 +237,7 @@ namespace
         const bool loaded = count.second == 0 || fan_mesh_tools::loadPiece (path, count.first, piece);
         std::remove (path.c_str ());
         records.clear ();
+        seam.clear ();
         if (loaded && count.second > 0)  // a file of halo points only is no piece
         {
           Tiler::meshPiece (reconstruction, piece.cloud, piece.core, pass.lower, pass.upper, Tiler::SeamRule::core_center, kept);
@@ -227,6 +250,8 @@ namespace
               record.seam |= !piece.core[triangle.vertices[c]];
             }
             records.push_back (record);
+            if (record.seam)
+              seam.push_back (record);
           }
         }
         std::lock_guard<std::mutex> lock (mutex);
@@ -243,10 +268,8 @@ namespace
           report.max_piece_points = std::max (report.max_piece_points, count.first);
         }
         report.triangles += records.size ();
-        report.seam_triangles += std::count_if (records.begin (), records.end (), [] (const TriangleRecord& r) { return (r.seam != 0); });
-        spans[job] = {written, records.size ()};
-        written += records.size ();
-        if (std::fwrite (records.data (), sizeof (TriangleRecord), records.size (), triangles) != records.size ())
+        report.seam_triangles += seam.size ();
+        if (!triangles.append (job, records, seam))
         {
           error = "cannot write the triangle file";
           failed = true;
@@ -260,7 +283,7 @@ namespace
     work ();
     for (std::thread& thread : threads)
       thread.join ();
-    return (!failed && std::fflush (triangles) == 0);
+    return (!failed && std::fflush (triangles.all.get ()) == 0 && std::fflush (triangles.seams.get ()) == 0);
   }
 
   /** Calls \a visit (records, count) on the triangle file's records block by block, piece by piece in
@@ -287,20 +310,17 @@ namespace
     return (true);
   }
 
-  /** Seams: which seam triangles (in tile order) are the first of their vertex set. The record is
+  /** Seams: which seam triangles (in tile order, from the seam file) are the first of their vertex set. The record is
     * keyed by compact vertex ids, so memory follows the seams, not the cloud. */
   bool
-  firstSeamTriangles (std::FILE* triangles, const std::vector<Span>& spans, std::vector<bool>& first,
-                      fan_mesh_tools::OutOfCoreReport& report)
+  firstSeamTriangles (const TriangleFiles& triangles, std::vector<bool>& first, fan_mesh_tools::OutOfCoreReport& report)
   {
     pcl::TriangleSelectionRecord record;
     std::unordered_map<std::int32_t, pcl::index_t> compact;
     first.clear ();
-    return (forEachTriangleBlock (triangles, spans, [&] (const TriangleRecord* block, std::size_t count) {
+    return (forEachTriangleBlock (triangles.seams.get (), triangles.seam_spans, [&] (const TriangleRecord* block, std::size_t count) {
       for (std::size_t i = 0; i < count; ++i)
       {
-        if (!block[i].seam)
-          continue;
         pcl::index_t v[3];
         for (int c = 0; c < 3; ++c)
           v[c] = compact.emplace (block[i].v[c], static_cast<pcl::index_t> (compact.size ())).first->second;
@@ -313,11 +333,11 @@ namespace
   /** The output PLY: the input's points in order, then the triangles in tile order but the seam
     * duplicates. */
   bool
-  writeMesh (fan_mesh_tools::CloudStream& stream, std::FILE* triangles, const std::vector<Span>& spans,
-             const fs::path& path, fan_mesh_tools::OutOfCoreReport& report, std::string& error)
+  writeMesh (fan_mesh_tools::CloudStream& stream, const TriangleFiles& triangles, const fs::path& path,
+             fan_mesh_tools::OutOfCoreReport& report, std::string& error)
   {
     std::vector<bool> first;
-    if (!firstSeamTriangles (triangles, spans, first, report))
+    if (!firstSeamTriangles (triangles, first, report))
     {
       error = "cannot read the triangle file";
       return (false);
@@ -338,7 +358,7 @@ namespace
       good = std::fwrite (block.data (), sizeof (Eigen::Vector3f), block.size (), out.get ()) == block.size ();
     std::vector<unsigned char> bytes;
     std::size_t seam = 0;
-    const bool read = good && forEachTriangleBlock (triangles, spans, [&] (const TriangleRecord* records, std::size_t count) {
+    const bool read = good && forEachTriangleBlock (triangles.all.get (), triangles.all_spans, [&] (const TriangleRecord* records, std::size_t count) {
       bytes.clear ();
       for (std::size_t i = 0; i < count; ++i)
       {
@@ -413,17 +433,18 @@ fan_mesh_tools::meshOutOfCore (const OutOfCoreSettings& settings, OutOfCoreRepor
     if (!done)
       return (false);
     pass.sample.reset (new pcl::PointCloud<pcl::PointXYZ>);
-    File triangles (std::fopen ((scratch.path / "triangles.bin").c_str (), "w+b"));
-    if (!triangles)
+    TriangleFiles triangles;
+    triangles.all.reset (std::fopen ((scratch.path / "triangles.bin").c_str (), "w+b"));
+    triangles.seams.reset (std::fopen ((scratch.path / "seams.bin").c_str (), "w+b"));
+    if (!triangles.all || !triangles.seams)
     {
-      error = "cannot create the triangle file";
+      error = "cannot create the triangle files";
       return (false);
     }
-    std::vector<Span> spans;
-    report.mesh_seconds = secondsOf ([&] { done = meshPieces (settings, scratch.path, pass, pieces, workers, triangles.get (), spans, report, error); });
+    report.mesh_seconds = secondsOf ([&] { done = meshPieces (settings, scratch.path, pass, pieces, workers, triangles, report, error); });
     if (!done)
       return (false);
-    report.write_seconds = secondsOf ([&] { done = writeMesh (stream, triangles.get (), spans, partial.path, report, error); });
+    report.write_seconds = secondsOf ([&] { done = writeMesh (stream, triangles, partial.path, report, error); });
     if (!done)
       return (false);
   }
