@@ -21,7 +21,7 @@ namespace fan_mesh_tools
     std::string output;         ///< PLY, written through a temporary file in its folder
     double memory_mb = 512.0;   ///< budget of the data (the process's own code and libraries come on top)
     int k = 8;                  ///< K of FanMeshReconstruction
-    double halo_scale = 16.0;   ///< halo in K-th neighbour distances (as FanMeshTiler::setHaloScale)
+    double halo_scale = 16.0;   ///< halo in K-th neighbour distances (as FanMeshTiler::setHaloScale; its default is 32)
     double tile_size = 0.0;     ///< tile side; 0 derives it from the budget
     double halo = 0.0;          ///< halo; 0 derives it from halo_scale
     int threads = 0;            ///< pieces meshed side by side, one thread each; 0 = all cores
