@@ -90,6 +90,7 @@ TEST_F (TiledTorus, TiledTriangleSetMatchesUntiled)
   EXPECT_GE (statistics.pieces, 16u);
   EXPECT_GT (statistics.seam_duplicates_removed, 0u);
   EXPECT_LT (difference, 0.001);
+  EXPECT_EQ (Tiler ().getHaloScale (), 32.0) << "the default halo is the one measured here";
 }
 
 // The centre walk is sequential: whether a point is a centre depends on the fans before it, so the
