@@ -9,11 +9,13 @@
 
 #include <pcl/surface/fan_mesh/huge_pages.h>
 #include <pcl/common/point_tests.h>
+#include <pcl/console/print.h>
 #include <pcl/point_cloud.h>
 #include <pcl/pcl_base.h>
 #include <pcl/types.h>
 
 #include <algorithm>
+#include <string>
 #include <vector>
 
 namespace pcl
@@ -46,6 +48,24 @@ namespace pcl
           for (index_t i = 0; i < static_cast<index_t> (cloud.size ()); ++i)
             add (i);
         return (points);
+      }
+
+      /** \brief Whether the search \a name, holding \a size finite points, can answer a query at
+        * \a point in \a method: false with a PCL_ERROR when it holds none or the point is not finite. */
+      template <typename PointT> bool
+      usableQuery (const std::string& name, std::size_t size, const PointT& point, const char* method)
+      {
+        if (size == 0)
+        {
+          PCL_ERROR ("[pcl::search::%s::%s] No input cloud with finite points was given!\n", name.c_str (), method);
+          return (false);
+        }
+        if (!pcl::isFinite (point))
+        {
+          PCL_ERROR ("[pcl::search::%s::%s] Invalid (NaN, Inf) query point!\n", name.c_str (), method);
+          return (false);
+        }
+        return (true);
       }
     } // namespace detail
   } // namespace search

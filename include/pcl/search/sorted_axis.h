@@ -171,9 +171,6 @@ namespace pcl
         int
         chooseAxis (const float query[3], float half_width) const;
 
-        bool
-        checkQuery (const PointT& point, const char* method) const;
-
         /** \brief Run scan (best) on a k-best container (detail::SortedBest or HeapBest by k)
           * accepting squared distances below sqr_bound; write its ids, mapped through
           * id_to_index unless null, to the outputs. \return the number of neighbours */

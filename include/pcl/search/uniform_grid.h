@@ -243,9 +243,6 @@ namespace pcl
                       unsigned int max_nn = 0) const override;
 
       private:
-        bool
-        checkQuery (const PointT& point, const char* method) const;
-
         using pcl::search::Search<PointT>::input_;
         using pcl::search::Search<PointT>::indices_;
         using pcl::search::Search<PointT>::sorted_results_;

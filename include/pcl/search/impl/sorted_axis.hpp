@@ -327,24 +327,6 @@ pcl::search::SortedAxis<PointT>::chooseAxis (const float query[3], float half_wi
 }
 
 ///////////////////////////////////////////////////////////////////////////////////////////
-template <typename PointT> bool
-pcl::search::SortedAxis<PointT>::checkQuery (const PointT& point, const char* method) const
-{
-  if (size () == 0)
-  {
-    PCL_ERROR ("[pcl::search::%s::%s] No input cloud with finite points was given!\n",
-               getName ().c_str (), method);
-    return (false);
-  }
-  if (!pcl::isFinite (point))
-  {
-    PCL_ERROR ("[pcl::search::%s::%s] Invalid (NaN, Inf) query point!\n", getName ().c_str (), method);
-    return (false);
-  }
-  return (true);
-}
-
-///////////////////////////////////////////////////////////////////////////////////////////
 template <typename PointT> template <typename ScanT> int
 pcl::search::SortedAxis<PointT>::keepBest (int k, float sqr_bound, const index_t* id_to_index,
                                            Indices& k_indices, std::vector<float>& k_sqr_distances,
@@ -452,7 +434,7 @@ pcl::search::SortedAxis<PointT>::nearestKSearch (const PointT& point, int k, Ind
 {
   k_indices.clear ();
   k_sqr_distances.clear ();
-  if (k < 1 || !checkQuery (point, "nearestKSearch"))
+  if (k < 1 || !detail::usableQuery (getName (), size (), point, "nearestKSearch"))
     return (0);
   k = static_cast<int> (std::min<std::size_t> (static_cast<std::size_t> (k), size ()));
 
@@ -511,7 +493,7 @@ pcl::search::SortedAxis<PointT>::radiusSearch (const PointT& point, double radiu
 {
   k_indices.clear ();
   k_sqr_distances.clear ();
-  if (!(radius > 0.0) || !checkQuery (point, "radiusSearch"))
+  if (!(radius > 0.0) || !detail::usableQuery (getName (), size (), point, "radiusSearch"))
     return (0);
   const float query[3] = {point.x, point.y, point.z};
   const float sqr_radius = static_cast<float> (radius * radius);

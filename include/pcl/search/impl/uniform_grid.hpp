@@ -62,31 +62,13 @@ pcl::search::UniformGrid<PointT>::setInputCloud (const PointCloudConstPtr& cloud
 }
 
 ///////////////////////////////////////////////////////////////////////////////////////////
-template <typename PointT> bool
-pcl::search::UniformGrid<PointT>::checkQuery (const PointT& point, const char* method) const
-{
-  if (size () == 0)
-  {
-    PCL_ERROR ("[pcl::search::%s::%s] No input cloud with finite points was given!\n",
-               getName ().c_str (), method);
-    return (false);
-  }
-  if (!pcl::isFinite (point))
-  {
-    PCL_ERROR ("[pcl::search::%s::%s] Invalid (NaN, Inf) query point!\n", getName ().c_str (), method);
-    return (false);
-  }
-  return (true);
-}
-
-///////////////////////////////////////////////////////////////////////////////////////////
 template <typename PointT> int
 pcl::search::UniformGrid<PointT>::nearestKSearch (const PointT& point, int k, Indices& k_indices,
                                                   std::vector<float>& k_sqr_distances) const
 {
   k_indices.clear ();
   k_sqr_distances.clear ();
-  if (k < 1 || !checkQuery (point, "nearestKSearch"))
+  if (k < 1 || !detail::usableQuery (getName (), size (), point, "nearestKSearch"))
     return (0);
   k = static_cast<int> (std::min<std::size_t> (static_cast<std::size_t> (k), size ()));
   const float query[3] = {point.x, point.y, point.z};
@@ -102,7 +84,7 @@ pcl::search::UniformGrid<PointT>::radiusSearch (const PointT& point, double radi
 {
   k_indices.clear ();
   k_sqr_distances.clear ();
-  if (!(radius > 0.0) || !checkQuery (point, "radiusSearch"))
+  if (!(radius > 0.0) || !detail::usableQuery (getName (), size (), point, "radiusSearch"))
     return (0);
   const float query[3] = {point.x, point.y, point.z};
   const float sqr_radius = static_cast<float> (radius * radius);
