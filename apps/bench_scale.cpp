@@ -254,11 +254,15 @@ main (int argc, char** argv)
     // Above --in-memory-max, FM runs out of core (the whole pcl_fan_mesh_tiles run, file to file), once.
     const bool out_of_core = size > in_memory_max;
     const std::string budget = std::to_string (memory_mb);
+    const auto fanMesh = [&] (const std::string& threads) {
+      return (out_of_core ? measure (self, {"--child", "ooc", threads, budget, file}) : measure (self, {"--child", "fm", threads, file}));
+    };
     std::vector<Measurement> ones, twos;
     for (int run = 0; run < (out_of_core ? 1 : runs); ++run)
-      for (const char* threads : {"1", "2"})
-        (threads[0] == '1' ? ones : twos).push_back (
-            out_of_core ? measure (self, {"--child", "ooc", threads, budget, file}) : measure (self, {"--child", "fm", threads, file}));
+    {
+      ones.push_back (fanMesh ("1"));
+      twos.push_back (fanMesh ("2"));
+    }
     const Measurement one = medianOf (ones), two = medianOf (twos);
     Measurement gp3;
     if (size <= gp3_max && !out_of_core)

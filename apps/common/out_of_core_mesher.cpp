@@ -194,10 +194,9 @@ namespace
   };
 
   /** Mesh the pieces, \a workers at a time (each on one thread, with a piece file of its own, the
-    * largest pieces first); each
-    * appends its kept triangles to \a triangles when it is done, and \a spans (by piece, in tile
-    * order) says where: the file is read back in tile order, so the output does not depend on the
-    * order the pieces finish in. */
+    * largest pieces first); each piece appends its kept triangles to \a triangles when it is done,
+    * and their spans (by piece, in tile order) say where: the files are read back in tile order, so
+    * the output does not depend on the order the pieces finish in. */
   bool
   meshPieces (const fan_mesh_tools::OutOfCoreSettings& settings, const fs::path& folder, const FirstPass& pass,
               const fan_mesh_tools::PieceWriter& pieces, int workers, TriangleFiles& triangles,

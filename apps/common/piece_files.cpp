@@ -55,22 +55,26 @@ bool
 fan_mesh_tools::PieceWriter::flush ()
 {
   // Counting sort of the buffer by tile (stable: cloud order within a tile), then a write per tile.
+  // Records come in runs of one tile: the map is searched only where a run starts.
   std::map<std::uint32_t, std::size_t> start;
+  const auto slotOf = [] (std::map<std::uint32_t, std::size_t>& slots, std::map<std::uint32_t, std::size_t>::iterator& run,
+                          std::uint32_t tile) -> std::size_t& {
+    if (run == slots.end () || run->first != tile)
+      run = slots.try_emplace (tile, 0).first;
+    return (run->second);
+  };
+  auto run = start.end ();
   for (const std::uint32_t tile : tiles_)
-    ++start[tile];
+    ++slotOf (start, run, tile);
   std::size_t offset = 0;
   for (auto& [tile, count] : start)
     offset += std::exchange (count, offset);
   sorted_.resize (records_.size ());
   {
     std::map<std::uint32_t, std::size_t> next (start);
-    auto hint = next.begin ();
+    run = next.end ();
     for (std::size_t i = 0; i < records_.size (); ++i)
-    {
-      if (hint->first != tiles_[i])
-        hint = next.find (tiles_[i]);
-      sorted_[hint->second++] = records_[i];
-    }
+      sorted_[slotOf (next, run, tiles_[i])++] = records_[i];
   }
   bool good = true;
   for (auto it = start.begin (); it != start.end (); ++it)

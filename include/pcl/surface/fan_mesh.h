@@ -203,7 +203,7 @@ namespace pcl
         CenterRecord record;
         TriangleSelectionRecord selection;
         FanWorkspace workspace;
-        const TileOf* tile_of = nullptr;            ///< per cloud index: its tile
+        const TileOf* tile_of = nullptr;                      ///< per cloud index: its tile
         std::uint32_t tile = 0;                               ///< the tile being meshed
         std::atomic<std::size_t>* steps_done = nullptr;       ///< walk steps of all tiles, for the progress
         std::size_t total_steps = 0;
