@@ -177,6 +177,53 @@ expectSameNeighbours (const Cloud& cloud, const std::vector<bool>& allowed, cons
   ASSERT_EQ (below_ref, below_got) << what;
 }
 
+/** \brief \a search (set on cloud, or cloud[indices]) equals KdTree for k-NN (k = 1, 8, 50, by point
+  * and by index) and radius search (0.7, 2.3 and 6.1 h; all, and max_nn 5) at 300 queries plus
+  * \a extra_queries; \a allowed says which cloud indices may be found. */
+template <typename SearchT> void
+expectSameNeighboursAsKdTree (const SearchT& search, const Cloud::ConstPtr& cloud, const pcl::IndicesConstPtr& indices,
+                              const std::vector<bool>& allowed, double h, const std::string& name,
+                              const std::vector<Point>& extra_queries = {})
+{
+  KdTree kdtree;
+  kdtree.setInputCloud (cloud, indices);
+  pcl::Indices ref_i, got_i;
+  std::vector<float> ref_d, got_d;
+  std::vector<Point> points = queries (*cloud, 300, 7);
+  points.insert (points.end (), extra_queries.cbegin (), extra_queries.cend ());
+  for (std::size_t q = 0; q < points.size (); ++q) {
+    for (const int k : {1, 8, 50}) {
+      const std::string what = name + " k=" + std::to_string (k) + " query " + std::to_string (q);
+      kdtree.nearestKSearch (points[q], k, ref_i, ref_d);
+      const int found = search.nearestKSearch (points[q], k, got_i, got_d);
+      ASSERT_EQ (found, static_cast<int> (got_i.size ())) << what;
+      expectSameNeighbours (*cloud, allowed, points[q], ref_i, ref_d, got_i, got_d, true, what);
+    }
+    for (const double r : {0.7 * h, 2.3 * h, 6.1 * h}) {
+      for (const unsigned int max_nn : {0u, 5u}) {
+        const std::string what = name + " r=" + std::to_string (r / h) + "h max_nn=" +
+                                 std::to_string (max_nn) + " query " + std::to_string (q);
+        kdtree.radiusSearch (points[q], r, ref_i, ref_d, max_nn);
+        const int found = search.radiusSearch (points[q], r, got_i, got_d, max_nn);
+        ASSERT_EQ (found, static_cast<int> (got_i.size ())) << what;
+        expectSameNeighbours (*cloud, allowed, points[q], ref_i, ref_d, got_i, got_d, true, what);
+      }
+    }
+  }
+  // The index overloads (through the using-declarations): position in indices, or cloud index.
+  const std::size_t positions = indices ? indices->size () : cloud->size ();
+  for (pcl::index_t i = 0; i < static_cast<pcl::index_t> (positions); i += 97) {
+    const pcl::index_t cloud_index = indices ? (*indices)[i] : i;
+    if (!allowed[cloud_index])
+      continue;
+    kdtree.nearestKSearch (i, 8, ref_i, ref_d);
+    search.nearestKSearch (i, 8, got_i, got_d);
+    expectSameNeighbours (*cloud, allowed, (*cloud)[cloud_index], ref_i, ref_d, got_i, got_d, true,
+                          name + " index " + std::to_string (i));
+    EXPECT_EQ (got_d.front (), 0.0f) << "a cloud point is its own nearest neighbour";
+  }
+}
+
 /** \brief The contract for bad input that every search of the project keeps: no input, null,
   * empty and all non-finite input, k <= 0, radius <= 0 or NaN, a non-finite query (0 neighbours,
   * outputs emptied), and k or max_nn beyond the cloud (all 100 points of a random cloud). */

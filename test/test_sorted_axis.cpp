@@ -33,49 +33,13 @@ void
 expectExactMatchesKdTree (const Cloud::ConstPtr& cloud, const pcl::IndicesConstPtr& indices,
                           const std::string& name)
 {
-  KdTree kdtree;
-  kdtree.setInputCloud (cloud, indices);
   SortedAxis sorted_axis;
   sorted_axis.setInputCloud (cloud, indices);
   const std::vector<bool> allowed = allowedIndices (*cloud, indices);
   ASSERT_EQ (sorted_axis.size (), static_cast<std::size_t> (std::count (allowed.cbegin (), allowed.cend (), true)));
   const float h = sorted_axis.getSpacingEstimate ();
   ASSERT_GT (h, 0.0f) << name;
-
-  pcl::Indices ref_i, got_i;
-  std::vector<float> ref_d, got_d;
-  const std::vector<Point> points = queries (*cloud, 300, 7);
-  for (std::size_t q = 0; q < points.size (); ++q) {
-    for (const int k : {1, 8, 50}) {
-      const std::string what = name + " k=" + std::to_string (k) + " query " + std::to_string (q);
-      kdtree.nearestKSearch (points[q], k, ref_i, ref_d);
-      const int found = sorted_axis.nearestKSearch (points[q], k, got_i, got_d);
-      ASSERT_EQ (found, static_cast<int> (got_i.size ())) << what;
-      expectSameNeighbours (*cloud, allowed, points[q], ref_i, ref_d, got_i, got_d, true, what);
-    }
-    for (const double r : {0.7 * h, 2.3 * h, 6.1 * h}) {
-      for (const unsigned int max_nn : {0u, 5u}) {
-        const std::string what = name + " r=" + std::to_string (r / h) + "h max_nn=" +
-                                 std::to_string (max_nn) + " query " + std::to_string (q);
-        kdtree.radiusSearch (points[q], r, ref_i, ref_d, max_nn);
-        const int found = sorted_axis.radiusSearch (points[q], r, got_i, got_d, max_nn);
-        ASSERT_EQ (found, static_cast<int> (got_i.size ())) << what;
-        expectSameNeighbours (*cloud, allowed, points[q], ref_i, ref_d, got_i, got_d, true, what);
-      }
-    }
-  }
-  // The index overloads (through the using-declarations): position in indices, or cloud index.
-  const std::size_t positions = indices ? indices->size () : cloud->size ();
-  for (pcl::index_t i = 0; i < static_cast<pcl::index_t> (positions); i += 97) {
-    const pcl::index_t cloud_index = indices ? (*indices)[i] : i;
-    if (!allowed[cloud_index])
-      continue;
-    kdtree.nearestKSearch (i, 8, ref_i, ref_d);
-    sorted_axis.nearestKSearch (i, 8, got_i, got_d);
-    expectSameNeighbours (*cloud, allowed, (*cloud)[cloud_index], ref_i, ref_d, got_i, got_d, true,
-                          name + " index " + std::to_string (i));
-    EXPECT_EQ (got_d.front (), 0.0f) << "a cloud point is its own nearest neighbour";
-  }
+  expectSameNeighboursAsKdTree (sorted_axis, cloud, indices, allowed, h, name);
 }
 
 } // namespace

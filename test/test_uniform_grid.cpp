@@ -37,50 +37,13 @@ expectMatchesKdTree (const Cloud::ConstPtr& cloud, const pcl::IndicesConstPtr& i
                      const std::string& name, double cell_size = 0.0,
                      const std::vector<Point>& extra_queries = {})
 {
-  KdTree kdtree;
-  kdtree.setInputCloud (cloud, indices);
   UniformGrid grid;
   grid.setCellSize (cell_size);
   grid.setInputCloud (cloud, indices);
   const std::vector<bool> allowed = allowedIndices (*cloud, indices);
   ASSERT_EQ (grid.size (), static_cast<std::size_t> (std::count (allowed.cbegin (), allowed.cend (), true)));
   ASSERT_GT (grid.getEffectiveCellSize (), 0.0) << name;
-
-  pcl::Indices ref_i, got_i;
-  std::vector<float> ref_d, got_d;
-  std::vector<Point> points = queries (*cloud, 300, 7);
-  points.insert (points.end (), extra_queries.cbegin (), extra_queries.cend ());
-  for (std::size_t q = 0; q < points.size (); ++q) {
-    for (const int k : {1, 8, 50}) {
-      const std::string what = name + " k=" + std::to_string (k) + " query " + std::to_string (q);
-      kdtree.nearestKSearch (points[q], k, ref_i, ref_d);
-      const int found = grid.nearestKSearch (points[q], k, got_i, got_d);
-      ASSERT_EQ (found, static_cast<int> (got_i.size ())) << what;
-      expectSameNeighbours (*cloud, allowed, points[q], ref_i, ref_d, got_i, got_d, true, what);
-    }
-    for (const double r : {0.7 * h, 2.3 * h, 6.1 * h}) {
-      for (const unsigned int max_nn : {0u, 5u}) {
-        const std::string what = name + " r=" + std::to_string (r / h) + "h max_nn=" +
-                                 std::to_string (max_nn) + " query " + std::to_string (q);
-        kdtree.radiusSearch (points[q], r, ref_i, ref_d, max_nn);
-        const int found = grid.radiusSearch (points[q], r, got_i, got_d, max_nn);
-        ASSERT_EQ (found, static_cast<int> (got_i.size ())) << what;
-        expectSameNeighbours (*cloud, allowed, points[q], ref_i, ref_d, got_i, got_d, true, what);
-      }
-    }
-  }
-  // The index overloads (through the using-declarations): position in indices, or cloud index.
-  const std::size_t positions = indices ? indices->size () : cloud->size ();
-  for (pcl::index_t i = 0; i < static_cast<pcl::index_t> (positions); i += 97) {
-    const pcl::index_t cloud_index = indices ? (*indices)[i] : i;
-    if (!allowed[cloud_index])
-      continue;
-    kdtree.nearestKSearch (i, 8, ref_i, ref_d);
-    grid.nearestKSearch (i, 8, got_i, got_d);
-    expectSameNeighbours (*cloud, allowed, (*cloud)[cloud_index], ref_i, ref_d, got_i, got_d, true,
-                          name + " index " + std::to_string (i));
-    EXPECT_EQ (got_d.front (), 0.0f) << "a cloud point is its own nearest neighbour";
-  }
+  expectSameNeighboursAsKdTree (grid, cloud, indices, allowed, h, name, extra_queries);
 }
 
 double
