@@ -97,11 +97,14 @@ TEST_F (TiledTorus, TiledTriangleSetMatchesUntiled)
 // truncated fans at a halo's outer edge change fans further in. A wider halo keeps that away from the core.
 TEST_F (TiledTorus, WiderHaloComesCloserToUntiled)
 {
+  const double narrowest = differenceOf (triangleSet (tiled (2, 4.0).polygons), untiled_set_);
   const double narrow = differenceOf (triangleSet (tiled (2, 8.0).polygons), untiled_set_);
+  const double middle = differenceOf (triangleSet (tiled (2, 16.0).polygons), untiled_set_);
   const double wide = differenceOf (triangleSet (tiled (2, 32.0).polygons), untiled_set_);
   const double by_vertex = differenceOf (triangleSet (tiled (2, 32.0, Tiler::SeamRule::core_vertex).polygons), untiled_set_);
-  std::cout << "difference to untiled: halo 8 K-th distances " << 100.0 * narrow << " %, 32 " << 100.0 * wide
-            << " % (core_vertex rule " << 100.0 * by_vertex << " %)\n";
+  std::cout << "difference to untiled: halo 4 K-th distances " << 100.0 * narrowest << " %, 8 " << 100.0 * narrow
+            << " %, 16 " << 100.0 * middle << " %, 32 " << 100.0 * wide << " % (core_vertex rule "
+            << 100.0 * by_vertex << " %)\n";
   EXPECT_LT (wide, narrow / 4.0);
 }
 
