@@ -5,6 +5,7 @@
 
 #include <pcl/surface/fan_mesh/huge_pages.h>
 
+#include <algorithm>
 #include <cstdint>
 
 #ifdef __linux__
@@ -26,5 +27,33 @@ pcl::fan_mesh::adviseHugePages (void* data, std::size_t bytes)
 #else
   (void) data;
   (void) bytes;
+#endif
+}
+
+void
+pcl::fan_mesh::populatePages (void* data, std::size_t bytes, int threads)
+{
+#if defined (__linux__) && defined (MADV_POPULATE_WRITE)
+  constexpr std::uintptr_t page = 4096;
+  if (!data || bytes < 16 * page)
+    return;
+  const auto address = reinterpret_cast<std::uintptr_t> (data);
+  const std::uintptr_t begin = (address + page - 1) & ~(page - 1);
+  const std::uintptr_t end = (address + bytes) & ~(page - 1);
+  if (end <= begin)
+    return;
+  // Parts end on 2 MiB boundaries, so that no huge page is split between two threads.
+  const auto parts = static_cast<long long> (((end - 1) >> 21) - (begin >> 21) + 1);
+#pragma omp parallel for schedule (static) num_threads (threads < 1 ? 1 : threads) if (threads > 1 && parts > 1)
+  for (long long p = 0; p < parts; ++p)
+  {
+    const std::uintptr_t from = std::max (begin, ((begin >> 21) + static_cast<std::uintptr_t> (p)) << 21);
+    const std::uintptr_t to = std::min (end, ((begin >> 21) + static_cast<std::uintptr_t> (p) + 1) << 21);
+    (void) madvise (reinterpret_cast<void*> (from), to - from, MADV_POPULATE_WRITE);  // a hint: failure is harmless
+  }
+#else
+  (void) data;
+  (void) bytes;
+  (void) threads;
 #endif
 }

@@ -2,9 +2,10 @@
  * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
  * SPDX-License-Identifier: BSD-3-Clause
  *
- * Large buffers on transparent huge pages: on a cloud of millions of points the first touch of the
- * buffers' 4 KiB pages (hundreds of thousands of page faults) costs as much as a good part of the
- * meshing; 2 MiB pages need 512 times fewer.
+ * Large buffers on transparent huge pages, their pages populated when they are allocated: the first
+ * touch of a fresh 4 KiB page is a page fault, and on a virtual machine a fault costs far more than
+ * writing the page (measured here: about 12 us a fault, 3 ms for a 3 MB buffer, against 0.5 ms when
+ * the kernel populates the pages in one call). 2 MiB pages need 512 times fewer faults.
  */
 
 #pragma once
@@ -25,8 +26,17 @@ namespace pcl
     PCL_FAN_MESH_EXPORTS void
     adviseHugePages (void* data, std::size_t bytes);
 
-    /** \brief std::allocator that advises huge pages for every allocation it makes (small ones are
-      * left alone by adviseHugePages). */
+    /** \brief Have the kernel map, writable, every whole page within [data, data + bytes) now, in one
+      * call, rather than at one page fault each when the pages are first written (Linux madvise
+      * (MADV_POPULATE_WRITE), since 5.14; a hint: nothing on other systems or for less than 64 KiB).
+      * The bytes are left as they are. For memory about to be filled: it is committed at once. With
+      * \a threads > 1 (OpenMP), parts of 2 MiB pages are populated side by side: fresh memory is
+      * slow to map on a virtual machine, and no faster for one thread asking for all of it. */
+    PCL_FAN_MESH_EXPORTS void
+    populatePages (void* data, std::size_t bytes, int threads = 1);
+
+    /** \brief std::allocator that advises huge pages for, and populates, every allocation it makes
+      * (adviseHugePages, populatePages): for buffers that are filled once allocated. */
     template <typename T>
     struct HugePageAllocator
     {
@@ -40,6 +50,7 @@ namespace pcl
       {
         T* data = std::allocator<T> ().allocate (n);
         adviseHugePages (data, n * sizeof (T));
+        populatePages (data, n * sizeof (T));
         return (data);
       }
 
@@ -50,17 +61,19 @@ namespace pcl
       template <typename U> bool operator!= (const HugePageAllocator<U>&) const { return (false); }
     };
 
-    /** \brief A buffer of the size of the cloud (or of the mesh), on huge pages. */
+    /** \brief A buffer of the size of the cloud (or of the mesh), on huge pages, populated. */
     template <typename T>
     using LargeVector = std::vector<T, HugePageAllocator<T> >;
 
     /** \brief Reserve room for \a n elements in \a v, a vector whose type an interface fixes, and
-      * advise huge pages for the room not yet in use: call it before filling \a v. */
+      * advise huge pages for and populate the room not yet in use (on \a threads threads): call it
+      * before filling \a v. */
     template <typename T, typename Allocator> void
-    reserveOnHugePages (std::vector<T, Allocator>& v, std::size_t n)
+    reserveOnHugePages (std::vector<T, Allocator>& v, std::size_t n, int threads = 1)
     {
       v.reserve (n);
       adviseHugePages (v.data () + v.size (), (v.capacity () - v.size ()) * sizeof (T));
+      populatePages (v.data () + v.size (), (v.capacity () - v.size ()) * sizeof (T), threads);
     }
   } // namespace fan_mesh
 } // namespace pcl
