@@ -230,7 +230,7 @@ main (int argc, char** argv)
   }
   pcl::console::setVerbosityLevel (pcl::console::L_ERROR);
 
-  std::printf ("torus scans from 6 views; FanMeshReconstruction defaults (UniformGrid search, tiles of 131072 points);\n"
+  std::printf ("torus scans from 6 views; FanMeshReconstruction defaults (UniformGrid search, automatic tiles of the walk);\n"
                "in memory: time of reconstruct () without file I/O, FM the median of %d runs alternating 1 and 2 threads,\n"
                "GP3 one run; out of core (above %ld points): the whole pcl_fan_mesh_tiles run within %d MB, from the PCD\n"
                "file to the PLY file, threads = pieces meshed side by side; peak = the child process's maximum resident memory\n\n",

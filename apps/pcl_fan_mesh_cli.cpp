@@ -126,8 +126,9 @@ namespace
         "    -smooth_normal_sigma DEG  geometric weights: normal deviation sigma (default %.0f)\n"
         "    -threads N           threads of smoothing and meshing, 0 = all cores; the mesh is the same for any N\n"
         "                         (default 0)\n"
-        "    -tile_points N       points per tile of the walk (tiles are meshed in parallel), 0 = one tile\n"
-        "                         (default %zu)\n"
+        "    -tile_points N|auto  points per tile of the walk (tiles are meshed in parallel), 0 = one tile;\n"
+        "                         auto: %zu, but clouds under 16 such tiles get up to 16 tiles of at least\n"
+        "                         8192 points (default auto)\n"
         "    -ascii               write PLY/VTK as text (default binary)\n"
         "    -png FILE.png        also render the mesh off screen into FILE.png (needs an X display,\n"
         "                         e.g. xvfb-run -a; default none)\n"
@@ -138,7 +139,7 @@ namespace
         "    -h, --help           this help\n",
         d.getK (), d.getMinimumAngle () * 180.0 / M_PI, d.getMaximumAngle () * 180.0 / M_PI, d.getInsertionLimit (),
         d.getMaximumInsertionElevation () * 180.0 / M_PI, d.getCenterUseLimit (), d.getUmbrellaClosure (),
-        ds.getKSearch (), ds.getLambda (), ds.getMu (), ds.getNormalSigma () * 180.0 / M_PI, d.getPointsPerTile ());
+        ds.getKSearch (), ds.getLambda (), ds.getMu (), ds.getNormalSigma () * 180.0 / M_PI, Reconstruction::largest_tile);
   }
 
   /** Reads the value after option \a name into \a value when the option is given; false (with a
@@ -169,7 +170,10 @@ namespace
   configure (int argc, char** argv, Reconstruction& r, std::string& search)
   {
     int k = r.getK (), limit = r.getInsertionLimit (), use = r.getCenterUseLimit (), threads = 0;
-    long long tile_points = static_cast<long long> (r.getPointsPerTile ());
+    std::string tile_text;
+    parse_argument (argc, argv, "-tile_points", tile_text);
+    const bool automatic_tiles = tile_text.empty () || tile_text == "auto";
+    long long tile_points = 0;
     double min_angle = r.getMinimumAngle () * 180.0 / M_PI, max_angle = r.getMaximumAngle () * 180.0 / M_PI;
     double elevation = r.getMaximumInsertionElevation () * 180.0 / M_PI;
     double closure = r.getUmbrellaClosure ();
@@ -178,7 +182,7 @@ namespace
         !parseNumber (argc, argv, "-insertion_limit", limit) || !parseNumber (argc, argv, "-center_use_limit", use) ||
         !parseNumber (argc, argv, "-min_angle", min_angle) || !parseNumber (argc, argv, "-max_angle", max_angle) ||
         !parseNumber (argc, argv, "-max_elevation", elevation) || !parseNumber (argc, argv, "-threads", threads) ||
-        !parseNumber (argc, argv, "-tile_points", tile_points))
+        (!automatic_tiles && !parseNumber (argc, argv, "-tile_points", tile_points)))
       return (false);
     if (threads < 0 || threads > 1024 || tile_points < 0)
     {
@@ -186,7 +190,7 @@ namespace
       return (false);
     }
     r.setNumberOfThreads (static_cast<unsigned int> (threads));
-    r.setPointsPerTile (static_cast<std::size_t> (tile_points));
+    r.setPointsPerTile (automatic_tiles ? Reconstruction::automatic_tiles : static_cast<std::size_t> (tile_points));
     r.setUmbrellaClosure (closure);
     parse_argument (argc, argv, "-center_rule", center_rule);
     parse_argument (argc, argv, "-insertion_rule", insertion_rule);

@@ -44,6 +44,14 @@ namespace
     }, statistics));
   }
 
+  /** Coverage at 0.1 h of the torus by \a m, in %. */
+  double
+  coverageOf (const pcl::PolygonMesh& m)
+  {
+    const double h = fan_mesh_tools::meanSpacing (*torusScan ());
+    return (fan_mesh_tools::evaluateAgainstShape (fan_mesh_tools::toTriangleSoup (m), torus (), h, 100000).coverage_01h_pct);
+  }
+
   std::set<Triangle>
   triangleSet (const pcl::PolygonMesh& m)
   {
@@ -95,12 +103,52 @@ TEST (FanMeshReconstruction, TilesChangeOnlyTheirSeamsAndLeaveNoDuplicate)
   EXPECT_GT (tiled_statistics.seam_duplicates_removed, 0u);
   EXPECT_LT (changed, 0.02);  // the seams' share of the fans (measured: see the README)
 
-  const double h = fan_mesh_tools::meanSpacing (*torusScan ());
-  const auto coverage = [&] (const pcl::PolygonMesh& m) {
-    return (fan_mesh_tools::evaluateAgainstShape (fan_mesh_tools::toTriangleSoup (m), torus (), h, 100000).coverage_01h_pct);
-  };
-  const double untiled_coverage = coverage (untiled), tiled_coverage = coverage (tiled);
+  const double untiled_coverage = coverageOf (untiled), tiled_coverage = coverageOf (tiled);
   RecordProperty ("coverage_untiled", std::to_string (untiled_coverage));
   RecordProperty ("coverage_tiled", std::to_string (tiled_coverage));
   EXPECT_GE (tiled_coverage, untiled_coverage - 0.1);
+}
+
+TEST (FanMeshReconstruction, AutomaticTilesCutSmallCloudsIntoEqualTiles)
+{
+  using R = fan_mesh_test::Reconstruction;
+  EXPECT_EQ (R ().getPointsPerTile (), R::automatic_tiles);
+  EXPECT_EQ (R::pointsPerTileFor (0), 1u);
+  EXPECT_EQ (R::pointsPerTileFor (16383), 16383u);            // one tile under 2 x 8192
+  EXPECT_EQ (R::pointsPerTileFor (50436), 8406u);             // 6 tiles of at least 8192
+  EXPECT_EQ (R::pointsPerTileFor (505748), 31610u);           // 16 tiles
+  EXPECT_EQ (R::pointsPerTileFor (16 * R::largest_tile), R::largest_tile);
+  EXPECT_EQ (R::pointsPerTileFor (3000000), R::largest_tile);
+
+  // The default on a 240k scan: 16 tiles, the same triangles for any thread count, no duplicate,
+  // and the coverage of one walk.
+  pcl::FanMeshStatistics statistics;
+  const pcl::PolygonMesh one = mesh (1, R::automatic_tiles, &statistics);
+  const pcl::PolygonMesh two = mesh (2, R::automatic_tiles);
+  EXPECT_EQ (statistics.tiles, 16u);
+  ASSERT_EQ (two.polygons.size (), one.polygons.size ());
+  for (std::size_t t = 0; t < one.polygons.size (); ++t)
+    ASSERT_EQ (two.polygons[t].vertices, one.polygons[t].vertices) << "triangle " << t;
+  EXPECT_EQ (triangleSet (one).size (), one.polygons.size ());
+  const double walk_coverage = coverageOf (mesh (1, 0)), tiles_coverage = coverageOf (one);
+  RecordProperty ("coverage_one_walk", std::to_string (walk_coverage));
+  RecordProperty ("coverage_automatic_tiles", std::to_string (tiles_coverage));
+  EXPECT_GE (tiles_coverage, walk_coverage - 0.1);
+}
+
+TEST (FanMeshReconstruction, TriangleListHoldsThePolygons)
+{
+  using R = fan_mesh_test::Reconstruction;
+  R r;
+  R::TriangleList triangles {{1, 2, 3}};
+  r.reconstruct (triangles);  // no input: an error, no triangle
+  EXPECT_TRUE (triangles.empty ());
+  r.setInputCloud (torusScan ());
+  r.setNumberOfThreads (2);
+  r.reconstruct (triangles);
+  const pcl::PolygonMesh polygons = mesh (2, R::automatic_tiles);
+  ASSERT_EQ (triangles.size (), polygons.polygons.size ());
+  for (std::size_t t = 0; t < triangles.size (); ++t)
+    ASSERT_EQ (pcl::Indices (triangles[t].begin (), triangles[t].end ()), polygons.polygons[t].vertices) << "triangle " << t;
+  EXPECT_EQ (r.getStatistics ().triangles, triangles.size ());
 }

@@ -90,10 +90,24 @@ namespace
     pcl::fan_mesh::TileGrid grid;
     if (!grid.setup (pass.lower, pass.upper, side, halo))
       return (std::numeric_limits<double>::infinity ());
+    std::size_t largest = 0;
+    if (grid.size () <= 4 * pass.sample->size ())  // the usual sides: counts in a flat array
+    {
+      std::vector<std::uint32_t> counts (grid.size (), 0);
+      std::vector<std::uint8_t> has_core (grid.size (), 0);
+      for (const pcl::PointXYZ& p : *pass.sample)
+        has_core[grid.coreTile (p.getVector3fMap ())] = 1;
+      for (const pcl::PointXYZ& p : *pass.sample)
+        grid.forEachPiece (p.getVector3fMap (), [&] (std::uint32_t tile, bool)
+        {
+          if (has_core[tile])
+            largest = std::max<std::size_t> (largest, ++counts[tile]);
+        });
+      return (static_cast<double> (largest) * static_cast<double> (pass.stride));
+    }
     std::unordered_map<std::uint32_t, std::size_t> counts;
     for (const pcl::PointXYZ& p : *pass.sample)
       counts.emplace (grid.coreTile (p.getVector3fMap ()), 0);
-    std::size_t largest = 0;
     for (const pcl::PointXYZ& p : *pass.sample)
       grid.forEachPiece (p.getVector3fMap (), [&] (std::uint32_t tile, bool)
       {
@@ -220,7 +234,7 @@ namespace
     bool failed = false;
     const auto work = [&] {
       fan_mesh_tools::LoadedPiece piece;
-      std::vector<pcl::Vertices> kept;
+      Tiler::TriangleList kept;
       std::vector<TriangleRecord> records, seam;
       for (;;)
       {
@@ -240,13 +254,13 @@ namespace
         if (loaded && count.second > 0)  // a file of halo points only is no piece
         {
           Tiler::meshPiece (reconstruction, piece.cloud, piece.core, pass.lower, pass.upper, Tiler::SeamRule::core_center, kept);
-          for (const pcl::Vertices& triangle : kept)
+          for (const auto& triangle : kept)
           {
             TriangleRecord record {};
             for (int c = 0; c < 3; ++c)
             {
-              record.v[c] = static_cast<std::int32_t> (piece.cloud_index[triangle.vertices[c]]);
-              record.seam |= !piece.core[triangle.vertices[c]];
+              record.v[c] = static_cast<std::int32_t> (piece.cloud_index[triangle[c]]);
+              record.seam |= !piece.core[triangle[c]];
             }
             records.push_back (record);
             if (record.seam)

@@ -20,7 +20,9 @@
 
 #include <array>
 #include <atomic>
+#include <algorithm>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -63,15 +65,22 @@ namespace pcl
       using SearchPtr = typename pcl::search::Search<PointInT>::Ptr;
       using Triangle = std::array<index_t, 3>;
       using TriangleList = fan_mesh::LargeVector<Triangle>;
-      using TileOf = fan_mesh::LargeVector<std::uint32_t>;
+      using WalkPositions = fan_mesh::LargeVector<std::uint32_t>;
       using Smoothing = LaplacianSmoothing<PointInT>;
       using SmoothingPtr = typename Smoothing::Ptr;
 
       FanMeshReconstruction () { check_tree_ = false; }  // the search is set up by performReconstruction
 
       /** \brief Mesh the input cloud; the output cloud is the input converted, its polygons the triangles.
-        * Without an input cloud: an error and an empty mesh (the base class would dereference it). */
+        * Without an input cloud: an error and an empty mesh (the base class would dereference it).
+        * Otherwise as MeshConstruction::reconstruct, with the cloud converted while the search is built. */
       void reconstruct (pcl::PolygonMesh& output) override;
+
+      /** \brief Mesh the input cloud into plain index triples (cloud indices), in the order of the
+        * polygons reconstruct (pcl::PolygonMesh&) gives, without a pcl::Vertices (one allocation) per
+        * triangle: for callers that write or process the triangles themselves. With smoothing the
+        * triangles are those of the smoothed points. Without an input cloud: an error and no triangle. */
+      void reconstruct (TriangleList& triangles);
 
       /** \brief Number of nearest neighbours of a fan (K of the paper), 3 to 64. Default 8. */
       inline void setK (int k) { k_ = k; }
@@ -142,10 +151,32 @@ namespace pcl
       /** \brief The walk over the centres (§3.2) is cut into tiles of this many consecutive points of
         * its spatial order, meshed independently (in parallel) and merged with the Triangle Selection
         * Record; a tile's fans see every point, but its centre rule counts only its own fans. The
-        * triangles depend on this size, never on the thread count. 0 means one tile. Default 131072
-        * (one tile up to there, so smaller clouds are meshed exactly as by one walk). */
+        * triangles depend on this size (and the cloud's), never on the thread count. 0 means one tile.
+        * Default automatic_tiles: the size pointsPerTileFor () picks for the cloud. */
       inline void setPointsPerTile (std::size_t points) { points_per_tile_ = points; }
       inline std::size_t getPointsPerTile () const { return (points_per_tile_); }
+
+      /** \brief setPointsPerTile's value that lets the cloud's size choose the tiles (pointsPerTileFor). */
+      static constexpr std::size_t automatic_tiles = std::numeric_limits<std::size_t>::max ();
+
+      /** \brief The tile size of automatic_tiles for large clouds. */
+      static constexpr std::size_t largest_tile = 131072;
+
+      /** \brief The tile size of automatic_tiles for a walk of \a points points: tiles of largest_tile points,
+        * but a cloud of fewer than 16 such tiles is cut into up to 16 tiles of equal size, each of at
+        * least 8192 points, so that small clouds are meshed in parallel too (one tile under 16384
+        * points). Each tile adds a seam; at 8192 points and up its share of the triangles is small
+        * (README: the horse's coverage is unchanged). */
+      static std::size_t
+      pointsPerTileFor (std::size_t points)
+      {
+        constexpr std::size_t smallest = 8192, tiles_wanted = 16;
+        const std::size_t tiles = (points + largest_tile - 1) / largest_tile;
+        if (tiles >= tiles_wanted)
+          return (largest_tile);
+        const std::size_t count = std::max<std::size_t> ({tiles, std::min (tiles_wanted, points / smallest), 1});
+        return (std::max<std::size_t> ((points + count - 1) / count, 1));
+      }
 
       /** \brief Smooth the points first (§4.1) with a copy of \a smoothing, configured by the caller;
         * null turns smoothing off. Default off. The fans are built on the smoothed positions, and the
@@ -158,6 +189,10 @@ namespace pcl
         * (default) for none. */
       using ProgressCallback = std::function<void (float fraction)>;
       inline void setProgressCallback (const ProgressCallback& callback) { progress_ = callback; }
+
+      /** \brief The smoothed cloud of the last reconstruction (the input's size; what the output
+        * PolygonMesh's cloud holds), or null when it did not smooth. */
+      inline typename PointCloudIn::ConstPtr getSmoothedCloud () const { return (smoothed_); }
 
       /** \brief Figures of the last reconstruction. */
       inline const FanMeshStatistics& getStatistics () const { return (statistics_); }
@@ -186,31 +221,44 @@ namespace pcl
         FanMeshStatistics* statistics = nullptr;  ///< of the tile being meshed
       };
 
-      /** \brief What the walk knows of every point, to tell whether it may still be a centre (§3.2). */
+      /** \brief What the walk knows of the points of a tile, to tell whether one may still be a centre
+        * (§3.2); by slot: the point's position in the walk less the tile's first. */
       struct CenterRecord
       {
         explicit CenterRecord (std::size_t n) : edges (n, 0), umbrella (n, 0.0f), near_sparse (n, 0), is_center (n, 0) {}
-        fan_mesh::LargeVector<std::int32_t> edges;       ///< per cloud index: edges that fans gave it
-        fan_mesh::LargeVector<float> umbrella;           ///< per cloud index: angle its fans' triangles cover there
-        fan_mesh::LargeVector<std::uint8_t> near_sparse; ///< per cloud index: in a fan that searched far
-        fan_mesh::LargeVector<std::uint8_t> is_center;   ///< per cloud index: a centre already
+        std::vector<std::int32_t> edges;       ///< edges that fans gave it
+        std::vector<float> umbrella;           ///< angle its fans' triangles cover there
+        std::vector<std::uint8_t> near_sparse; ///< in a fan that searched far
+        std::vector<std::uint8_t> is_center;   ///< a centre already
       };
 
       /** \brief One thread's state while it meshes tiles; the record is reset tile by tile. */
       struct TileState
       {
-        TileState (std::size_t n, const fan_mesh::FanParameters& parameters) : record (n), workspace (parameters) {}
+        TileState (std::size_t tile_points, const fan_mesh::FanParameters& parameters) : record (tile_points), workspace (parameters) {}
         CenterRecord record;
         TriangleSelectionRecord selection;
         FanWorkspace workspace;
-        const TileOf* tile_of = nullptr;                      ///< per cloud index: its tile
-        std::uint32_t tile = 0;                               ///< the tile being meshed
+        const WalkPositions* position_of = nullptr;           ///< per cloud index: its position in the walk
+        std::size_t begin = 0, size = 0;                      ///< the tile being meshed: walk[begin, begin + size)
         std::atomic<std::size_t>* steps_done = nullptr;       ///< walk steps of all tiles, for the progress
         std::size_t total_steps = 0;
         bool reports_progress = false;                        ///< the thread that runs reconstruct ()
 
-        inline bool inTile (index_t point) const { return ((*tile_of)[point] == tile); }
+        /** \brief The slot of \a point in the record, or none when it is not in the tile. */
+        inline std::size_t
+        slotOf (index_t point) const
+        {
+          const std::size_t slot = static_cast<std::size_t> ((*position_of)[point]) - begin;  // wraps below begin
+          return (slot < size ? slot : none);
+        }
+        static constexpr std::size_t none = std::numeric_limits<std::size_t>::max ();
       };
+
+      /** \brief Every reconstruct: the triangles (pcl::Vertices or a TriangleList), and into \a cloud
+        * (when not null) the input converted, or with smoothing the smoothed cloud. */
+      template <typename TriangleOutput> void
+      meshCloud (TriangleOutput& triangles, pcl::PCLPointCloud2* cloud);
 
       /** \brief §4.1: the input with the valid points smoothed by a copy of smoothing_. */
       typename PointCloudIn::ConstPtr smoothPoints (const Indices& valid) const;
@@ -226,8 +274,8 @@ namespace pcl
       Indices spatialWalkOrder (const Indices& valid) const;
 
       /** \brief §3.2-§5 over the tiles of the walk, in parallel, then mergeTiles. */
-      void buildFans (const pcl::search::Search<PointInT>& search, const Indices& walk,
-                      std::vector<pcl::Vertices>& polygons);
+      template <typename TriangleOutput> void
+      buildFans (const pcl::search::Search<PointInT>& search, const Indices& walk, TriangleOutput& triangles);
 
       /** \brief §3.2-§5 for one tile (walk[begin, end)): walk its points, build a fan at each point
         * still eligible as a centre, and keep the triangles the Triangle Selection Record accepts. */
@@ -236,12 +284,17 @@ namespace pcl
 
       /** \brief Concatenate the tiles' triangles in tile order, dropping the duplicates between tiles
         * (only a triangle with a vertex outside its tile can have one) and summing the statistics. */
-      void mergeTiles (const TileOf& tile_of, std::vector<TriangleList>& tiles,
-                       const std::vector<FanMeshStatistics>& statistics, std::vector<pcl::Vertices>& polygons);
+      template <typename TriangleOutput> void
+      mergeTiles (const WalkPositions& position_of, std::size_t tile_points, std::vector<TriangleList>& tiles,
+                  const std::vector<FanMeshStatistics>& statistics, TriangleOutput& triangles);
+
+      /** \brief One output triangle from an index triple. */
+      static inline void store (pcl::Vertices& out, const Triangle& t) { out.vertices.assign (t.begin (), t.end ()); }
+      static inline void store (Triangle& out, const Triangle& t) { out = t; }
 
       /** \brief §3.2: whether \a point may still be a centre: the paper's edge count, and in the
         * umbrella pass of closed_umbrella also an open umbrella or a sparse neighbourhood. */
-      bool isCenterCandidate (const CenterRecord& record, index_t point, bool umbrella_pass) const;
+      bool isCenterCandidate (const CenterRecord& record, std::size_t slot, bool umbrella_pass) const;
 
       /** \brief §3.2: count the edges the fan just built gives its neighbours in the tile. */
       void recordEdges (TileState& state) const;
@@ -261,7 +314,7 @@ namespace pcl
 
       int k_ {8};
       unsigned int threads_ {0};
-      std::size_t points_per_tile_ {131072};
+      std::size_t points_per_tile_ {automatic_tiles};
       int insertion_limit_ {200};
       int center_use_limit_ {0};
       CenterRule center_rule_ {CenterRule::closed_umbrella};

@@ -55,6 +55,7 @@ namespace pcl
       using PointCloudIn = pcl::PointCloud<PointInT>;
       using Reconstruction = FanMeshReconstruction<PointInT>;
       using ReconstructionPtr = typename Reconstruction::Ptr;
+      using TriangleList = typename Reconstruction::TriangleList;
 
       /** \brief Which triangles of a piece the merge keeps. */
       enum class SeamRule
@@ -82,7 +83,8 @@ namespace pcl
       void reconstruct (pcl::PolygonMesh& output) override;
 
       /** \brief The reconstruction each piece is meshed with (copied per piece; its input, indices and
-        * progress callback are not used). Default: a FanMeshReconstruction with its defaults. */
+        * progress callback are not used; its automatic_tiles become tiles of largest_tile points, as
+        * the pieces are meshed side by side already). Default: a FanMeshReconstruction with its defaults. */
       inline void setReconstruction (const ReconstructionPtr& reconstruction) { reconstruction_ = reconstruction; }
       inline ReconstructionPtr getReconstruction () const { return (reconstruction_); }
 
@@ -129,7 +131,7 @@ namespace pcl
       static void
       meshPiece (const Reconstruction& reconstruction, const PointCloudIn& piece, const std::vector<std::uint8_t>& core,
                  const Eigen::Vector3f& lower, const Eigen::Vector3f& upper, SeamRule rule,
-                 std::vector<pcl::Vertices>& kept, PointCloudIn* smoothed = nullptr);
+                 TriangleList& kept, PointCloudIn* smoothed = nullptr);
 
     protected:
       using MeshConstruction<PointInT>::input_;
@@ -157,7 +159,7 @@ namespace pcl
 
       /** \brief Mesh one piece, keep the triangles of the seam rule, in cloud indices. */
       void meshPiece (const Piece& piece, const Eigen::Vector3f& lower, const Eigen::Vector3f& upper,
-                      std::vector<pcl::Vertices>& triangles, PointCloudIn* smoothed) const;
+                      TriangleList& triangles, PointCloudIn* smoothed) const;
 
       /** \brief Lay the tiles, mesh the pieces (in parallel), merge; \a smoothed (the input's copy)
         * gets the smoothed positions of the core points when not null. */

@@ -31,26 +31,60 @@ pcl::FanMeshReconstruction<PointInT>::reconstruct (pcl::PolygonMesh& output)
     output = pcl::PolygonMesh ();
     return;
   }
-  MeshConstruction<PointInT>::reconstruct (output);
+  // MeshConstruction::reconstruct's steps, except that performReconstruction converts the cloud
+  // (alongside the search's build).
+  output.header = input_->header;
+  if (!this->initCompute ())
+  {
+    output.cloud.width = output.cloud.height = 1;
+    output.cloud.data.clear ();
+    output.polygons.clear ();
+    return;
+  }
+  performReconstruction (output);
+  this->deinitCompute ();
+}
+
+template <typename PointInT> void
+pcl::FanMeshReconstruction<PointInT>::reconstruct (TriangleList& triangles)
+{
+  triangles.clear ();
+  if (!input_)
+  {
+    PCL_ERROR ("[pcl::%s::reconstruct] no input cloud set.\n", getClassName ().c_str ());
+    return;
+  }
+  if (!this->initCompute ())
+    return;
+  meshCloud (triangles, nullptr);
+  this->deinitCompute ();
 }
 
 template <typename PointInT> void
 pcl::FanMeshReconstruction<PointInT>::performReconstruction (pcl::PolygonMesh& output)
 {
-  performReconstruction (output.polygons);
-  if (smoothed_)
-    pcl::toPCLPointCloud2 (*smoothed_, output.cloud);
+  meshCloud (output.polygons, &output.cloud);
 }
 
 template <typename PointInT> void
 pcl::FanMeshReconstruction<PointInT>::performReconstruction (std::vector<pcl::Vertices>& polygons)
 {
-  polygons.clear ();
+  meshCloud (polygons, nullptr);
+}
+
+template <typename PointInT> template <typename TriangleOutput> void
+pcl::FanMeshReconstruction<PointInT>::meshCloud (TriangleOutput& triangles, pcl::PCLPointCloud2* cloud)
+{
+  triangles.clear ();
   statistics_ = FanMeshStatistics ();
   smoothed_.reset ();
+  const auto convertCloud = [&] { if (cloud) pcl::toPCLPointCloud2 (*input_, *cloud); };
   Indices valid;
   if (!checkParameters () || !collectValidPoints (valid))
+  {
+    convertCloud ();
     return;
+  }
   statistics_.points = valid.size ();
 
   // With smoothing, the steps below see the smoothed cloud as input_; the user's cloud is restored
@@ -69,7 +103,8 @@ pcl::FanMeshReconstruction<PointInT>::performReconstruction (std::vector<pcl::Ve
   SearchPtr search = tree_;
   if (!search)
     search.reset (new pcl::search::UniformGrid<PointInT> (false));
-  // The search's build and the walk's order are independent: with threads, side by side.
+  // The search's build, the walk's order and the output cloud (the smoothed one with smoothing) are
+  // independent: with threads, side by side.
   Indices walk;
   const auto prepareSearch = [&] { search->setInputCloud (input_, pcl::make_shared<const Indices> (valid)); };
   const auto prepareWalk = [&] { walk = spatialWalkOrder (valid); };
@@ -80,16 +115,20 @@ pcl::FanMeshReconstruction<PointInT>::performReconstruction (std::vector<pcl::Ve
 #pragma omp section
       prepareSearch ();
 #pragma omp section
-      prepareWalk ();
+      {
+        prepareWalk ();
+        convertCloud ();
+      }
     }
   }
   else
   {
     prepareSearch ();
     prepareWalk ();
+    convertCloud ();
   }
-  buildFans (*search, walk, polygons);
-  statistics_.triangles = polygons.size ();
+  buildFans (*search, walk, triangles);
+  statistics_.triangles = triangles.size ();
 }
 
 template <typename PointInT> typename pcl::PointCloud<PointInT>::ConstPtr
@@ -169,15 +208,16 @@ pcl::FanMeshReconstruction<PointInT>::setNumberOfThreads (unsigned int threads)
   threads_ = fan_mesh::acceptThreads (threads, getClassName ());
 }
 
-template <typename PointInT> void
+template <typename PointInT> template <typename TriangleOutput> void
 pcl::FanMeshReconstruction<PointInT>::buildFans (const pcl::search::Search<PointInT>& search,
-                                                 const Indices& walk, std::vector<pcl::Vertices>& polygons)
+                                                 const Indices& walk, TriangleOutput& triangles)
 {
-  const std::size_t tile_points = points_per_tile_ > 0 ? points_per_tile_ : std::max<std::size_t> (walk.size (), 1);
+  const std::size_t tile_points = points_per_tile_ == automatic_tiles ? pointsPerTileFor (walk.size ())
+                                 : points_per_tile_ > 0 ? points_per_tile_ : std::max<std::size_t> (walk.size (), 1);
   const std::size_t tiles = (walk.size () + tile_points - 1) / tile_points;
-  TileOf tile_of (input_->size (), std::numeric_limits<std::uint32_t>::max ());
+  WalkPositions position_of (input_->size (), std::numeric_limits<std::uint32_t>::max ());
   for (std::size_t w = 0; w < walk.size (); ++w)
-    tile_of[walk[w]] = static_cast<std::uint32_t> (w / tile_points);
+    position_of[walk[w]] = static_cast<std::uint32_t> (w);
   std::vector<TriangleList> tile_triangles (tiles);
   std::vector<FanMeshStatistics> tile_statistics (tiles);
   std::atomic<std::size_t> steps_done {0};
@@ -186,15 +226,14 @@ pcl::FanMeshReconstruction<PointInT>::buildFans (const pcl::search::Search<Point
   // depend on the thread count. Each thread keeps its own state; tiles write only their own slots.
   const auto meshTiles = [&] (bool reports_progress, bool shared)
   {
-    TileState state (input_->size (), parameters_);
-    state.tile_of = &tile_of;
+    TileState state (std::min (walk.size (), tile_points), parameters_);
+    state.position_of = &position_of;
     state.steps_done = &steps_done;
     state.total_steps = passes * walk.size ();
     state.reports_progress = reports_progress;
     state.selection.reserve (input_->size (), std::min (walk.size (), tile_points) * 4);
     const auto meshOne = [&] (long long t)
     {
-      state.tile = static_cast<std::uint32_t> (t);
       state.workspace.statistics = &tile_statistics[t];
       const std::size_t begin = static_cast<std::size_t> (t) * tile_points;
       meshTile (search, walk, begin, std::min (begin + tile_points, walk.size ()), state, tile_triangles[t]);
@@ -223,7 +262,7 @@ pcl::FanMeshReconstruction<PointInT>::buildFans (const pcl::search::Search<Point
 #endif
     }
   }
-  mergeTiles (tile_of, tile_triangles, tile_statistics, polygons);
+  mergeTiles (position_of, tile_points, tile_triangles, tile_statistics, triangles);
 }
 
 template <typename PointInT> void
@@ -232,6 +271,8 @@ pcl::FanMeshReconstruction<PointInT>::meshTile (const pcl::search::Search<PointI
                                                 TriangleList& triangles)
 {
   CenterRecord& record = state.record;
+  state.begin = begin;
+  state.size = end - begin;
   triangles.reserve ((end - begin) * 4);
   const std::size_t passes = center_rule_ == CenterRule::closed_umbrella ? 2 : 1;
   const std::size_t steps = passes * (end - begin);
@@ -240,34 +281,35 @@ pcl::FanMeshReconstruction<PointInT>::meshTile (const pcl::search::Search<PointI
   // so that no fan is built at a point the first pass would still have closed.
   for (std::size_t step = 0; step < steps; ++step)
   {
-    const index_t center = walk[begin + step % (end - begin)];
+    const std::size_t slot = step % (end - begin);
+    const index_t center = walk[begin + slot];
     if (progress_ && (step + 1) % report_every == 0)
     {
       const std::size_t done = state.steps_done->fetch_add (report_every) + report_every;
       if (state.reports_progress)
         progress_ (std::min (1.0f, static_cast<float> (done) / static_cast<float> (state.total_steps)));
     }
-    if (record.is_center[center] || !isCenterCandidate (record, center, step >= end - begin) ||
+    if (record.is_center[slot] || !isCenterCandidate (record, slot, step >= end - begin) ||
         !buildFan (search, center, state.workspace))
       continue;
-    record.is_center[center] = 1;
+    record.is_center[slot] = 1;
     ++state.workspace.statistics->centers;
     recordEdges (state);
     selectTriangles (center, state, triangles);
   }
-  // Reset what this tile touched (its own points only), for the thread's next tile.
-  for (std::size_t w = begin; w < end; ++w)
-  {
-    const index_t point = walk[w];
-    record.edges[point] = 0, record.umbrella[point] = 0.0f, record.near_sparse[point] = 0, record.is_center[point] = 0;
-  }
+  // Reset the record for the thread's next tile.
+  std::fill_n (record.edges.begin (), end - begin, 0);
+  std::fill_n (record.umbrella.begin (), end - begin, 0.0f);
+  std::fill_n (record.near_sparse.begin (), end - begin, std::uint8_t (0));
+  std::fill_n (record.is_center.begin (), end - begin, std::uint8_t (0));
   state.selection.clear ();
 }
 
-template <typename PointInT> void
-pcl::FanMeshReconstruction<PointInT>::mergeTiles (const TileOf& tile_of, std::vector<TriangleList>& tiles,
+template <typename PointInT> template <typename TriangleOutput> void
+pcl::FanMeshReconstruction<PointInT>::mergeTiles (const WalkPositions& position_of, std::size_t tile_points,
+                                                  std::vector<TriangleList>& tiles,
                                                   const std::vector<FanMeshStatistics>& statistics,
-                                                  std::vector<pcl::Vertices>& polygons)
+                                                  TriangleOutput& triangles)
 {
   for (const FanMeshStatistics& s : statistics)
     statistics_ += s;
@@ -281,8 +323,9 @@ pcl::FanMeshReconstruction<PointInT>::mergeTiles (const TileOf& tile_of, std::ve
     for (std::size_t i = 0; i < tiles[t].size (); ++i)
     {
       const Triangle& v = tiles[t][i];
-      const auto tile = static_cast<std::uint32_t> (t);
-      if (tile_of[v[0]] != tile || tile_of[v[1]] != tile || tile_of[v[2]] != tile)
+      const auto tile = static_cast<std::size_t> (t);
+      if (position_of[v[0]] / tile_points != tile || position_of[v[1]] / tile_points != tile ||
+          position_of[v[2]] / tile_points != tile)
         seam_of[t].push_back (static_cast<std::uint32_t> (i));
     }
   TriangleSelectionRecord seams;
@@ -302,15 +345,15 @@ pcl::FanMeshReconstruction<PointInT>::mergeTiles (const TileOf& tile_of, std::ve
     statistics_.seam_duplicates_removed += removed;
     offsets[t + 1] = offsets[t] + kept.size ();
   }
-  // pcl::Vertices allocate one by one: filled by the threads, each tile into its own range.
-  fan_mesh::reserveOnHugePages (polygons, offsets.back ());
-  polygons.resize (offsets.back ());
+  // Filled by the threads, each tile into its own range (pcl::Vertices allocate one by one).
+  fan_mesh::reserveOnHugePages (triangles, offsets.back (), fan_mesh::threadCount (threads_));
+  triangles.resize (offsets.back ());
 #pragma omp parallel for schedule (dynamic, 1) num_threads (fan_mesh::threadCount (threads_))
   for (long long t = 0; t < static_cast<long long> (tiles.size ()); ++t)
   {
     std::size_t at = offsets[t];
     for (const Triangle& v : tiles[t])
-      polygons[at++].vertices.assign (v.begin (), v.end ());
+      store (triangles[at++], v);
     TriangleList ().swap (tiles[t]);
   }
   if (progress_)
@@ -318,17 +361,17 @@ pcl::FanMeshReconstruction<PointInT>::mergeTiles (const TileOf& tile_of, std::ve
 }
 
 template <typename PointInT> bool
-pcl::FanMeshReconstruction<PointInT>::isCenterCandidate (const CenterRecord& record, index_t point,
+pcl::FanMeshReconstruction<PointInT>::isCenterCandidate (const CenterRecord& record, std::size_t slot,
                                                          bool umbrella_pass) const
 {
   const int use_limit = center_use_limit_ > 0 ? center_use_limit_ : k_ - 2;
-  if (record.edges[point] < use_limit)
+  if (record.edges[slot] < use_limit)
     return (true);
   // The umbrella pass: a point is spent only once the triangles around it close its umbrella (their
   // corner angles there sum to umbrella_closure_ turns: more than one, since overlapping triangles of
   // neighbouring fans count twice), and a point next to a sparse patch (in a fan that had to reach
   // far) stays a centre.
-  return (umbrella_pass && (record.near_sparse[point] || record.umbrella[point] < static_cast<float> (2.0 * M_PI) * umbrella_closure_));
+  return (umbrella_pass && (record.near_sparse[slot] || record.umbrella[slot] < static_cast<float> (2.0 * M_PI) * umbrella_closure_));
 }
 
 template <typename PointInT> void
@@ -337,11 +380,11 @@ pcl::FanMeshReconstruction<PointInT>::recordEdges (TileState& state) const
   const fan_mesh::TriangleFan& fan = state.workspace.fan;
   for (std::size_t i = 0; i < fan.size (); ++i)
   {
-    const index_t neighbor = fan.neighborIndex (i);
-    if (!state.inTile (neighbor))
+    const std::size_t slot = state.slotOf (fan.neighborIndex (i));
+    if (slot == TileState::none)
       continue;  // never a centre of this tile
-    state.record.edges[neighbor] += static_cast<std::int32_t> (fan.edgesAt (i));
-    state.record.near_sparse[neighbor] |= state.workspace.searched_far;
+    state.record.edges[slot] += static_cast<std::int32_t> (fan.edgesAt (i));
+    state.record.near_sparse[slot] |= state.workspace.searched_far;
   }
 }
 
@@ -433,8 +476,11 @@ pcl::FanMeshReconstruction<PointInT>::selectTriangles (index_t center, TileState
     // Only a triangle new to the mesh adds to the umbrellas of its corners.
     const std::array<float, 3> corners = fan.cornerAngles (i);
     for (int c = 0; c < 3; ++c)
-      if (state.inTile (t[c]))
-        state.record.umbrella[t[c]] += corners[c];
+    {
+      const std::size_t slot = state.slotOf (t[c]);
+      if (slot != TileState::none)
+        state.record.umbrella[slot] += corners[c];
+    }
     triangles.push_back (t);
   }
 }

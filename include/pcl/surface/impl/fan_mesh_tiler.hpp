@@ -79,7 +79,7 @@ pcl::FanMeshTiler<PointInT>::runTiles (std::vector<pcl::Vertices>& polygons, Poi
   for (const Piece& piece : pieces)
     statistics_.max_points_per_piece = std::max (statistics_.max_points_per_piece, piece.points.size ());
 
-  std::vector<std::vector<pcl::Vertices>> kept (pieces.size ());
+  std::vector<TriangleList> kept (pieces.size ());
   std::vector<PointCloudIn> piece_smoothed (smoothed ? pieces.size () : 0);
   // A search object set by the user is one object: the pieces cannot search it at once.
   const bool shared_search = static_cast<bool> (reconstruction_->getSearchMethod ());
@@ -93,18 +93,15 @@ pcl::FanMeshTiler<PointInT>::runTiles (std::vector<pcl::Vertices>& polygons, Poi
     total += triangles.size ();
   TriangleSelectionRecord record;
   record.reserve (input_->size (), total);
-  polygons.reserve (total);
+  std::vector<std::size_t> offsets (pieces.size () + 1, 0);
   for (std::size_t i = 0; i < pieces.size (); ++i)
   {
-    for (pcl::Vertices& triangle : kept[i])
-    {
-      const auto& v = triangle.vertices;
-      if (record.insert (v[0], v[1], v[2]))
-        polygons.push_back (std::move (triangle));
-      else
-        ++statistics_.seam_duplicates_removed;
-    }
-    kept[i] = std::vector<pcl::Vertices> ();
+    TriangleList& triangles = kept[i];
+    const auto duplicate = [&] (const typename Reconstruction::Triangle& v) { return (!record.insert (v[0], v[1], v[2])); };
+    const std::size_t before = triangles.size ();
+    triangles.erase (std::remove_if (triangles.begin (), triangles.end (), duplicate), triangles.end ());
+    statistics_.seam_duplicates_removed += before - triangles.size ();
+    offsets[i + 1] = offsets[i] + triangles.size ();
     if (smoothed)
       for (std::size_t p = 0; p < pieces[i].points.size (); ++p)
         if (pieces[i].core[p])
@@ -115,6 +112,17 @@ pcl::FanMeshTiler<PointInT>::runTiles (std::vector<pcl::Vertices>& polygons, Poi
           out.y = in.y;
           out.z = in.z;
         }
+  }
+  // pcl::Vertices allocate one by one: filled by the threads, each piece into its own range.
+  fan_mesh::reserveOnHugePages (polygons, offsets.back (), fan_mesh::threadCount (threads_));
+  polygons.resize (offsets.back ());
+#pragma omp parallel for schedule (dynamic, 1) num_threads (fan_mesh::threadCount (threads_))
+  for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t> (pieces.size ()); ++i)
+  {
+    std::size_t at = offsets[i];
+    for (const auto& v : kept[i])
+      polygons[at++].vertices.assign (v.begin (), v.end ());
+    TriangleList ().swap (kept[i]);
   }
   statistics_.triangles = polygons.size ();
 }
@@ -204,15 +212,15 @@ pcl::FanMeshTiler<PointInT>::cutPieces (const Indices& valid, const fan_mesh::Ti
 
 template <typename PointInT> void
 pcl::FanMeshTiler<PointInT>::meshPiece (const Piece& piece, const Eigen::Vector3f& lower, const Eigen::Vector3f& upper,
-                                        std::vector<pcl::Vertices>& triangles, PointCloudIn* smoothed) const
+                                        TriangleList& triangles, PointCloudIn* smoothed) const
 {
   PointCloudIn cloud;
   cloud.reserve (piece.points.size ());
   for (const index_t index : piece.points)
     cloud.push_back ((*input_)[index]);
   meshPiece (*reconstruction_, cloud, piece.core, lower, upper, seam_rule_, triangles, smoothed);
-  for (pcl::Vertices& triangle : triangles)
-    for (index_t& i : triangle.vertices)
+  for (auto& triangle : triangles)
+    for (index_t& i : triangle)
       i = piece.points[i];
 }
 
@@ -220,7 +228,7 @@ template <typename PointInT> void
 pcl::FanMeshTiler<PointInT>::meshPiece (const Reconstruction& reconstruction, const PointCloudIn& piece,
                                         const std::vector<std::uint8_t>& core, const Eigen::Vector3f& lower,
                                         const Eigen::Vector3f& upper, SeamRule rule,
-                                        std::vector<pcl::Vertices>& kept, PointCloudIn* smoothed)
+                                        TriangleList& kept, PointCloudIn* smoothed)
 {
   kept.clear ();
   const std::size_t size = piece.size ();
@@ -228,8 +236,12 @@ pcl::FanMeshTiler<PointInT>::meshPiece (const Reconstruction& reconstruction, co
     return;
   Reconstruction copy (reconstruction);
   copy.setProgressCallback ({});
+  // The pieces are meshed side by side already: a piece is not cut into more walk tiles than its
+  // size needs (automatic_tiles would cut small pieces for the threads).
+  if (copy.getPointsPerTile () == Reconstruction::automatic_tiles)
+    copy.setPointsPerTile (Reconstruction::largest_tile);
   typename PointCloudIn::Ptr cloud (new PointCloudIn);
-  cloud->reserve (size + 2 * (copy.getK () + 1));
+  fan_mesh::reserveOnHugePages (cloud->points, size + 2 * (copy.getK () + 1));
   *cloud += piece;
   for (const Eigen::Vector3f& anchor : fan_mesh::frameAnchors (lower, upper, copy.getK ()))
   {
@@ -239,29 +251,23 @@ pcl::FanMeshTiler<PointInT>::meshPiece (const Reconstruction& reconstruction, co
   }
   copy.setInputCloud (cloud);
   copy.setIndices (IndicesPtr ());
-  std::vector<pcl::Vertices> polygons;
+  copy.reconstruct (kept);
   if (smoothed)
   {
-    pcl::PolygonMesh mesh;
-    copy.reconstruct (mesh);
-    polygons.swap (mesh.polygons);
-    pcl::fromPCLPointCloud2 (mesh.cloud, *smoothed);
+    const typename PointCloudIn::ConstPtr positions = copy.getSmoothedCloud ();
+    smoothed->resize (size);
+    std::copy_n (positions->begin (), size, smoothed->begin ());
   }
-  else
-    copy.reconstruct (polygons);
   cloud.reset ();
-  // Filtered in place (the triangles move, nothing is allocated), then handed over.
-  polygons.erase (std::remove_if (polygons.begin (), polygons.end (), [&] (const pcl::Vertices& polygon)
+  kept.erase (std::remove_if (kept.begin (), kept.end (), [&] (const typename Reconstruction::Triangle& v)
   {
-    const auto& v = polygon.vertices;
-    if (v.size () != 3 || std::any_of (v.begin (), v.end (), [size] (index_t i) { return (static_cast<std::size_t> (i) >= size); }))
+    if (std::any_of (v.begin (), v.end (), [size] (index_t i) { return (static_cast<std::size_t> (i) >= size); }))
       return (true);  // touches a frame anchor
     const bool keep = rule == SeamRule::core_center
                       ? core[v[0]] != 0
                       : std::any_of (v.begin (), v.end (), [&] (index_t i) { return (core[i] != 0); });
     return (!keep);
-  }), polygons.end ());
-  kept.swap (polygons);
+  }), kept.end ());
 }
 
 template <typename PointInT> double
