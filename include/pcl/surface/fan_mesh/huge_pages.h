@@ -4,8 +4,8 @@
  *
  * Large buffers on transparent huge pages, their pages populated when they are allocated: the first
  * touch of a fresh 4 KiB page is a page fault, and on a virtual machine a fault costs far more than
- * writing the page (measured here: about 12 us a fault, 3 ms for a 3 MB buffer, against 0.5 ms when
- * the kernel populates the pages in one call). 2 MiB pages need 512 times fewer faults.
+ * writing the page, or than the kernel populating all the pages in one call. 2 MiB pages need 512
+ * times fewer faults.
  */
 
 #pragma once
