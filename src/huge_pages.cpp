@@ -7,10 +7,23 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <utility>
 
 #ifdef __linux__
 #include <sys/mman.h>
 #endif
+
+namespace
+{
+  /** \brief The whole pages of \a page bytes (a power of two) within [data, data + bytes), as
+    * [begin, end) addresses; begin >= end when there is none. */
+  inline std::pair<std::uintptr_t, std::uintptr_t>
+  wholePages (const void* data, std::size_t bytes, std::uintptr_t page)
+  {
+    const auto address = reinterpret_cast<std::uintptr_t> (data);
+    return {(address + page - 1) & ~(page - 1), (address + bytes) & ~(page - 1)};
+  }
+} // namespace
 
 void
 pcl::fan_mesh::adviseHugePages (void* data, std::size_t bytes)
@@ -19,9 +32,7 @@ pcl::fan_mesh::adviseHugePages (void* data, std::size_t bytes)
   constexpr std::uintptr_t huge_page = std::uintptr_t (1) << 21;
   if (!data || bytes < 2 * huge_page)
     return;
-  const auto address = reinterpret_cast<std::uintptr_t> (data);
-  const std::uintptr_t begin = (address + huge_page - 1) & ~(huge_page - 1);
-  const std::uintptr_t end = (address + bytes) & ~(huge_page - 1);
+  const auto [begin, end] = wholePages (data, bytes, huge_page);
   if (end > begin)
     (void) madvise (reinterpret_cast<void*> (begin), end - begin, MADV_HUGEPAGE);  // a hint: failure is harmless
 #else
@@ -37,9 +48,7 @@ pcl::fan_mesh::populatePages (void* data, std::size_t bytes, int threads)
   constexpr std::uintptr_t page = 4096;
   if (!data || bytes < 16 * page)
     return;
-  const auto address = reinterpret_cast<std::uintptr_t> (data);
-  const std::uintptr_t begin = (address + page - 1) & ~(page - 1);
-  const std::uintptr_t end = (address + bytes) & ~(page - 1);
+  const auto [begin, end] = wholePages (data, bytes, page);
   if (end <= begin)
     return;
   // Parts end on 2 MiB boundaries, so that no huge page is split between two threads.

@@ -90,31 +90,36 @@ namespace
     pcl::fan_mesh::TileGrid grid;
     if (!grid.setup (pass.lower, pass.upper, side, halo))
       return (std::numeric_limits<double>::infinity ());
+    // Counts by tile: a flat array for the usual sides, a map when the grid is much larger than
+    // the sample. \a counterOf (tile) is the tile's count, or null for a tile without a core point.
     std::size_t largest = 0;
-    if (grid.size () <= 4 * pass.sample->size ())  // the usual sides: counts in a flat array
+    const auto countPieces = [&] (const auto& counterOf)
     {
-      std::vector<std::uint32_t> counts (grid.size (), 0);
-      std::vector<std::uint8_t> has_core (grid.size (), 0);
-      for (const pcl::PointXYZ& p : *pass.sample)
-        has_core[grid.coreTile (p.getVector3fMap ())] = 1;
       for (const pcl::PointXYZ& p : *pass.sample)
         grid.forEachPiece (p.getVector3fMap (), [&] (std::uint32_t tile, bool)
         {
-          if (has_core[tile])
-            largest = std::max<std::size_t> (largest, ++counts[tile]);
+          if (std::size_t* count = counterOf (tile))
+            largest = std::max (largest, ++*count);
         });
-      return (static_cast<double> (largest) * static_cast<double> (pass.stride));
+    };
+    if (grid.size () <= 4 * pass.sample->size ())
+    {
+      const std::size_t no_core = std::numeric_limits<std::size_t>::max ();
+      std::vector<std::size_t> counts (grid.size (), no_core);
+      for (const pcl::PointXYZ& p : *pass.sample)
+        counts[grid.coreTile (p.getVector3fMap ())] = 0;
+      countPieces ([&] (std::uint32_t tile) { return (counts[tile] == no_core ? nullptr : &counts[tile]); });
     }
-    std::unordered_map<std::uint32_t, std::size_t> counts;
-    for (const pcl::PointXYZ& p : *pass.sample)
-      counts.emplace (grid.coreTile (p.getVector3fMap ()), 0);
-    for (const pcl::PointXYZ& p : *pass.sample)
-      grid.forEachPiece (p.getVector3fMap (), [&] (std::uint32_t tile, bool)
-      {
+    else
+    {
+      std::unordered_map<std::uint32_t, std::size_t> counts;
+      for (const pcl::PointXYZ& p : *pass.sample)
+        counts.emplace (grid.coreTile (p.getVector3fMap ()), 0);
+      countPieces ([&] (std::uint32_t tile) {
         const auto found = counts.find (tile);
-        if (found != counts.end ())
-          largest = std::max (largest, ++found->second);
+        return (found == counts.end () ? nullptr : &found->second);
       });
+    }
     return (static_cast<double> (largest) * static_cast<double> (pass.stride));
   }
 

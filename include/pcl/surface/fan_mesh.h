@@ -8,6 +8,7 @@
 #include <pcl/surface/fan_mesh_exports.h>
 #include <pcl/surface/fan_mesh/fan_mesh_statistics.h>
 #include <pcl/surface/fan_mesh/huge_pages.h>
+#include <pcl/surface/fan_mesh/triangle_lists.h>
 #include <pcl/surface/fan_mesh/triangle_fan.h>
 #include <pcl/surface/triangle_selection_record.h>
 #include <pcl/surface/laplacian_smoothing.h>
@@ -64,7 +65,7 @@ namespace pcl
       using PointCloudIn = pcl::PointCloud<PointInT>;
       using SearchPtr = typename pcl::search::Search<PointInT>::Ptr;
       using Triangle = std::array<index_t, 3>;
-      using TriangleList = fan_mesh::LargeVector<Triangle>;
+      using TriangleList = fan_mesh::TriangleList;
       using WalkPositions = fan_mesh::LargeVector<std::uint32_t>;
       using Smoothing = LaplacianSmoothing<PointInT>;
       using SmoothingPtr = typename Smoothing::Ptr;
@@ -287,10 +288,6 @@ namespace pcl
       template <typename TriangleOutput> void
       mergeTiles (const WalkPositions& position_of, std::size_t tile_points, std::vector<TriangleList>& tiles,
                   const std::vector<FanMeshStatistics>& statistics, TriangleOutput& triangles);
-
-      /** \brief One output triangle from an index triple. */
-      static inline void store (pcl::Vertices& out, const Triangle& t) { out.vertices.assign (t.begin (), t.end ()); }
-      static inline void store (Triangle& out, const Triangle& t) { out = t; }
 
       /** \brief §3.2: whether \a point may still be a centre: the paper's edge count, and in the
         * umbrella pass of closed_umbrella also an open umbrella or a sparse neighbourhood. */

@@ -329,7 +329,6 @@ pcl::FanMeshReconstruction<PointInT>::mergeTiles (const WalkPositions& position_
         seam_of[t].push_back (static_cast<std::uint32_t> (i));
     }
   TriangleSelectionRecord seams;
-  std::vector<std::size_t> offsets (tiles.size () + 1, 0);
   for (std::size_t t = 0; t < tiles.size (); ++t)
   {
     TriangleList& kept = tiles[t];
@@ -343,19 +342,8 @@ pcl::FanMeshReconstruction<PointInT>::mergeTiles (const WalkPositions& position_
     if (removed > 0)
       kept.erase (std::remove_if (kept.begin (), kept.end (), [] (const Triangle& v) { return (v[0] < 0); }), kept.end ());
     statistics_.seam_duplicates_removed += removed;
-    offsets[t + 1] = offsets[t] + kept.size ();
   }
-  // Filled by the threads, each tile into its own range (pcl::Vertices allocate one by one).
-  fan_mesh::reserveOnHugePages (triangles, offsets.back (), fan_mesh::threadCount (threads_));
-  triangles.resize (offsets.back ());
-#pragma omp parallel for schedule (dynamic, 1) num_threads (fan_mesh::threadCount (threads_))
-  for (long long t = 0; t < static_cast<long long> (tiles.size ()); ++t)
-  {
-    std::size_t at = offsets[t];
-    for (const Triangle& v : tiles[t])
-      store (triangles[at++], v);
-    TriangleList ().swap (tiles[t]);
-  }
+  fan_mesh::concatenate (tiles, triangles, fan_mesh::threadCount (threads_));
   if (progress_)
     progress_ (1.0f);
 }

@@ -93,7 +93,6 @@ pcl::FanMeshTiler<PointInT>::runTiles (std::vector<pcl::Vertices>& polygons, Poi
     total += triangles.size ();
   TriangleSelectionRecord record;
   record.reserve (input_->size (), total);
-  std::vector<std::size_t> offsets (pieces.size () + 1, 0);
   for (std::size_t i = 0; i < pieces.size (); ++i)
   {
     TriangleList& triangles = kept[i];
@@ -101,7 +100,6 @@ pcl::FanMeshTiler<PointInT>::runTiles (std::vector<pcl::Vertices>& polygons, Poi
     const std::size_t before = triangles.size ();
     triangles.erase (std::remove_if (triangles.begin (), triangles.end (), duplicate), triangles.end ());
     statistics_.seam_duplicates_removed += before - triangles.size ();
-    offsets[i + 1] = offsets[i] + triangles.size ();
     if (smoothed)
       for (std::size_t p = 0; p < pieces[i].points.size (); ++p)
         if (pieces[i].core[p])
@@ -113,17 +111,7 @@ pcl::FanMeshTiler<PointInT>::runTiles (std::vector<pcl::Vertices>& polygons, Poi
           out.z = in.z;
         }
   }
-  // pcl::Vertices allocate one by one: filled by the threads, each piece into its own range.
-  fan_mesh::reserveOnHugePages (polygons, offsets.back (), fan_mesh::threadCount (threads_));
-  polygons.resize (offsets.back ());
-#pragma omp parallel for schedule (dynamic, 1) num_threads (fan_mesh::threadCount (threads_))
-  for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t> (pieces.size ()); ++i)
-  {
-    std::size_t at = offsets[i];
-    for (const auto& v : kept[i])
-      polygons[at++].vertices.assign (v.begin (), v.end ());
-    TriangleList ().swap (kept[i]);
-  }
+  fan_mesh::concatenate (kept, polygons, fan_mesh::threadCount (threads_));
   statistics_.triangles = polygons.size ();
 }
 
