@@ -20,6 +20,7 @@
 #include <pcl/console/parse.h>
 #include <pcl/console/print.h>
 
+#include <sched.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -114,9 +115,24 @@ namespace
     return (0);
   }
 
-  /** Runs this program as a child with \a arguments; its printed figures and peak memory. */
+  /** The cores this process may run on. */
+  std::vector<int>
+  allowedCores ()
+  {
+    std::vector<int> cores;
+    cpu_set_t set;
+    CPU_ZERO (&set);
+    if (sched_getaffinity (0, sizeof (set), &set) == 0)
+      for (int c = 0; c < CPU_SETSIZE; ++c)
+        if (CPU_ISSET (c, &set))
+          cores.push_back (c);
+    return (cores);
+  }
+
+  /** Runs this program as a child with \a arguments, on \a core alone when it is not negative; its
+    * printed figures and peak memory. */
   Measurement
-  measure (const std::string& self, const std::vector<std::string>& arguments)
+  measure (const std::string& self, const std::vector<std::string>& arguments, int core = -1)
   {
     Measurement m;
     int pipe_ends[2];
@@ -125,6 +141,13 @@ namespace
     const pid_t pid = fork ();
     if (pid == 0)
     {
+      if (core >= 0)
+      {
+        cpu_set_t set;
+        CPU_ZERO (&set);
+        CPU_SET (core, &set);
+        sched_setaffinity (0, sizeof (set), &set);
+      }
       dup2 (pipe_ends[1], STDOUT_FILENO);
       close (pipe_ends[0]);
       std::vector<char*> argv {const_cast<char*> (self.c_str ())};
@@ -188,9 +211,10 @@ main (int argc, char** argv)
   {
     std::printf ("usage: %s [--sizes 50000,500000,3000000] [--gp3-max 3000000] [--dir folder (/tmp/fan_mesh_scale)]\n"
                  "       [--plot out.png] [--runs R (3)] [--in-memory-max N (3000000)] [--memory-mb M (2048)]\n"
-                 "Meshes torus scans (6 views) of each size with FanMeshReconstruction (1 and 2 threads, the median\n"
-                 "of R runs each, alternating) and GP3 (once). Sizes above N are meshed out of core instead\n"
-                 "(pcl_fan_mesh_tiles' whole run within M MB, file to file, once per thread count).\n",
+                 "Meshes torus scans (6 views) of each size with FanMeshReconstruction (1 and 2 threads, R runs\n"
+                 "each, alternating; the 1-thread runs pinned to each core in turn) and GP3 (once). Sizes above N\n"
+                 "are meshed out of core instead (pcl_fan_mesh_tiles' whole run within M MB, file to file, one\n"
+                 "run per core for each thread count).\n",
                  argv[0]);
     return (0);
   }
@@ -229,14 +253,22 @@ main (int argc, char** argv)
     return (1);
   }
   pcl::console::setVerbosityLevel (pcl::console::L_ERROR);
+  // A virtual machine's cores need not be equally fast: one thread is timed on each core in turn,
+  // and the 2-thread speed-up is given against the average core and against the fastest.
+  std::vector<int> cores = allowedCores ();
+  if (cores.empty ())
+    cores.push_back (-1);
 
   std::printf ("torus scans from 6 views; FanMeshReconstruction defaults (UniformGrid search, automatic tiles of the walk);\n"
-               "in memory: time of reconstruct () without file I/O, FM the median of %d runs alternating 1 and 2 threads,\n"
-               "GP3 one run; out of core (above %ld points): the whole pcl_fan_mesh_tiles run within %d MB, from the PCD\n"
-               "file to the PLY file, threads = pieces meshed side by side; peak = the child process's maximum resident memory\n\n",
-               runs, in_memory_max, memory_mb);
-  std::printf ("| points | FM | FM 1 thread s | FM 2 threads s | 2 threads speed-up | FM µs/point (2 thr.) | FM peak MB | FM bytes/point "
-               "| tri/point | GP3 s | GP3 / FM (2 thr.) | GP3 peak MB |\n|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+               "in memory: time of reconstruct () without file I/O, FM %d runs alternating 1 and 2 threads, GP3 one run;\n"
+               "out of core (above %ld points): the whole pcl_fan_mesh_tiles run within %d MB, from the PCD file to the PLY\n"
+               "file, threads = pieces meshed side by side, one run per core for each thread count;\n"
+               "1 thread: pinned to each of the %zu cores in turn, 'by core' the median on each, '1 thread s' their mean\n"
+               "(the average core); 2 threads: the median, unpinned; peak = the child process's maximum resident memory\n\n",
+               runs, in_memory_max, memory_mb, cores.size ());
+  std::printf ("| points | FM | FM 1 thread s | FM 1 thread s by core | FM 2 threads s | 2 threads speed-up | speed-up vs fastest core "
+               "| FM µs/point (2 thr.) | FM peak MB | FM bytes/point | tri/point | GP3 s | GP3 / FM (2 thr.) | GP3 peak MB |\n"
+               "|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   const std::string data = dir + "/scale.dat";
   std::ofstream curve (data);
   const auto torus = fan_mesh_tools::makeTorus (Eigen::Vector3d::Zero (), 1.0, 0.35);
@@ -254,16 +286,39 @@ main (int argc, char** argv)
     // Above --in-memory-max, FM runs out of core (the whole pcl_fan_mesh_tiles run, file to file), once.
     const bool out_of_core = size > in_memory_max;
     const std::string budget = std::to_string (memory_mb);
-    const auto fanMesh = [&] (const std::string& threads) {
-      return (out_of_core ? measure (self, {"--child", "ooc", threads, budget, file}) : measure (self, {"--child", "fm", threads, file}));
+    const auto fanMesh = [&] (const std::string& threads, int core) {
+      return (out_of_core ? measure (self, {"--child", "ooc", threads, budget, file}, core)
+                          : measure (self, {"--child", "fm", threads, file}, core));
     };
-    std::vector<Measurement> ones, twos;
-    for (int run = 0; run < (out_of_core ? 1 : runs); ++run)
+    std::vector<std::vector<Measurement> > ones (cores.size ());
+    std::vector<Measurement> twos;
+    const int run_count = out_of_core ? static_cast<int> (cores.size ()) : runs;
+    for (int run = 0; run < run_count; ++run)
     {
-      ones.push_back (fanMesh ("1"));
-      twos.push_back (fanMesh ("2"));
+      ones[run % cores.size ()].push_back (fanMesh ("1", cores[run % cores.size ()]));
+      twos.push_back (fanMesh ("2", -1));
     }
-    const Measurement one = medianOf (ones), two = medianOf (twos);
+    Measurement one;
+    one.ok = true;
+    std::string by_core;
+    double fastest = 0.0;
+    std::size_t timed_cores = 0;
+    for (const std::vector<Measurement>& on_core : ones)
+    {
+      if (on_core.empty ())
+        continue;
+      const Measurement m = medianOf (on_core);
+      one.ok = one.ok && m.ok;
+      one.seconds += m.seconds;
+      one.peak_bytes = std::max (one.peak_bytes, m.peak_bytes);
+      fastest = timed_cores == 0 ? m.seconds : std::min (fastest, m.seconds);
+      char cell[32];
+      std::snprintf (cell, sizeof (cell), "%s%.3f", timed_cores == 0 ? "" : " / ", m.seconds);
+      by_core += cell;
+      ++timed_cores;
+    }
+    one.seconds /= static_cast<double> (std::max<std::size_t> (timed_cores, 1));
+    const Measurement two = medianOf (twos);
     Measurement gp3;
     if (size <= gp3_max && !out_of_core)
       gp3 = measure (self, {"--child", "gp3", "-", file});
@@ -277,9 +332,9 @@ main (int argc, char** argv)
     if (gp3.ok)
       std::snprintf (gp3_cells, sizeof (gp3_cells), "| %.2f | %.1fx | %.0f |", gp3.seconds, gp3.seconds / two.seconds,
                      gp3.peak_bytes / 1e6);
-    std::printf ("| %zu | %s | %.3f | %.3f | %.2fx | %.2f | %.0f | %.0f | %.2f %s\n", cloud.size (),
-                 out_of_core ? ("out of core, " + budget + " MB, 1 run").c_str () : "in memory", one.seconds, two.seconds,
-                 one.seconds / two.seconds, 1e6 * two.seconds / n, peak / 1e6, peak / n,
+    std::printf ("| %zu | %s | %.3f | %s | %.3f | %.2fx | %.2fx | %.2f | %.0f | %.0f | %.2f %s\n", cloud.size (),
+                 out_of_core ? ("out of core, " + budget + " MB").c_str () : "in memory", one.seconds, by_core.c_str (),
+                 two.seconds, one.seconds / two.seconds, fastest / two.seconds, 1e6 * two.seconds / n, peak / 1e6, peak / n,
                  static_cast<double> (two.triangles) / n, gp3_cells);
     std::fflush (stdout);
     curve << cloud.size () << ' ' << 1e6 * one.seconds / n << ' ' << 1e6 * two.seconds / n << ' ';

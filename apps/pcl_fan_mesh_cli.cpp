@@ -128,7 +128,7 @@ namespace
         "                         (default 0)\n"
         "    -tile_points N|auto  points per tile of the walk (tiles are meshed in parallel), 0 = one tile;\n"
         "                         auto: %zu, but clouds under 16 such tiles get up to 16 tiles of at least\n"
-        "                         8192 points (default auto)\n"
+        "                         4096 points (default auto)\n"
         "    -ascii               write PLY/VTK as text (default binary)\n"
         "    -png FILE.png        also render the mesh off screen into FILE.png (needs an X display,\n"
         "                         e.g. xvfb-run -a; default none)\n"

@@ -114,8 +114,8 @@ TEST (FanMeshReconstruction, AutomaticTilesCutSmallCloudsIntoEqualTiles)
   using R = fan_mesh_test::Reconstruction;
   EXPECT_EQ (R ().getPointsPerTile (), R::automatic_tiles);
   EXPECT_EQ (R::pointsPerTileFor (0), 1u);
-  EXPECT_EQ (R::pointsPerTileFor (16383), 16383u);            // one tile under 2 x 8192
-  EXPECT_EQ (R::pointsPerTileFor (50436), 8406u);             // 6 tiles of at least 8192
+  EXPECT_EQ (R::pointsPerTileFor (8191), 8191u);              // one tile under 2 x 4096
+  EXPECT_EQ (R::pointsPerTileFor (50436), 4203u);             // 12 tiles of at least 4096
   EXPECT_EQ (R::pointsPerTileFor (505748), 31610u);           // 16 tiles
   EXPECT_EQ (R::pointsPerTileFor (16 * R::largest_tile), R::largest_tile);
   EXPECT_EQ (R::pointsPerTileFor (3000000), R::largest_tile);
@@ -134,6 +134,40 @@ TEST (FanMeshReconstruction, AutomaticTilesCutSmallCloudsIntoEqualTiles)
   RecordProperty ("coverage_one_walk", std::to_string (walk_coverage));
   RecordProperty ("coverage_automatic_tiles", std::to_string (tiles_coverage));
   EXPECT_GE (tiles_coverage, walk_coverage - 0.1);
+}
+
+TEST (FanMeshReconstruction, ConcatenateFillsPreparedRoom)
+{
+  using pcl::fan_mesh::TriangleList;
+  const auto lists = [] { return (std::vector<TriangleList> {{{0, 1, 2}, {1, 2, 3}}, {}, {{4, 5, 6}, {7, 8, 9}, {2, 4, 6}}}); };
+  const std::vector<pcl::Indices> expected {{0, 1, 2}, {1, 2, 3}, {4, 5, 6}, {7, 8, 9}, {2, 4, 6}};
+  // Room made ahead for more, as many and fewer triangles than come, and none (no longer busy).
+  for (const std::size_t prepared : {9u, 5u, 2u, 0u})
+    for (const int threads : {1, 2})
+    {
+      std::vector<pcl::Vertices> polygons;
+      pcl::fan_mesh::prepareRoom (polygons, prepared, prepared + 1, [] { return (true); });
+      ASSERT_EQ (polygons.size (), prepared);
+      for (const pcl::Vertices& v : polygons)
+        EXPECT_EQ (v.vertices.size (), 3u);
+      std::vector<TriangleList> input = lists ();
+      pcl::fan_mesh::concatenate (input, polygons, threads);
+      ASSERT_EQ (polygons.size (), expected.size ()) << prepared << " prepared";
+      for (std::size_t t = 0; t < expected.size (); ++t)
+        EXPECT_EQ (polygons[t].vertices, expected[t]) << prepared << " prepared, triangle " << t;
+      for (const TriangleList& list : input)
+        EXPECT_TRUE (list.empty ());
+    }
+  std::vector<pcl::Vertices> idle;
+  pcl::fan_mesh::prepareRoom (idle, 100, 100, [] { return (false); });  // the others are done: nothing made
+  EXPECT_TRUE (idle.empty ());
+  TriangleList plain {{3, 3, 3}};
+  pcl::fan_mesh::prepareRoom (plain, 10, 10, [] { return (true); });  // nothing to do ahead for triples
+  std::vector<TriangleList> input = lists ();
+  pcl::fan_mesh::concatenate (input, plain, 2);
+  ASSERT_EQ (plain.size (), expected.size ());
+  for (std::size_t t = 0; t < expected.size (); ++t)
+    EXPECT_EQ (pcl::Indices (plain[t].begin (), plain[t].end ()), expected[t]);
 }
 
 TEST (FanMeshReconstruction, TriangleListHoldsThePolygons)

@@ -165,13 +165,13 @@ namespace pcl
 
       /** \brief The tile size of automatic_tiles for a walk of \a points points: tiles of largest_tile points,
         * but a cloud of fewer than 16 such tiles is cut into up to 16 tiles of equal size, each of at
-        * least 8192 points, so that small clouds are meshed in parallel too (one tile under 16384
-        * points). Each tile adds a seam; at 8192 points and up its share of the triangles is small
-        * (README: the horse's coverage is unchanged). */
+        * least 4096 points, so that small clouds are meshed in parallel, in tiles small enough to
+        * balance unequal cores (one tile under 8192 points). Each tile adds a seam; at 4096 points and
+        * up its share of the triangles is small (README: the horse's coverage is unchanged). */
       static std::size_t
       pointsPerTileFor (std::size_t points)
       {
-        constexpr std::size_t smallest = 8192, tiles_wanted = 16;
+        constexpr std::size_t smallest = 4096, tiles_wanted = 16;
         const std::size_t tiles = (points + largest_tile - 1) / largest_tile;
         if (tiles >= tiles_wanted)
           return (largest_tile);
@@ -254,6 +254,29 @@ namespace pcl
           return (slot < size ? slot : none);
         }
         static constexpr std::size_t none = std::numeric_limits<std::size_t>::max ();
+      };
+
+      /** \brief What the threads have meshed so far (buildFans). */
+      struct FinishedTiles
+      {
+        std::atomic<std::size_t> tiles {0}, points {0}, triangles {0};
+        std::atomic<bool> preparing {false};  ///< a thread is making room for the output
+
+        void
+        add (std::size_t tile_points, std::size_t tile_triangles)
+        {
+          points += tile_points;
+          triangles += tile_triangles;
+          ++tiles;
+        }
+
+        /** \brief The output's size, extrapolated from the tiles done to a walk of \a walk_points. */
+        std::size_t
+        expectedTriangles (std::size_t walk_points) const
+        {
+          const std::size_t done = points.load ();
+          return (done == 0 ? 0 : static_cast<std::size_t> (static_cast<double> (triangles.load ()) / static_cast<double> (done) * static_cast<double> (walk_points)));
+        }
       };
 
       /** \brief Every reconstruct: the triangles (pcl::Vertices or a TriangleList), and into \a cloud

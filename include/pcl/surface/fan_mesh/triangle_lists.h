@@ -9,6 +9,7 @@
 #include <pcl/Vertices.h>
 #include <pcl/types.h>
 
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <vector>
@@ -24,15 +25,38 @@ namespace pcl
     inline void store (pcl::Vertices& out, const std::array<index_t, 3>& t) { out.vertices.assign (t.begin (), t.end ()); }
     inline void store (std::array<index_t, 3>& out, const std::array<index_t, 3>& t) { out = t; }
 
-    /** \brief Append the triangles of \a lists, in order, to \a triangles (pcl::Vertices or a
-      * TriangleList), each list into its own range by one of \a threads threads (OpenMP; pcl::Vertices
-      * allocate one by one); each list is freed once copied. */
+    /** \brief Grow \a triangles, the output of a concatenate still to come, to \a n triangles, in
+      * steps while \a busy () holds, and reserve room for \a capacity: each new pcl::Vertices gets its
+      * three indices' storage, the allocation concatenate would otherwise make per triangle (for a
+      * TriangleList there is nothing to do ahead). For a thread that has to wait for others anyway. */
+    template <typename Busy> void
+    prepareRoom (std::vector<pcl::Vertices>& triangles, std::size_t n, std::size_t capacity, const Busy& busy)
+    {
+      constexpr std::size_t step = 4096;
+      if (capacity > triangles.capacity ())
+        reserveOnHugePages (triangles, capacity);
+      while (triangles.size () < n && busy ())
+        for (std::size_t i = std::min (triangles.size () + step, n) - triangles.size (); i > 0; --i)
+        {
+          triangles.emplace_back ();
+          triangles.back ().vertices.resize (3);
+        }
+    }
+    template <typename Busy> void
+    prepareRoom (TriangleList&, std::size_t, std::size_t, const Busy&) {}
+
+    /** \brief Fill \a triangles (pcl::Vertices or a TriangleList) with the triangles of \a lists, in
+      * order, each list into its own range by one of \a threads threads (OpenMP; a pcl::Vertices
+      * allocates, unless prepareRoom has given it storage); each list is freed once copied. Elements
+      * \a triangles holds already are overwritten, or dropped when there are fewer triangles. */
     template <typename TriangleOutput> void
     concatenate (std::vector<TriangleList>& lists, TriangleOutput& triangles, int threads)
     {
-      std::vector<std::size_t> offsets (lists.size () + 1, triangles.size ());
+      std::vector<std::size_t> offsets (lists.size () + 1, 0);
       for (std::size_t i = 0; i < lists.size (); ++i)
         offsets[i + 1] = offsets[i] + lists[i].size ();
+      if (offsets.back () < triangles.size ())
+        triangles.resize (offsets.back ());
       reserveOnHugePages (triangles, offsets.back (), threads);
       triangles.resize (offsets.back ());
 #pragma omp parallel for schedule (dynamic, 1) num_threads (threads)

@@ -78,7 +78,13 @@ pcl::FanMeshReconstruction<PointInT>::meshCloud (TriangleOutput& triangles, pcl:
   triangles.clear ();
   statistics_ = FanMeshStatistics ();
   smoothed_.reset ();
-  const auto convertCloud = [&] { if (cloud) pcl::toPCLPointCloud2 (*input_, *cloud); };
+  const auto convertCloud = [&] {
+    if (!cloud)
+      return;
+    cloud->data.clear ();  // room mapped at once (toPCLPointCloud2 resizes, keeping the capacity)
+    fan_mesh::reserveOnHugePages (cloud->data, input_->size () * sizeof (PointInT));
+    pcl::toPCLPointCloud2 (*input_, *cloud);
+  };
   Indices valid;
   if (!checkParameters () || !collectValidPoints (valid))
   {
@@ -221,6 +227,7 @@ pcl::FanMeshReconstruction<PointInT>::buildFans (const pcl::search::Search<Point
   std::vector<TriangleList> tile_triangles (tiles);
   std::vector<FanMeshStatistics> tile_statistics (tiles);
   std::atomic<std::size_t> steps_done {0};
+  FinishedTiles finished;
   const std::size_t passes = center_rule_ == CenterRule::closed_umbrella ? 2 : 1;
   // A tile's result depends on the tile alone, so any thread may mesh it: the output does not
   // depend on the thread count. Each thread keeps its own state; tiles write only their own slots.
@@ -236,7 +243,9 @@ pcl::FanMeshReconstruction<PointInT>::buildFans (const pcl::search::Search<Point
     {
       state.workspace.statistics = &tile_statistics[t];
       const std::size_t begin = static_cast<std::size_t> (t) * tile_points;
-      meshTile (search, walk, begin, std::min (begin + tile_points, walk.size ()), state, tile_triangles[t]);
+      const std::size_t end = std::min (begin + tile_points, walk.size ());
+      meshTile (search, walk, begin, end, state, tile_triangles[t]);
+      finished.add (end - begin, tile_triangles[t].size ());
     };
     if (!shared)
     {
@@ -244,9 +253,16 @@ pcl::FanMeshReconstruction<PointInT>::buildFans (const pcl::search::Search<Point
         meshOne (t);
       return;
     }
-#pragma omp for schedule (dynamic, 1)
+#pragma omp for schedule (dynamic, 1) nowait
     for (long long t = 0; t < static_cast<long long> (tiles); ++t)
       meshOne (t);
+    // The first thread out of tiles, while the others still mesh, makes room for the output.
+    if (!finished.preparing.exchange (true))
+    {
+      const std::size_t expected = finished.expectedTriangles (walk.size ());
+      fan_mesh::prepareRoom (triangles, expected, expected + expected / 16,
+                             [&] { return (finished.tiles.load () < tiles); });
+    }
   };
   // One thread runs outside any OpenMP region: a search that opens regions of its own per query
   // (FLANN does) would pay for nested ones at every query.
