@@ -34,7 +34,12 @@ namespace pcl
     {
       constexpr std::size_t step = 4096;
       if (capacity > triangles.capacity ())
-        reserveOnHugePages (triangles, capacity);
+      {
+        // Not populated in one go: the pages are mapped as the triangles come, so that the time
+        // the thread has goes into the triangles' storage; concatenate populates the rest.
+        triangles.reserve (capacity);
+        adviseHugePages (triangles.data (), triangles.capacity () * sizeof (pcl::Vertices));
+      }
       while (triangles.size () < n && busy ())
         for (std::size_t i = std::min (triangles.size () + step, n) - triangles.size (); i > 0; --i)
         {
