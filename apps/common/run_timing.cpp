@@ -23,5 +23,6 @@ fan_mesh_tools::median (std::vector<double> times)
   if (times.empty ())
     return (0.0);
   std::sort (times.begin (), times.end ());
-  return (times[times.size () / 2]);
+  const std::size_t half = times.size () / 2;
+  return (times.size () % 2 == 1 ? times[half] : (times[half - 1] + times[half]) / 2.0);
 }

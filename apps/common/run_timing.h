@@ -16,7 +16,7 @@ namespace fan_mesh_tools
   double
   secondsOf (const std::function<void ()>& job);
 
-  /** \brief Median of \a times (the upper one of an even count; 0 when empty). */
+  /** \brief Median of \a times (of an even count, the mean of the middle two; 0 when empty). */
   double
   median (std::vector<double> times);
 } // namespace fan_mesh_tools
