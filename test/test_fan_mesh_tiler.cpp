@@ -178,6 +178,18 @@ TEST (FanMeshTiler, BadInputGivesAnEmptyMeshWithoutCrash)
   tiler.setInputCloud (grid);  // and usable again
   tiler.reconstruct (mesh);
   EXPECT_GT (mesh.polygons.size (), grid->size ());
+  // Smoothing with a reconstruction that refuses its parameters: no triangle, the points unmoved.
+  const Tiler::ReconstructionPtr refusing (new Tiler::Reconstruction);
+  refusing->setSmoothing (Tiler::Reconstruction::SmoothingPtr (new Tiler::Reconstruction::Smoothing));
+  refusing->setK (100);
+  tiler.setReconstruction (refusing);
+  tiler.reconstruct (mesh);
+  EXPECT_TRUE (mesh.polygons.empty ());
+  Cloud unmoved;
+  pcl::fromPCLPointCloud2 (mesh.cloud, unmoved);
+  ASSERT_EQ (unmoved.size (), grid->size ());
+  for (std::size_t i = 0; i < grid->size (); ++i)
+    ASSERT_EQ (unmoved[i].getVector3fMap (), (*grid)[i].getVector3fMap ()) << "point " << i;
 }
 
 TEST (FanMeshTiler, SmoothedCorePositionsAsUntiled)

@@ -242,9 +242,11 @@ pcl::FanMeshTiler<PointInT>::meshPiece (const Reconstruction& reconstruction, co
   copy.reconstruct (kept);
   if (smoothed)
   {
+    // The smoothed positions, or the piece's own when the reconstruction stopped before smoothing
+    // (it refused its parameters).
     const typename PointCloudIn::ConstPtr positions = copy.getSmoothedCloud ();
     smoothed->resize (size);
-    std::copy_n (positions->begin (), size, smoothed->begin ());
+    std::copy_n ((positions ? *positions : piece).begin (), size, smoothed->begin ());
   }
   cloud.reset ();
   kept.erase (std::remove_if (kept.begin (), kept.end (), [&] (const typename Reconstruction::Triangle& v)
