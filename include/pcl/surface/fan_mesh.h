@@ -279,6 +279,9 @@ namespace pcl
         }
       };
 
+      /** \brief Whether an input cloud is set; an error when not (both reconstruct overloads). */
+      bool hasInput () const;
+
       /** \brief Every reconstruct: the triangles (pcl::Vertices or a TriangleList), and into \a cloud
         * (when not null) the input converted, or with smoothing the smoothed cloud. */
       template <typename TriangleOutput> void

@@ -60,8 +60,6 @@ namespace pcl
       std::vector<std::size_t> offsets (lists.size () + 1, 0);
       for (std::size_t i = 0; i < lists.size (); ++i)
         offsets[i + 1] = offsets[i] + lists[i].size ();
-      if (offsets.back () < triangles.size ())
-        triangles.resize (offsets.back ());
       reserveOnHugePages (triangles, offsets.back (), threads);
       triangles.resize (offsets.back ());
 #pragma omp parallel for schedule (dynamic, 1) num_threads (threads)

@@ -22,12 +22,20 @@
 #include <limits>
 #include <utility>
 
+template <typename PointInT> bool
+pcl::FanMeshReconstruction<PointInT>::hasInput () const
+{
+  if (input_)
+    return (true);
+  PCL_ERROR ("[pcl::%s::reconstruct] no input cloud set.\n", getClassName ().c_str ());
+  return (false);
+}
+
 template <typename PointInT> void
 pcl::FanMeshReconstruction<PointInT>::reconstruct (pcl::PolygonMesh& output)
 {
-  if (!input_)
+  if (!hasInput ())
   {
-    PCL_ERROR ("[pcl::%s::reconstruct] no input cloud set.\n", getClassName ().c_str ());
     output = pcl::PolygonMesh ();
     return;
   }
@@ -49,12 +57,7 @@ template <typename PointInT> void
 pcl::FanMeshReconstruction<PointInT>::reconstruct (TriangleList& triangles)
 {
   triangles.clear ();
-  if (!input_)
-  {
-    PCL_ERROR ("[pcl::%s::reconstruct] no input cloud set.\n", getClassName ().c_str ());
-    return;
-  }
-  if (!this->initCompute ())
+  if (!hasInput () || !this->initCompute ())
     return;
   meshCloud (triangles, nullptr);
   this->deinitCompute ();
