@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <new>
 #include <utility>
 
 #ifdef __linux__
@@ -15,6 +16,22 @@
 
 namespace
 {
+  constexpr std::uintptr_t huge_page = std::uintptr_t (1) << 21;
+
+  /** \brief \a bytes rounded up to whole huge pages. */
+  inline std::size_t
+  hugePagesOf (std::size_t bytes)
+  {
+    return ((bytes + huge_page - 1) & ~static_cast<std::size_t> (huge_page - 1));
+  }
+
+  /** \brief Whether mapHugePages maps \a bytes. */
+  inline bool
+  hasMappingOfItsOwn (std::size_t bytes)
+  {
+    return (bytes >= pcl::fan_mesh::huge_mapping_bytes && bytes < pcl::fan_mesh::largest_huge_mapping_bytes);
+  }
+
   /** \brief The whole pages of \a page bytes (a power of two) within [data, data + bytes), as
     * [begin, end) addresses; begin >= end when there is none. */
   inline std::pair<std::uintptr_t, std::uintptr_t>
@@ -29,8 +46,7 @@ void
 pcl::fan_mesh::adviseHugePages (void* data, std::size_t bytes)
 {
 #if defined (__linux__) && defined (MADV_HUGEPAGE)
-  constexpr std::uintptr_t huge_page = std::uintptr_t (1) << 21;
-  if (!data || bytes < 2 * huge_page)
+  if (!data || bytes < huge_page)
     return;
   const auto [begin, end] = wholePages (data, bytes, huge_page);
   if (end > begin)
@@ -64,5 +80,47 @@ pcl::fan_mesh::populatePages (void* data, std::size_t bytes, int threads)
   (void) data;
   (void) bytes;
   (void) threads;
+#endif
+}
+
+void*
+pcl::fan_mesh::mapHugePages (std::size_t bytes)
+{
+#if defined (__linux__) && defined (MADV_HUGEPAGE)
+  if (!hasMappingOfItsOwn (bytes))
+    return (nullptr);
+  // Map a huge page more than needed, then unmap the ends that are not on whole huge pages.
+  const std::size_t length = hugePagesOf (bytes);
+  void* mapped = mmap (nullptr, length + huge_page, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  if (mapped == MAP_FAILED)
+    throw std::bad_alloc ();
+  const auto start = reinterpret_cast<std::uintptr_t> (mapped);
+  const std::uintptr_t begin = (start + huge_page - 1) & ~(huge_page - 1);
+  if (begin > start)
+    (void) munmap (mapped, begin - start);
+  (void) munmap (reinterpret_cast<void*> (begin + length), start + huge_page - begin);
+  void* data = reinterpret_cast<void*> (begin);
+  (void) madvise (data, length, MADV_HUGEPAGE);  // a hint: failure is harmless
+  populatePages (data, bytes);
+  return (data);
+#else
+  (void) bytes;
+  return (nullptr);
+#endif
+}
+
+bool
+pcl::fan_mesh::unmapHugePages (void* data, std::size_t bytes)
+{
+#if defined (__linux__) && defined (MADV_HUGEPAGE)
+  if (!hasMappingOfItsOwn (bytes))
+    return (false);
+  if (data)
+    (void) munmap (data, hugePagesOf (bytes));
+  return (true);
+#else
+  (void) data;
+  (void) bytes;
+  return (false);
 #endif
 }

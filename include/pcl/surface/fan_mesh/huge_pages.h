@@ -14,6 +14,7 @@
 
 #include <cstddef>
 #include <memory>
+#include <new>
 #include <vector>
 
 namespace pcl
@@ -22,7 +23,7 @@ namespace pcl
   {
     /** \brief Ask the kernel to back the whole 2 MiB pages within [data, data + bytes) by transparent
       * huge pages when they are first touched (Linux madvise (MADV_HUGEPAGE); a hint, and nothing on
-      * other systems, for less than 4 MiB, or when the kernel's THP setting is "never"). */
+      * other systems, when no whole 2 MiB page is within, or when the kernel's THP setting is "never"). */
     PCL_FAN_MESH_EXPORTS void
     adviseHugePages (void* data, std::size_t bytes);
 
@@ -35,8 +36,32 @@ namespace pcl
     PCL_FAN_MESH_EXPORTS void
     populatePages (void* data, std::size_t bytes, int threads = 1);
 
-    /** \brief std::allocator that advises huge pages for, and populates, every allocation it makes
-      * (adviseHugePages, populatePages): for buffers that are filled once allocated. */
+    /** \brief For \a bytes from huge_mapping_bytes up to (not including) largest_huge_mapping_bytes
+      * (on Linux): a mapping of its own, aligned to 2 MiB and rounded up to whole 2 MiB pages, advised
+      * huge pages and populated, so that a buffer of less than a few huge pages needs no 4 KiB page
+      * faults (its resident size is rounded up to 2 MiB). Null for other sizes (or other systems): the
+      * caller allocates them itself. Larger buffers are left to the C++ allocator, whose memory is
+      * recycled between buffers (a recycled page needs no fault) and whose whole 2 MiB pages
+      * adviseHugePages covers. Throws std::bad_alloc when the system has no room. */
+    PCL_FAN_MESH_EXPORTS void*
+    mapHugePages (std::size_t bytes);
+
+    /** \brief Unmap \a data, \a bytes long, from mapHugePages; false (and nothing done) for a size
+      * mapHugePages does not map. */
+    PCL_FAN_MESH_EXPORTS bool
+    unmapHugePages (void* data, std::size_t bytes);
+
+    /** \brief The smallest allocation mapHugePages maps: a huge page costs about as much to map as
+      * 20 to 40 fresh 4 KiB pages on a virtual machine, so from 512 KiB (128 pages) on it is the
+      * cheaper, at a resident cost of at most 2 MiB per buffer. */
+    constexpr std::size_t huge_mapping_bytes = std::size_t (1) << 19;
+
+    /** \brief The allocations from which mapHugePages leaves buffers to the C++ allocator. */
+    constexpr std::size_t largest_huge_mapping_bytes = std::size_t (1) << 22;
+
+    /** \brief std::allocator that gives every allocation its huge pages, populated: in
+      * mapHugePages' range a mapping of its own, otherwise std::allocator's memory (adviseHugePages,
+      * populatePages). For buffers that are filled once allocated. */
     template <typename T>
     struct HugePageAllocator
     {
@@ -48,6 +73,10 @@ namespace pcl
       T*
       allocate (std::size_t n)
       {
+        if (n > std::size_t (-1) / sizeof (T))
+          throw std::bad_alloc ();
+        if (void* mapped = mapHugePages (n * sizeof (T)))
+          return (static_cast<T*> (mapped));
         T* data = std::allocator<T> ().allocate (n);
         adviseHugePages (data, n * sizeof (T));
         populatePages (data, n * sizeof (T));
@@ -55,7 +84,11 @@ namespace pcl
       }
 
       void
-      deallocate (T* data, std::size_t n) { std::allocator<T> ().deallocate (data, n); }
+      deallocate (T* data, std::size_t n)
+      {
+        if (!unmapHugePages (data, n * sizeof (T)))
+          std::allocator<T> ().deallocate (data, n);
+      }
 
       template <typename U> bool operator== (const HugePageAllocator<U>&) const { return (true); }
       template <typename U> bool operator!= (const HugePageAllocator<U>&) const { return (false); }
