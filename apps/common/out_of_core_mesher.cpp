@@ -18,6 +18,7 @@
 #include <cstring>
 #include <filesystem>
 #include <limits>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <numeric>
@@ -164,72 +165,144 @@ namespace
     return (true);
   }
 
-  /** Second pass: every finite point into its core piece and the halos it falls in. */
-  bool
+  /** Second pass: every finite point into its core piece and the halos it falls in; every point to
+    * the output (\a write_points (block)). */
+  template <typename WritePoints> bool
   distribute (fan_mesh_tools::CloudStream& stream, const pcl::fan_mesh::TileGrid& grid,
-              fan_mesh_tools::PieceWriter& pieces, std::string& error)
+              fan_mesh_tools::PieceWriter& pieces, const WritePoints& write_points, std::string& error)
   {
     std::vector<Eigen::Vector3f> block;
     std::uint32_t index = 0;
-    bool written = true;
-    while (written && stream.read (block, block_points, error) && !block.empty ())
+    bool written = true, output = true;
+    while (written && output && stream.read (block, block_points, error) && !block.empty ())
+    {
       for (const Eigen::Vector3f& p : block)
       {
         if (p.allFinite ())
           grid.forEachPiece (p, [&] (std::uint32_t tile, bool core) { written = pieces.add (tile, index, p, core) && written; });
         ++index;
       }
+      output = write_points (block);
+    }
     written = pieces.close () && written;
     if (!written)
       error = "cannot write the piece files";
-    return (written && error.empty () && stream.rewind (error));
+    else if (!output)
+      error = "cannot write the output";
+    return (written && output && error.empty ());
   }
 
-  /** Where a piece's triangles sit in a triangle file (records, in the order of its fans). */
-  struct Span
+  /** The output PLY, written as it goes: a header of a fixed length (the face count is known at
+    * the end, when the header is written again, padded to the same length), the input's points in
+    * order (during the distribution), then each piece's kept triangles, in the schedule's order
+    * whatever order the pieces finish in, less the seam triangles that an earlier piece already
+    * gave: a Triangle Selection Record over the seam triangles only, keyed by compact vertex ids,
+    * so that memory follows the seams, not the cloud. */
+  class MeshWriter
   {
-    std::size_t first = 0, count = 0;
+    public:
+      bool
+      open (const fs::path& path, std::size_t points)
+      {
+        file_.reset (std::fopen (path.c_str (), "wb"));
+        points_ = points;
+        const std::string header = headerFor (std::numeric_limits<std::size_t>::max (), 0);
+        header_length_ = header.size ();
+        return (file_ && std::fwrite (header.data (), 1, header.size (), file_.get ()) == header.size ());
+      }
+
+      bool
+      writePoints (const std::vector<Eigen::Vector3f>& block)
+      {
+        return (std::fwrite (block.data (), sizeof (Eigen::Vector3f), block.size (), file_.get ()) == block.size ());
+      }
+
+      /** Piece \a position of the schedule is done with \a records; writes every piece whose turn has come. */
+      bool
+      pieceDone (std::size_t position, std::vector<TriangleRecord>&& records, fan_mesh_tools::OutOfCoreReport& report)
+      {
+        done_.emplace (position, std::move (records));
+        bool good = true;
+        for (auto next = done_.find (next_); next != done_.end (); next = done_.find (++next_))
+        {
+          good = writeTriangles (next->second, report) && good;
+          done_.erase (next);
+        }
+        return (good);
+      }
+
+      /** The header with the face count, then the file closed. */
+      bool
+      close ()
+      {
+        const std::string header = headerFor (faces_, header_length_);
+        bool good = std::fflush (file_.get ()) == 0 && std::fseek (file_.get (), 0, SEEK_SET) == 0 &&
+                    std::fwrite (header.data (), 1, header.size (), file_.get ()) == header.size ();
+        good = std::fclose (file_.release ()) == 0 && good;
+        return (good);
+      }
+
+    private:
+      /** The header for \a faces, its comment padded to \a length bytes in all (none when 0). */
+      std::string
+      headerFor (std::size_t faces, std::size_t length) const
+      {
+        const std::string comment = "comment pcl_fan_mesh_tiles", rest =
+          "\nelement vertex " + std::to_string (points_) + "\nproperty float x\nproperty float y\nproperty float z\n"
+          "element face " + std::to_string (faces) + "\nproperty list uchar int vertex_indices\nend_header\n";
+        const std::string start = "ply\nformat binary_little_endian 1.0\n";
+        const std::size_t unpadded = start.size () + comment.size () + rest.size ();
+        return (start + comment + std::string (length > unpadded ? length - unpadded : 0, ' ') + rest);
+      }
+
+      bool
+      writeTriangles (const std::vector<TriangleRecord>& records, fan_mesh_tools::OutOfCoreReport& report)
+      {
+        bytes_.clear ();
+        for (const TriangleRecord& record : records)
+        {
+          if (record.seam)
+          {
+            pcl::index_t v[3];
+            for (int c = 0; c < 3; ++c)
+              v[c] = compact_.emplace (record.v[c], static_cast<pcl::index_t> (compact_.size ())).first->second;
+            if (!seams_.insert (v[0], v[1], v[2]))
+            {
+              ++report.seam_duplicates_removed;
+              continue;
+            }
+          }
+          bytes_.push_back (3);
+          const auto* v = reinterpret_cast<const unsigned char*> (record.v);
+          bytes_.insert (bytes_.end (), v, v + sizeof (record.v));
+          ++faces_;
+        }
+        return (std::fwrite (bytes_.data (), 1, bytes_.size (), file_.get ()) == bytes_.size ());
+      }
+
+      File file_;
+      std::size_t points_ = 0, header_length_ = 0, faces_ = 0, next_ = 0;
+      std::map<std::size_t, std::vector<TriangleRecord>> done_;  ///< pieces done before their turn, by position
+      pcl::TriangleSelectionRecord seams_;
+      std::unordered_map<std::int32_t, pcl::index_t> compact_;
+      std::vector<unsigned char> bytes_;
   };
 
-  /** The kept triangles on disk: all of them, and the seam ones once more (the seam record reads only
-    * those), each file with a span per piece. */
-  struct TriangleFiles
-  {
-    File all, seams;
-    std::vector<Span> all_spans, seam_spans;
-    std::size_t all_written = 0, seams_written = 0;
-
-    /** Appends piece \a job's \a records and its \a seam ones. False when a write failed. */
-    bool
-    append (std::size_t job, const std::vector<TriangleRecord>& records, const std::vector<TriangleRecord>& seam)
-    {
-      all_spans[job] = {all_written, records.size ()};
-      seam_spans[job] = {seams_written, seam.size ()};
-      all_written += records.size ();
-      seams_written += seam.size ();
-      return (std::fwrite (records.data (), sizeof (TriangleRecord), records.size (), all.get ()) == records.size () &&
-              std::fwrite (seam.data (), sizeof (TriangleRecord), seam.size (), seams.get ()) == seam.size ());
-    }
-  };
-
-  /** Mesh the pieces, \a workers at a time (each on one thread, with a piece file of its own, the
-    * largest pieces first); each piece appends its kept triangles to \a triangles when it is done,
-    * and their spans (by piece, in tile order) say where: the files are read back in tile order, so
-    * the output does not depend on the order the pieces finish in. */
+  /** Mesh the pieces, \a workers at a time (each on one thread, with a piece file of its own), the
+    * largest pieces first; each piece's kept triangles go to \a out in that order, whatever order
+    * the pieces finish in, so that the output depends on the layout only. */
   bool
   meshPieces (const fan_mesh_tools::OutOfCoreSettings& settings, const fs::path& folder, const FirstPass& pass,
-              const fan_mesh_tools::PieceWriter& pieces, int workers, TriangleFiles& triangles,
+              const fan_mesh_tools::PieceWriter& pieces, int workers, MeshWriter& out,
               fan_mesh_tools::OutOfCoreReport& report, std::string& error)
   {
     const std::vector<std::pair<std::uint32_t, std::pair<std::size_t, std::size_t>>> jobs (pieces.counts ().begin (),
                                                                                             pieces.counts ().end ());
-    triangles.all_spans.assign (jobs.size (), Span ());
-    triangles.seam_spans.assign (jobs.size (), Span ());
     pcl::FanMeshReconstruction<pcl::PointXYZ> reconstruction;
     reconstruction.setK (settings.k);
     reconstruction.setNumberOfThreads (1);  // the workers are the threads
-    std::mutex mutex;
-    // Largest pieces first (the workers finish together); the spans keep the tile order.
+    std::mutex mutex, writing;
+    // Largest pieces first (the workers finish together); ties in tile order.
     std::vector<std::size_t> schedule (jobs.size ());
     std::iota (schedule.begin (), schedule.end (), std::size_t (0));
     std::stable_sort (schedule.begin (), schedule.end (), [&] (std::size_t a, std::size_t b) {
@@ -240,25 +313,25 @@ namespace
     const auto work = [&] {
       fan_mesh_tools::LoadedPiece piece;
       Tiler::TriangleList kept;
-      std::vector<TriangleRecord> records, seam;
       for (;;)
       {
-        std::size_t job;
+        std::size_t position;
         {
           std::lock_guard<std::mutex> lock (mutex);
           if (failed || next_job == jobs.size ())
             return;
-          job = schedule[next_job++];
+          position = next_job++;
         }
-        const auto& [tile, count] = jobs[job];
+        const auto& [tile, count] = jobs[schedule[position]];
         const std::string path = fan_mesh_tools::PieceWriter::pathOf (folder.string (), tile);
         const bool loaded = count.second == 0 || fan_mesh_tools::loadPiece (path, count.first, piece);
         std::remove (path.c_str ());
-        records.clear ();
-        seam.clear ();
+        std::vector<TriangleRecord> records;
+        std::size_t seam = 0;
         if (loaded && count.second > 0)  // a file of halo points only is no piece
         {
           Tiler::meshPiece (reconstruction, piece.cloud, piece.core, pass.lower, pass.upper, Tiler::SeamRule::core_center, kept);
+          records.reserve (kept.size ());
           for (const auto& triangle : kept)
           {
             TriangleRecord record {};
@@ -268,28 +341,31 @@ namespace
               record.seam |= !piece.core[triangle[c]];
             }
             records.push_back (record);
-            if (record.seam)
-              seam.push_back (record);
+            seam += record.seam;
           }
         }
-        std::lock_guard<std::mutex> lock (mutex);
-        if (!loaded || failed)
         {
-          if (!failed)
-            error = "cannot read the piece file '" + path + "'";
-          failed = true;
-          return;
+          std::lock_guard<std::mutex> lock (mutex);
+          if (!loaded || failed)
+          {
+            if (!failed)
+              error = "cannot read the piece file '" + path + "'";
+            failed = true;
+            return;
+          }
+          if (count.second > 0)
+          {
+            ++report.pieces;
+            report.max_piece_points = std::max (report.max_piece_points, count.first);
+          }
+          report.triangles += records.size ();
+          report.seam_triangles += seam;
         }
-        if (count.second > 0)
+        std::lock_guard<std::mutex> lock (writing);
+        if (!out.pieceDone (position, std::move (records), report))
         {
-          ++report.pieces;
-          report.max_piece_points = std::max (report.max_piece_points, count.first);
-        }
-        report.triangles += records.size ();
-        report.seam_triangles += seam.size ();
-        if (!triangles.append (job, records, seam))
-        {
-          error = "cannot write the triangle file";
+          std::lock_guard<std::mutex> failing (mutex);
+          error = "cannot write '" + settings.output + "'";
           failed = true;
           return;
         }
@@ -301,97 +377,7 @@ namespace
     work ();
     for (std::thread& thread : threads)
       thread.join ();
-    return (!failed && std::fflush (triangles.all.get ()) == 0 && std::fflush (triangles.seams.get ()) == 0);
-  }
-
-  /** Calls \a visit (records, count) on the triangle file's records block by block, piece by piece in
-    * tile order. False when the file cannot be read. */
-  template <typename Visit> bool
-  forEachTriangleBlock (std::FILE* triangles, const std::vector<Span>& spans, Visit&& visit)
-  {
-    std::vector<TriangleRecord> block (block_points);
-    for (const Span& span : spans)
-    {
-      if (span.count == 0)
-        continue;
-      if (std::fseek (triangles, static_cast<long> (span.first * sizeof (TriangleRecord)), SEEK_SET) != 0)
-        return (false);
-      for (std::size_t done = 0; done < span.count;)
-      {
-        const std::size_t count = std::min (block.size (), span.count - done);
-        if (std::fread (block.data (), sizeof (TriangleRecord), count, triangles) != count)
-          return (false);
-        visit (block.data (), count);
-        done += count;
-      }
-    }
-    return (true);
-  }
-
-  /** Seams: which seam triangles (in tile order, from the seam file) are the first of their vertex set. The record is
-    * keyed by compact vertex ids, so memory follows the seams, not the cloud. */
-  bool
-  firstSeamTriangles (const TriangleFiles& triangles, std::vector<bool>& first, fan_mesh_tools::OutOfCoreReport& report)
-  {
-    pcl::TriangleSelectionRecord record;
-    std::unordered_map<std::int32_t, pcl::index_t> compact;
-    first.clear ();
-    return (forEachTriangleBlock (triangles.seams.get (), triangles.seam_spans, [&] (const TriangleRecord* block, std::size_t count) {
-      for (std::size_t i = 0; i < count; ++i)
-      {
-        pcl::index_t v[3];
-        for (int c = 0; c < 3; ++c)
-          v[c] = compact.emplace (block[i].v[c], static_cast<pcl::index_t> (compact.size ())).first->second;
-        first.push_back (record.insert (v[0], v[1], v[2]));
-        report.seam_duplicates_removed += !first.back ();
-      }
-    }));
-  }
-
-  /** The output PLY: the input's points in order, then the triangles in tile order but the seam
-    * duplicates. */
-  bool
-  writeMesh (fan_mesh_tools::CloudStream& stream, const TriangleFiles& triangles, const fs::path& path,
-             fan_mesh_tools::OutOfCoreReport& report, std::string& error)
-  {
-    std::vector<bool> first;
-    if (!firstSeamTriangles (triangles, first, report))
-    {
-      error = "cannot read the triangle file";
-      return (false);
-    }
-    File out (std::fopen (path.c_str (), "wb"));
-    if (!out)
-    {
-      error = "cannot write '" + path.string () + "'";
-      return (false);
-    }
-    const std::size_t faces = report.triangles - report.seam_duplicates_removed;
-    bool good = std::fprintf (out.get (), "ply\nformat binary_little_endian 1.0\ncomment pcl_fan_mesh_tiles\n"
-                              "element vertex %zu\nproperty float x\nproperty float y\nproperty float z\n"
-                              "element face %zu\nproperty list uchar int vertex_indices\nend_header\n",
-                              stream.size (), faces) > 0;
-    std::vector<Eigen::Vector3f> block;
-    while (good && stream.read (block, block_points, error) && !block.empty ())
-      good = std::fwrite (block.data (), sizeof (Eigen::Vector3f), block.size (), out.get ()) == block.size ();
-    std::vector<unsigned char> bytes;
-    std::size_t seam = 0;
-    const bool read = good && forEachTriangleBlock (triangles.all.get (), triangles.all_spans, [&] (const TriangleRecord* records, std::size_t count) {
-      bytes.clear ();
-      for (std::size_t i = 0; i < count; ++i)
-      {
-        if (records[i].seam && !first[seam++])
-          continue;
-        bytes.push_back (3);
-        const auto* v = reinterpret_cast<const unsigned char*> (records[i].v);
-        bytes.insert (bytes.end (), v, v + sizeof (records[i].v));
-      }
-      good = good && std::fwrite (bytes.data (), 1, bytes.size (), out.get ()) == bytes.size ();
-    });
-    good = std::fclose (out.release ()) == 0 && good && read && error.empty ();
-    if (!good && error.empty ())
-      error = read ? "cannot write '" + path.string () + "'" : "cannot read the triangle file";
-    return (good);
+    return (!failed);
   }
 } // namespace
 
@@ -445,26 +431,29 @@ fan_mesh_tools::meshOutOfCore (const OutOfCoreSettings& settings, OutOfCoreRepor
     return (false);
   }
   {
+    MeshWriter out;
+    if (!out.open (partial.path, stream.size ()))
+    {
+      error = "cannot write '" + settings.output + "'";
+      return (false);
+    }
     PieceWriter pieces (scratch.path.string (), static_cast<std::size_t> (budget / 4.0));
     bool done = false;
-    report.distribute_seconds = secondsOf ([&] { done = distribute (stream, grid, pieces, error); });
+    report.distribute_seconds = secondsOf ([&] {
+      done = distribute (stream, grid, pieces, [&] (const std::vector<Eigen::Vector3f>& block) { return (out.writePoints (block)); }, error);
+    });
     if (!done)
       return (false);
     pass.sample.reset (new pcl::PointCloud<pcl::PointXYZ>);
-    TriangleFiles triangles;
-    triangles.all.reset (std::fopen ((scratch.path / "triangles.bin").c_str (), "w+b"));
-    triangles.seams.reset (std::fopen ((scratch.path / "seams.bin").c_str (), "w+b"));
-    if (!triangles.all || !triangles.seams)
+    report.mesh_seconds = secondsOf ([&] { done = meshPieces (settings, scratch.path, pass, pieces, workers, out, report, error); });
+    if (!done)
+      return (false);
+    report.write_seconds = secondsOf ([&] { done = out.close (); });
+    if (!done)
     {
-      error = "cannot create the triangle files";
+      error = "cannot write '" + settings.output + "'";
       return (false);
     }
-    report.mesh_seconds = secondsOf ([&] { done = meshPieces (settings, scratch.path, pass, pieces, workers, triangles, report, error); });
-    if (!done)
-      return (false);
-    report.write_seconds = secondsOf ([&] { done = writeMesh (stream, triangles, partial.path, report, error); });
-    if (!done)
-      return (false);
   }
   fs::rename (partial.path, target, failure);
   if (failure)

@@ -4,8 +4,9 @@
  *
  * Fan-Meshes of a cloud larger than memory (the core of pcl_fan_mesh_tiles): the cloud is streamed
  * into piece files on disk (pcl::fan_mesh::TileGrid, as pcl::FanMeshTiler), the pieces are meshed one
- * per thread, and the output PLY is streamed from the input and a triangle file, the seams
- * deduplicated by a Triangle Selection Record over the seam triangles only.
+ * per thread, and the output PLY is written as it goes: the points while they are distributed, each
+ * piece's triangles when it is meshed (in a fixed order), the seams deduplicated by a Triangle Selection
+ * Record over the seam triangles only.
  */
 
 #pragma once
@@ -33,7 +34,8 @@ namespace fan_mesh_tools
                 seam_duplicates_removed = 0;
     double tile_size = 0.0, halo = 0.0;
     /** Wall seconds of the stages: the first pass over the input (bounds, sample) and the tile layout,
-      * the distribution into piece files, the meshing of the pieces, the output's seams and file. */
+      * the distribution into piece files (and of the points into the output), the meshing of the
+      * pieces (and the writing of their triangles), the output's completion (its header). */
     double scan_seconds = 0.0, distribute_seconds = 0.0, mesh_seconds = 0.0, write_seconds = 0.0;
   };
 
