@@ -24,10 +24,17 @@ namespace
 
 fan_mesh_tools::PieceWriter::PieceWriter (const std::string& folder, std::size_t buffer_bytes)
   : folder_ (folder),
-    capacity_ (std::max<std::size_t> (buffer_bytes / (2 * sizeof (PieceRecord) + sizeof (std::uint32_t)), 1024))
+    capacity_ (std::max<std::size_t> (buffer_bytes / (3 * sizeof (PieceRecord) + 2 * sizeof (std::uint32_t)), 1024))
 {
   records_.reserve (capacity_);
   tiles_.reserve (capacity_);
+  writing_records_.reserve (capacity_);
+  writing_tiles_.reserve (capacity_);
+}
+
+fan_mesh_tools::PieceWriter::~PieceWriter ()
+{
+  finishWriting ();
 }
 
 std::string
@@ -52,7 +59,29 @@ fan_mesh_tools::PieceWriter::add (std::uint32_t tile, std::uint32_t index, const
 }
 
 bool
+fan_mesh_tools::PieceWriter::finishWriting ()
+{
+  if (writer_.joinable ())
+    writer_.join ();
+  return (written_);
+}
+
+bool
 fan_mesh_tools::PieceWriter::flush ()
+{
+  if (!finishWriting ())
+    return (false);
+  records_.swap (writing_records_);
+  tiles_.swap (writing_tiles_);
+  records_.clear ();
+  tiles_.clear ();
+  writer_ = std::thread ([this] { written_ = write (writing_records_, writing_tiles_); });
+  return (true);
+}
+
+bool
+fan_mesh_tools::PieceWriter::write (const pcl::fan_mesh::LargeVector<PieceRecord>& records,
+                                    const pcl::fan_mesh::LargeVector<std::uint32_t>& tiles)
 {
   // Counting sort of the buffer by tile (stable: cloud order within a tile), then a write per tile.
   // Records come in runs of one tile: the map is searched only where a run starts.
@@ -64,17 +93,17 @@ fan_mesh_tools::PieceWriter::flush ()
     return (run->second);
   };
   auto run = start.end ();
-  for (const std::uint32_t tile : tiles_)
+  for (const std::uint32_t tile : tiles)
     ++slotOf (start, run, tile);
   std::size_t offset = 0;
   for (auto& [tile, count] : start)
     offset += std::exchange (count, offset);
-  sorted_.resize (records_.size ());
+  sorted_.resize (records.size ());
   {
     std::map<std::uint32_t, std::size_t> next (start);
     run = next.end ();
-    for (std::size_t i = 0; i < records_.size (); ++i)
-      sorted_[slotOf (next, run, tiles_[i])++] = records_[i];
+    for (std::size_t i = 0; i < records.size (); ++i)
+      sorted_[slotOf (next, run, tiles[i])++] = records[i];
   }
   bool good = true;
   for (auto it = start.begin (); it != start.end (); ++it)
@@ -84,18 +113,18 @@ fan_mesh_tools::PieceWriter::flush ()
     good = good && file && std::fwrite (sorted_.data () + first, sizeof (PieceRecord), last - first, file.get ()) == last - first;
     good = good && std::fclose (file.release ()) == 0;
   }
-  records_.clear ();
-  tiles_.clear ();
   return (good);
 }
 
 bool
 fan_mesh_tools::PieceWriter::close ()
 {
-  const bool good = flush ();
+  const bool good = flush () && finishWriting ();
   records_ = pcl::fan_mesh::LargeVector<PieceRecord> ();
+  writing_records_ = pcl::fan_mesh::LargeVector<PieceRecord> ();
   sorted_ = pcl::fan_mesh::LargeVector<PieceRecord> ();
   tiles_ = pcl::fan_mesh::LargeVector<std::uint32_t> ();
+  writing_tiles_ = pcl::fan_mesh::LargeVector<std::uint32_t> ();
   return (good);
 }
 

@@ -19,6 +19,7 @@
 #include <cstdint>
 #include <map>
 #include <string>
+#include <thread>
 #include <unordered_map>
 #include <vector>
 
@@ -40,20 +41,27 @@ namespace fan_mesh_tools
     std::vector<std::uint32_t> cloud_index;
   };
 
-  /** \brief Distributes points to the piece files of a folder through one buffer of about
-    * \a buffer_bytes (records and their tiles, then the same again to sort them by tile), allocated
-    * once: when it is full, the records go to the files, a tile's in one write. Points must come in
-    * cloud order. */
+  /** \brief Distributes points to the piece files of a folder through buffers of about
+    * \a buffer_bytes in all, allocated once: two of records and their tiles, and one to sort the
+    * records by tile. When one is full, a thread of the writer's own sorts it and writes it to the
+    * files, a tile's records in one write, while the other one fills. Points must come in cloud order. */
   class PieceWriter
   {
     public:
       PieceWriter (const std::string& folder, std::size_t buffer_bytes);
 
+      /** \brief Waits for the last write (its failure is lost: call close () to learn it). */
+      ~PieceWriter ();
+
+      PieceWriter (const PieceWriter&) = delete;
+      PieceWriter& operator= (const PieceWriter&) = delete;
+
       /** \brief Add point \a index at \a p to the piece of \a tile. False when a write failed. */
       bool
       add (std::uint32_t tile, std::uint32_t index, const Eigen::Vector3f& p, bool core);
 
-      /** \brief Write what is buffered. False when a write failed. */
+      /** \brief Start writing what is buffered (after the last write is done). False when a write
+        * failed. */
       bool
       flush ();
 
@@ -70,10 +78,20 @@ namespace fan_mesh_tools
       pathOf (const std::string& folder, std::uint32_t tile);
 
     private:
+      /** \brief Wait for the write in progress, if any; false when it failed. */
+      bool
+      finishWriting ();
+
+      /** \brief Sort \a records by their \a tiles (stably) and append each tile's to its file. */
+      bool
+      write (const pcl::fan_mesh::LargeVector<PieceRecord>& records, const pcl::fan_mesh::LargeVector<std::uint32_t>& tiles);
+
       std::string folder_;
-      std::size_t capacity_;                         ///< records the buffer holds
-      pcl::fan_mesh::LargeVector<PieceRecord> records_, sorted_;
-      pcl::fan_mesh::LargeVector<std::uint32_t> tiles_;  ///< the tile of each buffered record
+      std::size_t capacity_;                         ///< records a buffer holds
+      pcl::fan_mesh::LargeVector<PieceRecord> records_, writing_records_, sorted_;
+      pcl::fan_mesh::LargeVector<std::uint32_t> tiles_, writing_tiles_;  ///< the tile of each buffered record
+      std::thread writer_;                           ///< writing writing_records_, when joinable
+      bool written_ {true};                          ///< whether the writer's write succeeded
       std::map<std::uint32_t, std::pair<std::size_t, std::size_t>> counts_;
       std::uint32_t last_tile_ {0};                               ///< the tile of the last add ()
       std::pair<std::size_t, std::size_t>* last_count_ {nullptr};  ///< its counts
