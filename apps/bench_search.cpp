@@ -9,6 +9,7 @@
  */
 
 #include "option_list.h"
+#include "run_timing.h"
 #include "scan_simulator.h"
 
 #include <pcl/console/parse.h>
@@ -46,13 +47,6 @@ double
 secondsSince (Clock::time_point start)
 {
   return std::chrono::duration<double> (Clock::now () - start).count ();
-}
-
-double
-median (std::vector<double> values)
-{
-  std::sort (values.begin (), values.end ());
-  return values[values.size () / 2];
 }
 
 #if defined(FAN_MESH_HAVE_NANOFLANN)
@@ -131,7 +125,7 @@ spacing (const Cloud::ConstPtr& cloud)
     tree.nearestKSearch (static_cast<pcl::index_t> (s * (cloud->size () - 1) / 1000), 2, k_indices, k_sqr_distances);
     nearest.push_back (std::sqrt (k_sqr_distances[1]));
   }
-  return median (nearest);
+  return fan_mesh_tools::median (nearest);
 }
 
 struct Row {
@@ -154,7 +148,7 @@ benchmark (const Cloud::ConstPtr& cloud, const std::vector<Search*>& searches, c
       builds[s].push_back (secondsSince (start));
     }
   for (const auto& b : builds)
-    row.build.push_back (median (b));
+    row.build.push_back (fan_mesh_tools::median (b));
 
   pcl::Indices queries (cloud->size ());
   std::iota (queries.begin (), queries.end (), 0);
@@ -180,7 +174,7 @@ benchmark (const Cloud::ConstPtr& cloud, const std::vector<Search*>& searches, c
       std::printf (" ");
     std::vector<double> medians;
     for (const auto& t : times)
-      medians.push_back (median (t));
+      medians.push_back (fan_mesh_tools::median (t));
     row.query.push_back (medians);
     // Exactness: the sorted distances of every query equal FLANN's (searches[0]).
     std::vector<std::size_t> mismatches (searches.size (), 0);

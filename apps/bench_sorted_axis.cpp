@@ -9,6 +9,7 @@
  */
 
 #include "option_list.h"
+#include "run_timing.h"
 #include "scan_simulator.h"
 
 #include <pcl/console/parse.h>
@@ -46,13 +47,6 @@ struct Options {
 
 
 double
-median (std::vector<double> values)
-{
-  std::sort (values.begin (), values.end ());
-  return values[values.size () / 2];
-}
-
-double
 secondsSince (Clock::time_point start)
 {
   return std::chrono::duration<double> (Clock::now () - start).count ();
@@ -74,7 +68,7 @@ timeBuilds (const std::vector<Search*>& searches, const Cloud::ConstPtr& cloud, 
     }
   std::vector<double> medians;
   for (const auto& t : times)
-    medians.push_back (median (t));
+    medians.push_back (fan_mesh_tools::median (t));
   return medians;
 }
 
@@ -98,7 +92,7 @@ timeQueries (const std::vector<const Search*>& searches, const pcl::Indices& que
     std::printf (" ");
   std::vector<double> medians;
   for (const auto& t : times)
-    medians.push_back (median (t));
+    medians.push_back (fan_mesh_tools::median (t));
   return medians;
 }
 
