@@ -6,6 +6,9 @@
  * PCL's GreedyProjectionTriangulation on the same clouds. Each measurement runs in a child process of
  * its own (this program again, with --child), so that its peak memory (getrusage of the child) is its
  * own: the cloud, the search, the mesh. Times exclude file I/O; GP3's include its normal estimation.
+ * A FanMeshReconstruction child meshes its cloud twice and times both: the first reconstruction of a
+ * process meets fresh memory only (every page a first touch, slow on a virtual machine), the second
+ * the memory the first freed, as a program meshing one cloud after another does.
  * Prints one Markdown table, and with --plot writes the time-per-point curve as a PNG (gnuplot).
  */
 
@@ -45,6 +48,7 @@ namespace
     double seconds = 0.0;
     std::size_t triangles = 0;
     double peak_bytes = 0.0;
+    double second_seconds = -1.0;  ///< FanMeshReconstruction: the second reconstruction of the process
   };
 
   /** The median time of \a runs with the largest peak; not ok if any failed. */
@@ -53,20 +57,25 @@ namespace
   {
     Measurement m;
     m.ok = !runs.empty ();
-    std::vector<double> times;
+    std::vector<double> times, second_times;
     for (const Measurement& run : runs)
     {
       m.ok = m.ok && run.ok;
       times.push_back (run.seconds);
+      if (run.second_seconds >= 0.0)
+        second_times.push_back (run.second_seconds);
       m.triangles = run.triangles;
       m.peak_bytes = std::max (m.peak_bytes, run.peak_bytes);
     }
     m.seconds = fan_mesh_tools::median (times);
+    if (second_times.size () == runs.size ())
+      m.second_seconds = fan_mesh_tools::median (second_times);
     return (m);
   }
 
   /** --child fm THREADS FILE | --child gp3 - FILE: load, time the reconstruction; --child ooc THREADS
-    * MEMORY_MB FILE: time pcl_fan_mesh_tiles' whole run (file to file). Prints "seconds triangles". */
+    * MEMORY_MB FILE: time pcl_fan_mesh_tiles' whole run (file to file). Prints "seconds triangles", and
+    * for fm the seconds of a second reconstruction (a new object and mesh, the first mesh freed). */
   int
   runChild (int argc, char** argv, int at)
   {
@@ -101,10 +110,19 @@ namespace
     double seconds = 0.0;
     if (method == "fm")
     {
-      pcl::FanMeshReconstruction<pcl::PointXYZ> fan_mesh;
-      fan_mesh.setInputCloud (cloud);
-      fan_mesh.setNumberOfThreads (static_cast<unsigned int> (std::atoi (argv[at + 2])));
-      seconds = fan_mesh_tools::secondsOf ([&] { fan_mesh.reconstruct (mesh); });
+      const auto reconstruct = [&] (pcl::PolygonMesh& out) {
+        pcl::FanMeshReconstruction<pcl::PointXYZ> fan_mesh;
+        fan_mesh.setInputCloud (cloud);
+        fan_mesh.setNumberOfThreads (static_cast<unsigned int> (std::atoi (argv[at + 2])));
+        return (fan_mesh_tools::secondsOf ([&] { fan_mesh.reconstruct (out); }));
+      };
+      {
+        pcl::PolygonMesh first;
+        seconds = reconstruct (first);
+      }
+      const double second = reconstruct (mesh);
+      std::printf ("%.6f %zu %.6f\n", seconds, mesh.polygons.size (), second);
+      return (0);
     }
     else
     {
@@ -170,6 +188,8 @@ namespace
       return (m);
     std::istringstream figures (text);
     m.ok = static_cast<bool> (figures >> m.seconds >> m.triangles);
+    if (!(figures >> m.second_seconds))
+      m.second_seconds = -1.0;
     m.peak_bytes = static_cast<double> (usage.ru_maxrss) * 1024.0;
     return (m);
   }
@@ -214,7 +234,8 @@ main (int argc, char** argv)
                  "Meshes torus scans (6 views) of each size with FanMeshReconstruction (1 and 2 threads, R runs\n"
                  "each, alternating; the 1-thread runs pinned to each core in turn) and GP3 (once). Sizes above N\n"
                  "are meshed out of core instead (pcl_fan_mesh_tiles' whole run within M MB, file to file, one\n"
-                 "run per core for each thread count).\n",
+                 "run per core for each thread count). Each FanMeshReconstruction child meshes its cloud twice:\n"
+                 "the table's 'second run' columns time the second reconstruction, on the memory the first freed.\n",
                  argv[0]);
     return (0);
   }
@@ -264,11 +285,13 @@ main (int argc, char** argv)
                "out of core (above %ld points): the whole pcl_fan_mesh_tiles run within %d MB, from the PCD file to the PLY\n"
                "file, threads = pieces meshed side by side, one run per core for each thread count;\n"
                "1 thread: pinned to each of the %zu cores in turn, 'by core' the median on each, '1 thread s' their mean\n"
-               "(the average core); 2 threads: the median, unpinned; peak = the child process's maximum resident memory\n\n",
+               "(the average core); 2 threads: the median, unpinned; peak = the child process's maximum resident memory;\n"
+               "'second run': in memory, the same child's second reconstruction, on the memory the first freed\n\n",
                runs, in_memory_max, memory_mb, cores.size ());
   std::printf ("| points | FM | FM 1 thread s | FM 1 thread s by core | FM 2 threads s | 2 threads speed-up | speed-up vs fastest core "
-               "| FM µs/point (2 thr.) | FM peak MB | FM bytes/point | tri/point | GP3 s | GP3 / FM (2 thr.) | GP3 peak MB |\n"
-               "|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+               "| FM µs/point (2 thr.) | FM peak MB | FM bytes/point | tri/point | GP3 s | GP3 / FM (2 thr.) | GP3 peak MB "
+               "| second run: 1 thread s | 2 threads s | speed-up |\n"
+               "|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   const std::string data = dir + "/scale.dat";
   std::ofstream curve (data);
   const auto torus = fan_mesh_tools::makeTorus (Eigen::Vector3d::Zero (), 1.0, 0.35);
@@ -300,6 +323,7 @@ main (int argc, char** argv)
     }
     Measurement one;
     one.ok = true;
+    one.second_seconds = 0.0;
     std::string by_core;
     double fastest = 0.0;
     std::size_t timed_cores = 0;
@@ -310,6 +334,7 @@ main (int argc, char** argv)
       const Measurement m = medianOf (on_core);
       one.ok = one.ok && m.ok;
       one.seconds += m.seconds;
+      one.second_seconds = m.second_seconds < 0.0 || one.second_seconds < 0.0 ? -1.0 : one.second_seconds + m.second_seconds;
       one.peak_bytes = std::max (one.peak_bytes, m.peak_bytes);
       fastest = timed_cores == 0 ? m.seconds : std::min (fastest, m.seconds);
       char cell[32];
@@ -318,6 +343,8 @@ main (int argc, char** argv)
       ++timed_cores;
     }
     one.seconds /= static_cast<double> (std::max<std::size_t> (timed_cores, 1));
+    if (one.second_seconds >= 0.0)
+      one.second_seconds /= static_cast<double> (std::max<std::size_t> (timed_cores, 1));
     const Measurement two = medianOf (twos);
     Measurement gp3;
     if (size <= gp3_max && !out_of_core)
@@ -332,10 +359,14 @@ main (int argc, char** argv)
     if (gp3.ok)
       std::snprintf (gp3_cells, sizeof (gp3_cells), "| %.2f | %.1fx | %.0f |", gp3.seconds, gp3.seconds / two.seconds,
                      gp3.peak_bytes / 1e6);
-    std::printf ("| %zu | %s | %.3f | %s | %.3f | %.2fx | %.2fx | %.2f | %.0f | %.0f | %.2f %s\n", cloud.size (),
+    char second_cells[96] = "| - | - | - |";
+    if (one.second_seconds > 0.0 && two.second_seconds > 0.0)
+      std::snprintf (second_cells, sizeof (second_cells), "| %.3f | %.3f | %.2fx |", one.second_seconds, two.second_seconds,
+                     one.second_seconds / two.second_seconds);
+    std::printf ("| %zu | %s | %.3f | %s | %.3f | %.2fx | %.2fx | %.2f | %.0f | %.0f | %.2f %s%s\n", cloud.size (),
                  out_of_core ? ("out of core, " + budget + " MB").c_str () : "in memory", one.seconds, by_core.c_str (),
                  two.seconds, one.seconds / two.seconds, fastest / two.seconds, 1e6 * two.seconds / n, peak / 1e6, peak / n,
-                 static_cast<double> (two.triangles) / n, gp3_cells);
+                 static_cast<double> (two.triangles) / n, gp3_cells, second_cells + 1);
     std::fflush (stdout);
     curve << cloud.size () << ' ' << 1e6 * one.seconds / n << ' ' << 1e6 * two.seconds / n << ' ';
     if (gp3.ok)
