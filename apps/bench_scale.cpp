@@ -122,14 +122,13 @@ namespace
       }
       const double second = reconstruct (mesh);
       std::printf ("%.6f %zu %.6f\n", seconds, mesh.polygons.size (), second);
-      return (0);
     }
     else
     {
       const auto parameters = fan_mesh_tools::greedyProjectionParametersFor (fan_mesh_tools::meanSpacing (*cloud));
       seconds = fan_mesh_tools::secondsOf ([&] { fan_mesh_tools::greedyProjection (cloud, parameters, mesh); });
+      std::printf ("%.6f %zu\n", seconds, mesh.polygons.size ());
     }
-    std::printf ("%.6f %zu\n", seconds, mesh.polygons.size ());
     return (0);
   }
 

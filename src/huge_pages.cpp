@@ -95,7 +95,7 @@ pcl::fan_mesh::mapHugePages (std::size_t bytes)
   if (mapped == MAP_FAILED)
     throw std::bad_alloc ();
   const auto start = reinterpret_cast<std::uintptr_t> (mapped);
-  const std::uintptr_t begin = (start + huge_page - 1) & ~(huge_page - 1);
+  const std::uintptr_t begin = wholePages (mapped, length + huge_page, huge_page).first;
   if (begin > start)
     (void) munmap (mapped, begin - start);
   (void) munmap (reinterpret_cast<void*> (begin + length), start + huge_page - begin);

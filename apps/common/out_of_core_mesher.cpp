@@ -166,7 +166,7 @@ namespace
   }
 
   /** Second pass: every finite point into its core piece and the halos it falls in; every point to
-    * the output (\a write_points (block)). */
+    * the output (\a write_points (block), which sets \a error when it fails). */
   template <typename WritePoints> bool
   distribute (fan_mesh_tools::CloudStream& stream, const pcl::fan_mesh::TileGrid& grid,
               fan_mesh_tools::PieceWriter& pieces, const WritePoints& write_points, std::string& error)
@@ -187,8 +187,6 @@ namespace
     written = pieces.close () && written;
     if (!written)
       error = "cannot write the piece files";
-    else if (!output)
-      error = "cannot write the output";
     return (written && output && error.empty ());
   }
 
@@ -440,7 +438,13 @@ fan_mesh_tools::meshOutOfCore (const OutOfCoreSettings& settings, OutOfCoreRepor
     PieceWriter pieces (scratch.path.string (), static_cast<std::size_t> (budget / 4.0));
     bool done = false;
     report.distribute_seconds = secondsOf ([&] {
-      done = distribute (stream, grid, pieces, [&] (const std::vector<Eigen::Vector3f>& block) { return (out.writePoints (block)); }, error);
+      const auto writePoints = [&] (const std::vector<Eigen::Vector3f>& block) {
+        if (out.writePoints (block))
+          return (true);
+        error = "cannot write '" + settings.output + "'";
+        return (false);
+      };
+      done = distribute (stream, grid, pieces, writePoints, error);
     });
     if (!done)
       return (false);
