@@ -4,9 +4,11 @@
  *
  * bench_fresh_memory: what the first touch of memory costs on this machine, and how much fresh
  * memory a reconstruction touches. Prints the wall time per fresh 4 KiB page (one thread, and two
- * threads side by side), per fresh 2 MiB page (madvise (MADV_HUGEPAGE)), and the minor page faults
- * and time of FanMeshReconstruction with 1 and 2 threads on a generated torus scan, each in a child
- * process of its own (as bench_scale measures them), whose heap is the scan generator's only.
+ * threads side by side), per fresh 2 MiB page (madvise (MADV_HUGEPAGE)), the time to allocate a
+ * PolygonMesh's pcl::Vertices storage (one heap block per triangle) on a fresh heap by 1 and 2 threads,
+ * and the minor page faults and time of FanMeshReconstruction with 1 and 2 threads on a generated
+ * torus scan, each in a child process of its own (as bench_scale measures them), whose heap is the
+ * scan generator's only.
  */
 
 #include "run_timing.h"
@@ -14,6 +16,7 @@
 
 #include <pcl/surface/fan_mesh.h>
 #include <pcl/console/parse.h>
+#include <pcl/Vertices.h>
 
 #include <sys/mman.h>
 #include <sys/resource.h>
@@ -23,6 +26,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <thread>
+#include <vector>
 
 namespace
 {
@@ -78,6 +82,57 @@ namespace
     return (seconds);
   }
 
+  /** Runs \a job in a child process (a fresh heap, no OpenMP threads of the parent's).
+    * \return the seconds the job returns, or -1 if the child failed */
+  template <typename Job> double
+  inChild (const Job& job)
+  {
+    void* shared = mmap (nullptr, page, PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
+    if (shared == MAP_FAILED)
+      return (-1.0);
+    auto* seconds = static_cast<double*> (shared);
+    *seconds = -1.0;
+    std::fflush (stdout);
+    const pid_t child = fork ();
+    if (child == 0)
+    {
+      *seconds = job ();
+      std::fflush (stdout);
+      _exit (0);
+    }
+    int status = 0;
+    const bool done = child > 0 && waitpid (child, &status, 0) == child && WIFEXITED (status) && WEXITSTATUS (status) == 0;
+    const double result = done ? *seconds : -1.0;
+    munmap (shared, page);
+    return (result);
+  }
+
+  /** In a child process: the three-index storage of \a triangles pcl::Vertices, as a PolygonMesh's
+    * output needs, allocated by \a threads threads (2: half each, side by side; the second thread
+    * allocates from a malloc arena of its own). \return the wall seconds, -1 on failure */
+  double
+  allocateInChild (std::size_t triangles, int threads)
+  {
+    return (inChild ([&] {
+      std::vector<pcl::Vertices> polygons (triangles);
+      const auto allocate = [&] (std::size_t begin, std::size_t end) {
+        for (std::size_t i = begin; i < end; ++i)
+          polygons[i].vertices.assign (3, static_cast<pcl::index_t> (i));
+      };
+      const double seconds = fan_mesh_tools::secondsOf ([&] {
+        if (threads == 1)
+          allocate (0, triangles);
+        else
+        {
+          std::thread other ([&] { allocate (triangles / 2, triangles); });
+          allocate (0, triangles / 2);
+          other.join ();
+        }
+      });
+      return (seconds);
+    }));
+  }
+
   long
   minorFaults ()
   {
@@ -88,16 +143,11 @@ namespace
 
   /** In a child process: a torus scan of about \a points points, then one reconstruction of it with
     * \a threads; prints its faults and time. The child makes the cloud itself: OpenMP's threads do not
-    * survive a fork, so the parent must not have started them. */
+    * survive a fork, so the parent must not have started them. \return false on failure */
   bool
   reconstructInChild (int points, unsigned threads)
   {
-    std::fflush (stdout);
-    const pid_t child = fork ();
-    if (child < 0)
-      return (false);
-    if (child == 0)
-    {
+    return (inChild ([&] {
       const auto torus = fan_mesh_tools::makeTorus (Eigen::Vector3d::Zero (), 1.0, 0.35);
       const pcl::PointCloud<pcl::PointXYZ>::ConstPtr cloud (new pcl::PointCloud<pcl::PointXYZ> (
           fan_mesh_tools::scanToSize (*torus, fan_mesh_tools::viewsAround (*torus, 6), static_cast<std::size_t> (points))));
@@ -110,11 +160,8 @@ namespace
       const long faults = minorFaults () - before;
       std::printf ("| %zu | %u | %zu | %.1f | %ld | %.1f |\n", cloud->size (), threads, mesh.polygons.size (), seconds * 1e3, faults,
                    static_cast<double> (faults) * page / (1024.0 * 1024.0));
-      std::fflush (stdout);
-      _exit (0);
-    }
-    int status = 0;
-    return (waitpid (child, &status, 0) == child && WIFEXITED (status) && WEXITSTATUS (status) == 0);
+      return (seconds);
+    }) >= 0.0);
   }
 } // namespace
 
@@ -150,6 +197,24 @@ main (int argc, char** argv)
     std::printf ("| %d | %.2f | %.2f | %.1f |\n", run + 1, one / (bytes / page) * 1e6, two / (bytes / page) * 1e6,
                  huge / (bytes / huge_page) * 1e6);
   }
+  // A reconstruction makes about 3.2 triangles per point of a scan (bench_scale's triangles per point).
+  const auto triangles = static_cast<std::size_t> (3.2 * points);
+  std::printf ("\npcl::Vertices storage of a PolygonMesh (one heap block of 3 indices per triangle; %zu triangles,\n"
+               "about a reconstruction's of %d points), allocated on a fresh heap, each run in a child process:\n\n"
+               "| run | 1 thread ms | 2 threads ms (half each) | speed-up |\n|---:|---:|---:|---:|\n", triangles, points);
+  std::vector<double> speed_ups;
+  for (int run = 0; run < runs; ++run)
+  {
+    const double one = allocateInChild (triangles, 1), two = allocateInChild (triangles, 2);
+    if (!(one > 0.0 && two > 0.0))
+    {
+      std::fprintf (stderr, "error: the allocation's child process failed\n");
+      return (1);
+    }
+    speed_ups.push_back (one / two);
+    std::printf ("| %d | %.1f | %.1f | %.2fx |\n", run + 1, one * 1e3, two * 1e3, one / two);
+  }
+  std::printf ("\nmedian speed-up of the allocation with 2 threads: %.2fx\n", fan_mesh_tools::median (speed_ups));
   std::printf ("\nFanMeshReconstruction on a torus scan of about %d points, each run in a child process of its own\n"
                "(which makes the cloud, then meshes it):\n\n"
                "| points | threads | triangles | ms | minor page faults | MB first-touched (faults x 4 KiB) |\n"
