@@ -8,13 +8,13 @@
  *                     [--windows 128,256,512,1024,2048] [--views 8]
  */
 
+#include "mesh_io.h"
 #include "option_list.h"
 #include "run_timing.h"
 #include "scan_simulator.h"
 
 #include <pcl/console/parse.h>
 #include <pcl/console/print.h>
-#include <pcl/io/auto_io.h>
 #include <pcl/point_types.h>
 #include <pcl/search/kdtree.h>
 #include <pcl/search/sorted_axis.h>
@@ -287,8 +287,9 @@ main (int argc, char** argv)
   std::vector<Row> rows;
   if (!options.input.empty ()) {
     Cloud::Ptr cloud (new Cloud);
-    if (pcl::io::load (options.input, *cloud) < 0 || cloud->empty ()) {
-      pcl::console::print_error ("Cannot read a point cloud from %s.\n", options.input.c_str ());
+    std::string error;
+    if (!fan_mesh_tools::loadCloud (options.input, *cloud, error) || cloud->empty ()) {
+      pcl::console::print_error ("error: %s\n", error.empty () ? ("'" + options.input + "' holds no points").c_str () : error.c_str ());
       return EXIT_FAILURE;
     }
     pcl::console::print_highlight ("Cloud %s: %zu points\n", options.input.c_str (), cloud->size ());

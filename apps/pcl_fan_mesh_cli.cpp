@@ -8,6 +8,7 @@
 
 #include "mesh_io.h"
 #include "mesh_render.h"
+#include "option_list.h"
 #include "progress_display.h"
 
 #include <pcl/surface/fan_mesh.h>
@@ -142,29 +143,6 @@ namespace
         ds.getKSearch (), ds.getLambda (), ds.getMu (), ds.getNormalSigma () * 180.0 / M_PI, Reconstruction::largest_tile);
   }
 
-  /** Reads the value after option \a name into \a value when the option is given; false (with a
-    * message) when it is given without a whole number or finite real after it. */
-  template <typename T> bool
-  parseNumber (int argc, char** argv, const char* name, T& value)
-  {
-    for (int i = 1; i < argc; ++i)
-    {
-      if (std::string (argv[i]) != name)
-        continue;
-      char* end = nullptr;
-      const char* text = i + 1 < argc ? argv[i + 1] : "";
-      errno = 0;
-      const double parsed = std::is_integral<T>::value ? static_cast<double> (std::strtol (text, &end, 10)) : std::strtod (text, &end);
-      if (end == text || *end != '\0' || errno != 0 || !std::isfinite (parsed))
-      {
-        print_error ("error: %s needs a %s, not '%s'\n", name, std::is_integral<T>::value ? "whole number" : "number", text);
-        return (false);
-      }
-      value = static_cast<T> (parsed);
-    }
-    return (true);
-  }
-
   /** Parses the options into \a r; false (with a message) on a malformed or unknown value. */
   bool
   configure (int argc, char** argv, Reconstruction& r, std::string& search)
@@ -178,11 +156,11 @@ namespace
     double elevation = r.getMaximumInsertionElevation () * 180.0 / M_PI;
     double closure = r.getUmbrellaClosure ();
     std::string center_rule = "closed-umbrella", insertion_rule = "empty-circle";
-    if (!parseNumber (argc, argv, "-umbrella_closure", closure) || !parseNumber (argc, argv, "-k", k) ||
-        !parseNumber (argc, argv, "-insertion_limit", limit) || !parseNumber (argc, argv, "-center_use_limit", use) ||
-        !parseNumber (argc, argv, "-min_angle", min_angle) || !parseNumber (argc, argv, "-max_angle", max_angle) ||
-        !parseNumber (argc, argv, "-max_elevation", elevation) || !parseNumber (argc, argv, "-threads", threads) ||
-        (!automatic_tiles && !parseNumber (argc, argv, "-tile_points", tile_points)))
+    if (!fan_mesh_tools::parseNumber (argc, argv, "-umbrella_closure", closure) || !fan_mesh_tools::parseNumber (argc, argv, "-k", k) ||
+        !fan_mesh_tools::parseNumber (argc, argv, "-insertion_limit", limit) || !fan_mesh_tools::parseNumber (argc, argv, "-center_use_limit", use) ||
+        !fan_mesh_tools::parseNumber (argc, argv, "-min_angle", min_angle) || !fan_mesh_tools::parseNumber (argc, argv, "-max_angle", max_angle) ||
+        !fan_mesh_tools::parseNumber (argc, argv, "-max_elevation", elevation) || !fan_mesh_tools::parseNumber (argc, argv, "-threads", threads) ||
+        (!automatic_tiles && !fan_mesh_tools::parseNumber (argc, argv, "-tile_points", tile_points)))
       return (false);
     if (threads < 0 || threads > 1024 || tile_points < 0)
     {
@@ -244,9 +222,9 @@ namespace
     double lambda = smoothing.getLambda (), mu = smoothing.getMu (), normal_sigma = smoothing.getNormalSigma () * 180.0 / M_PI;
     std::string scheme = "taubin", weights = "uniform";
     iterations = 0;
-    if (!parseNumber (argc, argv, "-smooth", iterations) || !parseNumber (argc, argv, "-smooth_k", k) ||
-        !parseNumber (argc, argv, "-smooth_lambda", lambda) || !parseNumber (argc, argv, "-smooth_mu", mu) ||
-        !parseNumber (argc, argv, "-smooth_normal_sigma", normal_sigma))
+    if (!fan_mesh_tools::parseNumber (argc, argv, "-smooth", iterations) || !fan_mesh_tools::parseNumber (argc, argv, "-smooth_k", k) ||
+        !fan_mesh_tools::parseNumber (argc, argv, "-smooth_lambda", lambda) || !fan_mesh_tools::parseNumber (argc, argv, "-smooth_mu", mu) ||
+        !fan_mesh_tools::parseNumber (argc, argv, "-smooth_normal_sigma", normal_sigma))
       return (false);
     parse_argument (argc, argv, "-smooth_scheme", scheme);
     parse_argument (argc, argv, "-smooth_weights", weights);

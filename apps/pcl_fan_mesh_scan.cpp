@@ -7,6 +7,7 @@
  */
 
 #include "mesh_io.h"
+#include "option_list.h"
 #include "scan_simulator.h"
 
 #include <pcl/console/parse.h>
@@ -45,10 +46,10 @@ main (int argc, char** argv)
   const std::string shape_name = argv[1], output = argv[2];
   int points = 200000, views = 6, seed = 1;
   double noise = 0.0;
-  pcl::console::parse_argument (argc, argv, "-points", points);
-  pcl::console::parse_argument (argc, argv, "-views", views);
-  pcl::console::parse_argument (argc, argv, "-noise", noise);
-  pcl::console::parse_argument (argc, argv, "-seed", seed);
+  using fan_mesh_tools::parseNumber;
+  if (!parseNumber (argc, argv, "-points", points) || !parseNumber (argc, argv, "-views", views) ||
+      !parseNumber (argc, argv, "-noise", noise) || !parseNumber (argc, argv, "-seed", seed))
+    return (1);
   if (points < 100 || points > 100000000 || views < 1 || views > 64 || !(noise >= 0.0 && noise < 0.5))
   {
     std::fprintf (stderr, "error: -points must be 100 to 1e8, -views 1 to 64, -noise 0 to 0.5\n");

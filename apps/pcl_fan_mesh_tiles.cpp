@@ -6,6 +6,7 @@
  */
 
 #include "mesh_io.h"
+#include "option_list.h"
 #include "out_of_core_mesher.h"
 
 #include <pcl/console/time.h>
@@ -51,12 +52,11 @@ main (int argc, char** argv)
   fan_mesh_tools::OutOfCoreSettings settings;
   settings.input = argv[1];
   settings.output = argv[2];
-  pcl::console::parse_argument (argc, argv, "-memory_mb", settings.memory_mb);
-  pcl::console::parse_argument (argc, argv, "-k", settings.k);
-  pcl::console::parse_argument (argc, argv, "-halo_scale", settings.halo_scale);
-  pcl::console::parse_argument (argc, argv, "-tile", settings.tile_size);
-  pcl::console::parse_argument (argc, argv, "-halo", settings.halo);
-  pcl::console::parse_argument (argc, argv, "-threads", settings.threads);
+  using fan_mesh_tools::parseNumber;
+  if (!parseNumber (argc, argv, "-memory_mb", settings.memory_mb) || !parseNumber (argc, argv, "-k", settings.k) ||
+      !parseNumber (argc, argv, "-halo_scale", settings.halo_scale) || !parseNumber (argc, argv, "-tile", settings.tile_size) ||
+      !parseNumber (argc, argv, "-halo", settings.halo) || !parseNumber (argc, argv, "-threads", settings.threads))
+    return (1);
   const bool quiet = pcl::console::find_switch (argc, argv, "-q");
   if (fan_mesh_tools::extensionOf (settings.output) != "ply")
   {

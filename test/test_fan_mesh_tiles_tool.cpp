@@ -46,7 +46,7 @@ namespace
     return (text.str ());
   }
 
-  /** ToolRun the tool with \a args, its stdout and stderr caught, its peak RSS measured. */
+  /** Runs the tool with \a args, its stdout and stderr caught, its peak RSS measured. */
   ToolRun
   runTool (const std::vector<std::string>& args, const fs::path& folder)
   {
@@ -163,16 +163,30 @@ TEST (FanMeshTilesTool, BadInputFailsWithOneLineAndLeavesNothing)
   fs::copy_file (folder / "binary.pcd", folder / "truncated.pcd");
   fs::resize_file (folder / "truncated.pcd", fs::file_size (folder / "binary.pcd") - 100);
   std::ofstream (folder / "garbage.ply") << "ply\nformat ascii 1.0\nend_header\n";
-  const std::vector<std::string> inputs {"missing.pcd", "ascii.pcd", "truncated.pcd", "garbage.ply"};
+  std::ofstream (folder / "text.ply") << "not a ply\n";
+  std::ofstream (folder / "zero.pcd");
+  std::ofstream (folder / "zero.ply");
+  fs::copy_file (folder / "binary.pcd", folder / "cloud.las");
+  const std::vector<std::string> inputs {"missing.pcd", "ascii.pcd", "truncated.pcd", "garbage.ply", "text.ply",
+                                         "zero.pcd", "zero.ply", "cloud.las"};
   for (const std::string& input : inputs)
   {
     const ToolRun run = runTool ({(folder / input).string (), (folder / "out.ply").string (), "-memory_mb", "16"}, folder);
     EXPECT_EQ (run.exit_code, 1) << input;
     EXPECT_EQ (std::count (run.err.begin (), run.err.end (), '\n'), 1) << input << ": " << run.err;
   }
+  for (const std::vector<std::string>& option : {std::vector<std::string> {"-k", "abc"}, {"-memory_mb", "1e400"}, {"-threads"}})
+  {
+    std::vector<std::string> arguments {(folder / "binary.pcd").string (), (folder / "out.ply").string ()};
+    arguments.insert (arguments.end (), option.begin (), option.end ());
+    const ToolRun run = runTool (arguments, folder);
+    EXPECT_EQ (run.exit_code, 1) << option[0];
+    EXPECT_EQ (std::count (run.err.begin (), run.err.end (), '\n'), 1) << option[0] << ": " << run.err;
+  }
   const ToolRun tiny_budget = runTool ({(folder / "binary.pcd").string (), (folder / "out.ply").string (), "-memory_mb", "1"}, folder);
   EXPECT_EQ (tiny_budget.exit_code, 1);
-  EXPECT_EQ (filesIn (folder), (std::vector<std::string> {"ascii.pcd", "binary.pcd", "garbage.ply", "truncated.pcd"}));
+  EXPECT_EQ (filesIn (folder), (std::vector<std::string> {"ascii.pcd", "binary.pcd", "cloud.las", "garbage.ply", "text.ply",
+                                                          "truncated.pcd", "zero.pcd", "zero.ply"}));
 }
 
 TEST (FanMeshTilesTool, BinaryPlyInputMeshesAsPcd)

@@ -75,6 +75,14 @@ TEST (MeshIo, MissingCorruptAndUnsupportedFilesAreErrors)
   EXPECT_FALSE (fan_mesh_tools::loadCloud (corrupt_pcd, cloud, error));
   EXPECT_FALSE (fan_mesh_tools::loadCloud (odd, cloud, error));
   EXPECT_NE (error.find ("unsupported"), std::string::npos) << error;
+  for (const char* name : {"zero.pcd", "zero.ply", "zero.obj", "zero.xyz"})
+  {
+    const std::string zero = scratch (name);
+    write (zero, "");
+    error.clear ();
+    EXPECT_FALSE (fan_mesh_tools::loadCloud (zero, cloud, error)) << name;
+    EXPECT_NE (error.find ("is empty"), std::string::npos) << error;
+  }
 }
 
 TEST (MeshIo, SavesAtomicallyAndRefusesBadTargets)

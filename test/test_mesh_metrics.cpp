@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <random>
 
 using namespace fan_mesh_tools;
@@ -294,6 +295,9 @@ TEST (MeshMetrics, PlyRoundTripKeepsVerticesAndTriangles)
   }
   TriangleSoup none;
   EXPECT_FALSE (loadTriangleMesh (dir + "/fan_mesh_metrics_missing.ply", none));
+  { std::ofstream (dir + "/fan_mesh_metrics_zero.ply"); }  // zero bytes
+  EXPECT_FALSE (loadTriangleMesh (dir + "/fan_mesh_metrics_zero.ply", none));
+  std::filesystem::remove (dir + "/fan_mesh_metrics_zero.ply");
 }
 
 TEST (MeshMetrics, HorseSpacingAndTopologyMatchEvalMesh)

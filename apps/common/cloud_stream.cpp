@@ -4,6 +4,7 @@
  */
 
 #include "cloud_stream.h"
+#include "mesh_io.h"
 
 #include <cstring>
 #include <limits>
@@ -70,12 +71,21 @@ fan_mesh_tools::CloudStream::open (const std::string& path, std::string& error)
     error = "cannot open '" + path + "'";
     return (false);
   }
+  const std::string ext = extensionOf (path);
   char magic[4] = {0, 0, 0, 0};
-  const bool is_ply = std::fread (magic, 1, 3, file_.get ()) == 3 && std::strncmp (magic, "ply", 3) == 0;
+  const std::size_t magic_read = std::fread (magic, 1, 3, file_.get ());
+  const bool is_ply = magic_read == 3 && std::strncmp (magic, "ply", 3) == 0;
   std::rewind (file_.get ());
-  if (!(is_ply ? parsePlyHeader (error) : parsePcdHeader (error)))
+  std::string problem;
+  if (ext != "pcd" && ext != "ply")
+    problem = "unsupported input extension '." + ext + "' (use a binary .pcd or .ply)";
+  else if (magic_read == 0)
+    problem = "the file is empty";
+  else if (ext == "ply" && !is_ply)
+    problem = "not a PLY file (it does not begin with 'ply')";
+  if (!problem.empty () || !(is_ply ? parsePlyHeader (problem) : parsePcdHeader (problem)))
   {
-    error = "'" + path + "': " + error;
+    error = "'" + path + "': " + problem;
     file_.reset ();
     return (false);
   }

@@ -88,6 +88,11 @@ fan_mesh_tools::loadCloud (const std::string& path, pcl::PCLPointCloud2& blob, p
     error = "cannot read '" + path + "': no such readable file";
     return (false);
   }
+  if (std::filesystem::file_size (path, ec) == 0 && !ec)
+  {
+    error = "'" + path + "' is empty";  // PCL's PCD reader would crash on it
+    return (false);
+  }
   const std::string ext = extensionOf (path);
   int result = -1;
   const QuietPcl quiet;

@@ -11,6 +11,7 @@
 #include <pcl/io/ply_io.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <cmath>
 #include <cstring>
 #include <mutex>
@@ -260,7 +261,9 @@ bool
 loadTriangleMesh (const std::string& path, TriangleSoup& out)
 {
   pcl::PolygonMesh mesh;
-  if (pcl::io::loadPLYFile (path, mesh) < 0)
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file (path, ec) || std::filesystem::file_size (path, ec) == 0 || ec ||
+      pcl::io::loadPLYFile (path, mesh) < 0)
     return false;
   out = toTriangleSoup (mesh);
   return true;
