@@ -20,8 +20,11 @@
 #include <pcl/console/time.h>
 #include <pcl/console/parse.h>
 #include <pcl/console/print.h>
+#include <pcl/common/point_tests.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <filesystem>
 #include <cmath>
 #include <cstdlib>
 #include <type_traits>
@@ -81,7 +84,10 @@ namespace
       {
         if (bar ())
           progress_->clear ();
-        print_error ("%serror: %s\n", quiet_ || bar () ? "" : "\n", message.c_str ());
+        if (!quiet_ && !bar ())
+          std::printf ("\n");  // ends the stage's line, so that stderr holds the error line alone
+        std::fflush (stdout);
+        print_error ("error: %s\n", message.c_str ());
       }
 
     private:
@@ -239,10 +245,10 @@ namespace
       return (false);
     }
     if (iterations < 0 || iterations > 10000 || k < 2 || k > 256 || !(lambda > 0.0 && lambda <= 1.0) ||
-        (scheme == "taubin" && !(mu >= -1.0 && mu < -lambda)) || !(normal_sigma >= 0.5 && normal_sigma <= 180.0))
+        (scheme == "taubin" && !(mu >= -1.0 && mu < -lambda)) || !(normal_sigma * M_PI / 180.0 >= 0.01 && normal_sigma <= 180.0))
     {
       print_error ("error: out of range: need 0 <= smooth <= 10000, 2 <= smooth_k <= 256, 0 < smooth_lambda <= 1, "
-                   "-1 <= smooth_mu < -smooth_lambda, 0.5 <= smooth_normal_sigma <= 180\n");
+                   "-1 <= smooth_mu < -smooth_lambda, 0.573 (0.01 rad) <= smooth_normal_sigma <= 180\n");
       return (false);
     }
     smoothing.setIterations (iterations);
@@ -288,6 +294,11 @@ namespace
     if (find_argument (argc, argv, "-png") >= 0 && (out.png.empty () || fan_mesh_tools::extensionOf (out.png) != "png"))
     {
       print_error ("error: -png needs a file name ending in .png, not '%s'\n", out.png.c_str ());
+      return (false);
+    }
+    if (!out.png.empty () && !fan_mesh_tools::checkWritableFolder (out.png, error))
+    {
+      print_error ("error: %s\n", error.c_str ());
       return (false);
     }
     if ((!out.png.empty () || out.view) && !fan_mesh_tools::displayAvailable (error))
@@ -343,9 +354,19 @@ namespace
   }
 } // namespace
 
-int
-main (int argc, char** argv)
+namespace
 {
+  /** Whether \a a and \a b name the same existing file. */
+  bool
+  sameFile (const std::string& a, const std::string& b)
+  {
+    std::error_code ec;
+    return (std::filesystem::equivalent (a, b, ec) && !ec);
+  }
+
+  int
+  run (int argc, char** argv)
+  {
   if (find_switch (argc, argv, "-h") || find_switch (argc, argv, "--help"))
   {
     printHelp (argv[0]);
@@ -353,9 +374,16 @@ main (int argc, char** argv)
   }
   if (argc < 3 || argv[1][0] == '-' || argv[2][0] == '-')
   {
-    printHelp (argv[0]);
+    print_error ("error: need an input cloud and an output mesh (see -h)\n");
     return (EXIT_FAILURE);
   }
+  if (!fan_mesh_tools::checkOptions (argc, argv, 3,
+                                     {"-k", "-min_angle", "-max_angle", "-insertion_limit", "-max_elevation", "-center_use_limit",
+                                      "-center_rule", "-umbrella_closure", "-insertion_rule", "-search", "-smooth", "-smooth_k",
+                                      "-smooth_scheme", "-smooth_weights", "-smooth_lambda", "-smooth_mu", "-smooth_normal_sigma",
+                                      "-threads", "-tile_points", "-png", "-png_size"},
+                                     {"-no_sharp_edge", "-no_tsr", "-skip_overlaps", "-ascii", "-view", "-q"}))
+    return (EXIT_FAILURE);
   const std::string input = argv[1];
   const bool quiet = find_switch (argc, argv, "-q");
   if (quiet)
@@ -368,6 +396,11 @@ main (int argc, char** argv)
   if (!configure (argc, argv, fan_mesh, search) || !configureSmoothing (argc, argv, smoothing, smoothing_iterations) ||
       !parseOutputs (argc, argv, out))
     return (EXIT_FAILURE);
+  if (sameFile (input, out.mesh) || (!out.png.empty () && (sameFile (input, out.png) || out.png == out.mesh)))
+  {
+    print_error ("error: an output would overwrite '%s'\n", sameFile (input, out.mesh) || sameFile (input, out.png) ? input.c_str () : out.png.c_str ());
+    return (EXIT_FAILURE);
+  }
   smoothing.setNumberOfThreads (fan_mesh.getNumberOfThreads ());
 
   pcl::PCLPointCloud2 fields;  // every field of the input, kept in the mesh
@@ -380,9 +413,9 @@ main (int argc, char** argv)
     return (EXIT_FAILURE);
   }
   stages.end (std::to_string (cloud->size ()) + " points");
-  if (cloud->empty ())
+  if (std::none_of (cloud->begin (), cloud->end (), [] (const pcl::PointXYZ& p) { return (pcl::isXYZFinite (p)); }))
   {
-    print_error ("error: '%s' holds no point\n", input.c_str ());
+    print_error ("error: '%s' holds no finite point\n", input.c_str ());
     return (EXIT_FAILURE);
   }
   std::vector<std::string> stage_names = {"load", smoothing_iterations > 0 ? "smooth" : "smooth (off)",
@@ -435,4 +468,11 @@ main (int argc, char** argv)
     return (EXIT_FAILURE);
   }
   return (EXIT_SUCCESS);
+  }
+} // namespace
+
+int
+main (int argc, char** argv)
+{
+  return (fan_mesh_tools::guardedMain (argc, argv, run));
 }

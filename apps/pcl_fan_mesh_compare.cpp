@@ -10,6 +10,7 @@
 
 #include "greedy_projection.h"
 #include "mesh_io.h"
+#include "option_list.h"
 #include "mesh_metrics.h"
 #include "mesh_render.h"
 #include "run_timing.h"
@@ -172,9 +173,20 @@ namespace
   /** Writes the meshes into --out and the picture of the first (the default FanMeshReconstruction) and
     * the last (GP3) into --png, when asked. */
   bool
-  writeOutputs (const Options& o, const std::vector<Method>& methods)
+  writeOutputs (const Options& o, const std::vector<Method>& methods, const std::string& input)
   {
     std::string error;
+    for (const Method& method : methods)  // none may replace an input
+    {
+      const std::filesystem::path target = std::filesystem::path (o.out_dir) / method.file;
+      std::error_code ec;
+      if (!o.out_dir.empty () && ((std::filesystem::equivalent (target, input, ec) && !ec) ||
+                                  (!o.gt_path.empty () && std::filesystem::equivalent (target, o.gt_path, ec) && !ec)))
+      {
+        std::fprintf (stderr, "error: --out would overwrite the input '%s'\n", target.string ().c_str ());
+        return (false);
+      }
+    }
     for (std::size_t i = 0; i < methods.size () && !o.out_dir.empty (); ++i)
       if (!fan_mesh_tools::saveMesh ((std::filesystem::path (o.out_dir) / methods[i].file).string (), methods[i].mesh, false, error))
       {
@@ -192,9 +204,11 @@ namespace
   }
 } // namespace
 
-int
-main (int argc, char** argv)
+namespace
 {
+  int
+  run (int argc, char** argv)
+  {
   if (pcl::console::find_switch (argc, argv, "-h") || pcl::console::find_switch (argc, argv, "--help"))
   {
     printHelp (argv[0]);
@@ -208,7 +222,8 @@ main (int argc, char** argv)
   }
   Options o;
   std::string error;
-  if (!parseOptions (argc, argv, o))
+  if (!fan_mesh_tools::checkOptions (argc, argv, 2, {"--gt", "--runs", "--k", "--out", "--png", "--png_size"}, {}) ||
+      !parseOptions (argc, argv, o))
     return (EXIT_FAILURE);
   pcl::console::setVerbosityLevel (pcl::console::L_ALWAYS);  // GP3's and the readers' own messages
 
@@ -279,5 +294,12 @@ main (int argc, char** argv)
     printRow (method, gp3_seconds, cloud->size (), o.gt_path.empty () ? nullptr : &gt);
   std::fflush (stdout);
 
-  return (writeOutputs (o, methods) ? EXIT_SUCCESS : EXIT_FAILURE);
+  return (writeOutputs (o, methods, argv[1]) ? EXIT_SUCCESS : EXIT_FAILURE);
+  }
+} // namespace
+
+int
+main (int argc, char** argv)
+{
+  return (fan_mesh_tools::guardedMain (argc, argv, run));
 }

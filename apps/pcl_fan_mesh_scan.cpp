@@ -30,9 +30,11 @@ namespace
   }
 } // namespace
 
-int
-main (int argc, char** argv)
+namespace
 {
+  int
+  run (int argc, char** argv)
+  {
   if (pcl::console::find_switch (argc, argv, "-h") || pcl::console::find_switch (argc, argv, "--help"))
   {
     printHelp (argv[0]);
@@ -40,9 +42,11 @@ main (int argc, char** argv)
   }
   if (argc < 3)
   {
-    printHelp (argv[0]);
+    std::fprintf (stderr, "error: need a shape and an output .pcd file (see -h)\n");
     return (1);
   }
+  if (!fan_mesh_tools::checkOptions (argc, argv, 3, {"-points", "-views", "-noise", "-seed"}, {}))
+    return (1);
   const std::string shape_name = argv[1], output = argv[2];
   int points = 200000, views = 6, seed = 1;
   double noise = 0.0;
@@ -52,7 +56,7 @@ main (int argc, char** argv)
     return (1);
   if (points < 100 || points > 100000000 || views < 1 || views > 64 || !(noise >= 0.0 && noise < 0.5))
   {
-    std::fprintf (stderr, "error: -points must be 100 to 1e8, -views 1 to 64, -noise 0 to 0.5\n");
+    std::fprintf (stderr, "error: -points must be 100 to 1e8, -views 1 to 64, -noise 0 to under 0.5\n");
     return (1);
   }
   fan_mesh_tools::Shape::ConstPtr shape;
@@ -85,4 +89,11 @@ main (int argc, char** argv)
   pcl::console::print_info ("wrote %s: %zu points of a %s scanned from %d views\n", output.c_str (), cloud.size (),
                             shape_name.c_str (), views);
   return (0);
+  }
+} // namespace
+
+int
+main (int argc, char** argv)
+{
+  return (fan_mesh_tools::guardedMain (argc, argv, run));
 }

@@ -36,9 +36,11 @@ namespace
   }
 } // namespace
 
-int
-main (int argc, char** argv)
+namespace
 {
+  int
+  run (int argc, char** argv)
+  {
   if (pcl::console::find_switch (argc, argv, "-h") || pcl::console::find_switch (argc, argv, "--help"))
   {
     printHelp (argv[0]);
@@ -46,9 +48,11 @@ main (int argc, char** argv)
   }
   if (argc < 3 || argv[1][0] == '-' || argv[2][0] == '-')
   {
-    printHelp (argv[0]);
+    std::fprintf (stderr, "error: need an input cloud and an output mesh (see -h)\n");
     return (1);
   }
+  if (!fan_mesh_tools::checkOptions (argc, argv, 3, {"-memory_mb", "-k", "-halo_scale", "-tile", "-halo", "-threads"}, {"-q"}))
+    return (1);
   fan_mesh_tools::OutOfCoreSettings settings;
   settings.input = argv[1];
   settings.output = argv[2];
@@ -86,4 +90,11 @@ main (int argc, char** argv)
                  report.scan_seconds, report.distribute_seconds, report.mesh_seconds, report.write_seconds);
   }
   return (0);
+  }
+} // namespace
+
+int
+main (int argc, char** argv)
+{
+  return (fan_mesh_tools::guardedMain (argc, argv, run));
 }

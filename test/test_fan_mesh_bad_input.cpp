@@ -203,6 +203,23 @@ TEST (FanMeshBadInput, OutOfRangeParametersGiveErrorAndEmptyMesh)
   EXPECT_EQ (r.getK (), 2);
 }
 
+TEST (FanMeshBadInput, BoundsOfTheAngleRangesAreAccepted)
+{
+  // pi and pi / 2 themselves, which the float parameters round up.
+  const Cloud::Ptr cloud = referenceGrid ();
+  const std::vector<std::function<void (Reconstruction&)>> edges = {
+      [] (Reconstruction& r) { r.setMaximumAngle (M_PI); },
+      [] (Reconstruction& r) { r.setMaximumInsertionElevation (M_PI / 2.0); },
+      [] (Reconstruction& r) { r.setMinimumAngle (0.0); },
+  };
+  for (std::size_t i = 0; i < edges.size (); ++i)
+  {
+    const Outcome o = run (cloud, edges[i]);
+    EXPECT_FALSE (o.error_printed) << "case " << i;
+    EXPECT_FALSE (o.mesh.polygons.empty ()) << "case " << i;
+  }
+}
+
 TEST (FanMeshBadInput, IndicesOutOfRangeGiveErrorAndEmptyMesh)
 {
   const Cloud::Ptr cloud = referenceGrid ();

@@ -15,6 +15,8 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -167,15 +169,19 @@ TEST (FanMeshTilesTool, BadInputFailsWithOneLineAndLeavesNothing)
   std::ofstream (folder / "zero.pcd");
   std::ofstream (folder / "zero.ply");
   fs::copy_file (folder / "binary.pcd", folder / "cloud.las");
+  ASSERT_EQ (mkfifo ((folder / "fifo.pcd").c_str (), 0600), 0);  // opening it would block
   const std::vector<std::string> inputs {"missing.pcd", "ascii.pcd", "truncated.pcd", "garbage.ply", "text.ply",
-                                         "zero.pcd", "zero.ply", "cloud.las"};
+                                         "zero.pcd", "zero.ply", "cloud.las", "fifo.pcd"};
   for (const std::string& input : inputs)
   {
     const ToolRun run = runTool ({(folder / input).string (), (folder / "out.ply").string (), "-memory_mb", "16"}, folder);
     EXPECT_EQ (run.exit_code, 1) << input;
     EXPECT_EQ (std::count (run.err.begin (), run.err.end (), '\n'), 1) << input << ": " << run.err;
   }
-  for (const std::vector<std::string>& option : {std::vector<std::string> {"-k", "abc"}, {"-memory_mb", "1e400"}, {"-threads"}})
+  // Malformed values, a tile smaller than its halo (runaway piece files), a budget beyond the machine,
+  // an unknown option.
+  for (const std::vector<std::string>& option : {std::vector<std::string> {"-k", "abc"}, {"-memory_mb", "1e400"}, {"-threads"},
+                                                 {"-tile", "0.001"}, {"-memory_mb", "9999999"}, {"-foo"}})
   {
     std::vector<std::string> arguments {(folder / "binary.pcd").string (), (folder / "out.ply").string ()};
     arguments.insert (arguments.end (), option.begin (), option.end ());
@@ -183,10 +189,17 @@ TEST (FanMeshTilesTool, BadInputFailsWithOneLineAndLeavesNothing)
     EXPECT_EQ (run.exit_code, 1) << option[0];
     EXPECT_EQ (std::count (run.err.begin (), run.err.end (), '\n'), 1) << option[0] << ": " << run.err;
   }
+  // The output over the input: refused, the input intact.
+  ASSERT_EQ (pcl::io::savePLYFileBinary ((folder / "binary.ply").string (), *cloud), 0);
+  const auto before = fs::file_size (folder / "binary.ply");
+  const ToolRun over = runTool ({(folder / "binary.ply").string (), (folder / "binary.ply").string ()}, folder);
+  EXPECT_EQ (over.exit_code, 1);
+  EXPECT_NE (over.err.find ("overwrite"), std::string::npos) << over.err;
+  EXPECT_EQ (fs::file_size (folder / "binary.ply"), before);
   const ToolRun tiny_budget = runTool ({(folder / "binary.pcd").string (), (folder / "out.ply").string (), "-memory_mb", "1"}, folder);
   EXPECT_EQ (tiny_budget.exit_code, 1);
-  EXPECT_EQ (filesIn (folder), (std::vector<std::string> {"ascii.pcd", "binary.pcd", "cloud.las", "garbage.ply", "text.ply",
-                                                          "truncated.pcd", "zero.pcd", "zero.ply"}));
+  EXPECT_EQ (filesIn (folder), (std::vector<std::string> {"ascii.pcd", "binary.pcd", "binary.ply", "cloud.las", "fifo.pcd", "garbage.ply",
+                                                          "text.ply", "truncated.pcd", "zero.pcd", "zero.ply"}));
 }
 
 TEST (FanMeshTilesTool, BinaryPlyInputMeshesAsPcd)

@@ -85,6 +85,64 @@ TEST (MeshIo, MissingCorruptAndUnsupportedFilesAreErrors)
   }
 }
 
+TEST (MeshIo, HeadersThatCrashPclsReadersAreRefused)
+{
+  // PCL 1.13's readers crash, abort or allocate without bound on each of these.
+  const std::string binary_header = "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n";
+  const std::vector<std::pair<std::string, std::string>> files = {
+      {"no_fields.pcd", "hello"},
+      {"data_only.pcd", std::string ("DATA binary\n") + std::string (36, '\0')},
+      {"negative.pcd", binary_header + "WIDTH -5\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS -5\nDATA binary\n" + std::string (60, '\0')},
+      {"bomb.pcd", binary_header + "WIDTH 3\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 3\nDATA binary_compressed\n" +
+                       std::string ("\x64\0\0\0\0\0\0\x80", 8) + std::string (100, '\0')},
+      {"negative.ply", "ply\nformat binary_little_endian 1.0\nelement vertex -5\nproperty float x\nproperty float y\n"
+                       "property float z\nend_header\n" + std::string (200, '\0')},
+      {"huge.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 1099511627776\nproperty float x\nproperty float y\n"
+                   "property float z\nend_header\n" + std::string (200, '\0')},
+  };
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  for (const auto& file : files)
+  {
+    const std::string path = scratch (file.first);
+    write (path, file.second);
+    std::string error;
+    EXPECT_FALSE (fan_mesh_tools::loadCloud (path, cloud, error)) << file.first;
+    EXPECT_NE (error.find ("cannot parse"), std::string::npos) << file.first << ": " << error;
+  }
+}
+
+TEST (MeshIo, ObjVtkAndStlKeepDoublePositions)
+{
+  // Double x, y, z (a PLY of doubles): OBJ writes every digit, VTK and STL (float formats) the float.
+  const std::string input = scratch ("doubles.ply");
+  write (input, "ply\nformat ascii 1.0\nelement vertex 3\nproperty double x\nproperty double y\nproperty double z\n"
+                "end_header\n5000000.25 4000000.125 10.5\n5000001.75 4000000.5 11\n5000000.5 4000001.5 12\n");
+  pcl::PolygonMesh mesh;
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  std::string error;
+  ASSERT_TRUE (fan_mesh_tools::loadCloud (input, mesh.cloud, cloud, error)) << error;
+  pcl::Vertices t;
+  t.vertices = {0, 1, 2};
+  mesh.polygons.push_back (t);
+  const std::string obj = scratch ("doubles.obj"), stl = scratch ("doubles.stl");
+  ASSERT_TRUE (fan_mesh_tools::saveMesh (obj, mesh, false, error)) << error;
+  std::ifstream obj_in (obj);
+  std::string line, first_vertex;
+  while (std::getline (obj_in, line) && first_vertex.empty ())
+    if (line.rfind ("v ", 0) == 0)
+      first_vertex = line;
+  EXPECT_EQ (first_vertex, "v 5000000.25 4000000.125 10.5");
+  ASSERT_TRUE (fan_mesh_tools::saveMesh (stl, mesh, true, error)) << error;  // ASCII STL
+  std::ifstream stl_in (stl);
+  double x = 0.0, y = 0.0, z = 0.0;
+  while (stl_in >> line)
+    if (line == "vertex" && stl_in >> x >> y >> z)
+      break;
+  EXPECT_NEAR (x, 5000000.25, 0.5);
+  EXPECT_NEAR (y, 4000000.125, 0.5);
+  EXPECT_NEAR (z, 10.5, 1e-3);
+}
+
 TEST (MeshIo, SavesAtomicallyAndRefusesBadTargets)
 {
   pcl::PointCloud<pcl::PointXYZ> points;
@@ -110,6 +168,13 @@ TEST (MeshIo, SavesAtomicallyAndRefusesBadTargets)
   EXPECT_FALSE (fan_mesh_tools::saveMesh (scratch ("mesh.xyz"), mesh, false, error));
   EXPECT_FALSE (fan_mesh_tools::saveMesh ("/nonexistent-folder/mesh.ply", mesh, false, error));
   EXPECT_FALSE (std::filesystem::exists ("/nonexistent-folder/mesh.ply"));
+  // A folder as the target, and a target name as long as a folder takes (the temporary's is shorter).
+  std::filesystem::create_directories (scratch ("folder.ply"));
+  EXPECT_FALSE (fan_mesh_tools::saveMesh (scratch ("folder.ply"), mesh, false, error));
+  EXPECT_NE (error.find ("is a folder"), std::string::npos) << error;
+  const std::string long_name = scratch (std::string (250, 'a') + ".ply");
+  EXPECT_TRUE (fan_mesh_tools::saveMesh (long_name, mesh, false, error)) << error;
+  std::filesystem::remove (long_name);
 }
 
 TEST (MeshIo, MovePositionsKeepsDoublePrecisionAndOtherFields)

@@ -7,6 +7,7 @@
 #include "mesh_io.h"
 
 #include <cstring>
+#include <filesystem>
 #include <limits>
 #include <sstream>
 
@@ -65,6 +66,12 @@ fan_mesh_tools::CloudStream::open (const std::string& path, std::string& error)
 {
   *this = CloudStream ();
   path_ = path;
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file (path, ec))  // a folder, a FIFO (whose open would block) ...
+  {
+    error = "cannot read '" + path + "': " + (std::filesystem::exists (path, ec) ? "not a regular file" : "no such file");
+    return (false);
+  }
   file_.reset (std::fopen (path.c_str (), "rb"));
   if (!file_)
   {

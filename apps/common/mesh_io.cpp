@@ -11,6 +11,8 @@
 #include <pcl/io/pcd_io.h>
 #include <pcl/io/ply_io.h>
 #include <pcl/io/vtk_lib_io.h>
+#include <pcl/PCLPointField.h>
+#include <vtkObject.h>
 #include <pcl/common/point_tests.h>
 #include <pcl/common/io.h>
 #include <pcl/conversions.h>
@@ -40,6 +42,191 @@ namespace
 
     private:
       pcl::console::VERBOSITY_LEVEL level_;
+  };
+
+  /** Whether a PCD file's header is one PCL's reader can take without crashing or allocating more
+    * than the file holds (PCL 1.13 crashes on a file without FIELDS and believes any point count). */
+  bool
+  checkPcdHeader (const std::string& path, std::uintmax_t file_size, std::string& error)
+  {
+    pcl::PCDReader reader;
+    pcl::PCLPointCloud2 header;
+    Eigen::Vector4f origin;
+    Eigen::Quaternionf orientation;
+    int version = 0, data_type = 0;
+    unsigned int data_index = 0;
+    if (reader.readHeader (path, header, origin, orientation, version, data_type, data_index) < 0 || header.fields.empty () ||
+        header.point_step == 0)
+    {
+      error = "not a PCD file (no usable FIELDS, SIZE, TYPE and COUNT lines)";
+      return (false);
+    }
+    const std::uintmax_t points = static_cast<std::uintmax_t> (header.width) * header.height;
+    const std::uintmax_t bytes = points * header.point_step;
+    if (data_type == 1 && (data_index > file_size || bytes > file_size - data_index))
+    {
+      error = "the file is shorter than its " + std::to_string (points) + " points";
+      return (false);
+    }
+    if (data_type == 2)  // binary_compressed: two sizes, then the compressed data
+    {
+      std::uint32_t sizes[2] = {0, 0};
+      std::ifstream in (path, std::ios::binary);
+      in.seekg (data_index);
+      if (!in.read (reinterpret_cast<char*> (sizes), sizeof (sizes)) || sizes[1] != bytes ||
+          sizes[0] > file_size - std::min<std::uintmax_t> (file_size, data_index + sizeof (sizes)))
+      {
+        error = "its compressed data do not fit its " + std::to_string (points) + " points";
+        return (false);
+      }
+    }
+    return (true);
+  }
+
+  /** Whether a PLY file's element counts are ones PCL's reader can take (PCL 1.13 allocates whatever
+    * count the header states, and asserts on some): each a whole number no larger than the file. */
+  bool
+  checkPlyHeader (const std::string& path, std::uintmax_t file_size, std::string& error)
+  {
+    std::ifstream in (path, std::ios::binary);
+    std::string line;
+    for (std::size_t read = 0; std::getline (in, line) && read < (std::size_t (64) << 20); read += line.size () + 1)
+    {
+      if (!line.empty () && line.back () == '\r')
+        line.pop_back ();
+      if (line == "end_header")
+        return (true);
+      std::istringstream words (line);
+      std::string keyword, name, count;
+      if (!(words >> keyword) || keyword != "element")
+        continue;
+      words >> name >> count;
+      if (count.empty () || count.size () > 19 || count.find_first_not_of ("0123456789") != std::string::npos ||
+          std::stoull (count) > file_size)
+      {
+        error = "element '" + name + "' has an unusable count '" + count + "'";
+        return (false);
+      }
+    }
+    error = "not a PLY file (no end_header)";
+    return (false);
+  }
+
+  /** The FLOAT32 or FLOAT64 field \a name of \a blob, or nullptr. */
+  const pcl::PCLPointField*
+  realField (const pcl::PCLPointCloud2& blob, const std::string& name)
+  {
+    for (const pcl::PCLPointField& field : blob.fields)
+      if (field.name == name && (field.datatype == pcl::PCLPointField::FLOAT32 || field.datatype == pcl::PCLPointField::FLOAT64))
+        return (&field);
+    return (nullptr);
+  }
+
+  double
+  realAt (const pcl::PCLPointCloud2& blob, const pcl::PCLPointField& field, std::size_t point)
+  {
+    const std::uint8_t* at = blob.data.data () + point * blob.point_step + field.offset;
+    if (field.datatype == pcl::PCLPointField::FLOAT32)
+    {
+      float value;
+      std::memcpy (&value, at, sizeof (value));
+      return (value);
+    }
+    double value;
+    std::memcpy (&value, at, sizeof (value));
+    return (value);
+  }
+
+  /** OBJ: the points (with every digit of their float or double x, y, z) and the triangles, through a
+    * stream whose state is checked (a full disk is a failure). */
+  bool
+  writeObjMesh (const std::string& path, const pcl::PolygonMesh& mesh, std::string& detail)
+  {
+    const pcl::PCLPointCloud2& blob = mesh.cloud;
+    const pcl::PCLPointField* xyz[3] = {realField (blob, "x"), realField (blob, "y"), realField (blob, "z")};
+    const std::size_t n = static_cast<std::size_t> (blob.width) * blob.height;
+    if (!xyz[0] || !xyz[1] || !xyz[2] || blob.data.size () < n * blob.point_step)
+    {
+      detail = "the mesh has no float or double x, y, z for each point";
+      return (false);
+    }
+    const bool doubles = xyz[0]->datatype == pcl::PCLPointField::FLOAT64 || xyz[1]->datatype == pcl::PCLPointField::FLOAT64 ||
+                         xyz[2]->datatype == pcl::PCLPointField::FLOAT64;
+    std::ofstream out (path);
+    out.precision (doubles ? 17 : 9);
+    out << "# pcl_fan_mesh: " << n << " vertices, " << mesh.polygons.size () << " faces\n";
+    for (std::size_t i = 0; i < n && out; ++i)
+      out << "v " << realAt (blob, *xyz[0], i) << ' ' << realAt (blob, *xyz[1], i) << ' ' << realAt (blob, *xyz[2], i) << '\n';
+    for (std::size_t f = 0; f < mesh.polygons.size () && out; ++f)
+    {
+      out << 'f';
+      for (const pcl::index_t v : mesh.polygons[f].vertices)
+        out << ' ' << v + 1;
+      out << '\n';
+    }
+    out.close ();
+    if (!out)
+      detail = "the write failed (disk full?)";
+    return (static_cast<bool> (out));
+  }
+
+  /** \a mesh with double x, y, z turned into float (the VTK and STL writers read them as float); the
+    * other fields as they are. */
+  pcl::PolygonMesh
+  withFloatPositions (const pcl::PolygonMesh& mesh)
+  {
+    const pcl::PCLPointCloud2& in = mesh.cloud;
+    pcl::PolygonMesh out;
+    out.header = mesh.header;
+    out.polygons = mesh.polygons;
+    pcl::PCLPointCloud2& blob = out.cloud;
+    blob.header = in.header;
+    blob.width = in.width;
+    blob.height = in.height;
+    blob.is_bigendian = in.is_bigendian;
+    blob.is_dense = in.is_dense;
+    std::vector<bool> narrowed;
+    for (const pcl::PCLPointField& field : in.fields)
+    {
+      pcl::PCLPointField copy = field;
+      const bool narrow = (field.name == "x" || field.name == "y" || field.name == "z") &&
+                          field.datatype == pcl::PCLPointField::FLOAT64 && field.count == 1;
+      copy.datatype = narrow ? pcl::PCLPointField::FLOAT32 : field.datatype;
+      copy.offset = blob.point_step;
+      blob.point_step += static_cast<std::uint32_t> (pcl::getFieldSize (copy.datatype) * std::max<std::uint32_t> (copy.count, 1));
+      blob.fields.push_back (copy);
+      narrowed.push_back (narrow);
+    }
+    const std::size_t n = static_cast<std::size_t> (in.width) * in.height;
+    blob.row_step = blob.point_step * blob.width;
+    blob.data.assign (n * blob.point_step, 0);
+    for (std::size_t i = 0; i < n && (i + 1) * in.point_step <= in.data.size (); ++i)
+      for (std::size_t f = 0; f < in.fields.size (); ++f)
+      {
+        const std::uint8_t* from = in.data.data () + i * in.point_step + in.fields[f].offset;
+        std::uint8_t* to = blob.data.data () + i * blob.point_step + blob.fields[f].offset;
+        if (narrowed[f])
+        {
+          const float value = static_cast<float> (realAt (in, in.fields[f], i));
+          std::memcpy (to, &value, sizeof (value));
+        }
+        else
+          std::memcpy (to, from, pcl::getFieldSize (in.fields[f].datatype) * std::max<std::uint32_t> (in.fields[f].count, 1));
+      }
+    return (out);
+  }
+
+  /** Silences VTK's own error output (its writers log failures to stderr) while a writer runs. */
+  class QuietVtk
+  {
+    public:
+      QuietVtk () : shown_ (vtkObject::GetGlobalWarningDisplay () != 0) { vtkObject::GlobalWarningDisplayOff (); }
+      ~QuietVtk () { vtkObject::SetGlobalWarningDisplay (shown_ ? 1 : 0); }
+      QuietVtk (const QuietVtk&) = delete;
+      QuietVtk& operator= (const QuietVtk&) = delete;
+
+    private:
+      bool shown_;
   };
 
   bool
@@ -77,6 +264,36 @@ fan_mesh_tools::extensionOf (const std::string& path)
 }
 
 bool
+fan_mesh_tools::checkCloudFile (const std::string& path, std::string& error)
+{
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size (path, ec);
+  std::string problem;
+  if (ec)
+    problem = "cannot read '" + path + "': " + ec.message ();
+  else if (size == 0)
+    problem = "'" + path + "' is empty";  // PCL's PCD reader would crash on it
+  else
+  {
+    const std::string ext = extensionOf (path);
+    const QuietPcl quiet;
+    try
+    {
+      if ((ext == "pcd" && !checkPcdHeader (path, size, problem)) || (ext == "ply" && !checkPlyHeader (path, size, problem)))
+        problem = "cannot parse '" + path + "' as " + ext + ": " + problem;
+    }
+    catch (const std::exception& e)  // PCL's header reader throws on some (a negative count)
+    {
+      problem = "cannot parse '" + path + "' as " + ext + ": its header is inconsistent (" + e.what () + ")";
+    }
+  }
+  if (problem.empty ())
+    return (true);
+  error = problem;
+  return (false);
+}
+
+bool
 fan_mesh_tools::loadCloud (const std::string& path, pcl::PCLPointCloud2& blob, pcl::PointCloud<pcl::PointXYZ>& cloud,
                            std::string& error)
 {
@@ -88,29 +305,34 @@ fan_mesh_tools::loadCloud (const std::string& path, pcl::PCLPointCloud2& blob, p
     error = "cannot read '" + path + "': no such readable file";
     return (false);
   }
-  if (std::filesystem::file_size (path, ec) == 0 && !ec)
-  {
-    error = "'" + path + "' is empty";  // PCL's PCD reader would crash on it
-    return (false);
-  }
   const std::string ext = extensionOf (path);
-  int result = -1;
-  const QuietPcl quiet;
-  if (ext == "pcd")
-    result = pcl::io::loadPCDFile (path, blob);
-  else if (ext == "ply")
-    result = pcl::io::loadPLYFile (path, blob);
-  else if (ext == "obj")
-    result = pcl::io::loadOBJFile (path, blob);
-  else if (ext == "xyz" || ext == "txt")
-  {
-    result = loadXyzText (path, cloud, error) ? 0 : -1;
-    pcl::toPCLPointCloud2 (cloud, blob);
-  }
-  else
+  if (ext != "pcd" && ext != "ply" && ext != "obj" && ext != "xyz" && ext != "txt")
   {
     error = "unsupported input extension '." + ext + "' (use .pcd, .ply, .obj or .xyz)";
     return (false);
+  }
+  if (!checkCloudFile (path, error))
+    return (false);
+  int result = -1;
+  const QuietPcl quiet;
+  try
+  {
+    if (ext == "pcd")
+      result = pcl::io::loadPCDFile (path, blob);
+    else if (ext == "ply")
+      result = pcl::io::loadPLYFile (path, blob);
+    else if (ext == "obj")
+      result = pcl::io::loadOBJFile (path, blob);
+    else
+    {
+      result = loadXyzText (path, cloud, error) ? 0 : -1;
+      pcl::toPCLPointCloud2 (cloud, blob);
+    }
+  }
+  catch (const std::exception& e)  // PCL's readers throw on some broken files (a length, an allocation)
+  {
+    result = -1;
+    error = e.what ();
   }
   if (result < 0)
   {
@@ -155,7 +377,11 @@ fan_mesh_tools::saveMesh (const std::string& path, const pcl::PolygonMesh& mesh,
     if (ext == "ply")
       return (writePlyMesh (temporary, mesh, ascii, detail));
     if (ext == "obj")
-      return (pcl::io::saveOBJFile (temporary, mesh) >= 0);
+      return (writeObjMesh (temporary, mesh, detail));
+    const QuietVtk quiet_vtk;
+    const pcl::PCLPointField* x = realField (mesh.cloud, "x");
+    if (x && x->datatype == pcl::PCLPointField::FLOAT64)
+      return (pcl::io::savePolygonFile (temporary, withFloatPositions (mesh), !ascii));
     return (pcl::io::savePolygonFile (temporary, mesh, !ascii));
   }, error));
 }
@@ -181,12 +407,28 @@ fan_mesh_tools::writeAtomically (const std::string& path,
     return (false);
   const std::filesystem::path target (path);
   const std::filesystem::path folder = target.has_parent_path () ? target.parent_path () : ".";
-  const std::string ext = extensionOf (path);  // lower case, as the writers compare it
-  const std::filesystem::path temporary =
-      folder / ("." + target.stem ().string () + ".tmp" + std::to_string (getpid ()) + (ext.empty () ? "" : "." + ext));
   std::error_code ec;
+  if (std::filesystem::is_directory (target, ec))
+  {
+    error = "cannot write '" + path + "': it is a folder";
+    return (false);
+  }
+  const std::string ext = extensionOf (path);  // lower case, as the writers compare it
+  // A hidden name beside the target, short enough for any target name the folder takes.
+  const std::string stem = target.stem ().string ();
+  const std::filesystem::path temporary =
+      folder / ("." + stem.substr (0, 64) + ".tmp" + std::to_string (getpid ()) + (ext.empty () ? "" : "." + ext));
   std::string detail;
-  if (!write (temporary.string (), detail) || !std::filesystem::exists (temporary, ec))
+  bool written = false;
+  try
+  {
+    written = write (temporary.string (), detail);
+  }
+  catch (const std::exception& e)  // a writer that throws (PCL's PCD writer on a full disk)
+  {
+    detail = e.what ();
+  }
+  if (!written || !std::filesystem::exists (temporary, ec))
   {
     std::filesystem::remove (temporary, ec);
     error = "cannot write '" + path + "'" + (detail.empty () ? "" : ": " + detail);

@@ -22,6 +22,12 @@ namespace fan_mesh_tools
   std::string
   extensionOf (const std::string& path);
 
+  /** \brief Whether \a path (a regular file) can be handed to PCL's reader of its extension: not
+    * empty, and for PCD and PLY a header whose counts fit the file (PCL 1.13's readers crash or
+    * allocate without bound on some broken headers). \a error tells what is wrong. */
+  bool
+  checkCloudFile (const std::string& path, std::string& error);
+
   /** \brief Load a PCD, PLY, OBJ or XYZ-text file: \a blob gets every field of the file (colour,
     * intensity, normals ...), \a cloud the x, y, z of every point of \a blob in the same order (non-finite
     * points kept, so that an index into one is an index into the other). \a error tells what failed. */

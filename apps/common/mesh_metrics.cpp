@@ -7,6 +7,7 @@
 #include <pcl/surface/fan_mesh/cloud_positions.h>
 
 #include "bucket_grid.h"
+#include "mesh_io.h"
 
 #include <pcl/io/ply_io.h>
 
@@ -262,9 +263,16 @@ loadTriangleMesh (const std::string& path, TriangleSoup& out)
 {
   pcl::PolygonMesh mesh;
   std::error_code ec;
-  if (!std::filesystem::is_regular_file (path, ec) || std::filesystem::file_size (path, ec) == 0 || ec ||
-      pcl::io::loadPLYFile (path, mesh) < 0)
+  std::string error;
+  if (!std::filesystem::is_regular_file (path, ec) || !checkCloudFile (path, error))
     return false;
+  try {
+    if (pcl::io::loadPLYFile (path, mesh) < 0)
+      return false;
+  }
+  catch (const std::exception&) {  // PCL's reader throws on some broken files
+    return false;
+  }
   out = toTriangleSoup (mesh);
   return true;
 }

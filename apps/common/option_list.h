@@ -12,8 +12,11 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <new>
+#include <stdexcept>
 #include <sstream>
 #include <string>
 #include <type_traits>
@@ -45,6 +48,61 @@ namespace fan_mesh_tools
       value = static_cast<T> (parsed);
     }
     return (true);
+  }
+
+  /** \brief Checks the arguments from \a first on: each must be one of \a valued (followed by its
+    * value) or of \a switches. False (with a one-line message) on an unknown option, a stray argument
+    * or a valued option given last without its value. */
+  inline bool
+  checkOptions (int argc, char** argv, int first, const std::vector<std::string>& valued,
+                const std::vector<std::string>& switches)
+  {
+    const auto known = [] (const std::vector<std::string>& names, const std::string& arg) {
+      for (const std::string& name : names)
+        if (name == arg)
+          return (true);
+      return (false);
+    };
+    for (int i = first; i < argc; ++i)
+    {
+      const std::string arg = argv[i];
+      if (known (switches, arg))
+        continue;
+      if (!known (valued, arg))
+      {
+        pcl::console::print_error ("error: %s '%s' (see -h)\n", !arg.empty () && arg[0] == '-' ? "unknown option" : "unexpected argument",
+                                   arg.c_str ());
+        return (false);
+      }
+      if (++i >= argc)
+      {
+        pcl::console::print_error ("error: %s needs a value (see -h)\n", arg.c_str ());
+        return (false);
+      }
+    }
+    return (true);
+  }
+
+  /** \brief Runs a tool's \a body (argc, argv), turning an exception that escapes it (an allocation
+    * that fails, a library's throw) into one error line and exit code 1. */
+  template <typename Body> int
+  guardedMain (int argc, char** argv, const Body& body)
+  {
+    try
+    {
+      return (body (argc, argv));
+    }
+    catch (const std::bad_alloc&)
+    {
+      std::fflush (stdout);
+      pcl::console::print_error ("error: out of memory\n");
+    }
+    catch (const std::exception& e)
+    {
+      std::fflush (stdout);
+      pcl::console::print_error ("error: %s\n", e.what ());
+    }
+    return (1);
   }
 
   /** \brief The numbers of "a,b,c", each read as a double and cast to T; throws std::invalid_argument

@@ -5,6 +5,7 @@
 
 #include "out_of_core_mesher.h"
 #include "cloud_stream.h"
+#include "mesh_io.h"
 #include "piece_files.h"
 #include "run_timing.h"
 
@@ -26,6 +27,7 @@
 #include <thread>
 #include <unistd.h>
 #include <unordered_map>
+#include <unordered_set>
 
 namespace
 {
@@ -124,6 +126,9 @@ namespace
     return (static_cast<double> (largest) * static_cast<double> (pass.stride));
   }
 
+  /** Pieces a layout may have (a file each). */
+  constexpr std::size_t max_pieces = 100000;
+
   /** Halo from the sample's K-th neighbour distance (a surface: distances scale as 1 / sqrt (density)),
     * tile side the largest whose pieces fit \a max_piece points, at least half the halo (smaller tiles
     * would spend the budget on halos). */
@@ -157,11 +162,27 @@ namespace
       }
       side = std::exp (low);
     }
-    if (!grid.setup (pass.lower, pass.upper, side, halo))
+    if (settings.tile_size > 0.0 && settings.tile_size < halo)
     {
-      error = "cannot lay tiles of " + std::to_string (side) + " with a halo of " + std::to_string (halo);
+      error = "-tile " + std::to_string (settings.tile_size) + " is smaller than the halo " + std::to_string (halo) +
+              ": every piece would be mostly halo (give a larger -tile or a smaller -halo)";
       return (false);
     }
+    if (!grid.setup (pass.lower, pass.upper, side, halo))
+    {
+      error = "cannot lay tiles of " + std::to_string (side) + " with a halo of " + std::to_string (halo) +
+              " over the cloud (at most " + std::to_string (pcl::fan_mesh::TileGrid::maxTiles ()) + " tiles)";
+      return (false);
+    }
+    // A given tile side may cut the cloud into more pieces than files are worth.
+    std::unordered_set<std::uint32_t> occupied;
+    for (const pcl::PointXYZ& p : *pass.sample)
+      if (occupied.insert (grid.coreTile (p.getVector3fMap ())).second && occupied.size () > max_pieces)
+      {
+        error = "-tile " + std::to_string (side) + " cuts the cloud into more than " + std::to_string (max_pieces) +
+                " pieces: give a larger -tile";
+        return (false);
+      }
     return (true);
   }
 
@@ -391,6 +412,26 @@ fan_mesh_tools::meshOutOfCore (const OutOfCoreSettings& settings, OutOfCoreRepor
     error = "-memory_mb must be 4 to 1e7, -k 3 to 64, -halo_scale above 0, -tile and -halo 0 or more, -threads 0 to 1024";
     return (false);
   }
+  const double physical_mb = static_cast<double> (sysconf (_SC_PHYS_PAGES)) * static_cast<double> (sysconf (_SC_PAGESIZE)) / (1024.0 * 1024.0);
+  if (physical_mb > 0.0 && settings.memory_mb > physical_mb)
+  {
+    error = "-memory_mb " + std::to_string (static_cast<long long> (settings.memory_mb)) + " is more than this machine's memory (" +
+            std::to_string (static_cast<long long> (physical_mb)) + " MB)";
+    return (false);
+  }
+  std::error_code same;
+  if (fs::equivalent (settings.input, settings.output, same) && !same)
+  {
+    error = "the output would overwrite the input '" + settings.input + "'";
+    return (false);
+  }
+  if (!checkWritableFolder (settings.output, error))
+    return (false);
+  if (fs::is_directory (settings.output, same))
+  {
+    error = "cannot write '" + settings.output + "': it is a folder";
+    return (false);
+  }
   CloudStream stream;
   if (!stream.open (settings.input, error))
     return (false);
@@ -419,7 +460,7 @@ fan_mesh_tools::meshOutOfCore (const OutOfCoreSettings& settings, OutOfCoreRepor
 
   const fs::path target (settings.output);
   const fs::path folder = target.has_parent_path () ? target.parent_path () : fs::path (".");
-  const std::string tag = "." + target.stem ().string () + ".tiles" + std::to_string (getpid ());
+  const std::string tag = "." + target.stem ().string ().substr (0, 64) + ".tiles" + std::to_string (getpid ());
   TemporaryPath scratch {folder / tag};
   TemporaryPath partial {folder / (tag + ".ply")};
   std::error_code failure;
@@ -452,6 +493,11 @@ fan_mesh_tools::meshOutOfCore (const OutOfCoreSettings& settings, OutOfCoreRepor
     report.mesh_seconds = secondsOf ([&] { done = meshPieces (settings, scratch.path, pass, pieces, workers, out, report, error); });
     if (!done)
       return (false);
+    if (report.triangles == report.seam_duplicates_removed)
+    {
+      error = "no triangle could be built from '" + settings.input + "' (too few, collinear or non-finite points)";
+      return (false);
+    }
     report.write_seconds = secondsOf ([&] { done = out.close (); });
     if (!done)
     {

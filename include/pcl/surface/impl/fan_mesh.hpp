@@ -155,7 +155,8 @@ template <typename PointInT> bool
 pcl::FanMeshReconstruction<PointInT>::checkParameters () const
 {
   const std::string prefix = "[pcl::" + getClassName () + "::performReconstruction] ";
-  const double pi = M_PI;
+  // The angles are kept as float: pi and pi / 2 as given to the setters are float-rounded up.
+  const double pi = static_cast<float> (M_PI), half_pi = static_cast<float> (M_PI / 2.0);
   const double min_angle = parameters_.min_angle, max_angle = parameters_.max_angle;
   if (k_ < 3 || k_ > 64)
     PCL_ERROR ("%sK = %d is out of range: use 3 to 64.\n", prefix.c_str (), k_);
@@ -164,7 +165,7 @@ pcl::FanMeshReconstruction<PointInT>::checkParameters () const
                prefix.c_str (), min_angle, max_angle);
   else if (insertion_limit_ < k_ || insertion_limit_ > 1024)
     PCL_ERROR ("%sinsertion limit %d is out of range: use K (%d) to 1024.\n", prefix.c_str (), insertion_limit_, k_);
-  else if (!(parameters_.max_elevation >= 0.0f && parameters_.max_elevation <= pi / 2.0))
+  else if (!(parameters_.max_elevation >= 0.0f && parameters_.max_elevation <= half_pi))
     PCL_ERROR ("%smaximum insertion elevation %g rad is out of range: use 0 to pi/2.\n",
                prefix.c_str (), static_cast<double> (parameters_.max_elevation));
   else if (!(umbrella_closure_ >= 0.5f && umbrella_closure_ <= 4.0f))
