@@ -407,7 +407,8 @@ namespace
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud (new pcl::PointCloud<pcl::PointXYZ>);
   Stages stages (quiet);
   stages.begin ("Loading " + input, load_stage);
-  if (!fan_mesh_tools::loadCloud (input, fields, *cloud, error))
+  Eigen::Vector3d origin;  // double coordinates are meshed relative to it; the output keeps the file's
+  if (!fan_mesh_tools::loadCloud (input, fields, *cloud, error, &origin))
   {
     stages.fail (error);
     return (EXIT_FAILURE);

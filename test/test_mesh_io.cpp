@@ -143,6 +143,26 @@ TEST (MeshIo, ObjVtkAndStlKeepDoublePositions)
   EXPECT_NEAR (z, 10.5, 1e-3);
 }
 
+TEST (MeshIo, DoubleAxesLoadRelativeToAnOrigin)
+{
+  // UTM-like doubles: as float, 5000000.25 and 5000000.5 are one value; relative to the origin, exact.
+  const std::string path = scratch ("utm_origin.ply");
+  write (path, "ply\nformat ascii 1.0\nelement vertex 2\nproperty double x\nproperty double y\nproperty float z\n"
+               "end_header\n5000000.25 4000000.125 10.5\n5000000.5 4000001.75 11\n");
+  pcl::PCLPointCloud2 blob;
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  std::string error;
+  Eigen::Vector3d origin;
+  ASSERT_TRUE (fan_mesh_tools::loadCloud (path, blob, cloud, error, &origin)) << error;
+  EXPECT_EQ (origin, Eigen::Vector3d (5000000.0, 4000000.0, 0.0));  // z is float: no origin
+  EXPECT_EQ (cloud[0].x, 0.25f);
+  EXPECT_EQ (cloud[1].x, 0.5f);
+  EXPECT_EQ (cloud[1].y, 1.75f);
+  EXPECT_EQ (cloud[1].z, 11.0f);
+  ASSERT_TRUE (fan_mesh_tools::loadCloud (path, blob, cloud, error)) << error;  // without: the file's values as float
+  EXPECT_EQ (cloud[0].x, 5000000.25f);
+}
+
 TEST (MeshIo, SavesAtomicallyAndRefusesBadTargets)
 {
   pcl::PointCloud<pcl::PointXYZ> points;

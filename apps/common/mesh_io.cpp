@@ -295,8 +295,10 @@ fan_mesh_tools::checkCloudFile (const std::string& path, std::string& error)
 
 bool
 fan_mesh_tools::loadCloud (const std::string& path, pcl::PCLPointCloud2& blob, pcl::PointCloud<pcl::PointXYZ>& cloud,
-                           std::string& error)
+                           std::string& error, Eigen::Vector3d* origin)
 {
+  if (origin)
+    origin->setZero ();
   cloud.clear ();
   blob = pcl::PCLPointCloud2 ();
   std::error_code ec;
@@ -352,6 +354,19 @@ fan_mesh_tools::loadCloud (const std::string& path, pcl::PCLPointCloud2& blob, p
   cloud.reserve (size);
   for (const Eigen::Vector3f& p : positions)
     cloud.push_back (pcl::PointXYZ (p.x (), p.y (), p.z ()));
+  // Double axes relative to the first finite point (whole units), subtracted in double.
+  const pcl::PCLPointField* xyz[3] = {realField (blob, "x"), realField (blob, "y"), realField (blob, "z")};
+  const auto finite = std::find_if (cloud.begin (), cloud.end (), [] (const pcl::PointXYZ& p) { return (pcl::isFinite (p)); });
+  if (origin && finite != cloud.end () && blob.data.size () >= size * blob.point_step)
+    for (int a = 0; a < 3; ++a)
+    {
+      if (!xyz[a] || xyz[a]->datatype != pcl::PCLPointField::FLOAT64)
+        continue;
+      const double start = std::floor (realAt (blob, *xyz[a], static_cast<std::size_t> (finite - cloud.begin ())));
+      (*origin)[a] = start;
+      for (std::size_t i = 0; i < size; ++i)
+        cloud[i].data[a] = static_cast<float> (realAt (blob, *xyz[a], i) - start);
+    }
   cloud.is_dense = std::all_of (cloud.begin (), cloud.end (), [] (const pcl::PointXYZ& p) { return (pcl::isFinite (p)); });
   return (true);
 }

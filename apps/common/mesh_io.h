@@ -30,10 +30,13 @@ namespace fan_mesh_tools
 
   /** \brief Load a PCD, PLY, OBJ or XYZ-text file: \a blob gets every field of the file (colour,
     * intensity, normals ...), \a cloud the x, y, z of every point of \a blob in the same order (non-finite
-    * points kept, so that an index into one is an index into the other). \a error tells what failed. */
+    * points kept, so that an index into one is an index into the other). \a error tells what failed.
+    * With \a origin, an axis stored as double (UTM coordinates ...) is given in \a cloud relative to
+    * *origin (the first finite point's, in whole units; 0 for float axes), subtracted in double, so
+    * that the float cloud keeps the file's precision; \a blob keeps the file's values. */
   bool
   loadCloud (const std::string& path, pcl::PCLPointCloud2& blob, pcl::PointCloud<pcl::PointXYZ>& cloud,
-             std::string& error);
+             std::string& error, Eigen::Vector3d* origin = nullptr);
 
   /** \brief Load the xyz of a PCD, PLY, OBJ or XYZ-text file. \a error tells what failed. */
   bool
