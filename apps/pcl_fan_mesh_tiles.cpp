@@ -13,6 +13,7 @@
 #include <pcl/console/parse.h>
 #include <pcl/console/print.h>
 
+#include <csignal>
 #include <cstdio>
 #include <string>
 
@@ -53,6 +54,12 @@ namespace
   }
   if (!fan_mesh_tools::checkOptions (argc, argv, 3, {"-memory_mb", "-k", "-halo_scale", "-tile", "-halo", "-threads"}, {"-q"}))
     return (1);
+  // Ctrl-C or a kill: the run stops at its next block or piece and removes its temporary files.
+  struct sigaction stop {};
+  stop.sa_handler = [] (int) { fan_mesh_tools::stopOutOfCore (); };
+  sigemptyset (&stop.sa_mask);
+  for (const int signal : {SIGINT, SIGTERM, SIGHUP})
+    sigaction (signal, &stop, nullptr);
   fan_mesh_tools::OutOfCoreSettings settings;
   settings.input = argv[1];
   settings.output = argv[2];

@@ -15,6 +15,7 @@
 
 #include <gtest/gtest.h>
 
+#include <csignal>
 #include <sys/stat.h>
 
 #include <filesystem>
@@ -48,9 +49,10 @@ namespace
     return (text.str ());
   }
 
-  /** Runs the tool with \a args, its stdout and stderr caught, its peak RSS measured. */
+  /** Runs the tool with \a args, its stdout and stderr caught, its peak RSS measured; with
+    * \a terminate_after > 0, sent SIGTERM after that many seconds. */
   ToolRun
-  runTool (const std::vector<std::string>& args, const fs::path& folder)
+  runTool (const std::vector<std::string>& args, const fs::path& folder, double terminate_after = 0.0)
   {
     const fs::path out = folder / "tool.stdout", err = folder / "tool.stderr";
     std::vector<std::string> words {FAN_MESH_TILES_TOOL};
@@ -69,6 +71,11 @@ namespace
       dup2 (err_fd, 2);
       execv (argv[0], argv.data ());
       _exit (127);
+    }
+    if (child > 0 && terminate_after > 0.0)
+    {
+      usleep (static_cast<useconds_t> (terminate_after * 1e6));
+      kill (child, SIGTERM);
     }
     int status = 0;
     struct rusage usage {};
@@ -200,6 +207,20 @@ TEST (FanMeshTilesTool, BadInputFailsWithOneLineAndLeavesNothing)
   EXPECT_EQ (tiny_budget.exit_code, 1);
   EXPECT_EQ (filesIn (folder), (std::vector<std::string> {"ascii.pcd", "binary.pcd", "binary.ply", "cloud.las", "fifo.pcd", "garbage.ply",
                                                           "text.ply", "truncated.pcd", "zero.pcd", "zero.ply"}));
+}
+
+TEST (FanMeshTilesTool, TerminatedRunLeavesNothing)
+{
+  const fs::path folder = workFolder ("terminated");
+  ASSERT_EQ (pcl::io::savePCDFileBinary ((folder / "torus.pcd").string (), *torusScan (300000)), 0);
+  // A small budget: many pieces, seconds of work; SIGTERM in the middle of it.
+  const ToolRun run = runTool ({(folder / "torus.pcd").string (), (folder / "out.ply").string (), "-memory_mb", "24", "-q"},
+                               folder, 0.5);
+  if (run.exit_code == 0)
+    GTEST_SKIP () << "the run ended before the signal";
+  EXPECT_EQ (run.exit_code, 1);
+  EXPECT_NE (run.err.find ("interrupted"), std::string::npos) << run.err;
+  EXPECT_EQ (filesIn (folder), (std::vector<std::string> {"torus.pcd"}));
 }
 
 TEST (FanMeshTilesTool, BinaryPlyInputMeshesAsPcd)

@@ -14,6 +14,7 @@
 #include <pcl/surface/triangle_selection_record.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -64,12 +65,24 @@ namespace
     pcl::PointCloud<pcl::PointXYZ>::Ptr sample {new pcl::PointCloud<pcl::PointXYZ>};
   };
 
+  /** Set by stopOutOfCore (from a signal handler): the passes end at their next block or piece. */
+  std::atomic<bool> stop_requested {false};
+
+  bool
+  stopped (std::string& error)
+  {
+    if (!stop_requested.load ())
+      return (false);
+    error = "interrupted";
+    return (true);
+  }
+
   bool
   scanCloud (fan_mesh_tools::CloudStream& stream, std::size_t max_sample, FirstPass& pass, std::string& error)
   {
     pass.stride = std::max<std::size_t> (1, (stream.size () + max_sample - 1) / max_sample);
     std::vector<Eigen::Vector3f> block;
-    while (stream.read (block, block_points, error) && !block.empty ())
+    while (!stopped (error) && stream.read (block, block_points, error) && !block.empty ())
       for (const Eigen::Vector3f& p : block)
         if (p.allFinite ())
         {
@@ -195,7 +208,7 @@ namespace
     std::vector<Eigen::Vector3f> block;
     std::uint32_t index = 0;
     bool written = true, output = true;
-    while (written && output && stream.read (block, block_points, error) && !block.empty ())
+    while (written && output && !stopped (error) && stream.read (block, block_points, error) && !block.empty ())
     {
       for (const Eigen::Vector3f& p : block)
       {
@@ -337,6 +350,8 @@ namespace
         std::size_t position;
         {
           std::lock_guard<std::mutex> lock (mutex);
+          if (!failed && stopped (error))
+            failed = true;
           if (failed || next_job == jobs.size ())
             return;
           position = next_job++;
@@ -399,6 +414,12 @@ namespace
     return (!failed);
   }
 } // namespace
+
+void
+fan_mesh_tools::stopOutOfCore ()
+{
+  stop_requested.store (true);
+}
 
 bool
 fan_mesh_tools::meshOutOfCore (const OutOfCoreSettings& settings, OutOfCoreReport& report, std::string& error)

@@ -47,4 +47,9 @@ namespace fan_mesh_tools
     * \return false with \a error set (one line) on bad input or a failed write; no file is left then. */
   bool
   meshOutOfCore (const OutOfCoreSettings& settings, OutOfCoreReport& report, std::string& error);
+
+  /** \brief Asks a running meshOutOfCore to stop at its next block of points or piece, failing with
+    * "interrupted" and leaving no file. Async-signal-safe (an atomic store): for SIGINT and SIGTERM. */
+  void
+  stopOutOfCore ();
 } // namespace fan_mesh_tools
