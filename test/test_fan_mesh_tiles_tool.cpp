@@ -177,8 +177,14 @@ TEST (FanMeshTilesTool, BadInputFailsWithOneLineAndLeavesNothing)
   std::ofstream (folder / "zero.ply");
   fs::copy_file (folder / "binary.pcd", folder / "cloud.las");
   ASSERT_EQ (mkfifo ((folder / "fifo.pcd").c_str (), 0600), 0);  // opening it would block
+  std::ofstream (folder / "twice.ply") << "ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty float x\n"
+                                          "property float x\nproperty float y\nproperty float z\nend_header\n" << std::string (16, '\0');
+  std::ofstream (folder / "no_format.ply") << "ply\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\n"
+                                              "end_header\n" << std::string (12, '\0');
+  std::ofstream (folder / "negative.pcd") << "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+                                             "WIDTH -5\nHEIGHT 1\nPOINTS -5\nDATA binary\n" << std::string (60, '\0');
   const std::vector<std::string> inputs {"missing.pcd", "ascii.pcd", "truncated.pcd", "garbage.ply", "text.ply",
-                                         "zero.pcd", "zero.ply", "cloud.las", "fifo.pcd"};
+                                         "zero.pcd", "zero.ply", "cloud.las", "fifo.pcd", "twice.ply", "no_format.ply", "negative.pcd"};
   for (const std::string& input : inputs)
   {
     const ToolRun run = runTool ({(folder / input).string (), (folder / "out.ply").string (), "-memory_mb", "16"}, folder);
@@ -206,7 +212,8 @@ TEST (FanMeshTilesTool, BadInputFailsWithOneLineAndLeavesNothing)
   const ToolRun tiny_budget = runTool ({(folder / "binary.pcd").string (), (folder / "out.ply").string (), "-memory_mb", "1"}, folder);
   EXPECT_EQ (tiny_budget.exit_code, 1);
   EXPECT_EQ (filesIn (folder), (std::vector<std::string> {"ascii.pcd", "binary.pcd", "binary.ply", "cloud.las", "fifo.pcd", "garbage.ply",
-                                                          "text.ply", "truncated.pcd", "zero.pcd", "zero.ply"}));
+                                                          "negative.pcd", "no_format.ply", "text.ply", "truncated.pcd", "twice.ply",
+                                                          "zero.pcd", "zero.ply"}));
 }
 
 TEST (FanMeshTilesTool, TerminatedRunLeavesNothing)

@@ -43,6 +43,18 @@ namespace
       words.push_back (word);
     return (words);
   }
+  /** \a text as a whole number (digits only: no sign, no spaces); false when it is none. */
+  bool
+  wholeNumber (const std::string& text, std::size_t& value)
+  {
+    if (text.empty () || text.size () > 19 || text.find_first_not_of ("0123456789") != std::string::npos)
+      return (false);
+    value = std::stoull (text);
+    return (true);
+  }
+
+  /** A header line may be this long (comments included). */
+  constexpr std::size_t max_header_line = std::size_t (1) << 20;
 } // namespace
 
 bool
@@ -53,8 +65,11 @@ fan_mesh_tools::CloudStream::headerLine (std::string& line)
   {
     if (c == '\n')
       return (true);
-    if (line.size () > 4096)
+    if (line.size () > max_header_line)
+    {
+      line_too_long_ = true;
       return (false);
+    }
     if (c != '\r')
       line.push_back (static_cast<char> (c));
   }
@@ -128,9 +143,16 @@ fan_mesh_tools::CloudStream::parsePcdHeader (std::string& error)
       else if (words[0] == "SIZE") sizes = values;
       else if (words[0] == "TYPE") types = values;
       else if (words[0] == "COUNT") counts = values;
-      else if (words[0] == "WIDTH" && values.size () == 1) width = std::stoull (values[0]);
-      else if (words[0] == "HEIGHT" && values.size () == 1) height = std::stoull (values[0]);
-      else if (words[0] == "POINTS" && values.size () == 1) { points = std::stoull (values[0]); has_points = true; }
+      else if (words[0] == "WIDTH" || words[0] == "HEIGHT" || words[0] == "POINTS")
+      {
+        std::size_t& value = words[0] == "WIDTH" ? width : words[0] == "HEIGHT" ? height : points;
+        if (values.size () != 1 || !wholeNumber (values[0], value))
+        {
+          error = words[0] + " is not a whole number: '" + line + "'";
+          return (false);
+        }
+        has_points = has_points || words[0] == "POINTS";
+      }
       else if (words[0] == "DATA")
       {
         if (values.size () != 1 || values[0] != "binary")
@@ -148,7 +170,12 @@ fan_mesh_tools::CloudStream::parsePcdHeader (std::string& error)
         bool found[3] = {false, false, false};
         for (std::size_t f = 0; f < fields.size (); ++f)
         {
-          const std::size_t size = std::stoull (sizes[f]), count = std::stoull (counts[f]);
+          std::size_t size = 0, count = 0;
+          if (!wholeNumber (sizes[f], size) || !wholeNumber (counts[f], count))
+          {
+            error = "unusable field '" + fields[f] + "'";
+            return (false);
+          }
           const int axis = axisOf (fields[f]);
           if (axis >= 0 && count == 1 && types[f] == "F" && (size == 4 || size == 8))
           {
@@ -183,7 +210,7 @@ fan_mesh_tools::CloudStream::parsePcdHeader (std::string& error)
       return (false);
     }
   }
-  error = "not a PCD file (no DATA line)";
+  error = line_too_long_ ? "a header line is longer than 1 MiB" : "not a PCD file (no DATA line)";
   return (false);
 }
 
@@ -191,17 +218,18 @@ bool
 fan_mesh_tools::CloudStream::parsePlyHeader (std::string& error)
 {
   std::string line;
-  bool in_vertex = false, seen_element = false, found[3] = {false, false, false};
+  bool in_vertex = false, seen_element = false, seen_format = false, found[3] = {false, false, false};
   while (headerLine (line))
   {
     const std::vector<std::string> words = wordsOf (line);
     if (words.empty () || words[0] == "comment" || words[0] == "obj_info" || words[0] == "ply")
       continue;
-    if (words[0] == "format" && (words.size () < 2 || words[1] != "binary_little_endian"))
+    if (words[0] == "format" && (words.size () != 3 || words[1] != "binary_little_endian" || words[2] != "1.0"))
     {
-      error = "not a binary little-endian PLY (format " + (words.size () > 1 ? words[1] : std::string ()) + ")";
+      error = "not a binary little-endian PLY 1.0 (" + line + ")";
       return (false);
     }
+    seen_format = seen_format || words[0] == "format";
     if (words[0] == "element" && words.size () == 3)
     {
       if (!seen_element && words[1] != "vertex")
@@ -210,8 +238,11 @@ fan_mesh_tools::CloudStream::parsePlyHeader (std::string& error)
         return (false);
       }
       in_vertex = !seen_element;
-      if (in_vertex)
-        try { points_ = std::stoull (words[2]); } catch (const std::exception&) { error = "bad vertex count"; return (false); }
+      if (in_vertex && !wholeNumber (words[2], points_))
+      {
+        error = "the vertex count is not a whole number: '" + line + "'";
+        return (false);
+      }
       seen_element = true;
     }
     else if (words[0] == "property" && in_vertex)
@@ -223,6 +254,11 @@ fan_mesh_tools::CloudStream::parsePlyHeader (std::string& error)
         return (false);
       }
       const int axis = axisOf (words[2]);
+      if (axis >= 0 && found[axis])
+      {
+        error = "vertex property '" + words[2] + "' given twice";
+        return (false);
+      }
       if (axis >= 0 && (words[1] == "float" || words[1] == "float32" || words[1] == "double" || words[1] == "float64"))
       {
         offset_[axis] = point_step_;
@@ -233,6 +269,11 @@ fan_mesh_tools::CloudStream::parsePlyHeader (std::string& error)
     }
     else if (words[0] == "end_header")
     {
+      if (!seen_format)
+      {
+        error = "no format line";
+        return (false);
+      }
       if (!found[0] || !found[1] || !found[2])
       {
         error = "no float x, y and z vertex properties";
@@ -241,7 +282,7 @@ fan_mesh_tools::CloudStream::parsePlyHeader (std::string& error)
       return (true);
     }
   }
-  error = "not a PLY file (no end_header)";
+  error = line_too_long_ ? "a header line is longer than 1 MiB" : "not a PLY file (no end_header)";
   return (false);
 }
 

@@ -66,6 +66,7 @@ namespace fan_mesh_tools
       std::size_t point_step_ {0};
       std::size_t offset_[3] {0, 0, 0};
       bool is_double_[3] {false, false, false};
+      bool line_too_long_ {false};  ///< a header line ran past the limit
       std::vector<unsigned char> buffer_;
   };
 } // namespace fan_mesh_tools
