@@ -79,9 +79,13 @@ namespace
   const pcl::PointCloud<pcl::PointXYZ> cloud = fan_mesh_tools::scanToSize (
       *shape, fan_mesh_tools::viewsAround (*shape, views), static_cast<std::size_t> (points), noise, static_cast<std::uint32_t> (seed));
   std::string error;
-  if (!fan_mesh_tools::writeAtomically (output, [&] (const std::string& temporary, std::string&) {
+  const pcl::console::VERBOSITY_LEVEL level = pcl::console::getVerbosityLevel ();
+  pcl::console::setVerbosityLevel (pcl::console::L_ALWAYS);  // a failure is reported in one line below
+  const bool written = fan_mesh_tools::writeAtomically (output, [&] (const std::string& temporary, std::string&) {
         return (pcl::io::savePCDFileBinary (temporary, cloud) >= 0);
-      }, error))
+      }, error);
+  pcl::console::setVerbosityLevel (level);
+  if (!written)
   {
     std::fprintf (stderr, "error: %s\n", error.c_str ());
     return (1);

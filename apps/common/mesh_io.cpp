@@ -395,9 +395,12 @@ fan_mesh_tools::saveMesh (const std::string& path, const pcl::PolygonMesh& mesh,
       return (writeObjMesh (temporary, mesh, detail));
     const QuietVtk quiet_vtk;
     const pcl::PCLPointField* x = realField (mesh.cloud, "x");
-    if (x && x->datatype == pcl::PCLPointField::FLOAT64)
-      return (pcl::io::savePolygonFile (temporary, withFloatPositions (mesh), !ascii));
-    return (pcl::io::savePolygonFile (temporary, mesh, !ascii));
+    const bool saved = x && x->datatype == pcl::PCLPointField::FLOAT64
+                       ? pcl::io::savePolygonFile (temporary, withFloatPositions (mesh), !ascii)
+                       : pcl::io::savePolygonFile (temporary, mesh, !ascii);
+    if (!saved)
+      detail = "the write failed (disk full?)";
+    return (saved);
   }, error));
 }
 
@@ -442,6 +445,7 @@ fan_mesh_tools::writeAtomically (const std::string& path,
   catch (const std::exception& e)  // a writer that throws (PCL's PCD writer on a full disk)
   {
     detail = e.what ();
+    detail.erase (0, detail.find_first_not_of (": "));  // PCL's messages begin with an empty file name
   }
   if (!written || !std::filesystem::exists (temporary, ec))
   {

@@ -200,7 +200,7 @@ fan_mesh_tools::writePlyMesh (const std::string& path, const pcl::PolygonMesh& m
   file.close ();
   if (!file)
   {
-    error = "cannot write '" + path + "'";
+    error = "the write failed (disk full?)";
     return (false);
   }
   return (true);
