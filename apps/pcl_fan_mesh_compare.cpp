@@ -23,6 +23,7 @@
 #include <pcl/console/parse.h>
 #include <pcl/console/print.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
@@ -243,8 +244,15 @@ namespace
   for (const auto& p : *cloud)
     if (pcl::isFinite (p))
       positions.push_back (p.getVector3fMap ());
-  const double h = fan_mesh_tools::meanSpacing (positions);
-  if (positions.size () < 3 || !(h > 0.0))
+  // The spacing of the distinct points: a scan merged with a copy of itself has the same surface.
+  std::vector<Eigen::Vector3f> distinct = positions;
+  const auto less = [] (const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
+    return (std::lexicographical_compare (a.data (), a.data () + 3, b.data (), b.data () + 3));
+  };
+  std::sort (distinct.begin (), distinct.end (), less);
+  distinct.erase (std::unique (distinct.begin (), distinct.end ()), distinct.end ());
+  const double h = fan_mesh_tools::meanSpacing (distinct);
+  if (distinct.size () < 3 || !(h > 0.0))
   {
     std::fprintf (stderr, "error: '%s' holds fewer than three distinct finite points\n", argv[1]);
     return (EXIT_FAILURE);
