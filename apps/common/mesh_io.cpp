@@ -345,6 +345,15 @@ fan_mesh_tools::loadCloud (const std::string& path, pcl::PCLPointCloud2& blob, p
   const std::vector<Eigen::Vector3f> positions = pcl::fan_mesh::positionsOf (blob);
   const bool has_xyz = pcl::getFieldIndex (blob, "x") >= 0 && pcl::getFieldIndex (blob, "y") >= 0 &&
                        pcl::getFieldIndex (blob, "z") >= 0;
+  const auto known_type = [&] (const char* name) {
+    const int at = pcl::getFieldIndex (blob, name);
+    return (at >= 0 && blob.fields[at].datatype >= pcl::PCLPointField::INT8 && blob.fields[at].datatype <= pcl::PCLPointField::FLOAT64);
+  };
+  if (has_xyz && !(known_type ("x") && known_type ("y") && known_type ("z")))
+  {
+    error = "'" + path + "' has x, y, z fields of an unknown type";
+    return (false);
+  }
   if (!has_xyz || positions.size () != size)
   {
     error = "'" + path + "' has no x, y, z fields" + (has_xyz ? " for each of its points" : "");

@@ -10,6 +10,7 @@
 
 #include <pcl/console/print.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -37,15 +38,27 @@ namespace fan_mesh_tools
       char* end = nullptr;
       const char* text = i + 1 < argc ? argv[i + 1] : "";
       errno = 0;
-      const double parsed = std::is_integral<T>::value ? static_cast<double> (std::strtol (text, &end, 10)) : std::strtod (text, &end);
-      const bool fits = !std::is_integral<T>::value || (parsed >= static_cast<double> (std::numeric_limits<T>::lowest ()) &&
-                                                        parsed <= static_cast<double> (std::numeric_limits<T>::max ()));
-      if (end == text || *end != '\0' || errno != 0 || !std::isfinite (parsed) || !fits)
+      bool usable = false;
+      T parsed {};
+      if constexpr (std::is_integral<T>::value)
+      {
+        const long long whole = std::strtoll (text, &end, 10);
+        usable = errno == 0 && whole >= static_cast<long long> (std::numeric_limits<T>::lowest ()) &&
+                 static_cast<unsigned long long> (std::max (whole, 0LL)) <= static_cast<unsigned long long> (std::numeric_limits<T>::max ());
+        parsed = static_cast<T> (whole);
+      }
+      else
+      {
+        const double real = std::strtod (text, &end);
+        usable = errno == 0 && std::isfinite (real);
+        parsed = static_cast<T> (real);
+      }
+      if (end == text || *end != '\0' || !usable)
       {
         pcl::console::print_error ("error: %s needs a %s, not '%s'\n", name, std::is_integral<T>::value ? "whole number" : "number", text);
         return (false);
       }
-      value = static_cast<T> (parsed);
+      value = parsed;
     }
     return (true);
   }
