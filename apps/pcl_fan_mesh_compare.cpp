@@ -163,6 +163,11 @@ namespace
       std::fprintf (stderr, "error: --out '%s' is not a folder\n", o.out_dir.c_str ());
       return (false);
     }
+    if (!o.png.empty () && !fan_mesh_tools::checkWritableFolder (o.png, error))
+    {
+      std::fprintf (stderr, "error: %s\n", error.c_str ());
+      return (false);
+    }
     if (!o.png.empty () && !fan_mesh_tools::displayAvailable (error))
     {
       std::fprintf (stderr, "error: %s\n", error.c_str ());
@@ -188,19 +193,25 @@ namespace
         return (false);
       }
     }
+    // All or nothing: when one output fails, the ones this run wrote are removed.
+    std::vector<std::string> written;
+    const auto fail = [&] {
+      std::fprintf (stderr, "error: %s\n", error.c_str ());
+      for (const std::string& path : written)
+        std::remove (path.c_str ());
+      return (false);
+    };
     for (std::size_t i = 0; i < methods.size () && !o.out_dir.empty (); ++i)
-      if (!fan_mesh_tools::saveMesh ((std::filesystem::path (o.out_dir) / methods[i].file).string (), methods[i].mesh, false, error))
-      {
-        std::fprintf (stderr, "error: %s\n", error.c_str ());
-        return (false);
-      }
+    {
+      const std::string path = (std::filesystem::path (o.out_dir) / methods[i].file).string ();
+      if (!fan_mesh_tools::saveMesh (path, methods[i].mesh, false, error))
+        return (fail ());
+      written.push_back (path);
+    }
     if (!o.png.empty () &&
         !fan_mesh_tools::renderToPng ({{&methods.front ().mesh, methods.front ().name}, {&methods.back ().mesh, methods.back ().name}},
                                       o.png_width, o.png_height, o.png, error))
-    {
-      std::fprintf (stderr, "error: %s\n", error.c_str ());
-      return (false);
-    }
+      return (fail ());
     return (true);
   }
 } // namespace
