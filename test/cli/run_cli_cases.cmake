@@ -136,6 +136,7 @@ expect_failure(compare_out_without_value ${COMPARE} ${WORK_DIR}/box.pcd --runs 1
 expect_failure(compare_gt_missing ${COMPARE} ${WORK_DIR}/box.pcd --gt ${WORK_DIR}/absent.ply --runs 1)
 expect_failure(compare_gt_zero_bytes ${COMPARE} ${WORK_DIR}/box.pcd --gt ${WORK_DIR}/zero_bytes.ply --runs 1)
 expect_failure(compare_gt_corrupt ${COMPARE} ${WORK_DIR}/box.pcd --gt ${WORK_DIR}/corrupt.ply --runs 1)
+expect_failure(compare_png_folder_missing ${COMPARE} ${WORK_DIR}/box.pcd --png ${WORK_DIR}/no_such_folder/a.png --runs 1)
 expect_failure(compare_png_wrong_extension ${COMPARE} ${WORK_DIR}/box.pcd --png ${WORK_DIR}/out.bmp --runs 1)
 expect_failure(compare_png_bad_size ${COMPARE} ${WORK_DIR}/box.pcd --png ${WORK_DIR}/out.png --png_size 0x0)
 expect_failure(compare_png_without_display ${no_display} ${COMPARE} ${WORK_DIR}/box.pcd --png ${WORK_DIR}/out.png --runs 1)
