@@ -346,6 +346,7 @@ namespace
     stages.begin ("Rendering " + out.png, render_stage);
     if (!fan_mesh_tools::renderToPng ({{&mesh, ""}}, out.png_width, out.png_height, out.png, error))
     {
+      std::remove (out.mesh.c_str ());  // all or nothing: the mesh of a failed run does not stay
       stages.fail (error);
       return (false);
     }

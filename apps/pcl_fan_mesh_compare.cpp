@@ -179,20 +179,9 @@ namespace
   /** Writes the meshes into --out and the picture of the first (the default FanMeshReconstruction) and
     * the last (GP3) into --png, when asked. */
   bool
-  writeOutputs (const Options& o, const std::vector<Method>& methods, const std::string& input)
+  writeOutputs (const Options& o, const std::vector<Method>& methods)
   {
     std::string error;
-    for (const Method& method : methods)  // none may replace an input
-    {
-      const std::filesystem::path target = std::filesystem::path (o.out_dir) / method.file;
-      std::error_code ec;
-      if (!o.out_dir.empty () && ((std::filesystem::equivalent (target, input, ec) && !ec) ||
-                                  (!o.gt_path.empty () && std::filesystem::equivalent (target, o.gt_path, ec) && !ec)))
-      {
-        std::fprintf (stderr, "error: --out would overwrite the input '%s'\n", target.string ().c_str ());
-        return (false);
-      }
-    }
     // All or nothing: when one output fails, the ones this run wrote are removed.
     std::vector<std::string> written;
     const auto fail = [&] {
@@ -246,9 +235,10 @@ namespace
     return (EXIT_FAILURE);
   }
   fan_mesh_tools::TriangleSoup gt;
-  if (!o.gt_path.empty () && (!fan_mesh_tools::loadTriangleMesh (o.gt_path, gt) || gt.triangles.empty ()))
+  if (!o.gt_path.empty () && (!fan_mesh_tools::loadTriangleMesh (o.gt_path, gt) || gt.triangles.empty () ||
+                              !std::all_of (gt.vertices.begin (), gt.vertices.end (), [] (const Eigen::Vector3f& v) { return (v.allFinite ()); })))
   {
-    std::fprintf (stderr, "error: cannot read '%s' as a PLY mesh with triangles\n", o.gt_path.c_str ());
+    std::fprintf (stderr, "error: cannot read '%s' as a PLY mesh with triangles and finite vertices\n", o.gt_path.c_str ());
     return (EXIT_FAILURE);
   }
   std::vector<Eigen::Vector3f> positions;
@@ -287,6 +277,17 @@ namespace
       {"FanMeshReconstruction (SortedAxis)", "fan_mesh_sorted_axis.ply", [&] (pcl::PolygonMesh& m) { sorted_axis.reconstruct (m); }},
       {"GreedyProjectionTriangulation", "gp3.ply",
        [&] (pcl::PolygonMesh& m) { fan_mesh_tools::greedyProjection (cloud, gp3_parameters, m); }}};
+  for (const Method& method : methods)  // no output may replace an input
+  {
+    const std::filesystem::path target = std::filesystem::path (o.out_dir) / method.file;
+    std::error_code ec;
+    if (!o.out_dir.empty () && ((std::filesystem::equivalent (target, argv[1], ec) && !ec) ||
+                                (!o.gt_path.empty () && std::filesystem::equivalent (target, o.gt_path, ec) && !ec)))
+    {
+      std::fprintf (stderr, "error: --out would overwrite the input '%s'\n", target.string ().c_str ());
+      return (EXIT_FAILURE);
+    }
+  }
   // Interleaved repetitions, so that a load change on the machine hits every method alike.
   for (int r = 0; r < o.runs; ++r)
     for (Method& method : methods)
@@ -313,7 +314,7 @@ namespace
     printRow (method, gp3_seconds, cloud->size (), o.gt_path.empty () ? nullptr : &gt);
   std::fflush (stdout);
 
-  return (writeOutputs (o, methods, argv[1]) ? EXIT_SUCCESS : EXIT_FAILURE);
+  return (writeOutputs (o, methods) ? EXIT_SUCCESS : EXIT_FAILURE);
   }
 } // namespace
 

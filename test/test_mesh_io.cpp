@@ -95,6 +95,10 @@ TEST (MeshIo, HeadersThatCrashPclsReadersAreRefused)
       {"negative.pcd", binary_header + "WIDTH -5\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS -5\nDATA binary\n" + std::string (60, '\0')},
       {"bomb.pcd", binary_header + "WIDTH 3\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 3\nDATA binary_compressed\n" +
                        std::string ("\x64\0\0\0\0\0\0\x80", 8) + std::string (100, '\0')},
+      {"negative_count.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 -1\nWIDTH 1\nHEIGHT 1\nPOINTS 1\n"
+                             "DATA binary\n0123456789ab"},
+      {"many_points.pcd", binary_header + "WIDTH 100000000\nHEIGHT 1\nPOINTS 100000000\nDATA binary\n0123456789ab"},
+      {"many_ascii_points.pcd", binary_header + "WIDTH 100000000\nHEIGHT 1\nPOINTS 100000000\nDATA ascii\n0 0 0\n"},
       {"negative.ply", "ply\nformat binary_little_endian 1.0\nelement vertex -5\nproperty float x\nproperty float y\n"
                        "property float z\nend_header\n" + std::string (200, '\0')},
       {"huge.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 1099511627776\nproperty float x\nproperty float y\n"

@@ -19,6 +19,8 @@
 #include <pcl/console/print.h>
 
 #include <algorithm>
+#include <atomic>
+#include <csignal>
 #include <cctype>
 #include <cmath>
 #include <cstring>
@@ -49,6 +51,76 @@ namespace
   bool
   checkPcdHeader (const std::string& path, std::uintmax_t file_size, std::string& error)
   {
+    // First the counts, read here: PCL's header reader allocates for the points it is told of.
+    {
+      std::ifstream in (path, std::ios::binary);
+      std::string line, data;
+      std::vector<std::string> sizes, counts;
+      std::uintmax_t width = 0, height = 1, points = 0;
+      bool has_points = false;
+      const auto whole = [] (const std::string& text, std::uintmax_t& value) {
+        if (text.empty () || text.size () > 19 || text.find_first_not_of ("0123456789") != std::string::npos)
+          return (false);
+        value = std::stoull (text);
+        return (true);
+      };
+      for (std::size_t read = 0; data.empty () && std::getline (in, line) && read < (std::size_t (64) << 20); read += line.size () + 1)
+      {
+        std::istringstream words (line);
+        std::string key;
+        words >> key;
+        std::vector<std::string> values;
+        for (std::string value; words >> value;)
+          values.push_back (value);
+        if (key == "SIZE")
+          sizes = values;
+        else if (key == "COUNT")
+          counts = values;
+        else if (key == "DATA")
+          data = values.empty () ? "?" : values[0];
+        else if (key == "WIDTH" || key == "HEIGHT" || key == "POINTS")
+        {
+          if (values.size () != 1 || !whole (values[0], key == "WIDTH" ? width : key == "HEIGHT" ? height : points))
+          {
+            error = key + " is not a whole number";
+            return (false);
+          }
+          has_points = has_points || key == "POINTS";
+        }
+      }
+      if (data.empty ())
+      {
+        error = "not a PCD file (no DATA line)";
+        return (false);
+      }
+      if (counts.empty ())
+        counts.assign (sizes.size (), "1");
+      std::uintmax_t step = 0;
+      for (std::size_t f = 0; f < sizes.size () && f < counts.size (); ++f)
+      {
+        std::uintmax_t size = 0, count = 0;
+        if (!whole (sizes[f], size) || !whole (counts[f], count) || size == 0 || size > 8 || count == 0 || count > 65536)
+        {
+          error = "unusable SIZE or COUNT";
+          return (false);
+        }
+        step += size * count;
+      }
+      if (step == 0 || sizes.size () != counts.size ())
+      {
+        error = "not a PCD file (no usable SIZE and COUNT lines)";
+        return (false);
+      }
+      if (!has_points)
+        points = width * height;
+      // Bytes the points take at the least: binary in full, ASCII two a value, compressed 1/100.
+      const std::uintmax_t least = data == "binary" ? points * step : data == "ascii" ? points * 2 : points * step / 100;
+      if ((width != 0 && points / width > height + 1) || least > file_size)
+      {
+        error = "the file is shorter than its " + std::to_string (points) + " points";
+        return (false);
+      }
+    }
     pcl::PCDReader reader;
     pcl::PCLPointCloud2 header;
     Eigen::Vector4f origin;
@@ -228,6 +300,19 @@ namespace
     private:
       bool shown_;
   };
+
+  /** The temporary file being written (writeAtomically), for the signal handler to remove. */
+  char temporary_path[4096];
+  std::atomic<bool> writing_temporary {false};
+
+  void
+  removeTemporaryAndStop (int signal)
+  {
+    if (writing_temporary.load ())
+      unlink (temporary_path);  // async-signal-safe, as the rest
+    std::signal (signal, SIG_DFL);
+    std::raise (signal);
+  }
 
   bool
   loadXyzText (const std::string& path, pcl::PointCloud<pcl::PointXYZ>& cloud, std::string& error)
@@ -413,6 +498,13 @@ fan_mesh_tools::saveMesh (const std::string& path, const pcl::PolygonMesh& mesh,
   }, error));
 }
 
+void
+fan_mesh_tools::removeTemporaryOnSignal ()
+{
+  for (const int signal : {SIGINT, SIGTERM, SIGHUP})
+    std::signal (signal, removeTemporaryAndStop);
+}
+
 bool
 fan_mesh_tools::checkWritableFolder (const std::string& path, std::string& error)
 {
@@ -440,6 +532,11 @@ fan_mesh_tools::writeAtomically (const std::string& path,
     error = "cannot write '" + path + "': it is a folder";
     return (false);
   }
+  if (target.filename ().string ().size () > 255)
+  {
+    error = "cannot write '" + path + "': the file name is longer than 255 bytes";
+    return (false);
+  }
   const std::string ext = extensionOf (path);  // lower case, as the writers compare it
   // A hidden name beside the target, short enough for any target name the folder takes.
   const std::string stem = target.stem ().string ();
@@ -447,6 +544,16 @@ fan_mesh_tools::writeAtomically (const std::string& path,
       folder / ("." + stem.substr (0, 64) + ".tmp" + std::to_string (getpid ()) + (ext.empty () ? "" : "." + ext));
   std::string detail;
   bool written = false;
+  const std::string temporary_text = temporary.string ();
+  if (temporary_text.size () < sizeof (temporary_path))
+  {
+    std::memcpy (temporary_path, temporary_text.c_str (), temporary_text.size () + 1);
+    writing_temporary.store (true);
+  }
+  struct Finished
+  {
+    ~Finished () { writing_temporary.store (false); }
+  } finished;
   try
   {
     written = write (temporary.string (), detail);

@@ -50,6 +50,11 @@ namespace fan_mesh_tools
   movePositions (pcl::PCLPointCloud2& blob, const pcl::PointCloud<pcl::PointXYZ>& from,
                  const pcl::PointCloud<pcl::PointXYZ>& to);
 
+  /** \brief On SIGINT, SIGTERM or SIGHUP, the temporary file writeAtomically is writing is removed
+    * before the signal ends the program. */
+  void
+  removeTemporaryOnSignal ();
+
   /** \brief Whether the folder of \a path exists and is writable; \a error says why not. */
   bool
   checkWritableFolder (const std::string& path, std::string& error);

@@ -8,6 +8,8 @@
 
 #pragma once
 
+#include "mesh_io.h"
+
 #include <pcl/console/print.h>
 
 #include <algorithm>
@@ -97,10 +99,12 @@ namespace fan_mesh_tools
   }
 
   /** \brief Runs a tool's \a body (argc, argv), turning an exception that escapes it (an allocation
-    * that fails, a library's throw) into one error line and exit code 1. */
+    * that fails, a library's throw) into one error line and exit code 1; a signal that ends the tool
+    * while it writes a file removes the temporary (removeTemporaryOnSignal). */
   template <typename Body> int
   guardedMain (int argc, char** argv, const Body& body)
   {
+    removeTemporaryOnSignal ();
     try
     {
       return (body (argc, argv));
