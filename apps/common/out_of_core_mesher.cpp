@@ -497,7 +497,9 @@ fan_mesh_tools::meshOutOfCore (const OutOfCoreSettings& settings, OutOfCoreRepor
       error = "cannot write '" + settings.output + "'";
       return (false);
     }
-    PieceWriter pieces (scratch.path.string (), static_cast<std::size_t> (budget / 4.0));
+    // A quarter of the budget, or less when the cloud's records (about one and a bit per point) fit.
+    const double records_bytes = (2.0 * static_cast<double> (stream.size ()) + 1024.0) * (3 * sizeof (PieceRecord) + 2 * sizeof (std::uint32_t));
+    PieceWriter pieces (scratch.path.string (), static_cast<std::size_t> (std::min (budget / 4.0, records_bytes)));
     bool done = false;
     report.distribute_seconds = secondsOf ([&] {
       const auto writePoints = [&] (const std::vector<Eigen::Vector3f>& block) {
