@@ -63,7 +63,9 @@ protected:
   {
     if (!hasXvfbRun ())
       GTEST_SKIP () << "xvfb-run is not installed (apt-get install xvfb): no display to render with";
-    dir_ = std::filesystem::path (FAN_MESH_BINARY_DIR) / "test" / "render";
+    // A folder per test: ctest runs the tests side by side (-j), and each SetUp clears its folder.
+    dir_ = std::filesystem::path (FAN_MESH_BINARY_DIR) / "test" / "render" /
+           ::testing::UnitTest::GetInstance ()->current_test_info ()->name ();
     std::filesystem::remove_all (dir_);
     std::filesystem::create_directories (dir_);
     cloud_ = (dir_ / "sphere.pcd").string ();
