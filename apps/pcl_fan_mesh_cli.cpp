@@ -357,14 +357,6 @@ namespace
 
 namespace
 {
-  /** Whether \a a and \a b name the same existing file. */
-  bool
-  sameFile (const std::string& a, const std::string& b)
-  {
-    std::error_code ec;
-    return (std::filesystem::equivalent (a, b, ec) && !ec);
-  }
-
   int
   run (int argc, char** argv)
   {
@@ -397,9 +389,9 @@ namespace
   if (!configure (argc, argv, fan_mesh, search) || !configureSmoothing (argc, argv, smoothing, smoothing_iterations) ||
       !parseOutputs (argc, argv, out))
     return (EXIT_FAILURE);
-  if (sameFile (input, out.mesh) || (!out.png.empty () && (sameFile (input, out.png) || out.png == out.mesh)))
+  if (fan_mesh_tools::sameFile (input, out.mesh) || (!out.png.empty () && (fan_mesh_tools::sameFile (input, out.png) || out.png == out.mesh)))
   {
-    print_error ("error: an output would overwrite '%s'\n", sameFile (input, out.mesh) || sameFile (input, out.png) ? input.c_str () : out.png.c_str ());
+    print_error ("error: an output would overwrite '%s'\n", fan_mesh_tools::sameFile (input, out.mesh) || fan_mesh_tools::sameFile (input, out.png) ? input.c_str () : out.png.c_str ());
     return (EXIT_FAILURE);
   }
   smoothing.setNumberOfThreads (fan_mesh.getNumberOfThreads ());

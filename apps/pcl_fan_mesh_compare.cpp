@@ -279,12 +279,10 @@ namespace
        [&] (pcl::PolygonMesh& m) { fan_mesh_tools::greedyProjection (cloud, gp3_parameters, m); }}};
   for (const Method& method : methods)  // no output may replace an input
   {
-    const std::filesystem::path target = std::filesystem::path (o.out_dir) / method.file;
-    std::error_code ec;
-    if (!o.out_dir.empty () && ((std::filesystem::equivalent (target, argv[1], ec) && !ec) ||
-                                (!o.gt_path.empty () && std::filesystem::equivalent (target, o.gt_path, ec) && !ec)))
+    const std::string target = (std::filesystem::path (o.out_dir) / method.file).string ();
+    if (!o.out_dir.empty () && (fan_mesh_tools::sameFile (target, argv[1]) || (!o.gt_path.empty () && fan_mesh_tools::sameFile (target, o.gt_path))))
     {
-      std::fprintf (stderr, "error: --out would overwrite the input '%s'\n", target.string ().c_str ());
+      std::fprintf (stderr, "error: --out would overwrite the input '%s'\n", target.c_str ());
       return (EXIT_FAILURE);
     }
   }

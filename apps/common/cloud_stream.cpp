@@ -43,16 +43,6 @@ namespace
       words.push_back (word);
     return (words);
   }
-  /** \a text as a whole number (digits only: no sign, no spaces); false when it is none. */
-  bool
-  wholeNumber (const std::string& text, std::size_t& value)
-  {
-    if (text.empty () || text.size () > 19 || text.find_first_not_of ("0123456789") != std::string::npos)
-      return (false);
-    value = std::stoull (text);
-    return (true);
-  }
-
   /** A header line may be this long (comments included). */
   constexpr std::size_t max_header_line = std::size_t (1) << 20;
 } // namespace

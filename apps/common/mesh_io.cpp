@@ -56,14 +56,8 @@ namespace
       std::ifstream in (path, std::ios::binary);
       std::string line, data;
       std::vector<std::string> sizes, counts;
-      std::uintmax_t width = 0, height = 1, points = 0;
+      std::size_t width = 0, height = 1, points = 0;
       bool has_points = false;
-      const auto whole = [] (const std::string& text, std::uintmax_t& value) {
-        if (text.empty () || text.size () > 19 || text.find_first_not_of ("0123456789") != std::string::npos)
-          return (false);
-        value = std::stoull (text);
-        return (true);
-      };
       for (std::size_t read = 0; data.empty () && std::getline (in, line) && read < (std::size_t (64) << 20); read += line.size () + 1)
       {
         std::istringstream words (line);
@@ -80,7 +74,7 @@ namespace
           data = values.empty () ? "?" : values[0];
         else if (key == "WIDTH" || key == "HEIGHT" || key == "POINTS")
         {
-          if (values.size () != 1 || !whole (values[0], key == "WIDTH" ? width : key == "HEIGHT" ? height : points))
+          if (values.size () != 1 || !fan_mesh_tools::wholeNumber (values[0], key == "WIDTH" ? width : key == "HEIGHT" ? height : points))
           {
             error = key + " is not a whole number";
             return (false);
@@ -98,8 +92,8 @@ namespace
       std::uintmax_t step = 0;
       for (std::size_t f = 0; f < sizes.size () && f < counts.size (); ++f)
       {
-        std::uintmax_t size = 0, count = 0;
-        if (!whole (sizes[f], size) || !whole (counts[f], count) || size == 0 || size > 8 || count == 0 || count > 65536)
+        std::size_t size = 0, count = 0;
+        if (!fan_mesh_tools::wholeNumber (sizes[f], size) || !fan_mesh_tools::wholeNumber (counts[f], count) || size == 0 || size > 8 || count == 0 || count > 65536)
         {
           error = "unusable SIZE or COUNT";
           return (false);
@@ -173,8 +167,8 @@ namespace
       if (!(words >> keyword) || keyword != "element")
         continue;
       words >> name >> count;
-      if (count.empty () || count.size () > 19 || count.find_first_not_of ("0123456789") != std::string::npos ||
-          std::stoull (count) > file_size)
+      std::size_t elements = 0;
+      if (!fan_mesh_tools::wholeNumber (count, elements) || elements > file_size)
       {
         error = "element '" + name + "' has an unusable count '" + count + "'";
         return (false);
@@ -346,6 +340,22 @@ fan_mesh_tools::extensionOf (const std::string& path)
     ext.erase (0, 1);
   std::transform (ext.begin (), ext.end (), ext.begin (), [] (unsigned char c) { return (std::tolower (c)); });
   return (ext);
+}
+
+bool
+fan_mesh_tools::wholeNumber (const std::string& text, std::size_t& value)
+{
+  if (text.empty () || text.size () > 19 || text.find_first_not_of ("0123456789") != std::string::npos)
+    return (false);
+  value = std::stoull (text);
+  return (true);
+}
+
+bool
+fan_mesh_tools::sameFile (const std::string& a, const std::string& b)
+{
+  std::error_code ec;
+  return (std::filesystem::equivalent (a, b, ec) && !ec);
 }
 
 bool
@@ -588,11 +598,8 @@ fan_mesh_tools::movePositions (pcl::PCLPointCloud2& blob, const pcl::PointCloud<
     return false;
   for (int axis = 0; axis < 3; ++axis)
   {
-    const std::string name (1, "xyz"[axis]);
-    const auto field = std::find_if (blob.fields.begin (), blob.fields.end (),
-                                     [&] (const pcl::PCLPointField& f) { return f.name == name; });
-    if (field == blob.fields.end () ||
-        (field->datatype != pcl::PCLPointField::FLOAT32 && field->datatype != pcl::PCLPointField::FLOAT64))
+    const pcl::PCLPointField* field = realField (blob, std::string (1, "xyz"[axis]));
+    if (!field)
       return false;
     for (std::size_t i = 0; i < n; ++i)
     {
@@ -602,16 +609,12 @@ fan_mesh_tools::movePositions (pcl::PCLPointCloud2& blob, const pcl::PointCloud<
       std::uint8_t* at = blob.data.data () + i * blob.point_step + field->offset;
       if (field->datatype == pcl::PCLPointField::FLOAT32)
       {
-        float value;
-        std::memcpy (&value, at, sizeof (value));
-        value = to[i].data[axis];  // the float field is what the points were read from
+        const float value = to[i].data[axis];  // the float field is what the points were read from
         std::memcpy (at, &value, sizeof (value));
       }
       else
       {
-        double value;
-        std::memcpy (&value, at, sizeof (value));
-        value += shift;
+        const double value = realAt (blob, *field, i) + shift;
         std::memcpy (at, &value, sizeof (value));
       }
     }

@@ -22,6 +22,15 @@ namespace fan_mesh_tools
   std::string
   extensionOf (const std::string& path);
 
+  /** \brief \a text as a whole number (digits only: no sign, no spaces, at most 19 of them), as a
+    * file header's count; false when it is none. */
+  bool
+  wholeNumber (const std::string& text, std::size_t& value);
+
+  /** \brief Whether \a a and \a b name the same existing file (a link or another spelling included). */
+  bool
+  sameFile (const std::string& a, const std::string& b);
+
   /** \brief Whether \a path (a regular file) can be handed to PCL's reader of its extension: not
     * empty, and for PCD and PLY a header whose counts fit the file (PCL 1.13's readers crash or
     * allocate without bound on some broken headers). \a error tells what is wrong. */

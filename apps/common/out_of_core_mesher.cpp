@@ -440,15 +440,15 @@ fan_mesh_tools::meshOutOfCore (const OutOfCoreSettings& settings, OutOfCoreRepor
             std::to_string (static_cast<long long> (physical_mb)) + " MB)";
     return (false);
   }
-  std::error_code same;
-  if (fs::equivalent (settings.input, settings.output, same) && !same)
+  if (sameFile (settings.input, settings.output))
   {
     error = "the output would overwrite the input '" + settings.input + "'";
     return (false);
   }
   if (!checkWritableFolder (settings.output, error))
     return (false);
-  if (fs::is_directory (settings.output, same))
+  std::error_code folder_error;
+  if (fs::is_directory (settings.output, folder_error))
   {
     error = "cannot write '" + settings.output + "': it is a folder";
     return (false);
