@@ -14,6 +14,7 @@
 #include <pcl/console/print.h>
 #include <pcl/io/pcd_io.h>
 
+#include <cstdint>
 #include <cstdio>
 #include <string>
 
@@ -26,7 +27,7 @@ namespace
                  "  -points N   about N points in all (default 200000)\n"
                  "  -views V    views around the shape, 1 to 64 (default 6: +-x, +-y, +-z)\n"
                  "  -noise S    range noise sigma as a fraction of the shape size (default 0)\n"
-                 "  -seed S     noise seed (default 1)\n", name);
+                 "  -seed S     noise seed, 0 to 4294967295 (default 1)\n", name);
   }
 } // namespace
 
@@ -48,7 +49,8 @@ namespace
   if (!fan_mesh_tools::checkOptions (argc, argv, 3, {"-points", "-views", "-noise", "-seed"}, {}))
     return (1);
   const std::string shape_name = argv[1], output = argv[2];
-  int points = 200000, views = 6, seed = 1;
+  int points = 200000, views = 6;
+  std::uint32_t seed = 1;
   double noise = 0.0;
   using fan_mesh_tools::parseNumber;
   if (!parseNumber (argc, argv, "-points", points) || !parseNumber (argc, argv, "-views", views) ||
@@ -56,7 +58,7 @@ namespace
     return (1);
   if (points < 100 || points > 100000000 || views < 1 || views > 64 || !(noise >= 0.0 && noise < 0.5))
   {
-    std::fprintf (stderr, "error: -points must be 100 to 1e8, -views 1 to 64, -noise 0 to under 0.5\n");
+    std::fprintf (stderr, "error: -points must be 100 to 100000000, -views 1 to 64, -noise 0 to under 0.5\n");
     return (1);
   }
   fan_mesh_tools::Shape::ConstPtr shape;
@@ -77,7 +79,7 @@ namespace
     return (1);
   }
   const pcl::PointCloud<pcl::PointXYZ> cloud = fan_mesh_tools::scanToSize (
-      *shape, fan_mesh_tools::viewsAround (*shape, views), static_cast<std::size_t> (points), noise, static_cast<std::uint32_t> (seed));
+      *shape, fan_mesh_tools::viewsAround (*shape, views), static_cast<std::size_t> (points), noise, seed);
   std::string error;
   const pcl::console::VERBOSITY_LEVEL level = pcl::console::getVerbosityLevel ();
   pcl::console::setVerbosityLevel (pcl::console::L_ALWAYS);  // a failure is reported in one line below

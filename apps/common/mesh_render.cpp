@@ -163,9 +163,16 @@ fan_mesh_tools::displayAvailable (std::string& error)
 bool
 fan_mesh_tools::parseImageSize (const std::string& text, int& width, int& height)
 {
+  // Digits only on either side of the x (no sign, space or overflow), 16 to 8192 each.
+  const auto pixels = [] (const std::string& digits, int& value) {
+    if (digits.empty () || digits.size () > 4 || digits.find_first_not_of ("0123456789") != std::string::npos)
+      return (false);
+    value = std::stoi (digits);
+    return (value >= 16 && value <= 8192);
+  };
+  const std::size_t x = text.find ('x');
   int w = 0, h = 0;
-  char tail = '\0';
-  if (std::sscanf (text.c_str (), "%dx%d%c", &w, &h, &tail) != 2 || w < 16 || h < 16 || w > 8192 || h > 8192)
+  if (x == std::string::npos || !pixels (text.substr (0, x), w) || !pixels (text.substr (x + 1), h))
     return (false);
   width = w;
   height = h;

@@ -119,6 +119,19 @@ expect_failure(scan_noise_without_value ${SCAN} box ${WORK_DIR}/out_scan.pcd -no
 expect_failure(k_beyond_int ${TOOL} ${WORK_DIR}/box.pcd ${out} -k 99999999999 -q)
 expect_failure(string_option_without_value ${TOOL} ${WORK_DIR}/box.pcd ${out} -q -search)
 expect_failure(scan_unknown_option ${SCAN} box ${WORK_DIR}/out_scan.pcd -pionts 1000)
+expect_failure(scan_negative_seed ${SCAN} box ${WORK_DIR}/out_scan.pcd -seed -1)
+# A size past 2^31 is refused as a size (it used to wrap round to a small one).
+execute_process(COMMAND ${TOOL} ${WORK_DIR}/box.pcd ${out} -png ${WORK_DIR}/out.png -png_size 4294967312x960 -q
+                RESULT_VARIABLE result ERROR_VARIABLE err OUTPUT_QUIET)
+if(NOT result EQUAL 1 OR NOT err MATCHES "-png_size must be WxH" OR EXISTS ${out})
+  message(FATAL_ERROR "png_size_beyond_int: exit ${result}, stderr '${err}'")
+endif()
+# Every 32-bit seed is a seed.
+execute_process(COMMAND ${SCAN} box ${WORK_DIR}/seeded.pcd -points 1000 -noise 0.01 -seed 4294967295
+                RESULT_VARIABLE result ERROR_VARIABLE err OUTPUT_QUIET)
+if(result OR NOT EXISTS ${WORK_DIR}/seeded.pcd)
+  message(FATAL_ERROR "scan_largest_seed: exit ${result}, stderr '${err}'")
+endif()
 expect_failure(png_folder_missing_before_meshing ${TOOL} ${WORK_DIR}/box.pcd ${out} -png ${WORK_DIR}/no_such_folder/a.png -q)
 # The output over the input: refused, the input intact.
 file(COPY ${WORK_DIR}/grid.ply DESTINATION ${WORK_DIR}/same)
