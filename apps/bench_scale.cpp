@@ -9,6 +9,9 @@
  * A FanMeshReconstruction child meshes its cloud twice and times both: the first reconstruction of a
  * process meets fresh memory only (every page a first touch, slow on a virtual machine), the second
  * the memory the first freed, as a program meshing one cloud after another does.
+ * Beside each FM run, a compute loop with no memory traffic runs the same way (1 thread on the same core,
+ * then 2 threads): its speed-up is what this machine gives perfectly parallel work at that moment (a
+ * virtual machine may run one busy core faster than two), the ceiling for FM's.
  * Prints one Markdown table, and with --plot writes the time-per-point curve as a PNG (gnuplot).
  */
 
@@ -28,7 +31,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 #include <algorithm>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -73,7 +81,37 @@ namespace
     return (m);
   }
 
-  /** --child fm THREADS FILE | --child gp3 - FILE: load, time the reconstruction; --child ooc THREADS
+  /** Where computeLoopSeconds leaves its result, so that its loop is not optimised away. */
+  volatile std::uint64_t loop_result = 0;
+
+  /** Seconds for a fixed amount of arithmetic (eight independent integer chains, no memory traffic),
+    * split evenly over \a threads threads. */
+  double
+  computeLoopSeconds (int threads)
+  {
+    constexpr long long rounds = 200000000;
+    std::uint64_t sink = 0;
+    const double seconds = fan_mesh_tools::secondsOf ([&] {
+#pragma omp parallel num_threads (threads) reduction (+ : sink)
+      {
+#ifdef _OPENMP
+        const long long share = rounds / omp_get_num_threads ();
+        std::uint64_t a = 1 + omp_get_thread_num (), b = 2, c = 3, d = 4, e = 5, f = 6, g = 7, h = 8;
+        for (long long i = 0; i < share; ++i)
+        {
+          a = a * 3 + b; b ^= a >> 3; c = c * 5 + d; d ^= c >> 5;
+          e = e * 7 + f; f ^= e >> 7; g = g * 9 + h; h ^= g >> 9;
+        }
+        sink += a + b + c + d + e + f + g + h;
+#endif
+      }
+    });
+    loop_result = sink;
+    return (seconds);
+  }
+
+  /** --child loop THREADS -: time computeLoopSeconds.
+    * --child fm THREADS FILE | --child gp3 - FILE: load, time the reconstruction; --child ooc THREADS
     * MEMORY_MB FILE: time pcl_fan_mesh_tiles' whole run (file to file). Prints "seconds triangles", and
     * for fm the seconds of a second reconstruction (a new object and mesh, the first mesh freed). */
   int
@@ -82,6 +120,11 @@ namespace
     pcl::console::setVerbosityLevel (pcl::console::L_ERROR);
     const std::string method = argv[at + 1];
     const std::string file = argv[argc - 1];
+    if (method == "loop")
+    {
+      std::printf ("%.6f 0\n", computeLoopSeconds (std::atoi (argv[at + 2])));
+      return (0);
+    }
     if (method == "ooc")
     {
       fan_mesh_tools::OutOfCoreSettings settings;
@@ -234,7 +277,9 @@ main (int argc, char** argv)
                  "each, alternating; the 1-thread runs pinned to each core in turn) and GP3 (once). Sizes above N\n"
                  "are meshed out of core instead (pcl_fan_mesh_tiles' whole run within M MB, file to file, one\n"
                  "run per core for each thread count). Each FanMeshReconstruction child meshes its cloud twice:\n"
-                 "the table's 'second run' columns time the second reconstruction, on the memory the first freed.\n",
+                 "the table's 'second run' columns time the second reconstruction, on the memory the first freed.\n"
+                 "Beside each FM run a loop of pure arithmetic runs the same way: its speed-up is this machine's\n"
+                 "for perfectly parallel work at the time, the ceiling for FM's.\n",
                  argv[0]);
     return (0);
   }
@@ -285,12 +330,15 @@ main (int argc, char** argv)
                "file, threads = pieces meshed side by side, one run per core for each thread count;\n"
                "1 thread: pinned to each of the %zu cores in turn, 'by core' the median on each, '1 thread s' their mean\n"
                "(the average core); 2 threads: the median, unpinned; peak = the child process's maximum resident memory;\n"
-               "'second run': in memory, the same child's second reconstruction, on the memory the first freed\n\n",
+               "'second run': in memory, the same child's second reconstruction, on the memory the first freed;\n"
+               "'compute loop speed-up': a loop of pure arithmetic timed the same way beside each FM run, what this\n"
+               "machine gives perfectly parallel work (the ceiling for FM's speed-up)\n\n",
                runs, in_memory_max, memory_mb, cores.size ());
   std::printf ("| points | FM | FM 1 thread s | FM 1 thread s by core | FM 2 threads s | 2 threads speed-up | speed-up vs fastest core "
+               "| compute loop speed-up "
                "| FM µs/point (2 thr.) | FM peak MB | FM bytes/point | tri/point | GP3 s | GP3 / FM (2 thr.) | GP3 peak MB "
                "| second run: 1 thread s | 2 threads s | speed-up |\n"
-               "|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+               "|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   const std::string data = dir + "/scale.dat";
   std::ofstream curve (data);
   const auto torus = fan_mesh_tools::makeTorus (Eigen::Vector3d::Zero (), 1.0, 0.35);
@@ -312,14 +360,32 @@ main (int argc, char** argv)
       return (out_of_core ? measure (self, {"--child", "ooc", threads, budget, file}, core)
                           : measure (self, {"--child", "fm", threads, file}, core));
     };
-    std::vector<std::vector<Measurement> > ones (cores.size ());
-    std::vector<Measurement> twos;
+    const auto computeLoop = [&] (const std::string& threads, int core) {
+      return (measure (self, {"--child", "loop", threads, "-"}, core));
+    };
+    std::vector<std::vector<Measurement> > ones (cores.size ()), loop_ones (cores.size ());
+    std::vector<Measurement> twos, loop_twos;
     const int run_count = out_of_core ? static_cast<int> (cores.size ()) : runs;
     for (int run = 0; run < run_count; ++run)
     {
-      ones[run % cores.size ()].push_back (fanMesh ("1", cores[run % cores.size ()]));
+      const int core = cores[run % cores.size ()];
+      ones[run % cores.size ()].push_back (fanMesh ("1", core));
+      loop_ones[run % cores.size ()].push_back (computeLoop ("1", core));
       twos.push_back (fanMesh ("2", -1));
+      loop_twos.push_back (computeLoop ("2", -1));
     }
+    // The loop's speed-up the way FM's is taken: the mean of the cores' medians over the median.
+    double loop_one = 0.0;
+    bool loop_ok = medianOf (loop_twos).ok;
+    for (const std::vector<Measurement>& on_core : loop_ones)
+    {
+      const Measurement m = medianOf (on_core);
+      loop_ok = loop_ok && m.ok;
+      loop_one += m.seconds / static_cast<double> (loop_ones.size ());
+    }
+    char loop_cell[32] = "-";
+    if (loop_ok)
+      std::snprintf (loop_cell, sizeof (loop_cell), "%.2fx", loop_one / medianOf (loop_twos).seconds);
     Measurement one;
     one.ok = true;
     one.second_seconds = 0.0;
@@ -362,9 +428,10 @@ main (int argc, char** argv)
     if (one.second_seconds > 0.0 && two.second_seconds > 0.0)
       std::snprintf (second_cells, sizeof (second_cells), "| %.3f | %.3f | %.2fx |", one.second_seconds, two.second_seconds,
                      one.second_seconds / two.second_seconds);
-    std::printf ("| %zu | %s | %.3f | %s | %.3f | %.2fx | %.2fx | %.2f | %.0f | %.0f | %.2f %s%s\n", cloud.size (),
+    std::printf ("| %zu | %s | %.3f | %s | %.3f | %.2fx | %.2fx | %s | %.2f | %.0f | %.0f | %.2f %s%s\n", cloud.size (),
                  out_of_core ? ("out of core, " + budget + " MB").c_str () : "in memory", one.seconds, by_core.c_str (),
-                 two.seconds, one.seconds / two.seconds, fastest / two.seconds, 1e6 * two.seconds / n, peak / 1e6, peak / n,
+                 two.seconds, one.seconds / two.seconds, fastest / two.seconds, loop_cell, 1e6 * two.seconds / n,
+                 peak / 1e6, peak / n,
                  static_cast<double> (two.triangles) / n, gp3_cells, second_cells + 1);
     std::fflush (stdout);
     curve << cloud.size () << ' ' << 1e6 * one.seconds / n << ' ' << 1e6 * two.seconds / n << ' ';
