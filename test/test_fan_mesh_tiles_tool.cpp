@@ -16,6 +16,7 @@
 #include <gtest/gtest.h>
 
 #include <csignal>
+#include <cstring>
 #include <sys/stat.h>
 
 #include <filesystem>
@@ -252,6 +253,58 @@ TEST (FanMeshTilesTool, BinaryPlyInputMeshesAsPcd)
   }
   EXPECT_GT (sets[0].size (), 2 * cloud->size ());
   EXPECT_EQ (sets[0], sets[1]);
+}
+
+TEST (FanMeshTilesTool, UtmDoubleInputMeshesAsAtTheOriginAndKeepsItsValues)
+{
+  // A scan with double x, y, z at UTM-like coordinates: as float, points 0.5 m apart would be one.
+  // Streamed relative to an origin it meshes like the same scan near the origin, and the output
+  // keeps the file's values as double.
+  const fs::path folder = workFolder ("utm");
+  const Cloud::Ptr cloud = torusScan (30000);
+  const Eigen::Vector3d offset (500000.0, 5000000.0, 100.0);
+  pcl::PCLPointCloud2 blob;
+  blob.width = static_cast<pcl::uindex_t> (cloud->size ());
+  blob.height = 1;
+  for (int a = 0; a < 3; ++a)
+  {
+    pcl::PCLPointField field;
+    field.name = std::string (1, "xyz"[a]);
+    field.offset = static_cast<pcl::uindex_t> (8 * a);
+    field.datatype = pcl::PCLPointField::FLOAT64;
+    field.count = 1;
+    blob.fields.push_back (field);
+  }
+  blob.point_step = 24;
+  blob.row_step = blob.point_step * blob.width;
+  std::vector<double> values;
+  for (const pcl::PointXYZ& p : *cloud)
+    for (int a = 0; a < 3; ++a)
+      values.push_back (static_cast<double> (p.data[a]) + offset[a]);
+  blob.data.resize (values.size () * sizeof (double));
+  std::memcpy (blob.data.data (), values.data (), blob.data.size ());
+  ASSERT_EQ (pcl::PCDWriter ().writeBinary ((folder / "utm.pcd").string (), blob), 0);
+  ASSERT_EQ (pcl::io::savePCDFileBinary ((folder / "near.pcd").string (), *cloud), 0);
+  std::size_t triangles[2] = {0, 0};
+  const std::string inputs[2] = {"near.pcd", "utm.pcd"};
+  for (int i = 0; i < 2; ++i)
+  {
+    const ToolRun run = runTool ({(folder / inputs[i]).string (), (folder / "mesh.ply").string (), "-memory_mb", "16", "-q"}, folder);
+    ASSERT_EQ (run.exit_code, 0) << run.err;
+    fan_mesh_tools::TriangleSoup mesh;
+    ASSERT_TRUE (fan_mesh_tools::loadTriangleMesh ((folder / "mesh.ply").string (), mesh));
+    triangles[i] = mesh.triangles.size ();
+  }
+  EXPECT_GT (triangles[0], 2 * cloud->size ());
+  // The same scan, shifted by whole units: float rounds its relative positions a little differently.
+  EXPECT_NEAR (static_cast<double> (triangles[1]), static_cast<double> (triangles[0]), 0.01 * static_cast<double> (triangles[0]));
+  const std::string written = contentsOf (folder / "mesh.ply");
+  const std::size_t end = written.find ("end_header\n");
+  ASSERT_NE (end, std::string::npos);
+  EXPECT_NE (written.find ("property double x\nproperty double y\nproperty double z\n"), std::string::npos);
+  ASSERT_GE (written.size (), end + 11 + values.size () * sizeof (double));
+  EXPECT_EQ (std::memcmp (written.data () + end + 11, values.data (), values.size () * sizeof (double)), 0)
+      << "the output's vertices are the input's values";
 }
 
 TEST (FanMeshTilesTool, SameFileForAnyThreadCountWithAGivenLayout)

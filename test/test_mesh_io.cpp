@@ -167,6 +167,36 @@ TEST (MeshIo, DoubleAxesLoadRelativeToAnOrigin)
   EXPECT_EQ (cloud[0].x, 5000000.25f);
 }
 
+TEST (MeshIo, XyzTextFarFromItsOriginStaysDouble)
+{
+  // Text has no type: UTM-like values stay double (float would make 5000000.25 and 5000000.5 one
+  // value), and load relative to an origin; a cloud near its origin loads as float.
+  const std::string far = scratch ("utm.xyz"), near = scratch ("near.xyz");
+  write (far, "5000000.25 4000000.125 10.5\n5000000.5 4000001.75 11\n5000003 4000000 12.25\n");
+  write (near, "0.25 0.125 10.5\n0.5 1.75 11\n3 0 12.25\n");
+  pcl::PCLPointCloud2 blob;
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  std::string error;
+  Eigen::Vector3d origin;
+  ASSERT_TRUE (fan_mesh_tools::loadCloud (far, blob, cloud, error, &origin)) << error;
+  ASSERT_EQ (cloud.size (), 3u);
+  for (const auto& field : blob.fields)
+    EXPECT_EQ (field.datatype, pcl::PCLPointField::FLOAT64) << field.name;
+  EXPECT_EQ (origin, Eigen::Vector3d (5000000.0, 4000000.0, 10.0));
+  EXPECT_EQ (cloud[0].x, 0.25f);
+  EXPECT_EQ (cloud[1].x, 0.5f);
+  EXPECT_EQ (cloud[1].y, 1.75f);
+  EXPECT_EQ (cloud[2].z, 2.25f);
+  double x1 = 0.0;
+  std::memcpy (&x1, blob.data.data () + blob.point_step + blob.fields[0].offset, sizeof (x1));
+  EXPECT_EQ (x1, 5000000.5);  // the file's value, kept for the output
+  ASSERT_TRUE (fan_mesh_tools::loadCloud (near, blob, cloud, error, &origin)) << error;
+  for (const auto& field : blob.fields)
+    EXPECT_EQ (field.datatype, pcl::PCLPointField::FLOAT32) << field.name;
+  EXPECT_EQ (origin, Eigen::Vector3d::Zero ());
+  EXPECT_EQ (cloud[1].y, 1.75f);
+}
+
 TEST (MeshIo, SavesAtomicallyAndRefusesBadTargets)
 {
   pcl::PointCloud<pcl::PointXYZ> points;

@@ -6,6 +6,7 @@
 #include "cloud_stream.h"
 #include "mesh_io.h"
 
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <limits>
@@ -112,7 +113,25 @@ fan_mesh_tools::CloudStream::open (const std::string& path, std::string& error)
     file_.reset ();
     return (false);
   }
-  return (rewind (error));
+  return (rewind (error) && findOrigin (error));
+}
+
+bool
+fan_mesh_tools::CloudStream::findOrigin (std::string& error)
+{
+  origin_.setZero ();
+  bool pending[3] = {is_double_[0], is_double_[1], is_double_[2]};
+  std::vector<Eigen::Vector3f> block;
+  std::vector<Eigen::Vector3d> exact;
+  while ((pending[0] || pending[1] || pending[2]) && read (block, 65536, error, &exact) && !block.empty ())
+    for (const Eigen::Vector3d& p : exact)
+      for (int a = 0; a < 3; ++a)
+        if (pending[a] && std::isfinite (p[a]))
+        {
+          origin_[a] = std::floor (p[a]);
+          pending[a] = false;
+        }
+  return (error.empty () && rewind (error));
 }
 
 bool
@@ -289,10 +308,13 @@ fan_mesh_tools::CloudStream::rewind (std::string& error)
 }
 
 bool
-fan_mesh_tools::CloudStream::read (std::vector<Eigen::Vector3f>& block, std::size_t max_points, std::string& error)
+fan_mesh_tools::CloudStream::read (std::vector<Eigen::Vector3f>& block, std::size_t max_points, std::string& error,
+                                   std::vector<Eigen::Vector3d>* exact)
 {
   const std::size_t count = std::min (max_points, points_ - next_);
   block.resize (count);
+  if (exact)
+    exact->resize (count);
   if (count == 0)
     return (true);
   buffer_.resize (count * point_step_);
@@ -310,10 +332,16 @@ fan_mesh_tools::CloudStream::read (std::vector<Eigen::Vector3f>& block, std::siz
       {
         double v;
         std::memcpy (&v, point + offset_[a], sizeof (v));
-        block[i][a] = static_cast<float> (v);
+        block[i][a] = static_cast<float> (v - origin_[a]);
+        if (exact)
+          (*exact)[i][a] = v;
       }
       else
+      {
         std::memcpy (&block[i][a], point + offset_[a], sizeof (float));
+        if (exact)
+          (*exact)[i][a] = block[i][a];
+      }
     }
   }
   next_ += count;

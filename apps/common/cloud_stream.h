@@ -21,7 +21,9 @@ namespace fan_mesh_tools
 {
   /** \brief A binary cloud file read point by point in blocks: PCD with "DATA binary", or PLY
     * "binary_little_endian" whose first element is "vertex" (further elements, e.g. faces, are not
-    * read). x, y, z may be float or double (read as float); other fields are skipped. */
+    * read). x, y, z may be float or double; other fields are skipped. A double axis (UTM coordinates
+    * ...) is read relative to origin (), the first finite value's whole units, subtracted in double,
+    * so that the float positions keep the file's precision; read () can also give the file's values. */
   class CloudStream
   {
     public:
@@ -33,10 +35,20 @@ namespace fan_mesh_tools
       inline std::size_t
       size () const { return (points_); }
 
-      /** \brief Up to \a max_points next points into \a block (resized to the count read: 0 at the end).
+      /** \brief Whether an x, y or z of the file is a double. */
+      inline bool
+      hasDoubleAxes () const { return (is_double_[0] || is_double_[1] || is_double_[2]); }
+
+      /** \brief What read () subtracts from the double axes (0 along float ones). */
+      inline const Eigen::Vector3d&
+      origin () const { return (origin_); }
+
+      /** \brief Up to \a max_points next points into \a block (resized to the count read: 0 at the end),
+        * relative to origin (); with \a exact, the file's values too, as double.
         * \return false on a short or failed read (\a error tells). */
       bool
-      read (std::vector<Eigen::Vector3f>& block, std::size_t max_points, std::string& error);
+      read (std::vector<Eigen::Vector3f>& block, std::size_t max_points, std::string& error,
+            std::vector<Eigen::Vector3d>* exact = nullptr);
 
       /** \brief Back to the first point. */
       bool
@@ -45,6 +57,10 @@ namespace fan_mesh_tools
     private:
       bool
       parsePcdHeader (std::string& error);
+
+      /** \brief origin_ from the first finite value of each double axis (then back to the first point). */
+      bool
+      findOrigin (std::string& error);
 
       bool
       parsePlyHeader (std::string& error);
@@ -66,6 +82,7 @@ namespace fan_mesh_tools
       std::size_t point_step_ {0};
       std::size_t offset_[3] {0, 0, 0};
       bool is_double_[3] {false, false, false};
+      Eigen::Vector3d origin_ {Eigen::Vector3d::Zero ()};
       bool line_too_long_ {false};  ///< a header line ran past the limit
       std::vector<unsigned char> buffer_;
   };

@@ -27,6 +27,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <unistd.h>
 
@@ -309,25 +310,67 @@ namespace
   }
 
   bool
-  loadXyzText (const std::string& path, pcl::PointCloud<pcl::PointXYZ>& cloud, std::string& error)
+  loadXyzText (const std::string& path, pcl::PCLPointCloud2& blob, std::string& error)
   {
     std::ifstream in (path);
     std::string line;
     std::size_t line_number = 0;
+    std::vector<Eigen::Vector3d> points;
+    Eigen::Vector3d lower = Eigen::Vector3d::Constant (std::numeric_limits<double>::infinity ()), upper = -lower;
+    double largest = 0.0;
     while (std::getline (in, line))
     {
       ++line_number;
       if (line.empty () || line[0] == '#')
         continue;
       std::istringstream fields (line);
-      pcl::PointXYZ p;
-      if (!(fields >> p.x >> p.y >> p.z))
+      Eigen::Vector3d p;
+      if (!(fields >> p.x () >> p.y () >> p.z ()))
       {
         error = "line " + std::to_string (line_number) + " does not start with three numbers";
         return (false);
       }
-      cloud.push_back (p);
+      points.push_back (p);
+      if (p.allFinite ())
+      {
+        lower = lower.cwiseMin (p);
+        upper = upper.cwiseMax (p);
+        largest = std::max (largest, p.cwiseAbs ().maxCoeff ());
+      }
     }
+    // Text has no type: the values stay double when float would round them by more than a millionth
+    // of the cloud's extent (a cloud far from its origin: UTM coordinates ...), else float.
+    const double extent = points.empty () || !(upper.x () >= lower.x ()) ? 0.0 : (upper - lower).maxCoeff ();
+    const bool as_double = largest * std::ldexp (1.0, -24) > 1e-6 * extent && extent > 0.0;
+    const std::size_t size = as_double ? sizeof (double) : sizeof (float);
+    blob = pcl::PCLPointCloud2 ();
+    for (int a = 0; a < 3; ++a)
+    {
+      pcl::PCLPointField field;
+      field.name = std::string (1, "xyz"[a]);
+      field.offset = static_cast<pcl::uindex_t> (a * size);
+      field.datatype = as_double ? pcl::PCLPointField::FLOAT64 : pcl::PCLPointField::FLOAT32;
+      field.count = 1;
+      blob.fields.push_back (field);
+    }
+    blob.width = static_cast<pcl::uindex_t> (points.size ());
+    blob.height = 1;
+    blob.point_step = static_cast<pcl::uindex_t> (3 * size);
+    blob.row_step = blob.point_step * blob.width;
+    blob.is_dense = std::all_of (points.begin (), points.end (), [] (const Eigen::Vector3d& p) { return (p.allFinite ()); });
+    blob.data.resize (points.size () * blob.point_step);
+    for (std::size_t i = 0; i < points.size (); ++i)
+      for (int a = 0; a < 3; ++a)
+      {
+        std::uint8_t* at = blob.data.data () + i * blob.point_step + a * size;
+        if (as_double)
+          std::memcpy (at, &points[i][a], sizeof (double));
+        else
+        {
+          const auto value = static_cast<float> (points[i][a]);
+          std::memcpy (at, &value, sizeof (float));
+        }
+      }
     return (true);
   }
 } // namespace
@@ -422,8 +465,7 @@ fan_mesh_tools::loadCloud (const std::string& path, pcl::PCLPointCloud2& blob, p
       result = pcl::io::loadOBJFile (path, blob);
     else
     {
-      result = loadXyzText (path, cloud, error) ? 0 : -1;
-      pcl::toPCLPointCloud2 (cloud, blob);
+      result = loadXyzText (path, blob, error) ? 0 : -1;
     }
   }
   catch (const std::exception& e)  // PCL's readers throw on some broken files (a length, an allocation)

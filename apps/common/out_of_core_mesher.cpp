@@ -200,15 +200,18 @@ namespace
   }
 
   /** Second pass: every finite point into its core piece and the halos it falls in; every point to
-    * the output (\a write_points (block), which sets \a error when it fails). */
+    * the output (\a write_points (block, exact): the positions relative to the stream's origin and,
+    * for a cloud with double axes, the file's values; it sets \a error when it fails). */
   template <typename WritePoints> bool
   distribute (fan_mesh_tools::CloudStream& stream, const pcl::fan_mesh::TileGrid& grid,
               fan_mesh_tools::PieceWriter& pieces, const WritePoints& write_points, std::string& error)
   {
     std::vector<Eigen::Vector3f> block;
+    std::vector<Eigen::Vector3d> exact;
+    std::vector<Eigen::Vector3d>* const file_values = stream.hasDoubleAxes () ? &exact : nullptr;
     std::uint32_t index = 0;
     bool written = true, output = true;
-    while (written && output && !stopped (error) && stream.read (block, block_points, error) && !block.empty ())
+    while (written && output && !stopped (error) && stream.read (block, block_points, error, file_values) && !block.empty ())
     {
       for (const Eigen::Vector3f& p : block)
       {
@@ -216,7 +219,7 @@ namespace
           grid.forEachPiece (p, [&] (std::uint32_t tile, bool core) { written = pieces.add (tile, index, p, core) && written; });
         ++index;
       }
-      output = write_points (block);
+      output = write_points (block, exact);
     }
     written = pieces.close () && written;
     if (!written)
@@ -226,7 +229,8 @@ namespace
 
   /** The output PLY, written as it goes: a header of a fixed length (the face count is known at
     * the end, when the header is written again, padded to the same length), the input's points in
-    * order (during the distribution), then each piece's kept triangles, in the schedule's order
+    * order (during the distribution; as double when the input has a double axis, with the file's
+    * values), then each piece's kept triangles, in the schedule's order
     * whatever order the pieces finish in, less the seam triangles that an earlier piece already
     * gave: a Triangle Selection Record over the seam triangles only, keyed by compact vertex ids,
     * so that memory follows the seams, not the cloud. */
@@ -234,18 +238,23 @@ namespace
   {
     public:
       bool
-      open (const fs::path& path, std::size_t points)
+      open (const fs::path& path, std::size_t points, bool double_positions)
       {
         file_.reset (std::fopen (path.c_str (), "wb"));
         points_ = points;
+        double_positions_ = double_positions;
         const std::string header = headerFor (std::numeric_limits<std::size_t>::max (), 0);
         header_length_ = header.size ();
         return (file_ && std::fwrite (header.data (), 1, header.size (), file_.get ()) == header.size ());
       }
 
+      /** The points of \a block, or their file values \a exact for double positions. */
       bool
-      writePoints (const std::vector<Eigen::Vector3f>& block)
+      writePoints (const std::vector<Eigen::Vector3f>& block, const std::vector<Eigen::Vector3d>& exact)
       {
+        if (double_positions_)
+          return (exact.size () == block.size () &&
+                  std::fwrite (exact.data (), sizeof (Eigen::Vector3d), exact.size (), file_.get ()) == exact.size ());
         return (std::fwrite (block.data (), sizeof (Eigen::Vector3f), block.size (), file_.get ()) == block.size ());
       }
 
@@ -279,8 +288,9 @@ namespace
       std::string
       headerFor (std::size_t faces, std::size_t length) const
       {
+        const std::string type = double_positions_ ? "double" : "float";
         const std::string comment = "comment pcl_fan_mesh_tiles", rest =
-          "\nelement vertex " + std::to_string (points_) + "\nproperty float x\nproperty float y\nproperty float z\n"
+          "\nelement vertex " + std::to_string (points_) + "\nproperty " + type + " x\nproperty " + type + " y\nproperty " + type + " z\n"
           "element face " + std::to_string (faces) + "\nproperty list uchar int vertex_indices\nend_header\n";
         const std::string start = "ply\nformat binary_little_endian 1.0\n";
         const std::size_t unpadded = start.size () + comment.size () + rest.size ();
@@ -314,6 +324,7 @@ namespace
 
       File file_;
       std::size_t points_ = 0, header_length_ = 0, faces_ = 0, next_ = 0;
+      bool double_positions_ = false;
       std::map<std::size_t, std::vector<TriangleRecord>> done_;  ///< pieces done before their turn, by position
       pcl::TriangleSelectionRecord seams_;
       std::unordered_map<std::int32_t, pcl::index_t> compact_;
@@ -492,7 +503,7 @@ fan_mesh_tools::meshOutOfCore (const OutOfCoreSettings& settings, OutOfCoreRepor
   }
   {
     MeshWriter out;
-    if (!out.open (partial.path, stream.size ()))
+    if (!out.open (partial.path, stream.size (), stream.hasDoubleAxes ()))
     {
       error = "cannot write '" + settings.output + "'";
       return (false);
@@ -502,8 +513,8 @@ fan_mesh_tools::meshOutOfCore (const OutOfCoreSettings& settings, OutOfCoreRepor
     PieceWriter pieces (scratch.path.string (), static_cast<std::size_t> (std::min (budget / 4.0, records_bytes)));
     bool done = false;
     report.distribute_seconds = secondsOf ([&] {
-      const auto writePoints = [&] (const std::vector<Eigen::Vector3f>& block) {
-        if (out.writePoints (block))
+      const auto writePoints = [&] (const std::vector<Eigen::Vector3f>& block, const std::vector<Eigen::Vector3d>& exact) {
+        if (out.writePoints (block, exact))
           return (true);
         error = "cannot write '" + settings.output + "'";
         return (false);
