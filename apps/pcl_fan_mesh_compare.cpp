@@ -23,6 +23,8 @@
 #include <pcl/console/parse.h>
 #include <pcl/console/print.h>
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cerrno>
 #include <cstdio>
@@ -257,6 +259,26 @@ namespace
   {
     std::fprintf (stderr, "error: '%s' holds fewer than three distinct finite points\n", argv[1]);
     return (EXIT_FAILURE);
+  }
+  if (!o.gt_path.empty ())
+  {
+    // A ground truth apart from the cloud (another frame, other units) makes no metric, and its
+    // distance searches would each visit a whole face of it.
+    Eigen::AlignedBox3d cloud_box, gt_box;
+    for (const Eigen::Vector3f& p : distinct)
+      cloud_box.extend (p.cast<double> ());
+    for (const auto& t : gt.triangles)
+      for (const std::uint32_t v : t)
+        if (v < gt.vertices.size ())
+          gt_box.extend (gt.vertices[v].cast<double> ());
+    const double size = std::max (cloud_box.diagonal ().norm (), gt_box.diagonal ().norm ());
+    const double gap = (cloud_box.min () - gt_box.max ()).cwiseMax (gt_box.min () - cloud_box.max ()).cwiseMax (0.0).norm ();
+    if (!(gap <= 0.1 * size))
+    {
+      std::fprintf (stderr, "error: the --gt mesh '%s' lies %g away from the cloud's bounding box, %.3g times the larger "
+                    "diagonal: is it in another frame or unit?\n", o.gt_path.c_str (), gap, gap / std::max (size, 1e-300));
+      return (EXIT_FAILURE);
+    }
   }
 
   using Reconstruction = pcl::FanMeshReconstruction<pcl::PointXYZ>;

@@ -28,6 +28,8 @@ endforeach()
 file(WRITE ${WORK_DIR}/no_fields.pcd "hello")  # and on a PCD without FIELDS
 file(WRITE ${WORK_DIR}/huge_count.ply "ply\nformat binary_little_endian 1.0\nelement vertex 1099511627776\nproperty float x\nproperty float y\nproperty float z\nend_header\n0000")
 file(WRITE ${WORK_DIR}/locked.pcd "# .PCD v0.7\n")
+file(WRITE ${WORK_DIR}/far_gt.ply "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+     "element face 1\nproperty list uchar int vertex_indices\nend_header\n1000 0 0\n1001 0 0\n1000 1 0\n3 0 1 2\n")
 execute_process(COMMAND chmod 000 ${WORK_DIR}/locked.pcd)
 
 # A 40 x 40 grid with colour and intensity: the mesh must keep both.
@@ -149,6 +151,7 @@ expect_failure(compare_out_without_value ${COMPARE} ${WORK_DIR}/box.pcd --runs 1
 expect_failure(compare_gt_missing ${COMPARE} ${WORK_DIR}/box.pcd --gt ${WORK_DIR}/absent.ply --runs 1)
 expect_failure(compare_gt_zero_bytes ${COMPARE} ${WORK_DIR}/box.pcd --gt ${WORK_DIR}/zero_bytes.ply --runs 1)
 expect_failure(compare_gt_corrupt ${COMPARE} ${WORK_DIR}/box.pcd --gt ${WORK_DIR}/corrupt.ply --runs 1)
+expect_failure(compare_gt_far_from_the_cloud ${COMPARE} ${WORK_DIR}/box.pcd --gt ${WORK_DIR}/far_gt.ply --runs 1)
 expect_failure(compare_png_folder_missing ${COMPARE} ${WORK_DIR}/box.pcd --png ${WORK_DIR}/no_such_folder/a.png --runs 1)
 expect_failure(compare_png_wrong_extension ${COMPARE} ${WORK_DIR}/box.pcd --png ${WORK_DIR}/out.bmp --runs 1)
 expect_failure(compare_png_bad_size ${COMPARE} ${WORK_DIR}/box.pcd --png ${WORK_DIR}/out.png --png_size 0x0)
