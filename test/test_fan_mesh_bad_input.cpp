@@ -128,6 +128,14 @@ TEST (FanMeshBadInput, CoincidentPointsGiveNoDegenerateOrDuplicateTriangles)
     degenerate += (b - a).cross (c - a).norm () < 1e-6f;
   }
   EXPECT_EQ (degenerate, 0u) << "no zero-area triangle joins coincident points";
+  // A copy counts once, as its first: the copies (appended) are used by no triangle, and the mesh
+  // is the clean cloud's (no two triangles on the same three positions).
+  std::size_t on_copies = 0;
+  for (const pcl::Vertices& t : o.mesh.polygons)
+    for (const pcl::index_t v : t.vertices)
+      on_copies += static_cast<std::size_t> (v) >= clean->size ();
+  EXPECT_EQ (on_copies, 0u);
+  EXPECT_EQ (triangleSet (o.mesh.polygons), triangleSet (run (clean).mesh.polygons));
 
   // A cloud of one point repeated: nothing to mesh, no crash.
   Cloud::Ptr same (new Cloud);

@@ -219,6 +219,7 @@ namespace pcl
         Indices search_indices;
         std::vector<float> search_sqr_distances;
         bool searched_far = false;  ///< the fan searched up to the insertion limit
+        bool has_earlier_twin = false;  ///< the centre has an exact copy of a smaller index
         FanMeshStatistics* statistics = nullptr;  ///< of the tile being meshed
       };
 
@@ -323,7 +324,10 @@ namespace pcl
       void recordEdges (TileState& state) const;
 
       /** \brief §3.3: the \a count nearest neighbours of \a center (itself excluded) with their offsets,
-        * sorted by (distance, index) whatever order the search returns. */
+        * sorted by (distance, index) whatever order the search returns. Exact copies of a point
+        * count once, as the copy of the smallest index (the search is widened for the copies left
+        * out), so that no two triangles of the mesh lie on the same three positions; copies of the
+        * centre are left out, and whether one has a smaller index is kept in the workspace. */
       void searchNeighbors (const pcl::search::Search<PointInT>& search, index_t center, int count,
                             FanWorkspace& workspace) const;
 

@@ -401,21 +401,49 @@ pcl::FanMeshReconstruction<PointInT>::searchNeighbors (const pcl::search::Search
                                                        index_t center, int count, FanWorkspace& workspace) const
 {
   const PointInT& query = (*input_)[center];
-  search.nearestKSearch (query, count + 1, workspace.search_indices, workspace.search_sqr_distances);
   const Eigen::Vector3f origin = query.getVector3fMap ();
   std::vector<fan_mesh::Neighbor>& neighbors = workspace.neighbors;
-  neighbors.clear ();
-  for (const index_t index : workspace.search_indices)
+  const auto same = [&] (index_t index, const Eigen::Vector3f& position) {
+    return ((*input_)[index].getVector3fMap () == position);
+  };
+  // Wider while copies left out leave fewer than count, up to 8 times as many as asked for.
+  for (int wanted = count + 1;;)
   {
-    if (index == center)
-      continue;
-    const Eigen::Vector3f offset = (*input_)[index].getVector3fMap () - origin;
-    neighbors.push_back ({index, offset, offset.squaredNorm ()});
+    search.nearestKSearch (query, wanted, workspace.search_indices, workspace.search_sqr_distances);
+    neighbors.clear ();
+    workspace.has_earlier_twin = false;
+    for (const index_t index : workspace.search_indices)
+    {
+      if (index == center)
+        continue;
+      if (same (index, origin))
+      {
+        workspace.has_earlier_twin = workspace.has_earlier_twin || index < center;
+        continue;
+      }
+      const Eigen::Vector3f offset = (*input_)[index].getVector3fMap () - origin;
+      neighbors.push_back ({index, offset, offset.squaredNorm ()});
+    }
+    // Distances are recomputed from the offsets and ties broken by index, so that every search
+    // method that finds the same neighbours yields the same fan.
+    std::sort (neighbors.begin (), neighbors.end (), [] (const fan_mesh::Neighbor& a, const fan_mesh::Neighbor& b)
+               { return (a.sqr_distance < b.sqr_distance || (a.sqr_distance == b.sqr_distance && a.index < b.index)); });
+    // Copies share a distance: each is dropped after the copy of a smaller index in its run of ties.
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < neighbors.size (); ++i)
+    {
+      bool copy = false;
+      for (std::size_t j = kept; j-- > 0 && neighbors[j].sqr_distance == neighbors[i].sqr_distance && !copy;)
+        copy = same (neighbors[j].index, (*input_)[neighbors[i].index].getVector3fMap ());
+      if (!copy)
+        neighbors[kept++] = neighbors[i];
+    }
+    neighbors.resize (kept);
+    const bool all_found = workspace.search_indices.size () < static_cast<std::size_t> (wanted);
+    if (kept >= static_cast<std::size_t> (count) || all_found || wanted >= 8 * (count + 1))
+      break;
+    wanted = std::min (8 * (count + 1), wanted + (count - static_cast<int> (kept)));
   }
-  // Distances are recomputed from the offsets and ties broken by index, so that every search
-  // method that finds the same neighbours yields the same fan.
-  std::sort (neighbors.begin (), neighbors.end (), [] (const fan_mesh::Neighbor& a, const fan_mesh::Neighbor& b)
-             { return (a.sqr_distance < b.sqr_distance || (a.sqr_distance == b.sqr_distance && a.index < b.index)); });
   if (neighbors.size () > static_cast<std::size_t> (count))
     neighbors.resize (count);
 }
@@ -429,9 +457,8 @@ pcl::FanMeshReconstruction<PointInT>::buildFan (const pcl::search::Search<PointI
   const std::vector<fan_mesh::Neighbor>& neighbors = workspace.neighbors;
   searchNeighbors (search, center, std::min (k_ + first_search_margin_, insertion_limit_), workspace);
   // An exact copy of a point with a smaller index stands for this one: no second fan at one place.
-  for (const fan_mesh::Neighbor& neighbor : neighbors)
-    if (neighbor.sqr_distance == 0.0f && neighbor.index < center)
-      return (false);
+  if (workspace.has_earlier_twin)
+    return (false);
   if (!fan.organizeNeighbors (neighbors, static_cast<std::size_t> (k_)))
     return (false);
   const bool dropped = fan.remeshWithinFan ();
