@@ -26,7 +26,6 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
-#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -87,25 +86,6 @@ namespace
     std::printf ("\n");
   }
 
-  bool
-  parseRuns (int argc, char** argv, int& runs)
-  {
-    const int at = pcl::console::find_argument (argc, argv, "--runs");
-    if (at < 0)
-      return (true);
-    const char* text = at + 1 < argc ? argv[at + 1] : "";
-    char* end = nullptr;
-    errno = 0;
-    const long value = std::strtol (text, &end, 10);
-    if (end == text || *end != '\0' || errno != 0 || value < 1 || value > 1000)
-    {
-      std::fprintf (stderr, "error: --runs needs a whole number from 1 to 1000, not '%s'\n", text);
-      return (false);
-    }
-    runs = static_cast<int> (value);
-    return (true);
-  }
-
   /** The value after \a name, when given; false (with a message) when given without one. */
   bool
   parsePath (int argc, char** argv, const char* name, std::string& value)
@@ -133,21 +113,19 @@ namespace
   parseOptions (int argc, char** argv, Options& o)
   {
     std::string png_size = "1920x960", error;
-    std::string k_text;
-    if (!parseRuns (argc, argv, o.runs) || !parsePath (argc, argv, "--k", k_text) || !parsePath (argc, argv, "--gt", o.gt_path) ||
-        !parsePath (argc, argv, "--out", o.out_dir) || !parsePath (argc, argv, "--png", o.png) ||
-        !parsePath (argc, argv, "--png_size", png_size))
+    if (!fan_mesh_tools::parseNumber (argc, argv, "--runs", o.runs) || !fan_mesh_tools::parseNumber (argc, argv, "--k", o.k) ||
+        !parsePath (argc, argv, "--gt", o.gt_path) || !parsePath (argc, argv, "--out", o.out_dir) ||
+        !parsePath (argc, argv, "--png", o.png) || !parsePath (argc, argv, "--png_size", png_size))
       return (false);
-    if (!k_text.empty ())
+    if (o.runs < 1 || o.runs > 1000)
     {
-      char* end = nullptr;
-      const long k = std::strtol (k_text.c_str (), &end, 10);
-      if (*end != '\0' || k < 3 || k > 64)
-      {
-        std::fprintf (stderr, "error: --k needs a whole number from 3 to 64, not '%s'\n", k_text.c_str ());
-        return (false);
-      }
-      o.k = static_cast<int> (k);
+      std::fprintf (stderr, "error: --runs must be 1 to 1000, not %d\n", o.runs);
+      return (false);
+    }
+    if (o.k < 3 || o.k > 64)
+    {
+      std::fprintf (stderr, "error: --k must be 3 to 64, not %d\n", o.k);
+      return (false);
     }
     if (!fan_mesh_tools::parseImageSize (png_size, o.png_width, o.png_height))
     {
