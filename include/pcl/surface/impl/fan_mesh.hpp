@@ -245,10 +245,16 @@ pcl::FanMeshReconstruction<PointInT>::buildFans (const pcl::search::Search<Point
     state.selection.reserve (input_->size (), std::min (walk.size (), tile_points) * 4);
     const auto meshOne = [&] (long long t)
     {
-      state.workspace.statistics = &tile_statistics[t];
+      // Counted and stored in the thread's own objects, moved to the tile's slots when it is done:
+      // neighbouring slots share cache lines, and threads mesh neighbouring tiles at the same time.
+      FanMeshStatistics statistics;
+      TriangleList tile;
+      state.workspace.statistics = &statistics;
       const std::size_t begin = static_cast<std::size_t> (t) * tile_points;
       const std::size_t end = std::min (begin + tile_points, walk.size ());
-      meshTile (search, walk, begin, end, state, tile_triangles[t]);
+      meshTile (search, walk, begin, end, state, tile);
+      tile_statistics[t] = statistics;
+      tile_triangles[t].swap (tile);
       finished.add (end - begin, tile_triangles[t].size ());
     };
     if (!shared)
