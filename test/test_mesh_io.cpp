@@ -7,6 +7,7 @@
 
 #include "mesh_io.h"
 
+#include <pcl/common/io.h>
 #include <pcl/conversions.h>
 
 #include <gtest/gtest.h>
@@ -193,6 +194,40 @@ TEST (MeshIo, XyzTextFarFromItsOriginStaysDouble)
   ASSERT_TRUE (fan_mesh_tools::loadCloud (near, blob, cloud, error, &origin)) << error;
   for (const auto& field : blob.fields)
     EXPECT_EQ (field.datatype, pcl::PCLPointField::FLOAT32) << field.name;
+  EXPECT_EQ (origin, Eigen::Vector3d::Zero ());
+  EXPECT_EQ (cloud[1].y, 1.75f);
+}
+
+TEST (MeshIo, ObjFarFromItsOriginStaysDouble)
+{
+  // PCL reads OBJ vertices as float: UTM-like ones are read again in double, in front of the file's
+  // other fields, and load relative to an origin; an OBJ near its origin keeps PCL's float fields.
+  const std::string far = scratch ("utm.obj"), near = scratch ("near.obj");
+  write (far, "# UTM\nv 5000000.25 4000000.125 10.5\nv 5000000.5 4000001.75 11\nv  5000003 4000000 12.25\r\n"
+              "vn 0 0 1\nf 1 2 3\n");
+  write (near, "v 0.25 0.125 10.5\nv 0.5 1.75 11\nv 3 0 12.25\nf 1 2 3\n");
+  pcl::PCLPointCloud2 blob;
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  std::string error;
+  Eigen::Vector3d origin;
+  ASSERT_TRUE (fan_mesh_tools::loadCloud (far, blob, cloud, error, &origin)) << error;
+  ASSERT_EQ (cloud.size (), 3u);
+  for (const char* axis : {"x", "y", "z"})
+  {
+    const int at = pcl::getFieldIndex (blob, axis);
+    ASSERT_GE (at, 0) << axis;
+    EXPECT_EQ (blob.fields[at].datatype, pcl::PCLPointField::FLOAT64) << axis;
+  }
+  EXPECT_EQ (origin, Eigen::Vector3d (5000000.0, 4000000.0, 10.0));
+  EXPECT_EQ (cloud[0].x, 0.25f);
+  EXPECT_EQ (cloud[1].x, 0.5f);
+  EXPECT_EQ (cloud[1].y, 1.75f);
+  EXPECT_EQ (cloud[2].z, 2.25f);
+  double x1 = 0.0;
+  std::memcpy (&x1, blob.data.data () + blob.point_step + blob.fields[pcl::getFieldIndex (blob, "x")].offset, sizeof (x1));
+  EXPECT_EQ (x1, 5000000.5);  // the file's value, kept for the output
+  ASSERT_TRUE (fan_mesh_tools::loadCloud (near, blob, cloud, error, &origin)) << error;
+  EXPECT_EQ (blob.fields[pcl::getFieldIndex (blob, "x")].datatype, pcl::PCLPointField::FLOAT32);
   EXPECT_EQ (origin, Eigen::Vector3d::Zero ());
   EXPECT_EQ (cloud[1].y, 1.75f);
 }

@@ -179,6 +179,42 @@ namespace
     return (false);
   }
 
+  /** Whether an OBJ file's vertex and normal lines are ones PCL's reader can take: PCL 1.13 counts
+    * only the 'v' lines with a space after the v, then writes every 'v' line (a tab after it too)
+    * into that many points, and reads three values of a 'v' or 'vn' line with fewer. The lines are
+    * cut as PCL cuts them: trimmed, then split at tabs, carriage returns and spaces. */
+  bool
+  checkObjLines (const std::string& path, std::string& error)
+  {
+    std::ifstream in (path, std::ios::binary);
+    std::string line;
+    std::size_t line_number = 0;
+    while (std::getline (in, line))
+    {
+      ++line_number;
+      const std::size_t first = line.find_first_not_of (" \t\r\n\v\f");
+      if (first == std::string::npos)
+        continue;
+      const std::size_t last = line.find_last_not_of (" \t\r\n\v\f");
+      const std::string trimmed = line.substr (first, last - first + 1);
+      const std::string keyword = trimmed.substr (0, trimmed.find_first_of ("\t\r "));
+      if (keyword != "v" && keyword != "vn")
+        continue;
+      std::size_t values = 0;
+      for (std::size_t at = keyword.size (); (at = trimmed.find_first_not_of ("\t\r ", at)) != std::string::npos;
+           at = trimmed.find_first_of ("\t\r ", at))
+        ++values;
+      if (values < 3)
+        error = "line " + std::to_string (line_number) + ": a " + (keyword == "v" ? "vertex" : "normal") +
+                " with fewer than three values";
+      else if (keyword == "v" && trimmed[1] != ' ')
+        error = "line " + std::to_string (line_number) + ": PCL's OBJ reader takes a vertex only with a space after 'v'";
+      if (!error.empty ())
+        return (false);
+    }
+    return (true);
+  }
+
   /** The FLOAT32 or FLOAT64 field \a name of \a blob, or nullptr. */
   const pcl::PCLPointField*
   realField (const pcl::PCLPointCloud2& blob, const std::string& name)
@@ -309,41 +345,31 @@ namespace
     std::raise (signal);
   }
 
+  /** Whether float would round \a points by more than a millionth of their extent (a cloud far from
+    * its origin: UTM coordinates ...); such values are kept as double. Non-finite points do not count. */
   bool
-  loadXyzText (const std::string& path, pcl::PCLPointCloud2& blob, std::string& error)
+  needsDouble (const std::vector<Eigen::Vector3d>& points)
   {
-    std::ifstream in (path);
-    std::string line;
-    std::size_t line_number = 0;
-    std::vector<Eigen::Vector3d> points;
     Eigen::Vector3d lower = Eigen::Vector3d::Constant (std::numeric_limits<double>::infinity ()), upper = -lower;
     double largest = 0.0;
-    while (std::getline (in, line))
-    {
-      ++line_number;
-      if (line.empty () || line[0] == '#')
-        continue;
-      std::istringstream fields (line);
-      Eigen::Vector3d p;
-      if (!(fields >> p.x () >> p.y () >> p.z ()))
-      {
-        error = "line " + std::to_string (line_number) + " does not start with three numbers";
-        return (false);
-      }
-      points.push_back (p);
+    for (const Eigen::Vector3d& p : points)
       if (p.allFinite ())
       {
         lower = lower.cwiseMin (p);
         upper = upper.cwiseMax (p);
         largest = std::max (largest, p.cwiseAbs ().maxCoeff ());
       }
-    }
-    // Text has no type: the values stay double when float would round them by more than a millionth
-    // of the cloud's extent (a cloud far from its origin: UTM coordinates ...), else float.
-    const double extent = points.empty () || !(upper.x () >= lower.x ()) ? 0.0 : (upper - lower).maxCoeff ();
-    const bool as_double = largest * std::ldexp (1.0, -24) > 1e-6 * extent && extent > 0.0;
+    const double extent = upper.x () >= lower.x () ? (upper - lower).maxCoeff () : 0.0;
+    return (extent > 0.0 && largest * std::ldexp (1.0, -24) > 1e-6 * extent);
+  }
+
+  /** A cloud of \a points with x, y, z (double or float) in front, followed by the fields other than
+    * x, y, z of \a rest (a cloud of as many points) when given, with their bytes. */
+  pcl::PCLPointCloud2
+  xyzInFront (const std::vector<Eigen::Vector3d>& points, bool as_double, const pcl::PCLPointCloud2* rest)
+  {
     const std::size_t size = as_double ? sizeof (double) : sizeof (float);
-    blob = pcl::PCLPointCloud2 ();
+    pcl::PCLPointCloud2 blob;
     for (int a = 0; a < 3; ++a)
     {
       pcl::PCLPointField field;
@@ -353,25 +379,95 @@ namespace
       field.count = 1;
       blob.fields.push_back (field);
     }
+    const auto xyz_bytes = static_cast<pcl::uindex_t> (3 * size);
+    blob.point_step = xyz_bytes;
+    if (rest)
+    {
+      for (pcl::PCLPointField field : rest->fields)
+        if (field.name != "x" && field.name != "y" && field.name != "z")
+        {
+          field.offset += xyz_bytes;
+          blob.fields.push_back (field);
+        }
+      blob.point_step += rest->point_step;
+      blob.header = rest->header;
+    }
     blob.width = static_cast<pcl::uindex_t> (points.size ());
     blob.height = 1;
-    blob.point_step = static_cast<pcl::uindex_t> (3 * size);
     blob.row_step = blob.point_step * blob.width;
     blob.is_dense = std::all_of (points.begin (), points.end (), [] (const Eigen::Vector3d& p) { return (p.allFinite ()); });
     blob.data.resize (points.size () * blob.point_step);
     for (std::size_t i = 0; i < points.size (); ++i)
+    {
+      std::uint8_t* point = blob.data.data () + i * blob.point_step;
       for (int a = 0; a < 3; ++a)
       {
-        std::uint8_t* at = blob.data.data () + i * blob.point_step + a * size;
         if (as_double)
-          std::memcpy (at, &points[i][a], sizeof (double));
+          std::memcpy (point + a * size, &points[i][a], sizeof (double));
         else
         {
           const auto value = static_cast<float> (points[i][a]);
-          std::memcpy (at, &value, sizeof (float));
+          std::memcpy (point + a * size, &value, sizeof (float));
         }
       }
+      if (rest)
+        std::memcpy (point + xyz_bytes, rest->data.data () + i * rest->point_step, rest->point_step);
+    }
+    return (blob);
+  }
+
+  /** The x, y, z of each line of \a path that starts with \a keyword (empty: any line but blank ones
+    * and # comments), in double; false, with \a error, when such a line does not go on with three numbers. */
+  bool
+  readTextPoints (const std::string& path, const std::string& keyword, std::vector<Eigen::Vector3d>& points,
+                  std::string& error)
+  {
+    std::ifstream in (path);
+    std::string line;
+    std::size_t line_number = 0;
+    points.clear ();
+    while (std::getline (in, line))
+    {
+      ++line_number;
+      const bool wanted = keyword.empty () ? !line.empty () && line[0] != '#'
+                                           : line.size () > keyword.size () && line.compare (0, keyword.size (), keyword) == 0 &&
+                                             std::isspace (static_cast<unsigned char> (line[keyword.size ()]));
+      if (!wanted)
+        continue;
+      std::istringstream fields (line.substr (keyword.size ()));
+      Eigen::Vector3d p;
+      if (!(fields >> p.x () >> p.y () >> p.z ()))
+      {
+        error = "line " + std::to_string (line_number) + " does not " + (keyword.empty () ? "start" : "go on") +
+                " with three numbers";
+        return (false);
+      }
+      points.push_back (p);
+    }
     return (true);
+  }
+
+  /** XYZ text: values that float would round (needsDouble) stay double, others load as float. */
+  bool
+  loadXyzText (const std::string& path, pcl::PCLPointCloud2& blob, std::string& error)
+  {
+    std::vector<Eigen::Vector3d> points;
+    if (!readTextPoints (path, "", points, error))
+      return (false);
+    blob = xyzInFront (points, needsDouble (points), nullptr);
+    return (true);
+  }
+
+  /** OBJ: PCL reads its vertices as float; when float rounds them (needsDouble), the 'v' lines are read
+    * again in double, and x, y, z become double fields in front of the file's others. */
+  void
+  keepObjVerticesDouble (const std::string& path, pcl::PCLPointCloud2& blob)
+  {
+    std::vector<Eigen::Vector3d> points;
+    std::string error;
+    if (readTextPoints (path, "v", points, error) && points.size () == static_cast<std::size_t> (blob.width) * blob.height &&
+        blob.data.size () >= points.size () * blob.point_step && needsDouble (points))
+      blob = xyzInFront (points, true, &blob);
   }
 } // namespace
 
@@ -417,7 +513,8 @@ fan_mesh_tools::checkCloudFile (const std::string& path, std::string& error)
     const QuietPcl quiet;
     try
     {
-      if ((ext == "pcd" && !checkPcdHeader (path, size, problem)) || (ext == "ply" && !checkPlyHeader (path, size, problem)))
+      if ((ext == "pcd" && !checkPcdHeader (path, size, problem)) || (ext == "ply" && !checkPlyHeader (path, size, problem)) ||
+          (ext == "obj" && !checkObjLines (path, problem)))
         problem = "cannot parse '" + path + "' as " + ext + ": " + problem;
     }
     catch (const std::exception& e)  // PCL's header reader throws on some (a negative count)
@@ -462,7 +559,11 @@ fan_mesh_tools::loadCloud (const std::string& path, pcl::PCLPointCloud2& blob, p
     else if (ext == "ply")
       result = pcl::io::loadPLYFile (path, blob);
     else if (ext == "obj")
+    {
       result = pcl::io::loadOBJFile (path, blob);
+      if (result >= 0)
+        keepObjVerticesDouble (path, blob);
+    }
     else
     {
       result = loadXyzText (path, blob, error) ? 0 : -1;
