@@ -98,15 +98,16 @@ namespace pcl
     template <typename T>
     using LargeVector = std::vector<T, HugePageAllocator<T> >;
 
-    /** \brief Reserve room for \a n elements in \a v, a vector whose type an interface fixes, and
-      * advise huge pages for and populate the room not yet in use (on \a threads threads): call it
-      * before filling \a v. */
+    /** \brief Reserve room for \a n elements in \a v, a vector whose type an interface fixes, advise
+      * huge pages for the room not yet in use, and populate it up to the n-th element (on \a threads
+      * threads; room reserved beyond, by an estimate, stays unmapped): call it before filling \a v. */
     template <typename T, typename Allocator> void
     reserveOnHugePages (std::vector<T, Allocator>& v, std::size_t n, int threads = 1)
     {
       v.reserve (n);
       adviseHugePages (v.data () + v.size (), (v.capacity () - v.size ()) * sizeof (T));
-      populatePages (v.data () + v.size (), (v.capacity () - v.size ()) * sizeof (T), threads);
+      if (n > v.size ())
+        populatePages (v.data () + v.size (), (n - v.size ()) * sizeof (T), threads);
     }
   } // namespace fan_mesh
 } // namespace pcl

@@ -119,14 +119,22 @@ pcl::FanMeshReconstruction<PointInT>::meshCloud (TriangleOutput& triangles, pcl:
   const auto prepareWalk = [&] { walk = spatialWalkOrder (valid); };
   if (fan_mesh::threadCount (threads_) > 1)
   {
+    std::atomic<bool> search_ready {false};
 #pragma omp parallel sections num_threads (2)
     {
 #pragma omp section
-      prepareSearch ();
+      {
+        prepareSearch ();
+        search_ready = true;
+      }
 #pragma omp section
       {
         prepareWalk ();
         convertCloud ();
+        // Until the search is built, room for the output (prepareRoom): for up to a triangle a point,
+        // within room for 3.5 a point (scans give 3.2 to 3.3; more only moves the prepared room).
+        const std::size_t room = walk.size ();
+        fan_mesh::prepareRoom (triangles, room, room * 7 / 2, [&] { return (!search_ready.load ()); });
       }
     }
   }
