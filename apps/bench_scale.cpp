@@ -11,7 +11,7 @@
  * the memory the first freed, as a program meshing one cloud after another does.
  * Beside each FM run, a compute loop with no memory traffic runs the same way (1 thread on the same core,
  * then 2 threads): its speed-up is what this machine gives perfectly parallel work at that moment (a
- * virtual machine may run one busy core faster than two), the ceiling for FM's.
+ * virtual machine may run one busy core faster than two); it moves from run to run as FM's does.
  * Prints one Markdown table, and with --plot writes the time-per-point curve as a PNG (gnuplot).
  */
 
@@ -279,7 +279,7 @@ main (int argc, char** argv)
                  "run per core for each thread count). Each FanMeshReconstruction child meshes its cloud twice:\n"
                  "the table's 'second run' columns time the second reconstruction, on the memory the first freed.\n"
                  "Beside each FM run a loop of pure arithmetic runs the same way: its speed-up is this machine's\n"
-                 "for perfectly parallel work at the time, the ceiling for FM's.\n",
+                 "for perfectly parallel work at the time, which moves from run to run as FM's does.\n",
                  argv[0]);
     return (0);
   }
@@ -332,7 +332,7 @@ main (int argc, char** argv)
                "(the average core); 2 threads: the median, unpinned; peak = the child process's maximum resident memory;\n"
                "'second run': in memory, the same child's second reconstruction, on the memory the first freed;\n"
                "'compute loop speed-up': a loop of pure arithmetic timed the same way beside each FM run, what this\n"
-               "machine gives perfectly parallel work (the ceiling for FM's speed-up)\n\n",
+               "machine gives perfectly parallel work at the time (it moves from run to run, as FM's does)\n\n",
                runs, in_memory_max, memory_mb, cores.size ());
   std::printf ("| points | FM | FM 1 thread s | FM 1 thread s by core | FM 2 threads s | 2 threads speed-up | speed-up vs fastest core "
                "| compute loop speed-up "
