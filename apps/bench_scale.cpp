@@ -332,16 +332,20 @@ main (int argc, char** argv)
                "(the average core); 2 threads: the median, unpinned; peak = the child process's maximum resident memory;\n"
                "'second run': in memory, the same child's second reconstruction, on the memory the first freed;\n"
                "'compute loop speed-up': a loop of pure arithmetic timed the same way beside each FM run, what this\n"
-               "machine gives perfectly parallel work at the time (it moves from run to run, as FM's does)\n\n",
+               "machine gives perfectly parallel work at the time (it moves from run to run, as FM's does);\n"
+               "'out of core / in memory': an out-of-core row's 2-thread time over that of an in-memory 2-thread run of\n"
+               "the last in-memory size right after it (the median over its runs): the two in the same minutes\n\n",
                runs, in_memory_max, memory_mb, cores.size ());
   std::printf ("| points | FM | FM 1 thread s | FM 1 thread s by core | FM 2 threads s | 2 threads speed-up | speed-up vs fastest core "
                "| compute loop speed-up "
                "| FM µs/point (2 thr.) | FM peak MB | FM bytes/point | tri/point | GP3 s | GP3 / FM (2 thr.) | GP3 peak MB "
-               "| second run: 1 thread s | 2 threads s | speed-up |\n"
-               "|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+               "| second run: 1 thread s | 2 threads s | speed-up | out of core / in memory |\n"
+               "|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   const std::string data = dir + "/scale.dat";
   std::ofstream curve (data);
   const auto torus = fan_mesh_tools::makeTorus (Eigen::Vector3d::Zero (), 1.0, 0.35);
+  // The last in-memory size's cloud, kept for the out-of-core rows' interleaved comparison.
+  std::string reference_file;
   for (const long long size : sizes)
   {
     const std::string file = dir + "/torus_" + std::to_string (size) + ".pcd";
@@ -364,7 +368,7 @@ main (int argc, char** argv)
       return (measure (self, {"--child", "loop", threads, "-"}, core));
     };
     std::vector<std::vector<Measurement> > ones (cores.size ()), loop_ones (cores.size ());
-    std::vector<Measurement> twos, loop_twos;
+    std::vector<Measurement> twos, loop_twos, references;
     const int run_count = out_of_core ? static_cast<int> (cores.size ()) : runs;
     for (int run = 0; run < run_count; ++run)
     {
@@ -372,6 +376,8 @@ main (int argc, char** argv)
       ones[run % cores.size ()].push_back (fanMesh ("1", core));
       loop_ones[run % cores.size ()].push_back (computeLoop ("1", core));
       twos.push_back (fanMesh ("2", -1));
+      if (out_of_core && !reference_file.empty ())
+        references.push_back (measure (self, {"--child", "fm", "2", reference_file}, -1));
       loop_twos.push_back (computeLoop ("2", -1));
     }
     // The loop's speed-up the way FM's is taken: the mean of the cores' medians over the median.
@@ -424,23 +430,39 @@ main (int argc, char** argv)
     if (gp3.ok)
       std::snprintf (gp3_cells, sizeof (gp3_cells), "| %.2f | %.1fx | %.0f |", gp3.seconds, gp3.seconds / two.seconds,
                      gp3.peak_bytes / 1e6);
+    std::vector<double> against_reference;
+    for (std::size_t r = 0; r < references.size () && r < twos.size (); ++r)
+      if (references[r].ok && twos[r].ok && references[r].seconds > 0.0)
+        against_reference.push_back (twos[r].seconds / references[r].seconds);
+    char reference_cell[32] = "-";
+    if (!against_reference.empty ())
+      std::snprintf (reference_cell, sizeof (reference_cell), "%.1fx", fan_mesh_tools::median (against_reference));
     char second_cells[96] = "| - | - | - |";
     if (one.second_seconds > 0.0 && two.second_seconds > 0.0)
       std::snprintf (second_cells, sizeof (second_cells), "| %.3f | %.3f | %.2fx |", one.second_seconds, two.second_seconds,
                      one.second_seconds / two.second_seconds);
-    std::printf ("| %zu | %s | %.3f | %s | %.3f | %.2fx | %.2fx | %s | %.2f | %.0f | %.0f | %.2f %s%s\n", cloud.size (),
+    std::printf ("| %zu | %s | %.3f | %s | %.3f | %.2fx | %.2fx | %s | %.2f | %.0f | %.0f | %.2f %s%s %s |\n", cloud.size (),
                  out_of_core ? ("out of core, " + budget + " MB").c_str () : "in memory", one.seconds, by_core.c_str (),
                  two.seconds, one.seconds / two.seconds, fastest / two.seconds, loop_cell, 1e6 * two.seconds / n,
                  peak / 1e6, peak / n,
-                 static_cast<double> (two.triangles) / n, gp3_cells, second_cells + 1);
+                 static_cast<double> (two.triangles) / n, gp3_cells, second_cells + 1, reference_cell);
     std::fflush (stdout);
     curve << cloud.size () << ' ' << 1e6 * one.seconds / n << ' ' << 1e6 * two.seconds / n << ' ';
     if (gp3.ok)
       curve << 1e6 * gp3.seconds / n << '\n';
     else
       curve << "NaN\n";
-    std::filesystem::remove (file, ec);
+    if (out_of_core)
+      std::filesystem::remove (file, ec);
+    else
+    {
+      if (!reference_file.empty ())
+        std::filesystem::remove (reference_file, ec);
+      reference_file = file;
+    }
   }
+  if (!reference_file.empty ())
+    std::filesystem::remove (reference_file, ec);
   curve.close ();
   if (!png.empty () && !plot (data, png))
   {
