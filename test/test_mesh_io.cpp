@@ -168,56 +168,24 @@ TEST (MeshIo, DoubleAxesLoadRelativeToAnOrigin)
   EXPECT_EQ (cloud[0].x, 5000000.25f);
 }
 
-TEST (MeshIo, XyzTextFarFromItsOriginStaysDouble)
+/** \a far (the points (5000000.25, 4000000.125, 10.5), (5000000.5, 4000001.75, 11), (5000003, 4000000,
+  * 12.25)) loads with double x, y, z, relative to its origin, keeping the file's values for the output;
+  * \a near (the same less (5000000, 4000000, 0)) loads with float x, y, z and no origin. */
+void
+expectFarStaysDouble (const std::string& far, const std::string& near)
 {
-  // Text has no type: UTM-like values stay double (float would make 5000000.25 and 5000000.5 one
-  // value), and load relative to an origin; a cloud near its origin loads as float.
-  const std::string far = scratch ("utm.xyz"), near = scratch ("near.xyz");
-  write (far, "5000000.25 4000000.125 10.5\n5000000.5 4000001.75 11\n5000003 4000000 12.25\n");
-  write (near, "0.25 0.125 10.5\n0.5 1.75 11\n3 0 12.25\n");
   pcl::PCLPointCloud2 blob;
   pcl::PointCloud<pcl::PointXYZ> cloud;
   std::string error;
   Eigen::Vector3d origin;
-  ASSERT_TRUE (fan_mesh_tools::loadCloud (far, blob, cloud, error, &origin)) << error;
-  ASSERT_EQ (cloud.size (), 3u);
-  for (const auto& field : blob.fields)
-    EXPECT_EQ (field.datatype, pcl::PCLPointField::FLOAT64) << field.name;
-  EXPECT_EQ (origin, Eigen::Vector3d (5000000.0, 4000000.0, 10.0));
-  EXPECT_EQ (cloud[0].x, 0.25f);
-  EXPECT_EQ (cloud[1].x, 0.5f);
-  EXPECT_EQ (cloud[1].y, 1.75f);
-  EXPECT_EQ (cloud[2].z, 2.25f);
-  double x1 = 0.0;
-  std::memcpy (&x1, blob.data.data () + blob.point_step + blob.fields[0].offset, sizeof (x1));
-  EXPECT_EQ (x1, 5000000.5);  // the file's value, kept for the output
-  ASSERT_TRUE (fan_mesh_tools::loadCloud (near, blob, cloud, error, &origin)) << error;
-  for (const auto& field : blob.fields)
-    EXPECT_EQ (field.datatype, pcl::PCLPointField::FLOAT32) << field.name;
-  EXPECT_EQ (origin, Eigen::Vector3d::Zero ());
-  EXPECT_EQ (cloud[1].y, 1.75f);
-}
-
-TEST (MeshIo, ObjFarFromItsOriginStaysDouble)
-{
-  // PCL reads OBJ vertices as float: UTM-like ones are read again in double, in front of the file's
-  // other fields, and load relative to an origin; an OBJ near its origin keeps PCL's float fields.
-  const std::string far = scratch ("utm.obj"), near = scratch ("near.obj");
-  write (far, "# UTM\nv 5000000.25 4000000.125 10.5\nv 5000000.5 4000001.75 11\nv  5000003 4000000 12.25\r\n"
-              "vn 0 0 1\nf 1 2 3\n");
-  write (near, "v 0.25 0.125 10.5\nv 0.5 1.75 11\nv 3 0 12.25\nf 1 2 3\n");
-  pcl::PCLPointCloud2 blob;
-  pcl::PointCloud<pcl::PointXYZ> cloud;
-  std::string error;
-  Eigen::Vector3d origin;
+  const auto typeOf = [&] (const char* axis) {
+    const int at = pcl::getFieldIndex (blob, axis);
+    return (at < 0 ? std::uint8_t (0) : blob.fields[at].datatype);
+  };
   ASSERT_TRUE (fan_mesh_tools::loadCloud (far, blob, cloud, error, &origin)) << error;
   ASSERT_EQ (cloud.size (), 3u);
   for (const char* axis : {"x", "y", "z"})
-  {
-    const int at = pcl::getFieldIndex (blob, axis);
-    ASSERT_GE (at, 0) << axis;
-    EXPECT_EQ (blob.fields[at].datatype, pcl::PCLPointField::FLOAT64) << axis;
-  }
+    EXPECT_EQ (typeOf (axis), pcl::PCLPointField::FLOAT64) << axis;
   EXPECT_EQ (origin, Eigen::Vector3d (5000000.0, 4000000.0, 10.0));
   EXPECT_EQ (cloud[0].x, 0.25f);
   EXPECT_EQ (cloud[1].x, 0.5f);
@@ -227,9 +195,41 @@ TEST (MeshIo, ObjFarFromItsOriginStaysDouble)
   std::memcpy (&x1, blob.data.data () + blob.point_step + blob.fields[pcl::getFieldIndex (blob, "x")].offset, sizeof (x1));
   EXPECT_EQ (x1, 5000000.5);  // the file's value, kept for the output
   ASSERT_TRUE (fan_mesh_tools::loadCloud (near, blob, cloud, error, &origin)) << error;
-  EXPECT_EQ (blob.fields[pcl::getFieldIndex (blob, "x")].datatype, pcl::PCLPointField::FLOAT32);
+  for (const char* axis : {"x", "y", "z"})
+    EXPECT_EQ (typeOf (axis), pcl::PCLPointField::FLOAT32) << axis;
   EXPECT_EQ (origin, Eigen::Vector3d::Zero ());
   EXPECT_EQ (cloud[1].y, 1.75f);
+}
+
+TEST (MeshIo, XyzTextFarFromItsOriginStaysDouble)
+{
+  // Text has no type: UTM-like values stay double (float would make 5000000.25 and 5000000.5 one
+  // value), and load relative to an origin; a cloud near its origin loads as float.
+  const std::string far = scratch ("utm.xyz"), near = scratch ("near.xyz");
+  write (far, "5000000.25 4000000.125 10.5\n5000000.5 4000001.75 11\n5000003 4000000 12.25\n");
+  write (near, "0.25 0.125 10.5\n0.5 1.75 11\n3 0 12.25\n");
+  expectFarStaysDouble (far, near);
+}
+
+TEST (MeshIo, ObjFarFromItsOriginStaysDouble)
+{
+  // PCL reads OBJ vertices as float: UTM-like ones are read again in double, in front of the file's
+  // other fields (its normals here), and load relative to an origin; an OBJ near its origin keeps
+  // PCL's float fields.
+  const std::string far = scratch ("utm.obj"), near = scratch ("near.obj");
+  write (far, "# UTM\nv 5000000.25 4000000.125 10.5\nv 5000000.5 4000001.75 11\nv  5000003 4000000 12.25\r\n"
+              "vn 0 0 1\nf 1 2 3\n");
+  write (near, "v 0.25 0.125 10.5\nv 0.5 1.75 11\nv 3 0 12.25\nf 1 2 3\n");
+  expectFarStaysDouble (far, near);
+  pcl::PCLPointCloud2 blob;
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  std::string error;
+  ASSERT_TRUE (fan_mesh_tools::loadCloud (far, blob, cloud, error)) << error;
+  const int normal_z = pcl::getFieldIndex (blob, "normal_z");
+  ASSERT_GE (normal_z, 0);
+  float n0 = 0.0f;
+  std::memcpy (&n0, blob.data.data () + blob.fields[normal_z].offset, sizeof (n0));
+  EXPECT_EQ (n0, 1.0f);  // the first point's normal, as PCL read it
 }
 
 TEST (MeshIo, SavesAtomicallyAndRefusesBadTargets)
