@@ -340,3 +340,24 @@ TEST (FanMeshTilesTool, SameFileForAnyThreadCountWithAGivenLayout)
   EXPECT_TRUE (contents[0] == contents[2]) << "3 threads wrote another file than 1";
   EXPECT_EQ (contentsOf (folder / "layout.ply"), contents[0]);
 }
+
+TEST (FanMeshTilesTool, SmallHaloLaysTheLargestTilesThatFit)
+{
+  // A halo this small would start the tile search at tiles of half of it: far more tiles than a
+  // grid holds. The search starts at the smallest side the grid can hold instead.
+  const fs::path folder = workFolder ("small_halo");
+  const Cloud::Ptr cloud = torusScan (60000);
+  ASSERT_EQ (pcl::io::savePCDFileBinary ((folder / "torus.pcd").string (), *cloud), 0);
+  const ToolRun run = runTool ({(folder / "torus.pcd").string (), (folder / "mesh.ply").string (), "-memory_mb", "16",
+                                "-halo", "0.0005"}, folder);
+  ASSERT_EQ (run.exit_code, 0) << run.err;
+  double tile = 0.0, halo = 0.0;
+  const std::size_t at = run.out.find ("layout:");
+  ASSERT_NE (at, std::string::npos) << run.out;
+  ASSERT_EQ (std::sscanf (run.out.c_str () + at, "layout: tile %lf halo %lf", &tile, &halo), 2);
+  EXPECT_DOUBLE_EQ (halo, 0.0005);
+  EXPECT_GT (tile, 0.1) << "the tiles are as large as the budget allows, not as small as the halo";
+  pcl::PolygonMesh mesh;
+  ASSERT_EQ (pcl::io::loadPLYFile ((folder / "mesh.ply").string (), mesh), 0);
+  EXPECT_GT (mesh.polygons.size (), 2 * cloud->size ());
+}

@@ -29,6 +29,7 @@
 #include <unistd.h>
 #include <unordered_map>
 #include <unordered_set>
+#include <utility>
 
 namespace
 {
@@ -142,9 +143,23 @@ namespace
   /** Pieces a layout may have (a file each). */
   constexpr std::size_t max_pieces = 100000;
 
+  /** [low, high] (logarithms of tile sides) narrowed to within 1e-3 around where \a larger starts to
+    * hold, given that it does not at \a low and does at \a high (and holds for larger sides). */
+  template <typename Predicate> std::pair<double, double>
+  narrow (double low, double high, const Predicate& larger)
+  {
+    for (int step = 0; step < 60 && high - low > 1e-3; ++step)
+    {
+      const double middle = 0.5 * (low + high);
+      (larger (middle) ? high : low) = middle;
+    }
+    return {low, high};
+  }
+
   /** Halo from the sample's K-th neighbour distance (a surface: distances scale as 1 / sqrt (density)),
     * tile side the largest whose pieces fit \a max_piece points, at least half the halo (smaller tiles
-    * would spend the budget on halos). */
+    * would spend the budget on halos) and no smaller than the grid can hold (a small halo on a large
+    * cloud would otherwise start the search at more tiles than TileGrid::maxTiles ()). */
   bool
   layTiles (const fan_mesh_tools::OutOfCoreSettings& settings, const FirstPass& pass, std::size_t max_piece,
             pcl::fan_mesh::TileGrid& grid, std::string& error)
@@ -160,19 +175,25 @@ namespace
     {
       const double extent = std::max (static_cast<double> ((pass.upper - pass.lower).maxCoeff ()), 1e-30);
       double low = std::log (std::max (halo / 2.0, extent * 1e-6)), high = std::log (extent * 1.01);
-      if (largestPiece (pass, std::exp (high), halo) <= static_cast<double> (max_piece))
+      const auto tooLarge = [&] (double log_side) {
+        return (largestPiece (pass, std::exp (log_side), halo) > static_cast<double> (max_piece));
+      };
+      const auto gridHolds = [&] (double log_side) {
+        pcl::fan_mesh::TileGrid trial;
+        return (trial.setup (pass.lower, pass.upper, std::exp (log_side), halo));
+      };
+      if (!gridHolds (low))
+        low = narrow (low, high, gridHolds).second;
+      if (!tooLarge (high))
         low = high;
-      else if (largestPiece (pass, std::exp (low), halo) > static_cast<double> (max_piece))
+      else if (tooLarge (low))
       {
         error = "the memory budget is too small: pieces of " + std::to_string (max_piece) +
                 " points cannot hold a tile with its halo of " + std::to_string (halo);
         return (false);
       }
-      for (int step = 0; step < 30 && high - low > 1e-3; ++step)
-      {
-        const double middle = 0.5 * (low + high);
-        (largestPiece (pass, std::exp (middle), halo) <= static_cast<double> (max_piece) ? low : high) = middle;
-      }
+      else
+        low = narrow (low, high, tooLarge).first;
       side = std::exp (low);
     }
     if (settings.tile_size > 0.0 && settings.tile_size < halo)
