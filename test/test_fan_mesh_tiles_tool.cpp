@@ -203,6 +203,12 @@ TEST (FanMeshTilesTool, BadInputFailsWithOneLineAndLeavesNothing)
     EXPECT_EQ (run.exit_code, 1) << option[0];
     EXPECT_EQ (std::count (run.err.begin (), run.err.end (), '\n'), 1) << option[0] << ": " << run.err;
   }
+  // A halo as wide as the cloud: every piece holds all of it, more than a worker's share of 4 MB.
+  const ToolRun small = runTool ({(folder / "binary.pcd").string (), (folder / "out.ply").string (), "-memory_mb", "4",
+                                  "-threads", "8", "-halo", "5"}, folder);
+  EXPECT_EQ (small.exit_code, 1);
+  EXPECT_NE (small.err.find ("the memory budget is too small"), std::string::npos) << small.err;
+  EXPECT_EQ (std::count (small.err.begin (), small.err.end (), '\n'), 1) << small.err;
   // The output over the input: refused, the input intact.
   ASSERT_EQ (pcl::io::savePLYFileBinary ((folder / "binary.ply").string (), *cloud), 0);
   const auto before = fs::file_size (folder / "binary.ply");

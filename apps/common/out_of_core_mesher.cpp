@@ -184,16 +184,15 @@ namespace
       };
       if (!gridHolds (low))
         low = narrow (low, high, gridHolds).second;
-      if (!tooLarge (high))
-        low = high;
-      else if (tooLarge (low))
+      // The smallest sides are checked last: in tiles smaller than the halo, every point falls in
+      // many pieces, and counting them takes longer than the rest of the search.
+      low = tooLarge (high) ? narrow (low, high, tooLarge).first : high;
+      if (tooLarge (low))
       {
         error = "the memory budget is too small: pieces of " + std::to_string (max_piece) +
                 " points cannot hold a tile with its halo of " + std::to_string (halo);
         return (false);
       }
-      else
-        low = narrow (low, high, tooLarge).first;
       side = std::exp (low);
     }
     if (settings.tile_size > 0.0 && settings.tile_size < halo)
