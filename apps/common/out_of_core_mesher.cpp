@@ -14,6 +14,7 @@
 #include <pcl/surface/triangle_selection_record.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -37,11 +38,47 @@ namespace
   using Tiler = pcl::FanMeshTiler<pcl::PointXYZ>;
   constexpr std::size_t block_points = 65536;
 
-  /** A triangle kept from a piece, in cloud indices; seam when it touches a halo point of the piece. */
-  struct TriangleRecord
+  /** The bytes of one PLY face: the vertex count (3), then the three vertex indices. */
+  constexpr std::size_t face_bytes = 1 + 3 * sizeof (std::int32_t);
+
+  /** The triangles kept from a piece, in cloud indices: those within its points as the output's
+    * face records already (converted by the worker that meshed the piece), and the seam ones (with
+    * a vertex in the piece's halo), which another piece may also give. */
+  struct PieceTriangles
   {
-    std::int32_t v[3];
-    std::uint32_t seam;
+    pcl::fan_mesh::LargeVector<unsigned char> inner;
+    std::vector<std::array<std::int32_t, 3>> seam;
+
+    /** From \a kept, in indices of \a piece. */
+    void
+    assign (const Tiler::TriangleList& kept, const fan_mesh_tools::LoadedPiece& piece)
+    {
+      const auto isSeam = [&] (const std::array<pcl::index_t, 3>& v) {
+        return (!piece.core[v[0]] || !piece.core[v[1]] || !piece.core[v[2]]);
+      };
+      const auto seams = static_cast<std::size_t> (std::count_if (kept.begin (), kept.end (), isSeam));
+      inner.resize (face_bytes * (kept.size () - seams));
+      seam.clear ();
+      seam.reserve (seams);
+      unsigned char* face = inner.data ();
+      for (const auto& triangle : kept)
+      {
+        std::array<std::int32_t, 3> v;
+        for (int c = 0; c < 3; ++c)
+          v[c] = static_cast<std::int32_t> (piece.cloud_index[triangle[c]]);
+        if (isSeam (triangle))
+          seam.push_back (v);
+        else
+        {
+          face[0] = 3;
+          std::memcpy (face + 1, v.data (), sizeof (v));
+          face += face_bytes;
+        }
+      }
+    }
+
+    std::size_t
+    size () const { return (inner.size () / face_bytes + seam.size ()); }
   };
 
   struct FileCloser
@@ -250,9 +287,9 @@ namespace
   /** The output PLY, written as it goes: a header of a fixed length (the face count is known at
     * the end, when the header is written again, padded to the same length), the input's points in
     * order (during the distribution; as double when the input has a double axis, with the file's
-    * values), then each piece's kept triangles, in the schedule's order
-    * whatever order the pieces finish in, less the seam triangles that an earlier piece already
-    * gave: a Triangle Selection Record over the seam triangles only, keyed by compact vertex ids,
+    * values), then each piece's kept triangles (its inner ones, then its seam ones), in the
+    * schedule's order whatever order the pieces finish in, less the seam triangles that an earlier
+    * piece already gave: a Triangle Selection Record over the seam triangles only, keyed by compact vertex ids,
     * so that memory follows the seams, not the cloud. */
   class MeshWriter
   {
@@ -278,11 +315,11 @@ namespace
         return (std::fwrite (block.data (), sizeof (Eigen::Vector3f), block.size (), file_.get ()) == block.size ());
       }
 
-      /** Piece \a position of the schedule is done with \a records; writes every piece whose turn has come. */
+      /** Piece \a position of the schedule is done with \a triangles; writes every piece whose turn has come. */
       bool
-      pieceDone (std::size_t position, std::vector<TriangleRecord>&& records, fan_mesh_tools::OutOfCoreReport& report)
+      pieceDone (std::size_t position, PieceTriangles&& triangles, fan_mesh_tools::OutOfCoreReport& report)
       {
-        done_.emplace (position, std::move (records));
+        done_.emplace (position, std::move (triangles));
         bool good = true;
         for (auto next = done_.find (next_); next != done_.end (); next = done_.find (++next_))
         {
@@ -317,35 +354,35 @@ namespace
         return (start + comment + std::string (length > unpadded ? length - unpadded : 0, ' ') + rest);
       }
 
+      /** The piece's inner faces, then those of its seam triangles that no earlier piece gave. */
       bool
-      writeTriangles (const std::vector<TriangleRecord>& records, fan_mesh_tools::OutOfCoreReport& report)
+      writeTriangles (const PieceTriangles& triangles, fan_mesh_tools::OutOfCoreReport& report)
       {
+        bool good = std::fwrite (triangles.inner.data (), 1, triangles.inner.size (), file_.get ()) == triangles.inner.size ();
+        faces_ += triangles.inner.size () / face_bytes;
         bytes_.clear ();
-        for (const TriangleRecord& record : records)
+        for (const std::array<std::int32_t, 3>& triangle : triangles.seam)
         {
-          if (record.seam)
+          pcl::index_t v[3];
+          for (int c = 0; c < 3; ++c)
+            v[c] = compact_.emplace (triangle[c], static_cast<pcl::index_t> (compact_.size ())).first->second;
+          if (!seams_.insert (v[0], v[1], v[2]))
           {
-            pcl::index_t v[3];
-            for (int c = 0; c < 3; ++c)
-              v[c] = compact_.emplace (record.v[c], static_cast<pcl::index_t> (compact_.size ())).first->second;
-            if (!seams_.insert (v[0], v[1], v[2]))
-            {
-              ++report.seam_duplicates_removed;
-              continue;
-            }
+            ++report.seam_duplicates_removed;
+            continue;
           }
           bytes_.push_back (3);
-          const auto* v = reinterpret_cast<const unsigned char*> (record.v);
-          bytes_.insert (bytes_.end (), v, v + sizeof (record.v));
+          const auto* bytes = reinterpret_cast<const unsigned char*> (triangle.data ());
+          bytes_.insert (bytes_.end (), bytes, bytes + sizeof (triangle));
           ++faces_;
         }
-        return (std::fwrite (bytes_.data (), 1, bytes_.size (), file_.get ()) == bytes_.size ());
+        return (std::fwrite (bytes_.data (), 1, bytes_.size (), file_.get ()) == bytes_.size () && good);
       }
 
       File file_;
       std::size_t points_ = 0, header_length_ = 0, faces_ = 0, next_ = 0;
       bool double_positions_ = false;
-      std::map<std::size_t, std::vector<TriangleRecord>> done_;  ///< pieces done before their turn, by position
+      std::map<std::size_t, PieceTriangles> done_;  ///< pieces done before their turn, by position
       pcl::TriangleSelectionRecord seams_;
       std::unordered_map<std::int32_t, pcl::index_t> compact_;
       std::vector<unsigned char> bytes_;
@@ -391,23 +428,11 @@ namespace
         const std::string path = fan_mesh_tools::PieceWriter::pathOf (folder.string (), tile);
         const bool loaded = count.second == 0 || fan_mesh_tools::loadPiece (path, count.first, piece);
         std::remove (path.c_str ());
-        std::vector<TriangleRecord> records;
-        std::size_t seam = 0;
+        PieceTriangles triangles;
         if (loaded && count.second > 0)  // a file of halo points only is no piece
         {
           Tiler::meshPiece (reconstruction, piece.cloud, piece.core, pass.lower, pass.upper, Tiler::SeamRule::core_center, kept);
-          records.reserve (kept.size ());
-          for (const auto& triangle : kept)
-          {
-            TriangleRecord record {};
-            for (int c = 0; c < 3; ++c)
-            {
-              record.v[c] = static_cast<std::int32_t> (piece.cloud_index[triangle[c]]);
-              record.seam |= !piece.core[triangle[c]];
-            }
-            records.push_back (record);
-            seam += record.seam;
-          }
+          triangles.assign (kept, piece);
         }
         {
           std::lock_guard<std::mutex> lock (mutex);
@@ -423,11 +448,11 @@ namespace
             ++report.pieces;
             report.max_piece_points = std::max (report.max_piece_points, count.first);
           }
-          report.triangles += records.size ();
-          report.seam_triangles += seam;
+          report.triangles += triangles.size ();
+          report.seam_triangles += triangles.seam.size ();
         }
         std::lock_guard<std::mutex> lock (writing);
-        if (!out.pieceDone (position, std::move (records), report))
+        if (!out.pieceDone (position, std::move (triangles), report))
         {
           std::lock_guard<std::mutex> failing (mutex);
           error = "cannot write '" + settings.output + "'";
