@@ -34,8 +34,7 @@ pcl::fan_mesh::TileGrid::setup (const Eigen::Vector3f& lower, const Eigen::Vecto
 std::uint32_t
 pcl::fan_mesh::TileGrid::coreTile (const Eigen::Vector3f& p) const
 {
-  const int x = cellAlong (0, p[0]), y = cellAlong (1, p[1]), z = cellAlong (2, p[2]);
-  return (static_cast<std::uint32_t> ((static_cast<std::size_t> (z) * counts_[1] + y) * counts_[0] + x));
+  return (tileOf ({cellAlong (0, p[0]), cellAlong (1, p[1]), cellAlong (2, p[2])}));
 }
 
 double

@@ -14,6 +14,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <iostream>
 #include <memory>
 
@@ -236,9 +237,8 @@ TEST (TileGrid, EveryPointInOneCoreAndInTheHalosWithinReach)
   ASSERT_TRUE (grid.setup (lower, upper, 0.3, 0.07));
   std::mt19937 rng (3);
   std::uniform_real_distribution<float> unit (0.0f, 1.0f);
-  for (int n = 0; n < 2000; ++n)
+  const auto check = [&] (const Eigen::Vector3f& p)
   {
-    const Eigen::Vector3f p = lower + (upper - lower).cwiseProduct (Eigen::Vector3f (unit (rng), unit (rng), unit (rng)));
     std::vector<std::uint32_t> visited, cores;
     grid.forEachPiece (p, [&] (std::uint32_t tile, bool core) { visited.push_back (tile); if (core) cores.push_back (tile); });
     ASSERT_EQ (cores, std::vector<std::uint32_t> {grid.coreTile (p)});
@@ -261,6 +261,20 @@ TEST (TileGrid, EveryPointInOneCoreAndInTheHalosWithinReach)
           if (sqr <= 0.07 * 0.07)
             expected.push_back (static_cast<std::uint32_t> ((z * c[1] + y) * c[0] + x));
         }
-    ASSERT_EQ (visited, expected);
+    ASSERT_EQ (visited, expected) << p.transpose ();
+  };
+  for (int n = 0; n < 2000; ++n)
+    check (lower + (upper - lower).cwiseProduct (Eigen::Vector3f (unit (rng), unit (rng), unit (rng))));
+  // Ties: points a few floats from the halo's edge off a face between cells.
+  for (int n = 0; n < 2000; ++n)
+  {
+    Eigen::Vector3f p = lower + (upper - lower).cwiseProduct (Eigen::Vector3f (unit (rng), unit (rng), unit (rng)));
+    const int a = n % 3;
+    const int face = 1 + static_cast<int> (rng () % static_cast<unsigned> (grid.counts ()[a] - 1));
+    float v = static_cast<float> (lower[a] + face * 0.3 + (n % 2 == 0 ? 0.07 : -0.07));
+    for (int step = static_cast<int> (rng () % 7); step > 0; --step)
+      v = std::nextafter (v, n % 4 < 2 ? 10.0f : -10.0f);
+    p[a] = v;
+    check (p);
   }
 }

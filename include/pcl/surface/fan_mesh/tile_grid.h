@@ -59,9 +59,23 @@ namespace pcl
         forEachPiece (const Eigen::Vector3f& p, Visit&& visit) const
         {
           std::array<int, 3> first, last, own;
+          // Most points lie farther than the halo from every face of their cell that has a cell
+          // beyond: in no other piece. The margin (far above rounding) leaves the ties to the test below.
+          bool inside = true;
           for (int a = 0; a < 3; ++a)
           {
             own[a] = cellAlong (a, p[a]);
+            const double v = p[a], low = lower_[a] + own[a] * tile_size_;
+            const double margin = halo_ + 1e-9 * (std::abs (lower_[a]) + (counts_[a] + 1) * tile_size_);
+            inside = inside && (own[a] == 0 || v - low > margin) && (own[a] == counts_[a] - 1 || low + tile_size_ - v > margin);
+          }
+          if (inside)
+          {
+            visit (tileOf (own), true);
+            return;
+          }
+          for (int a = 0; a < 3; ++a)
+          {
             first[a] = cellAlong (a, static_cast<double> (p[a]) - halo_);
             last[a] = cellAlong (a, static_cast<double> (p[a]) + halo_);
           }
@@ -72,7 +86,7 @@ namespace pcl
                 const std::array<int, 3> cell {x, y, z};
                 const bool core = cell == own;
                 if (core || sqrDistanceToCell (p, cell) <= halo_ * halo_)
-                  visit (static_cast<std::uint32_t> ((static_cast<std::size_t> (z) * counts_[1] + y) * counts_[0] + x), core);
+                  visit (tileOf (cell), core);
               }
         }
 
@@ -87,6 +101,13 @@ namespace pcl
         maxTiles () { return (std::size_t (1) << 24); }
 
       private:
+        /** \brief The number of the tile of \a cell. */
+        inline std::uint32_t
+        tileOf (const std::array<int, 3>& cell) const
+        {
+          return (static_cast<std::uint32_t> ((static_cast<std::size_t> (cell[2]) * counts_[1] + cell[1]) * counts_[0] + cell[0]));
+        }
+
         /** \brief Cell along axis \a a of coordinate \a v, clamped to the grid. */
         inline int
         cellAlong (int a, double v) const
