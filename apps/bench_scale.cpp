@@ -273,10 +273,11 @@ main (int argc, char** argv)
   {
     std::printf ("usage: %s [--sizes 50000,500000,3000000] [--gp3-max 3000000] [--dir folder (/tmp/fan_mesh_scale)]\n"
                  "       [--plot out.png] [--runs R (3)] [--in-memory-max N (3000000)] [--memory-mb M (2048)]\n"
-                 "Meshes torus scans (6 views) of each size with FanMeshReconstruction (1 and 2 threads, R runs\n"
-                 "each, alternating; the 1-thread runs pinned to each core in turn) and GP3 (once). Sizes above N\n"
-                 "are meshed out of core instead (pcl_fan_mesh_tiles' whole run within M MB, file to file, one\n"
-                 "run per core for each thread count). Each FanMeshReconstruction child meshes its cloud twice:\n"
+                 "Meshes torus scans (6 views) of each size with FanMeshReconstruction in R rounds, each round\n"
+                 "running every size once with 1 thread (pinned to each core in turn) and then 2, and GP3 once per\n"
+                 "size after the rounds. Sizes above N are meshed out of core instead (pcl_fan_mesh_tiles' whole\n"
+                 "run within M MB, file to file; 1 thread in the first rounds only, once on each core). Each\n"
+                 "in-memory FanMeshReconstruction child meshes its cloud twice:\n"
                  "the table's 'second run' columns time the second reconstruction, on the memory the first freed.\n"
                  "Beside each FM run a loop of pure arithmetic runs the same way: its speed-up is this machine's\n"
                  "for perfectly parallel work at the time, which moves from run to run as FM's does.\n",
@@ -325,9 +326,12 @@ main (int argc, char** argv)
     cores.push_back (-1);
 
   std::printf ("torus scans from 6 views; FanMeshReconstruction defaults (UniformGrid search, automatic tiles of the walk);\n"
-               "in memory: time of reconstruct () without file I/O, FM %d runs alternating 1 and 2 threads, GP3 one run;\n"
+               "FM in %d rounds, each running every size once (1 thread, then 2), so that the machine's drift over the\n"
+               "minutes of the benchmark falls on every row alike; GP3 one run per size, after the rounds;\n"
+               "in memory: time of reconstruct () without file I/O;\n"
                "out of core (above %ld points): the whole pcl_fan_mesh_tiles run within %d MB, from the PCD file to the PLY\n"
-               "file, threads = pieces meshed side by side, one run per core for each thread count;\n"
+               "file, threads = pieces meshed side by side; a 2-thread run each round, a 1-thread run on each core in the\n"
+               "first rounds;\n"
                "1 thread: pinned to each of the %zu cores in turn, 'by core' the median on each, '1 thread s' their mean\n"
                "(the average core); 2 threads: the median, unpinned; peak = the child process's maximum resident memory;\n"
                "'second run': in memory, the same child's second reconstruction, on the memory the first freed;\n"
@@ -344,61 +348,81 @@ main (int argc, char** argv)
   const std::string data = dir + "/scale.dat";
   std::ofstream curve (data);
   const auto torus = fan_mesh_tools::makeTorus (Eigen::Vector3d::Zero (), 1.0, 0.35);
-  // The last in-memory size's cloud, kept for the out-of-core rows' interleaved comparison.
-  std::string reference_file;
+  /** A size's cloud file and its runs. */
+  struct Row
+  {
+    std::string file;
+    std::size_t points = 0;
+    bool out_of_core = false;
+    std::vector<std::vector<Measurement> > ones, loop_ones;  ///< by core
+    std::vector<Measurement> twos, loop_twos, references;
+  };
+  std::vector<Row> rows;
   for (const long long size : sizes)
   {
-    const std::string file = dir + "/torus_" + std::to_string (size) + ".pcd";
+    Row row;
+    row.file = dir + "/torus_" + std::to_string (size) + ".pcd";
     const Cloud cloud = fan_mesh_tools::scanToSize (*torus, fan_mesh_tools::viewsAround (*torus, 6), static_cast<std::size_t> (size));
-    if (cloud.empty () || pcl::io::savePCDFileBinary (file, cloud) < 0)
+    if (cloud.empty () || pcl::io::savePCDFileBinary (row.file, cloud) < 0)
     {
-      std::fprintf (stderr, "error: cannot write '%s'\n", file.c_str ());
+      std::fprintf (stderr, "error: cannot write '%s'\n", row.file.c_str ());
       return (1);
     }
-    const double n = static_cast<double> (cloud.size ());
-    // FM: runs alternating one and two threads, median times, the largest peak; GP3 once (minutes).
-    // Above --in-memory-max, FM runs out of core (the whole pcl_fan_mesh_tiles run, file to file), once.
-    const bool out_of_core = size > in_memory_max;
-    const std::string budget = std::to_string (memory_mb);
-    const auto fanMesh = [&] (const std::string& threads, int core) {
-      return (out_of_core ? measure (self, {"--child", "ooc", threads, budget, file}, core)
-                          : measure (self, {"--child", "fm", threads, file}, core));
-    };
-    const auto computeLoop = [&] (const std::string& threads, int core) {
-      return (measure (self, {"--child", "loop", threads, "-"}, core));
-    };
-    std::vector<std::vector<Measurement> > ones (cores.size ()), loop_ones (cores.size ());
-    std::vector<Measurement> twos, loop_twos, references;
-    const int run_count = out_of_core ? static_cast<int> (cores.size ()) : runs;
-    for (int run = 0; run < run_count; ++run)
+    row.points = cloud.size ();
+    row.out_of_core = size > in_memory_max;
+    row.ones.resize (cores.size ());
+    row.loop_ones.resize (cores.size ());
+    rows.push_back (std::move (row));
+  }
+  // The last in-memory size, timed again right after each out-of-core 2-thread run.
+  const auto reference = std::find_if (rows.rbegin (), rows.rend (), [] (const Row& row) { return (!row.out_of_core); });
+  const std::string budget = std::to_string (memory_mb);
+  // Rounds: each round runs every size once (1 thread on the round's core, then 2 threads), so that
+  // the machine's drift over the minutes of a benchmark falls on every row alike. Out of core, the
+  // 1-thread runs (minutes) are made in the first rounds only, one on each core.
+  for (int round = 0; round < runs; ++round)
+    for (Row& row : rows)
     {
-      const int core = cores[run % cores.size ()];
-      ones[run % cores.size ()].push_back (fanMesh ("1", core));
-      loop_ones[run % cores.size ()].push_back (computeLoop ("1", core));
-      twos.push_back (fanMesh ("2", -1));
-      if (out_of_core && !reference_file.empty ())
-        references.push_back (measure (self, {"--child", "fm", "2", reference_file}, -1));
-      loop_twos.push_back (computeLoop ("2", -1));
+      const auto fanMesh = [&] (const std::string& threads, int core) {
+        return (row.out_of_core ? measure (self, {"--child", "ooc", threads, budget, row.file}, core)
+                                : measure (self, {"--child", "fm", threads, row.file}, core));
+      };
+      const auto computeLoop = [&] (const std::string& threads, int core) {
+        return (measure (self, {"--child", "loop", threads, "-"}, core));
+      };
+      const std::size_t slot = static_cast<std::size_t> (round) % cores.size ();
+      if (!row.out_of_core || static_cast<std::size_t> (round) < cores.size ())
+      {
+        row.ones[slot].push_back (fanMesh ("1", cores[slot]));
+        row.loop_ones[slot].push_back (computeLoop ("1", cores[slot]));
+      }
+      row.twos.push_back (fanMesh ("2", -1));
+      if (row.out_of_core && reference != rows.rend ())
+        row.references.push_back (measure (self, {"--child", "fm", "2", reference->file}, -1));
+      row.loop_twos.push_back (computeLoop ("2", -1));
     }
+  for (const Row& row : rows)
+  {
+    const double n = static_cast<double> (row.points);
     // The loop's speed-up the way FM's is taken: the mean of the cores' medians over the median.
     double loop_one = 0.0;
-    bool loop_ok = medianOf (loop_twos).ok;
-    for (const std::vector<Measurement>& on_core : loop_ones)
+    bool loop_ok = medianOf (row.loop_twos).ok;
+    for (const std::vector<Measurement>& on_core : row.loop_ones)
     {
       const Measurement m = medianOf (on_core);
       loop_ok = loop_ok && m.ok;
-      loop_one += m.seconds / static_cast<double> (loop_ones.size ());
+      loop_one += m.seconds / static_cast<double> (row.loop_ones.size ());
     }
     char loop_cell[32] = "-";
     if (loop_ok)
-      std::snprintf (loop_cell, sizeof (loop_cell), "%.2fx", loop_one / medianOf (loop_twos).seconds);
+      std::snprintf (loop_cell, sizeof (loop_cell), "%.2fx", loop_one / medianOf (row.loop_twos).seconds);
     Measurement one;
     one.ok = true;
     one.second_seconds = 0.0;
     std::string by_core;
     double fastest = 0.0;
     std::size_t timed_cores = 0;
-    for (const std::vector<Measurement>& on_core : ones)
+    for (const std::vector<Measurement>& on_core : row.ones)
     {
       if (on_core.empty ())
         continue;
@@ -416,13 +440,14 @@ main (int argc, char** argv)
     one.seconds /= static_cast<double> (std::max<std::size_t> (timed_cores, 1));
     if (one.second_seconds >= 0.0)
       one.second_seconds /= static_cast<double> (std::max<std::size_t> (timed_cores, 1));
-    const Measurement two = medianOf (twos);
+    const Measurement two = medianOf (row.twos);
+    // GP3 once (minutes), after the rounds.
     Measurement gp3;
-    if (size <= gp3_max && !out_of_core)
-      gp3 = measure (self, {"--child", "gp3", "-", file});
+    if (static_cast<long> (row.points) <= gp3_max && !row.out_of_core)
+      gp3 = measure (self, {"--child", "gp3", "-", row.file});
     if (!one.ok || !two.ok)
     {
-      std::fprintf (stderr, "error: the reconstruction of '%s' failed\n", file.c_str ());
+      std::fprintf (stderr, "error: the reconstruction of '%s' failed\n", row.file.c_str ());
       return (1);
     }
     const double peak = std::max (one.peak_bytes, two.peak_bytes);
@@ -431,9 +456,9 @@ main (int argc, char** argv)
       std::snprintf (gp3_cells, sizeof (gp3_cells), "| %.2f | %.1fx | %.0f |", gp3.seconds, gp3.seconds / two.seconds,
                      gp3.peak_bytes / 1e6);
     std::vector<double> against_reference;
-    for (std::size_t r = 0; r < references.size () && r < twos.size (); ++r)
-      if (references[r].ok && twos[r].ok && references[r].seconds > 0.0)
-        against_reference.push_back (twos[r].seconds / references[r].seconds);
+    for (std::size_t r = 0; r < row.references.size () && r < row.twos.size (); ++r)
+      if (row.references[r].ok && row.twos[r].ok && row.references[r].seconds > 0.0)
+        against_reference.push_back (row.twos[r].seconds / row.references[r].seconds);
     char reference_cell[32] = "-";
     if (!against_reference.empty ())
       std::snprintf (reference_cell, sizeof (reference_cell), "%.1fx", fan_mesh_tools::median (against_reference));
@@ -441,28 +466,20 @@ main (int argc, char** argv)
     if (one.second_seconds > 0.0 && two.second_seconds > 0.0)
       std::snprintf (second_cells, sizeof (second_cells), "| %.3f | %.3f | %.2fx |", one.second_seconds, two.second_seconds,
                      one.second_seconds / two.second_seconds);
-    std::printf ("| %zu | %s | %.3f | %s | %.3f | %.2fx | %.2fx | %s | %.2f | %.0f | %.0f | %.2f %s%s %s |\n", cloud.size (),
-                 out_of_core ? ("out of core, " + budget + " MB").c_str () : "in memory", one.seconds, by_core.c_str (),
+    std::printf ("| %zu | %s | %.3f | %s | %.3f | %.2fx | %.2fx | %s | %.2f | %.0f | %.0f | %.2f %s%s %s |\n", row.points,
+                 row.out_of_core ? ("out of core, " + budget + " MB").c_str () : "in memory", one.seconds, by_core.c_str (),
                  two.seconds, one.seconds / two.seconds, fastest / two.seconds, loop_cell, 1e6 * two.seconds / n,
                  peak / 1e6, peak / n,
                  static_cast<double> (two.triangles) / n, gp3_cells, second_cells + 1, reference_cell);
     std::fflush (stdout);
-    curve << cloud.size () << ' ' << 1e6 * one.seconds / n << ' ' << 1e6 * two.seconds / n << ' ';
+    curve << row.points << ' ' << 1e6 * one.seconds / n << ' ' << 1e6 * two.seconds / n << ' ';
     if (gp3.ok)
       curve << 1e6 * gp3.seconds / n << '\n';
     else
       curve << "NaN\n";
-    if (out_of_core)
-      std::filesystem::remove (file, ec);
-    else
-    {
-      if (!reference_file.empty ())
-        std::filesystem::remove (reference_file, ec);
-      reference_file = file;
-    }
   }
-  if (!reference_file.empty ())
-    std::filesystem::remove (reference_file, ec);
+  for (const Row& row : rows)
+    std::filesystem::remove (row.file, ec);
   curve.close ();
   if (!png.empty () && !plot (data, png))
   {
