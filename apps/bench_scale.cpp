@@ -352,7 +352,8 @@ main (int argc, char** argv)
   struct Row
   {
     std::string file;
-    std::size_t points = 0;
+    long long size = 0;       ///< asked for
+    std::size_t points = 0;   ///< scanned
     bool out_of_core = false;
     std::vector<std::vector<Measurement> > ones, loop_ones;  ///< by core
     std::vector<Measurement> twos, loop_twos, references;
@@ -368,6 +369,7 @@ main (int argc, char** argv)
       std::fprintf (stderr, "error: cannot write '%s'\n", row.file.c_str ());
       return (1);
     }
+    row.size = size;
     row.points = cloud.size ();
     row.out_of_core = size > in_memory_max;
     row.ones.resize (cores.size ());
@@ -443,7 +445,7 @@ main (int argc, char** argv)
     const Measurement two = medianOf (row.twos);
     // GP3 once (minutes), after the rounds.
     Measurement gp3;
-    if (static_cast<long> (row.points) <= gp3_max && !row.out_of_core)
+    if (row.size <= gp3_max && !row.out_of_core)
       gp3 = measure (self, {"--child", "gp3", "-", row.file});
     if (!one.ok || !two.ok)
     {
