@@ -276,9 +276,9 @@ main (int argc, char** argv)
                  "Meshes torus scans (6 views) of each size with FanMeshReconstruction in R rounds, each round\n"
                  "running every size once with 1 thread (pinned to each core in turn) and then 2, and GP3 once per\n"
                  "size after the rounds. Sizes above N are meshed out of core instead (pcl_fan_mesh_tiles' whole\n"
-                 "run within M MB, file to file; 1 thread in the first rounds only, once on each core). Each\n"
-                 "in-memory FanMeshReconstruction child meshes its cloud twice:\n"
-                 "the table's 'second run' columns time the second reconstruction, on the memory the first freed.\n"
+                 "run within M MB, file to file). Each in-memory FanMeshReconstruction child meshes its cloud\n"
+                 "twice: the table's 'second run' columns time the second reconstruction, on the memory the\n"
+                 "first freed.\n"
                  "Beside each FM run a loop of pure arithmetic runs the same way: its speed-up is this machine's\n"
                  "for perfectly parallel work at the time, which moves from run to run as FM's does.\n",
                  argv[0]);
@@ -330,8 +330,7 @@ main (int argc, char** argv)
                "minutes of the benchmark falls on every row alike; GP3 one run per size, after the rounds;\n"
                "in memory: time of reconstruct () without file I/O;\n"
                "out of core (above %ld points): the whole pcl_fan_mesh_tiles run within %d MB, from the PCD file to the PLY\n"
-               "file, threads = pieces meshed side by side; a 2-thread run each round, a 1-thread run on each core in the\n"
-               "first rounds;\n"
+               "file (two pieces meshed side by side, the threads shared between them);\n"
                "1 thread: pinned to each of the %zu cores in turn, 'by core' the median on each, '1 thread s' their mean\n"
                "(the average core); 2 threads: the median, unpinned; peak = the child process's maximum resident memory;\n"
                "'second run': in memory, the same child's second reconstruction, on the memory the first freed;\n"
@@ -380,8 +379,7 @@ main (int argc, char** argv)
   const auto reference = std::find_if (rows.rbegin (), rows.rend (), [] (const Row& row) { return (!row.out_of_core); });
   const std::string budget = std::to_string (memory_mb);
   // Rounds: each round runs every size once (1 thread on the round's core, then 2 threads), so that
-  // the machine's drift over the minutes of a benchmark falls on every row alike. Out of core, the
-  // 1-thread runs (minutes) are made in the first rounds only, one on each core.
+  // the machine's drift over the minutes of a benchmark falls on every row alike.
   for (int round = 0; round < runs; ++round)
     for (Row& row : rows)
     {
@@ -393,11 +391,8 @@ main (int argc, char** argv)
         return (measure (self, {"--child", "loop", threads, "-"}, core));
       };
       const std::size_t slot = static_cast<std::size_t> (round) % cores.size ();
-      if (!row.out_of_core || static_cast<std::size_t> (round) < cores.size ())
-      {
-        row.ones[slot].push_back (fanMesh ("1", cores[slot]));
-        row.loop_ones[slot].push_back (computeLoop ("1", cores[slot]));
-      }
+      row.ones[slot].push_back (fanMesh ("1", cores[slot]));
+      row.loop_ones[slot].push_back (computeLoop ("1", cores[slot]));
       row.twos.push_back (fanMesh ("2", -1));
       if (row.out_of_core && reference != rows.rend ())
         row.references.push_back (measure (self, {"--child", "fm", "2", reference->file}, -1));

@@ -24,15 +24,14 @@ namespace
   {
     std::printf ("usage: %s input.{pcd,ply} output.ply -memory_mb M [options]\n"
                  "  Streams a binary PCD or binary little-endian PLY cloud into pieces on disk (a tile grid,\n"
-                 "  each tile with a halo), meshes them (one per thread) with Fan-Meshes and streams the mesh out.\n"
+                 "  each tile with a halo), meshes them (two at a time) with Fan-Meshes and streams the mesh out.\n"
                  "  -memory_mb M   memory for the data, in MB (default 512; the program itself needs ~%s more)\n"
                  "  -k K           neighbours of a fan, 3 to 64 (default 8)\n"
                  "  -halo_scale S  halo in K-th neighbour distances (default 16)\n"
                  "  -tile T        tile side (default: the largest whose pieces fit the budget)\n"
                  "  -halo H        halo width (default: from -halo_scale)\n"
-                 "  -threads N     pieces meshed side by side, one thread and a share of the budget each\n"
-                 "                 (default 0: all cores); with -tile and -halo given the file is the same\n"
-                 "                 for any N (without, each thread's share of the budget sizes the tiles)\n"
+                 "  -threads N     threads of the two pieces meshed side by side, each in half the budget\n"
+                 "                 (default 0: all cores); the file is the same for any N\n"
                  "  -q             print nothing but errors\n", name, "30 MB");
   }
 } // namespace

@@ -203,9 +203,11 @@ TEST (FanMeshTilesTool, BadInputFailsWithOneLineAndLeavesNothing)
     EXPECT_EQ (run.exit_code, 1) << option[0];
     EXPECT_EQ (std::count (run.err.begin (), run.err.end (), '\n'), 1) << option[0] << ": " << run.err;
   }
-  // A halo as wide as the cloud: every piece holds all of it, more than a worker's share of 4 MB.
-  const ToolRun small = runTool ({(folder / "binary.pcd").string (), (folder / "out.ply").string (), "-memory_mb", "4",
-                                  "-threads", "8", "-halo", "5"}, folder);
+  // A halo as wide as the cloud: every piece holds all of it, more than a piece's share of 4 MB.
+  ASSERT_EQ (pcl::io::savePCDFileBinary ((folder / "larger.pcd").string (), *torusScan (6000)), 0);
+  const ToolRun small = runTool ({(folder / "larger.pcd").string (), (folder / "out.ply").string (), "-memory_mb", "4",
+                                  "-halo", "5"}, folder);
+  fs::remove (folder / "larger.pcd");
   EXPECT_EQ (small.exit_code, 1);
   EXPECT_NE (small.err.find ("the memory budget is too small"), std::string::npos) << small.err;
   EXPECT_EQ (std::count (small.err.begin (), small.err.end (), '\n'), 1) << small.err;
@@ -313,38 +315,33 @@ TEST (FanMeshTilesTool, UtmDoubleInputMeshesAsAtTheOriginAndKeepsItsValues)
       << "the output's vertices are the input's values";
 }
 
-TEST (FanMeshTilesTool, SameFileForAnyThreadCountWithAGivenLayout)
+TEST (FanMeshTilesTool, SameFileForAnyThreadCount)
 {
+  // The layout follows from the budget alone; 3 and 4 threads also mesh pieces with 2 threads each.
   const fs::path folder = workFolder ("threads");
   const Cloud::Ptr cloud = torusScan (60000);
   ASSERT_EQ (pcl::io::savePCDFileBinary ((folder / "torus.pcd").string (), *cloud), 0);
   const std::string input = (folder / "torus.pcd").string ();
-  const ToolRun layout = runTool ({input, (folder / "layout.ply").string (), "-memory_mb", "16", "-threads", "1"}, folder);
-  ASSERT_EQ (layout.exit_code, 0) << layout.err;
-  double tile = 0.0, halo = 0.0;
-  const std::size_t at = layout.out.find ("layout:");
-  ASSERT_NE (at, std::string::npos) << layout.out;
-  ASSERT_EQ (std::sscanf (layout.out.c_str () + at, "layout: tile %lf halo %lf", &tile, &halo), 2);
-  std::size_t pieces = 0;
-  ASSERT_EQ (std::sscanf (layout.out.c_str () + layout.out.find (", pieces") + 2, "pieces %zu", &pieces), 1);
-  EXPECT_GE (pieces, 4u) << "the test needs several pieces";
-  char tile_text[64], halo_text[64];
-  std::snprintf (tile_text, sizeof (tile_text), "%.17g", tile);
-  std::snprintf (halo_text, sizeof (halo_text), "%.17g", halo);
-  std::string contents[3];
-  const char* threads[3] = {"1", "2", "3"};
-  for (int i = 0; i < 3; ++i)
+  std::string contents[4], layouts[4];
+  for (int i = 0; i < 4; ++i)
   {
     const fs::path out = folder / ("mesh" + std::to_string (i) + ".ply");
-    const ToolRun run = runTool ({input, out.string (), "-memory_mb", "16", "-tile", tile_text, "-halo", halo_text,
-                                  "-threads", threads[i], "-q"}, folder);
+    const ToolRun run = runTool ({input, out.string (), "-memory_mb", "16", "-threads", std::to_string (i + 1)}, folder);
     ASSERT_EQ (run.exit_code, 0) << run.err;
+    const std::size_t at = run.out.find ("layout:");
+    ASSERT_NE (at, std::string::npos) << run.out;
+    layouts[i] = run.out.substr (at, run.out.find ('\n', at) - at);
+    std::size_t pieces = 0;
+    ASSERT_EQ (std::sscanf (run.out.c_str () + run.out.find (", pieces") + 2, "pieces %zu", &pieces), 1);
+    EXPECT_GE (pieces, 4u) << "the test needs several pieces";
     contents[i] = contentsOf (out);
   }
   EXPECT_GT (contents[0].size (), 13 * 2 * cloud->size ());
-  EXPECT_TRUE (contents[0] == contents[1]) << "2 threads wrote another file than 1";
-  EXPECT_TRUE (contents[0] == contents[2]) << "3 threads wrote another file than 1";
-  EXPECT_EQ (contentsOf (folder / "layout.ply"), contents[0]);
+  for (int i = 1; i < 4; ++i)
+  {
+    EXPECT_EQ (layouts[i], layouts[0]) << i + 1 << " threads";
+    EXPECT_TRUE (contents[i] == contents[0]) << i + 1 << " threads wrote another file than 1";
+  }
 }
 
 TEST (FanMeshTilesTool, SmallHaloLaysTheLargestTilesThatFit)

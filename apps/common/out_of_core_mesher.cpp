@@ -388,19 +388,23 @@ namespace
       std::vector<unsigned char> bytes_;
   };
 
-  /** Mesh the pieces, \a workers at a time (each on one thread, with a piece file of its own), the
-    * largest pieces first; each piece's kept triangles go to \a out in that order, whatever order
-    * the pieces finish in, so that the output depends on the layout only. */
+  /** Pieces meshed side by side, each within its share of the budget. The layout follows from the
+    * budget alone, so that the output is the same for any thread count; two, so that one piece's
+    * serial parts (its file read, its triangles turned into the output's, its search's serial build)
+    * overlap the other's meshing. */
+  constexpr int pieces_in_memory = 2;
+
+  /** Mesh the pieces, up to pieces_in_memory at a time (each by a worker of its own, with a piece
+    * file of its own; the workers share \a threads), the largest pieces first; each piece's kept
+    * triangles go to \a out in that order, whatever order the pieces finish in, so that the output
+    * depends on the layout only. */
   bool
   meshPieces (const fan_mesh_tools::OutOfCoreSettings& settings, const fs::path& folder, const FirstPass& pass,
-              const fan_mesh_tools::PieceWriter& pieces, int workers, MeshWriter& out,
+              const fan_mesh_tools::PieceWriter& pieces, int threads, MeshWriter& out,
               fan_mesh_tools::OutOfCoreReport& report, std::string& error)
   {
     const std::vector<std::pair<std::uint32_t, std::pair<std::size_t, std::size_t>>> jobs (pieces.counts ().begin (),
                                                                                             pieces.counts ().end ());
-    pcl::FanMeshReconstruction<pcl::PointXYZ> reconstruction;
-    reconstruction.setK (settings.k);
-    reconstruction.setNumberOfThreads (1);  // the workers are the threads
     std::mutex mutex, writing;
     // Largest pieces first (the workers finish together); ties in tile order.
     std::vector<std::size_t> schedule (jobs.size ());
@@ -410,7 +414,10 @@ namespace
     });
     std::size_t next_job = 0;
     bool failed = false;
-    const auto work = [&] {
+    const auto work = [&] (int worker_threads) {
+      pcl::FanMeshReconstruction<pcl::PointXYZ> reconstruction;
+      reconstruction.setK (settings.k);
+      reconstruction.setNumberOfThreads (static_cast<unsigned int> (worker_threads));
       fan_mesh_tools::LoadedPiece piece;
       Tiler::TriangleList kept;
       for (;;)
@@ -461,12 +468,13 @@ namespace
         }
       }
     };
-    std::vector<std::thread> threads;
+    const int workers = std::clamp (threads, 1, pieces_in_memory);
+    std::vector<std::thread> others;
     for (int w = 1; w < workers; ++w)
-      threads.emplace_back (work);
-    work ();
-    for (std::thread& thread : threads)
-      thread.join ();
+      others.emplace_back (work, threads / workers);
+    work (threads / workers + threads % workers);
+    for (std::thread& other : others)
+      other.join ();
     return (!failed);
   }
 } // namespace
@@ -519,8 +527,7 @@ fan_mesh_tools::meshOutOfCore (const OutOfCoreSettings& settings, OutOfCoreRepor
   }
   report.points = stream.size ();
   const double budget = settings.memory_mb * 1024.0 * 1024.0;
-  // Pieces are meshed side by side, one per thread, each within its share of the budget.
-  const int workers = settings.threads > 0 ? settings.threads : std::max (1, static_cast<int> (std::thread::hardware_concurrency ()));
+  const int threads = settings.threads > 0 ? settings.threads : std::max (1, static_cast<int> (std::thread::hardware_concurrency ()));
   FirstPass pass;
   pcl::fan_mesh::TileGrid grid;
   bool laid = false;
@@ -528,7 +535,7 @@ fan_mesh_tools::meshOutOfCore (const OutOfCoreSettings& settings, OutOfCoreRepor
     if (!scanCloud (stream, static_cast<std::size_t> (std::clamp (budget / 8.0 / 64.0, 1000.0, 200000.0)), pass, error))
       error = "'" + settings.input + "': " + error;
     else
-      laid = layTiles (settings, pass, static_cast<std::size_t> (0.6 * budget / mesh_bytes_per_point / workers), grid, error);
+      laid = layTiles (settings, pass, static_cast<std::size_t> (0.6 * budget / mesh_bytes_per_point / pieces_in_memory), grid, error);
   });
   if (!laid)
     return (false);
@@ -569,7 +576,7 @@ fan_mesh_tools::meshOutOfCore (const OutOfCoreSettings& settings, OutOfCoreRepor
     if (!done)
       return (false);
     pass.sample.reset (new pcl::PointCloud<pcl::PointXYZ>);
-    report.mesh_seconds = secondsOf ([&] { done = meshPieces (settings, scratch.path, pass, pieces, workers, out, report, error); });
+    report.mesh_seconds = secondsOf ([&] { done = meshPieces (settings, scratch.path, pass, pieces, threads, out, report, error); });
     if (!done)
       return (false);
     if (report.triangles == report.seam_duplicates_removed)

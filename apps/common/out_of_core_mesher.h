@@ -25,7 +25,7 @@ namespace fan_mesh_tools
     double halo_scale = 16.0;   ///< halo in K-th neighbour distances (as FanMeshTiler::setHaloScale; its default is 32)
     double tile_size = 0.0;     ///< tile side; 0 derives it from the budget
     double halo = 0.0;          ///< halo; 0 derives it from halo_scale
-    int threads = 0;            ///< pieces meshed side by side, one thread each; 0 = all cores
+    int threads = 0;            ///< threads of the two pieces meshed side by side; 0 = all cores (the output is the same for any)
   };
 
   struct OutOfCoreReport
