@@ -358,22 +358,33 @@ main (int argc, char** argv)
     std::vector<Measurement> twos, loop_twos, references;
   };
   std::vector<Row> rows;
+  // The clouds' files go on the way out, whatever happens (up to hundreds of MB each).
+  struct FilesRemover
+  {
+    const std::vector<Row>& rows;
+    ~FilesRemover ()
+    {
+      std::error_code ignored;
+      for (const Row& row : rows)
+        std::filesystem::remove (row.file, ignored);
+    }
+  } files_remover {rows};
   for (const long long size : sizes)
   {
     Row row;
     row.file = dir + "/torus_" + std::to_string (size) + ".pcd";
+    row.size = size;
+    row.out_of_core = size > in_memory_max;
+    row.ones.resize (cores.size ());
+    row.loop_ones.resize (cores.size ());
     const Cloud cloud = fan_mesh_tools::scanToSize (*torus, fan_mesh_tools::viewsAround (*torus, 6), static_cast<std::size_t> (size));
+    row.points = cloud.size ();
+    rows.push_back (row);  // before the write: a partly written file is removed too
     if (cloud.empty () || pcl::io::savePCDFileBinary (row.file, cloud) < 0)
     {
       std::fprintf (stderr, "error: cannot write '%s'\n", row.file.c_str ());
       return (1);
     }
-    row.size = size;
-    row.points = cloud.size ();
-    row.out_of_core = size > in_memory_max;
-    row.ones.resize (cores.size ());
-    row.loop_ones.resize (cores.size ());
-    rows.push_back (std::move (row));
   }
   // The last in-memory size, timed again right after each out-of-core 2-thread run.
   const auto reference = std::find_if (rows.rbegin (), rows.rend (), [] (const Row& row) { return (!row.out_of_core); });
@@ -475,8 +486,6 @@ main (int argc, char** argv)
     else
       curve << "NaN\n";
   }
-  for (const Row& row : rows)
-    std::filesystem::remove (row.file, ec);
   curve.close ();
   if (!png.empty () && !plot (data, png))
   {
