@@ -311,9 +311,10 @@ main (int argc, char** argv)
     return (1);
   }
   std::error_code ec;
-  std::filesystem::create_directories (dir, ec);
+  std::error_code folder_error;
+  std::filesystem::create_directories (dir, folder_error);
   const std::string self = std::filesystem::canonical ("/proc/self/exe", ec).string ();
-  if (ec)
+  if (ec || folder_error || !std::filesystem::is_directory (dir, folder_error))
   {
     std::fprintf (stderr, "error: cannot use folder '%s' or find this program\n", dir.c_str ());
     return (1);
@@ -380,7 +381,15 @@ main (int argc, char** argv)
     const Cloud cloud = fan_mesh_tools::scanToSize (*torus, fan_mesh_tools::viewsAround (*torus, 6), static_cast<std::size_t> (size));
     row.points = cloud.size ();
     rows.push_back (row);  // before the write: a partly written file is removed too
-    if (cloud.empty () || pcl::io::savePCDFileBinary (row.file, cloud) < 0)
+    bool saved = false;
+    try
+    {
+      saved = !cloud.empty () && pcl::io::savePCDFileBinary (row.file, cloud) >= 0;
+    }
+    catch (const pcl::PCLException&)  // PCL's writer throws when it cannot open the file
+    {
+    }
+    if (!saved)
     {
       std::fprintf (stderr, "error: cannot write '%s'\n", row.file.c_str ());
       return (1);
