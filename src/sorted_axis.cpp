@@ -59,8 +59,7 @@ pcl::search::detail::HeapBest::write (const index_t* id_to_index, Indices& k_ind
 }
 
 void
-pcl::search::detail::sortByCoordinate (std::vector<SortedAxisRecord>& records, int axis,
-                                       std::vector<SortedAxisRecord>& buffer)
+pcl::search::detail::sortByCoordinate (SearchPoints& records, int axis, SearchPoints& buffer)
 {
   // LSD radix sort, digits of 11, 11 and 10 bits; each pass is a stable counting sort, and a
   // pass whose digit is the same for all records (common: shared sign and exponent) is skipped.

@@ -82,7 +82,7 @@ pcl::search::detail::UniformGridIndex::clear ()
 
 ///////////////////////////////////////////////////////////////////////////////////////////
 double
-pcl::search::detail::UniformGridIndex::automaticCellSize (const std::vector<UniformGridPoint>& points) const
+pcl::search::detail::UniformGridIndex::automaticCellSize (const SearchPoints& points) const
 {
   // Robust extents (2nd to 98th percentile of a strided sample, huge outliers do not count),
   // the half surface of that box as the area of the surface, spacing = sqrt (area / n); five
@@ -110,7 +110,7 @@ pcl::search::detail::UniformGridIndex::automaticCellSize (const std::vector<Unif
 
 ///////////////////////////////////////////////////////////////////////////////////////////
 void
-pcl::search::detail::UniformGridIndex::build (const std::vector<UniformGridPoint>& points,
+pcl::search::detail::UniformGridIndex::build (const SearchPoints& points,
                                               double cell_size)
 {
   clear ();
@@ -169,7 +169,7 @@ pcl::search::detail::UniformGridIndex::meanOccupancy () const
 
 ///////////////////////////////////////////////////////////////////////////////////////////
 void
-pcl::search::detail::UniformGridIndex::assignCells (const std::vector<UniformGridPoint>& points,
+pcl::search::detail::UniformGridIndex::assignCells (const SearchPoints& points,
                                                     double cell_size)
 {
   const std::size_t n = points.size ();
@@ -248,10 +248,11 @@ pcl::search::detail::UniformGridIndex::assignCells (const std::vector<UniformGri
       order[next[column_of[i]]++] = static_cast<std::uint32_t> (i);
   }
   column_of = pcl::fan_mesh::LargeVector<std::uint32_t> ();
-  x_.resize (n);
-  y_.resize (n);
-  z_.resize (n);
   index_.resize (n);
+  xyz_.resize (3 * n);
+  float* const x = xyz_.data ();
+  float* const y = x + n;
+  float* const z = y + n;
   cell_z_.clear ();
   cell_start_.clear ();
   std::size_t capacity = 16;
@@ -276,9 +277,9 @@ pcl::search::detail::UniformGridIndex::assignCells (const std::vector<UniformGri
         cell_start_.push_back (id);
       }
       const UniformGridPoint& p = points[*it];
-      x_[id] = p.xyz[0] - origin_[0];
-      y_[id] = p.xyz[1] - origin_[1];
-      z_[id] = p.xyz[2] - origin_[2];
+      x[id] = p.xyz[0] - origin_[0];
+      y[id] = p.xyz[1] - origin_[1];
+      z[id] = p.xyz[2] - origin_[2];
       index_[id] = p.index;
     }
     column.cell_end = static_cast<std::uint32_t> (cell_z_.size ());
@@ -363,8 +364,8 @@ pcl::search::detail::UniformGridIndex::scanRange (std::size_t begin, std::size_t
   for (std::size_t first = begin; first < end; first += chunk)
   {
     const std::ptrdiff_t count = static_cast<std::ptrdiff_t> (std::min (chunk, end - first));
-    for (std::uint32_t mask = detail::closerMask (x_.data () + first, y_.data () + first,
-                                                  z_.data () + first, point, count, worst, d2);
+    for (std::uint32_t mask = detail::closerMask (coordinates (0) + first, coordinates (1) + first,
+                                                  coordinates (2) + first, point, count, worst, d2);
          mask != 0; mask &= mask - 1)
     {
       const int i = detail::lowestBit (mask);
@@ -514,9 +515,10 @@ pcl::search::detail::UniformGridIndex::appendInfinite (const float query[3], int
 {
   // Queries so far away that squared distances overflow: the k-best accepts only d2 < inf, but
   // the contract (and FLANN) gives k neighbours; any of those at infinity will do.
+  const float *x = coordinates (0), *y = coordinates (1), *z = coordinates (2);
   for (std::size_t id = 0; id < size () && k_indices.size () < static_cast<std::size_t> (k); ++id)
   {
-    const float dx = query[0] - x_[id], dy = query[1] - y_[id], dz = query[2] - z_[id];
+    const float dx = query[0] - x[id], dy = query[1] - y[id], dz = query[2] - z[id];
     const float d2 = dx * dx + dy * dy + dz * dz;
     if (!(d2 < std::numeric_limits<float>::infinity ()))
     {

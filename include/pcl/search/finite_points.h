@@ -31,13 +31,18 @@ namespace pcl
         index_t index;
       };
 
+      /** \brief Search points on huge pages (fan_mesh::LargeVector): a buffer of a few hundred KiB
+        * of them, as a cloud of some ten thousand points fills, is then one mapping rather than a
+        * page fault per 4 KiB. */
+      using SearchPoints = pcl::fan_mesh::LargeVector<SearchPoint>;
+
       /** \brief The finite points of \a cloud (or of cloud[indices], indices out of range skipped),
         * in the order of the cloud or of the indices: one index space, the cloud's. */
-      template <typename PointT> std::vector<SearchPoint>
+      template <typename PointT> SearchPoints
       finitePoints (const pcl::PointCloud<PointT>& cloud, const pcl::IndicesConstPtr& indices)
       {
-        std::vector<SearchPoint> points;
-        pcl::fan_mesh::reserveOnHugePages (points, indices ? indices->size () : cloud.size ());
+        SearchPoints points;
+        points.reserve (indices ? indices->size () : cloud.size ());
         const auto add = [&] (index_t i) {
           if (i >= 0 && static_cast<std::size_t> (i) < cloud.size () && pcl::isFinite (cloud[i]))
             points.push_back ({{cloud[i].x, cloud[i].y, cloud[i].z}, i});

@@ -24,8 +24,7 @@ namespace pcl
       /** \brief Stable sort of records by coordinate xyz[axis], ascending (LSD radix sort:
         * O(n), several times faster than std::sort on millions of points); buffer is scratch. */
       PCL_FAN_MESH_EXPORTS void
-      sortByCoordinate (std::vector<SortedAxisRecord>& records, int axis,
-                        std::vector<SortedAxisRecord>& buffer);
+      sortByCoordinate (SearchPoints& records, int axis, SearchPoints& buffer);
     } // namespace detail
 
     /** \brief K-nearest-neighbour and radius search over three tables of the points sorted by
@@ -151,7 +150,7 @@ namespace pcl
 
         /** \brief Table axis from the finite points, sorted by that axis. */
         void
-        buildTable (int axis, const std::vector<detail::SortedAxisRecord>& sorted);
+        buildTable (int axis, const detail::SearchPoints& sorted);
 
         void
         estimateSpacing ();

@@ -39,7 +39,7 @@ namespace pcl
           /** \brief Replace the grid by one over points (finite, nonempty), cell side cell_size
             * (0: chosen from the points). O(n) expected. */
           void
-          build (const std::vector<UniformGridPoint>& points, double cell_size);
+          build (const SearchPoints& points, double cell_size);
 
           void
           clear ();
@@ -86,14 +86,18 @@ namespace pcl
             bool far;  ///< too far outside the occupied cells for the ring search
           };
 
+          /** \brief Coordinate \a axis (0 x, 1 y, 2 z) of every id, relative to origin_. */
+          inline const float*
+          coordinates (int axis) const { return (xyz_.data () + static_cast<std::size_t> (axis) * size ()); }
+
           QueryCell
           locate (const float point[3]) const;
 
           void
-          assignCells (const std::vector<UniformGridPoint>& points, double cell_size);
+          assignCells (const SearchPoints& points, double cell_size);
 
           double
-          automaticCellSize (const std::vector<UniformGridPoint>& points) const;
+          automaticCellSize (const SearchPoints& points) const;
 
           /** \brief Point-weighted mean number of points per occupied cell. */
           double
@@ -144,7 +148,9 @@ namespace pcl
           double inv_cell_size_{0.0};
           std::int64_t cell_min_[3]{0, 0, 0};  ///< bounding box of the occupied cells
           std::int64_t cell_max_[3]{0, 0, 0};
-          fan_mesh::LargeVector<float> x_, y_, z_;       ///< by id
+          /** \brief Every id's x, then every id's y, then every z: one buffer, so that the grid of a
+            * cloud of some ten thousand points is one huge-page mapping, not three buffers of 4 KiB pages. */
+          fan_mesh::LargeVector<float> xyz_;
           fan_mesh::LargeVector<index_t> index_;         ///< cloud index of each id
           fan_mesh::LargeVector<std::int32_t> cell_z_;   ///< iz of each cell, by column then iz
           fan_mesh::LargeVector<std::uint32_t> cell_start_;  ///< first id of each cell; one past the end last

@@ -200,7 +200,7 @@ pcl::search::SortedAxis<PointT>::setInputCloud (const PointCloudConstPtr& cloud,
   }
 
   // One index space for the tables: cloud indices of the finite points.
-  std::vector<detail::SortedAxisRecord> points = detail::finitePoints (*cloud, indices);
+  detail::SearchPoints points = detail::finitePoints (*cloud, indices);
   if (points.empty ())
   {
     PCL_ERROR ("[pcl::search::%s::setInputCloud] Cannot search an input cloud without finite points!\n",
@@ -208,7 +208,7 @@ pcl::search::SortedAxis<PointT>::setInputCloud (const PointCloudConstPtr& cloud,
     return;
   }
   // Sorted in turn by x, y and z (stable: the order of ties is deterministic).
-  std::vector<detail::SortedAxisRecord> buffer;
+  detail::SearchPoints buffer;
   for (int axis = 0; axis < 3; ++axis)
   {
     detail::sortByCoordinate (points, axis, buffer);
@@ -220,7 +220,7 @@ pcl::search::SortedAxis<PointT>::setInputCloud (const PointCloudConstPtr& cloud,
 ///////////////////////////////////////////////////////////////////////////////////////////
 template <typename PointT> void
 pcl::search::SortedAxis<PointT>::buildTable (int axis,
-                                             const std::vector<detail::SortedAxisRecord>& sorted)
+                                             const detail::SearchPoints& sorted)
 {
   const std::size_t n = sorted.size ();
   AxisTable& table = tables_[axis];

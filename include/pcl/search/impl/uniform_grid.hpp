@@ -51,7 +51,7 @@ pcl::search::UniformGrid<PointT>::setInputCloud (const PointCloudConstPtr& cloud
     return;
   }
   // One index space for the grid: cloud indices of the finite points.
-  std::vector<detail::UniformGridPoint> points = detail::finitePoints (*cloud, indices);
+  detail::SearchPoints points = detail::finitePoints (*cloud, indices);
   if (points.empty ())
   {
     PCL_ERROR ("[pcl::search::%s::setInputCloud] Cannot search an input cloud without finite points!\n",
