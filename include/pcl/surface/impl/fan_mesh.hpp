@@ -113,37 +113,39 @@ pcl::FanMeshReconstruction<PointInT>::meshCloud (TriangleOutput& triangles, pcl:
   if (!search)
     search.reset (new pcl::search::UniformGrid<PointInT> (false));
   // The search's build, the walk's order and the output cloud (the smoothed one with smoothing) are
-  // independent: with threads, side by side.
+  // independent steps: with threads, two take them in turn (the first free thread the next one), and
+  // the first out of steps makes room for the output (prepareRoom) until the last step is done.
   Indices walk;
-  const auto prepareSearch = [&] { search->setInputCloud (input_, pcl::make_shared<const Indices> (valid)); };
-  const auto prepareWalk = [&] { walk = spatialWalkOrder (valid); };
+  constexpr int steps = 3;
+  const auto runStep = [&] (int step)
+  {
+    if (step == 0)
+      search->setInputCloud (input_, pcl::make_shared<const Indices> (valid));
+    else if (step == 1)
+      walk = spatialWalkOrder (valid);
+    else
+      convertCloud ();
+  };
   if (fan_mesh::threadCount (threads_) > 1)
   {
-    std::atomic<bool> search_ready {false};
-#pragma omp parallel sections num_threads (2)
+    std::atomic<int> next {0}, done {0};
+    std::atomic<bool> preparing {false};
+#pragma omp parallel num_threads (2)
     {
-#pragma omp section
+      for (int step = next++; step < steps; step = next++)
       {
-        prepareSearch ();
-        search_ready = true;
+        runStep (step);
+        ++done;
       }
-#pragma omp section
-      {
-        prepareWalk ();
-        convertCloud ();
-        // Until the search is built, room for the output (prepareRoom): for up to a triangle a point,
-        // within room for 3.5 a point (scans give 3.2 to 3.3; more only moves the prepared room).
-        const std::size_t room = walk.size ();
-        fan_mesh::prepareRoom (triangles, room, room * 7 / 2, [&] { return (!search_ready.load ()); });
-      }
+      // Room for up to a triangle a point, within room for 3.5 a point (scans give 3.2 to 3.3; more
+      // only moves the prepared room).
+      if (!preparing.exchange (true))
+        fan_mesh::prepareRoom (triangles, valid.size (), valid.size () * 7 / 2, [&] { return (done.load () < steps); });
     }
   }
   else
-  {
-    prepareSearch ();
-    prepareWalk ();
-    convertCloud ();
-  }
+    for (int step = 0; step < steps; ++step)
+      runStep (step);
   buildFans (*search, walk, triangles);
   statistics_.triangles = triangles.size ();
 }
