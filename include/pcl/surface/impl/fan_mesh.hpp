@@ -351,10 +351,12 @@ pcl::FanMeshReconstruction<PointInT>::mergeTiles (const WalkPositions& position_
     statistics_ += s;
   statistics_.tiles = tiles.size ();
   // Only a triangle with a vertex outside its tile can also come from another tile (every triangle
-  // holds the centre of its fan): the threads find those seam triangles, then one record takes them
-  // in tile order; the first of a duplicate is kept.
+  // holds the centre of its fan): the threads find those seam triangles, then records take them in
+  // tile order; the first of a duplicate is kept. Duplicates share their smallest vertex, so with
+  // threads each keeps the record of a share of the smallest vertices, with the same outcome.
+  const int threads = fan_mesh::threadCount (threads_);
   std::vector<std::vector<std::uint32_t> > seam_of (tiles.size ());
-#pragma omp parallel for schedule (dynamic, 1) num_threads (fan_mesh::threadCount (threads_))
+#pragma omp parallel for schedule (dynamic, 1) num_threads (threads)
   for (long long t = 0; t < static_cast<long long> (tiles.size ()); ++t)
     for (std::size_t i = 0; i < tiles[t].size (); ++i)
     {
@@ -364,22 +366,35 @@ pcl::FanMeshReconstruction<PointInT>::mergeTiles (const WalkPositions& position_
           position_of[v[2]] / tile_points != tile)
         seam_of[t].push_back (static_cast<std::uint32_t> (i));
     }
-  TriangleSelectionRecord seams;
-  for (std::size_t t = 0; t < tiles.size (); ++t)
+  const int shares = use_tsr_ ? threads : 0;
+  std::vector<std::vector<std::pair<std::size_t, std::uint32_t> > > duplicates (shares);  // (tile, triangle)
+#pragma omp parallel for schedule (static, 1) num_threads (threads)
+  for (int share = 0; share < shares; ++share)
   {
-    TriangleList& kept = tiles[t];
-    std::size_t removed = 0;
-    for (const std::uint32_t i : seam_of[t])
-      if (use_tsr_ && !seams.insert (kept[i][0], kept[i][1], kept[i][2]))
+    TriangleSelectionRecord seams;
+    for (std::size_t t = 0; t < tiles.size (); ++t)
+      for (const std::uint32_t i : seam_of[t])
       {
-        kept[i][0] = -1;  // marked; dropped below
-        ++removed;
+        const Triangle& v = tiles[t][i];
+        if (std::min ({v[0], v[1], v[2]}) % shares == share && !seams.insert (v[0], v[1], v[2]))
+          duplicates[share].emplace_back (t, i);
       }
-    if (removed > 0)
-      kept.erase (std::remove_if (kept.begin (), kept.end (), [] (const Triangle& v) { return (v[0] < 0); }), kept.end ());
-    statistics_.seam_duplicates_removed += removed;
   }
-  fan_mesh::concatenate (tiles, triangles, fan_mesh::threadCount (threads_));
+  std::vector<std::size_t> removed (tiles.size (), 0);
+  for (const auto& found : duplicates)
+    for (const auto& [t, i] : found)
+    {
+      tiles[t][i][0] = -1;  // marked; dropped below
+      ++removed[t];
+    }
+  for (std::size_t t = 0; t < tiles.size (); ++t)
+    if (removed[t] > 0)
+    {
+      TriangleList& kept = tiles[t];
+      kept.erase (std::remove_if (kept.begin (), kept.end (), [] (const Triangle& v) { return (v[0] < 0); }), kept.end ());
+      statistics_.seam_duplicates_removed += removed[t];
+    }
+  fan_mesh::concatenate (tiles, triangles, threads);
   if (progress_)
     progress_ (1.0f);
 }
