@@ -101,7 +101,12 @@ pcl::fan_mesh::mapHugePages (std::size_t bytes)
   (void) munmap (reinterpret_cast<void*> (begin + length), start + huge_page - begin);
   void* data = reinterpret_cast<void*> (begin);
   (void) madvise (data, length, MADV_HUGEPAGE);  // a hint: failure is harmless
-  populatePages (data, bytes);
+  // One write per huge page maps it (the mapping is fresh: its bytes are zero). A page fault locks
+  // only this mapping, where madvise (MADV_POPULATE_WRITE) holds the process's mapping lock, and so
+  // stalls other threads' mmap and munmap for as long as a fresh huge page takes to map (up to
+  // milliseconds on a virtual machine whose host backs the page anew).
+  for (std::size_t at = 0; at < bytes; at += huge_page)
+    static_cast<volatile char*> (data)[at] = 0;
   return (data);
 #else
   (void) bytes;
