@@ -168,6 +168,18 @@ TEST (FanMeshReconstruction, ConcatenateFillsPreparedRoom)
   ASSERT_EQ (plain.size (), expected.size ());
   for (std::size_t t = 0; t < expected.size (); ++t)
     EXPECT_EQ (pcl::Indices (plain[t].begin (), plain[t].end ()), expected[t]);
+  // Triangles marked by a negative first index, counted per list, are left out.
+  const std::vector<std::size_t> dropped {1, 0, 1};
+  const std::vector<pcl::Indices> kept {{0, 1, 2}, {7, 8, 9}, {2, 4, 6}};
+  for (const int threads : {1, 2})
+  {
+    std::vector<TriangleList> marked {{{0, 1, 2}, {-1, 2, 3}}, {}, {{-1, 5, 6}, {7, 8, 9}, {2, 4, 6}}};
+    std::vector<pcl::Vertices> polygons;
+    pcl::fan_mesh::concatenate (marked, polygons, threads, &dropped);
+    ASSERT_EQ (polygons.size (), kept.size ()) << threads << " threads";
+    for (std::size_t t = 0; t < kept.size (); ++t)
+      EXPECT_EQ (polygons[t].vertices, kept[t]) << threads << " threads, triangle " << t;
+  }
 }
 
 TEST (FanMeshReconstruction, TriangleListHoldsThePolygons)

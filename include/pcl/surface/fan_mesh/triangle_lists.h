@@ -53,21 +53,26 @@ namespace pcl
     /** \brief Fill \a triangles (pcl::Vertices or a TriangleList) with the triangles of \a lists, in
       * order, each list into its own range by one of \a threads threads (OpenMP; a pcl::Vertices
       * allocates, unless prepareRoom has given it storage); each list is freed once copied. Elements
-      * \a triangles holds already are overwritten, or dropped when there are fewer triangles. */
+      * \a triangles holds already are overwritten, or dropped when there are fewer triangles. With
+      * \a dropped (one count per list), the triangles marked by a negative first index are left out,
+      * dropped[i] of them in lists[i]. */
     template <typename TriangleOutput> void
-    concatenate (std::vector<TriangleList>& lists, TriangleOutput& triangles, int threads)
+    concatenate (std::vector<TriangleList>& lists, TriangleOutput& triangles, int threads,
+                 const std::vector<std::size_t>* dropped = nullptr)
     {
       std::vector<std::size_t> offsets (lists.size () + 1, 0);
       for (std::size_t i = 0; i < lists.size (); ++i)
-        offsets[i + 1] = offsets[i] + lists[i].size ();
+        offsets[i + 1] = offsets[i] + lists[i].size () - (dropped ? (*dropped)[i] : 0);
       reserveOnHugePages (triangles, offsets.back (), threads);
       triangles.resize (offsets.back ());
 #pragma omp parallel for schedule (dynamic, 1) num_threads (threads)
       for (long long i = 0; i < static_cast<long long> (lists.size ()); ++i)
       {
         std::size_t at = offsets[i];
+        const bool marked = dropped && (*dropped)[i] > 0;
         for (const auto& t : lists[i])
-          store (triangles[at++], t);
+          if (!marked || t[0] >= 0)
+            store (triangles[at++], t);
         TriangleList ().swap (lists[i]);
       }
     }

@@ -367,11 +367,15 @@ pcl::FanMeshReconstruction<PointInT>::mergeTiles (const WalkPositions& position_
         seam_of[t].push_back (static_cast<std::uint32_t> (i));
     }
   const int shares = use_tsr_ ? threads : 0;
+  std::size_t seam_triangles = 0;
+  for (const std::vector<std::uint32_t>& seam : seam_of)
+    seam_triangles += seam.size ();
   std::vector<std::vector<std::pair<std::size_t, std::uint32_t> > > duplicates (shares);  // (tile, triangle)
 #pragma omp parallel for schedule (static, 1) num_threads (threads)
   for (int share = 0; share < shares; ++share)
   {
     TriangleSelectionRecord seams;
+    seams.reserve (input_->size (), seam_triangles / static_cast<std::size_t> (shares) + 1);
     for (std::size_t t = 0; t < tiles.size (); ++t)
       for (const std::uint32_t i : seam_of[t])
       {
@@ -384,17 +388,11 @@ pcl::FanMeshReconstruction<PointInT>::mergeTiles (const WalkPositions& position_
   for (const auto& found : duplicates)
     for (const auto& [t, i] : found)
     {
-      tiles[t][i][0] = -1;  // marked; dropped below
+      tiles[t][i][0] = -1;  // marked: concatenate leaves it out
       ++removed[t];
+      ++statistics_.seam_duplicates_removed;
     }
-  for (std::size_t t = 0; t < tiles.size (); ++t)
-    if (removed[t] > 0)
-    {
-      TriangleList& kept = tiles[t];
-      kept.erase (std::remove_if (kept.begin (), kept.end (), [] (const Triangle& v) { return (v[0] < 0); }), kept.end ());
-      statistics_.seam_duplicates_removed += removed[t];
-    }
-  fan_mesh::concatenate (tiles, triangles, threads);
+  fan_mesh::concatenate (tiles, triangles, threads, &removed);
   if (progress_)
     progress_ (1.0f);
 }
