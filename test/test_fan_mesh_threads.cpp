@@ -182,6 +182,32 @@ TEST (FanMeshReconstruction, ConcatenateFillsPreparedRoom)
   }
 }
 
+TEST (FanMeshReconstruction, MarkRepeatedTrianglesKeepsTheFirstForAnyThreadCount)
+{
+  using pcl::fan_mesh::TriangleList;
+  // {1, 2, 3} repeats across lists and in another vertex order, {4, 5, 6} within a list, {7, 7, 8}
+  // is degenerate; {2, 3, 9} is new.
+  const auto lists = [] {
+    return (std::vector<TriangleList> {{{1, 2, 3}, {4, 5, 6}, {6, 4, 5}}, {{3, 1, 2}, {2, 3, 9}}, {{7, 7, 8}, {2, 1, 3}}});
+  };
+  const std::vector<std::vector<bool> > expected {{false, false, true}, {true, false}, {true, true}};
+  for (const int threads : {1, 2, 3, 4})
+  {
+    std::vector<TriangleList> marked = lists ();
+    const std::vector<std::size_t> counts = pcl::fan_mesh::markRepeatedTriangles (marked, nullptr, 10, threads);
+    EXPECT_EQ (counts, (std::vector<std::size_t> {1, 1, 2})) << threads << " threads";
+    for (std::size_t i = 0; i < expected.size (); ++i)
+      for (std::size_t k = 0; k < expected[i].size (); ++k)
+        EXPECT_EQ (marked[i][k][0] < 0, expected[i][k]) << threads << " threads, list " << i << ", triangle " << k;
+  }
+  // With candidates, only those are looked at: the first {1, 2, 3} and list 1's {3, 1, 2} are left out.
+  std::vector<TriangleList> marked = lists ();
+  const std::vector<std::vector<std::uint32_t> > candidates {{1, 2}, {1}, {1}};
+  EXPECT_EQ (pcl::fan_mesh::markRepeatedTriangles (marked, &candidates, 10, 2), (std::vector<std::size_t> {1, 0, 0}));
+  EXPECT_LT (marked[0][2][0], 0);
+  EXPECT_GE (marked[2][1][0], 0);
+}
+
 TEST (FanMeshReconstruction, TriangleListHoldsThePolygons)
 {
   using R = fan_mesh_test::Reconstruction;

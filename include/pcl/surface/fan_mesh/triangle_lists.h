@@ -6,12 +6,15 @@
 #pragma once
 
 #include <pcl/surface/fan_mesh/huge_pages.h>
+#include <pcl/surface/triangle_selection_record.h>
 #include <pcl/Vertices.h>
 #include <pcl/types.h>
 
 #include <algorithm>
 #include <array>
 #include <cstddef>
+#include <cstdint>
+#include <utility>
 #include <vector>
 
 namespace pcl
@@ -49,6 +52,48 @@ namespace pcl
     }
     template <typename Busy> void
     prepareRoom (TriangleList&, std::size_t, std::size_t, const Busy&) {}
+
+    /** \brief Mark (first index set to -1) every triangle of \a lists whose vertex set a triangle
+      * before it has (the lists in order, each in order), so that the first of a repeat is kept, and
+      * degenerate triangles; with \a candidates, only the triangles at positions candidates[i] of
+      * lists[i] are looked at (the others repeat none). A repeat shares its smallest vertex with the
+      * first, so each of \a threads threads (OpenMP) keeps the Triangle Selection Record of a share
+      * of the smallest vertices: the same triangles are marked for any thread count. \a num_vertices
+      * sizes the records. Returns the number marked in each list, for concatenate. */
+    inline std::vector<std::size_t>
+    markRepeatedTriangles (std::vector<TriangleList>& lists, const std::vector<std::vector<std::uint32_t> >* candidates,
+                           std::size_t num_vertices, int threads)
+    {
+      const int shares = std::max (threads, 1);
+      const auto countOf = [&] (std::size_t i) { return (candidates ? (*candidates)[i].size () : lists[i].size ()); };
+      const auto positionOf = [&] (std::size_t i, std::size_t k) { return (candidates ? std::size_t ((*candidates)[i][k]) : k); };
+      std::size_t total = 0;
+      for (std::size_t i = 0; i < lists.size (); ++i)
+        total += countOf (i);
+      std::vector<std::vector<std::pair<std::size_t, std::size_t> > > repeats (shares);  // (list, position)
+#pragma omp parallel for schedule (static, 1) num_threads (shares)
+      for (int share = 0; share < shares; ++share)
+      {
+        TriangleSelectionRecord record;
+        record.reserve (num_vertices, total / static_cast<std::size_t> (shares) + 1);
+        for (std::size_t i = 0; i < lists.size (); ++i)
+          for (std::size_t k = 0; k < countOf (i); ++k)
+          {
+            const std::array<index_t, 3>& v = lists[i][positionOf (i, k)];
+            const auto smallest = static_cast<std::size_t> (std::min ({v[0], v[1], v[2]}));  // a negative one: some share, degenerate
+            if (smallest % static_cast<std::size_t> (shares) == static_cast<std::size_t> (share) && !record.insert (v[0], v[1], v[2]))
+              repeats[share].emplace_back (i, positionOf (i, k));
+          }
+      }
+      std::vector<std::size_t> marked (lists.size (), 0);
+      for (const auto& found : repeats)
+        for (const auto& [i, position] : found)
+        {
+          lists[i][position][0] = -1;
+          ++marked[i];
+        }
+      return (marked);
+    }
 
     /** \brief Fill \a triangles (pcl::Vertices or a TriangleList) with the triangles of \a lists, in
       * order, each list into its own range by one of \a threads threads (OpenMP; a pcl::Vertices

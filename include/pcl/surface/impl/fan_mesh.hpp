@@ -351,9 +351,8 @@ pcl::FanMeshReconstruction<PointInT>::mergeTiles (const WalkPositions& position_
     statistics_ += s;
   statistics_.tiles = tiles.size ();
   // Only a triangle with a vertex outside its tile can also come from another tile (every triangle
-  // holds the centre of its fan): the threads find those seam triangles, then records take them in
-  // tile order; the first of a duplicate is kept. Duplicates share their smallest vertex, so with
-  // threads each keeps the record of a share of the smallest vertices, with the same outcome.
+  // holds the centre of its fan): the threads find those seam triangles, then Triangle Selection
+  // Records take them in tile order (markRepeatedTriangles); the first of a duplicate is kept.
   const int threads = fan_mesh::threadCount (threads_);
   std::vector<std::vector<std::uint32_t> > seam_of (tiles.size ());
 #pragma omp parallel for schedule (dynamic, 1) num_threads (threads)
@@ -366,32 +365,11 @@ pcl::FanMeshReconstruction<PointInT>::mergeTiles (const WalkPositions& position_
           position_of[v[2]] / tile_points != tile)
         seam_of[t].push_back (static_cast<std::uint32_t> (i));
     }
-  const int shares = use_tsr_ ? threads : 0;
-  std::size_t seam_triangles = 0;
-  for (const std::vector<std::uint32_t>& seam : seam_of)
-    seam_triangles += seam.size ();
-  std::vector<std::vector<std::pair<std::size_t, std::uint32_t> > > duplicates (shares);  // (tile, triangle)
-#pragma omp parallel for schedule (static, 1) num_threads (threads)
-  for (int share = 0; share < shares; ++share)
-  {
-    TriangleSelectionRecord seams;
-    seams.reserve (input_->size (), seam_triangles / static_cast<std::size_t> (shares) + 1);
-    for (std::size_t t = 0; t < tiles.size (); ++t)
-      for (const std::uint32_t i : seam_of[t])
-      {
-        const Triangle& v = tiles[t][i];
-        if (std::min ({v[0], v[1], v[2]}) % shares == share && !seams.insert (v[0], v[1], v[2]))
-          duplicates[share].emplace_back (t, i);
-      }
-  }
   std::vector<std::size_t> removed (tiles.size (), 0);
-  for (const auto& found : duplicates)
-    for (const auto& [t, i] : found)
-    {
-      tiles[t][i][0] = -1;  // marked: concatenate leaves it out
-      ++removed[t];
-      ++statistics_.seam_duplicates_removed;
-    }
+  if (use_tsr_)
+    removed = fan_mesh::markRepeatedTriangles (tiles, &seam_of, input_->size (), threads);
+  for (const std::size_t r : removed)
+    statistics_.seam_duplicates_removed += r;
   fan_mesh::concatenate (tiles, triangles, threads, &removed);
   if (progress_)
     progress_ (1.0f);

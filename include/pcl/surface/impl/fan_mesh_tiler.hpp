@@ -88,18 +88,10 @@ pcl::FanMeshTiler<PointInT>::runTiles (std::vector<pcl::Vertices>& polygons, Poi
     meshPiece (pieces[i], lower, upper, kept[i], smoothed ? &piece_smoothed[i] : nullptr);
 
   // Merge: concatenation in tile order; a triangle two pieces kept (a seam) stays once.
-  std::size_t total = 0;
-  for (const auto& triangles : kept)
-    total += triangles.size ();
-  TriangleSelectionRecord record;
-  record.reserve (input_->size (), total);
+  const std::vector<std::size_t> removed = fan_mesh::markRepeatedTriangles (kept, nullptr, input_->size (), fan_mesh::threadCount (threads_));
   for (std::size_t i = 0; i < pieces.size (); ++i)
   {
-    TriangleList& triangles = kept[i];
-    const auto duplicate = [&] (const typename Reconstruction::Triangle& v) { return (!record.insert (v[0], v[1], v[2])); };
-    const std::size_t before = triangles.size ();
-    triangles.erase (std::remove_if (triangles.begin (), triangles.end (), duplicate), triangles.end ());
-    statistics_.seam_duplicates_removed += before - triangles.size ();
+    statistics_.seam_duplicates_removed += removed[i];
     if (smoothed)
       for (std::size_t p = 0; p < pieces[i].points.size (); ++p)
         if (pieces[i].core[p])
@@ -111,7 +103,7 @@ pcl::FanMeshTiler<PointInT>::runTiles (std::vector<pcl::Vertices>& polygons, Poi
           out.z = in.z;
         }
   }
-  fan_mesh::concatenate (kept, polygons, fan_mesh::threadCount (threads_));
+  fan_mesh::concatenate (kept, polygons, fan_mesh::threadCount (threads_), &removed);
   statistics_.triangles = polygons.size ();
 }
 
