@@ -6,6 +6,7 @@
 #pragma once
 
 #include <pcl/surface/fan_mesh/huge_pages.h>
+#include <pcl/surface/fan_mesh/thread_count.h>
 #include <pcl/surface/triangle_selection_record.h>
 #include <pcl/Vertices.h>
 #include <pcl/types.h>
@@ -57,14 +58,15 @@ namespace pcl
       * before it has (the lists in order, each in order), so that the first of a repeat is kept, and
       * degenerate triangles; with \a candidates, only the triangles at positions candidates[i] of
       * lists[i] are looked at (the others repeat none). A repeat shares its smallest vertex with the
-      * first, so each of \a threads threads (OpenMP) keeps the Triangle Selection Record of a share
-      * of the smallest vertices: the same triangles are marked for any thread count. \a num_vertices
-      * sizes the records. Returns the number marked in each list, for concatenate. */
+      * first, so each of \a threads threads (OpenMP; no more than the machine's cores: each record
+      * holds an entry per vertex) keeps the Triangle Selection Record of a share of the smallest
+      * vertices: the same triangles are marked for any thread count. \a num_vertices sizes the
+      * records. Returns the number marked in each list, for concatenate. */
     inline std::vector<std::size_t>
     markRepeatedTriangles (std::vector<TriangleList>& lists, const std::vector<std::vector<std::uint32_t> >* candidates,
                            std::size_t num_vertices, int threads)
     {
-      const int shares = std::max (threads, 1);
+      const int shares = std::clamp (threads, 1, threadCount (0));
       const auto countOf = [&] (std::size_t i) { return (candidates ? (*candidates)[i].size () : lists[i].size ()); };
       const auto positionOf = [&] (std::size_t i, std::size_t k) { return (candidates ? std::size_t ((*candidates)[i][k]) : k); };
       std::size_t total = 0;

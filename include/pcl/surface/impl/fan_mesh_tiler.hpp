@@ -8,7 +8,6 @@
 
 #include <pcl/surface/fan_mesh_tiler.h>
 #include <pcl/surface/fan_mesh/thread_count.h>
-#include <pcl/surface/triangle_selection_record.h>
 #include <pcl/common/point_tests.h>
 #include <pcl/conversions.h>
 #include <pcl/search/uniform_grid.h>
