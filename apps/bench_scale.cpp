@@ -81,6 +81,42 @@ namespace
     return (m);
   }
 
+  /** 1-thread figures across the cores a row's runs were pinned to (cores without a run left out). */
+  struct AcrossCores
+  {
+    Measurement mean;     ///< the mean of the cores' medians (the average core); its second run's too
+    double fastest = 0.0; ///< the fastest core's median
+    std::string cells;    ///< the cores' medians, "a / b"
+  };
+
+  AcrossCores
+  acrossCores (const std::vector<std::vector<Measurement> >& by_core)
+  {
+    AcrossCores across;
+    Measurement& mean = across.mean;
+    mean.second_seconds = 0.0;
+    std::size_t timed = 0;
+    for (const std::vector<Measurement>& on_core : by_core)
+    {
+      if (on_core.empty ())
+        continue;
+      const Measurement m = medianOf (on_core);
+      mean.ok = (timed == 0 || mean.ok) && m.ok;
+      mean.seconds += m.seconds;
+      mean.second_seconds = m.second_seconds < 0.0 || mean.second_seconds < 0.0 ? -1.0 : mean.second_seconds + m.second_seconds;
+      mean.peak_bytes = std::max (mean.peak_bytes, m.peak_bytes);
+      across.fastest = timed == 0 ? m.seconds : std::min (across.fastest, m.seconds);
+      char cell[32];
+      std::snprintf (cell, sizeof (cell), "%s%.3f", timed == 0 ? "" : " / ", m.seconds);
+      across.cells += cell;
+      ++timed;
+    }
+    mean.seconds /= static_cast<double> (std::max<std::size_t> (timed, 1));
+    if (mean.second_seconds >= 0.0)
+      mean.second_seconds /= static_cast<double> (std::max<std::size_t> (timed, 1));
+    return (across);
+  }
+
   /** Where computeLoopSeconds leaves its result, so that its loop is not optimised away. */
   volatile std::uint64_t loop_result = 0;
 
@@ -422,41 +458,12 @@ main (int argc, char** argv)
   {
     const double n = static_cast<double> (row.points);
     // The loop's speed-up the way FM's is taken: the mean of the cores' medians over the median.
-    double loop_one = 0.0;
-    bool loop_ok = medianOf (row.loop_twos).ok;
-    for (const std::vector<Measurement>& on_core : row.loop_ones)
-    {
-      const Measurement m = medianOf (on_core);
-      loop_ok = loop_ok && m.ok;
-      loop_one += m.seconds / static_cast<double> (row.loop_ones.size ());
-    }
+    const Measurement loop_one = acrossCores (row.loop_ones).mean, loop_two = medianOf (row.loop_twos);
     char loop_cell[32] = "-";
-    if (loop_ok)
-      std::snprintf (loop_cell, sizeof (loop_cell), "%.2fx", loop_one / medianOf (row.loop_twos).seconds);
-    Measurement one;
-    one.ok = true;
-    one.second_seconds = 0.0;
-    std::string by_core;
-    double fastest = 0.0;
-    std::size_t timed_cores = 0;
-    for (const std::vector<Measurement>& on_core : row.ones)
-    {
-      if (on_core.empty ())
-        continue;
-      const Measurement m = medianOf (on_core);
-      one.ok = one.ok && m.ok;
-      one.seconds += m.seconds;
-      one.second_seconds = m.second_seconds < 0.0 || one.second_seconds < 0.0 ? -1.0 : one.second_seconds + m.second_seconds;
-      one.peak_bytes = std::max (one.peak_bytes, m.peak_bytes);
-      fastest = timed_cores == 0 ? m.seconds : std::min (fastest, m.seconds);
-      char cell[32];
-      std::snprintf (cell, sizeof (cell), "%s%.3f", timed_cores == 0 ? "" : " / ", m.seconds);
-      by_core += cell;
-      ++timed_cores;
-    }
-    one.seconds /= static_cast<double> (std::max<std::size_t> (timed_cores, 1));
-    if (one.second_seconds >= 0.0)
-      one.second_seconds /= static_cast<double> (std::max<std::size_t> (timed_cores, 1));
+    if (loop_one.ok && loop_two.ok)
+      std::snprintf (loop_cell, sizeof (loop_cell), "%.2fx", loop_one.seconds / loop_two.seconds);
+    const AcrossCores ones = acrossCores (row.ones);
+    const Measurement& one = ones.mean;
     const Measurement two = medianOf (row.twos);
     // GP3 once (minutes), after the rounds.
     Measurement gp3;
@@ -484,8 +491,8 @@ main (int argc, char** argv)
       std::snprintf (second_cells, sizeof (second_cells), "| %.3f | %.3f | %.2fx |", one.second_seconds, two.second_seconds,
                      one.second_seconds / two.second_seconds);
     std::printf ("| %zu | %s | %.3f | %s | %.3f | %.2fx | %.2fx | %s | %.2f | %.0f | %.0f | %.2f %s%s %s |\n", row.points,
-                 row.out_of_core ? ("out of core, " + budget + " MB").c_str () : "in memory", one.seconds, by_core.c_str (),
-                 two.seconds, one.seconds / two.seconds, fastest / two.seconds, loop_cell, 1e6 * two.seconds / n,
+                 row.out_of_core ? ("out of core, " + budget + " MB").c_str () : "in memory", one.seconds, ones.cells.c_str (),
+                 two.seconds, one.seconds / two.seconds, ones.fastest / two.seconds, loop_cell, 1e6 * two.seconds / n,
                  peak / 1e6, peak / n,
                  static_cast<double> (two.triangles) / n, gp3_cells, second_cells + 1, reference_cell);
     std::fflush (stdout);
