@@ -1,5 +1,5 @@
 find_package(GTest REQUIRED)
-find_package(VTK REQUIRED COMPONENTS CommonDataModel IOImage)  # reading the PNGs the tools render
+find_package(VTK REQUIRED COMPONENTS CommonDataModel IOImage IOLegacy)  # reading the PNGs and VTK files the tools write
 include(GoogleTest)
 
 # Data shared beside the checkout (absent in a user's clone: data tests skip with a message).
@@ -26,6 +26,9 @@ foreach(source ${FAN_MESH_TEST_SOURCES})
     # Runs the tool from the build tree.
     add_dependencies(${name} pcl_fan_mesh_tiles)
     target_compile_definitions(${name} PRIVATE FAN_MESH_TILES_TOOL="$<TARGET_FILE:pcl_fan_mesh_tiles>")
+  endif()
+  if(name STREQUAL "test_mesh_io")
+    target_link_libraries(${name} PRIVATE VTK::IOLegacy VTK::CommonDataModel)
   endif()
   if(name STREQUAL "test_installed_tools_render")
     # Runs the installed tools: after InstallIntoScratchPrefix.

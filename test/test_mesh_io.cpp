@@ -10,6 +10,15 @@
 #include <pcl/common/io.h>
 #include <pcl/conversions.h>
 
+#include <pcl/io/vtk_lib_io.h>
+
+#include <vtkCellArray.h>
+#include <vtkDataArray.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataReader.h>
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -31,6 +40,21 @@ namespace
   write (const std::string& path, const std::string& text)
   {
     std::ofstream (path) << text;
+  }
+  /** The cloud of \a text (written to the scratch file \a name and loaded) with the triangle (0, 1, 2). */
+  pcl::PolygonMesh
+  triangleOf (const std::string& name, const std::string& text)
+  {
+    const std::string path = scratch (name);
+    write (path, text);
+    pcl::PolygonMesh mesh;
+    pcl::PointCloud<pcl::PointXYZ> cloud;
+    std::string error;
+    EXPECT_TRUE (fan_mesh_tools::loadCloud (path, mesh.cloud, cloud, error)) << error;
+    pcl::Vertices t;
+    t.vertices = {0, 1, 2};
+    mesh.polygons.push_back (t);
+    return (mesh);
   }
 } // namespace
 
@@ -116,19 +140,14 @@ TEST (MeshIo, HeadersThatCrashPclsReadersAreRefused)
   }
 }
 
-TEST (MeshIo, ObjVtkAndStlKeepDoublePositions)
+TEST (MeshIo, ObjAndStlKeepDoublePositions)
 {
-  // Double x, y, z (a PLY of doubles): OBJ writes every digit, VTK and STL (float formats) the float.
-  const std::string input = scratch ("doubles.ply");
-  write (input, "ply\nformat ascii 1.0\nelement vertex 3\nproperty double x\nproperty double y\nproperty double z\n"
-                "end_header\n5000000.25 4000000.125 10.5\n5000001.75 4000000.5 11\n5000000.5 4000001.5 12\n");
-  pcl::PolygonMesh mesh;
-  pcl::PointCloud<pcl::PointXYZ> cloud;
+  // Double x, y, z (a PLY of doubles): OBJ writes every digit, STL (a float format) the float.
+  const pcl::PolygonMesh mesh = triangleOf ("doubles.ply",
+    "ply\nformat ascii 1.0\nelement vertex 3\nproperty double x\nproperty double y\nproperty double z\n"
+    "end_header\n5000000.25 4000000.125 10.5\n5000001.75 4000000.5 11\n5000000.5 4000001.5 12\n");
+  ASSERT_EQ (mesh.cloud.width * mesh.cloud.height, 3u);
   std::string error;
-  ASSERT_TRUE (fan_mesh_tools::loadCloud (input, mesh.cloud, cloud, error)) << error;
-  pcl::Vertices t;
-  t.vertices = {0, 1, 2};
-  mesh.polygons.push_back (t);
   const std::string obj = scratch ("doubles.obj"), stl = scratch ("doubles.stl");
   ASSERT_TRUE (fan_mesh_tools::saveMesh (obj, mesh, false, error)) << error;
   std::ifstream obj_in (obj);
@@ -146,6 +165,74 @@ TEST (MeshIo, ObjVtkAndStlKeepDoublePositions)
   EXPECT_NEAR (x, 5000000.25, 0.5);
   EXPECT_NEAR (y, 4000000.125, 0.5);
   EXPECT_NEAR (z, 10.5, 1e-3);
+}
+
+TEST (MeshIo, VtkKeepsEveryDigitAndEveryField)
+{
+  // UTM-like double x, y, float z with a digit float rounds in text to 6 digits, colour, normals, an
+  // intensity and a label: text and binary VTK give them back exactly, PCL's reader the mesh.
+  const pcl::PolygonMesh mesh = triangleOf ("fields.pcd",
+    "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z rgb normal_x normal_y normal_z intensity label\n"
+    "SIZE 8 8 4 4 4 4 4 4 4\nTYPE F F F U F F F F U\nCOUNT 1 1 1 1 1 1 1 1 1\nWIDTH 3\nHEIGHT 1\n"
+    "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 3\nDATA ascii\n"
+    "5000000.25 4000000.125 10.123456 16711935 0 0 1 0.125 7\n"
+    "5000001.75 4000000.5 11.5 65280 0 0.6 0.8 1.5 8\n"
+    "5000000.5 4000001.5 12.25 255 1 0 0 2.75 4000000000\n");
+  ASSERT_EQ (mesh.cloud.width * mesh.cloud.height, 3u);
+  std::string error;
+  const double x[3] = {5000000.25, 5000001.75, 5000000.5}, y[3] = {4000000.125, 4000000.5, 4000001.5};
+  const float z[3] = {10.123456f, 11.5f, 12.25f}, intensity[3] = {0.125f, 1.5f, 2.75f};
+  const unsigned int label[3] = {7, 8, 4000000000u};
+  const unsigned char colour[3][3] = {{255, 0, 255}, {0, 255, 0}, {0, 0, 255}};
+  for (const bool ascii : {true, false})
+  {
+    const std::string path = scratch (ascii ? "fields_ascii.vtk" : "fields_binary.vtk");
+    ASSERT_TRUE (fan_mesh_tools::saveMesh (path, mesh, ascii, error)) << error;
+    vtkNew<vtkPolyDataReader> reader;
+    reader->SetFileName (path.c_str ());
+    reader->Update ();
+    vtkPolyData* data = reader->GetOutput ();
+    ASSERT_EQ (data->GetNumberOfPoints (), 3) << path;
+    EXPECT_EQ (data->GetPoints ()->GetDataType (), VTK_DOUBLE) << path;
+    ASSERT_EQ (data->GetNumberOfPolys (), 1) << path;
+    vtkDataArray* colours = data->GetPointData ()->GetScalars ("Colors");
+    vtkDataArray* normals = data->GetPointData ()->GetNormals ();
+    vtkDataArray* intensities = data->GetPointData ()->GetArray ("intensity");
+    vtkDataArray* labels = data->GetPointData ()->GetArray ("label");
+    ASSERT_TRUE (colours && normals && intensities && labels) << path;
+    EXPECT_EQ (labels->GetDataType (), VTK_UNSIGNED_INT) << path;
+    for (vtkIdType i = 0; i < 3; ++i)
+    {
+      double p[3];
+      data->GetPoint (i, p);
+      EXPECT_EQ (p[0], x[i]) << path;
+      EXPECT_EQ (p[1], y[i]) << path;
+      EXPECT_EQ (static_cast<float> (p[2]), z[i]) << path;
+      for (int c = 0; c < 3; ++c)
+        EXPECT_EQ (colours->GetComponent (i, c), colour[i][c]) << path << " point " << i;
+      EXPECT_EQ (static_cast<float> (intensities->GetComponent (i, 0)), intensity[i]) << path;
+      EXPECT_EQ (static_cast<unsigned int> (labels->GetComponent (i, 0)), label[i]) << path;
+    }
+    EXPECT_FLOAT_EQ (static_cast<float> (normals->GetComponent (1, 1)), 0.6f) << path;
+    vtkIdType corners = 0;
+    const vtkIdType* corner = nullptr;
+    data->GetPolys ()->InitTraversal ();
+    ASSERT_TRUE (data->GetPolys ()->GetNextCell (corners, corner)) << path;
+    ASSERT_EQ (corners, 3) << path;
+    EXPECT_EQ (corner[0], 0);
+    EXPECT_EQ (corner[2], 2);
+    // PCL's VTK reader (pcl_viewer's) takes the file: the triangle and the colour.
+    pcl::PolygonMesh back;
+    ASSERT_GT (pcl::io::loadPolygonFileVTK (path, back), 0) << path;
+    EXPECT_EQ (back.polygons.size (), 1u) << path;
+    int rgb = pcl::getFieldIndex (back.cloud, "rgb");
+    if (rgb < 0)
+      rgb = pcl::getFieldIndex (back.cloud, "rgba");
+    ASSERT_GE (rgb, 0) << path;
+    std::uint32_t packed = 0;
+    std::memcpy (&packed, back.cloud.data.data () + back.cloud.fields[rgb].offset, sizeof (packed));
+    EXPECT_EQ (packed & 0xffffffu, 0xff00ffu) << path;
+  }
 }
 
 TEST (MeshIo, DoubleAxesLoadRelativeToAnOrigin)

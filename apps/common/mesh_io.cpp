@@ -5,6 +5,7 @@
 
 #include "mesh_io.h"
 #include "ply_mesh_writer.h"
+#include "vtk_mesh_writer.h"
 
 #include <pcl/surface/fan_mesh/cloud_positions.h>
 #include <pcl/io/obj_io.h>
@@ -273,7 +274,7 @@ namespace
     return (static_cast<bool> (out));
   }
 
-  /** \a mesh with double x, y, z turned into float (the VTK and STL writers read them as float); the
+  /** \a mesh with double x, y, z turned into float (PCL's STL writer reads them as float); the
     * other fields as they are. */
   pcl::PolygonMesh
   withFloatPositions (const pcl::PolygonMesh& mesh)
@@ -640,6 +641,8 @@ fan_mesh_tools::saveMesh (const std::string& path, const pcl::PolygonMesh& mesh,
       return (writePlyMesh (temporary, mesh, ascii, detail));
     if (ext == "obj")
       return (writeObjMesh (temporary, mesh, detail));
+    if (ext == "vtk")
+      return (writeVtkMesh (temporary, mesh, ascii, detail));
     const QuietVtk quiet_vtk;
     const pcl::PCLPointField* x = realField (mesh.cloud, "x");
     const bool saved = x && x->datatype == pcl::PCLPointField::FLOAT64

@@ -4,12 +4,12 @@
  */
 
 #include "ply_mesh_writer.h"
+#include "field_values.h"
 
 #include <pcl/PCLPointField.h>
 #include <pcl/common/io.h>
 
 #include <cstdint>
-#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <limits>
@@ -79,46 +79,27 @@ namespace
     return (true);
   }
 
-  template <typename T> T
-  valueAt (const std::uint8_t* point, std::size_t offset)
-  {
-    T value;
-    std::memcpy (&value, point + offset, sizeof (T));
-    return (value);
-  }
-
   /** Appends one property of a point: its raw bytes, or its text and a space. */
   void
   appendProperty (const Property& p, const std::uint8_t* point, bool ascii, std::string& out)
   {
     if (p.colour_shift >= 0)
     {
-      const auto byte = static_cast<std::uint8_t> ((valueAt<std::uint32_t> (point, p.offset) >> p.colour_shift) & 0xff);
+      std::uint32_t packed;
+      std::memcpy (&packed, point + p.offset, sizeof (packed));
+      const auto byte = static_cast<std::uint8_t> ((packed >> p.colour_shift) & 0xff);
       if (ascii)
         out += std::to_string (byte) + ' ';
       else
         out.push_back (static_cast<char> (byte));
       return;
     }
-    const std::size_t size = pcl::getFieldSize (p.datatype);
     if (!ascii)
     {
-      out.append (reinterpret_cast<const char*> (point + p.offset), size);
+      fan_mesh_tools::appendValueBytes (point + p.offset, pcl::getFieldSize (p.datatype), false, out);
       return;
     }
-    char text[40];
-    switch (p.datatype)
-    {
-      case pcl::PCLPointField::INT8: std::snprintf (text, sizeof (text), "%d", valueAt<std::int8_t> (point, p.offset)); break;
-      case pcl::PCLPointField::UINT8: std::snprintf (text, sizeof (text), "%u", valueAt<std::uint8_t> (point, p.offset)); break;
-      case pcl::PCLPointField::INT16: std::snprintf (text, sizeof (text), "%d", valueAt<std::int16_t> (point, p.offset)); break;
-      case pcl::PCLPointField::UINT16: std::snprintf (text, sizeof (text), "%u", valueAt<std::uint16_t> (point, p.offset)); break;
-      case pcl::PCLPointField::INT32: std::snprintf (text, sizeof (text), "%d", valueAt<std::int32_t> (point, p.offset)); break;
-      case pcl::PCLPointField::UINT32: std::snprintf (text, sizeof (text), "%u", valueAt<std::uint32_t> (point, p.offset)); break;
-      case pcl::PCLPointField::FLOAT32: std::snprintf (text, sizeof (text), "%.9g", valueAt<float> (point, p.offset)); break;
-      default: std::snprintf (text, sizeof (text), "%.17g", valueAt<double> (point, p.offset)); break;
-    }
-    out += text;
+    fan_mesh_tools::appendValueText (p.datatype, point + p.offset, out);
     out += ' ';
   }
 

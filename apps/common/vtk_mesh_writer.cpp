@@ -1,0 +1,270 @@
+/*
+ * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+
+#include "vtk_mesh_writer.h"
+#include "field_values.h"
+
+#include <pcl/PCLPointField.h>
+#include <pcl/common/io.h>
+
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <vector>
+
+namespace
+{
+  const char*
+  vtkTypeOf (std::uint8_t datatype)
+  {
+    switch (datatype)
+    {
+      case pcl::PCLPointField::INT8: return ("char");
+      case pcl::PCLPointField::UINT8: return ("unsigned_char");
+      case pcl::PCLPointField::INT16: return ("short");
+      case pcl::PCLPointField::UINT16: return ("unsigned_short");
+      case pcl::PCLPointField::INT32: return ("int");
+      case pcl::PCLPointField::UINT32: return ("unsigned_int");
+      case pcl::PCLPointField::FLOAT32: return ("float");
+      case pcl::PCLPointField::FLOAT64: return ("double");
+      default: return (nullptr);
+    }
+  }
+
+  /** The field \a name of \a cloud with one value of a known type inside the point, or null. */
+  const pcl::PCLPointField*
+  scalarField (const pcl::PCLPointCloud2& cloud, const std::string& name)
+  {
+    for (const pcl::PCLPointField& field : cloud.fields)
+      if (field.name == name && field.count <= 1 && vtkTypeOf (field.datatype) &&
+          field.offset + pcl::getFieldSize (field.datatype) <= cloud.point_step)
+        return (&field);
+    return (nullptr);
+  }
+
+  /** Writes the file's sections in VTK's legacy layout: keywords as text, each data block's values
+    * as text (a line per tuple) or big-endian bytes, followed by a line break. */
+  class LegacyWriter
+  {
+    public:
+      LegacyWriter (std::ofstream& file, bool ascii) : file_ (file), ascii_ (ascii) {}
+
+      void
+      keyword (const std::string& line)
+      {
+        buffer_ += line;
+        buffer_ += '\n';
+      }
+
+      /** One value of \a datatype stored at \a value; \a last ends the tuple. */
+      void
+      value (std::uint8_t datatype, const std::uint8_t* value, bool last)
+      {
+        if (ascii_)
+        {
+          fan_mesh_tools::appendValueText (datatype, value, buffer_);
+          buffer_ += last ? '\n' : ' ';
+        }
+        else
+          fan_mesh_tools::appendValueBytes (value, pcl::getFieldSize (datatype), true, buffer_);
+        if (buffer_.size () > (1u << 20))
+          flush ();
+      }
+
+      /** \a v converted to \a datatype (float or double). */
+      void
+      real (std::uint8_t datatype, double v, bool last)
+      {
+        const auto single = static_cast<float> (v);
+        value (datatype, datatype == pcl::PCLPointField::FLOAT64 ? reinterpret_cast<const std::uint8_t*> (&v)
+                                                                 : reinterpret_cast<const std::uint8_t*> (&single), last);
+      }
+
+      void
+      index (std::int32_t v, bool last)
+      {
+        value (pcl::PCLPointField::INT32, reinterpret_cast<const std::uint8_t*> (&v), last);
+      }
+
+      /** The end of a binary data block. */
+      void
+      endBlock ()
+      {
+        if (!ascii_)
+          buffer_ += '\n';
+      }
+
+      bool
+      ascii () const { return (ascii_); }
+
+      void
+      flush ()
+      {
+        file_.write (buffer_.data (), static_cast<std::streamsize> (buffer_.size ()));
+        buffer_.clear ();
+      }
+
+    private:
+      std::ofstream& file_;
+      bool ascii_;
+      std::string buffer_;
+  };
+
+  double
+  realAt (const std::uint8_t* point, const pcl::PCLPointField& field)
+  {
+    if (field.datatype == pcl::PCLPointField::FLOAT64)
+    {
+      double v;
+      std::memcpy (&v, point + field.offset, sizeof (v));
+      return (v);
+    }
+    float v;
+    std::memcpy (&v, point + field.offset, sizeof (v));
+    return (v);
+  }
+} // namespace
+
+bool
+fan_mesh_tools::writeVtkMesh (const std::string& path, const pcl::PolygonMesh& mesh, bool ascii, std::string& error)
+{
+  const pcl::PCLPointCloud2& cloud = mesh.cloud;
+  const std::size_t n = static_cast<std::size_t> (cloud.width) * cloud.height;
+  const auto isReal = [] (const pcl::PCLPointField* f) {
+    return (f && (f->datatype == pcl::PCLPointField::FLOAT32 || f->datatype == pcl::PCLPointField::FLOAT64));
+  };
+  const pcl::PCLPointField* xyz[3] = {scalarField (cloud, "x"), scalarField (cloud, "y"), scalarField (cloud, "z")};
+  if (!isReal (xyz[0]) || !isReal (xyz[1]) || !isReal (xyz[2]))
+  {
+    error = "the mesh has no float or double x, y, z for each point";
+    return (false);
+  }
+  if (cloud.data.size () < n * cloud.point_step || n > static_cast<std::size_t> (std::numeric_limits<std::int32_t>::max ()))
+  {
+    error = "the mesh's cloud holds less data than its size says, or too many points";
+    return (false);
+  }
+  std::size_t polygon_values = 0;
+  for (const pcl::Vertices& polygon : mesh.polygons)
+  {
+    polygon_values += polygon.vertices.size () + 1;
+    for (const auto v : polygon.vertices)
+      if (static_cast<std::size_t> (v) >= n)
+      {
+        error = "a polygon names a vertex the cloud does not hold";
+        return (false);
+      }
+  }
+  if (polygon_values > static_cast<std::size_t> (std::numeric_limits<std::int32_t>::max ()))
+  {
+    error = "the mesh has too many polygons for a VTK file";
+    return (false);
+  }
+
+  // Colour and normals as the attributes PCL's VTK reader takes; every other field as a FIELD array.
+  const pcl::PCLPointField* colour = scalarField (cloud, "rgba");
+  if (!colour || pcl::getFieldSize (colour->datatype) != 4)
+    colour = scalarField (cloud, "rgb");
+  if (colour && pcl::getFieldSize (colour->datatype) != 4)
+    colour = nullptr;
+  const pcl::PCLPointField* normal[3] = {scalarField (cloud, "normal_x"), scalarField (cloud, "normal_y"), scalarField (cloud, "normal_z")};
+  const bool has_normals = isReal (normal[0]) && isReal (normal[1]) && isReal (normal[2]);
+  std::vector<const pcl::PCLPointField*> others;
+  for (const pcl::PCLPointField& field : cloud.fields)
+  {
+    const bool taken = field.name == "x" || field.name == "y" || field.name == "z" || &field == colour ||
+                       (has_normals && (&field == normal[0] || &field == normal[1] || &field == normal[2]));
+    if (taken || field.name == "_" || field.name.empty () || field.name.find_first_of (" \t\r\n") != std::string::npos)
+      continue;
+    const std::size_t count = field.count == 0 ? 1 : field.count;
+    if (!vtkTypeOf (field.datatype) || field.offset + count * pcl::getFieldSize (field.datatype) > cloud.point_step)
+    {
+      error = "field '" + field.name + "' has an unknown type or lies outside the point";
+      return (false);
+    }
+    others.push_back (&field);
+  }
+
+  std::ofstream file (path, std::ios::binary);
+  LegacyWriter out (file, ascii);
+  const auto pointAt = [&] (std::size_t i) { return (cloud.data.data () + i * cloud.point_step); };
+  const auto realType = [] (const pcl::PCLPointField* const f[3]) {
+    const bool doubles = f[0]->datatype == pcl::PCLPointField::FLOAT64 || f[1]->datatype == pcl::PCLPointField::FLOAT64 ||
+                         f[2]->datatype == pcl::PCLPointField::FLOAT64;
+    return (doubles ? pcl::PCLPointField::FLOAT64 : pcl::PCLPointField::FLOAT32);
+  };
+  const auto writeTriples = [&] (const pcl::PCLPointField* const f[3]) {
+    const std::uint8_t type = realType (f);
+    for (std::size_t i = 0; i < n; ++i)
+      for (int a = 0; a < 3; ++a)
+        out.real (type, realAt (pointAt (i), *f[a]), a == 2);
+    out.endBlock ();
+  };
+  out.keyword (std::string ("# vtk DataFile Version 3.0\npcl_fan_mesh\n") + (ascii ? "ASCII" : "BINARY") + "\nDATASET POLYDATA");
+  out.keyword ("POINTS " + std::to_string (n) + ' ' + vtkTypeOf (realType (xyz)));
+  writeTriples (xyz);
+  if (!mesh.polygons.empty ())
+  {
+    out.keyword ("POLYGONS " + std::to_string (mesh.polygons.size ()) + ' ' + std::to_string (polygon_values));
+    for (const pcl::Vertices& polygon : mesh.polygons)
+    {
+      out.index (static_cast<std::int32_t> (polygon.vertices.size ()), polygon.vertices.empty ());
+      for (std::size_t c = 0; c < polygon.vertices.size (); ++c)
+        out.index (static_cast<std::int32_t> (polygon.vertices[c]), c + 1 == polygon.vertices.size ());
+    }
+    out.endBlock ();
+  }
+  if (n > 0 && (colour || has_normals || !others.empty ()))
+    out.keyword ("POINT_DATA " + std::to_string (n));
+  if (n > 0 && colour)
+  {
+    // Text colour scalars are fractions of 255, binary ones bytes; red, green, blue (alpha) in a
+    // packed rgb(a): bits 16, 8, 0 (24).
+    const int channels = colour->name == "rgba" ? 4 : 3;
+    out.keyword ("COLOR_SCALARS Colors " + std::to_string (channels));
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      std::uint32_t packed;
+      std::memcpy (&packed, pointAt (i) + colour->offset, sizeof (packed));
+      for (int c = 0; c < channels; ++c)
+      {
+        const auto byte = static_cast<std::uint8_t> ((packed >> (c == 3 ? 24 : 16 - 8 * c)) & 0xff);
+        if (ascii)
+          out.real (pcl::PCLPointField::FLOAT32, byte / 255.0, c + 1 == channels);
+        else
+          out.value (pcl::PCLPointField::UINT8, &byte, c + 1 == channels);
+      }
+    }
+    out.endBlock ();
+  }
+  if (n > 0 && has_normals)
+  {
+    out.keyword (std::string ("NORMALS Normals ") + vtkTypeOf (realType (normal)));
+    writeTriples (normal);
+  }
+  if (n > 0 && !others.empty ())
+  {
+    out.keyword ("FIELD FieldData " + std::to_string (others.size ()));
+    for (const pcl::PCLPointField* field : others)
+    {
+      const std::size_t count = field->count == 0 ? 1 : field->count;
+      const std::size_t size = pcl::getFieldSize (field->datatype);
+      out.keyword (field->name + ' ' + std::to_string (count) + ' ' + std::to_string (n) + ' ' + vtkTypeOf (field->datatype));
+      for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t c = 0; c < count; ++c)
+          out.value (field->datatype, pointAt (i) + field->offset + c * size, c + 1 == count);
+      out.endBlock ();
+    }
+  }
+  out.flush ();
+  file.close ();
+  if (!file)
+  {
+    error = "the write failed (disk full?)";
+    return (false);
+  }
+  return (true);
+}
