@@ -407,6 +407,11 @@ namespace
     return (EXIT_FAILURE);
   }
   stages.end (std::to_string (cloud->size ()) + " points");
+  if (!fan_mesh_tools::checkMeshFields (out.mesh, fields, error))
+  {
+    print_error ("error: %s\n", error.c_str ());
+    return (EXIT_FAILURE);
+  }
   if (std::none_of (cloud->begin (), cloud->end (), [] (const pcl::PointXYZ& p) { return (pcl::isXYZFinite (p)); }))
   {
     print_error ("error: '%s' holds no finite point\n", input.c_str ());

@@ -18,12 +18,15 @@
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
 #include <vtkPolyDataReader.h>
+#include <vtkTypeInt64Array.h>
+#include <vtkTypeUInt64Array.h>
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <tuple>
 #include <fstream>
 
 namespace
@@ -232,6 +235,72 @@ TEST (MeshIo, VtkKeepsEveryDigitAndEveryField)
     std::uint32_t packed = 0;
     std::memcpy (&packed, back.cloud.data.data () + back.cloud.fields[rgb].offset, sizeof (packed));
     EXPECT_EQ (packed & 0xffffffu, 0xff00ffu) << path;
+  }
+}
+
+TEST (MeshIo, SixtyFourBitFieldsGoToVtkAndAreRefusedForPlyBeforeMeshing)
+{
+  // 64-bit integers beyond float and double (a time stamp in ns, a serial number), set in the
+  // cloud itself (PCL's text PCD reader goes through double).
+  const long long stamp[3] = {-9007199254740993LL, 1700000000123456789LL, 3};
+  const unsigned long long serial[3] = {18446744073709551615ULL, 1, 2};
+  pcl::PolygonMesh mesh;
+  pcl::PointCloud<pcl::PointXYZ> points;
+  points.push_back (pcl::PointXYZ (0, 0, 0));
+  points.push_back (pcl::PointXYZ (1, 0, 0));
+  points.push_back (pcl::PointXYZ (0, 1, 0));
+  pcl::PCLPointCloud2 xyz, wide;
+  pcl::toPCLPointCloud2 (points, xyz);
+  wide.width = 3;
+  wide.height = 1;
+  wide.point_step = 16;
+  wide.row_step = 48;
+  for (const auto& [name, type, offset] : {std::make_tuple ("stamp", pcl::PCLPointField::INT64, 0u),
+                                          std::make_tuple ("serial", pcl::PCLPointField::UINT64, 8u)})
+  {
+    pcl::PCLPointField field;
+    field.name = name;
+    field.datatype = type;
+    field.offset = offset;
+    field.count = 1;
+    wide.fields.push_back (field);
+  }
+  wide.data.resize (48);
+  for (int i = 0; i < 3; ++i)
+  {
+    std::memcpy (wide.data.data () + 16 * i, &stamp[i], 8);
+    std::memcpy (wide.data.data () + 16 * i + 8, &serial[i], 8);
+  }
+  ASSERT_TRUE (pcl::concatenateFields (xyz, wide, mesh.cloud));
+  pcl::Vertices t;
+  t.vertices = {0, 1, 2};
+  mesh.polygons.push_back (t);
+  std::string error;
+  EXPECT_FALSE (fan_mesh_tools::checkMeshFields ("out.ply", mesh.cloud, error));
+  EXPECT_NE (error.find ("'stamp' holds 64-bit integers"), std::string::npos) << error;
+  EXPECT_TRUE (fan_mesh_tools::checkMeshFields ("out.vtk", mesh.cloud, error)) << error;
+  EXPECT_TRUE (fan_mesh_tools::checkMeshFields ("out.obj", mesh.cloud, error)) << error;
+  const std::string ply = scratch ("wide.ply");
+  std::filesystem::remove (ply);
+  EXPECT_FALSE (fan_mesh_tools::saveMesh (ply, mesh, false, error));
+  EXPECT_FALSE (std::filesystem::exists (ply));
+  for (const bool ascii : {true, false})
+  {
+    const std::string path = scratch (ascii ? "wide_ascii.vtk" : "wide_binary.vtk");
+    ASSERT_TRUE (fan_mesh_tools::saveMesh (path, mesh, ascii, error)) << error;
+    vtkNew<vtkPolyDataReader> reader;
+    reader->SetFileName (path.c_str ());
+    reader->Update ();
+    vtkPolyData* data = reader->GetOutput ();
+    ASSERT_EQ (data->GetNumberOfPoints (), 3) << path;
+    auto* stamps = vtkTypeInt64Array::SafeDownCast (data->GetPointData ()->GetArray ("stamp"));
+    auto* serials = vtkTypeUInt64Array::SafeDownCast (data->GetPointData ()->GetArray ("serial"));
+    ASSERT_TRUE (stamps && serials) << path;
+    for (vtkIdType i = 0; i < 3; ++i)
+    {
+      EXPECT_EQ (stamps->GetValue (i), stamp[i]) << path;
+      EXPECT_EQ (serials->GetValue (i), serial[i]) << path;
+    }
   }
 }
 

@@ -33,6 +33,9 @@ fan_mesh_tools::appendValueText (std::uint8_t datatype, const std::uint8_t* valu
     case pcl::PCLPointField::UINT16: std::snprintf (text, sizeof (text), "%u", valueAt<std::uint16_t> (value)); break;
     case pcl::PCLPointField::INT32: std::snprintf (text, sizeof (text), "%d", valueAt<std::int32_t> (value)); break;
     case pcl::PCLPointField::UINT32: std::snprintf (text, sizeof (text), "%u", valueAt<std::uint32_t> (value)); break;
+    case pcl::PCLPointField::INT64: std::snprintf (text, sizeof (text), "%lld", static_cast<long long> (valueAt<std::int64_t> (value))); break;
+    case pcl::PCLPointField::UINT64: std::snprintf (text, sizeof (text), "%llu", static_cast<unsigned long long> (valueAt<std::uint64_t> (value))); break;
+    case pcl::PCLPointField::BOOL: std::snprintf (text, sizeof (text), "%u", valueAt<std::uint8_t> (value) != 0 ? 1u : 0u); break;
     case pcl::PCLPointField::FLOAT32: std::snprintf (text, sizeof (text), "%.9g", valueAt<float> (value)); break;
     default: std::snprintf (text, sizeof (text), "%.17g", valueAt<double> (value)); break;
   }

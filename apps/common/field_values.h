@@ -15,8 +15,9 @@
 namespace fan_mesh_tools
 {
   /** \brief Append the value of pcl::PCLPointField type \a datatype stored at \a value (the host's
-    * byte order) to \a out as text: integers in full, float with 9 and double with 17 significant
-    * digits, so that reading the text back gives the same value. */
+    * byte order; FLOAT64 for a type it does not know) to \a out as text: integers in full, bool as
+    * 0 or 1, float with 9 and double with 17 significant digits, so that reading the text back gives
+    * the same value. */
   void
   appendValueText (std::uint8_t datatype, const std::uint8_t* value, std::string& out);
 

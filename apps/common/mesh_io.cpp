@@ -654,6 +654,17 @@ fan_mesh_tools::saveMesh (const std::string& path, const pcl::PolygonMesh& mesh,
   }, error));
 }
 
+bool
+fan_mesh_tools::checkMeshFields (const std::string& path, const pcl::PCLPointCloud2& cloud, std::string& error)
+{
+  const std::string ext = extensionOf (path);
+  std::string detail;
+  const bool writable = ext == "ply" ? checkPlyFields (cloud, detail) : ext == "vtk" ? checkVtkFields (cloud, detail) : true;
+  if (!writable)
+    error = "cannot write '" + path + "': " + detail;
+  return (writable);
+}
+
 void
 fan_mesh_tools::removeTemporaryOnSignal ()
 {

@@ -76,8 +76,14 @@ namespace fan_mesh_tools
   writeAtomically (const std::string& path, const std::function<bool (const std::string& temporary, std::string& detail)>& write,
                    std::string& error);
 
-  /** \brief Save a mesh as PLY (binary unless \a ascii; every field of mesh.cloud kept), VTK (colour and
-    * normals kept), OBJ or STL by extension, atomically: a failed write leaves no file. */
+  /** \brief Save a mesh as PLY (binary unless \a ascii; every field of mesh.cloud kept), VTK (the same),
+    * OBJ or STL by extension, atomically: a failed write leaves no file. */
   bool
   saveMesh (const std::string& path, const pcl::PolygonMesh& mesh, bool ascii, std::string& error);
+
+  /** \brief Whether saveMesh can write a mesh of \a cloud's fields to \a path's format (PLY holds no
+    * 64-bit integer field; OBJ and STL keep x, y, z only); \a error says why not. For a check
+    * before the meshing, so that a cloud the output cannot hold fails at once. */
+  bool
+  checkMeshFields (const std::string& path, const pcl::PCLPointCloud2& cloud, std::string& error);
 } // namespace fan_mesh_tools

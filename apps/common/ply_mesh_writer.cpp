@@ -34,6 +34,7 @@ namespace
     {
       case pcl::PCLPointField::INT8: return ("char");
       case pcl::PCLPointField::UINT8: return ("uchar");
+      case pcl::PCLPointField::BOOL: return ("uchar");
       case pcl::PCLPointField::INT16: return ("short");
       case pcl::PCLPointField::UINT16: return ("ushort");
       case pcl::PCLPointField::INT32: return ("int");
@@ -56,6 +57,11 @@ namespace
       const char* type = plyTypeOf (field.datatype);
       const std::size_t count = field.count == 0 ? 1 : field.count;
       const std::size_t size = type ? pcl::getFieldSize (field.datatype) : 0;
+      if (field.datatype == pcl::PCLPointField::INT64 || field.datatype == pcl::PCLPointField::UINT64)
+      {
+        error = "field '" + field.name + "' holds 64-bit integers, which PLY has no type for (write .vtk)";
+        return (false);
+      }
       if (!type || field.offset + count * size > cloud.point_step)
       {
         error = "field '" + field.name + "' has an unknown type or lies outside the point";
@@ -122,6 +128,13 @@ namespace
     }
   }
 } // namespace
+
+bool
+fan_mesh_tools::checkPlyFields (const pcl::PCLPointCloud2& cloud, std::string& error)
+{
+  std::vector<Property> properties;
+  return (propertiesOf (cloud, properties, error));
+}
 
 bool
 fan_mesh_tools::writePlyMesh (const std::string& path, const pcl::PolygonMesh& mesh, bool ascii, std::string& error)

@@ -23,4 +23,9 @@ namespace fan_mesh_tools
     * shorter than its size, a polygon naming a missing vertex) or the file cannot be written. */
   bool
   writePlyMesh (const std::string& path, const pcl::PolygonMesh& mesh, bool ascii, std::string& error);
+
+  /** \brief Whether writePlyMesh can write every field of \a cloud (PLY has no 64-bit integer
+    * type); \a error names the first field it cannot. For a check before the meshing. */
+  bool
+  checkPlyFields (const pcl::PCLPointCloud2& cloud, std::string& error);
 } // namespace fan_mesh_tools

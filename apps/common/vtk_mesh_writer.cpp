@@ -24,11 +24,14 @@ namespace
     {
       case pcl::PCLPointField::INT8: return ("char");
       case pcl::PCLPointField::UINT8: return ("unsigned_char");
+      case pcl::PCLPointField::BOOL: return ("unsigned_char");
       case pcl::PCLPointField::INT16: return ("short");
       case pcl::PCLPointField::UINT16: return ("unsigned_short");
       case pcl::PCLPointField::INT32: return ("int");
       case pcl::PCLPointField::UINT32: return ("unsigned_int");
       case pcl::PCLPointField::FLOAT32: return ("float");
+      case pcl::PCLPointField::INT64: return ("vtktypeint64");
+      case pcl::PCLPointField::UINT64: return ("vtktypeuint64");
       case pcl::PCLPointField::FLOAT64: return ("double");
       default: return (nullptr);
     }
@@ -126,22 +129,77 @@ namespace
     std::memcpy (&v, point + field.offset, sizeof (v));
     return (v);
   }
+  bool
+  isReal (const pcl::PCLPointField* f)
+  {
+    return (f && (f->datatype == pcl::PCLPointField::FLOAT32 || f->datatype == pcl::PCLPointField::FLOAT64));
+  }
+
+  /** Where the file's parts come from in a cloud: x, y, z as the points; colour and normals as the
+    * attributes PCL's VTK reader takes; every other field as a FIELD array. */
+  struct Layout
+  {
+    const pcl::PCLPointField* xyz[3] = {nullptr, nullptr, nullptr};
+    const pcl::PCLPointField* colour = nullptr;
+    const pcl::PCLPointField* normal[3] = {nullptr, nullptr, nullptr};
+    bool has_normals = false;
+    std::vector<const pcl::PCLPointField*> others;
+  };
+
+  /** The layout of \a cloud; false with \a error when it has no float or double x, y, z or a field
+    * of an unknown type or outside the point. */
+  bool
+  layoutOf (const pcl::PCLPointCloud2& cloud, Layout& layout, std::string& error)
+  {
+    for (int a = 0; a < 3; ++a)
+      layout.xyz[a] = scalarField (cloud, std::string (1, static_cast<char> ('x' + a)));
+    if (!isReal (layout.xyz[0]) || !isReal (layout.xyz[1]) || !isReal (layout.xyz[2]))
+    {
+      error = "the mesh has no float or double x, y, z for each point";
+      return (false);
+    }
+    layout.colour = scalarField (cloud, "rgba");
+    if (!layout.colour || pcl::getFieldSize (layout.colour->datatype) != 4)
+      layout.colour = scalarField (cloud, "rgb");
+    if (layout.colour && pcl::getFieldSize (layout.colour->datatype) != 4)
+      layout.colour = nullptr;
+    const char* normal_names[3] = {"normal_x", "normal_y", "normal_z"};
+    for (int a = 0; a < 3; ++a)
+      layout.normal[a] = scalarField (cloud, normal_names[a]);
+    layout.has_normals = isReal (layout.normal[0]) && isReal (layout.normal[1]) && isReal (layout.normal[2]);
+    for (const pcl::PCLPointField& field : cloud.fields)
+    {
+      const bool taken = field.name == "x" || field.name == "y" || field.name == "z" || &field == layout.colour ||
+                         (layout.has_normals && (&field == layout.normal[0] || &field == layout.normal[1] || &field == layout.normal[2]));
+      if (taken || field.name == "_" || field.name.empty () || field.name.find_first_of (" \t\r\n") != std::string::npos)
+        continue;
+      const std::size_t count = field.count == 0 ? 1 : field.count;
+      if (!vtkTypeOf (field.datatype) || field.offset + count * pcl::getFieldSize (field.datatype) > cloud.point_step)
+      {
+        error = "field '" + field.name + "' has an unknown type or lies outside the point";
+        return (false);
+      }
+      layout.others.push_back (&field);
+    }
+    return (true);
+  }
 } // namespace
+
+bool
+fan_mesh_tools::checkVtkFields (const pcl::PCLPointCloud2& cloud, std::string& error)
+{
+  Layout layout;
+  return (layoutOf (cloud, layout, error));
+}
 
 bool
 fan_mesh_tools::writeVtkMesh (const std::string& path, const pcl::PolygonMesh& mesh, bool ascii, std::string& error)
 {
   const pcl::PCLPointCloud2& cloud = mesh.cloud;
   const std::size_t n = static_cast<std::size_t> (cloud.width) * cloud.height;
-  const auto isReal = [] (const pcl::PCLPointField* f) {
-    return (f && (f->datatype == pcl::PCLPointField::FLOAT32 || f->datatype == pcl::PCLPointField::FLOAT64));
-  };
-  const pcl::PCLPointField* xyz[3] = {scalarField (cloud, "x"), scalarField (cloud, "y"), scalarField (cloud, "z")};
-  if (!isReal (xyz[0]) || !isReal (xyz[1]) || !isReal (xyz[2]))
-  {
-    error = "the mesh has no float or double x, y, z for each point";
+  Layout layout;
+  if (!layoutOf (cloud, layout, error))
     return (false);
-  }
   if (cloud.data.size () < n * cloud.point_step || n > static_cast<std::size_t> (std::numeric_limits<std::int32_t>::max ()))
   {
     error = "the mesh's cloud holds less data than its size says, or too many points";
@@ -164,30 +222,6 @@ fan_mesh_tools::writeVtkMesh (const std::string& path, const pcl::PolygonMesh& m
     return (false);
   }
 
-  // Colour and normals as the attributes PCL's VTK reader takes; every other field as a FIELD array.
-  const pcl::PCLPointField* colour = scalarField (cloud, "rgba");
-  if (!colour || pcl::getFieldSize (colour->datatype) != 4)
-    colour = scalarField (cloud, "rgb");
-  if (colour && pcl::getFieldSize (colour->datatype) != 4)
-    colour = nullptr;
-  const pcl::PCLPointField* normal[3] = {scalarField (cloud, "normal_x"), scalarField (cloud, "normal_y"), scalarField (cloud, "normal_z")};
-  const bool has_normals = isReal (normal[0]) && isReal (normal[1]) && isReal (normal[2]);
-  std::vector<const pcl::PCLPointField*> others;
-  for (const pcl::PCLPointField& field : cloud.fields)
-  {
-    const bool taken = field.name == "x" || field.name == "y" || field.name == "z" || &field == colour ||
-                       (has_normals && (&field == normal[0] || &field == normal[1] || &field == normal[2]));
-    if (taken || field.name == "_" || field.name.empty () || field.name.find_first_of (" \t\r\n") != std::string::npos)
-      continue;
-    const std::size_t count = field.count == 0 ? 1 : field.count;
-    if (!vtkTypeOf (field.datatype) || field.offset + count * pcl::getFieldSize (field.datatype) > cloud.point_step)
-    {
-      error = "field '" + field.name + "' has an unknown type or lies outside the point";
-      return (false);
-    }
-    others.push_back (&field);
-  }
-
   std::ofstream file (path, std::ios::binary);
   LegacyWriter out (file, ascii);
   const auto pointAt = [&] (std::size_t i) { return (cloud.data.data () + i * cloud.point_step); };
@@ -204,8 +238,8 @@ fan_mesh_tools::writeVtkMesh (const std::string& path, const pcl::PolygonMesh& m
     out.endBlock ();
   };
   out.keyword (std::string ("# vtk DataFile Version 3.0\npcl_fan_mesh\n") + (ascii ? "ASCII" : "BINARY") + "\nDATASET POLYDATA");
-  out.keyword ("POINTS " + std::to_string (n) + ' ' + vtkTypeOf (realType (xyz)));
-  writeTriples (xyz);
+  out.keyword ("POINTS " + std::to_string (n) + ' ' + vtkTypeOf (realType (layout.xyz)));
+  writeTriples (layout.xyz);
   if (!mesh.polygons.empty ())
   {
     out.keyword ("POLYGONS " + std::to_string (mesh.polygons.size ()) + ' ' + std::to_string (polygon_values));
@@ -217,18 +251,18 @@ fan_mesh_tools::writeVtkMesh (const std::string& path, const pcl::PolygonMesh& m
     }
     out.endBlock ();
   }
-  if (n > 0 && (colour || has_normals || !others.empty ()))
+  if (n > 0 && (layout.colour || layout.has_normals || !layout.others.empty ()))
     out.keyword ("POINT_DATA " + std::to_string (n));
-  if (n > 0 && colour)
+  if (n > 0 && layout.colour)
   {
     // Text colour scalars are fractions of 255, binary ones bytes; red, green, blue (alpha) in a
     // packed rgb(a): bits 16, 8, 0 (24).
-    const int channels = colour->name == "rgba" ? 4 : 3;
+    const int channels = layout.colour->name == "rgba" ? 4 : 3;
     out.keyword ("COLOR_SCALARS Colors " + std::to_string (channels));
     for (std::size_t i = 0; i < n; ++i)
     {
       std::uint32_t packed;
-      std::memcpy (&packed, pointAt (i) + colour->offset, sizeof (packed));
+      std::memcpy (&packed, pointAt (i) + layout.colour->offset, sizeof (packed));
       for (int c = 0; c < channels; ++c)
       {
         const auto byte = static_cast<std::uint8_t> ((packed >> (c == 3 ? 24 : 16 - 8 * c)) & 0xff);
@@ -240,15 +274,15 @@ fan_mesh_tools::writeVtkMesh (const std::string& path, const pcl::PolygonMesh& m
     }
     out.endBlock ();
   }
-  if (n > 0 && has_normals)
+  if (n > 0 && layout.has_normals)
   {
-    out.keyword (std::string ("NORMALS Normals ") + vtkTypeOf (realType (normal)));
-    writeTriples (normal);
+    out.keyword (std::string ("NORMALS Normals ") + vtkTypeOf (realType (layout.normal)));
+    writeTriples (layout.normal);
   }
-  if (n > 0 && !others.empty ())
+  if (n > 0 && !layout.others.empty ())
   {
-    out.keyword ("FIELD FieldData " + std::to_string (others.size ()));
-    for (const pcl::PCLPointField* field : others)
+    out.keyword ("FIELD FieldData " + std::to_string (layout.others.size ()));
+    for (const pcl::PCLPointField* field : layout.others)
     {
       const std::size_t count = field->count == 0 ? 1 : field->count;
       const std::size_t size = pcl::getFieldSize (field->datatype);

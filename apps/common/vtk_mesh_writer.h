@@ -25,4 +25,10 @@ namespace fan_mesh_tools
     * shorter than its size, a polygon naming a missing vertex) or the file cannot be written. */
   bool
   writeVtkMesh (const std::string& path, const pcl::PolygonMesh& mesh, bool ascii, std::string& error);
+
+  /** \brief Whether writeVtkMesh can write \a cloud's fields: float or double x, y, z, and every
+    * other field of a known type within the point; \a error says why not. For a check before the
+    * meshing. */
+  bool
+  checkVtkFields (const pcl::PCLPointCloud2& cloud, std::string& error);
 } // namespace fan_mesh_tools

@@ -23,6 +23,8 @@ file(WRITE ${WORK_DIR}/short_vertex.obj "v 0 0 0\nv 1 0 0\nv 0 1\n")  # and read
 file(WRITE ${WORK_DIR}/short_normal.obj "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 1\n")
 file(WRITE ${WORK_DIR}/empty.xyz "# no points\n")
 file(WRITE ${WORK_DIR}/empty.ply "ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\nproperty float z\nend_header\n")
+file(WRITE ${WORK_DIR}/int64_field.pcd "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z t\nSIZE 4 4 4 8\nTYPE F F F I\nCOUNT 1 1 1 1\n"
+     "WIDTH 4\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 4\nDATA ascii\n0 0 0 1\n1 0 0 2\n0 1 0 3\n1 1 0.1 4\n")
 file(WRITE ${WORK_DIR}/line.xyz "0 0 0\n1 1 1\n2 2 2\n3 3 3\n4 4 4\n5 5 5\n")
 file(WRITE ${WORK_DIR}/cloud.las "0 0 0\n")
 foreach(ext pcd ply obj xyz)
@@ -105,6 +107,8 @@ foreach(tool pcl_fan_mesh compare)
 endforeach()
 
 expect_failure(unsupported_output ${TOOL} ${WORK_DIR}/box.pcd ${WORK_DIR}/out_box.xyz -q)
+# PLY has no 64-bit integer type: refused after loading, before meshing (VTK takes it).
+expect_failure(int64_field_to_ply ${TOOL} ${WORK_DIR}/int64_field.pcd ${out} -q)
 expect_failure(unwritable_output ${TOOL} ${WORK_DIR}/box.pcd ${WORK_DIR}/no_such_folder/out.ply -q)
 expect_failure(output_is_a_folder ${TOOL} ${WORK_DIR}/box.pcd ${WORK_DIR}/out_dir -q)
 expect_failure(malformed_value ${TOOL} ${WORK_DIR}/box.pcd ${out} -k abc -q)
