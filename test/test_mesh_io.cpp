@@ -18,6 +18,7 @@
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
 #include <vtkPolyDataReader.h>
+#include <vtkSmartPointer.h>
 #include <vtkTypeInt64Array.h>
 #include <vtkTypeUInt64Array.h>
 
@@ -58,6 +59,17 @@ namespace
     t.vertices = {0, 1, 2};
     mesh.polygons.push_back (t);
     return (mesh);
+  }
+  /** \a mesh saved (saveMesh) as the VTK file \a path, text or binary, and read back by VTK. */
+  vtkSmartPointer<vtkPolyData>
+  savedAsVtk (const pcl::PolygonMesh& mesh, const std::string& path, bool ascii)
+  {
+    std::string error;
+    EXPECT_TRUE (fan_mesh_tools::saveMesh (path, mesh, ascii, error)) << error;
+    vtkNew<vtkPolyDataReader> reader;
+    reader->SetFileName (path.c_str ());
+    reader->Update ();
+    return (reader->GetOutput ());
   }
 } // namespace
 
@@ -190,11 +202,7 @@ TEST (MeshIo, VtkKeepsEveryDigitAndEveryField)
   for (const bool ascii : {true, false})
   {
     const std::string path = scratch (ascii ? "fields_ascii.vtk" : "fields_binary.vtk");
-    ASSERT_TRUE (fan_mesh_tools::saveMesh (path, mesh, ascii, error)) << error;
-    vtkNew<vtkPolyDataReader> reader;
-    reader->SetFileName (path.c_str ());
-    reader->Update ();
-    vtkPolyData* data = reader->GetOutput ();
+    const vtkSmartPointer<vtkPolyData> data = savedAsVtk (mesh, path, ascii);
     ASSERT_EQ (data->GetNumberOfPoints (), 3) << path;
     EXPECT_EQ (data->GetPoints ()->GetDataType (), VTK_DOUBLE) << path;
     ASSERT_EQ (data->GetNumberOfPolys (), 1) << path;
@@ -287,11 +295,7 @@ TEST (MeshIo, SixtyFourBitFieldsGoToVtkAndAreRefusedForPlyBeforeMeshing)
   for (const bool ascii : {true, false})
   {
     const std::string path = scratch (ascii ? "wide_ascii.vtk" : "wide_binary.vtk");
-    ASSERT_TRUE (fan_mesh_tools::saveMesh (path, mesh, ascii, error)) << error;
-    vtkNew<vtkPolyDataReader> reader;
-    reader->SetFileName (path.c_str ());
-    reader->Update ();
-    vtkPolyData* data = reader->GetOutput ();
+    const vtkSmartPointer<vtkPolyData> data = savedAsVtk (mesh, path, ascii);
     ASSERT_EQ (data->GetNumberOfPoints (), 3) << path;
     auto* stamps = vtkTypeInt64Array::SafeDownCast (data->GetPointData ()->GetArray ("stamp"));
     auto* serials = vtkTypeUInt64Array::SafeDownCast (data->GetPointData ()->GetArray ("serial"));
