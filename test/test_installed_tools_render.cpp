@@ -12,8 +12,6 @@
 #include <set>
 #include <string>
 
-#include <unistd.h>
-
 namespace {
 
 const std::string kBin = FAN_MESH_INSTALLED_BIN_DIR;
@@ -80,16 +78,6 @@ protected:
     return std::system (command.c_str ());
   }
 
-  /** \a command under a virtual X server of its own: the render tests take turns (flock), and each
-    * looks for a free display from a number of its own (-n, from the process id), so that one test
-    * never meets the server of the test before it, which xvfb-run stops without waiting for it. */
-  static std::string
-  underXvfb (const std::string& command)
-  {
-    const std::string lock = (std::filesystem::path (FAN_MESH_BINARY_DIR) / "test" / "render" / "xvfb.lock").string ();
-    return ("flock " + lock + " xvfb-run -a -n " + std::to_string (100 + getpid () % 800) + " " + command);
-  }
-
   std::filesystem::path dir_;
   std::string cloud_;
 };
@@ -99,8 +87,8 @@ protected:
 TEST_F (InstalledToolsRender, MeshToolWritesPngOfRequestedSizeShowingTheMesh)
 {
   const std::string png = (dir_ / "sphere.png").string ();
-  ASSERT_EQ (run (underXvfb (kBin + "/pcl_fan_mesh " + cloud_ + " " + (dir_ / "sphere.ply").string () +
-                  " -q -png " + png + " -png_size 320x240")), 0);
+  ASSERT_EQ (run ("xvfb-run -a " + kBin + "/pcl_fan_mesh " + cloud_ + " " + (dir_ / "sphere.ply").string () +
+                  " -q -png " + png + " -png_size 320x240"), 0);
   const PngFacts facts = readPng (png);
   EXPECT_EQ (facts.width, 320);
   EXPECT_EQ (facts.height, 240);
@@ -114,8 +102,8 @@ TEST_F (InstalledToolsRender, MeshToolWritesPngOfRequestedSizeShowingTheMesh)
 TEST_F (InstalledToolsRender, CompareToolRendersTwoMeshesSideBySide)
 {
   const std::string png = (dir_ / "compare.png").string ();
-  ASSERT_EQ (run (underXvfb (kBin + "/pcl_fan_mesh_compare " + cloud_ + " --runs 1 --png " + png +
-                  " --png_size 640x240 > /dev/null")), 0);
+  ASSERT_EQ (run ("xvfb-run -a " + kBin + "/pcl_fan_mesh_compare " + cloud_ + " --runs 1 --png " + png +
+                  " --png_size 640x240 > /dev/null"), 0);
   const PngFacts facts = readPng (png);
   EXPECT_EQ (facts.width, 640);
   EXPECT_EQ (facts.height, 240);

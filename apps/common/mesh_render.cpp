@@ -150,13 +150,25 @@ namespace
 bool
 fan_mesh_tools::displayAvailable (std::string& error)
 {
-  Display* display = XOpenDisplay (nullptr);
-  if (!display)
+  // The connection is kept open until the program ends: an X server resets when its last client
+  // leaves (Xvfb under xvfb-run does), and while it resets it refuses connections, so that a check
+  // that closed its own connection would have VTK's window, opened just after, find no server and
+  // abort the program (an intermittent abort under 'xvfb-run -a pcl_fan_mesh ... -png').
+  struct Connection
+  {
+    Display* display = XOpenDisplay (nullptr);
+    ~Connection ()
+    {
+      if (display)
+        XCloseDisplay (display);
+    }
+  };
+  static Connection connection;
+  if (!connection.display)
   {
     error = "no X display to render with (set DISPLAY, or run under xvfb-run -a)";
     return (false);
   }
-  XCloseDisplay (display);
   return (true);
 }
 

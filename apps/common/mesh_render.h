@@ -36,7 +36,8 @@ namespace fan_mesh_tools
   viewMeshes (const std::vector<MeshView>& views, std::string& error);
 
   /** \brief True when an X display can be opened (VTK's X render window aborts the process without
-    * one); false with \a error set otherwise. */
+    * one); false with \a error set otherwise. The connection stays open until the program ends, so
+    * that the server does not reset (and refuse VTK's connection) in between. */
   bool
   displayAvailable (std::string& error);
 
