@@ -155,6 +155,45 @@ TEST (MeshIo, HeadersThatCrashPclsReadersAreRefused)
   }
 }
 
+TEST (MeshIo, TextValuesThatAreNoNumbersAreRefused)
+{
+  // PCL's text readers take these as 0 (or stop the line) without a word: refused with the line.
+  const std::string pcd = "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 3\n"
+                          "HEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 3\nDATA ascii\n";
+  const std::string ply = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                          "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"word.pcd", pcd + "0 0 0\n1 0 zz\n0 1 0\n"},
+      {"short_line.pcd", pcd + "0 0 0\n1 0\n0 1 0\n"},
+      {"long_line.pcd", pcd + "0 0 0\n1 0 0 7\n0 1 0\n"},
+      {"cut.pcd", pcd + "0 0 0\n1 0 0\n"},
+      {"exponent.ply", ply + "0 0 0\n1 0 1.5e\n0 1 0\n3 0 1 2\n"},
+      {"word.ply", ply + "0 0 0\n1 0 0\n0 1 abc\n3 0 1 2\n"},
+      {"short_line.ply", ply + "0 0 0\n1 0 0\n0 1\n3 0 1 2\n"}};
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  for (const auto& [name, text] : bad)
+  {
+    const std::string path = scratch (name);
+    write (path, text);
+    std::string error;
+    EXPECT_FALSE (fan_mesh_tools::loadCloud (path, cloud, error)) << name;
+    EXPECT_TRUE (error.find ("line ") != std::string::npos || error.find ("ends after") != std::string::npos) << name << ": " << error;
+  }
+  // Numbers in any form C reads, nan and inf (PCL writes nan for a missing point), blank lines and
+  // carriage returns are fine.
+  const std::vector<std::pair<std::string, std::string>> good = {
+      {"forms.pcd", pcd + "0 0 0\r\n\n1e0 -0.0 +2.5E-1\nnan nan nan\n"},
+      {"forms.ply", ply + "0 0 0\n1 0 inf\n.5 1 0\n3 0 1 2\n"}};
+  for (const auto& [name, text] : good)
+  {
+    const std::string path = scratch (name);
+    write (path, text);
+    std::string error;
+    EXPECT_TRUE (fan_mesh_tools::loadCloud (path, cloud, error)) << name << ": " << error;
+    EXPECT_EQ (cloud.size (), 3u) << name;
+  }
+}
+
 TEST (MeshIo, ObjAndStlKeepDoublePositions)
 {
   // Double x, y, z (a PLY of doubles): OBJ writes every digit, STL (a float format) the float.

@@ -24,6 +24,7 @@
 #include <csignal>
 #include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <cstdio>
 #include <filesystem>
@@ -48,6 +49,50 @@ namespace
       pcl::console::VERBOSITY_LEVEL level_;
   };
 
+  /** Whether the next \a lines non-blank text lines of \a in (the data after a header) each hold
+    * \a values numbers (any number of them when \a values is 0): PCL's text readers take a value
+    * that is not a number as 0, or stop the line there, without a word. \a line_number is the
+    * number of the line before them, for the error. */
+  bool
+  checkTextNumbers (std::istream& in, std::uintmax_t lines, std::size_t values, std::size_t line_number,
+                    const std::string& what, std::string& error)
+  {
+    std::string line;
+    for (std::uintmax_t done = 0; done < lines;)
+    {
+      if (!std::getline (in, line))
+      {
+        error = "the file ends after " + std::to_string (done) + " of its " + std::to_string (lines) + " " + what;
+        return (false);
+      }
+      ++line_number;
+      std::size_t found = 0;
+      for (std::size_t at = 0; (at = line.find_first_not_of (" \t\r", at)) != std::string::npos; ++found)
+      {
+        const std::size_t end = std::min (line.find_first_of (" \t\r", at), line.size ());
+        const std::string token = line.substr (at, end - at);
+        char* stop = nullptr;
+        std::strtod (token.c_str (), &stop);
+        if (stop != token.c_str () + token.size ())
+        {
+          error = "line " + std::to_string (line_number) + ": '" + token.substr (0, 40) + "' is not a number";
+          return (false);
+        }
+        at = end;
+      }
+      if (found == 0)
+        continue;
+      if (values > 0 && found != values)
+      {
+        error = "line " + std::to_string (line_number) + " holds " + std::to_string (found) + " values where the header's fields give " +
+                std::to_string (values);
+        return (false);
+      }
+      ++done;
+    }
+    return (true);
+  }
+
   /** Whether a PCD file's header is one PCL's reader can take without crashing or allocating more
     * than the file holds (PCL 1.13 crashes on a file without FIELDS and believes any point count). */
   bool
@@ -58,10 +103,11 @@ namespace
       std::ifstream in (path, std::ios::binary);
       std::string line, data;
       std::vector<std::string> sizes, counts;
-      std::size_t width = 0, height = 1, points = 0;
+      std::size_t width = 0, height = 1, points = 0, header_lines = 0;
       bool has_points = false;
       for (std::size_t read = 0; data.empty () && std::getline (in, line) && read < (std::size_t (64) << 20); read += line.size () + 1)
       {
+        ++header_lines;
         std::istringstream words (line);
         std::string key;
         words >> key;
@@ -92,6 +138,7 @@ namespace
       if (counts.empty ())
         counts.assign (sizes.size (), "1");
       std::uintmax_t step = 0;
+      std::size_t values = 0;
       for (std::size_t f = 0; f < sizes.size () && f < counts.size (); ++f)
       {
         std::size_t size = 0, count = 0;
@@ -101,6 +148,7 @@ namespace
           return (false);
         }
         step += size * count;
+        values += count;
       }
       if (step == 0 || sizes.size () != counts.size ())
       {
@@ -116,6 +164,8 @@ namespace
         error = "the file is shorter than its " + std::to_string (points) + " points";
         return (false);
       }
+      if (data == "ascii" && !checkTextNumbers (in, points, values, header_lines, "points", error))
+        return (false);
     }
     pcl::PCDReader reader;
     pcl::PCLPointCloud2 header;
@@ -158,15 +208,37 @@ namespace
   {
     std::ifstream in (path, std::ios::binary);
     std::string line;
+    // The text format's first element (the vertices, as a rule) is checked value by value too.
+    bool ascii = false, first_has_list = false;
+    std::string first_element;
+    std::size_t first_count = 0, first_properties = 0, header_lines = 0, elements_seen = 0;
     for (std::size_t read = 0; std::getline (in, line) && read < (std::size_t (64) << 20); read += line.size () + 1)
     {
+      ++header_lines;
       if (!line.empty () && line.back () == '\r')
         line.pop_back ();
       if (line == "end_header")
-        return (true);
+        return (!ascii || first_element.empty () ||
+                checkTextNumbers (in, first_count, first_has_list ? 0 : first_properties, header_lines, first_element + " elements", error));
       std::istringstream words (line);
       std::string keyword, name, count;
-      if (!(words >> keyword) || keyword != "element")
+      if (!(words >> keyword))
+        continue;
+      if (keyword == "format")
+      {
+        words >> name;
+        ascii = name == "ascii";
+        continue;
+      }
+      if (keyword == "property")
+      {
+        words >> name;
+        const bool in_first = elements_seen == 1;
+        first_properties += in_first;
+        first_has_list = first_has_list || (in_first && name == "list");
+        continue;
+      }
+      if (keyword != "element")
         continue;
       words >> name >> count;
       std::size_t elements = 0;
@@ -174,6 +246,11 @@ namespace
       {
         error = "element '" + name + "' has an unusable count '" + count + "'";
         return (false);
+      }
+      if (++elements_seen == 1)
+      {
+        first_element = name;
+        first_count = elements;
       }
     }
     error = "not a PLY file (no end_header)";
