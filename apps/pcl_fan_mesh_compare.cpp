@@ -159,7 +159,7 @@ namespace
   /** Writes the meshes into --out and the picture of the first (the default FanMeshReconstruction) and
     * the last (GP3) into --png, when asked. */
   bool
-  writeOutputs (const Options& o, const std::vector<Method>& methods)
+  writeOutputs (const Options& o, const std::vector<Method>& methods, const pcl::PCLPointCloud2* file_points)
   {
     std::string error;
     // All or nothing: when one output fails, the ones this run wrote are removed.
@@ -173,7 +173,15 @@ namespace
     for (std::size_t i = 0; i < methods.size () && !o.out_dir.empty (); ++i)
     {
       const std::string path = (std::filesystem::path (o.out_dir) / methods[i].file).string ();
-      if (!fan_mesh_tools::saveMesh (path, methods[i].mesh, false, error))
+      // With file_points (a cloud meshed relative to an origin), the meshes are written with the
+      // file's own values (the triangles index the input's points in its order).
+      pcl::PolygonMesh in_file_frame;
+      if (file_points)
+      {
+        in_file_frame.polygons = methods[i].mesh.polygons;
+        in_file_frame.cloud = *file_points;
+      }
+      if (!fan_mesh_tools::saveMesh (path, file_points ? in_file_frame : methods[i].mesh, false, error))
         return (fail ());
       written.push_back (path);
     }
@@ -208,14 +216,19 @@ namespace
     return (EXIT_FAILURE);
   pcl::console::setVerbosityLevel (pcl::console::L_ALWAYS);  // GP3's and the readers' own messages
 
+  // An axis stored as double (UTM coordinates) is meshed relative to an origin, subtracted in double,
+  // as pcl_fan_mesh does; the ground truth is moved by the same, and the meshes written with the
+  // file's own values.
   Cloud::Ptr cloud (new Cloud);
-  if (!fan_mesh_tools::loadCloud (argv[1], *cloud, error))
+  pcl::PCLPointCloud2 fields;
+  Eigen::Vector3d origin;
+  if (!fan_mesh_tools::loadCloud (argv[1], fields, *cloud, error, &origin))
   {
     std::fprintf (stderr, "error: %s\n", error.c_str ());
     return (EXIT_FAILURE);
   }
   fan_mesh_tools::TriangleSoup gt;
-  if (!o.gt_path.empty () && (!fan_mesh_tools::loadTriangleMesh (o.gt_path, gt) || gt.triangles.empty () ||
+  if (!o.gt_path.empty () && (!fan_mesh_tools::loadTriangleMesh (o.gt_path, gt, origin) || gt.triangles.empty () ||
                               !std::all_of (gt.vertices.begin (), gt.vertices.end (), [] (const Eigen::Vector3f& v) { return (v.allFinite ()); })))
   {
     std::fprintf (stderr, "error: cannot read '%s' as a PLY mesh with triangles and finite vertices\n", o.gt_path.c_str ());
@@ -300,8 +313,10 @@ namespace
   for (std::size_t i = 0; i < 3; ++i)
     methods[i].centers = centers;  // the same triangles whatever the search (exact searches)
 
-  std::printf ("cloud %s: %zu points, h = %.6g; median of %d run%s each, one process, file I/O excluded\n", argv[1],
-               cloud->size (), h, o.runs, o.runs == 1 ? "" : "s");
+  std::printf ("cloud %s: %zu points, h = %.6g; median of %d run%s each, one process, file I/O excluded%s\n", argv[1],
+               cloud->size (), h, o.runs, o.runs == 1 ? "" : "s",
+               origin.isZero () ? "" : ("; meshed relative to (" + std::to_string (origin.x ()) + ", " + std::to_string (origin.y ()) +
+                                        ", " + std::to_string (origin.z ()) + ")").c_str ());
   std::printf ("FanMeshReconstruction: K = %d, defaults; GP3: %s\n\n", o.k, gp3_parameters.describe (h).c_str ());
   std::printf ("| method | time s | speed-up vs GP3 | triangles | tri/point | centers | regular %% | duplicates | non-manifold edge %% "
                "| boundary edge %% |%s\n",
@@ -312,7 +327,7 @@ namespace
     printRow (method, gp3_seconds, cloud->size (), o.gt_path.empty () ? nullptr : &gt);
   std::fflush (stdout);
 
-  return (writeOutputs (o, methods) ? EXIT_SUCCESS : EXIT_FAILURE);
+  return (writeOutputs (o, methods, origin.isZero () ? nullptr : &fields) ? EXIT_SUCCESS : EXIT_FAILURE);
   }
 } // namespace
 

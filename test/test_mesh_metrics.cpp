@@ -270,6 +270,22 @@ TEST (MeshMetrics, AnalyticSphereFitsItsFineMesh)
   EXPECT_NEAR (q.area_ratio, 1.0, 1e-3);
 }
 
+TEST (MeshMetrics, UtmMeshLoadsRelativeToAnOriginInDouble)
+{
+  // Double vertices 0.01 apart at 5e6, where float is 0.5 apart: relative to the origin, exact to float.
+  const std::string path = (std::filesystem::temp_directory_path () / "fan_mesh_metrics_utm.ply").string ();
+  std::ofstream (path) << "ply\nformat ascii 1.0\nelement vertex 3\nproperty double x\nproperty double y\nproperty double z\n"
+                          "element face 1\nproperty list uchar int vertex_indices\nend_header\n"
+                          "5000000.01 4000000.02 10\n5000000.03 4000000.02 10\n5000000.01 4000000.05 10.5\n3 0 1 2\n";
+  TriangleSoup loaded;
+  ASSERT_TRUE (loadTriangleMesh (path, loaded, Eigen::Vector3d (5000000.0, 4000000.0, 0.0)));
+  ASSERT_EQ (loaded.vertices.size (), 3u);
+  EXPECT_EQ (loaded.vertices[0], Eigen::Vector3f (static_cast<float> (5000000.01 - 5000000.0), static_cast<float> (4000000.02 - 4000000.0), 10.0f));
+  EXPECT_EQ (loaded.vertices[2], Eigen::Vector3f (static_cast<float> (5000000.01 - 5000000.0), static_cast<float> (4000000.05 - 4000000.0), 10.5f));
+  EXPECT_EQ (loaded.triangles.size (), 1u);
+  std::filesystem::remove (path);
+}
+
 TEST (MeshMetrics, PlyRoundTripKeepsVerticesAndTriangles)
 {
   const TriangleSoup m = makeGrid (3, {1, 0.5}, kKeepAll);

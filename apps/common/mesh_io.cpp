@@ -35,6 +35,9 @@
 
 namespace
 {
+  using fan_mesh_tools::realAt;
+  using fan_mesh_tools::realField;
+
   /** Silences PCL's console while a reader or writer runs: the tools report failures in one line of
     * their own, and PCL's readers print several (or warnings about fields they skip). */
   class QuietPcl
@@ -291,31 +294,6 @@ namespace
         return (false);
     }
     return (true);
-  }
-
-  /** The FLOAT32 or FLOAT64 field \a name of \a blob, or nullptr. */
-  const pcl::PCLPointField*
-  realField (const pcl::PCLPointCloud2& blob, const std::string& name)
-  {
-    for (const pcl::PCLPointField& field : blob.fields)
-      if (field.name == name && (field.datatype == pcl::PCLPointField::FLOAT32 || field.datatype == pcl::PCLPointField::FLOAT64))
-        return (&field);
-    return (nullptr);
-  }
-
-  double
-  realAt (const pcl::PCLPointCloud2& blob, const pcl::PCLPointField& field, std::size_t point)
-  {
-    const std::uint8_t* at = blob.data.data () + point * blob.point_step + field.offset;
-    if (field.datatype == pcl::PCLPointField::FLOAT32)
-    {
-      float value;
-      std::memcpy (&value, at, sizeof (value));
-      return (value);
-    }
-    double value;
-    std::memcpy (&value, at, sizeof (value));
-    return (value);
   }
 
   /** OBJ: the points (with every digit of their float or double x, y, z) and the triangles, through a
@@ -729,6 +707,30 @@ fan_mesh_tools::saveMesh (const std::string& path, const pcl::PolygonMesh& mesh,
       detail = "the write failed (disk full?)";
     return (saved);
   }, error));
+}
+
+const pcl::PCLPointField*
+fan_mesh_tools::realField (const pcl::PCLPointCloud2& blob, const std::string& name)
+{
+  for (const pcl::PCLPointField& field : blob.fields)
+    if (field.name == name && (field.datatype == pcl::PCLPointField::FLOAT32 || field.datatype == pcl::PCLPointField::FLOAT64))
+      return (&field);
+  return (nullptr);
+}
+
+double
+fan_mesh_tools::realAt (const pcl::PCLPointCloud2& blob, const pcl::PCLPointField& field, std::size_t point)
+{
+  const std::uint8_t* at = blob.data.data () + point * blob.point_step + field.offset;
+  if (field.datatype == pcl::PCLPointField::FLOAT32)
+  {
+    float value;
+    std::memcpy (&value, at, sizeof (value));
+    return (value);
+  }
+  double value;
+  std::memcpy (&value, at, sizeof (value));
+  return (value);
 }
 
 bool

@@ -76,6 +76,14 @@ namespace fan_mesh_tools
   writeAtomically (const std::string& path, const std::function<bool (const std::string& temporary, std::string& detail)>& write,
                    std::string& error);
 
+  /** \brief The FLOAT32 or FLOAT64 field \a name of \a blob, or nullptr. */
+  const pcl::PCLPointField*
+  realField (const pcl::PCLPointCloud2& blob, const std::string& name);
+
+  /** \brief The value of \a field (FLOAT32 or FLOAT64, of \a blob) at \a point, as double. */
+  double
+  realAt (const pcl::PCLPointCloud2& blob, const pcl::PCLPointField& field, std::size_t point);
+
   /** \brief Save a mesh as PLY (binary unless \a ascii; every field of mesh.cloud kept), VTK (the same),
     * OBJ or STL by extension, atomically: a failed write leaves no file. */
   bool

@@ -259,7 +259,7 @@ toTriangleSoup (const pcl::PolygonMesh& mesh)
 }
 
 bool
-loadTriangleMesh (const std::string& path, TriangleSoup& out)
+loadTriangleMesh (const std::string& path, TriangleSoup& out, const Eigen::Vector3d& origin)
 {
   pcl::PolygonMesh mesh;
   std::error_code ec;
@@ -274,6 +274,14 @@ loadTriangleMesh (const std::string& path, TriangleSoup& out)
     return false;
   }
   out = toTriangleSoup (mesh);
+  for (int a = 0; a < 3 && !origin.isZero (); ++a)
+  {
+    const pcl::PCLPointField* field = realField (mesh.cloud, std::string (1, static_cast<char> ('x' + a)));
+    if (!field || mesh.cloud.data.size () < out.vertices.size () * mesh.cloud.point_step)
+      return false;
+    for (std::size_t i = 0; i < out.vertices.size (); ++i)
+      out.vertices[i][a] = static_cast<float> (realAt (mesh.cloud, *field, i) - origin[a]);
+  }
   return true;
 }
 

@@ -23,9 +23,11 @@ namespace fan_mesh_tools {
 TriangleSoup
 toTriangleSoup (const pcl::PolygonMesh& mesh);
 
-/** \brief Reads a PLY mesh (ascii or binary, with faces); false on failure. */
+/** \brief Reads a PLY mesh (ascii or binary, with faces); false on failure. The vertices are
+  * relative to \a origin, subtracted in double (a mesh in UTM coordinates, stored as double, beside
+  * a cloud loaded relative to that origin). */
 bool
-loadTriangleMesh (const std::string& path, TriangleSoup& out);
+loadTriangleMesh (const std::string& path, TriangleSoup& out, const Eigen::Vector3d& origin = Eigen::Vector3d::Zero ());
 
 /** \brief h: mean distance of each point to its nearest other point (0 for exact duplicates), as
   * Open3D's compute_nearest_neighbor_distance; exact, through a grid of the points. 0 for fewer than

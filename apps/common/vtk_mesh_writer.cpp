@@ -5,6 +5,7 @@
 
 #include "vtk_mesh_writer.h"
 #include "field_values.h"
+#include "mesh_io.h"
 
 #include <pcl/PCLPointField.h>
 #include <pcl/common/io.h>
@@ -116,19 +117,6 @@ namespace
       std::string buffer_;
   };
 
-  double
-  realAt (const std::uint8_t* point, const pcl::PCLPointField& field)
-  {
-    if (field.datatype == pcl::PCLPointField::FLOAT64)
-    {
-      double v;
-      std::memcpy (&v, point + field.offset, sizeof (v));
-      return (v);
-    }
-    float v;
-    std::memcpy (&v, point + field.offset, sizeof (v));
-    return (v);
-  }
   bool
   isReal (const pcl::PCLPointField* f)
   {
@@ -234,7 +222,7 @@ fan_mesh_tools::writeVtkMesh (const std::string& path, const pcl::PolygonMesh& m
     const std::uint8_t type = realType (f);
     for (std::size_t i = 0; i < n; ++i)
       for (int a = 0; a < 3; ++a)
-        out.real (type, realAt (pointAt (i), *f[a]), a == 2);
+        out.real (type, fan_mesh_tools::realAt (cloud, *f[a], i), a == 2);
     out.endBlock ();
   };
   out.keyword (std::string ("# vtk DataFile Version 3.0\npcl_fan_mesh\n") + (ascii ? "ASCII" : "BINARY") + "\nDATASET POLYDATA");

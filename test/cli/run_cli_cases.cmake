@@ -49,6 +49,15 @@ foreach(j RANGE 39)
   endforeach()
 endforeach()
 file(WRITE ${WORK_DIR}/grid.ply "${ply}")
+# The same 40 x 40 grid 0.01 apart at UTM-like coordinates, stored as double: float rounds them to
+# 0.5, which makes every point one of a few.
+set(utm_ply "ply\nformat ascii 1.0\nelement vertex 1600\nproperty double x\nproperty double y\nproperty double z\nend_header\n")
+foreach(j RANGE 10 49)
+  foreach(i RANGE 10 49)
+    string(APPEND utm_ply "5000000.${i} 4000000.${j} 12.5\n")
+  endforeach()
+endforeach()
+file(WRITE ${WORK_DIR}/utm_grid.ply "${utm_ply}")
 
 function(expect_failure name)
   execute_process(COMMAND ${ARGN} RESULT_VARIABLE result ERROR_VARIABLE err OUTPUT_QUIET)
@@ -166,6 +175,18 @@ expect_failure(compare_png_folder_missing ${COMPARE} ${WORK_DIR}/box.pcd --png $
 expect_failure(compare_png_wrong_extension ${COMPARE} ${WORK_DIR}/box.pcd --png ${WORK_DIR}/out.bmp --runs 1)
 expect_failure(compare_png_bad_size ${COMPARE} ${WORK_DIR}/box.pcd --png ${WORK_DIR}/out.png --png_size 0x0)
 expect_failure(compare_png_without_display ${no_display} ${COMPARE} ${WORK_DIR}/box.pcd --png ${WORK_DIR}/out.png --runs 1)
+
+# UTM-like doubles: compare meshes them relative to an origin and writes the meshes with the file's values.
+file(MAKE_DIRECTORY ${WORK_DIR}/utm_out)
+execute_process(COMMAND ${COMPARE} ${WORK_DIR}/utm_grid.ply --runs 1 --out ${WORK_DIR}/utm_out
+                RESULT_VARIABLE result OUTPUT_VARIABLE out ERROR_VARIABLE err)
+string(REGEX MATCH "FanMeshReconstruction \\(UniformGrid\\) \\| [0-9.]+ \\| [0-9.]+x \\| ([0-9]+)" match "${out}")
+set(triangles "${CMAKE_MATCH_1}")
+file(READ ${WORK_DIR}/utm_out/fan_mesh_uniform_grid.ply header LIMIT 300)
+if(result OR NOT triangles GREATER 2000 OR NOT header MATCHES "property double x" OR NOT out MATCHES "meshed relative to")
+  message(FATAL_ERROR "compare on UTM doubles: exit ${result}, ${triangles} triangles, stderr '${err}', header '${header}'")
+endif()
+message(STATUS "compare on UTM doubles: ${triangles} triangles, written as double")
 
 # Good input, binary PLY: the printed triangle count is the one written.
 execute_process(COMMAND ${TOOL} ${WORK_DIR}/box.pcd ${WORK_DIR}/good.ply RESULT_VARIABLE result OUTPUT_VARIABLE out)
