@@ -90,7 +90,7 @@ TEST (MeshIo, LoadsDoubleCoordinatePly)
 TEST (MeshIo, LoadsXyzTextAndRejectsMalformedLines)
 {
   const std::string good = scratch ("good.xyz"), bad = scratch ("bad.xyz");
-  write (good, "# comment\n0 0 0\n1 2 3 0.5 0.5 0.5\n");
+  write (good, "# comment\n0 0 0\n   \n  # indented comment\n\t1 2 3 0.5 0.5 0.5\n");
   write (bad, "0 0 0\n1 two 3\n");
   pcl::PointCloud<pcl::PointXYZ> cloud;
   std::string error;
@@ -416,8 +416,8 @@ TEST (MeshIo, ObjFarFromItsOriginStaysDouble)
   // other fields (its normals here), and load relative to an origin; an OBJ near its origin keeps
   // PCL's float fields.
   const std::string far = scratch ("utm.obj"), near = scratch ("near.obj");
-  write (far, "# UTM\nv 5000000.25 4000000.125 10.5\nv 5000000.5 4000001.75 11\nv  5000003 4000000 12.25\r\n"
-              "vn 0 0 1\nf 1 2 3\n");
+  write (far, "# UTM\nv 5000000.25 4000000.125 10.5\n  v 5000000.5 4000001.75 11\nv  5000003 4000000 12.25\r\n"
+              "vn 0 0 1\nf 1 2 3\n");  // an indented vertex too (PCL trims the lines)
   write (near, "v 0.25 0.125 10.5\nv 0.5 1.75 11\nv 3 0 12.25\nf 1 2 3\n");
   expectFarStaysDouble (far, near);
   pcl::PCLPointCloud2 blob;

@@ -485,12 +485,15 @@ namespace
     while (std::getline (in, line))
     {
       ++line_number;
-      const bool wanted = keyword.empty () ? !line.empty () && line[0] != '#'
-                                           : line.size () > keyword.size () && line.compare (0, keyword.size (), keyword) == 0 &&
-                                             std::isspace (static_cast<unsigned char> (line[keyword.size ()]));
+      // Indented lines count (PCL's OBJ reader trims its lines), blank ones do not.
+      const std::size_t first = line.find_first_not_of (" \t\r\v\f");
+      const std::string text = first == std::string::npos ? std::string () : line.substr (first);
+      const bool wanted = keyword.empty () ? !text.empty () && text[0] != '#'
+                                           : text.size () > keyword.size () && text.compare (0, keyword.size (), keyword) == 0 &&
+                                             std::isspace (static_cast<unsigned char> (text[keyword.size ()]));
       if (!wanted)
         continue;
-      std::istringstream fields (line.substr (keyword.size ()));
+      std::istringstream fields (text.substr (keyword.size ()));
       Eigen::Vector3d p;
       if (!(fields >> p.x () >> p.y () >> p.z ()))
       {
