@@ -407,7 +407,7 @@ namespace
     return (EXIT_FAILURE);
   }
   stages.end (std::to_string (cloud->size ()) + " points");
-  if (!fan_mesh_tools::checkMeshFields (out.mesh, fields, error))
+  if (!fan_mesh_tools::checkMeshFields (out.mesh, fields, out.ascii, error))
   {
     print_error ("error: %s\n", error.c_str ());
     return (EXIT_FAILURE);

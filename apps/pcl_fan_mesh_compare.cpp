@@ -20,12 +20,14 @@
 #include <pcl/search/sorted_axis.h>
 #include <pcl/search/uniform_grid.h>
 #include <pcl/common/point_tests.h>
+#include <pcl/common/io.h>
 #include <pcl/console/parse.h>
 #include <pcl/console/print.h>
 
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <cstring>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -154,6 +156,36 @@ namespace
       return (false);
     }
     return (true);
+  }
+
+  /** The x, y, z fields of \a cloud alone, as the file stores them (float or double): what the
+    * meshes written with a cloud's own values carry, as the others carry x, y, z only. */
+  pcl::PCLPointCloud2
+  positionsOnly (const pcl::PCLPointCloud2& cloud)
+  {
+    pcl::PCLPointCloud2 out;
+    out.header = cloud.header;
+    out.width = cloud.width;
+    out.height = cloud.height;
+    std::vector<const pcl::PCLPointField*> from;
+    for (const char* name : {"x", "y", "z"})
+      if (const pcl::PCLPointField* field = fan_mesh_tools::realField (cloud, name))
+      {
+        pcl::PCLPointField copy = *field;
+        copy.offset = out.point_step;
+        copy.count = 1;
+        out.point_step += static_cast<pcl::uindex_t> (pcl::getFieldSize (copy.datatype));
+        out.fields.push_back (copy);
+        from.push_back (field);
+      }
+    out.row_step = out.point_step * out.width;
+    const std::size_t n = static_cast<std::size_t> (cloud.width) * cloud.height;
+    out.data.resize (n * out.point_step);
+    for (std::size_t i = 0; i < n && (i + 1) * cloud.point_step <= cloud.data.size (); ++i)
+      for (std::size_t f = 0; f < from.size (); ++f)
+        std::memcpy (out.data.data () + i * out.point_step + out.fields[f].offset,
+                     cloud.data.data () + i * cloud.point_step + from[f]->offset, pcl::getFieldSize (from[f]->datatype));
+    return (out);
   }
 
   /** Writes the meshes into --out and the picture of the first (the default FanMeshReconstruction) and
@@ -327,7 +359,8 @@ namespace
     printRow (method, gp3_seconds, cloud->size (), o.gt_path.empty () ? nullptr : &gt);
   std::fflush (stdout);
 
-  return (writeOutputs (o, methods, origin.isZero () ? nullptr : &fields) ? EXIT_SUCCESS : EXIT_FAILURE);
+  const pcl::PCLPointCloud2 file_points = origin.isZero () ? pcl::PCLPointCloud2 () : positionsOnly (fields);
+  return (writeOutputs (o, methods, origin.isZero () ? nullptr : &file_points) ? EXIT_SUCCESS : EXIT_FAILURE);
   }
 } // namespace
 

@@ -27,6 +27,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <tuple>
 #include <fstream>
 
@@ -183,7 +184,8 @@ TEST (MeshIo, TextValuesThatAreNoNumbersAreRefused)
   // carriage returns are fine.
   const std::vector<std::pair<std::string, std::string>> good = {
       {"forms.pcd", pcd + "0 0 0\r\n\n1e0 -0.0 +2.5E-1\nnan nan nan\n"},
-      {"forms.ply", ply + "0 0 0\n1 0 inf\n.5 1 0\n3 0 1 2\n"}};
+      {"forms.ply", ply + "0 0 0\n1 0 inf\n.5 1 0\n3 0 1 2\n"},
+      {"blank_after_end_header.ply", ply.substr (0, ply.size () - 1) + " \r\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"}};
   for (const auto& [name, text] : good)
   {
     const std::string path = scratch (name);
@@ -323,10 +325,10 @@ TEST (MeshIo, SixtyFourBitFieldsGoToVtkAndAreRefusedForPlyBeforeMeshing)
   t.vertices = {0, 1, 2};
   mesh.polygons.push_back (t);
   std::string error;
-  EXPECT_FALSE (fan_mesh_tools::checkMeshFields ("out.ply", mesh.cloud, error));
+  EXPECT_FALSE (fan_mesh_tools::checkMeshFields ("out.ply", mesh.cloud, false, error));
   EXPECT_NE (error.find ("'stamp' holds 64-bit integers"), std::string::npos) << error;
-  EXPECT_TRUE (fan_mesh_tools::checkMeshFields ("out.vtk", mesh.cloud, error)) << error;
-  EXPECT_TRUE (fan_mesh_tools::checkMeshFields ("out.obj", mesh.cloud, error)) << error;
+  EXPECT_TRUE (fan_mesh_tools::checkMeshFields ("out.vtk", mesh.cloud, true, error)) << error;
+  EXPECT_TRUE (fan_mesh_tools::checkMeshFields ("out.obj", mesh.cloud, true, error)) << error;
   const std::string ply = scratch ("wide.ply");
   std::filesystem::remove (ply);
   EXPECT_FALSE (fan_mesh_tools::saveMesh (ply, mesh, false, error));
@@ -345,6 +347,55 @@ TEST (MeshIo, SixtyFourBitFieldsGoToVtkAndAreRefusedForPlyBeforeMeshing)
       EXPECT_EQ (serials->GetValue (i), serial[i]) << path;
     }
   }
+}
+
+TEST (MeshIo, TextVtkRefusesNonFiniteValuesAndFieldNamesAreEncoded)
+{
+  // A point with NaN x, y, z (an organized scan's missing point) and a field whose name VTK's files
+  // spell %-encoded: binary VTK takes both; text VTK, whose reader stops at "nan", refuses at once.
+  pcl::PointCloud<pcl::PointXYZ> points;
+  points.push_back (pcl::PointXYZ (0, 0, 0));
+  points.push_back (pcl::PointXYZ (1, 0, 0));
+  points.push_back (pcl::PointXYZ (0, 1, 0));
+  const float nan = std::numeric_limits<float>::quiet_NaN ();
+  points.push_back (pcl::PointXYZ (nan, nan, nan));
+  pcl::PolygonMesh mesh;
+  pcl::toPCLPointCloud2 (points, mesh.cloud);
+  pcl::PCLPointCloud2 named;
+  named.width = 4;
+  named.height = 1;
+  named.point_step = 4;
+  named.row_step = 16;
+  pcl::PCLPointField field;
+  field.name = "return 100%";
+  field.datatype = pcl::PCLPointField::UINT32;
+  field.count = 1;
+  named.fields.push_back (field);
+  const std::uint32_t values[4] = {7, 8, 9, 10};
+  named.data.resize (16);
+  std::memcpy (named.data.data (), values, 16);
+  pcl::PCLPointCloud2 both;
+  ASSERT_TRUE (pcl::concatenateFields (mesh.cloud, named, both));
+  mesh.cloud = both;
+  pcl::Vertices t;
+  t.vertices = {0, 1, 2};
+  mesh.polygons.push_back (t);
+  std::string error;
+  EXPECT_FALSE (fan_mesh_tools::checkMeshFields ("out.vtk", mesh.cloud, true, error));
+  EXPECT_NE (error.find ("point 3 has a non-finite 'x'"), std::string::npos) << error;
+  const std::string text = scratch ("nan_ascii.vtk");
+  std::filesystem::remove (text);
+  EXPECT_FALSE (fan_mesh_tools::saveMesh (text, mesh, true, error));
+  EXPECT_FALSE (std::filesystem::exists (text));
+  EXPECT_TRUE (fan_mesh_tools::checkMeshFields ("out.vtk", mesh.cloud, false, error)) << error;
+  const vtkSmartPointer<vtkPolyData> data = savedAsVtk (mesh, scratch ("nan_binary.vtk"), false);
+  ASSERT_EQ (data->GetNumberOfPoints (), 4);
+  double p[3];
+  data->GetPoint (3, p);
+  EXPECT_TRUE (std::isnan (p[0]));
+  vtkDataArray* returns = data->GetPointData ()->GetArray ("return 100%");
+  ASSERT_NE (returns, nullptr);
+  EXPECT_EQ (returns->GetComponent (3, 0), 10.0);
 }
 
 TEST (MeshIo, DoubleAxesLoadRelativeToAnOrigin)

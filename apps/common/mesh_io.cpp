@@ -218,7 +218,7 @@ namespace
     for (std::size_t read = 0; std::getline (in, line) && read < (std::size_t (64) << 20); read += line.size () + 1)
     {
       ++header_lines;
-      if (!line.empty () && line.back () == '\r')
+      while (!line.empty () && (line.back () == '\r' || line.back () == ' ' || line.back () == '\t'))
         line.pop_back ();
       if (line == "end_header")
         return (!ascii || first_element.empty () ||
@@ -737,11 +737,11 @@ fan_mesh_tools::realAt (const pcl::PCLPointCloud2& blob, const pcl::PCLPointFiel
 }
 
 bool
-fan_mesh_tools::checkMeshFields (const std::string& path, const pcl::PCLPointCloud2& cloud, std::string& error)
+fan_mesh_tools::checkMeshFields (const std::string& path, const pcl::PCLPointCloud2& cloud, bool ascii, std::string& error)
 {
   const std::string ext = extensionOf (path);
   std::string detail;
-  const bool writable = ext == "ply" ? checkPlyFields (cloud, detail) : ext == "vtk" ? checkVtkFields (cloud, detail) : true;
+  const bool writable = ext == "ply" ? checkPlyFields (cloud, detail) : ext == "vtk" ? checkVtkFields (cloud, ascii, detail) : true;
   if (!writable)
     error = "cannot write '" + path + "': " + detail;
   return (writable);

@@ -89,9 +89,10 @@ namespace fan_mesh_tools
   bool
   saveMesh (const std::string& path, const pcl::PolygonMesh& mesh, bool ascii, std::string& error);
 
-  /** \brief Whether saveMesh can write a mesh of \a cloud's fields to \a path's format (PLY holds no
-    * 64-bit integer field; OBJ and STL keep x, y, z only); \a error says why not. For a check
-    * before the meshing, so that a cloud the output cannot hold fails at once. */
+  /** \brief Whether saveMesh can write a mesh of \a cloud's fields to \a path's format, in text when
+    * \a ascii (PLY holds no 64-bit integer field, text VTK no NaN or infinite value; OBJ and STL
+    * keep x, y, z only); \a error says why not. For a check before the meshing, so that a cloud
+    * the output cannot hold fails at once. */
   bool
-  checkMeshFields (const std::string& path, const pcl::PCLPointCloud2& cloud, std::string& error);
+  checkMeshFields (const std::string& path, const pcl::PCLPointCloud2& cloud, bool ascii, std::string& error);
 } // namespace fan_mesh_tools

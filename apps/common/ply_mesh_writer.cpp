@@ -59,7 +59,7 @@ namespace
       const std::size_t size = type ? pcl::getFieldSize (field.datatype) : 0;
       if (field.datatype == pcl::PCLPointField::INT64 || field.datatype == pcl::PCLPointField::UINT64)
       {
-        error = "field '" + field.name + "' holds 64-bit integers, which PLY has no type for (write .vtk)";
+        error = "field '" + field.name + "' holds 64-bit integers, which PLY has no type for (a .vtk output keeps them)";
         return (false);
       }
       if (!type || field.offset + count * size > cloud.point_step)

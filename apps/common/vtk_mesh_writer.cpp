@@ -10,7 +10,9 @@
 #include <pcl/PCLPointField.h>
 #include <pcl/common/io.h>
 
+#include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <limits>
@@ -159,7 +161,7 @@ namespace
     {
       const bool taken = field.name == "x" || field.name == "y" || field.name == "z" || &field == layout.colour ||
                          (layout.has_normals && (&field == layout.normal[0] || &field == layout.normal[1] || &field == layout.normal[2]));
-      if (taken || field.name == "_" || field.name.empty () || field.name.find_first_of (" \t\r\n") != std::string::npos)
+      if (taken || field.name == "_" || field.name.empty ())
         continue;
       const std::size_t count = field.count == 0 ? 1 : field.count;
       if (!vtkTypeOf (field.datatype) || field.offset + count * pcl::getFieldSize (field.datatype) > cloud.point_step)
@@ -171,13 +173,64 @@ namespace
     }
     return (true);
   }
+
+  /** Whether text can hold every float and double value \a layout writes: VTK's legacy reader stops
+    * at "nan" and "inf" (it reads values with operator>>), so a text file with one would not load. */
+  bool
+  textHolds (const pcl::PCLPointCloud2& cloud, const Layout& layout, std::string& error)
+  {
+    std::vector<const pcl::PCLPointField*> reals (layout.xyz, layout.xyz + 3);
+    if (layout.has_normals)
+      reals.insert (reals.end (), layout.normal, layout.normal + 3);
+    for (const pcl::PCLPointField* field : layout.others)
+      if (isReal (field))
+        reals.push_back (field);
+    const std::size_t n = static_cast<std::size_t> (cloud.width) * cloud.height;
+    for (const pcl::PCLPointField* field : reals)
+    {
+      const std::size_t count = field->count == 0 ? 1 : field->count, size = pcl::getFieldSize (field->datatype);
+      for (std::size_t i = 0; i < n && (i + 1) * cloud.point_step <= cloud.data.size (); ++i)
+        for (std::size_t c = 0; c < count; ++c)
+        {
+          pcl::PCLPointField component = *field;
+          component.offset = static_cast<pcl::uindex_t> (field->offset + c * size);
+          if (!std::isfinite (fan_mesh_tools::realAt (cloud, component, i)))
+          {
+            error = "point " + std::to_string (i) + " has a non-finite '" + field->name +
+                    "', which text VTK cannot hold (VTK's reader stops at it): write binary VTK (no -ascii) or PLY";
+            return (false);
+          }
+        }
+    }
+    return (true);
+  }
+
+  /** \a name as VTK's legacy files spell it: bytes outside '!' to '~', and '%', as %XX. */
+  std::string
+  encodedName (const std::string& name)
+  {
+    std::string out;
+    for (const char c : name)
+    {
+      const auto byte = static_cast<unsigned char> (c);
+      if (byte <= ' ' || byte > '~' || byte == '%')
+      {
+        char code[4];
+        std::snprintf (code, sizeof (code), "%%%02X", byte);
+        out += code;
+      }
+      else
+        out += c;
+    }
+    return (out);
+  }
 } // namespace
 
 bool
-fan_mesh_tools::checkVtkFields (const pcl::PCLPointCloud2& cloud, std::string& error)
+fan_mesh_tools::checkVtkFields (const pcl::PCLPointCloud2& cloud, bool ascii, std::string& error)
 {
   Layout layout;
-  return (layoutOf (cloud, layout, error));
+  return (layoutOf (cloud, layout, error) && (!ascii || textHolds (cloud, layout, error)));
 }
 
 bool
@@ -209,6 +262,8 @@ fan_mesh_tools::writeVtkMesh (const std::string& path, const pcl::PolygonMesh& m
     error = "the mesh has too many polygons for a VTK file";
     return (false);
   }
+  if (ascii && !textHolds (cloud, layout, error))
+    return (false);
 
   std::ofstream file (path, std::ios::binary);
   LegacyWriter out (file, ascii);
@@ -274,7 +329,7 @@ fan_mesh_tools::writeVtkMesh (const std::string& path, const pcl::PolygonMesh& m
     {
       const std::size_t count = field->count == 0 ? 1 : field->count;
       const std::size_t size = pcl::getFieldSize (field->datatype);
-      out.keyword (field->name + ' ' + std::to_string (count) + ' ' + std::to_string (n) + ' ' + vtkTypeOf (field->datatype));
+      out.keyword (encodedName (field->name) + ' ' + std::to_string (count) + ' ' + std::to_string (n) + ' ' + vtkTypeOf (field->datatype));
       for (std::size_t i = 0; i < n; ++i)
         for (std::size_t c = 0; c < count; ++c)
           out.value (field->datatype, pointAt (i) + field->offset + c * size, c + 1 == count);

@@ -21,14 +21,16 @@ namespace fan_mesh_tools
     * every digit (9 significant digits for float, 17 for double in text); rgb / rgba as the
     * "Colors" COLOR_SCALARS and normal_x/y/z as NORMALS, as PCL's VTK reader expects them; every
     * other field (intensity, labels ...; PCL's padding "_" left out) as a FIELD array of its name and
-    * type. False with \a error set when the mesh is inconsistent (no float or double x, y, z, data
-    * shorter than its size, a polygon naming a missing vertex) or the file cannot be written. */
+    * type (its name %-encoded where VTK's files need it). False with \a error set when the mesh is
+    * inconsistent (no float or double x, y, z, data shorter than its size, a polygon naming a
+    * missing vertex), when text would hold a NaN or infinite value, or when the file cannot be
+    * written. */
   bool
   writeVtkMesh (const std::string& path, const pcl::PolygonMesh& mesh, bool ascii, std::string& error);
 
-  /** \brief Whether writeVtkMesh can write \a cloud's fields: float or double x, y, z, and every
-    * other field of a known type within the point; \a error says why not. For a check before the
-    * meshing. */
+  /** \brief Whether writeVtkMesh can write \a cloud's fields: float or double x, y, z, every other
+    * field of a known type within the point, and in text (\a ascii) no NaN or infinite value (VTK's
+    * legacy reader stops at one); \a error says why not. For a check before the meshing. */
   bool
-  checkVtkFields (const pcl::PCLPointCloud2& cloud, std::string& error);
+  checkVtkFields (const pcl::PCLPointCloud2& cloud, bool ascii, std::string& error);
 } // namespace fan_mesh_tools
