@@ -191,7 +191,7 @@ namespace
   /** Writes the meshes into --out and the picture of the first (the default FanMeshReconstruction) and
     * the last (GP3) into --png, when asked. */
   bool
-  writeOutputs (const Options& o, const std::vector<Method>& methods, const pcl::PCLPointCloud2* file_points)
+  writeOutputs (const Options& o, std::vector<Method>& methods, pcl::PCLPointCloud2* file_points)
   {
     std::string error;
     // All or nothing: when one output fails, the ones this run wrote are removed.
@@ -206,14 +206,14 @@ namespace
     {
       const std::string path = (std::filesystem::path (o.out_dir) / methods[i].file).string ();
       // With file_points (a cloud meshed relative to an origin), the meshes are written with the
-      // file's own values (the triangles index the input's points in its order).
-      pcl::PolygonMesh in_file_frame;
+      // file's own values in place of their cloud, swapped in and back (the triangles index the
+      // input's points in its order; the picture below shows the meshed positions).
       if (file_points)
-      {
-        in_file_frame.polygons = methods[i].mesh.polygons;
-        in_file_frame.cloud = *file_points;
-      }
-      if (!fan_mesh_tools::saveMesh (path, file_points ? in_file_frame : methods[i].mesh, false, error))
+        std::swap (methods[i].mesh.cloud, *file_points);
+      const bool saved = fan_mesh_tools::saveMesh (path, methods[i].mesh, false, error);
+      if (file_points)
+        std::swap (methods[i].mesh.cloud, *file_points);
+      if (!saved)
         return (fail ());
       written.push_back (path);
     }
@@ -359,7 +359,7 @@ namespace
     printRow (method, gp3_seconds, cloud->size (), o.gt_path.empty () ? nullptr : &gt);
   std::fflush (stdout);
 
-  const pcl::PCLPointCloud2 file_points = origin.isZero () ? pcl::PCLPointCloud2 () : positionsOnly (fields);
+  pcl::PCLPointCloud2 file_points = origin.isZero () ? pcl::PCLPointCloud2 () : positionsOnly (fields);
   return (writeOutputs (o, methods, origin.isZero () ? nullptr : &file_points) ? EXIT_SUCCESS : EXIT_FAILURE);
   }
 } // namespace

@@ -73,12 +73,11 @@ namespace
       for (std::size_t at = 0; (at = line.find_first_not_of (" \t\r", at)) != std::string::npos; ++found)
       {
         const std::size_t end = std::min (line.find_first_of (" \t\r", at), line.size ());
-        const std::string token = line.substr (at, end - at);
         char* stop = nullptr;
-        std::strtod (token.c_str (), &stop);
-        if (stop != token.c_str () + token.size ())
+        std::strtod (line.c_str () + at, &stop);  // stops at the blank that ends the token, if not before
+        if (stop != line.c_str () + end)
         {
-          error = "line " + std::to_string (line_number) + ": '" + token.substr (0, 40) + "' is not a number";
+          error = "line " + std::to_string (line_number) + ": '" + line.substr (at, std::min<std::size_t> (end - at, 40)) + "' is not a number";
           return (false);
         }
         at = end;

@@ -103,9 +103,6 @@ namespace
           buffer_ += '\n';
       }
 
-      bool
-      ascii () const { return (ascii_); }
-
       void
       flush ()
       {
@@ -189,18 +186,18 @@ namespace
     for (const pcl::PCLPointField* field : reals)
     {
       const std::size_t count = field->count == 0 ? 1 : field->count, size = pcl::getFieldSize (field->datatype);
-      for (std::size_t i = 0; i < n && (i + 1) * cloud.point_step <= cloud.data.size (); ++i)
-        for (std::size_t c = 0; c < count; ++c)
-        {
-          pcl::PCLPointField component = *field;
-          component.offset = static_cast<pcl::uindex_t> (field->offset + c * size);
+      for (std::size_t c = 0; c < count; ++c)
+      {
+        pcl::PCLPointField component = *field;
+        component.offset = static_cast<pcl::uindex_t> (field->offset + c * size);
+        for (std::size_t i = 0; i < n && (i + 1) * cloud.point_step <= cloud.data.size (); ++i)
           if (!std::isfinite (fan_mesh_tools::realAt (cloud, component, i)))
           {
             error = "point " + std::to_string (i) + " has a non-finite '" + field->name +
                     "', which text VTK cannot hold (VTK's reader stops at it): write binary VTK (no -ascii) or PLY";
             return (false);
           }
-        }
+      }
     }
     return (true);
   }
