@@ -28,7 +28,6 @@
 #include <cstring>
 #include <filesystem>
 #include <limits>
-#include <tuple>
 #include <fstream>
 
 namespace
@@ -71,6 +70,36 @@ namespace
     reader->SetFileName (path.c_str ());
     reader->Update ();
     return (reader->GetOutput ());
+  }
+  /** The triangle (0, 1, 2) on \a points, each point also holding the fields \a extra (a name and a
+    * type, one value each), whose bytes are \a values, one point after the other. */
+  pcl::PolygonMesh
+  triangleWithFields (const pcl::PointCloud<pcl::PointXYZ>& points, const std::vector<std::pair<std::string, std::uint8_t> >& extra,
+                      const std::vector<std::uint8_t>& values)
+  {
+    pcl::PCLPointCloud2 xyz, fields;
+    pcl::toPCLPointCloud2 (points, xyz);
+    fields.width = xyz.width;
+    fields.height = xyz.height;
+    for (const auto& [name, type] : extra)
+    {
+      pcl::PCLPointField field;
+      field.name = name;
+      field.datatype = type;
+      field.offset = fields.point_step;
+      field.count = 1;
+      fields.fields.push_back (field);
+      fields.point_step += static_cast<pcl::uindex_t> (pcl::getFieldSize (type));
+    }
+    fields.row_step = fields.point_step * fields.width;
+    fields.data = values;
+    EXPECT_EQ (values.size (), points.size () * fields.point_step);
+    pcl::PolygonMesh mesh;
+    EXPECT_TRUE (pcl::concatenateFields (xyz, fields, mesh.cloud));
+    pcl::Vertices t;
+    t.vertices = {0, 1, 2};
+    mesh.polygons.push_back (t);
+    return (mesh);
   }
 } // namespace
 
@@ -293,37 +322,18 @@ TEST (MeshIo, SixtyFourBitFieldsGoToVtkAndAreRefusedForPlyBeforeMeshing)
   // cloud itself (PCL's text PCD reader goes through double).
   const long long stamp[3] = {-9007199254740993LL, 1700000000123456789LL, 3};
   const unsigned long long serial[3] = {18446744073709551615ULL, 1, 2};
-  pcl::PolygonMesh mesh;
   pcl::PointCloud<pcl::PointXYZ> points;
   points.push_back (pcl::PointXYZ (0, 0, 0));
   points.push_back (pcl::PointXYZ (1, 0, 0));
   points.push_back (pcl::PointXYZ (0, 1, 0));
-  pcl::PCLPointCloud2 xyz, wide;
-  pcl::toPCLPointCloud2 (points, xyz);
-  wide.width = 3;
-  wide.height = 1;
-  wide.point_step = 16;
-  wide.row_step = 48;
-  for (const auto& [name, type, offset] : {std::make_tuple ("stamp", pcl::PCLPointField::INT64, 0u),
-                                          std::make_tuple ("serial", pcl::PCLPointField::UINT64, 8u)})
-  {
-    pcl::PCLPointField field;
-    field.name = name;
-    field.datatype = type;
-    field.offset = offset;
-    field.count = 1;
-    wide.fields.push_back (field);
-  }
-  wide.data.resize (48);
+  std::vector<std::uint8_t> values (48);
   for (int i = 0; i < 3; ++i)
   {
-    std::memcpy (wide.data.data () + 16 * i, &stamp[i], 8);
-    std::memcpy (wide.data.data () + 16 * i + 8, &serial[i], 8);
+    std::memcpy (values.data () + 16 * i, &stamp[i], 8);
+    std::memcpy (values.data () + 16 * i + 8, &serial[i], 8);
   }
-  ASSERT_TRUE (pcl::concatenateFields (xyz, wide, mesh.cloud));
-  pcl::Vertices t;
-  t.vertices = {0, 1, 2};
-  mesh.polygons.push_back (t);
+  const pcl::PolygonMesh mesh =
+    triangleWithFields (points, {{"stamp", pcl::PCLPointField::INT64}, {"serial", pcl::PCLPointField::UINT64}}, values);
   std::string error;
   EXPECT_FALSE (fan_mesh_tools::checkMeshFields ("out.ply", mesh.cloud, false, error));
   EXPECT_NE (error.find ("'stamp' holds 64-bit integers"), std::string::npos) << error;
@@ -359,27 +369,10 @@ TEST (MeshIo, TextVtkRefusesNonFiniteValuesAndFieldNamesAreEncoded)
   points.push_back (pcl::PointXYZ (0, 1, 0));
   const float nan = std::numeric_limits<float>::quiet_NaN ();
   points.push_back (pcl::PointXYZ (nan, nan, nan));
-  pcl::PolygonMesh mesh;
-  pcl::toPCLPointCloud2 (points, mesh.cloud);
-  pcl::PCLPointCloud2 named;
-  named.width = 4;
-  named.height = 1;
-  named.point_step = 4;
-  named.row_step = 16;
-  pcl::PCLPointField field;
-  field.name = "return 100%";
-  field.datatype = pcl::PCLPointField::UINT32;
-  field.count = 1;
-  named.fields.push_back (field);
-  const std::uint32_t values[4] = {7, 8, 9, 10};
-  named.data.resize (16);
-  std::memcpy (named.data.data (), values, 16);
-  pcl::PCLPointCloud2 both;
-  ASSERT_TRUE (pcl::concatenateFields (mesh.cloud, named, both));
-  mesh.cloud = both;
-  pcl::Vertices t;
-  t.vertices = {0, 1, 2};
-  mesh.polygons.push_back (t);
+  const std::uint32_t returns[4] = {7, 8, 9, 10};
+  std::vector<std::uint8_t> values (16);
+  std::memcpy (values.data (), returns, 16);
+  const pcl::PolygonMesh mesh = triangleWithFields (points, {{"return 100%", pcl::PCLPointField::UINT32}}, values);
   std::string error;
   EXPECT_FALSE (fan_mesh_tools::checkMeshFields ("out.vtk", mesh.cloud, true, error));
   EXPECT_NE (error.find ("point 3 has a non-finite 'x'"), std::string::npos) << error;
@@ -393,9 +386,9 @@ TEST (MeshIo, TextVtkRefusesNonFiniteValuesAndFieldNamesAreEncoded)
   double p[3];
   data->GetPoint (3, p);
   EXPECT_TRUE (std::isnan (p[0]));
-  vtkDataArray* returns = data->GetPointData ()->GetArray ("return 100%");
-  ASSERT_NE (returns, nullptr);
-  EXPECT_EQ (returns->GetComponent (3, 0), 10.0);
+  vtkDataArray* read_returns = data->GetPointData ()->GetArray ("return 100%");
+  ASSERT_NE (read_returns, nullptr);
+  EXPECT_EQ (read_returns->GetComponent (3, 0), 10.0);
 }
 
 TEST (MeshIo, DoubleAxesLoadRelativeToAnOrigin)
@@ -530,21 +523,8 @@ TEST (MeshIo, MovePositionsKeepsDoublePrecisionAndOtherFields)
   moved[0].z += 0.25f;  // a smoothing step along z only
   ASSERT_TRUE (fan_mesh_tools::movePositions (blob, cloud, moved));
   const auto value = [&] (std::size_t point, const std::string& name) {
-    for (const auto& f : blob.fields)
-      if (f.name == name)
-      {
-        const std::uint8_t* at = blob.data.data () + point * blob.point_step + f.offset;
-        if (f.datatype == pcl::PCLPointField::FLOAT64)
-        {
-          double d;
-          std::memcpy (&d, at, sizeof (d));
-          return (d);
-        }
-        float v;
-        std::memcpy (&v, at, sizeof (v));
-        return (static_cast<double> (v));
-      }
-    return (std::nan (""));
+    const pcl::PCLPointField* field = fan_mesh_tools::realField (blob, name);
+    return (field ? fan_mesh_tools::realAt (blob, *field, point) : std::nan (""));
   };
   EXPECT_EQ (value (0, "x"), 5000000.25);
   EXPECT_EQ (value (0, "y"), 4000000.125);
