@@ -1,48 +1,65 @@
-# Support code shared by the tools, the benchmarks and the tests: a virtual range scanner for
-# scan-like clouds of known surfaces, mesh quality metrics (the C++ twin of eval_mesh.py), mesh I/O,
-# GP3 as the peer, off-screen rendering and the viewer.
-find_package(PCL 1.13 REQUIRED COMPONENTS visualization)
+# The layers above the library (doc/architecture.md), each a static library of one concern that links
+# only what it uses; their headers are included as "layer/file.h" from this folder:
+#   io          loading and saving clouds and meshes (header checks, atomic files, the writers)
+#   eval        the virtual scanner, distances, ray casting, the metrics and the peers (GP3)
+#   support     the tools' options, main guard, progress and rendering (the only one with VTK
+#               rendering and X11)
+#   out_of_core the out-of-core mesher of pcl_fan_mesh_tiles
+find_package(PCL 1.13 REQUIRED COMPONENTS io features visualization)
+
+function(pcl_fan_mesh_layer name)
+  cmake_parse_arguments(LAYER "" "" "PUBLIC;PRIVATE" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
+  add_library(pcl_fan_mesh_${name} STATIC ${sources})
+  target_include_directories(pcl_fan_mesh_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(pcl_fan_mesh_${name} PUBLIC pcl_fan_mesh ${LAYER_PUBLIC} PRIVATE ${LAYER_PRIVATE})
+  target_compile_options(pcl_fan_mesh_${name} PRIVATE -Wall -Wextra)
+  set_target_properties(pcl_fan_mesh_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endfunction()
+
+pcl_fan_mesh_layer(io PUBLIC pcl_io)
+pcl_fan_mesh_layer(eval PUBLIC pcl_features)
+pcl_fan_mesh_layer(out_of_core PUBLIC pcl_fan_mesh_io)
+
 find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel RenderingCore RenderingOpenGL2
              RenderingFreeType InteractionStyle IOImage)
 find_package(X11 REQUIRED)
-file(GLOB FAN_MESH_TOOLS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/common/*.cpp)
-add_library(pcl_fan_mesh_tools STATIC ${FAN_MESH_TOOLS_SOURCES})
-target_include_directories(pcl_fan_mesh_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
-target_link_libraries(pcl_fan_mesh_tools PUBLIC pcl_fan_mesh pcl_io pcl_features)
-target_link_libraries(pcl_fan_mesh_tools PRIVATE pcl_visualization VTK::CommonCore VTK::CommonDataModel
-  VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingFreeType VTK::InteractionStyle VTK::IOImage X11::X11)
+pcl_fan_mesh_layer(support PUBLIC pcl_fan_mesh_io
+  PRIVATE pcl_visualization VTK::CommonCore VTK::CommonDataModel VTK::RenderingCore VTK::RenderingOpenGL2
+          VTK::RenderingFreeType VTK::InteractionStyle VTK::IOImage X11::X11)
 # Registers VTK's OpenGL and FreeType implementations of the render window and text (object factories).
-vtk_module_autoinit(TARGETS pcl_fan_mesh_tools
+vtk_module_autoinit(TARGETS pcl_fan_mesh_support
   MODULES VTK::RenderingOpenGL2 VTK::RenderingFreeType VTK::InteractionStyle)
-set_target_properties(pcl_fan_mesh_tools PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 if(NOT PCL_FAN_MESH_BUILD_APPS)
   return()
 endif()
 
-# nanoflann (Debian: libnanoflann-dev, header only) is one of the searches bench_search compares.
-find_path(NANOFLANN_INCLUDE_DIR nanoflann.hpp)
-
-# Every apps/<name>.cpp is one program; pcl_* programs are installed, bench_* are not.
-file(GLOB FAN_MESH_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-foreach(source ${FAN_MESH_APP_SOURCES})
-  get_filename_component(name ${source} NAME_WE)
-  add_executable(${name} ${source})
-  target_link_libraries(${name} PRIVATE pcl_fan_mesh_tools)
-  target_compile_options(${name} PRIVATE -Wall -Wextra)
-  if(name STREQUAL "bench_search")
-    target_link_libraries(${name} PRIVATE pcl_octree)
-    if(NANOFLANN_INCLUDE_DIR)
-      target_include_directories(${name} SYSTEM PRIVATE ${NANOFLANN_INCLUDE_DIR})
-      target_compile_definitions(${name} PRIVATE FAN_MESH_HAVE_NANOFLANN)
-    endif()
+# Each tool, the layers it uses; pcl_* tools are installed. pcl_fan_mesh's target is pcl_fan_mesh_tool
+# (the library owns the name), its program pcl_fan_mesh.
+set(PCL_FAN_MESH_TOOLS
+  "pcl_fan_mesh:support"
+  "pcl_fan_mesh_scan:eval support"
+  "pcl_fan_mesh_tiles:out_of_core support"
+  "pcl_fan_mesh_compare:eval support")
+foreach(entry ${PCL_FAN_MESH_TOOLS})
+  string(REPLACE ":" ";" parts "${entry}")
+  list(GET parts 0 name)
+  list(GET parts 1 layers)
+  string(REPLACE " " ";" layers "${layers}")
+  set(target ${name})
+  if(name STREQUAL "pcl_fan_mesh")
+    set(target pcl_fan_mesh_tool)
   endif()
-  if(name STREQUAL "pcl_fan_mesh_cli")
-    set_target_properties(${name} PROPERTIES OUTPUT_NAME pcl_fan_mesh)  # the library owns the target name
-  endif()
-  if(name MATCHES "^pcl_")
-    # Installed tools find the installed library beside them, wherever the prefix is.
-    set_target_properties(${name} PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
-    install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-  endif()
+  add_executable(${target} ${name}.cpp)
+  set_target_properties(${target} PROPERTIES OUTPUT_NAME ${name})
+  foreach(layer ${layers})
+    target_link_libraries(${target} PRIVATE pcl_fan_mesh_${layer})
+  endforeach()
+  target_compile_options(${target} PRIVATE -Wall -Wextra)
+  # Installed tools find the installed library beside them, wherever the prefix is.
+  set_target_properties(${target} PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+  install(TARGETS ${target} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endforeach()
+
+add_subdirectory(bench)

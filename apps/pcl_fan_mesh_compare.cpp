@@ -8,12 +8,12 @@
  * ground truth: coverage and accuracy). Optionally writes the meshes and a side-by-side picture.
  */
 
-#include "greedy_projection.h"
-#include "mesh_io.h"
-#include "option_list.h"
-#include "mesh_metrics.h"
-#include "mesh_render.h"
-#include "run_timing.h"
+#include "eval/greedy_projection.h"
+#include "io/mesh_io.h"
+#include "support/option_list.h"
+#include "eval/mesh_metrics.h"
+#include "support/mesh_render.h"
+#include "eval/run_timing.h"
 
 #include <pcl/surface/fan_mesh.h>
 #include <pcl/search/kdtree.h>
@@ -260,7 +260,10 @@ namespace
     return (EXIT_FAILURE);
   }
   fan_mesh_tools::TriangleSoup gt;
-  if (!o.gt_path.empty () && (!fan_mesh_tools::loadTriangleMesh (o.gt_path, gt, origin) || gt.triangles.empty () ||
+  pcl::PolygonMesh gt_mesh;
+  std::string gt_error;
+  if (!o.gt_path.empty () && (!fan_mesh_tools::loadMesh (o.gt_path, gt_mesh, gt_error) ||
+                              (gt = fan_mesh_tools::toTriangleSoup (gt_mesh, origin)).triangles.empty () ||
                               !std::all_of (gt.vertices.begin (), gt.vertices.end (), [] (const Eigen::Vector3f& v) { return (v.allFinite ()); })))
   {
     std::fprintf (stderr, "error: cannot read '%s' as a PLY mesh with triangles and finite vertices\n", o.gt_path.c_str ());

@@ -6,9 +6,9 @@
  * views, a regular angular grid per view, optional range noise), for demos, tests and benchmarks.
  */
 
-#include "mesh_io.h"
-#include "option_list.h"
-#include "scan_simulator.h"
+#include "io/mesh_io.h"
+#include "support/option_list.h"
+#include "eval/scan_simulator.h"
 
 #include <pcl/console/parse.h>
 #include <pcl/console/print.h>

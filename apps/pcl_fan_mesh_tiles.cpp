@@ -5,9 +5,9 @@
  * pcl_fan_mesh_tiles: Fan-Meshes of a cloud larger than memory, by pieces on disk (§6).
  */
 
-#include "mesh_io.h"
-#include "option_list.h"
-#include "out_of_core_mesher.h"
+#include "io/mesh_io.h"
+#include "support/option_list.h"
+#include "out_of_core/out_of_core_mesher.h"
 
 #include <pcl/console/time.h>
 #include <pcl/console/parse.h>

@@ -17,7 +17,11 @@ file(GLOB FAN_MESH_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/te
 foreach(source ${FAN_MESH_TEST_SOURCES})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
-  target_link_libraries(${name} PRIVATE pcl_fan_mesh_tools GTest::gtest_main)
+  # The library's tests link the evaluation layer alone; the tests of the file layer link io too.
+  target_link_libraries(${name} PRIVATE pcl_fan_mesh_eval pcl_io GTest::gtest_main)
+  if(name MATCHES "^test_mesh_(io|metrics)")
+    target_link_libraries(${name} PRIVATE pcl_fan_mesh_io)
+  endif()
   target_compile_definitions(${name} PRIVATE
     FAN_MESH_SHARED_DATA_DIR="${FAN_MESH_SHARED_DATA_DIR}"
     FAN_MESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

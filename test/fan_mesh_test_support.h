@@ -7,7 +7,10 @@
 
 #pragma once
 
-#include "mesh_metrics.h"
+#include "eval/mesh_metrics.h"
+#include "eval/triangle_soup.h"
+
+#include <pcl/io/ply_io.h>
 
 #include <pcl/surface/fan_mesh.h>
 #include <pcl/point_cloud.h>
@@ -82,6 +85,18 @@ namespace fan_mesh_test
   spacingOf (const Cloud& cloud)
   {
     return (fan_mesh_tools::meanSpacing (cloud));
+  }
+
+  /** Reads a PLY mesh the test wrote or the shared data holds into \a soup, its vertices relative to
+    * \a origin; false when PCL cannot read it or it has no triangle. */
+  inline bool
+  readPlyMesh (const std::string& path, fan_mesh_tools::TriangleSoup& soup, const Eigen::Vector3d& origin = Eigen::Vector3d::Zero ())
+  {
+    pcl::PolygonMesh mesh;
+    if (pcl::io::loadPLYFile (path, mesh) < 0)
+      return (false);
+    soup = fan_mesh_tools::toTriangleSoup (mesh, origin);
+    return (!soup.triangles.empty ());
   }
 
   /** Folder of the shared data (horse.ply), or "" when it is absent. */

@@ -7,7 +7,7 @@
  */
 #pragma once
 
-#include "scan_simulator.h"
+#include "eval/scan_simulator.h"
 
 #include <pcl/common/point_tests.h>
 #include <pcl/point_types.h>

@@ -7,7 +7,6 @@
  */
 
 #include "fan_mesh_test_support.h"
-#include "mesh_io.h"
 
 #include <gtest/gtest.h>
 
@@ -19,10 +18,9 @@ TEST (FanMeshHorse, CoversTheHorseWithRegularTrianglesAndNoDuplicate)
   if (path.empty ())
     GTEST_SKIP () << "horse.ply not found in " << FAN_MESH_SHARED_DATA_DIR << " (the shared data sits beside the checkout in CI)";
   Cloud::Ptr cloud (new Cloud);
-  std::string error;
-  ASSERT_TRUE (fan_mesh_tools::loadCloud (path, *cloud, error)) << error;
+  ASSERT_EQ (pcl::io::loadPLYFile (path, *cloud), 0);
   fan_mesh_tools::TriangleSoup ground_truth;
-  ASSERT_TRUE (fan_mesh_tools::loadTriangleMesh (path, ground_truth));
+  ASSERT_TRUE (readPlyMesh (path, ground_truth));
   ASSERT_EQ (cloud->size (), 48485u);
 
   pcl::FanMeshStatistics statistics;

@@ -7,7 +7,7 @@
  */
 
 #include "fan_mesh_test_support.h"
-#include "scan_simulator.h"
+#include "eval/scan_simulator.h"
 
 #include <pcl/search/kdtree.h>
 #include <pcl/search/sorted_axis.h>

@@ -7,7 +7,7 @@
  */
 
 #include "fan_mesh_test_support.h"
-#include "scan_simulator.h"
+#include "eval/scan_simulator.h"
 
 #include <gtest/gtest.h>
 

@@ -6,8 +6,8 @@
  */
 
 #include "fan_mesh_test_support.h"
-#include "mesh_metrics.h"
-#include "scan_simulator.h"
+#include "eval/mesh_metrics.h"
+#include "eval/scan_simulator.h"
 
 #include <pcl/surface/fan_mesh_tiler.h>
 #include <pcl/conversions.h>

@@ -6,8 +6,8 @@
  */
 
 #include "fan_mesh_test_support.h"
-#include "mesh_metrics.h"
-#include "scan_simulator.h"
+#include "eval/mesh_metrics.h"
+#include "eval/scan_simulator.h"
 
 #include <pcl/io/pcd_io.h>
 #include <pcl/io/ply_io.h>
@@ -151,7 +151,7 @@ TEST (FanMeshTilesTool, MeshesWithinTheBudgetAsTheInMemoryTiler)
   EXPECT_GE (tiler.getStatistics ().pieces, 16u);
 
   fan_mesh_tools::TriangleSoup streamed;
-  ASSERT_TRUE (fan_mesh_tools::loadTriangleMesh ((folder / "torus.ply").string (), streamed));
+  ASSERT_TRUE (readPlyMesh ((folder / "torus.ply").string (), streamed));
   ASSERT_EQ (streamed.vertices.size (), cloud->size ());
   for (std::size_t i = 0; i < cloud->size (); i += 997)
     EXPECT_EQ (streamed.vertices[i], (*cloud)[i].getVector3fMap ());
@@ -253,7 +253,7 @@ TEST (FanMeshTilesTool, BinaryPlyInputMeshesAsPcd)
     ASSERT_EQ (run.exit_code, 0) << run.err;
     EXPECT_TRUE (run.out.empty ()) << "-q prints nothing: " << run.out;
     fan_mesh_tools::TriangleSoup mesh;
-    ASSERT_TRUE (fan_mesh_tools::loadTriangleMesh ((folder / "mesh.ply").string (), mesh));
+    ASSERT_TRUE (readPlyMesh ((folder / "mesh.ply").string (), mesh));
     std::vector<pcl::Vertices> polygons (mesh.triangles.size ());
     for (std::size_t t = 0; t < polygons.size (); ++t)
       polygons[t].vertices.assign (mesh.triangles[t].begin (), mesh.triangles[t].end ());
@@ -300,7 +300,7 @@ TEST (FanMeshTilesTool, UtmDoubleInputMeshesAsAtTheOriginAndKeepsItsValues)
     const ToolRun run = runTool ({(folder / inputs[i]).string (), (folder / "mesh.ply").string (), "-memory_mb", "16", "-q"}, folder);
     ASSERT_EQ (run.exit_code, 0) << run.err;
     fan_mesh_tools::TriangleSoup mesh;
-    ASSERT_TRUE (fan_mesh_tools::loadTriangleMesh ((folder / "mesh.ply").string (), mesh));
+    ASSERT_TRUE (readPlyMesh ((folder / "mesh.ply").string (), mesh));
     triangles[i] = mesh.triangles.size ();
   }
   EXPECT_GT (triangles[0], 2 * cloud->size ());

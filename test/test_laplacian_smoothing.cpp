@@ -8,7 +8,7 @@
  */
 
 #include "fan_mesh_test_support.h"
-#include "scan_simulator.h"
+#include "eval/scan_simulator.h"
 
 #include <pcl/surface/laplacian_smoothing.h>
 #include <pcl/common/centroid.h>

@@ -5,7 +5,7 @@
  * Cloud loading and atomic mesh saving of the tools.
  */
 
-#include "mesh_io.h"
+#include "io/mesh_io.h"
 
 #include <pcl/common/io.h>
 #include <pcl/conversions.h>

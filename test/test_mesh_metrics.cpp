@@ -1,6 +1,8 @@
 // Mesh metrics (the C++ twin of tools/eval_mesh.py): exact figures on hand-made meshes, exactness of
 // TriangleDistance against brute force, coverage of meshes with known holes, the horse's spacing.
-#include "mesh_metrics.h"
+#include "eval/mesh_metrics.h"
+#include "io/mesh_io.h"
+#include "fan_mesh_test_support.h"
 
 #include <pcl/conversions.h>
 #include <pcl/io/ply_io.h>
@@ -278,7 +280,7 @@ TEST (MeshMetrics, UtmMeshLoadsRelativeToAnOriginInDouble)
                           "element face 1\nproperty list uchar int vertex_indices\nend_header\n"
                           "5000000.01 4000000.02 10\n5000000.03 4000000.02 10\n5000000.01 4000000.05 10.5\n3 0 1 2\n";
   TriangleSoup loaded;
-  ASSERT_TRUE (loadTriangleMesh (path, loaded, Eigen::Vector3d (5000000.0, 4000000.0, 0.0)));
+  ASSERT_TRUE (fan_mesh_test::readPlyMesh (path, loaded, Eigen::Vector3d (5000000.0, 4000000.0, 0.0)));
   ASSERT_EQ (loaded.vertices.size (), 3u);
   EXPECT_EQ (loaded.vertices[0], Eigen::Vector3f (static_cast<float> (5000000.01 - 5000000.0), static_cast<float> (4000000.02 - 4000000.0), 10.0f));
   EXPECT_EQ (loaded.vertices[2], Eigen::Vector3f (static_cast<float> (5000000.01 - 5000000.0), static_cast<float> (4000000.05 - 4000000.0), 10.5f));
@@ -304,15 +306,16 @@ TEST (MeshMetrics, PlyRoundTripKeepsVerticesAndTriangles)
   ASSERT_EQ (pcl::io::savePLYFile (dir + "/fan_mesh_metrics_a.ply", mesh), 0);
   for (const std::string name : {"/fan_mesh_metrics_b.ply", "/fan_mesh_metrics_a.ply"}) {
     TriangleSoup loaded;
-    ASSERT_TRUE (loadTriangleMesh (dir + name, loaded)) << name;
+    ASSERT_TRUE (fan_mesh_test::readPlyMesh (dir + name, loaded)) << name;
     EXPECT_EQ (loaded.vertices, m.vertices) << name;
     EXPECT_EQ (loaded.triangles, m.triangles) << name;
     std::filesystem::remove (dir + name);
   }
-  TriangleSoup none;
-  EXPECT_FALSE (loadTriangleMesh (dir + "/fan_mesh_metrics_missing.ply", none));
+  pcl::PolygonMesh none;
+  std::string error;
+  EXPECT_FALSE (loadMesh (dir + "/fan_mesh_metrics_missing.ply", none, error));
   { std::ofstream (dir + "/fan_mesh_metrics_zero.ply"); }  // zero bytes
-  EXPECT_FALSE (loadTriangleMesh (dir + "/fan_mesh_metrics_zero.ply", none));
+  EXPECT_FALSE (loadMesh (dir + "/fan_mesh_metrics_zero.ply", none, error));
   std::filesystem::remove (dir + "/fan_mesh_metrics_zero.ply");
 }
 
@@ -322,7 +325,7 @@ TEST (MeshMetrics, HorseSpacingAndTopologyMatchEvalMesh)
   if (!std::filesystem::exists (path))
     GTEST_SKIP () << path << " not found (shared data is not part of a checkout)";
   TriangleSoup horse;
-  ASSERT_TRUE (loadTriangleMesh (path, horse));
+  ASSERT_TRUE (fan_mesh_test::readPlyMesh (path, horse));
   ASSERT_EQ (horse.vertices.size (), 48485u);
   // Reference figures printed by
   //   /usr/bin/python3 /work/shared/tools/eval_mesh.py horse.ply horse.ply --json

@@ -1,9 +1,10 @@
 // The project's C++ mesh metrics agree with the reference, ../shared/tools/eval_mesh.py (Open3D),
 // within 1 % per metric on the horse meshed by FanMeshReconstruction and by PCL's GP3. Skips when
 // ../shared (horse.ply, eval_mesh.py) or Debian's python3-open3d is absent.
-#include "greedy_projection.h"
-#include "mesh_io.h"
-#include "mesh_metrics.h"
+#include "eval/greedy_projection.h"
+#include "io/mesh_io.h"
+#include "eval/mesh_metrics.h"
+#include "fan_mesh_test_support.h"
 
 #include <pcl/surface/fan_mesh.h>
 
@@ -95,7 +96,7 @@ protected:
       GTEST_SKIP () << "python3-open3d is not installed for " << kPython;
     std::string error;
     ASSERT_TRUE (loadCloud (kHorse.string (), *cloud_, error)) << error;
-    ASSERT_TRUE (loadTriangleMesh (kHorse.string (), gt_));
+    ASSERT_TRUE (fan_mesh_test::readPlyMesh (kHorse.string (), gt_));
   }
 
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud_{new pcl::PointCloud<pcl::PointXYZ>};

@@ -1,7 +1,7 @@
 // Virtual range scanner: hits lie on the true surface, range noise has the requested sigma, the views
 // see what they should (and only that), sizes and seeds behave.
-#include "scan_simulator.h"
-#include "mesh_ray_caster.h"
+#include "eval/scan_simulator.h"
+#include "eval/mesh_ray_caster.h"
 
 #include <pcl/search/kdtree.h>
 

@@ -4,7 +4,7 @@
  */
 
 #include "search_test_support.h"
-#include "scan_simulator.h"
+#include "eval/scan_simulator.h"
 
 #include <pcl/common/point_tests.h>
 #include <pcl/point_types.h>

@@ -5,9 +5,9 @@
  */
 
 #include "fan_mesh_test_support.h"
-#include "mesh_metrics.h"
+#include "eval/mesh_metrics.h"
 #include "search_test_support.h"
-#include "scan_simulator.h"
+#include "eval/scan_simulator.h"
 
 #include <pcl/common/point_tests.h>
 #include <pcl/point_types.h>

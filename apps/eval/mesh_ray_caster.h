@@ -4,8 +4,8 @@
  */
 #pragma once
 
-#include "scan_simulator.h"
-#include "triangle_distance.h"
+#include "eval/scan_simulator.h"
+#include "eval/triangle_distance.h"
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>

@@ -6,10 +6,10 @@
  * Every field of the input (colour, intensity, normals ...) is kept in the output mesh's cloud.
  */
 
-#include "mesh_io.h"
-#include "mesh_render.h"
-#include "option_list.h"
-#include "progress_display.h"
+#include "io/mesh_io.h"
+#include "support/mesh_render.h"
+#include "support/option_list.h"
+#include "support/progress_display.h"
 
 #include <pcl/surface/fan_mesh.h>
 #include <pcl/surface/laplacian_smoothing.h>

@@ -3,12 +3,12 @@
  * SPDX-License-Identifier: BSD-3-Clause
  */
 
-#include "out_of_core_mesher.h"
-#include "cloud_stream.h"
-#include "mesh_io.h"
-#include "piece_files.h"
-#include "run_timing.h"
+#include "out_of_core/out_of_core_mesher.h"
+#include "io/cloud_stream.h"
+#include "io/mesh_io.h"
+#include "out_of_core/piece_files.h"
 
+#include <pcl/common/time.h>
 #include <pcl/surface/fan_mesh_tiler.h>
 #include <pcl/surface/fan_mesh/tile_grid.h>
 #include <pcl/surface/triangle_selection_record.h>
@@ -531,12 +531,12 @@ fan_mesh_tools::meshOutOfCore (const OutOfCoreSettings& settings, OutOfCoreRepor
   FirstPass pass;
   pcl::fan_mesh::TileGrid grid;
   bool laid = false;
-  report.scan_seconds = secondsOf ([&] {
-    if (!scanCloud (stream, static_cast<std::size_t> (std::clamp (budget / 8.0 / 64.0, 1000.0, 200000.0)), pass, error))
-      error = "'" + settings.input + "': " + error;
-    else
-      laid = layTiles (settings, pass, static_cast<std::size_t> (0.6 * budget / mesh_bytes_per_point / pieces_in_memory), grid, error);
-  });
+  pcl::StopWatch stage;
+  if (!scanCloud (stream, static_cast<std::size_t> (std::clamp (budget / 8.0 / 64.0, 1000.0, 200000.0)), pass, error))
+    error = "'" + settings.input + "': " + error;
+  else
+    laid = layTiles (settings, pass, static_cast<std::size_t> (0.6 * budget / mesh_bytes_per_point / pieces_in_memory), grid, error);
+  report.scan_seconds = stage.getTimeSeconds ();
   if (!laid)
     return (false);
   report.tile_size = grid.tileSize ();
@@ -564,19 +564,21 @@ fan_mesh_tools::meshOutOfCore (const OutOfCoreSettings& settings, OutOfCoreRepor
     const double records_bytes = (2.0 * static_cast<double> (stream.size ()) + 1024.0) * (3 * sizeof (PieceRecord) + 2 * sizeof (std::uint32_t));
     PieceWriter pieces (scratch.path.string (), static_cast<std::size_t> (std::min (budget / 4.0, records_bytes)));
     bool done = false;
-    report.distribute_seconds = secondsOf ([&] {
-      const auto writePoints = [&] (const std::vector<Eigen::Vector3f>& block, const std::vector<Eigen::Vector3d>& exact) {
-        if (out.writePoints (block, exact))
-          return (true);
-        error = "cannot write '" + settings.output + "'";
-        return (false);
-      };
-      done = distribute (stream, grid, pieces, writePoints, error);
-    });
+    const auto writePoints = [&] (const std::vector<Eigen::Vector3f>& block, const std::vector<Eigen::Vector3d>& exact) {
+      if (out.writePoints (block, exact))
+        return (true);
+      error = "cannot write '" + settings.output + "'";
+      return (false);
+    };
+    stage.reset ();
+    done = distribute (stream, grid, pieces, writePoints, error);
+    report.distribute_seconds = stage.getTimeSeconds ();
     if (!done)
       return (false);
     pass.sample.reset (new pcl::PointCloud<pcl::PointXYZ>);
-    report.mesh_seconds = secondsOf ([&] { done = meshPieces (settings, scratch.path, pass, pieces, threads, out, report, error); });
+    stage.reset ();
+    done = meshPieces (settings, scratch.path, pass, pieces, threads, out, report, error);
+    report.mesh_seconds = stage.getTimeSeconds ();
     if (!done)
       return (false);
     if (report.triangles == report.seam_duplicates_removed)
@@ -584,7 +586,9 @@ fan_mesh_tools::meshOutOfCore (const OutOfCoreSettings& settings, OutOfCoreRepor
       error = "no triangle could be built from '" + settings.input + "' (too few, collinear or non-finite points)";
       return (false);
     }
-    report.write_seconds = secondsOf ([&] { done = out.close (); });
+    stage.reset ();
+    done = out.close ();
+    report.write_seconds = stage.getTimeSeconds ();
     if (!done)
     {
       error = "cannot write '" + settings.output + "'";

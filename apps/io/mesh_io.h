@@ -84,6 +84,11 @@ namespace fan_mesh_tools
   double
   realAt (const pcl::PCLPointCloud2& blob, const pcl::PCLPointField& field, std::size_t point);
 
+  /** \brief Load a PLY mesh (text or binary, with faces) after the header checks of checkCloudFile;
+    * \a error tells what failed. */
+  bool
+  loadMesh (const std::string& path, pcl::PolygonMesh& mesh, std::string& error);
+
   /** \brief Save a mesh as PLY (binary unless \a ascii; every field of mesh.cloud kept), VTK (the same),
     * OBJ or STL by extension, atomically: a failed write leaves no file. */
   bool

@@ -3,8 +3,9 @@
  */
 #pragma once
 
-#include "scan_simulator.h"
-#include "triangle_distance.h"
+#include "eval/scan_simulator.h"
+#include "eval/triangle_distance.h"
+#include "eval/triangle_soup.h"
 
 #include <pcl/PolygonMesh.h>
 #include <pcl/point_cloud.h>
@@ -18,16 +19,6 @@
 #include <vector>
 
 namespace fan_mesh_tools {
-
-/** \brief xyz of mesh.cloud (any point type with x, y, z) and its 3-vertex polygons. */
-TriangleSoup
-toTriangleSoup (const pcl::PolygonMesh& mesh);
-
-/** \brief Reads a PLY mesh (ascii or binary, with faces); false on failure. The vertices are
-  * relative to \a origin, subtracted in double (a mesh in UTM coordinates, stored as double, beside
-  * a cloud loaded relative to that origin). */
-bool
-loadTriangleMesh (const std::string& path, TriangleSoup& out, const Eigen::Vector3d& origin = Eigen::Vector3d::Zero ());
 
 /** \brief h: mean distance of each point to its nearest other point (0 for exact duplicates), as
   * Open3D's compute_nearest_neighbor_distance; exact, through a grid of the points. 0 for fewer than

@@ -8,9 +8,9 @@
  *   bench_search [--sizes 50000,500000,3000000] [--reps 3] [--queries 100000|all] [--views 8]
  */
 
-#include "option_list.h"
-#include "run_timing.h"
-#include "scan_simulator.h"
+#include "support/option_list.h"
+#include "eval/run_timing.h"
+#include "eval/scan_simulator.h"
 
 #include <pcl/console/parse.h>
 #include <pcl/console/print.h>

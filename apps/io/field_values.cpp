@@ -3,7 +3,7 @@
  * SPDX-License-Identifier: BSD-3-Clause
  */
 
-#include "field_values.h"
+#include "io/field_values.h"
 
 #include <pcl/PCLPointField.h>
 

@@ -3,8 +3,8 @@
  * SPDX-License-Identifier: BSD-3-Clause
  */
 
-#include "ply_mesh_writer.h"
-#include "field_values.h"
+#include "io/ply_mesh_writer.h"
+#include "io/field_values.h"
 
 #include <pcl/PCLPointField.h>
 #include <pcl/common/io.h>

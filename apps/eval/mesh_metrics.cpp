@@ -1,15 +1,12 @@
 /*
  * Mesh quality metrics, the C++ twin of tools/eval_mesh.py.
  */
-#include "mesh_metrics.h"
+#include "eval/mesh_metrics.h"
 
 #include <pcl/common/point_tests.h>
-#include <pcl/surface/fan_mesh/cloud_positions.h>
 
-#include "bucket_grid.h"
-#include "mesh_io.h"
+#include "eval/bucket_grid.h"
 
-#include <pcl/io/ply_io.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -239,51 +236,6 @@ distancesInH (const TriangleDistance& surface, const std::vector<Eigen::Vector3f
 }
 
 } // namespace
-
-TriangleSoup
-toTriangleSoup (const pcl::PolygonMesh& mesh)
-{
-  TriangleSoup soup;
-  soup.vertices = pcl::fan_mesh::positionsOf (mesh.cloud);
-  soup.triangles.reserve (mesh.polygons.size ());
-  for (const auto& poly : mesh.polygons) {
-    if (poly.vertices.size () != 3)
-      continue;
-    const Triangle t{static_cast<std::uint32_t> (poly.vertices[0]),  // negative -> huge: dropped
-                     static_cast<std::uint32_t> (poly.vertices[1]),
-                     static_cast<std::uint32_t> (poly.vertices[2])};
-    if (*std::max_element (t.begin (), t.end ()) < soup.vertices.size ())
-      soup.triangles.push_back (t);
-  }
-  return soup;
-}
-
-bool
-loadTriangleMesh (const std::string& path, TriangleSoup& out, const Eigen::Vector3d& origin)
-{
-  pcl::PolygonMesh mesh;
-  std::error_code ec;
-  std::string error;
-  if (!std::filesystem::is_regular_file (path, ec) || !checkCloudFile (path, error))
-    return false;
-  try {
-    if (pcl::io::loadPLYFile (path, mesh) < 0)
-      return false;
-  }
-  catch (const std::exception&) {  // PCL's reader throws on some broken files
-    return false;
-  }
-  out = toTriangleSoup (mesh);
-  for (int a = 0; a < 3 && !origin.isZero (); ++a)
-  {
-    const pcl::PCLPointField* field = realField (mesh.cloud, std::string (1, static_cast<char> ('x' + a)));
-    if (!field || mesh.cloud.data.size () < out.vertices.size () * mesh.cloud.point_step)
-      return false;
-    for (std::size_t i = 0; i < out.vertices.size (); ++i)
-      out.vertices[i][a] = static_cast<float> (realAt (mesh.cloud, *field, i) - origin[a]);
-  }
-  return true;
-}
 
 double
 meanSpacing (const pcl::PointCloud<pcl::PointXYZ>& cloud)

@@ -8,7 +8,7 @@
 
 #pragma once
 
-#include "mesh_io.h"
+#include "io/mesh_io.h"
 
 #include <pcl/console/print.h>
 

@@ -3,7 +3,7 @@
  * SPDX-License-Identifier: BSD-3-Clause
  */
 
-#include "progress_display.h"
+#include "support/progress_display.h"
 
 #include <algorithm>
 #include <cstdio>

@@ -8,12 +8,12 @@
  * the times and the accuracy against the mesh in one table. One thread; medians of the runs.
  */
 
-#include "mesh_io.h"
-#include "mesh_metrics.h"
-#include "mesh_ray_caster.h"
-#include "option_list.h"
-#include "run_timing.h"
-#include "scan_simulator.h"
+#include "io/mesh_io.h"
+#include "eval/mesh_metrics.h"
+#include "eval/mesh_ray_caster.h"
+#include "support/option_list.h"
+#include "eval/run_timing.h"
+#include "eval/scan_simulator.h"
 
 #include <pcl/surface/fan_mesh.h>
 #include <pcl/surface/laplacian_smoothing.h>
@@ -104,8 +104,11 @@ main (int argc, char** argv)
   }
   pcl::console::setVerbosityLevel (pcl::console::L_ERROR);
 
+  pcl::PolygonMesh truth_mesh;
+  std::string truth_error;
   fan_mesh_tools::TriangleSoup truth;
-  if (!fan_mesh_tools::loadTriangleMesh (argv[1], truth) || truth.triangles.empty ())
+  if (!fan_mesh_tools::loadMesh (argv[1], truth_mesh, truth_error) ||
+      (truth = fan_mesh_tools::toTriangleSoup (truth_mesh)).triangles.empty ())
   {
     std::fprintf (stderr, "error: cannot read a triangle mesh from '%s'\n", argv[1]);
     return (1);

@@ -11,8 +11,8 @@
  * scan generator's only.
  */
 
-#include "run_timing.h"
-#include "scan_simulator.h"
+#include "eval/run_timing.h"
+#include "eval/scan_simulator.h"
 
 #include <pcl/surface/fan_mesh.h>
 #include <pcl/console/parse.h>

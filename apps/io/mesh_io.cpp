@@ -3,9 +3,9 @@
  * SPDX-License-Identifier: BSD-3-Clause
  */
 
-#include "mesh_io.h"
-#include "ply_mesh_writer.h"
-#include "vtk_mesh_writer.h"
+#include "io/mesh_io.h"
+#include "io/ply_mesh_writer.h"
+#include "io/vtk_mesh_writer.h"
 
 #include <pcl/surface/fan_mesh/cloud_positions.h>
 #include <pcl/io/obj_io.h>
@@ -684,6 +684,30 @@ fan_mesh_tools::loadCloud (const std::string& path, pcl::PointCloud<pcl::PointXY
 }
 
 bool
+fan_mesh_tools::loadMesh (const std::string& path, pcl::PolygonMesh& mesh, std::string& error)
+{
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file (path, ec))
+  {
+    error = "'" + path + "' is not a file";
+    return (false);
+  }
+  if (!checkCloudFile (path, error))
+    return (false);
+  try
+  {
+    QuietPcl quiet;
+    if (pcl::io::loadPLYFile (path, mesh) >= 0)
+      return (true);
+  }
+  catch (const std::exception&)  // PCL's reader throws on some broken files
+  {
+  }
+  error = "cannot read '" + path + "' as a PLY mesh";
+  return (false);
+}
+
+bool
 fan_mesh_tools::saveMesh (const std::string& path, const pcl::PolygonMesh& mesh, bool ascii, std::string& error)
 {
   const std::string ext = extensionOf (path);
@@ -723,16 +747,7 @@ fan_mesh_tools::realField (const pcl::PCLPointCloud2& blob, const std::string& n
 double
 fan_mesh_tools::realAt (const pcl::PCLPointCloud2& blob, const pcl::PCLPointField& field, std::size_t point)
 {
-  const std::uint8_t* at = blob.data.data () + point * blob.point_step + field.offset;
-  if (field.datatype == pcl::PCLPointField::FLOAT32)
-  {
-    float value;
-    std::memcpy (&value, at, sizeof (value));
-    return (value);
-  }
-  double value;
-  std::memcpy (&value, at, sizeof (value));
-  return (value);
+  return (pcl::fan_mesh::fieldValue (blob.data.data () + point * blob.point_step, field));
 }
 
 bool

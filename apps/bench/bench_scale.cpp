@@ -15,11 +15,11 @@
  * Prints one Markdown table, and with --plot writes the time-per-point curve as a PNG (gnuplot).
  */
 
-#include "greedy_projection.h"
-#include "mesh_metrics.h"
-#include "out_of_core_mesher.h"
-#include "run_timing.h"
-#include "scan_simulator.h"
+#include "eval/greedy_projection.h"
+#include "eval/mesh_metrics.h"
+#include "out_of_core/out_of_core_mesher.h"
+#include "eval/run_timing.h"
+#include "eval/scan_simulator.h"
 
 #include <pcl/surface/fan_mesh.h>
 #include <pcl/io/pcd_io.h>

@@ -8,10 +8,10 @@
  *                     [--windows 128,256,512,1024,2048] [--views 8]
  */
 
-#include "mesh_io.h"
-#include "option_list.h"
-#include "run_timing.h"
-#include "scan_simulator.h"
+#include "io/mesh_io.h"
+#include "support/option_list.h"
+#include "eval/run_timing.h"
+#include "eval/scan_simulator.h"
 
 #include <pcl/console/parse.h>
 #include <pcl/console/print.h>

@@ -3,8 +3,8 @@
  * SPDX-License-Identifier: BSD-3-Clause
  */
 
-#include "mesh_render.h"
-#include "mesh_io.h"
+#include "support/mesh_render.h"
+#include "io/mesh_io.h"
 
 #include <pcl/surface/fan_mesh/cloud_positions.h>
 #include <pcl/visualization/pcl_visualizer.h>

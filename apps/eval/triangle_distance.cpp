@@ -1,9 +1,9 @@
 /*
  * Exact point-to-triangle-set distance through a uniform hashed grid of the triangles.
  */
-#include "triangle_distance.h"
+#include "eval/triangle_distance.h"
 
-#include "bucket_grid.h"
+#include "eval/bucket_grid.h"
 
 #include <algorithm>
 #include <cmath>

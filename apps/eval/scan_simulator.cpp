@@ -1,5 +1,5 @@
-#include "scan_simulator.h"
-#include "ray_box.h"
+#include "eval/scan_simulator.h"
+#include "eval/ray_box.h"
 
 #include <algorithm>
 #include <cmath>

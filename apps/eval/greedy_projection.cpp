@@ -3,7 +3,7 @@
  * SPDX-License-Identifier: BSD-3-Clause
  */
 
-#include "greedy_projection.h"
+#include "eval/greedy_projection.h"
 
 #include <pcl/surface/gp3.h>
 #include <pcl/features/normal_3d.h>

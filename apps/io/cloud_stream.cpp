@@ -3,8 +3,8 @@
  * SPDX-License-Identifier: BSD-3-Clause
  */
 
-#include "cloud_stream.h"
-#include "mesh_io.h"
+#include "io/cloud_stream.h"
+#include "io/mesh_io.h"
 
 #include <cmath>
 #include <cstring>

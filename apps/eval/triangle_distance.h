@@ -3,6 +3,8 @@
  */
 #pragma once
 
+#include "eval/triangle_soup.h"
+
 #include <Eigen/Core>
 
 #include <array>
@@ -11,13 +13,6 @@
 #include <vector>
 
 namespace fan_mesh_tools {
-
-using Triangle = std::array<std::uint32_t, 3>;
-
-struct TriangleSoup {
-  std::vector<Eigen::Vector3f> vertices;
-  std::vector<Triangle> triangles;
-};
 
 /** \brief Exact point-to-triangle-set distance through a uniform hashed grid (cells about one
   * median edge long, wider when a few huge triangles would cover too many). A triangle is registered

@@ -3,9 +3,9 @@
  * SPDX-License-Identifier: BSD-3-Clause
  */
 
-#include "vtk_mesh_writer.h"
-#include "field_values.h"
-#include "mesh_io.h"
+#include "io/vtk_mesh_writer.h"
+#include "io/field_values.h"
+#include "io/mesh_io.h"
 
 #include <pcl/PCLPointField.h>
 #include <pcl/common/io.h>

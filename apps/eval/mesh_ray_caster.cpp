@@ -1,5 +1,5 @@
-#include "mesh_ray_caster.h"
-#include "ray_box.h"
+#include "eval/mesh_ray_caster.h"
+#include "eval/ray_box.h"
 
 #include <algorithm>
 #include <cmath>

@@ -3,7 +3,7 @@
  * SPDX-License-Identifier: BSD-3-Clause
  */
 
-#include "piece_files.h"
+#include "out_of_core/piece_files.h"
 
 #include <algorithm>
 #include <cstdio>

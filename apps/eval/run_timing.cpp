@@ -3,7 +3,7 @@
  * SPDX-License-Identifier: BSD-3-Clause
  */
 
-#include "run_timing.h"
+#include "eval/run_timing.h"
 
 #include <pcl/common/time.h>
 
