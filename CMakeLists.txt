@@ -30,7 +30,7 @@ add_library(pcl_fan_mesh::pcl_fan_mesh ALIAS pcl_fan_mesh)
 generate_export_header(pcl_fan_mesh
   BASE_NAME PCL_FAN_MESH
   EXPORT_MACRO_NAME PCL_FAN_MESH_EXPORTS
-  EXPORT_FILE_NAME ${CMAKE_CURRENT_BINARY_DIR}/include/pcl/surface/fan_mesh_exports.h)
+  EXPORT_FILE_NAME ${CMAKE_CURRENT_BINARY_DIR}/include/pcl/fan_mesh/exports.h)
 target_include_directories(pcl_fan_mesh PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
@@ -51,8 +51,8 @@ install(TARGETS pcl_fan_mesh EXPORT pcl_fan_meshTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(FILES ${CMAKE_CURRENT_BINARY_DIR}/include/pcl/surface/fan_mesh_exports.h
-  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pcl/surface)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/include/pcl/fan_mesh/exports.h
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pcl/fan_mesh)
 set(PCL_FAN_MESH_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/pcl_fan_mesh)
 install(EXPORT pcl_fan_meshTargets NAMESPACE pcl_fan_mesh:: DESTINATION ${PCL_FAN_MESH_CMAKE_DIR})
 include(CMakePackageConfigHelpers)

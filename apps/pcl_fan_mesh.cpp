@@ -133,9 +133,9 @@ namespace
         "    -smooth_normal_sigma DEG  geometric weights: normal deviation sigma (default %.0f)\n"
         "    -threads N           threads of smoothing and meshing, 0 = all cores; the mesh is the same for any N\n"
         "                         (default 0)\n"
-        "    -tile_points N|auto  points per tile of the walk (tiles are meshed in parallel), 0 = one tile;\n"
-        "                         auto: %zu, but clouds under 16 such tiles get up to 16 tiles of at least\n"
-        "                         4096 points (default auto)\n"
+        "    -batch_points N|auto points per batch of the walk (batches are meshed in parallel), 0 = one batch;\n"
+        "                         auto: %zu, but clouds under 16 such batches get up to 16 batches of at\n"
+        "                         least 4096 points (default auto)\n"
         "    -ascii               write PLY/VTK as text (default binary)\n"
         "    -png FILE.png        also render the mesh off screen into FILE.png (needs an X display,\n"
         "                         e.g. xvfb-run -a; default none)\n"
@@ -146,7 +146,7 @@ namespace
         "    -h, --help           this help\n",
         d.getK (), d.getMinimumAngle () * 180.0 / M_PI, d.getMaximumAngle () * 180.0 / M_PI, d.getInsertionLimit (),
         d.getMaximumInsertionElevation () * 180.0 / M_PI, d.getCenterUseLimit (), d.getUmbrellaClosure (),
-        ds.getKSearch (), ds.getLambda (), ds.getMu (), ds.getNormalSigma () * 180.0 / M_PI, Reconstruction::largest_tile);
+        ds.getKSearch (), ds.getLambda (), ds.getMu (), ds.getNormalSigma () * 180.0 / M_PI, Reconstruction::largest_batch);
   }
 
   /** Parses the options into \a r; false (with a message) on a malformed or unknown value. */
@@ -154,10 +154,10 @@ namespace
   configure (int argc, char** argv, Reconstruction& r, std::string& search)
   {
     int k = r.getK (), limit = r.getInsertionLimit (), use = r.getCenterUseLimit (), threads = 0;
-    std::string tile_text;
-    parse_argument (argc, argv, "-tile_points", tile_text);
-    const bool automatic_tiles = tile_text.empty () || tile_text == "auto";
-    long long tile_points = 0;
+    std::string batch_text;
+    parse_argument (argc, argv, "-batch_points", batch_text);
+    const bool automatic_batches = batch_text.empty () || batch_text == "auto";
+    long long batch_points = 0;
     double min_angle = r.getMinimumAngle () * 180.0 / M_PI, max_angle = r.getMaximumAngle () * 180.0 / M_PI;
     double elevation = r.getMaximumInsertionElevation () * 180.0 / M_PI;
     double closure = r.getUmbrellaClosure ();
@@ -166,15 +166,15 @@ namespace
         !fan_mesh_tools::parseNumber (argc, argv, "-insertion_limit", limit) || !fan_mesh_tools::parseNumber (argc, argv, "-center_use_limit", use) ||
         !fan_mesh_tools::parseNumber (argc, argv, "-min_angle", min_angle) || !fan_mesh_tools::parseNumber (argc, argv, "-max_angle", max_angle) ||
         !fan_mesh_tools::parseNumber (argc, argv, "-max_elevation", elevation) || !fan_mesh_tools::parseNumber (argc, argv, "-threads", threads) ||
-        (!automatic_tiles && !fan_mesh_tools::parseNumber (argc, argv, "-tile_points", tile_points)))
+        (!automatic_batches && !fan_mesh_tools::parseNumber (argc, argv, "-batch_points", batch_points)))
       return (false);
-    if (threads < 0 || threads > 1024 || tile_points < 0)
+    if (threads < 0 || threads > 1024 || batch_points < 0)
     {
-      print_error ("error: out of range: need 0 <= threads <= 1024 and tile_points >= 0\n");
+      print_error ("error: out of range: need 0 <= threads <= 1024 and batch_points >= 0\n");
       return (false);
     }
     r.setNumberOfThreads (static_cast<unsigned int> (threads));
-    r.setPointsPerTile (automatic_tiles ? Reconstruction::automatic_tiles : static_cast<std::size_t> (tile_points));
+    r.setPointsPerBatch (automatic_batches ? Reconstruction::automatic_batches : static_cast<std::size_t> (batch_points));
     r.setUmbrellaClosure (closure);
     parse_argument (argc, argv, "-center_rule", center_rule);
     parse_argument (argc, argv, "-insertion_rule", insertion_rule);
@@ -374,7 +374,7 @@ namespace
                                      {"-k", "-min_angle", "-max_angle", "-insertion_limit", "-max_elevation", "-center_use_limit",
                                       "-center_rule", "-umbrella_closure", "-insertion_rule", "-search", "-smooth", "-smooth_k",
                                       "-smooth_scheme", "-smooth_weights", "-smooth_lambda", "-smooth_mu", "-smooth_normal_sigma",
-                                      "-threads", "-tile_points", "-png", "-png_size"},
+                                      "-threads", "-batch_points", "-png", "-png_size"},
                                      {"-no_sharp_edge", "-no_tsr", "-skip_overlaps", "-ascii", "-view", "-q"}))
     return (EXIT_FAILURE);
   const std::string input = argv[1];

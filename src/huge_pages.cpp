@@ -3,7 +3,7 @@
  * SPDX-License-Identifier: BSD-3-Clause
  */
 
-#include <pcl/surface/fan_mesh/huge_pages.h>
+#include <pcl/fan_mesh/huge_pages.h>
 
 #include <algorithm>
 #include <cstdint>

@@ -4,7 +4,7 @@
  */
 
 #include <pcl/surface/fan_mesh/neighborhood_laplacian.h>
-#include <pcl/surface/fan_mesh/thread_count.h>
+#include <pcl/fan_mesh/thread_count.h>
 #include <pcl/common/eigen.h>
 
 #include <cmath>

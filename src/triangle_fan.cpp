@@ -3,7 +3,7 @@
  * SPDX-License-Identifier: BSD-3-Clause
  */
 
-#include <pcl/surface/fan_mesh/triangle_fan.h>
+#include "triangle_fan.h"
 #include <pcl/common/eigen.h>
 
 #include <algorithm>

@@ -4,7 +4,7 @@
  */
 
 #include <pcl/search/impl/uniform_grid.hpp>
-#include <pcl/search/impl/sorted_axis.hpp>  // detail::SortedBest, HeapBest, closerMask
+#include <pcl/fan_mesh/k_best.h>
 #include <pcl/impl/instantiate.hpp>
 #include <pcl/point_types.h>
 
@@ -358,7 +358,7 @@ template <typename BestT> inline void
 pcl::search::detail::UniformGridIndex::scanRange (std::size_t begin, std::size_t end,
                                                   const float point[3], BestT& best) const
 {
-  constexpr std::size_t chunk = detail::sorted_axis_chunk;
+  constexpr std::size_t chunk = detail::scan_chunk;
   float d2[chunk];
   float worst = best.worst ();
   for (std::size_t first = begin; first < end; first += chunk)

@@ -7,6 +7,7 @@
  */
 
 #include "fan_mesh_test_support.h"
+#include "triangle_fan.h"  // src/: the fan of one centre, tested on its own
 #include "eval/scan_simulator.h"
 
 #include <pcl/surface/fan_mesh.h>

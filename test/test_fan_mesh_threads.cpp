@@ -2,7 +2,7 @@
  * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
  * SPDX-License-Identifier: BSD-3-Clause
  *
- * Threads and tiles: the triangles are the same for any thread count and from run to run; tiles
+ * Threads and batches: the triangles are the same for any thread count and from run to run; batches
  * change them only at their seams, leave no duplicate there, and cost no coverage.
  */
 
@@ -36,11 +36,11 @@ namespace
   }
 
   pcl::PolygonMesh
-  mesh (unsigned int threads, std::size_t points_per_tile, pcl::FanMeshStatistics* statistics = nullptr)
+  mesh (unsigned int threads, std::size_t points_per_batch, pcl::FanMeshStatistics* statistics = nullptr)
   {
     return (fan_mesh_test::reconstruct (torusScan (), [&] (fan_mesh_test::Reconstruction& r) {
       r.setNumberOfThreads (threads);
-      r.setPointsPerTile (points_per_tile);
+      r.setPointsPerBatch (points_per_batch);
     }, statistics));
   }
 
@@ -70,7 +70,7 @@ TEST (FanMeshReconstruction, SameTrianglesForAnyThreadCountAndRun)
 {
   pcl::FanMeshStatistics statistics;
   const pcl::PolygonMesh one = mesh (1, 40000, &statistics);
-  ASSERT_GE (statistics.tiles, 6u);
+  ASSERT_GE (statistics.batches, 6u);
   ASSERT_GT (one.polygons.size (), 500000u);
   for (const unsigned int threads : {2u, 3u, 0u, 2u})
   {
@@ -81,59 +81,59 @@ TEST (FanMeshReconstruction, SameTrianglesForAnyThreadCountAndRun)
   }
 }
 
-TEST (FanMeshReconstruction, TilesChangeOnlyTheirSeamsAndLeaveNoDuplicate)
+TEST (FanMeshReconstruction, BatchesChangeOnlyTheirSeamsAndLeaveNoDuplicate)
 {
-  pcl::FanMeshStatistics untiled_statistics, tiled_statistics;
-  const pcl::PolygonMesh untiled = mesh (2, 0, &untiled_statistics);
-  const pcl::PolygonMesh tiled = mesh (2, 40000, &tiled_statistics);
-  EXPECT_EQ (untiled_statistics.tiles, 1u);
-  const std::set<Triangle> a = triangleSet (untiled), b = triangleSet (tiled);
-  EXPECT_EQ (b.size (), tiled.polygons.size ());  // no duplicate survives the merge
+  pcl::FanMeshStatistics unbatched_statistics, tiled_statistics;
+  const pcl::PolygonMesh unbatched = mesh (2, 0, &unbatched_statistics);
+  const pcl::PolygonMesh batched = mesh (2, 40000, &tiled_statistics);
+  EXPECT_EQ (unbatched_statistics.batches, 1u);
+  const std::set<Triangle> a = triangleSet (unbatched), b = triangleSet (batched);
+  EXPECT_EQ (b.size (), batched.polygons.size ());  // no duplicate survives the merge
   std::size_t only_a = 0, only_b = 0;
   for (const Triangle& t : a)
     only_a += !b.count (t);
   for (const Triangle& t : b)
     only_b += !a.count (t);
   const double changed = static_cast<double> (only_a + only_b) / static_cast<double> (a.size ());
-  RecordProperty ("tiles", std::to_string (tiled_statistics.tiles));
-  RecordProperty ("only_untiled", std::to_string (only_a));
+  RecordProperty ("batches", std::to_string (tiled_statistics.batches));
+  RecordProperty ("only_unbatched", std::to_string (only_a));
   RecordProperty ("only_tiled", std::to_string (only_b));
   RecordProperty ("seam_duplicates_removed", std::to_string (tiled_statistics.seam_duplicates_removed));
   RecordProperty ("changed_fraction", std::to_string (changed));
   EXPECT_GT (tiled_statistics.seam_duplicates_removed, 0u);
   EXPECT_LT (changed, 0.02);  // the seams' share of the fans (measured: see the README)
 
-  const double untiled_coverage = coverageOf (untiled), tiled_coverage = coverageOf (tiled);
-  RecordProperty ("coverage_untiled", std::to_string (untiled_coverage));
+  const double unbatched_coverage = coverageOf (unbatched), tiled_coverage = coverageOf (batched);
+  RecordProperty ("coverage_unbatched", std::to_string (unbatched_coverage));
   RecordProperty ("coverage_tiled", std::to_string (tiled_coverage));
-  EXPECT_GE (tiled_coverage, untiled_coverage - 0.1);
+  EXPECT_GE (tiled_coverage, unbatched_coverage - 0.1);
 }
 
-TEST (FanMeshReconstruction, AutomaticTilesCutSmallCloudsIntoEqualTiles)
+TEST (FanMeshReconstruction, AutomaticBatchesCutSmallCloudsIntoEqualBatches)
 {
   using R = fan_mesh_test::Reconstruction;
-  EXPECT_EQ (R ().getPointsPerTile (), R::automatic_tiles);
-  EXPECT_EQ (R::pointsPerTileFor (0), 1u);
-  EXPECT_EQ (R::pointsPerTileFor (8191), 8191u);              // one tile under 2 x 4096
-  EXPECT_EQ (R::pointsPerTileFor (50436), 4203u);             // 12 tiles of at least 4096
-  EXPECT_EQ (R::pointsPerTileFor (505748), 31610u);           // 16 tiles
-  EXPECT_EQ (R::pointsPerTileFor (16 * R::largest_tile), R::largest_tile);
-  EXPECT_EQ (R::pointsPerTileFor (3000000), R::largest_tile);
+  EXPECT_EQ (R ().getPointsPerBatch (), R::automatic_batches);
+  EXPECT_EQ (R::pointsPerBatchFor (0), 1u);
+  EXPECT_EQ (R::pointsPerBatchFor (8191), 8191u);              // one batch under 2 x 4096
+  EXPECT_EQ (R::pointsPerBatchFor (50436), 4203u);             // 12 batches of at least 4096
+  EXPECT_EQ (R::pointsPerBatchFor (505748), 31610u);           // 16 batches
+  EXPECT_EQ (R::pointsPerBatchFor (16 * R::largest_batch), R::largest_batch);
+  EXPECT_EQ (R::pointsPerBatchFor (3000000), R::largest_batch);
 
-  // The default on a 240k scan: 16 tiles, the same triangles for any thread count, no duplicate,
+  // The default on a 240k scan: 16 batches, the same triangles for any thread count, no duplicate,
   // and the coverage of one walk.
   pcl::FanMeshStatistics statistics;
-  const pcl::PolygonMesh one = mesh (1, R::automatic_tiles, &statistics);
-  const pcl::PolygonMesh two = mesh (2, R::automatic_tiles);
-  EXPECT_EQ (statistics.tiles, 16u);
+  const pcl::PolygonMesh one = mesh (1, R::automatic_batches, &statistics);
+  const pcl::PolygonMesh two = mesh (2, R::automatic_batches);
+  EXPECT_EQ (statistics.batches, 16u);
   ASSERT_EQ (two.polygons.size (), one.polygons.size ());
   for (std::size_t t = 0; t < one.polygons.size (); ++t)
     ASSERT_EQ (two.polygons[t].vertices, one.polygons[t].vertices) << "triangle " << t;
   EXPECT_EQ (triangleSet (one).size (), one.polygons.size ());
-  const double walk_coverage = coverageOf (mesh (1, 0)), tiles_coverage = coverageOf (one);
+  const double walk_coverage = coverageOf (mesh (1, 0)), batches_coverage = coverageOf (one);
   RecordProperty ("coverage_one_walk", std::to_string (walk_coverage));
-  RecordProperty ("coverage_automatic_tiles", std::to_string (tiles_coverage));
-  EXPECT_GE (tiles_coverage, walk_coverage - 0.1);
+  RecordProperty ("coverage_automatic_batches", std::to_string (batches_coverage));
+  EXPECT_GE (batches_coverage, walk_coverage - 0.1);
 }
 
 TEST (FanMeshReconstruction, ConcatenateFillsPreparedRoom)
@@ -218,7 +218,7 @@ TEST (FanMeshReconstruction, TriangleListHoldsThePolygons)
   r.setInputCloud (torusScan ());
   r.setNumberOfThreads (2);
   r.reconstruct (triangles);
-  const pcl::PolygonMesh polygons = mesh (2, R::automatic_tiles);
+  const pcl::PolygonMesh polygons = mesh (2, R::automatic_batches);
   ASSERT_EQ (triangles.size (), polygons.polygons.size ());
   for (std::size_t t = 0; t < triangles.size (); ++t)
     ASSERT_EQ (pcl::Indices (triangles[t].begin (), triangles[t].end ()), polygons.polygons[t].vertices) << "triangle " << t;

@@ -46,7 +46,7 @@ namespace
         torus_ = fan_mesh_tools::makeTorus (Eigen::Vector3d::Zero (), 1.0, 0.35);
         cloud_.reset (new Cloud (fan_mesh_tools::scanToSize (*torus_, fan_mesh_tools::viewsAround (*torus_, 6), 200000)));
         // One walk over the whole cloud (no internal tiles: FanMeshReconstruction::setPointsPerTile).
-        untiled_ = reconstruct (cloud_, [] (fan_mesh_test::Reconstruction& r) { r.setPointsPerTile (0); });
+        untiled_ = reconstruct (cloud_, [] (fan_mesh_test::Reconstruction& r) { r.setPointsPerBatch (0); });
         untiled_set_ = triangleSet (untiled_.polygons);
       }
 

@@ -4,7 +4,7 @@
  * frees; the mappings are on 2 MiB boundaries; the mapping functions refuse the sizes they do not map.
  */
 
-#include <pcl/surface/fan_mesh/huge_pages.h>
+#include <pcl/fan_mesh/huge_pages.h>
 
 #include <gtest/gtest.h>
 

@@ -8,7 +8,7 @@
 
 #pragma once
 
-#include <pcl/surface/fan_mesh/huge_pages.h>
+#include <pcl/fan_mesh/huge_pages.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 #include <pcl/types.h>

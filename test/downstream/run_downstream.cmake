@@ -7,7 +7,7 @@ if(result)
   message(FATAL_ERROR "install failed")
 endif()
 foreach(file include/pcl/surface/fan_mesh.h include/pcl/surface/impl/fan_mesh.hpp
-             include/pcl/surface/triangle_selection_record.h include/pcl/surface/fan_mesh_exports.h)
+             include/pcl/surface/triangle_selection_record.h include/pcl/fan_mesh/exports.h)
   if(NOT EXISTS ${WORK_DIR}/install/${file})
     message(FATAL_ERROR "not installed: ${file}")
   endif()

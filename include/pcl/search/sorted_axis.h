@@ -5,9 +5,9 @@
 #pragma once
 
 #include <pcl/point_cloud.h>
-#include <pcl/search/finite_points.h>
+#include <pcl/fan_mesh/finite_points.h>
 #include <pcl/search/search.h>
-#include <pcl/surface/fan_mesh_exports.h>
+#include <pcl/fan_mesh/exports.h>
 
 #include <array>
 #include <vector>

@@ -5,10 +5,10 @@
 #pragma once
 
 #include <pcl/point_cloud.h>
-#include <pcl/search/finite_points.h>
+#include <pcl/fan_mesh/finite_points.h>
 #include <pcl/search/search.h>
-#include <pcl/surface/fan_mesh/huge_pages.h>
-#include <pcl/surface/fan_mesh_exports.h>
+#include <pcl/fan_mesh/huge_pages.h>
+#include <pcl/fan_mesh/exports.h>
 
 #include <cstdint>
 #include <vector>

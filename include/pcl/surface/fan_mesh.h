@@ -5,12 +5,9 @@
 
 #pragma once
 
-#include <pcl/surface/fan_mesh_exports.h>
-#include <pcl/surface/fan_mesh/fan_mesh_statistics.h>
-#include <pcl/surface/fan_mesh/huge_pages.h>
-#include <pcl/surface/fan_mesh/triangle_lists.h>
-#include <pcl/surface/fan_mesh/triangle_fan.h>
-#include <pcl/surface/triangle_selection_record.h>
+#include <pcl/fan_mesh/exports.h>
+#include <pcl/surface/fan_mesh_statistics.h>
+#include <pcl/surface/fan_mesh/fan_walk.h>
 #include <pcl/surface/laplacian_smoothing.h>
 #include <pcl/surface/reconstruction.h>
 #include <pcl/PolygonMesh.h>
@@ -20,7 +17,6 @@
 #include <pcl/types.h>
 
 #include <array>
-#include <atomic>
 #include <algorithm>
 #include <functional>
 #include <limits>
@@ -66,7 +62,6 @@ namespace pcl
       using SearchPtr = typename pcl::search::Search<PointInT>::Ptr;
       using Triangle = std::array<index_t, 3>;
       using TriangleList = fan_mesh::TriangleList;
-      using WalkPositions = fan_mesh::LargeVector<std::uint32_t>;
       using Smoothing = LaplacianSmoothing<PointInT>;
       using SmoothingPtr = typename Smoothing::Ptr;
 
@@ -112,11 +107,7 @@ namespace pcl
       inline int getCenterUseLimit () const { return (center_use_limit_); }
 
       /** \brief When a point stops being a centre (§3.2). */
-      enum class CenterRule
-      {
-        edge_count,      ///< the paper: once fans gave it the centre-use limit (K-2) of edges
-        closed_umbrella  ///< edge_count, then a second walk where umbrellas are still open or next to a sparse patch
-      };
+      using CenterRule = fan_mesh::CenterRule;
       inline void setCenterRule (CenterRule rule) { center_rule_ = rule; }
       inline CenterRule getCenterRule () const { return (center_rule_); }
 
@@ -144,38 +135,39 @@ namespace pcl
       inline void setSkipOverlaps (bool enabled) { skip_overlaps_ = enabled; }
       inline bool getSkipOverlaps () const { return (skip_overlaps_); }
 
-      /** \brief Threads that build the tiles' fans (OpenMP); 0 means all cores. Default 0. The
+      /** \brief Threads that build the batches' fans (OpenMP); 0 means all cores. Default 0. The
         * triangles are the same for any number of threads. */
       void setNumberOfThreads (unsigned int threads = 0);
       inline unsigned int getNumberOfThreads () const { return (threads_); }
 
-      /** \brief The walk over the centres (§3.2) is cut into tiles of this many consecutive points of
+      /** \brief The walk over the centres (§3.2) is cut into batches of this many consecutive points of
         * its spatial order, meshed independently (in parallel) and merged with the Triangle Selection
-        * Record; a tile's fans see every point, but its centre rule counts only its own fans. The
-        * triangles depend on this size (and the cloud's), never on the thread count. 0 means one tile.
-        * Default automatic_tiles: the size pointsPerTileFor () picks for the cloud. */
-      inline void setPointsPerTile (std::size_t points) { points_per_tile_ = points; }
-      inline std::size_t getPointsPerTile () const { return (points_per_tile_); }
+        * Record; a batch's fans see every point, but its centre rule counts only its own fans. The
+        * triangles depend on this size (and the cloud's), never on the thread count. 0 means one batch.
+        * Default automatic_batches: the size pointsPerBatchFor () picks for the cloud. */
+      inline void setPointsPerBatch (std::size_t points) { points_per_batch_ = points; }
+      inline std::size_t getPointsPerBatch () const { return (points_per_batch_); }
 
-      /** \brief setPointsPerTile's value that lets the cloud's size choose the tiles (pointsPerTileFor). */
-      static constexpr std::size_t automatic_tiles = std::numeric_limits<std::size_t>::max ();
+      /** \brief setPointsPerBatch's value that lets the cloud's size choose the batches (pointsPerBatchFor). */
+      static constexpr std::size_t automatic_batches = std::numeric_limits<std::size_t>::max ();
 
-      /** \brief The tile size of automatic_tiles for large clouds. */
-      static constexpr std::size_t largest_tile = 131072;
+      /** \brief The batch size of automatic_batches for large clouds. */
+      static constexpr std::size_t largest_batch = 131072;
 
-      /** \brief The tile size of automatic_tiles for a walk of \a points points: tiles of largest_tile points,
-        * but a cloud of fewer than 16 such tiles is cut into up to 16 tiles of equal size, each of at
-        * least 4096 points, so that small clouds are meshed in parallel, in tiles small enough to
-        * balance unequal cores (one tile under 8192 points). Each tile adds a seam; at 4096 points and
-        * up its share of the triangles is small (README: the horse's coverage is unchanged). */
+      /** \brief The batch size of automatic_batches for a walk of \a points points: batches of
+        * largest_batch points, but a cloud of fewer than 16 such batches is cut into up to 16 batches
+        * of equal size, each of at least 4096 points, so that small clouds are meshed in parallel, in
+        * batches small enough to balance unequal cores (one batch under 8192 points). Each batch adds
+        * a seam; at 4096 points and up its share of the triangles is small (doc/parameters.md: the
+        * horse's coverage is unchanged). */
       static std::size_t
-      pointsPerTileFor (std::size_t points)
+      pointsPerBatchFor (std::size_t points)
       {
-        constexpr std::size_t smallest = 4096, tiles_wanted = 16;
-        const std::size_t tiles = (points + largest_tile - 1) / largest_tile;
-        if (tiles >= tiles_wanted)
-          return (largest_tile);
-        const std::size_t count = std::max<std::size_t> ({tiles, std::min (tiles_wanted, points / smallest), 1});
+        constexpr std::size_t smallest = 4096, batches_wanted = 16;
+        const std::size_t batches = (points + largest_batch - 1) / largest_batch;
+        if (batches >= batches_wanted)
+          return (largest_batch);
+        const std::size_t count = std::max<std::size_t> ({batches, std::min (batches_wanted, points / smallest), 1});
         return (std::max<std::size_t> ((points + count - 1) / count, 1));
       }
 
@@ -210,76 +202,6 @@ namespace pcl
       void performReconstruction (std::vector<pcl::Vertices>& polygons) override;
 
     private:
-      /** \brief Scratch space of one fan under construction, reused from fan to fan. */
-      struct FanWorkspace
-      {
-        explicit FanWorkspace (const fan_mesh::FanParameters& parameters) : fan (parameters) {}
-        fan_mesh::TriangleFan fan;
-        std::vector<fan_mesh::Neighbor> neighbors;
-        Indices search_indices;
-        std::vector<float> search_sqr_distances;
-        bool searched_far = false;  ///< the fan searched up to the insertion limit
-        bool has_earlier_twin = false;  ///< the centre has an exact copy of a smaller index
-        FanMeshStatistics* statistics = nullptr;  ///< of the tile being meshed
-      };
-
-      /** \brief What the walk knows of the points of a tile, to tell whether one may still be a centre
-        * (§3.2); by slot: the point's position in the walk less the tile's first. */
-      struct CenterRecord
-      {
-        explicit CenterRecord (std::size_t n) : edges (n, 0), umbrella (n, 0.0f), near_sparse (n, 0), is_center (n, 0) {}
-        std::vector<std::int32_t> edges;       ///< edges that fans gave it
-        std::vector<float> umbrella;           ///< angle its fans' triangles cover there
-        std::vector<std::uint8_t> near_sparse; ///< in a fan that searched far
-        std::vector<std::uint8_t> is_center;   ///< a centre already
-      };
-
-      /** \brief One thread's state while it meshes tiles; the record is reset tile by tile. */
-      struct TileState
-      {
-        TileState (std::size_t tile_points, const fan_mesh::FanParameters& parameters) : record (tile_points), workspace (parameters) {}
-        CenterRecord record;
-        TriangleSelectionRecord selection;
-        FanWorkspace workspace;
-        const WalkPositions* position_of = nullptr;           ///< per cloud index: its position in the walk
-        std::size_t begin = 0, size = 0;                      ///< the tile being meshed: walk[begin, begin + size)
-        std::atomic<std::size_t>* steps_done = nullptr;       ///< walk steps of all tiles, for the progress
-        std::size_t total_steps = 0;
-        bool reports_progress = false;                        ///< the thread that runs reconstruct ()
-
-        /** \brief The slot of \a point in the record, or none when it is not in the tile. */
-        inline std::size_t
-        slotOf (index_t point) const
-        {
-          const std::size_t slot = static_cast<std::size_t> ((*position_of)[point]) - begin;  // wraps below begin
-          return (slot < size ? slot : none);
-        }
-        static constexpr std::size_t none = std::numeric_limits<std::size_t>::max ();
-      };
-
-      /** \brief What the threads have meshed so far (buildFans). */
-      struct FinishedTiles
-      {
-        std::atomic<std::size_t> tiles {0}, points {0}, triangles {0};
-        std::atomic<bool> preparing {false};  ///< a thread is making room for the output
-
-        void
-        add (std::size_t tile_points, std::size_t tile_triangles)
-        {
-          points += tile_points;
-          triangles += tile_triangles;
-          ++tiles;
-        }
-
-        /** \brief The output's size, extrapolated from the tiles done to a walk of \a walk_points. */
-        std::size_t
-        expectedTriangles (std::size_t walk_points) const
-        {
-          const std::size_t done = points.load ();
-          return (done == 0 ? 0 : static_cast<std::size_t> (static_cast<double> (triangles.load ()) / static_cast<double> (done) * static_cast<double> (walk_points)));
-        }
-      };
-
       /** \brief Whether an input cloud is set; an error when not (both reconstruct overloads). */
       bool hasInput () const;
 
@@ -301,47 +223,12 @@ namespace pcl
         * independent of the input order's quirks; deterministic. */
       Indices spatialWalkOrder (const Indices& valid) const;
 
-      /** \brief §3.2-§5 over the tiles of the walk, in parallel, then mergeTiles. */
-      template <typename TriangleOutput> void
-      buildFans (const pcl::search::Search<PointInT>& search, const Indices& walk, TriangleOutput& triangles);
-
-      /** \brief §3.2-§5 for one tile (walk[begin, end)): walk its points, build a fan at each point
-        * still eligible as a centre, and keep the triangles the Triangle Selection Record accepts. */
-      void meshTile (const pcl::search::Search<PointInT>& search, const Indices& walk, std::size_t begin,
-                     std::size_t end, TileState& state, TriangleList& triangles);
-
-      /** \brief Concatenate the tiles' triangles in tile order, dropping the duplicates between tiles
-        * (only a triangle with a vertex outside its tile can have one) and summing the statistics. */
-      template <typename TriangleOutput> void
-      mergeTiles (const WalkPositions& position_of, std::size_t tile_points, std::vector<TriangleList>& tiles,
-                  const std::vector<FanMeshStatistics>& statistics, TriangleOutput& triangles);
-
-      /** \brief §3.2: whether \a point may still be a centre: the paper's edge count, and in the
-        * umbrella pass of closed_umbrella also an open umbrella or a sparse neighbourhood. */
-      bool isCenterCandidate (const CenterRecord& record, std::size_t slot, bool umbrella_pass) const;
-
-      /** \brief §3.2: count the edges the fan just built gives its neighbours in the tile. */
-      void recordEdges (TileState& state) const;
-
-      /** \brief §3.3: the \a count nearest neighbours of \a center (itself excluded) with their offsets,
-        * sorted by (distance, index) whatever order the search returns. Exact copies of a point
-        * count once, as the copy of the smallest index (the search is widened for the copies left
-        * out), so that no two triangles of the mesh lie on the same three positions; copies of the
-        * centre are left out, and whether one has a smaller index is kept in the workspace. */
-      void searchNeighbors (const pcl::search::Search<PointInT>& search, index_t center, int count,
-                            FanWorkspace& workspace) const;
-
-      /** \brief §3.4-§4.3 for one centre: organise, remesh, adjust neighbours, rebuild the plane,
-        * mark the boundary. \return false when no fan could be built. */
-      bool buildFan (const pcl::search::Search<PointInT>& search, index_t center, FanWorkspace& workspace) const;
-
-      /** \brief §5: offer the fan's triangles to the Triangle Selection Record; keep the accepted ones
-        * and add their corner angles to the umbrellas of their vertices in the tile. */
-      void selectTriangles (index_t center, TileState& state, TriangleList& triangles) const;
+      /** \brief What the walk over the centres (fan_mesh::walkFans) is told, for a walk of \a points points. */
+      fan_mesh::FanWalkParameters walkParameters (std::size_t points) const;
 
       int k_ {8};
       unsigned int threads_ {0};
-      std::size_t points_per_tile_ {automatic_tiles};
+      std::size_t points_per_batch_ {automatic_batches};
       int insertion_limit_ {200};
       int center_use_limit_ {0};
       CenterRule center_rule_ {CenterRule::closed_umbrella};
@@ -353,10 +240,6 @@ namespace pcl
       ProgressCallback progress_;
       typename PointCloudIn::ConstPtr smoothed_;  ///< the smoothed cloud of the last reconstruction
       FanMeshStatistics statistics_;
-
-      /** \brief Neighbours fetched in the first search beyond the K of the fan, for cheap insertions. */
-      static constexpr int first_search_margin_ = 4;
-
   };
 } // namespace pcl
 

@@ -5,7 +5,7 @@
 
 #pragma once
 
-#include <pcl/surface/fan_mesh_exports.h>
+#include <pcl/fan_mesh/exports.h>
 #include <pcl/surface/fan_mesh.h>
 #include <pcl/surface/fan_mesh/tile_grid.h>
 #include <pcl/surface/reconstruction.h>
@@ -83,7 +83,7 @@ namespace pcl
       void reconstruct (pcl::PolygonMesh& output) override;
 
       /** \brief The reconstruction each piece is meshed with (copied per piece; its input, indices and
-        * progress callback are not used; its automatic_tiles become tiles of largest_tile points, as
+        * progress callback are not used; its automatic_batches become batches of largest_batch points, as
         * the pieces are meshed side by side already). Default: a FanMeshReconstruction with its defaults. */
       inline void setReconstruction (const ReconstructionPtr& reconstruction) { reconstruction_ = reconstruction; }
       inline ReconstructionPtr getReconstruction () const { return (reconstruction_); }

@@ -5,8 +5,8 @@
 
 #pragma once
 
-#include <pcl/surface/fan_mesh_exports.h>
-#include <pcl/surface/fan_mesh/huge_pages.h>
+#include <pcl/fan_mesh/exports.h>
+#include <pcl/fan_mesh/huge_pages.h>
 #include <pcl/point_cloud.h>
 #include <pcl/types.h>
 

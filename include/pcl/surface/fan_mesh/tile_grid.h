@@ -5,7 +5,7 @@
 
 #pragma once
 
-#include <pcl/surface/fan_mesh_exports.h>
+#include <pcl/fan_mesh/exports.h>
 
 #include <Eigen/Core>
 

@@ -7,7 +7,7 @@
 #define PCL_SURFACE_IMPL_FAN_MESH_TILER_HPP_
 
 #include <pcl/surface/fan_mesh_tiler.h>
-#include <pcl/surface/fan_mesh/thread_count.h>
+#include <pcl/fan_mesh/thread_count.h>
 #include <pcl/common/point_tests.h>
 #include <pcl/conversions.h>
 #include <pcl/search/uniform_grid.h>
@@ -215,10 +215,10 @@ pcl::FanMeshTiler<PointInT>::meshPiece (const Reconstruction& reconstruction, co
     return;
   Reconstruction copy (reconstruction);
   copy.setProgressCallback ({});
-  // The pieces are meshed side by side already: a piece is not cut into more walk tiles than its
-  // size needs (automatic_tiles would cut small pieces for the threads).
-  if (copy.getPointsPerTile () == Reconstruction::automatic_tiles)
-    copy.setPointsPerTile (Reconstruction::largest_tile);
+  // The pieces are meshed side by side already: a piece is not cut into more walk batches than its
+  // size needs (automatic_batches would cut small pieces for the threads).
+  if (copy.getPointsPerBatch () == Reconstruction::automatic_batches)
+    copy.setPointsPerBatch (Reconstruction::largest_batch);
   typename PointCloudIn::Ptr cloud (new PointCloudIn);
   fan_mesh::reserveOnHugePages (cloud->points, size + 2 * (copy.getK () + 1));
   *cloud += piece;

@@ -7,8 +7,8 @@
 #define PCL_SURFACE_IMPL_LAPLACIAN_SMOOTHING_HPP_
 
 #include <pcl/surface/laplacian_smoothing.h>
-#include <pcl/surface/fan_mesh/morton_order.h>
-#include <pcl/surface/fan_mesh/thread_count.h>
+#include <pcl/surface/fan_mesh/fan_walk.h>
+#include <pcl/fan_mesh/thread_count.h>
 #include <pcl/surface/impl/processing.hpp>
 #include <pcl/common/point_tests.h>
 #include <pcl/search/uniform_grid.h>
@@ -33,7 +33,7 @@ pcl::LaplacianSmoothing<PointT>::performProcessing (PointCloud& output)
     return;
   // In spatial order, the neighbourhoods of consecutive points share cache lines: in the search and
   // in every iteration.
-  members = fan_mesh::mortonOrder (*input_, members);
+  members = fan_mesh::mortonOrder (fan_mesh::PointPositions (*input_), members);
 
   Eigen::Vector3d origin;
   fan_mesh::NeighborhoodLaplacian laplacian = collectNeighborhoods (members, origin);

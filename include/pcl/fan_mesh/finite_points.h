@@ -7,7 +7,7 @@
 
 #pragma once
 
-#include <pcl/surface/fan_mesh/huge_pages.h>
+#include <pcl/fan_mesh/huge_pages.h>
 #include <pcl/common/point_tests.h>
 #include <pcl/console/print.h>
 #include <pcl/point_cloud.h>

@@ -13,7 +13,7 @@ namespace pcl
   /** \brief What one FanMeshReconstruction run did, step by step. */
   struct FanMeshStatistics
   {
-    std::size_t points = 0;               ///< points taking part (finite, in range)
+    std::size_t points = 0;               ///< points taking part: the finite ones (of the indices, when given)
     std::size_t centers = 0;              ///< points used as a fan centre (§3.2)
     std::size_t fans_dropped = 0;         ///< fans that dropped a neighbour (§4.2)
     std::size_t fans_inserted = 0;        ///< fans that inserted a further neighbour (§4.3)
@@ -24,11 +24,11 @@ namespace pcl
     std::size_t triangles_before_tsr = 0; ///< triangles of all fans
     std::size_t duplicates_removed = 0;   ///< rejected by the Triangle Selection Record as duplicates (§5)
     std::size_t overlaps_skipped = 0;     ///< rejected as overlapping (§5, when enabled)
-    std::size_t seam_duplicates_removed = 0; ///< duplicates between tiles removed when they were merged
-    std::size_t tiles = 0;                ///< tiles of the walk meshed independently (setPointsPerTile)
+    std::size_t seam_duplicates_removed = 0; ///< duplicates between batches removed when they were merged
+    std::size_t batches = 0;              ///< batches of the walk meshed independently (setPointsPerBatch)
     std::size_t triangles = 0;            ///< triangles in the output
 
-    /** \brief Add the counts of a part (a tile) of the run; points and tiles are not counted. */
+    /** \brief Add the counts of a part (a batch) of the run; points and batches are not counted. */
     inline FanMeshStatistics&
     operator+= (const FanMeshStatistics& part)
     {
@@ -69,7 +69,7 @@ namespace pcl
        << "triangles before TSR " << s.triangles_before_tsr << '\n'
        << "duplicates removed   " << s.duplicates_removed << " (" << pct (s.duplicates_removed, s.triangles_before_tsr) << " %)\n"
        << "overlaps skipped     " << s.overlaps_skipped << '\n'
-       << "tiles                " << s.tiles << " (seam duplicates removed " << s.seam_duplicates_removed << ")\n"
+       << "batches              " << s.batches << " (seam duplicates removed " << s.seam_duplicates_removed << ")\n"
        << "triangles            " << s.triangles << '\n';
     return (os);
   }

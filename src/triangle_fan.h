@@ -5,7 +5,7 @@
 
 #pragma once
 
-#include <pcl/surface/fan_mesh_exports.h>
+#include <pcl/surface/fan_mesh/fan_walk.h>
 #include <pcl/memory.h>
 #include <pcl/types.h>
 
@@ -27,23 +27,6 @@ namespace pcl
       index_t index;
       Eigen::Vector3f offset;
       float sqr_distance;
-    };
-
-    /** \brief How a wide vertex angle is filled from further neighbours (§4.3). */
-    enum class InsertionRule : std::uint8_t
-    {
-      regular_split,  ///< the paper: the nearest candidate that splits the angle into two regular ones
-      empty_circle    ///< the local Delaunay choice, repeated across the gap (see TriangleFan::adjustNeighbors)
-    };
-
-    /** \brief The angle bounds and switches of the local remeshing (§4), in radians. */
-    struct FanParameters
-    {
-      float min_angle = static_cast<float> (M_PI / 6.0);        ///< a vertex angle below is dropped (§4.2)
-      float max_angle = static_cast<float> (3.0 * M_PI / 4.0);  ///< a vertex angle above is split (§4.3)
-      float max_elevation = static_cast<float> (M_PI / 4.0);    ///< an inserted neighbour's angle to the plane
-      bool sharp_edge_rebuild = true;                           ///< §4.3: retry with the largest-eigenvalue plane
-      InsertionRule insertion_rule = InsertionRule::empty_circle;
     };
 
     /** \brief One Fan-Mesh (§3.1): a centre P0 and its neighbours P1..PK in angular order around the

@@ -5,8 +5,8 @@
 
 #pragma once
 
-#include <pcl/surface/fan_mesh/huge_pages.h>
-#include <pcl/surface/fan_mesh/thread_count.h>
+#include <pcl/fan_mesh/huge_pages.h>
+#include <pcl/fan_mesh/thread_count.h>
 #include <pcl/surface/triangle_selection_record.h>
 #include <pcl/Vertices.h>
 #include <pcl/types.h>

@@ -3,11 +3,10 @@
  * SPDX-License-Identifier: BSD-3-Clause
  */
 
-#pragma once
 
-#include <pcl/surface/fan_mesh/huge_pages.h>
-#include <pcl/point_cloud.h>
-#include <pcl/types.h>
+#include <pcl/fan_mesh/huge_pages.h>
+#include <pcl/fan_mesh/radix_sort.h>
+#include <pcl/surface/fan_mesh/fan_walk.h>
 
 #include <Eigen/Core>
 
@@ -22,18 +21,14 @@ namespace pcl
 {
   namespace fan_mesh
   {
-    /** \brief \a indices (finite points of \a cloud) in Morton (Z-order) of their positions in their
-      * bounding box, equal codes (coincident points only) by index: a spatial order, cache friendly
-      * for work that visits each point's neighbours, and independent of the input order's quirks.
-      * O(n) (LSD radix sort). */
-    template <typename PointT> Indices
-    mortonOrder (const pcl::PointCloud<PointT>& cloud, const Indices& indices)
+    Indices
+    mortonOrder (const PointPositions& positions, const Indices& indices)
     {
       Eigen::Vector3d lower = Eigen::Vector3d::Constant (std::numeric_limits<double>::max ());
       Eigen::Vector3d upper = -lower;
       for (const index_t index : indices)
       {
-        const Eigen::Vector3d p = cloud[index].getVector3fMap ().template cast<double> ();
+        const Eigen::Vector3d p = positions[index].cast<double> ();
         lower = lower.cwiseMin (p);
         upper = upper.cwiseMax (p);
       }
@@ -54,27 +49,15 @@ namespace pcl
       keyed.reserve (indices.size ());
       for (const index_t index : indices)
       {
-        const Eigen::Vector3d cell = (cloud[index].getVector3fMap ().template cast<double> () - lower) * scale;
+        const Eigen::Vector3d cell = (positions[index].cast<double> () - lower) * scale;
         keyed.emplace_back (spread (static_cast<std::uint64_t> (cell.x ())) |
                             spread (static_cast<std::uint64_t> (cell.y ())) << 1 |
                             spread (static_cast<std::uint64_t> (cell.z ())) << 2, index);
       }
       // Stable LSD radix sort on the 63-bit key (several times faster than std::sort on millions of
       // points), then equal keys (coincident points only) ordered by index: the (key, index) order.
-      LargeVector<std::pair<std::uint64_t, index_t>> buffer (keyed.size ());
-      for (int shift = 0; shift < 64; shift += 8)
-      {
-        std::array<std::size_t, 257> start {};
-        for (const auto& k : keyed)
-          ++start[((k.first >> shift) & 0xff) + 1];
-        if (std::any_of (start.begin () + 1, start.end (), [&] (std::size_t c) { return (c == keyed.size ()); }))
-          continue;  // every key has the same byte here
-        for (std::size_t b = 1; b < start.size (); ++b)
-          start[b] += start[b - 1];
-        for (const auto& k : keyed)
-          buffer[start[(k.first >> shift) & 0xff]++] = k;
-        keyed.swap (buffer);
-      }
+      LargeVector<std::pair<std::uint64_t, index_t>> buffer;
+      radixSort<8> (keyed, buffer, 64, [] (const std::pair<std::uint64_t, index_t>& k) { return (k.first); });
       for (std::size_t i = 0, j; i < keyed.size (); i = j)
       {
         for (j = i + 1; j < keyed.size () && keyed[j].first == keyed[i].first; ++j) {}
