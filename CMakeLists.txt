@@ -50,7 +50,11 @@ install(TARGETS pcl_fan_mesh EXPORT pcl_fan_meshTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# The headers a user's #include reaches: the public ones and what they include. The radix sort and
+# the field readers serve the library's sources and the project's own tools only.
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+  PATTERN radix_sort.h EXCLUDE
+  PATTERN cloud_positions.h EXCLUDE)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/include/pcl/fan_mesh/exports.h
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pcl/fan_mesh)
 set(PCL_FAN_MESH_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/pcl_fan_mesh)
