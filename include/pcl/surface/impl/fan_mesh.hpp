@@ -7,6 +7,7 @@
 #define PCL_SURFACE_IMPL_FAN_MESH_HPP_
 
 #include <pcl/surface/fan_mesh.h>
+#include <pcl/surface/fan_mesh_parameters.h>
 #include <pcl/surface/fan_mesh/morton_order.h>
 #include <pcl/surface/fan_mesh/thread_count.h>
 #include <pcl/surface/triangle_selection_record.h>
@@ -165,23 +166,32 @@ template <typename PointInT> bool
 pcl::FanMeshReconstruction<PointInT>::checkParameters () const
 {
   const std::string prefix = "[pcl::" + getClassName () + "::performReconstruction] ";
-  // The angles are kept as float: pi and pi / 2 as given to the setters are float-rounded up.
-  const double pi = static_cast<float> (M_PI), half_pi = static_cast<float> (M_PI / 2.0);
+  // The angles are kept as float: pi and pi / 2 as given to the setters are float-rounded up, and so
+  // are the highest angles of the ranges here.
+  const fan_mesh::ParameterRange angles {fan_mesh::angle_range.lowest, static_cast<float> (fan_mesh::angle_range.highest)};
+  const fan_mesh::ParameterRange elevations {fan_mesh::max_elevation_range.lowest,
+                                             static_cast<float> (fan_mesh::max_elevation_range.highest)};
+  const fan_mesh::ParameterRange& ks = fan_mesh::k_range;
+  const fan_mesh::ParameterRange limits = fan_mesh::insertionLimitRange (k_);
+  const fan_mesh::ParameterRange& closures = fan_mesh::umbrella_closure_range;
+  const fan_mesh::ParameterRange& uses = fan_mesh::center_use_limit_range;
   const double min_angle = parameters_.min_angle, max_angle = parameters_.max_angle;
-  if (k_ < 3 || k_ > 64)
-    PCL_ERROR ("%sK = %d is out of range: use 3 to 64.\n", prefix.c_str (), k_);
-  else if (!(min_angle >= 0.0 && min_angle < max_angle && max_angle <= pi))
-    PCL_ERROR ("%sangle bounds [%g, %g] rad are unusable: need 0 <= minimum < maximum <= pi.\n",
-               prefix.c_str (), min_angle, max_angle);
-  else if (insertion_limit_ < k_ || insertion_limit_ > 1024)
-    PCL_ERROR ("%sinsertion limit %d is out of range: use K (%d) to 1024.\n", prefix.c_str (), insertion_limit_, k_);
-  else if (!(parameters_.max_elevation >= 0.0f && parameters_.max_elevation <= half_pi))
-    PCL_ERROR ("%smaximum insertion elevation %g rad is out of range: use 0 to pi/2.\n",
-               prefix.c_str (), static_cast<double> (parameters_.max_elevation));
-  else if (!(umbrella_closure_ >= 0.5f && umbrella_closure_ <= 4.0f))
-    PCL_ERROR ("%sumbrella closure %g is out of range: use 0.5 to 4 turns.\n", prefix.c_str (), static_cast<double> (umbrella_closure_));
-  else if (center_use_limit_ < 0 || center_use_limit_ > 1024)
-    PCL_ERROR ("%scenter use limit %d is out of range: use 0 (K-2) to 1024.\n", prefix.c_str (), center_use_limit_);
+  if (!ks.contains (k_))
+    PCL_ERROR ("%sK = %d is out of range: use %g to %g.\n", prefix.c_str (), k_, ks.lowest, ks.highest);
+  else if (!(angles.contains (min_angle) && angles.contains (max_angle) && min_angle < max_angle))
+    PCL_ERROR ("%sangle bounds [%g, %g] rad are unusable: need %g <= minimum < maximum <= pi.\n",
+               prefix.c_str (), min_angle, max_angle, angles.lowest);
+  else if (!limits.contains (insertion_limit_))
+    PCL_ERROR ("%sinsertion limit %d is out of range: use K (%d) to %g.\n", prefix.c_str (), insertion_limit_, k_, limits.highest);
+  else if (!elevations.contains (parameters_.max_elevation))
+    PCL_ERROR ("%smaximum insertion elevation %g rad is out of range: use %g to pi/2.\n",
+               prefix.c_str (), static_cast<double> (parameters_.max_elevation), elevations.lowest);
+  else if (!closures.contains (umbrella_closure_))
+    PCL_ERROR ("%sumbrella closure %g is out of range: use %g to %g turns.\n", prefix.c_str (),
+               static_cast<double> (umbrella_closure_), closures.lowest, closures.highest);
+  else if (!uses.contains (center_use_limit_))
+    PCL_ERROR ("%scenter use limit %d is out of range: use %g (K-2) to %g.\n", prefix.c_str (), center_use_limit_, uses.lowest,
+               uses.highest);
   else
     return (true);
   return (false);

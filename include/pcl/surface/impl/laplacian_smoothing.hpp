@@ -7,6 +7,7 @@
 #define PCL_SURFACE_IMPL_LAPLACIAN_SMOOTHING_HPP_
 
 #include <pcl/surface/laplacian_smoothing.h>
+#include <pcl/surface/fan_mesh_parameters.h>
 #include <pcl/surface/fan_mesh/morton_order.h>
 #include <pcl/surface/fan_mesh/thread_count.h>
 #include <pcl/surface/impl/processing.hpp>
@@ -53,18 +54,27 @@ template <typename PointT> bool
 pcl::LaplacianSmoothing<PointT>::checkParameters () const
 {
   const std::string prefix = "[pcl::" + getClassName () + "::process] ";
-  if (k_ < 2 || k_ > 256)
-    PCL_ERROR ("%sK = %d is out of range: use 2 to 256.\n", prefix.c_str (), k_);
-  else if (iterations_ < 0 || iterations_ > 10000)
-    PCL_ERROR ("%s%d iterations is out of range: use 0 to 10000.\n", prefix.c_str (), iterations_);
-  else if (!(lambda_ > 0.0 && lambda_ <= 1.0))
-    PCL_ERROR ("%slambda = %g is out of range: use (0, 1].\n", prefix.c_str (), lambda_);
-  else if (scheme_ == Scheme::taubin && !(mu_ >= -1.0 && mu_ < -lambda_))
-    PCL_ERROR ("%smu = %g is out of range: use [-1, -lambda) = [-1, %g).\n", prefix.c_str (), mu_, -lambda_);
-  else if (!(distance_sigma_ >= 0.1 && distance_sigma_ <= 10.0))
-    PCL_ERROR ("%sdistance sigma %g is out of range: use 0.1 to 10.\n", prefix.c_str (), distance_sigma_);
-  else if (!(normal_sigma_ >= 0.01 && normal_sigma_ <= M_PI))
-    PCL_ERROR ("%snormal sigma %g rad is out of range: use 0.01 to pi.\n", prefix.c_str (), normal_sigma_);
+  const fan_mesh::ParameterRange& ks = fan_mesh::smoothing_k_range;
+  const fan_mesh::ParameterRange& iterations = fan_mesh::smoothing_iterations_range;
+  const fan_mesh::ParameterRange& lambdas = fan_mesh::lambda_range;
+  const fan_mesh::ParameterRange mus = fan_mesh::taubinMuRange (lambda_);
+  const fan_mesh::ParameterRange& distance_sigmas = fan_mesh::distance_sigma_range;
+  const fan_mesh::ParameterRange& normal_sigmas = fan_mesh::normal_sigma_range;
+  if (!ks.contains (k_))
+    PCL_ERROR ("%sK = %d is out of range: use %g to %g.\n", prefix.c_str (), k_, ks.lowest, ks.highest);
+  else if (!iterations.contains (iterations_))
+    PCL_ERROR ("%s%d iterations is out of range: use %g to %g.\n", prefix.c_str (), iterations_, iterations.lowest,
+               iterations.highest);
+  else if (!lambdas.contains (lambda_))
+    PCL_ERROR ("%slambda = %g is out of range: use (%g, %g].\n", prefix.c_str (), lambda_, lambdas.lowest, lambdas.highest);
+  else if (scheme_ == Scheme::taubin && !mus.contains (mu_))
+    PCL_ERROR ("%smu = %g is out of range: use [%g, -lambda) = [%g, %g).\n", prefix.c_str (), mu_, mus.lowest, mus.lowest,
+               mus.highest);
+  else if (!distance_sigmas.contains (distance_sigma_))
+    PCL_ERROR ("%sdistance sigma %g is out of range: use %g to %g.\n", prefix.c_str (), distance_sigma_, distance_sigmas.lowest,
+               distance_sigmas.highest);
+  else if (!normal_sigmas.contains (normal_sigma_))
+    PCL_ERROR ("%snormal sigma %g rad is out of range: use %g to pi.\n", prefix.c_str (), normal_sigma_, normal_sigmas.lowest);
   else
     return (true);
   return (false);
