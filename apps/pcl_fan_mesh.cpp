@@ -8,28 +8,27 @@
 
 #include "io/mesh_io.h"
 #include "support/mesh_render.h"
-#include "support/option_list.h"
+#include "support/main_guard.h"
 #include "support/progress_display.h"
+#include "support/tool_options.h"
 
 #include <pcl/surface/fan_mesh.h>
+#include <pcl/surface/fan_mesh_parameters.h>
 #include <pcl/surface/laplacian_smoothing.h>
 #include <pcl/search/kdtree.h>
 #include <pcl/search/sorted_axis.h>
 #include <pcl/search/uniform_grid.h>
 #include <pcl/common/time.h>
 #include <pcl/console/time.h>
-#include <pcl/console/parse.h>
 #include <pcl/console/print.h>
 #include <pcl/common/point_tests.h>
 
 #include <algorithm>
-#include <cerrno>
-#include <filesystem>
 #include <cmath>
-#include <cstdlib>
-#include <type_traits>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -103,36 +102,68 @@ namespace
   /** The progress bar's stages; within the mesh stage the bar follows FanMeshReconstruction's progress. */
   enum Stage : std::size_t { load_stage, smooth_stage, mesh_stage, write_stage, render_stage };
 
+  /** -threads: 0 (all cores) to 1024. */
+  constexpr pcl::fan_mesh::ParameterRange thread_range {0.0, 1024.0};
+
+  /** The options as given (angles in degrees); the defaults are the classes'. */
+  struct Options
+  {
+    Options ()
+    {
+      const Reconstruction r;
+      const Smoothing s;
+      k = r.getK ();
+      insertion_limit = r.getInsertionLimit ();
+      center_use_limit = r.getCenterUseLimit ();
+      min_angle = r.getMinimumAngle () * 180.0 / M_PI;
+      max_angle = r.getMaximumAngle () * 180.0 / M_PI;
+      max_elevation = r.getMaximumInsertionElevation () * 180.0 / M_PI;
+      umbrella_closure = r.getUmbrellaClosure ();
+      smooth_k = s.getKSearch ();
+      smooth_lambda = s.getLambda ();
+      smooth_mu = s.getMu ();
+      smooth_normal_sigma = s.getNormalSigma () * 180.0 / M_PI;
+    }
+
+    int k, insertion_limit, center_use_limit, threads = 0, smooth = 0, smooth_k;
+    std::size_t tile_points = Reconstruction::automatic_tiles;
+    double min_angle, max_angle, max_elevation, umbrella_closure, smooth_lambda, smooth_mu, smooth_normal_sigma;
+    std::string center_rule = "closed-umbrella", insertion_rule = "empty-circle", search = "uniform-grid",
+                smooth_scheme = "taubin", smooth_weights = "uniform", png, png_size = "1280x960";
+    bool no_sharp_edge = false, no_tsr = false, skip_overlaps = false, ascii = false, view = false, quiet = false;
+  };
+
   void
   printHelp (const char* name)
   {
-    const Reconstruction d;
-    const Smoothing ds;
-    print_error ("Syntax is: %s input.{pcd,ply,obj,xyz} output.{ply,vtk,obj,stl} <options>\n", name);
+    using fan_mesh_tools::rangeText;
+    namespace ranges = pcl::fan_mesh;
+    const Options d;
     std::printf (
+        "Syntax is: %s input.{pcd,ply,obj,xyz} output.{ply,vtk,obj,stl} <options>\n"
         "  where options are:\n"
-        "    -k K                 neighbours per fan, 3 to 64 (default %d)\n"
-        "    -min_angle DEG       vertex angle below which a neighbour is dropped (default %.0f)\n"
-        "    -max_angle DEG       vertex angle above which a neighbour is inserted, else left open (default %.0f)\n"
-        "    -insertion_limit N   nearest neighbours searched for an insertion, K to 1024 (default %d)\n"
-        "    -max_elevation DEG   steepest angle to the fan plane of an inserted neighbour (default %.0f)\n"
-        "    -center_use_limit N  edges after which a point is no longer a centre, 0 = K-2 (default %d)\n"
+        "    -k K                 neighbours per fan, %s (default %d)\n"
+        "    -min_angle DEG       vertex angle below which a neighbour is dropped, %s, below -max_angle (default %.0f)\n"
+        "    -max_angle DEG       vertex angle above which a neighbour is inserted, else left open, %s (default %.0f)\n"
+        "    -insertion_limit N   nearest neighbours searched for an insertion, K to %g (default %d)\n"
+        "    -max_elevation DEG   steepest angle to the fan plane of an inserted neighbour, %s (default %.0f)\n"
+        "    -center_use_limit N  edges after which a point is no longer a centre, %s, 0 = K-2 (default %d)\n"
         "    -center_rule R       closed-umbrella | edge-count (the paper's) (default closed-umbrella)\n"
-        "    -umbrella_closure T  turns of corner angles that close an umbrella, 0.5 to 4 (default %.2g)\n"
+        "    -umbrella_closure T  turns of corner angles that close an umbrella, %s (default %.2g)\n"
         "    -insertion_rule R    empty-circle | regular-split (the paper's) (default empty-circle)\n"
         "    -search S            uniform-grid | flann | sorted-axis | sorted-axis-paper (default uniform-grid)\n"
         "    -no_sharp_edge       do not retry fans on the largest-eigenvalue plane (default off)\n"
         "    -no_tsr              keep duplicate triangles (no Triangle Selection Record) (default off)\n"
         "    -skip_overlaps       also skip triangles overlapping across their first edge (default off)\n"
-        "    -smooth N            smooth the points first with N iterations (paper §4.1), 0 = off (default 0)\n"
-        "    -smooth_k K          neighbours of a point in smoothing, 2 to 256 (default %d)\n"
+        "    -smooth N            smooth the points first with N iterations (paper §4.1), %s, 0 = off (default 0)\n"
+        "    -smooth_k K          neighbours of a point in smoothing, %s (default %d)\n"
         "    -smooth_scheme S     taubin | laplacian (the paper's; shrinks) (default taubin)\n"
         "    -smooth_weights W    uniform | geometric (distance and normal aware: keeps sharp edges) (default uniform)\n"
-        "    -smooth_lambda L     step factor lambda, (0, 1] (default %.4g)\n"
-        "    -smooth_mu M         Taubin's mu, [-1, -lambda) (default %.4g)\n"
-        "    -smooth_normal_sigma DEG  geometric weights: normal deviation sigma (default %.0f)\n"
-        "    -threads N           threads of smoothing and meshing, 0 = all cores; the mesh is the same for any N\n"
-        "                         (default 0)\n"
+        "    -smooth_lambda L     step factor lambda, %s (default %.4g)\n"
+        "    -smooth_mu M         Taubin's mu, [%g, -lambda) (default %.4g)\n"
+        "    -smooth_normal_sigma DEG  geometric weights: normal deviation sigma, %s (default %.0f)\n"
+        "    -threads N           threads of smoothing and meshing, %s, 0 = all cores; the mesh is the same for\n"
+        "                         any N (default 0)\n"
         "    -tile_points N|auto  points per tile of the walk (tiles are meshed in parallel), 0 = one tile;\n"
         "                         auto: %zu, but clouds under 16 such tiles get up to 16 tiles of at least\n"
         "                         4096 points (default auto)\n"
@@ -144,120 +175,112 @@ namespace
         "    -q                   print errors only, no progress bar (default: stage lines on stdout and,\n"
         "                         for clouds over 200000 points, a progress bar on stderr when it is a terminal)\n"
         "    -h, --help           this help\n",
-        d.getK (), d.getMinimumAngle () * 180.0 / M_PI, d.getMaximumAngle () * 180.0 / M_PI, d.getInsertionLimit (),
-        d.getMaximumInsertionElevation () * 180.0 / M_PI, d.getCenterUseLimit (), d.getUmbrellaClosure (),
-        ds.getKSearch (), ds.getLambda (), ds.getMu (), ds.getNormalSigma () * 180.0 / M_PI, Reconstruction::largest_tile);
+        name, rangeText (ranges::k_range).c_str (), d.k, rangeText (ranges::angle_range, true).c_str (), d.min_angle,
+        rangeText (ranges::angle_range, true).c_str (), d.max_angle, ranges::insertionLimitRange (0).highest, d.insertion_limit,
+        rangeText (ranges::max_elevation_range, true).c_str (), d.max_elevation, rangeText (ranges::center_use_limit_range).c_str (),
+        d.center_use_limit, rangeText (ranges::umbrella_closure_range).c_str (), d.umbrella_closure,
+        rangeText (ranges::smoothing_iterations_range).c_str (), rangeText (ranges::smoothing_k_range).c_str (), d.smooth_k,
+        rangeText (ranges::lambda_range).c_str (), d.smooth_lambda, ranges::taubinMuRange (0.0).lowest, d.smooth_mu,
+        rangeText (ranges::normal_sigma_range, true).c_str (), d.smooth_normal_sigma, rangeText (thread_range).c_str (),
+        Reconstruction::largest_tile);
   }
 
-  /** Parses the options into \a r; false (with a message) on a malformed or unknown value. */
-  bool
-  configure (int argc, char** argv, Reconstruction& r, std::string& search)
+  /** Reads the command line into \a o. \return nothing when the tool goes on, else its exit code */
+  std::optional<int>
+  readOptions (int argc, char** argv, Options& o)
   {
-    int k = r.getK (), limit = r.getInsertionLimit (), use = r.getCenterUseLimit (), threads = 0;
-    std::string tile_text;
-    parse_argument (argc, argv, "-tile_points", tile_text);
-    const bool automatic_tiles = tile_text.empty () || tile_text == "auto";
-    long long tile_points = 0;
-    double min_angle = r.getMinimumAngle () * 180.0 / M_PI, max_angle = r.getMaximumAngle () * 180.0 / M_PI;
-    double elevation = r.getMaximumInsertionElevation () * 180.0 / M_PI;
-    double closure = r.getUmbrellaClosure ();
-    std::string center_rule = "closed-umbrella", insertion_rule = "empty-circle";
-    if (!fan_mesh_tools::parseNumber (argc, argv, "-umbrella_closure", closure) || !fan_mesh_tools::parseNumber (argc, argv, "-k", k) ||
-        !fan_mesh_tools::parseNumber (argc, argv, "-insertion_limit", limit) || !fan_mesh_tools::parseNumber (argc, argv, "-center_use_limit", use) ||
-        !fan_mesh_tools::parseNumber (argc, argv, "-min_angle", min_angle) || !fan_mesh_tools::parseNumber (argc, argv, "-max_angle", max_angle) ||
-        !fan_mesh_tools::parseNumber (argc, argv, "-max_elevation", elevation) || !fan_mesh_tools::parseNumber (argc, argv, "-threads", threads) ||
-        (!automatic_tiles && !fan_mesh_tools::parseNumber (argc, argv, "-tile_points", tile_points)))
+    fan_mesh_tools::CommandLine line (argc, argv, printHelp);
+    line.positionals (2, 2, "need an input cloud and an output mesh")
+        .number ("-k", o.k).number ("-min_angle", o.min_angle).number ("-max_angle", o.max_angle)
+        .number ("-insertion_limit", o.insertion_limit).number ("-max_elevation", o.max_elevation)
+        .number ("-center_use_limit", o.center_use_limit).text ("-center_rule", o.center_rule)
+        .number ("-umbrella_closure", o.umbrella_closure).text ("-insertion_rule", o.insertion_rule).text ("-search", o.search)
+        .flag ("-no_sharp_edge", o.no_sharp_edge).flag ("-no_tsr", o.no_tsr).flag ("-skip_overlaps", o.skip_overlaps)
+        .number ("-smooth", o.smooth).number ("-smooth_k", o.smooth_k).text ("-smooth_scheme", o.smooth_scheme)
+        .text ("-smooth_weights", o.smooth_weights).number ("-smooth_lambda", o.smooth_lambda).number ("-smooth_mu", o.smooth_mu)
+        .number ("-smooth_normal_sigma", o.smooth_normal_sigma).number ("-threads", o.threads)
+        .numberOr ("-tile_points", o.tile_points, "auto", Reconstruction::automatic_tiles)
+        .flag ("-ascii", o.ascii).text ("-png", o.png).text ("-png_size", o.png_size).flag ("-view", o.view).flag ("-q", o.quiet);
+    return (line.read ());
+  }
+
+  /** Whether \a name is one of \a choices; else false with the error line "-option must be a, b or c, not 'name'". */
+  bool
+  isOneOf (const std::string& option, const std::string& name, const std::vector<std::string>& choices)
+  {
+    if (std::find (choices.begin (), choices.end (), name) != choices.end ())
+      return (true);
+    std::string listed;
+    for (std::size_t i = 0; i < choices.size (); ++i)
+      listed += (i == 0 ? "" : i + 1 == choices.size () ? " or " : ", ") + choices[i];
+    print_error ("error: %s must be %s, not '%s'\n", option.c_str (), listed.c_str (), name.c_str ());
+    return (false);
+  }
+
+  /** Checks \a o's reconstruction options and sets them into \a r; false (with a message) on a value out of range. */
+  bool
+  configure (const Options& o, Reconstruction& r)
+  {
+    namespace ranges = pcl::fan_mesh;
+    using fan_mesh_tools::checkRange;
+    if (!checkRange ("-k", o.k, ranges::k_range) ||
+        !checkRange ("-insertion_limit", o.insertion_limit, ranges::insertionLimitRange (o.k)) ||
+        !checkRange ("-center_use_limit", o.center_use_limit, ranges::center_use_limit_range) ||
+        !checkRange ("-min_angle", o.min_angle, ranges::angle_range, true) ||
+        !checkRange ("-max_angle", o.max_angle, ranges::angle_range, true) ||
+        !checkRange ("-max_elevation", o.max_elevation, ranges::max_elevation_range, true) ||
+        !checkRange ("-umbrella_closure", o.umbrella_closure, ranges::umbrella_closure_range) ||
+        !checkRange ("-threads", o.threads, thread_range))
       return (false);
-    if (threads < 0 || threads > 1024 || tile_points < 0)
+    if (!(o.min_angle < o.max_angle))
     {
-      print_error ("error: out of range: need 0 <= threads <= 1024 and tile_points >= 0\n");
+      print_error ("error: -min_angle must be below -max_angle, not %g against %g\n", o.min_angle, o.max_angle);
       return (false);
     }
-    r.setNumberOfThreads (static_cast<unsigned int> (threads));
-    r.setPointsPerTile (automatic_tiles ? Reconstruction::automatic_tiles : static_cast<std::size_t> (tile_points));
-    r.setUmbrellaClosure (closure);
-    parse_argument (argc, argv, "-center_rule", center_rule);
-    parse_argument (argc, argv, "-insertion_rule", insertion_rule);
-    parse_argument (argc, argv, "-search", search);
-    r.setK (k);
-    r.setInsertionLimit (limit);
-    r.setCenterUseLimit (use);
-    r.setMinimumAngle (min_angle * M_PI / 180.0);
-    r.setMaximumAngle (max_angle * M_PI / 180.0);
-    r.setMaximumInsertionElevation (elevation * M_PI / 180.0);
-    r.setSharpEdgeRebuild (!find_switch (argc, argv, "-no_sharp_edge"));
-    r.setUseTriangleSelectionRecord (!find_switch (argc, argv, "-no_tsr"));
-    r.setSkipOverlaps (find_switch (argc, argv, "-skip_overlaps"));
-    if (center_rule == "closed-umbrella" || center_rule == "edge-count")
-      r.setCenterRule (center_rule == "edge-count" ? Reconstruction::CenterRule::edge_count : Reconstruction::CenterRule::closed_umbrella);
-    else
-    {
-      print_error ("error: -center_rule must be closed-umbrella or edge-count, not '%s'\n", center_rule.c_str ());
+    if (!isOneOf ("-center_rule", o.center_rule, {"closed-umbrella", "edge-count"}) ||
+        !isOneOf ("-insertion_rule", o.insertion_rule, {"empty-circle", "regular-split"}) ||
+        !isOneOf ("-search", o.search, {"uniform-grid", "flann", "sorted-axis", "sorted-axis-paper"}))
       return (false);
-    }
-    if (insertion_rule == "empty-circle" || insertion_rule == "regular-split")
-      r.setInsertionRule (insertion_rule == "regular-split" ? pcl::fan_mesh::InsertionRule::regular_split
+    r.setNumberOfThreads (static_cast<unsigned int> (o.threads));
+    r.setPointsPerTile (o.tile_points);
+    r.setUmbrellaClosure (o.umbrella_closure);
+    r.setK (o.k);
+    r.setInsertionLimit (o.insertion_limit);
+    r.setCenterUseLimit (o.center_use_limit);
+    r.setMinimumAngle (o.min_angle * M_PI / 180.0);
+    r.setMaximumAngle (o.max_angle * M_PI / 180.0);
+    r.setMaximumInsertionElevation (o.max_elevation * M_PI / 180.0);
+    r.setSharpEdgeRebuild (!o.no_sharp_edge);
+    r.setUseTriangleSelectionRecord (!o.no_tsr);
+    r.setSkipOverlaps (o.skip_overlaps);
+    r.setCenterRule (o.center_rule == "edge-count" ? Reconstruction::CenterRule::edge_count : Reconstruction::CenterRule::closed_umbrella);
+    r.setInsertionRule (o.insertion_rule == "regular-split" ? pcl::fan_mesh::InsertionRule::regular_split
                                                             : pcl::fan_mesh::InsertionRule::empty_circle);
-    else
-    {
-      print_error ("error: -insertion_rule must be empty-circle or regular-split, not '%s'\n", insertion_rule.c_str ());
-      return (false);
-    }
-    if (search != "flann" && search != "uniform-grid" && search != "sorted-axis" && search != "sorted-axis-paper")
-    {
-      print_error ("error: -search must be uniform-grid, flann, sorted-axis or sorted-axis-paper, not '%s'\n", search.c_str ());
-      return (false);
-    }
-    if (k < 3 || k > 64 || limit < k || limit > 1024 || use < 0 || use > 1024 || !(min_angle >= 0.0) ||
-        !(min_angle < max_angle) || !(max_angle <= 180.0) || !(elevation >= 0.0 && elevation <= 90.0) ||
-        !(closure >= 0.5 && closure <= 4.0))
-    {
-      print_error ("error: out of range: need 3 <= k <= 64, k <= insertion_limit <= 1024, 0 <= center_use_limit <= 1024, "
-                   "0 <= min_angle < max_angle <= 180, 0 <= max_elevation <= 90, 0.5 <= umbrella_closure <= 4\n");
-      return (false);
-    }
     return (true);
   }
 
-  /** Parses the -smooth* options into \a smoothing; \a iterations is 0 when smoothing is off. False
-    * (with a message) on a malformed or out-of-range value. */
+  /** Checks \a o's -smooth* options and sets them into \a smoothing; false (with a message) on a value
+    * out of range. */
   bool
-  configureSmoothing (int argc, char** argv, Smoothing& smoothing, int& iterations)
+  configureSmoothing (const Options& o, Smoothing& smoothing)
   {
-    int k = smoothing.getKSearch ();
-    double lambda = smoothing.getLambda (), mu = smoothing.getMu (), normal_sigma = smoothing.getNormalSigma () * 180.0 / M_PI;
-    std::string scheme = "taubin", weights = "uniform";
-    iterations = 0;
-    if (!fan_mesh_tools::parseNumber (argc, argv, "-smooth", iterations) || !fan_mesh_tools::parseNumber (argc, argv, "-smooth_k", k) ||
-        !fan_mesh_tools::parseNumber (argc, argv, "-smooth_lambda", lambda) || !fan_mesh_tools::parseNumber (argc, argv, "-smooth_mu", mu) ||
-        !fan_mesh_tools::parseNumber (argc, argv, "-smooth_normal_sigma", normal_sigma))
+    namespace ranges = pcl::fan_mesh;
+    using fan_mesh_tools::checkRange;
+    if (!isOneOf ("-smooth_scheme", o.smooth_scheme, {"taubin", "laplacian"}) ||
+        !isOneOf ("-smooth_weights", o.smooth_weights, {"uniform", "geometric"}) ||
+        !checkRange ("-smooth", o.smooth, ranges::smoothing_iterations_range) ||
+        !checkRange ("-smooth_k", o.smooth_k, ranges::smoothing_k_range) ||
+        !checkRange ("-smooth_lambda", o.smooth_lambda, ranges::lambda_range) ||
+        (o.smooth_scheme == "taubin" && !checkRange ("-smooth_mu", o.smooth_mu, ranges::taubinMuRange (o.smooth_lambda))) ||
+        !checkRange ("-smooth_normal_sigma", o.smooth_normal_sigma, ranges::normal_sigma_range, true))
       return (false);
-    parse_argument (argc, argv, "-smooth_scheme", scheme);
-    parse_argument (argc, argv, "-smooth_weights", weights);
-    if (scheme != "taubin" && scheme != "laplacian")
-    {
-      print_error ("error: -smooth_scheme must be taubin or laplacian, not '%s'\n", scheme.c_str ());
-      return (false);
-    }
-    if (weights != "uniform" && weights != "geometric")
-    {
-      print_error ("error: -smooth_weights must be uniform or geometric, not '%s'\n", weights.c_str ());
-      return (false);
-    }
-    if (iterations < 0 || iterations > 10000 || k < 2 || k > 256 || !(lambda > 0.0 && lambda <= 1.0) ||
-        (scheme == "taubin" && !(mu >= -1.0 && mu < -lambda)) || !(normal_sigma * M_PI / 180.0 >= 0.01 && normal_sigma <= 180.0))
-    {
-      print_error ("error: out of range: need 0 <= smooth <= 10000, 2 <= smooth_k <= 256, 0 < smooth_lambda <= 1, "
-                   "-1 <= smooth_mu < -smooth_lambda, 0.573 (0.01 rad) <= smooth_normal_sigma <= 180\n");
-      return (false);
-    }
-    smoothing.setIterations (iterations);
-    smoothing.setKSearch (k);
-    smoothing.setLambda (lambda);
-    smoothing.setMu (mu);
-    smoothing.setNormalSigma (normal_sigma * M_PI / 180.0);
-    smoothing.setScheme (scheme == "taubin" ? Smoothing::Scheme::taubin : Smoothing::Scheme::laplacian);
-    smoothing.setWeighting (weights == "geometric" ? Smoothing::Weighting::geometric : Smoothing::Weighting::uniform);
+    smoothing.setIterations (o.smooth);
+    smoothing.setKSearch (o.smooth_k);
+    smoothing.setLambda (o.smooth_lambda);
+    smoothing.setMu (o.smooth_mu);
+    smoothing.setNormalSigma (o.smooth_normal_sigma * M_PI / 180.0);
+    smoothing.setScheme (o.smooth_scheme == "taubin" ? Smoothing::Scheme::taubin : Smoothing::Scheme::laplacian);
+    smoothing.setWeighting (o.smooth_weights == "geometric" ? Smoothing::Weighting::geometric : Smoothing::Weighting::uniform);
     return (true);
   }
 
@@ -269,29 +292,28 @@ namespace
     bool ascii = false, view = false;
   };
 
-  /** Parses and checks the output options; false (with a message) when one is bad or when -png or
-    * -view is asked for without a display. */
+  /** Checks the output options of \a o into \a out; false (with a message) when one is bad or when
+    * -png or -view is asked for without a display. */
   bool
-  parseOutputs (int argc, char** argv, Outputs& out)
+  parseOutputs (const Options& o, const std::string& mesh, Outputs& out)
   {
-    out.mesh = argv[2];
-    out.ascii = find_switch (argc, argv, "-ascii");
-    out.view = find_switch (argc, argv, "-view");
+    out.mesh = mesh;
+    out.png = o.png;
+    out.ascii = o.ascii;
+    out.view = o.view;
     const std::string ext = fan_mesh_tools::extensionOf (out.mesh);
     if (ext != "ply" && ext != "vtk" && ext != "obj" && ext != "stl")
     {
       print_error ("error: unsupported output extension '.%s' (use .ply, .vtk, .obj or .stl)\n", ext.c_str ());
       return (false);
     }
-    std::string png_size = "1280x960", error;
-    parse_argument (argc, argv, "-png", out.png);
-    parse_argument (argc, argv, "-png_size", png_size);
-    if (!fan_mesh_tools::parseImageSize (png_size, out.png_width, out.png_height))
+    std::string error;
+    if (!fan_mesh_tools::parseImageSize (o.png_size, out.png_width, out.png_height))
     {
-      print_error ("error: -png_size must be WxH with 16 to 8192 pixels each, not '%s'\n", png_size.c_str ());
+      print_error ("error: -png_size must be WxH with 16 to 8192 pixels each, not '%s'\n", o.png_size.c_str ());
       return (false);
     }
-    if (find_argument (argc, argv, "-png") >= 0 && (out.png.empty () || fan_mesh_tools::extensionOf (out.png) != "png"))
+    if (!out.png.empty () && fan_mesh_tools::extensionOf (out.png) != "png")
     {
       print_error ("error: -png needs a file name ending in .png, not '%s'\n", out.png.c_str ());
       return (false);
@@ -353,41 +375,24 @@ namespace
     stages.end (std::to_string (out.png_width) + "x" + std::to_string (out.png_height));
     return (true);
   }
-} // namespace
 
-namespace
-{
   int
   run (int argc, char** argv)
   {
-  if (find_switch (argc, argv, "-h") || find_switch (argc, argv, "--help"))
-  {
-    printHelp (argv[0]);
-    return (EXIT_SUCCESS);
-  }
-  if (argc < 3 || argv[1][0] == '-' || argv[2][0] == '-')
-  {
-    print_error ("error: need an input cloud and an output mesh (see -h)\n");
-    return (EXIT_FAILURE);
-  }
-  if (!fan_mesh_tools::checkOptions (argc, argv, 3,
-                                     {"-k", "-min_angle", "-max_angle", "-insertion_limit", "-max_elevation", "-center_use_limit",
-                                      "-center_rule", "-umbrella_closure", "-insertion_rule", "-search", "-smooth", "-smooth_k",
-                                      "-smooth_scheme", "-smooth_weights", "-smooth_lambda", "-smooth_mu", "-smooth_normal_sigma",
-                                      "-threads", "-tile_points", "-png", "-png_size"},
-                                     {"-no_sharp_edge", "-no_tsr", "-skip_overlaps", "-ascii", "-view", "-q"}))
-    return (EXIT_FAILURE);
+  Options o;
+  if (const std::optional<int> exit_code = readOptions (argc, argv, o))
+    return (*exit_code);
   const std::string input = argv[1];
-  const bool quiet = find_switch (argc, argv, "-q");
+  const bool quiet = o.quiet;
   if (quiet)
     setVerbosityLevel (L_ERROR);  // PCL's own warnings (e.g. the PLY reader's) too
   Reconstruction fan_mesh;
   Smoothing smoothing;
-  int smoothing_iterations = 0;
-  std::string search = "uniform-grid", error;
+  const int smoothing_iterations = o.smooth;
+  const std::string& search = o.search;
+  std::string error;
   Outputs out;
-  if (!configure (argc, argv, fan_mesh, search) || !configureSmoothing (argc, argv, smoothing, smoothing_iterations) ||
-      !parseOutputs (argc, argv, out))
+  if (!configure (o, fan_mesh) || !configureSmoothing (o, smoothing) || !parseOutputs (o, argv[2], out))
     return (EXIT_FAILURE);
   if (fan_mesh_tools::sameFile (input, out.mesh) || (!out.png.empty () && (fan_mesh_tools::sameFile (input, out.png) || out.png == out.mesh)))
   {

@@ -10,18 +10,19 @@
 
 #include "eval/greedy_projection.h"
 #include "io/mesh_io.h"
-#include "support/option_list.h"
 #include "eval/mesh_metrics.h"
-#include "support/mesh_render.h"
 #include "eval/run_timing.h"
+#include "support/main_guard.h"
+#include "support/mesh_render.h"
+#include "support/tool_options.h"
 
 #include <pcl/surface/fan_mesh.h>
+#include <pcl/surface/fan_mesh_parameters.h>
 #include <pcl/search/kdtree.h>
 #include <pcl/search/sorted_axis.h>
 #include <pcl/search/uniform_grid.h>
 #include <pcl/common/point_tests.h>
 #include <pcl/common/io.h>
-#include <pcl/console/parse.h>
 #include <pcl/console/print.h>
 
 #include <Eigen/Geometry>
@@ -32,6 +33,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -40,24 +42,35 @@ namespace
 {
   using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 
+  struct Options
+  {
+    int runs = 3, k = 8, png_width = 1920, png_height = 960;
+    std::string gt_path, out_dir, png, png_size = "1920x960";
+  };
+
+  /** -runs: 1 to 1000. */
+  constexpr pcl::fan_mesh::ParameterRange run_range {1.0, 1000.0};
+
   void
   printHelp (const char* name)
   {
+    const Options d;
     std::printf (
         "Syntax is: %s cloud.{pcd,ply,obj,xyz} [options]\n"
         "Meshes the cloud with FanMeshReconstruction (UniformGrid: the default search, FLANN, SortedAxis) and PCL GP3\n"
         "and prints one Markdown table.\n"
         "  where options are:\n"
-        "    --gt MESH.ply   ground-truth mesh: adds coverage at 0.05/0.1/0.25 h and accuracy mean/p99 (default none)\n"
-        "    --runs N        repetitions of each method, 1 to 1000; times are medians (default 3)\n"
-        "    --k K           neighbours per fan, 3 to 64 (default 8)\n"
-        "    --out DIR       write fan_mesh_uniform_grid.ply, fan_mesh_flann.ply, fan_mesh_sorted_axis.ply and gp3.ply\n"
+        "    -gt MESH.ply    ground-truth mesh: adds coverage at 0.05/0.1/0.25 h and accuracy mean/p99 (default none)\n"
+        "    -runs N         repetitions of each method, %s; times are medians (default %d)\n"
+        "    -k K            neighbours per fan, %s (default %d)\n"
+        "    -out DIR        write fan_mesh_uniform_grid.ply, fan_mesh_flann.ply, fan_mesh_sorted_axis.ply and gp3.ply\n"
         "                    into DIR (default none)\n"
-        "    --png FILE.png  render FanMeshReconstruction (UniformGrid) and GP3 side by side (needs an X display)\n"
+        "    -png FILE.png   render FanMeshReconstruction (UniformGrid) and GP3 side by side (needs an X display)\n"
         "                    (default none)\n"
-        "    --png_size WxH  size of the --png image (default 1920x960)\n"
+        "    -png_size WxH   size of the -png image (default %s)\n"
         "    -h, --help      this help\n",
-        name);
+        name, fan_mesh_tools::rangeText (run_range).c_str (), d.runs, fan_mesh_tools::rangeText (pcl::fan_mesh::k_range).c_str (), d.k,
+        d.png_size.c_str ());
   }
 
   struct Method
@@ -88,74 +101,47 @@ namespace
     std::printf ("\n");
   }
 
-  /** The value after \a name, when given; false (with a message) when given without one. */
-  bool
-  parsePath (int argc, char** argv, const char* name, std::string& value)
-  {
-    const int at = pcl::console::find_argument (argc, argv, name);
-    if (at < 0)
-      return (true);
-    if (at + 1 >= argc || argv[at + 1][0] == '\0' || argv[at + 1][0] == '-')
-    {
-      std::fprintf (stderr, "error: %s needs a value\n", name);
-      return (false);
-    }
-    value = argv[at + 1];
-    return (true);
-  }
-  struct Options
-  {
-    int runs = 3, k = 8, png_width = 1920, png_height = 960;
-    std::string gt_path, out_dir, png;
-  };
-
-  /** Parses and checks the options; false (with a message) when one is bad, or when --png is asked
-    * for without a display. */
-  bool
+  /** Reads the command line into \a o and checks it. \return nothing when the tool goes on, else its
+    * exit code (1 after a message: an option is bad, or -png is asked for without a display) */
+  std::optional<int>
   parseOptions (int argc, char** argv, Options& o)
   {
-    std::string png_size = "1920x960", error;
-    if (!fan_mesh_tools::parseNumber (argc, argv, "--runs", o.runs) || !fan_mesh_tools::parseNumber (argc, argv, "--k", o.k) ||
-        !parsePath (argc, argv, "--gt", o.gt_path) || !parsePath (argc, argv, "--out", o.out_dir) ||
-        !parsePath (argc, argv, "--png", o.png) || !parsePath (argc, argv, "--png_size", png_size))
-      return (false);
-    if (o.runs < 1 || o.runs > 1000)
+    fan_mesh_tools::CommandLine line (argc, argv, printHelp);
+    line.positionals (1, 1, "no input cloud")
+        .text ("-gt", o.gt_path).number ("-runs", o.runs).number ("-k", o.k).text ("-out", o.out_dir).text ("-png", o.png)
+        .text ("-png_size", o.png_size);
+    if (const std::optional<int> exit_code = line.read ())
+      return (exit_code);
+    std::string error;
+    if (!fan_mesh_tools::checkRange ("-runs", o.runs, run_range) || !fan_mesh_tools::checkRange ("-k", o.k, pcl::fan_mesh::k_range))
+      return (1);
+    if (!fan_mesh_tools::parseImageSize (o.png_size, o.png_width, o.png_height))
     {
-      std::fprintf (stderr, "error: --runs must be 1 to 1000, not %d\n", o.runs);
-      return (false);
-    }
-    if (o.k < 3 || o.k > 64)
-    {
-      std::fprintf (stderr, "error: --k must be 3 to 64, not %d\n", o.k);
-      return (false);
-    }
-    if (!fan_mesh_tools::parseImageSize (png_size, o.png_width, o.png_height))
-    {
-      std::fprintf (stderr, "error: --png_size must be WxH with 16 to 8192 pixels each, not '%s'\n", png_size.c_str ());
-      return (false);
+      std::fprintf (stderr, "error: -png_size must be WxH with 16 to 8192 pixels each, not '%s'\n", o.png_size.c_str ());
+      return (1);
     }
     if (!o.png.empty () && fan_mesh_tools::extensionOf (o.png) != "png")
     {
-      std::fprintf (stderr, "error: --png needs a file name ending in .png, not '%s'\n", o.png.c_str ());
-      return (false);
+      std::fprintf (stderr, "error: -png needs a file name ending in .png, not '%s'\n", o.png.c_str ());
+      return (1);
     }
     std::error_code ec;
     if (!o.out_dir.empty () && !std::filesystem::is_directory (o.out_dir, ec))
     {
-      std::fprintf (stderr, "error: --out '%s' is not a folder\n", o.out_dir.c_str ());
-      return (false);
+      std::fprintf (stderr, "error: -out '%s' is not a folder\n", o.out_dir.c_str ());
+      return (1);
     }
     if (!o.png.empty () && !fan_mesh_tools::checkWritableFolder (o.png, error))
     {
       std::fprintf (stderr, "error: %s\n", error.c_str ());
-      return (false);
+      return (1);
     }
     if (!o.png.empty () && !fan_mesh_tools::displayAvailable (error))
     {
       std::fprintf (stderr, "error: %s\n", error.c_str ());
-      return (false);
+      return (1);
     }
-    return (true);
+    return (std::nullopt);
   }
 
   /** The x, y, z fields of \a cloud alone, as the file stores them (float or double): what the
@@ -188,8 +174,8 @@ namespace
     return (out);
   }
 
-  /** Writes the meshes into --out and the picture of the first (the default FanMeshReconstruction) and
-    * the last (GP3) into --png, when asked. */
+  /** Writes the meshes into -out and the picture of the first (the default FanMeshReconstruction) and
+    * the last (GP3) into -png, when asked. */
   bool
   writeOutputs (const Options& o, std::vector<Method>& methods, pcl::PCLPointCloud2* file_points)
   {
@@ -223,29 +209,14 @@ namespace
       return (fail ());
     return (true);
   }
-} // namespace
 
-namespace
-{
   int
   run (int argc, char** argv)
   {
-  if (pcl::console::find_switch (argc, argv, "-h") || pcl::console::find_switch (argc, argv, "--help"))
-  {
-    printHelp (argv[0]);
-    return (EXIT_SUCCESS);
-  }
-  if (argc < 2 || argv[1][0] == '-')
-  {
-    std::fprintf (stderr, "error: no input cloud (usage: %s cloud [--gt mesh.ply] [--out dir] [--png file.png] [--runs N])\n",
-                  argv[0]);
-    return (EXIT_FAILURE);
-  }
   Options o;
+  if (const std::optional<int> exit_code = parseOptions (argc, argv, o))
+    return (*exit_code);
   std::string error;
-  if (!fan_mesh_tools::checkOptions (argc, argv, 2, {"--gt", "--runs", "--k", "--out", "--png", "--png_size"}, {}) ||
-      !parseOptions (argc, argv, o))
-    return (EXIT_FAILURE);
   pcl::console::setVerbosityLevel (pcl::console::L_ALWAYS);  // GP3's and the readers' own messages
 
   // An axis stored as double (UTM coordinates) is meshed relative to an origin, subtracted in double,
@@ -301,7 +272,7 @@ namespace
     const double gap = (cloud_box.min () - gt_box.max ()).cwiseMax (gt_box.min () - cloud_box.max ()).cwiseMax (0.0).norm ();
     if (!(gap <= 0.1 * size))
     {
-      std::fprintf (stderr, "error: the --gt mesh '%s' lies %g away from the cloud's bounding box, %.3g times the larger "
+      std::fprintf (stderr, "error: the -gt mesh '%s' lies %g away from the cloud's bounding box, %.3g times the larger "
                     "diagonal: is it in another frame or unit?\n", o.gt_path.c_str (), gap, gap / std::max (size, 1e-300));
       return (EXIT_FAILURE);
     }
@@ -330,7 +301,7 @@ namespace
     const std::string target = (std::filesystem::path (o.out_dir) / method.file).string ();
     if (!o.out_dir.empty () && (fan_mesh_tools::sameFile (target, argv[1]) || (!o.gt_path.empty () && fan_mesh_tools::sameFile (target, o.gt_path))))
     {
-      std::fprintf (stderr, "error: --out would overwrite the input '%s'\n", target.c_str ());
+      std::fprintf (stderr, "error: -out would overwrite the input '%s'\n", target.c_str ());
       return (EXIT_FAILURE);
     }
   }

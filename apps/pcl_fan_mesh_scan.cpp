@@ -7,15 +7,16 @@
  */
 
 #include "io/mesh_io.h"
-#include "support/option_list.h"
 #include "eval/scan_simulator.h"
+#include "support/main_guard.h"
+#include "support/tool_options.h"
 
-#include <pcl/console/parse.h>
 #include <pcl/console/print.h>
 #include <pcl/io/pcd_io.h>
 
 #include <cstdint>
 #include <cstdio>
+#include <optional>
 #include <string>
 
 namespace
@@ -27,35 +28,22 @@ namespace
                  "  -points N   about N points in all (default 200000)\n"
                  "  -views V    views around the shape, 1 to 64 (default 6: +-x, +-y, +-z)\n"
                  "  -noise S    range noise sigma as a fraction of the shape size (default 0)\n"
-                 "  -seed S     noise seed, 0 to 4294967295 (default 1)\n", name);
+                 "  -seed S     noise seed, 0 to 4294967295 (default 1)\n"
+                 "  -h, --help  this help\n", name);
   }
-} // namespace
 
-namespace
-{
   int
   run (int argc, char** argv)
   {
-  if (pcl::console::find_switch (argc, argv, "-h") || pcl::console::find_switch (argc, argv, "--help"))
-  {
-    printHelp (argv[0]);
-    return (0);
-  }
-  if (argc < 3)
-  {
-    std::fprintf (stderr, "error: need a shape and an output .pcd file (see -h)\n");
-    return (1);
-  }
-  if (!fan_mesh_tools::checkOptions (argc, argv, 3, {"-points", "-views", "-noise", "-seed"}, {}))
-    return (1);
-  const std::string shape_name = argv[1], output = argv[2];
   int points = 200000, views = 6;
   std::uint32_t seed = 1;
   double noise = 0.0;
-  using fan_mesh_tools::parseNumber;
-  if (!parseNumber (argc, argv, "-points", points) || !parseNumber (argc, argv, "-views", views) ||
-      !parseNumber (argc, argv, "-noise", noise) || !parseNumber (argc, argv, "-seed", seed))
-    return (1);
+  fan_mesh_tools::CommandLine line (argc, argv, printHelp);
+  line.positionals (2, 2, "need a shape and an output .pcd file")
+      .number ("-points", points).number ("-views", views).number ("-noise", noise).number ("-seed", seed);
+  if (const std::optional<int> exit_code = line.read ())
+    return (*exit_code);
+  const std::string shape_name = argv[1], output = argv[2];
   if (points < 100 || points > 100000000 || views < 1 || views > 64 || !(noise >= 0.0 && noise < 0.5))
   {
     std::fprintf (stderr, "error: -points must be 100 to 100000000, -views 1 to 64, -noise 0 to under 0.5\n");

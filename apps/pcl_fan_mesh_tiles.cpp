@@ -6,15 +6,16 @@
  */
 
 #include "io/mesh_io.h"
-#include "support/option_list.h"
 #include "out_of_core/out_of_core_mesher.h"
+#include "support/main_guard.h"
+#include "support/tool_options.h"
 
+#include <pcl/surface/fan_mesh_parameters.h>
 #include <pcl/console/time.h>
-#include <pcl/console/parse.h>
 #include <pcl/console/print.h>
 
-#include <csignal>
 #include <cstdio>
+#include <optional>
 #include <string>
 
 namespace
@@ -22,52 +23,39 @@ namespace
   void
   printHelp (const char* name)
   {
+    const fan_mesh_tools::OutOfCoreSettings d;
     std::printf ("usage: %s input.{pcd,ply} output.ply -memory_mb M [options]\n"
                  "  Streams a binary PCD or binary little-endian PLY cloud into pieces on disk (a tile grid,\n"
                  "  each tile with a halo), meshes them (two at a time) with Fan-Meshes and streams the mesh out.\n"
-                 "  -memory_mb M   memory for the data, in MB (default 512; the program itself needs ~%s more)\n"
-                 "  -k K           neighbours of a fan, 3 to 64 (default 8)\n"
-                 "  -halo_scale S  halo in K-th neighbour distances (default 16)\n"
+                 "  -memory_mb M   memory for the data, in MB (default %g; the program itself needs ~%s more)\n"
+                 "  -k K           neighbours of a fan, %s (default %d)\n"
+                 "  -halo_scale S  halo in K-th neighbour distances (default %g)\n"
                  "  -tile T        tile side (default: the largest whose pieces fit the budget)\n"
                  "  -halo H        halo width (default: from -halo_scale)\n"
                  "  -threads N     threads of the two pieces meshed side by side, each in half the budget\n"
                  "                 (default 0: all cores); the file is the same for any N\n"
-                 "  -q             print nothing but errors\n", name, "30 MB");
+                 "  -q             print nothing but errors\n"
+                 "  -h, --help     this help\n",
+                 name, d.memory_mb, "30 MB", fan_mesh_tools::rangeText (pcl::fan_mesh::k_range).c_str (), d.k, d.halo_scale);
   }
-} // namespace
 
-namespace
-{
   int
   run (int argc, char** argv)
   {
-  if (pcl::console::find_switch (argc, argv, "-h") || pcl::console::find_switch (argc, argv, "--help"))
-  {
-    printHelp (argv[0]);
-    return (0);
-  }
-  if (argc < 3 || argv[1][0] == '-' || argv[2][0] == '-')
-  {
-    std::fprintf (stderr, "error: need an input cloud and an output mesh (see -h)\n");
-    return (1);
-  }
-  if (!fan_mesh_tools::checkOptions (argc, argv, 3, {"-memory_mb", "-k", "-halo_scale", "-tile", "-halo", "-threads"}, {"-q"}))
-    return (1);
-  // Ctrl-C or a kill: the run stops at its next block or piece and removes its temporary files.
-  struct sigaction stop {};
-  stop.sa_handler = [] (int) { fan_mesh_tools::stopOutOfCore (); };
-  sigemptyset (&stop.sa_mask);
-  for (const int signal : {SIGINT, SIGTERM, SIGHUP})
-    sigaction (signal, &stop, nullptr);
   fan_mesh_tools::OutOfCoreSettings settings;
+  bool quiet = false;
+  fan_mesh_tools::CommandLine line (argc, argv, printHelp);
+  line.positionals (2, 2, "need an input cloud and an output mesh")
+      .number ("-memory_mb", settings.memory_mb).number ("-k", settings.k).number ("-halo_scale", settings.halo_scale)
+      .number ("-tile", settings.tile_size).number ("-halo", settings.halo).number ("-threads", settings.threads).flag ("-q", quiet);
+  if (const std::optional<int> exit_code = line.read ())
+    return (*exit_code);
+  if (!fan_mesh_tools::checkRange ("-k", settings.k, pcl::fan_mesh::k_range))
+    return (1);
   settings.input = argv[1];
   settings.output = argv[2];
-  using fan_mesh_tools::parseNumber;
-  if (!parseNumber (argc, argv, "-memory_mb", settings.memory_mb) || !parseNumber (argc, argv, "-k", settings.k) ||
-      !parseNumber (argc, argv, "-halo_scale", settings.halo_scale) || !parseNumber (argc, argv, "-tile", settings.tile_size) ||
-      !parseNumber (argc, argv, "-halo", settings.halo) || !parseNumber (argc, argv, "-threads", settings.threads))
-    return (1);
-  const bool quiet = pcl::console::find_switch (argc, argv, "-q");
+  // Ctrl-C or a kill: the run stops at its next block or piece and removes its temporary files.
+  fan_mesh_tools::onStopSignals ([] (int) { fan_mesh_tools::stopOutOfCore (); });
   if (fan_mesh_tools::extensionOf (settings.output) != "ply")
   {
     std::fprintf (stderr, "error: the output must be a .ply file\n");

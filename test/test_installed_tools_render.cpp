@@ -1,5 +1,5 @@
 // The installed tools render off screen under xvfb-run: pcl_fan_mesh -png and pcl_fan_mesh_compare
-// --png write a PNG of the requested size that shows something (many colours, the mesh covering a
+// -png write a PNG of the requested size that shows something (many colours, the mesh covering a
 // good part of the white background). Skips when xvfb-run is absent.
 #include <gtest/gtest.h>
 
@@ -102,8 +102,8 @@ TEST_F (InstalledToolsRender, MeshToolWritesPngOfRequestedSizeShowingTheMesh)
 TEST_F (InstalledToolsRender, CompareToolRendersTwoMeshesSideBySide)
 {
   const std::string png = (dir_ / "compare.png").string ();
-  ASSERT_EQ (run ("xvfb-run -a " + kBin + "/pcl_fan_mesh_compare " + cloud_ + " --runs 1 --png " + png +
-                  " --png_size 640x240 > /dev/null"), 0);
+  ASSERT_EQ (run ("xvfb-run -a " + kBin + "/pcl_fan_mesh_compare " + cloud_ + " -runs 1 -png " + png +
+                  " -png_size 640x240 > /dev/null"), 0);
   const PngFacts facts = readPng (png);
   EXPECT_EQ (facts.width, 640);
   EXPECT_EQ (facts.height, 240);

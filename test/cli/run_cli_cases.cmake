@@ -1,10 +1,13 @@
 # Runs the INSTALLED pcl_fan_mesh and pcl_fan_mesh_compare (BIN_DIR) on bad inputs (each must exit 1
 # with one error line and leave no output file) and on good ones (pcl_fan_mesh: a mesh that reads
-# back with the input's points, triangles and extra fields; pcl_fan_mesh_compare: one table).
+# back with the input's points, triangles and extra fields; pcl_fan_mesh_compare: one table). Every
+# installed tool: -h and --help print the help on stdout alone (exit 0), an option of another spelling
+# than PCL's (--runs, -memory-mb) gives one line naming PCL's (exit 1).
 set(TOOL ${BIN_DIR}/pcl_fan_mesh)
 set(COMPARE ${BIN_DIR}/pcl_fan_mesh_compare)
 set(SCAN ${BIN_DIR}/pcl_fan_mesh_scan)
-foreach(program ${TOOL} ${COMPARE} ${SCAN})
+set(TILES ${BIN_DIR}/pcl_fan_mesh_tiles)
+foreach(program ${TOOL} ${COMPARE} ${SCAN} ${TILES})
   if(NOT EXISTS ${program})
     message(FATAL_ERROR "not installed: ${program}")
   endif()
@@ -78,6 +81,38 @@ function(expect_failure name)
   message(STATUS "${name}: exit 1, '${err}'")
 endfunction()
 
+# -h and --help: the whole help on stdout (through its last line, "-h, --help"), nothing on stderr, exit 0.
+foreach(program ${TOOL} ${SCAN} ${TILES} ${COMPARE})
+  get_filename_component(name ${program} NAME)
+  foreach(flag -h --help)
+    execute_process(COMMAND ${program} ${flag} RESULT_VARIABLE result OUTPUT_VARIABLE help ERROR_VARIABLE err)
+    if(NOT result EQUAL 0 OR NOT err STREQUAL "" OR NOT help MATCHES "^(Syntax is|usage): [^\n]*${name} " OR
+       NOT help MATCHES "\n +-h, --help +this help\n$")
+      message(FATAL_ERROR "${name} ${flag}: exit ${result}, stderr '${err}', stdout:\n${help}")
+    endif()
+    message(STATUS "${name} ${flag}: exit 0, the help on stdout, stderr empty")
+  endforeach()
+endforeach()
+
+# An option of another spelling than PCL's: one line naming PCL's, exit 1, no output.
+function(expect_spelling name old new)
+  expect_failure(${name} ${ARGN})
+  execute_process(COMMAND ${ARGN} ERROR_VARIABLE err OUTPUT_QUIET RESULT_VARIABLE result)
+  if(NOT err STREQUAL "error: '${old}' is spelled '${new}' (see -h)\n")
+    message(FATAL_ERROR "${name}: expected \"error: '${old}' is spelled '${new}' (see -h)\", got '${err}'")
+  endif()
+endfunction()
+expect_spelling(old_spelling_k --k -k ${TOOL} ${WORK_DIR}/box.pcd ${WORK_DIR}/out_old.ply --k 8 -q)
+expect_spelling(old_spelling_insertion_limit -insertion-limit -insertion_limit
+                ${TOOL} ${WORK_DIR}/box.pcd ${WORK_DIR}/out_old.ply -q -insertion-limit 100)
+expect_spelling(old_spelling_png_size --png-size -png_size ${TOOL} ${WORK_DIR}/box.pcd ${WORK_DIR}/out_old.ply --png-size 64x64)
+expect_spelling(scan_old_spelling_points --points -points ${SCAN} box ${WORK_DIR}/out_scan.pcd --points 1000)
+expect_spelling(tiles_old_spelling_memory_mb --memory-mb -memory_mb ${TILES} ${WORK_DIR}/box.pcd ${WORK_DIR}/out_tiles.ply --memory-mb 16)
+expect_spelling(tiles_old_spelling_halo_scale -halo-scale -halo_scale ${TILES} ${WORK_DIR}/box.pcd ${WORK_DIR}/out_tiles.ply -halo-scale 8)
+expect_spelling(compare_old_spelling_runs --runs -runs ${COMPARE} ${WORK_DIR}/box.pcd --runs 1)
+expect_spelling(compare_old_spelling_gt --gt -gt ${COMPARE} ${WORK_DIR}/box.pcd -runs 1 --gt ${WORK_DIR}/box.ply)
+expect_spelling(compare_old_spelling_png_size --png_size -png_size ${COMPARE} ${WORK_DIR}/box.pcd --png_size 640x480)
+
 set(out ${WORK_DIR}/out.ply)
 set(no_display ${CMAKE_COMMAND} -E env --unset=DISPLAY)
 file(READ ${WORK_DIR}/locked.pcd locked_text)  # a reader that ignores permissions (root) reads it
@@ -87,7 +122,7 @@ foreach(tool pcl_fan_mesh compare)
     set(tail ${out} -q)
   else()
     set(run ${COMPARE})
-    set(tail --out ${WORK_DIR}/out_dir --runs 1)
+    set(tail -out ${WORK_DIR}/out_dir -runs 1)
   endif()
   expect_failure(${tool}_missing_input ${run} ${WORK_DIR}/absent.pcd ${tail})
   expect_failure(${tool}_folder_as_input ${run} ${WORK_DIR}/folder.pcd ${tail})
@@ -163,22 +198,22 @@ if(NOT before STREQUAL after)
   message(FATAL_ERROR "output_over_input: the input changed")
 endif()
 expect_failure(compare_no_input ${COMPARE})
-expect_failure(compare_runs_malformed ${COMPARE} ${WORK_DIR}/box.pcd --runs abc)
-expect_failure(compare_runs_zero ${COMPARE} ${WORK_DIR}/box.pcd --runs 0)
-expect_failure(compare_out_missing ${COMPARE} ${WORK_DIR}/box.pcd --out ${WORK_DIR}/no_such_folder --runs 1)
-expect_failure(compare_out_without_value ${COMPARE} ${WORK_DIR}/box.pcd --runs 1 --out)
-expect_failure(compare_gt_missing ${COMPARE} ${WORK_DIR}/box.pcd --gt ${WORK_DIR}/absent.ply --runs 1)
-expect_failure(compare_gt_zero_bytes ${COMPARE} ${WORK_DIR}/box.pcd --gt ${WORK_DIR}/zero_bytes.ply --runs 1)
-expect_failure(compare_gt_corrupt ${COMPARE} ${WORK_DIR}/box.pcd --gt ${WORK_DIR}/corrupt.ply --runs 1)
-expect_failure(compare_gt_far_from_the_cloud ${COMPARE} ${WORK_DIR}/box.pcd --gt ${WORK_DIR}/far_gt.ply --runs 1)
-expect_failure(compare_png_folder_missing ${COMPARE} ${WORK_DIR}/box.pcd --png ${WORK_DIR}/no_such_folder/a.png --runs 1)
-expect_failure(compare_png_wrong_extension ${COMPARE} ${WORK_DIR}/box.pcd --png ${WORK_DIR}/out.bmp --runs 1)
-expect_failure(compare_png_bad_size ${COMPARE} ${WORK_DIR}/box.pcd --png ${WORK_DIR}/out.png --png_size 0x0)
-expect_failure(compare_png_without_display ${no_display} ${COMPARE} ${WORK_DIR}/box.pcd --png ${WORK_DIR}/out.png --runs 1)
+expect_failure(compare_runs_malformed ${COMPARE} ${WORK_DIR}/box.pcd -runs abc)
+expect_failure(compare_runs_zero ${COMPARE} ${WORK_DIR}/box.pcd -runs 0)
+expect_failure(compare_out_missing ${COMPARE} ${WORK_DIR}/box.pcd -out ${WORK_DIR}/no_such_folder -runs 1)
+expect_failure(compare_out_without_value ${COMPARE} ${WORK_DIR}/box.pcd -runs 1 -out)
+expect_failure(compare_gt_missing ${COMPARE} ${WORK_DIR}/box.pcd -gt ${WORK_DIR}/absent.ply -runs 1)
+expect_failure(compare_gt_zero_bytes ${COMPARE} ${WORK_DIR}/box.pcd -gt ${WORK_DIR}/zero_bytes.ply -runs 1)
+expect_failure(compare_gt_corrupt ${COMPARE} ${WORK_DIR}/box.pcd -gt ${WORK_DIR}/corrupt.ply -runs 1)
+expect_failure(compare_gt_far_from_the_cloud ${COMPARE} ${WORK_DIR}/box.pcd -gt ${WORK_DIR}/far_gt.ply -runs 1)
+expect_failure(compare_png_folder_missing ${COMPARE} ${WORK_DIR}/box.pcd -png ${WORK_DIR}/no_such_folder/a.png -runs 1)
+expect_failure(compare_png_wrong_extension ${COMPARE} ${WORK_DIR}/box.pcd -png ${WORK_DIR}/out.bmp -runs 1)
+expect_failure(compare_png_bad_size ${COMPARE} ${WORK_DIR}/box.pcd -png ${WORK_DIR}/out.png -png_size 0x0)
+expect_failure(compare_png_without_display ${no_display} ${COMPARE} ${WORK_DIR}/box.pcd -png ${WORK_DIR}/out.png -runs 1)
 
 # UTM-like doubles: compare meshes them relative to an origin and writes the meshes with the file's values.
 file(MAKE_DIRECTORY ${WORK_DIR}/utm_out)
-execute_process(COMMAND ${COMPARE} ${WORK_DIR}/utm_grid.ply --runs 1 --out ${WORK_DIR}/utm_out
+execute_process(COMMAND ${COMPARE} ${WORK_DIR}/utm_grid.ply -runs 1 -out ${WORK_DIR}/utm_out
                 RESULT_VARIABLE result OUTPUT_VARIABLE out ERROR_VARIABLE err)
 string(REGEX MATCH "FanMeshReconstruction \\(UniformGrid\\) \\| [0-9.]+ \\| [0-9.]+x \\| ([0-9]+)" match "${out}")
 set(triangles "${CMAKE_MATCH_1}")
@@ -230,7 +265,7 @@ endif()
 message(STATUS "grid mesh: 1600 vertices with red, green, blue and intensity kept, ${CMAKE_MATCH_1} faces")
 
 # The compare tool: one table of four methods, the meshes written.
-execute_process(COMMAND ${COMPARE} ${WORK_DIR}/box.pcd --gt ${WORK_DIR}/good.ply --runs 1 --out ${WORK_DIR}/out_dir
+execute_process(COMMAND ${COMPARE} ${WORK_DIR}/box.pcd -gt ${WORK_DIR}/good.ply -runs 1 -out ${WORK_DIR}/out_dir
                 RESULT_VARIABLE result OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(result OR NOT err STREQUAL "")
   message(FATAL_ERROR "compare: exit ${result}, stderr '${err}'")
@@ -244,7 +279,7 @@ if(NOT count EQUAL 5 OR NOT tables EQUAL 1 OR NOT out MATCHES "cov@0.1h" OR NOT 
 endif()
 foreach(file fan_mesh_uniform_grid.ply fan_mesh_flann.ply fan_mesh_sorted_axis.ply gp3.ply)
   if(NOT EXISTS ${WORK_DIR}/out_dir/${file})
-    message(FATAL_ERROR "compare: --out did not write ${file}")
+    message(FATAL_ERROR "compare: -out did not write ${file}")
   endif()
 endforeach()
 message(STATUS "compare: one table of four methods, four meshes written")
