@@ -4,8 +4,8 @@
 find_path(NANOFLANN_INCLUDE_DIR nanoflann.hpp)
 
 set(PCL_FAN_MESH_BENCHMARKS
-  "bench_fresh_memory:eval"
-  "bench_scale:eval out_of_core"
+  "bench_fresh_memory:eval support"
+  "bench_scale:eval out_of_core support"
   "bench_search:eval support"
   "bench_smoothing:eval support"
   "bench_sorted_axis:eval support")

@@ -13,9 +13,9 @@
 
 #include "eval/run_timing.h"
 #include "eval/scan_simulator.h"
+#include "support/tool_options.h"
 
 #include <pcl/surface/fan_mesh.h>
-#include <pcl/console/parse.h>
 #include <pcl/Vertices.h>
 
 #include <sys/mman.h>
@@ -25,6 +25,7 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <optional>
 #include <thread>
 #include <vector>
 
@@ -163,23 +164,25 @@ namespace
       return (seconds);
     }) >= 0.0);
   }
+
+  void
+  printHelp (const char* name)
+  {
+    std::printf ("usage: %s [-mb 64] [-points 50000] [-runs 3] [-h, --help]\n", name);
+  }
 } // namespace
 
 int
 main (int argc, char** argv)
 {
-  if (pcl::console::find_switch (argc, argv, "-h") || pcl::console::find_switch (argc, argv, "--help"))
-  {
-    std::printf ("usage: %s [--mb 64] [--points 50000] [--runs 3]\n", argv[0]);
-    return (0);
-  }
   int mb = 64, points = 50000, runs = 3;
-  pcl::console::parse_argument (argc, argv, "--mb", mb);
-  pcl::console::parse_argument (argc, argv, "--points", points);
-  pcl::console::parse_argument (argc, argv, "--runs", runs);
+  fan_mesh_tools::CommandLine line (argc, argv, printHelp);
+  line.number ("-mb", mb).number ("-points", points).number ("-runs", runs);
+  if (const std::optional<int> exit_code = line.read ())
+    return (*exit_code);
   if (mb < 4 || mb > 4096 || points < 1000 || points > 10000000 || runs < 1 || runs > 100)
   {
-    std::fprintf (stderr, "error: --mb must be 4 to 4096, --points 1000 to 1e7, --runs 1 to 100\n");
+    std::fprintf (stderr, "error: -mb must be 4 to 4096, -points 1000 to 1e7, -runs 1 to 100\n");
     return (1);
   }
   const std::size_t bytes = static_cast<std::size_t> (mb) << 20;

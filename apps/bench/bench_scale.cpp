@@ -4,7 +4,7 @@
  *
  * bench_scale: FanMeshReconstruction from 50k to millions of scan points, with 1 and 2 threads, and
  * PCL's GreedyProjectionTriangulation on the same clouds. Each measurement runs in a child process of
- * its own (this program again, with --child), so that its peak memory (getrusage of the child) is its
+ * its own (this program again, with -child), so that its peak memory (getrusage of the child) is its
  * own: the cloud, the search, the mesh. Times exclude file I/O; GP3's include its normal estimation.
  * A FanMeshReconstruction child meshes its cloud twice and times both: the first reconstruction of a
  * process meets fresh memory only (every page a first touch, slow on a virtual machine), the second
@@ -12,7 +12,7 @@
  * Beside each FM run, a compute loop with no memory traffic runs the same way (1 thread on the same core,
  * then 2 threads): its speed-up is what this machine gives perfectly parallel work at that moment (a
  * virtual machine may run one busy core faster than two); it moves from run to run as FM's does.
- * Prints one Markdown table, and with --plot writes the time-per-point curve as a PNG (gnuplot).
+ * Prints one Markdown table, and with -plot writes the time-per-point curve as a PNG (gnuplot).
  */
 
 #include "eval/greedy_projection.h"
@@ -20,10 +20,10 @@
 #include "out_of_core/out_of_core_mesher.h"
 #include "eval/run_timing.h"
 #include "eval/scan_simulator.h"
+#include "support/tool_options.h"
 
 #include <pcl/surface/fan_mesh.h>
 #include <pcl/io/pcd_io.h>
-#include <pcl/console/parse.h>
 #include <pcl/console/print.h>
 
 #include <sched.h>
@@ -41,6 +41,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -146,8 +147,8 @@ namespace
     return (seconds);
   }
 
-  /** --child loop THREADS -: time computeLoopSeconds.
-    * --child fm THREADS FILE | --child gp3 - FILE: load, time the reconstruction; --child ooc THREADS
+  /** -child loop THREADS -: time computeLoopSeconds.
+    * -child fm THREADS FILE | -child gp3 - FILE: load, time the reconstruction; -child ooc THREADS
     * MEMORY_MB FILE: time pcl_fan_mesh_tiles' whole run (file to file). Prints "seconds triangles", and
     * for fm the seconds of a second reconstruction (a new object and mesh, the first mesh freed). */
   int
@@ -272,17 +273,6 @@ namespace
     return (m);
   }
 
-  std::vector<long long>
-  parseSizes (const std::string& text)
-  {
-    std::vector<long long> sizes;
-    std::stringstream stream (text);
-    std::string item;
-    while (std::getline (stream, item, ','))
-      sizes.push_back (std::stoll (item));
-    return (sizes);
-  }
-
   /** The curve of microseconds per point against points (log scale), through gnuplot. */
   bool
   plot (const std::string& data, const std::string& png)
@@ -297,53 +287,42 @@ namespace
     const std::string command = "gnuplot '" + script + "' && mv '" + png + ".tmp' '" + png + "'";
     return (std::system (command.c_str ()) == 0);
   }
+
+  void
+  printHelp (const char* name)
+  {
+    std::printf ("usage: %s [-sizes 50000,500000,3000000] [-gp3_max 3000000] [-dir folder (/tmp/fan_mesh_scale)]\n"
+                 "       [-plot out.png] [-runs R (3)] [-in_memory_max N (3000000)] [-memory_mb M (2048)] [-h, --help]\n"
+                 "Meshes torus scans (6 views) of each size with FanMeshReconstruction in R rounds, each round\n"
+                 "running every size once with 1 thread (pinned to each core in turn) and then 2, and GP3 once per\n"
+                 "size up to -gp3_max (0: none) after the rounds. Sizes above N are meshed out of core instead\n"
+                 "(pcl_fan_mesh_tiles' whole run within M MB, file to file). Each in-memory FanMeshReconstruction\n"
+                 "child meshes its cloud twice: the table's 'second run' columns time the second reconstruction, on\n"
+                 "the memory the first freed. The plot needs gnuplot.\n"
+                 "Beside each FM run a loop of pure arithmetic runs the same way: its speed-up is this machine's\n"
+                 "for perfectly parallel work at the time, which moves from run to run as FM's does.\n",
+                 name);
+  }
 } // namespace
 
 int
 main (int argc, char** argv)
 {
-  const int child = pcl::console::find_argument (argc, argv, "--child");
-  if (child >= 0 && child + 2 < argc)
-    return (runChild (argc, argv, child));
-  if (pcl::console::find_switch (argc, argv, "-h") || pcl::console::find_switch (argc, argv, "--help"))
-  {
-    std::printf ("usage: %s [--sizes 50000,500000,3000000] [--gp3-max 3000000] [--dir folder (/tmp/fan_mesh_scale)]\n"
-                 "       [--plot out.png] [--runs R (3)] [--in-memory-max N (3000000)] [--memory-mb M (2048)]\n"
-                 "Meshes torus scans (6 views) of each size with FanMeshReconstruction in R rounds, each round\n"
-                 "running every size once with 1 thread (pinned to each core in turn) and then 2, and GP3 once per\n"
-                 "size after the rounds. Sizes above N are meshed out of core instead (pcl_fan_mesh_tiles' whole\n"
-                 "run within M MB, file to file). Each in-memory FanMeshReconstruction child meshes its cloud\n"
-                 "twice: the table's 'second run' columns time the second reconstruction, on the memory the\n"
-                 "first freed.\n"
-                 "Beside each FM run a loop of pure arithmetic runs the same way: its speed-up is this machine's\n"
-                 "for perfectly parallel work at the time, which moves from run to run as FM's does.\n",
-                 argv[0]);
-    return (0);
-  }
-  std::string sizes_text = "50000,500000,3000000", dir = "/tmp/fan_mesh_scale", png;
+  if (argc > 3 && std::string (argv[1]) == "-child")  // this program measuring, as a child of itself
+    return (runChild (argc, argv, 1));
+  std::vector<long long> sizes {50000, 500000, 3000000};
+  std::string dir = "/tmp/fan_mesh_scale", png;
   long gp3_max = 3000000;
   long in_memory_max = 3000000;
   int runs = 3, memory_mb = 2048;
-  pcl::console::parse_argument (argc, argv, "--sizes", sizes_text);
-  pcl::console::parse_argument (argc, argv, "--gp3-max", gp3_max);
-  pcl::console::parse_argument (argc, argv, "--dir", dir);
-  pcl::console::parse_argument (argc, argv, "--plot", png);
-  pcl::console::parse_argument (argc, argv, "--runs", runs);
-  pcl::console::parse_argument (argc, argv, "--in-memory-max", in_memory_max);
-  pcl::console::parse_argument (argc, argv, "--memory-mb", memory_mb);
-  if (runs < 1 || memory_mb < 4)
+  fan_mesh_tools::CommandLine line (argc, argv, printHelp);
+  line.list ("-sizes", sizes).number ("-gp3_max", gp3_max).text ("-dir", dir).text ("-plot", png).number ("-runs", runs)
+      .number ("-in_memory_max", in_memory_max).number ("-memory_mb", memory_mb);
+  if (const std::optional<int> exit_code = line.read ())
+    return (*exit_code);
+  if (runs < 1 || memory_mb < 4 || sizes.empty ())
   {
-    std::fprintf (stderr, "error: --runs needs a whole number of at least 1, --memory-mb at least 4\n");
-    return (1);
-  }
-  std::vector<long long> sizes;
-  try
-  {
-    sizes = parseSizes (sizes_text);
-  }
-  catch (const std::exception&)
-  {
-    std::fprintf (stderr, "error: --sizes needs whole numbers separated by commas\n");
+    std::fprintf (stderr, "error: -runs needs a whole number of at least 1, -memory_mb at least 4, -sizes at least one size\n");
     return (1);
   }
   std::error_code ec;
@@ -440,18 +419,18 @@ main (int argc, char** argv)
     for (Row& row : rows)
     {
       const auto fanMesh = [&] (const std::string& threads, int core) {
-        return (row.out_of_core ? measure (self, {"--child", "ooc", threads, budget, row.file}, core)
-                                : measure (self, {"--child", "fm", threads, row.file}, core));
+        return (row.out_of_core ? measure (self, {"-child", "ooc", threads, budget, row.file}, core)
+                                : measure (self, {"-child", "fm", threads, row.file}, core));
       };
       const auto computeLoop = [&] (const std::string& threads, int core) {
-        return (measure (self, {"--child", "loop", threads, "-"}, core));
+        return (measure (self, {"-child", "loop", threads, "-"}, core));
       };
       const std::size_t slot = static_cast<std::size_t> (round) % cores.size ();
       row.ones[slot].push_back (fanMesh ("1", cores[slot]));
       row.loop_ones[slot].push_back (computeLoop ("1", cores[slot]));
       row.twos.push_back (fanMesh ("2", -1));
       if (row.out_of_core && reference != rows.rend ())
-        row.references.push_back (measure (self, {"--child", "fm", "2", reference->file}, -1));
+        row.references.push_back (measure (self, {"-child", "fm", "2", reference->file}, -1));
       row.loop_twos.push_back (computeLoop ("2", -1));
     }
   for (const Row& row : rows)
@@ -468,7 +447,7 @@ main (int argc, char** argv)
     // GP3 once (minutes), after the rounds.
     Measurement gp3;
     if (row.size <= gp3_max && !row.out_of_core)
-      gp3 = measure (self, {"--child", "gp3", "-", row.file});
+      gp3 = measure (self, {"-child", "gp3", "-", row.file});
     if (!one.ok || !two.ok)
     {
       std::fprintf (stderr, "error: the reconstruction of '%s' failed\n", row.file.c_str ());

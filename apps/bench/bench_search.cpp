@@ -2,17 +2,16 @@
  * bench_search — exact k-NN searches on scan-like clouds: FLANN (pcl::search::KdTree), PCL's
  * octree search (pcl::search::Octree, resolution 2 h), nanoflann (when its header is installed),
  * pcl::search::SortedAxis (exact mode) and pcl::search::UniformGrid. Build time and time per
- * k-NN query; every time is the median of --reps interleaved repetitions, one thread. Also
+ * k-NN query; every time is the median of -reps interleaved repetitions, one thread. Also
  * counts the queries whose distances differ from FLANN's (all searches are exact).
  *
- *   bench_search [--sizes 50000,500000,3000000] [--reps 3] [--queries 100000|all] [--views 8]
+ *   bench_search [-sizes 50000,500000,3000000] [-reps 3] [-queries 100000|all] [-views 8]
  */
 
-#include "support/option_list.h"
 #include "eval/run_timing.h"
 #include "eval/scan_simulator.h"
+#include "support/tool_options.h"
 
-#include <pcl/console/parse.h>
 #include <pcl/console/print.h>
 #include <pcl/point_types.h>
 #include <pcl/search/kdtree.h>
@@ -31,6 +30,7 @@
 #include <cstdlib>
 #include <memory>
 #include <numeric>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <string>
@@ -216,29 +216,23 @@ printTable (const std::vector<Row>& rows, const std::vector<std::string>& names,
 }
 
 
+void
+printHelp (const char* program)
+{
+  std::printf ("Usage: %s [-sizes 50000,500000,3000000] [-reps 3] [-queries 100000|all] [-views 8] [-h, --help]\n", program);
+}
+
 } // namespace
 
 int
 main (int argc, char** argv)
 {
-  if (pcl::console::find_switch (argc, argv, "-h") || pcl::console::find_switch (argc, argv, "--help")) {
-    std::printf ("Usage: %s [--sizes 50000,500000,3000000] [--reps 3] [--queries 100000|all] [--views 8]\n", argv[0]);
-    return EXIT_SUCCESS;
-  }
   Options options;
-  std::string text;
-  try {
-    if (pcl::console::parse_argument (argc, argv, "--sizes", text) > 0)
-      options.sizes = fan_mesh_tools::parseList<std::size_t> (text);
-    if (pcl::console::parse_argument (argc, argv, "--queries", text) > 0)
-      options.queries = text == "all" ? 0 : static_cast<std::size_t> (std::stod (text));
-  }
-  catch (const std::exception&) {
-    pcl::console::print_error ("Bad number in a list option; see --help.\n");
-    return EXIT_FAILURE;
-  }
-  pcl::console::parse_argument (argc, argv, "--reps", options.reps);
-  pcl::console::parse_argument (argc, argv, "--views", options.views);
+  fan_mesh_tools::CommandLine line (argc, argv, printHelp);
+  line.list ("-sizes", options.sizes).numberOr ("-queries", options.queries, "all", std::size_t (0))
+      .number ("-reps", options.reps).number ("-views", options.views);
+  if (const std::optional<int> exit_code = line.read ())
+    return (*exit_code);
   if (options.reps < 1 || options.views < 1 || options.sizes.empty () ||
       std::any_of (options.sizes.cbegin (), options.sizes.cend (), [] (std::size_t n) { return n < 100 || n > 100000000; })) {
     pcl::console::print_error ("Bad options: reps and views must be ≥ 1, sizes in [100, 1e8].\n");

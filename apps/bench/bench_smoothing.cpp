@@ -11,20 +11,21 @@
 #include "io/mesh_io.h"
 #include "eval/mesh_metrics.h"
 #include "eval/mesh_ray_caster.h"
-#include "support/option_list.h"
 #include "eval/run_timing.h"
 #include "eval/scan_simulator.h"
+#include "support/tool_options.h"
 
 #include <pcl/surface/fan_mesh.h>
+#include <pcl/surface/fan_mesh_parameters.h>
 #include <pcl/surface/laplacian_smoothing.h>
 #include <pcl/surface/mls.h>
 #include <pcl/search/kdtree.h>
-#include <pcl/console/parse.h>
 #include <pcl/console/print.h>
 
 #include <algorithm>
 #include <cstdio>
 #include <functional>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -60,48 +61,42 @@ namespace
     std::string name;
     std::function<void (const Cloud::ConstPtr&, Cloud&)> smooth;
   };
+
+  void
+  printHelp (const char* name)
+  {
+    std::printf ("usage: %s mesh.ply [-points N (200000)] [-views V (10)] [-noise F (0.3: sigma in mean edge\n"
+                 "       lengths of the mesh)] [-runs R (3)] [-k K (8: the fans)] [-smoothing_k K (12)]\n"
+                 "       [-iterations N (20)] [-mls_radius list of radii in h (2,4,6,8)] [-seed S (11)]\n"
+                 "       [-normal_sigma rad (0.35)] [-out dir] [-h, --help]\n"
+                 "Scans the mesh with range noise and compares smoothing before FanMeshReconstruction.\n", name);
+  }
 } // namespace
 
 int
 main (int argc, char** argv)
 {
-  if (argc < 2 || pcl::console::find_switch (argc, argv, "-h") || pcl::console::find_switch (argc, argv, "--help"))
-  {
-    std::printf ("usage: %s mesh.ply [--points N (200000)] [--views V (10)] [--noise F (0.3: sigma in mean edge\n"
-                 "       lengths of the mesh)] [--runs R (3)] [--k K (8: the fans)] [--smoothing-k K (12)]\n"
-                 "       [--iterations N (20)] [--mls-radius list of radii in h (2,4,6,8)] [--seed S (11)] [--normal-sigma rad (0.35)]\n       [--out dir]\n"
-                 "Scans the mesh with range noise and compares smoothing before FanMeshReconstruction.\n", argv[0]);
-    return (argc < 2 ? 1 : 0);
-  }
   int points = 200000, views = 10, runs = 3, k = 8, smoothing_k = 12, iterations = 20, seed = 11;
   double noise = 0.3, normal_sigma = 0.35;
-  std::string mls_radii_text = "2,4,6,8", out_dir;
-  pcl::console::parse_argument (argc, argv, "--points", points);
-  pcl::console::parse_argument (argc, argv, "--views", views);
-  pcl::console::parse_argument (argc, argv, "--noise", noise);
-  pcl::console::parse_argument (argc, argv, "--runs", runs);
-  pcl::console::parse_argument (argc, argv, "--k", k);
-  pcl::console::parse_argument (argc, argv, "--smoothing-k", smoothing_k);
-  pcl::console::parse_argument (argc, argv, "--iterations", iterations);
-  pcl::console::parse_argument (argc, argv, "--mls-radius", mls_radii_text);
-  pcl::console::parse_argument (argc, argv, "--seed", seed);
-  pcl::console::parse_argument (argc, argv, "--normal-sigma", normal_sigma);
-  pcl::console::parse_argument (argc, argv, "--out", out_dir);
-  std::vector<double> mls_radii;
-  try
-  {
-    mls_radii = fan_mesh_tools::parseList<double> (mls_radii_text);
-  }
-  catch (const std::exception&)
-  {
-    std::fprintf (stderr, "error: --mls-radius needs numbers separated by commas\n");
-    return (1);
-  }
+  std::vector<double> mls_radii {2.0, 4.0, 6.0, 8.0};
+  std::string out_dir;
+  fan_mesh_tools::CommandLine line (argc, argv, printHelp);
+  line.positionals (1, 1, "need a mesh.ply")
+      .number ("-points", points).number ("-views", views).number ("-noise", noise).number ("-runs", runs).number ("-k", k)
+      .number ("-smoothing_k", smoothing_k).number ("-iterations", iterations).list ("-mls_radius", mls_radii)
+      .number ("-seed", seed).number ("-normal_sigma", normal_sigma).text ("-out", out_dir);
+  if (const std::optional<int> exit_code = line.read ())
+    return (*exit_code);
   if (points < 1000 || views < 1 || runs < 1 || noise < 0.0)
   {
-    std::fprintf (stderr, "error: need --points >= 1000, --views >= 1, --runs >= 1, --noise >= 0\n");
+    std::fprintf (stderr, "error: need -points >= 1000, -views >= 1, -runs >= 1, -noise >= 0\n");
     return (1);
   }
+  if (!fan_mesh_tools::checkRange ("-k", k, pcl::fan_mesh::k_range) ||
+      !fan_mesh_tools::checkRange ("-smoothing_k", smoothing_k, pcl::fan_mesh::smoothing_k_range) ||
+      !fan_mesh_tools::checkRange ("-iterations", iterations, pcl::fan_mesh::smoothing_iterations_range) ||
+      !fan_mesh_tools::checkRange ("-normal_sigma", normal_sigma, pcl::fan_mesh::normal_sigma_range))
+    return (1);
   pcl::console::setVerbosityLevel (pcl::console::L_ERROR);
 
   pcl::PolygonMesh truth_mesh;

@@ -1,19 +1,18 @@
 /*
  * bench_sorted_axis — the paper's sorted-axis k-NN search (pcl::search::SortedAxis) against FLANN
  * (pcl::search::KdTree) on scan-like clouds: build time, time per k-NN query, recall of the paper's
- * fixed window. Prints Markdown tables; every time is the median of --reps repetitions.
+ * fixed window. Prints Markdown tables; every time is the median of -reps repetitions.
  *
- *   bench_sorted_axis [cloud.pcd|cloud.ply] [--sizes 50000,500000,3000000] [--reps 3]
- *                     [--queries 100000|all] [--order random|cloud]
- *                     [--windows 128,256,512,1024,2048] [--views 8]
+ *   bench_sorted_axis [cloud.pcd|cloud.ply] [-sizes 50000,500000,3000000] [-reps 3]
+ *                     [-queries 100000|all] [-order random|cloud]
+ *                     [-windows 128,256,512,1024,2048] [-views 8]
  */
 
 #include "io/mesh_io.h"
-#include "support/option_list.h"
 #include "eval/run_timing.h"
 #include "eval/scan_simulator.h"
+#include "support/tool_options.h"
 
-#include <pcl/console/parse.h>
 #include <pcl/console/print.h>
 #include <pcl/point_types.h>
 #include <pcl/search/kdtree.h>
@@ -24,6 +23,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <numeric>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <string>
@@ -220,49 +220,44 @@ void
 printHelp (const char* program)
 {
   std::printf ("Usage: %s [cloud.pcd|cloud.ply] [options]\n"
-               "  --sizes a,b,c     scan-like torus clouds of about these sizes (default 50000,500000,3000000)\n"
-               "  --reps n          repetitions, the median is reported (default 3, at least 1)\n"
-               "  --queries n|all   fixed random subset of n cloud points as queries (default 100000)\n"
-               "  --order o         random (default): queries in random order; cloud: ascending index\n"
-               "  --windows a,b     paper-mode windows W (default 128,256,512,1024,2048)\n"
-               "  --views n         scanner views around the torus (default 8)\n"
+               "  -sizes a,b,c     scan-like torus clouds of about these sizes (default 50000,500000,3000000)\n"
+               "  -reps n          repetitions, the median is reported (default 3, at least 1)\n"
+               "  -queries n|all   fixed random subset of n cloud points as queries (default 100000)\n"
+               "  -order o         random (default): queries in random order; cloud: ascending index\n"
+               "  -windows a,b     paper-mode windows W (default 128,256,512,1024,2048)\n"
+               "  -views n         scanner views around the torus (default 8)\n"
+               "  -h, --help       this help\n"
                "With a cloud file, that cloud is measured instead of the generated ones.\n",
                program);
 }
 
-bool
+/** \brief Reads the command line into \a options. \return nothing when the program goes on, else its
+  * exit code */
+std::optional<int>
 parseOptions (int argc, char** argv, Options& options)
 {
-  std::string text;
-  if (pcl::console::parse_argument (argc, argv, "--sizes", text) > 0)
-    options.sizes = fan_mesh_tools::parseList<std::size_t> (text);
-  if (pcl::console::parse_argument (argc, argv, "--windows", text) > 0)
-    options.windows = fan_mesh_tools::parseList<int> (text);
-  if (pcl::console::parse_argument (argc, argv, "--queries", text) > 0)
-    options.queries = text == "all" ? 0 : static_cast<std::size_t> (std::stod (text));
-  if (pcl::console::parse_argument (argc, argv, "--order", text) > 0) {
-    if (text != "random" && text != "cloud") {
-      pcl::console::print_error ("--order must be random or cloud, got %s.\n", text.c_str ());
-      return false;
-    }
-    options.cloud_order = text == "cloud";
+  std::string order = "random";
+  fan_mesh_tools::CommandLine line (argc, argv, printHelp);
+  line.positionals (0, 1, "").list ("-sizes", options.sizes).list ("-windows", options.windows)
+      .numberOr ("-queries", options.queries, "all", std::size_t (0)).text ("-order", order).number ("-reps", options.reps)
+      .number ("-views", options.views);
+  if (const std::optional<int> exit_code = line.read ())
+    return (exit_code);
+  if (order != "random" && order != "cloud") {
+    pcl::console::print_error ("error: -order must be random or cloud, not '%s'\n", order.c_str ());
+    return (EXIT_FAILURE);
   }
-  pcl::console::parse_argument (argc, argv, "--reps", options.reps);
-  pcl::console::parse_argument (argc, argv, "--views", options.views);
-  const std::vector<int> files = pcl::console::parse_file_extension_argument (argc, argv, ".pcd");
-  const std::vector<int> plys = pcl::console::parse_file_extension_argument (argc, argv, ".ply");
-  if (!files.empty ())
-    options.input = argv[files.front ()];
-  else if (!plys.empty ())
-    options.input = argv[plys.front ()];
+  options.cloud_order = order == "cloud";
+  if (!line.arguments ().empty ())
+    options.input = line.arguments ().front ();
   if (options.reps < 1 || options.views < 1 || options.sizes.empty () || options.windows.empty () ||
       std::any_of (options.windows.cbegin (), options.windows.cend (), [] (int w) { return w < 1; }) ||
       std::any_of (options.sizes.cbegin (), options.sizes.cend (),
                    [] (std::size_t n) { return n < 100 || n > 100000000; })) {
     pcl::console::print_error ("Bad options: reps, views and windows must be ≥ 1, sizes in [100, 1e8].\n");
-    return false;
+    return (EXIT_FAILURE);
   }
-  return true;
+  return (std::nullopt);
 }
 
 } // namespace
@@ -270,19 +265,9 @@ parseOptions (int argc, char** argv, Options& options)
 int
 main (int argc, char** argv)
 {
-  if (pcl::console::find_switch (argc, argv, "-h") || pcl::console::find_switch (argc, argv, "--help")) {
-    printHelp (argv[0]);
-    return EXIT_SUCCESS;
-  }
   Options options;
-  try {
-    if (!parseOptions (argc, argv, options))
-      return EXIT_FAILURE;
-  }
-  catch (const std::exception&) {
-    pcl::console::print_error ("Bad number in a list option; see --help.\n");
-    return EXIT_FAILURE;
-  }
+  if (const std::optional<int> exit_code = parseOptions (argc, argv, options))
+    return (*exit_code);
 
   std::vector<Row> rows;
   if (!options.input.empty ()) {
