@@ -35,31 +35,39 @@ if(NOT PCL_FAN_MESH_BUILD_APPS)
   return()
 endif()
 
-# Each tool, the layers it uses; pcl_* tools are installed. pcl_fan_mesh's target is pcl_fan_mesh_tool
-# (the library owns the name), its program pcl_fan_mesh.
-set(PCL_FAN_MESH_TOOLS
+# Adds a program per "name:layers" entry: name.cpp of the calling folder, linking the layers named
+# (space-separated); PCL_FAN_MESH_PROGRAMS is set to their targets. pcl_fan_mesh's target is
+# pcl_fan_mesh_tool (the library owns the name), its program pcl_fan_mesh.
+function(pcl_fan_mesh_programs)
+  set(targets "")
+  foreach(entry ${ARGN})
+    string(REPLACE ":" ";" parts "${entry}")
+    list(GET parts 0 name)
+    list(GET parts 1 layers)
+    string(REPLACE " " ";" layers "${layers}")
+    set(target ${name})
+    if(name STREQUAL "pcl_fan_mesh")
+      set(target pcl_fan_mesh_tool)
+    endif()
+    add_executable(${target} ${name}.cpp)
+    set_target_properties(${target} PROPERTIES OUTPUT_NAME ${name})
+    foreach(layer ${layers})
+      target_link_libraries(${target} PRIVATE pcl_fan_mesh_${layer})
+    endforeach()
+    target_compile_options(${target} PRIVATE -Wall -Wextra)
+    list(APPEND targets ${target})
+  endforeach()
+  set(PCL_FAN_MESH_PROGRAMS ${targets} PARENT_SCOPE)
+endfunction()
+
+# Each tool, the layers it uses; the pcl_* tools are installed.
+pcl_fan_mesh_programs(
   "pcl_fan_mesh:support"
   "pcl_fan_mesh_scan:eval support"
   "pcl_fan_mesh_tiles:out_of_core support"
   "pcl_fan_mesh_compare:eval support")
-foreach(entry ${PCL_FAN_MESH_TOOLS})
-  string(REPLACE ":" ";" parts "${entry}")
-  list(GET parts 0 name)
-  list(GET parts 1 layers)
-  string(REPLACE " " ";" layers "${layers}")
-  set(target ${name})
-  if(name STREQUAL "pcl_fan_mesh")
-    set(target pcl_fan_mesh_tool)
-  endif()
-  add_executable(${target} ${name}.cpp)
-  set_target_properties(${target} PROPERTIES OUTPUT_NAME ${name})
-  foreach(layer ${layers})
-    target_link_libraries(${target} PRIVATE pcl_fan_mesh_${layer})
-  endforeach()
-  target_compile_options(${target} PRIVATE -Wall -Wextra)
-  # Installed tools find the installed library beside them, wherever the prefix is.
-  set_target_properties(${target} PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
-  install(TARGETS ${target} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-endforeach()
+# Installed tools find the installed library beside them, wherever the prefix is.
+set_target_properties(${PCL_FAN_MESH_PROGRAMS} PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+install(TARGETS ${PCL_FAN_MESH_PROGRAMS} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 add_subdirectory(bench)
