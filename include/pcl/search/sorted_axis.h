@@ -52,13 +52,7 @@ namespace pcl
       * radiusSearch is exact in both modes: it scans the slab [q - r, q + r] of the table whose
       * slab holds the fewest points.
       *
-      * Contract (as pcl::search::KdTree in PCL 1.13): k-NN results sorted by ascending squared
-      * distance, indices into the input cloud, non-finite points never returned, k clamped to
-      * the number of finite points, radius results sorted when getSortedResults () is true,
-      * points strictly closer than the radius, max_nn > 0 keeps the max_nn closest.
-      * Bad arguments (k <= 0, radius <= 0) give 0 neighbours (as pcl::search::BruteForce); a
-      * non-finite query point or a search without a usable input gives 0 neighbours and a
-      * PCL_ERROR. All searches are const and thread-safe.
+      * The contract of the project's searches is pcl::search::KdTree's (pcl/fan_mesh/finite_points.h).
       */
     template <typename PointT>
     class SortedAxis : public pcl::search::Search<PointT>

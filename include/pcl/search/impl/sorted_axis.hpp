@@ -45,21 +45,10 @@ pcl::search::SortedAxis<PointT>::setInputCloud (const PointCloudConstPtr& cloud,
   for (auto& table : tables_)
     table = AxisTable ();
   spacing_ = 0.0f;
-  if (!cloud)
-  {
-    PCL_ERROR ("[pcl::search::%s::setInputCloud] Invalid (null) input cloud!\n",
-               getName ().c_str ());
-    return;
-  }
 
-  // One index space for the tables: cloud indices of the finite points.
-  detail::SearchPoints points = detail::finitePoints (*cloud, indices);
+  detail::SearchPoints points = detail::pointsToSearch<PointT> (getName (), cloud, indices);
   if (points.empty ())
-  {
-    PCL_ERROR ("[pcl::search::%s::setInputCloud] Cannot search an input cloud without finite points!\n",
-               getName ().c_str ());
     return;
-  }
   // Sorted in turn by x, y and z (stable: the order of ties is deterministic).
   detail::SearchPoints buffer;
   for (int axis = 0; axis < 3; ++axis)
@@ -285,11 +274,9 @@ template <typename PointT> int
 pcl::search::SortedAxis<PointT>::nearestKSearch (const PointT& point, int k, Indices& k_indices,
                                                  std::vector<float>& k_sqr_distances) const
 {
-  k_indices.clear ();
-  k_sqr_distances.clear ();
-  if (k < 1 || !detail::usableQuery (getName (), size (), point, "nearestKSearch"))
+  k = detail::startKnnQuery (getName (), size (), point, k, k_indices, k_sqr_distances);
+  if (k == 0)
     return (0);
-  k = static_cast<int> (std::min<std::size_t> (static_cast<std::size_t> (k), size ()));
 
   const float query[3] = {point.x, point.y, point.z};
   const float inf = std::numeric_limits<float>::infinity ();
@@ -344,9 +331,7 @@ pcl::search::SortedAxis<PointT>::radiusSearch (const PointT& point, double radiu
                                                std::vector<float>& k_sqr_distances,
                                                unsigned int max_nn) const
 {
-  k_indices.clear ();
-  k_sqr_distances.clear ();
-  if (!(radius > 0.0) || !detail::usableQuery (getName (), size (), point, "radiusSearch"))
+  if (!detail::startRadiusQuery (getName (), size (), point, radius, k_indices, k_sqr_distances))
     return (0);
   const float query[3] = {point.x, point.y, point.z};
   const float sqr_radius = static_cast<float> (radius * radius);
@@ -361,15 +346,8 @@ pcl::search::SortedAxis<PointT>::radiusSearch (const PointT& point, double radiu
   }
 
   collectSlab (query, axis, sqr_radius, k_indices, k_sqr_distances);
-  if (sorted_results_ && k_indices.size () > 1)
-  {
-    std::vector<std::pair<float, index_t> > order (k_indices.size ());
-    for (std::size_t i = 0; i < order.size (); ++i)
-      order[i] = {k_sqr_distances[i], k_indices[i]};
-    std::sort (order.begin (), order.end ());
-    for (std::size_t i = 0; i < order.size (); ++i)
-      std::tie (k_sqr_distances[i], k_indices[i]) = order[i];
-  }
+  if (sorted_results_)
+    detail::sortByDistance (k_indices, k_sqr_distances);
   return (static_cast<int> (k_indices.size ()));
 }
 

@@ -44,20 +44,9 @@ pcl::search::UniformGrid<PointT>::setInputCloud (const PointCloudConstPtr& cloud
   input_ = cloud;
   indices_ = indices;
   grid_.clear ();
-  if (!cloud)
-  {
-    PCL_ERROR ("[pcl::search::%s::setInputCloud] Invalid (null) input cloud!\n",
-               getName ().c_str ());
-    return;
-  }
-  // One index space for the grid: cloud indices of the finite points.
-  detail::SearchPoints points = detail::finitePoints (*cloud, indices);
+  detail::SearchPoints points = detail::pointsToSearch<PointT> (getName (), cloud, indices);
   if (points.empty ())
-  {
-    PCL_ERROR ("[pcl::search::%s::setInputCloud] Cannot search an input cloud without finite points!\n",
-               getName ().c_str ());
     return;
-  }
   grid_.build (points, cell_size_);
 }
 
@@ -66,11 +55,9 @@ template <typename PointT> int
 pcl::search::UniformGrid<PointT>::nearestKSearch (const PointT& point, int k, Indices& k_indices,
                                                   std::vector<float>& k_sqr_distances) const
 {
-  k_indices.clear ();
-  k_sqr_distances.clear ();
-  if (k < 1 || !detail::usableQuery (getName (), size (), point, "nearestKSearch"))
+  k = detail::startKnnQuery (getName (), size (), point, k, k_indices, k_sqr_distances);
+  if (k == 0)
     return (0);
-  k = static_cast<int> (std::min<std::size_t> (static_cast<std::size_t> (k), size ()));
   const float query[3] = {point.x, point.y, point.z};
   return (grid_.nearestK (query, k, std::numeric_limits<float>::infinity (), k_indices, k_sqr_distances));
 }
@@ -82,9 +69,7 @@ pcl::search::UniformGrid<PointT>::radiusSearch (const PointT& point, double radi
                                                 std::vector<float>& k_sqr_distances,
                                                 unsigned int max_nn) const
 {
-  k_indices.clear ();
-  k_sqr_distances.clear ();
-  if (!(radius > 0.0) || !detail::usableQuery (getName (), size (), point, "radiusSearch"))
+  if (!detail::startRadiusQuery (getName (), size (), point, radius, k_indices, k_sqr_distances))
     return (0);
   const float query[3] = {point.x, point.y, point.z};
   const float sqr_radius = static_cast<float> (radius * radius);
@@ -92,15 +77,8 @@ pcl::search::UniformGrid<PointT>::radiusSearch (const PointT& point, double radi
     return (grid_.nearestK (query, static_cast<int> (max_nn), sqr_radius, k_indices, k_sqr_distances));
 
   grid_.collectRadius (query, sqr_radius, k_indices, k_sqr_distances);
-  if (sorted_results_ && k_indices.size () > 1)
-  {
-    std::vector<std::pair<float, index_t> > order (k_indices.size ());
-    for (std::size_t i = 0; i < order.size (); ++i)
-      order[i] = {k_sqr_distances[i], k_indices[i]};
-    std::sort (order.begin (), order.end ());
-    for (std::size_t i = 0; i < order.size (); ++i)
-      std::tie (k_sqr_distances[i], k_indices[i]) = order[i];
-  }
+  if (sorted_results_)
+    detail::sortByDistance (k_indices, k_sqr_distances);
   return (static_cast<int> (k_indices.size ()));
 }
 
