@@ -311,4 +311,33 @@ expectConcurrentQueriesGiveTheSameResults (SearchT& search)
   EXPECT_EQ (serial, b);
 }
 
+/** \brief \a SearchT is a pcl::search::Search called \a name, and its index overload of nearestKSearch
+  * works for a point type with more fields (PointNormal): it must not turn an int into a point, as
+  * BruteForce<PointNormal> did. */
+template <template <typename> class SearchT> void
+expectAPclSearchWithItsNameAndOtherPointTypes (const std::string& name)
+{
+  pcl::search::Search<Point>::Ptr search (new SearchT<Point>);
+  EXPECT_EQ (search->getName (), name);
+  const Cloud::Ptr cloud = randomCloud (1000, 12);
+  search->setInputCloud (cloud);
+  EXPECT_EQ (search->getInputCloud (), cloud);
+  pcl::PointCloud<pcl::PointNormal>::Ptr normals (new pcl::PointCloud<pcl::PointNormal>);
+  for (const Point& p : *cloud)
+  {
+    pcl::PointNormal n;
+    n.x = p.x;
+    n.y = p.y;
+    n.z = p.z;
+    normals->push_back (n);
+  }
+  SearchT<pcl::PointNormal> by_normal;
+  by_normal.setInputCloud (normals);
+  pcl::Indices indices;
+  std::vector<float> dists;
+  ASSERT_EQ (by_normal.nearestKSearch (17, 3, indices, dists), 3);
+  EXPECT_EQ (indices[0], 17);
+  EXPECT_EQ (dists[0], 0.0f);
+}
+
 } // namespace search_test

@@ -170,28 +170,7 @@ TEST (SortedAxis, SinglePointAndAllEqualPoints)
 
 TEST (SortedAxis, IsAPclSearchWithItsNameAndOtherPointTypes)
 {
-  pcl::search::Search<Point>::Ptr search (new SortedAxis);
-  EXPECT_EQ (search->getName (), "SortedAxis");
-  const Cloud::Ptr cloud = randomCloud (1000, 12);
-  search->setInputCloud (cloud);
-  EXPECT_EQ (search->getInputCloud (), cloud);
-
-  // PointNormal: the index overload must not turn an int into a point (BruteForce's bug).
-  pcl::PointCloud<pcl::PointNormal>::Ptr normals (new pcl::PointCloud<pcl::PointNormal>);
-  for (const Point& p : *cloud) {
-    pcl::PointNormal n;
-    n.x = p.x;
-    n.y = p.y;
-    n.z = p.z;
-    normals->push_back (n);
-  }
-  pcl::search::SortedAxis<pcl::PointNormal> by_normal;
-  by_normal.setInputCloud (normals);
-  pcl::Indices indices;
-  std::vector<float> dists;
-  ASSERT_EQ (by_normal.nearestKSearch (17, 3, indices, dists), 3);
-  EXPECT_EQ (indices[0], 17);
-  EXPECT_EQ (dists[0], 0.0f);
+  expectAPclSearchWithItsNameAndOtherPointTypes<pcl::search::SortedAxis> ("SortedAxis");
   SortedAxis::ConstPtr const_ptr (new SortedAxis);
   EXPECT_EQ (const_ptr->getMode (), SortedAxis::Mode::exact);
 }

@@ -4,6 +4,7 @@
 find_path(NANOFLANN_INCLUDE_DIR nanoflann.hpp)
 
 pcl_fan_mesh_programs(
+  "bench_evaluation:eval support"
   "bench_fresh_memory:eval support"
   "bench_scale:eval out_of_core support"
   "bench_search:eval support"
@@ -16,3 +17,6 @@ if(NANOFLANN_INCLUDE_DIR)
   target_include_directories(bench_search SYSTEM PRIVATE ${NANOFLANN_INCLUDE_DIR})
   target_compile_definitions(bench_search PRIVATE FAN_MESH_HAVE_NANOFLANN)
 endif()
+# bench_evaluation compares the eval layer's structures with vtkStaticCellLocator (in CommonDataModel).
+find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel)
+target_link_libraries(bench_evaluation PRIVATE VTK::CommonCore VTK::CommonDataModel)
