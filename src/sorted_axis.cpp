@@ -1,5 +1,8 @@
 /*
- * pcl_fan_mesh — pcl::search::SortedAxis: the table sort and the explicit instantiation for the
+ * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
+ * pcl::search::SortedAxis: the table sort and the explicit instantiation for the
  * XYZ point types.
  */
 

@@ -1,5 +1,8 @@
 /*
- * pcl_fan_mesh — pcl::search::UniformGrid: the build of the grid and the explicit instantiation
+ * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
+ * pcl::search::UniformGrid: the build of the grid and the explicit instantiation
  * for the XYZ point types.
  */
 

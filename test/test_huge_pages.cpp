@@ -1,4 +1,7 @@
 /*
+ * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
  * pcl::fan_mesh::HugePageAllocator: buffers of every size class (std::allocator's memory, a
  * mapping of their own, std::allocator's again) keep their contents through growth, copies and
  * frees; the mappings are on 2 MiB boundaries; the mapping functions refuse the sizes they do not map.

@@ -1,3 +1,8 @@
+/*
+ * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+
 // The installed tools render off screen under xvfb-run: pcl_fan_mesh -png and pcl_fan_mesh_compare
 // -png write a PNG of the requested size that shows something (many colours, the mesh covering a
 // good part of the white background). Skips when xvfb-run is absent.

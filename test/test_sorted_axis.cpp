@@ -1,4 +1,7 @@
 /*
+ * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
  * pcl::search::SortedAxis: exact mode against pcl::search::KdTree (FLANN) on random, scan-like,
  * duplicated and NaN-riddled clouds, full and index subsets; the paper mode's recall; bad input.
  */

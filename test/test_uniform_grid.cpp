@@ -1,4 +1,7 @@
 /*
+ * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
  * pcl::search::UniformGrid against pcl::search::KdTree (FLANN) on random, scan-like, duplicated
  * and NaN-riddled clouds, full and index subsets, UTM-like offsets and huge outliers; bad input;
  * a Fan-Meshes reconstruction through it.

@@ -1,4 +1,7 @@
 /*
+ * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
  * bench_search — exact k-NN searches on scan-like clouds: FLANN (pcl::search::KdTree), PCL's
  * octree search (pcl::search::Octree, resolution 2 h), nanoflann (when its header is installed),
  * pcl::search::SortedAxis (exact mode) and pcl::search::UniformGrid. Build time and time per

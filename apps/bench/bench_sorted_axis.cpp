@@ -1,4 +1,7 @@
 /*
+ * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
  * bench_sorted_axis — the paper's sorted-axis k-NN search (pcl::search::SortedAxis) against FLANN
  * (pcl::search::KdTree) on scan-like clouds: build time, time per k-NN query, recall of the paper's
  * fixed window. Prints Markdown tables; every time is the median of -reps repetitions.

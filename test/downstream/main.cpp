@@ -1,3 +1,8 @@
+/*
+ * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+
 // The README's "use it from C++" example, built against the installed module.
 #include <pcl/surface/fan_mesh.h>
 #include <pcl/point_types.h>

@@ -1,5 +1,8 @@
 /*
- * pcl_fan_mesh — the sorted-axis K-nearest-neighbour search of the Fan-Meshes paper (§3.3).
+ * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
+ * The sorted-axis K-nearest-neighbour search of the Fan-Meshes paper (§3.3).
  */
 
 #pragma once

@@ -1,5 +1,8 @@
 /*
- * pcl_fan_mesh — exact k-NN and radius search for dense scans through a uniform grid of the points.
+ * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
+ * Exact k-NN and radius search for dense scans through a uniform grid of the points.
  */
 
 #pragma once
