@@ -4,7 +4,8 @@
  */
 
 #include "io/cloud_stream.h"
-#include "io/mesh_io.h"
+#include "io/cloud_headers.h"
+#include "io/file_names.h"
 
 #include <cmath>
 #include <cstring>

@@ -5,7 +5,7 @@
 
 #include "io/vtk_mesh_writer.h"
 #include "io/field_values.h"
-#include "io/mesh_io.h"
+#include "io/point_fields.h"
 
 #include <pcl/PCLPointField.h>
 #include <pcl/common/io.h>
