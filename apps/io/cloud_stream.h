@@ -8,6 +8,8 @@
 
 #pragma once
 
+#include "io/cloud_headers.h"
+
 #include <Eigen/Core>
 
 #include <cstddef>
@@ -55,19 +57,19 @@ namespace fan_mesh_tools
       rewind (std::string& error);
 
     private:
+      /** \brief The header of path_ read, its layout taken: the data's offset, the points, x, y, z. */
       bool
-      parsePcdHeader (std::string& error);
+      readHeader (bool is_ply, std::string& error);
+
+      bool
+      layOutPcd (const PcdHeader& header, std::string& error);
+
+      bool
+      layOutPly (const PlyHeader& header, std::string& error);
 
       /** \brief origin_ from the first finite value of each double axis (then back to the first point). */
       bool
       findOrigin (std::string& error);
-
-      bool
-      parsePlyHeader (std::string& error);
-
-      /** \brief Next header line without its end of line; false at the end of the file. */
-      bool
-      headerLine (std::string& line);
 
       struct FileCloser
       {
@@ -83,7 +85,6 @@ namespace fan_mesh_tools
       std::size_t offset_[3] {0, 0, 0};
       bool is_double_[3] {false, false, false};
       Eigen::Vector3d origin_ {Eigen::Vector3d::Zero ()};
-      bool line_too_long_ {false};  ///< a header line ran past the limit
       std::vector<unsigned char> buffer_;
   };
 } // namespace fan_mesh_tools

@@ -63,80 +63,30 @@ namespace
     return (true);
   }
 
-  /** Whether a PCD file's header is one PCL's reader can take without crashing or allocating more
-    * than the file holds (PCL 1.13 crashes on a file without FIELDS and believes any point count). */
+  /** Whether the counts of the PCD header at the start of \a in fit the file: PCL's header reader
+    * allocates for the points it is told of. Text data are checked value by value too. */
+  bool
+  checkPcdCounts (std::istream& in, std::uintmax_t file_size, std::string& error)
+  {
+    fan_mesh_tools::PcdHeader pcd;
+    if (!fan_mesh_tools::readPcdHeader (in, pcd, error))
+      return (false);
+    const std::uintmax_t points = pcd.pointCount (), step = pcd.point_step;
+    // Bytes the points take at the least: binary in full, ASCII two a value, compressed 1/100.
+    const std::uintmax_t least = pcd.data == "binary" ? points * step : pcd.data == "ascii" ? points * 2 : points * step / 100;
+    if ((pcd.width != 0 && points / pcd.width > pcd.height + 1) || least > file_size)
+    {
+      error = "the file is shorter than its " + std::to_string (points) + " points";
+      return (false);
+    }
+    return (pcd.data != "ascii" || checkTextNumbers (in, points, pcd.values, pcd.lines, "points", error));
+  }
+
+  /** Whether a PCD file's header, as PCL's reader sees it, is one it can take without crashing or
+    * allocating more than the file holds (PCL 1.13 crashes on a file without FIELDS). */
   bool
   checkPcdHeader (const std::string& path, std::uintmax_t file_size, std::string& error)
   {
-    // First the counts, read here: PCL's header reader allocates for the points it is told of.
-    {
-      std::ifstream in (path, std::ios::binary);
-      std::string line, data;
-      std::vector<std::string> sizes, counts;
-      std::size_t width = 0, height = 1, points = 0, header_lines = 0;
-      bool has_points = false;
-      for (std::size_t read = 0; data.empty () && std::getline (in, line) && read < (std::size_t (64) << 20); read += line.size () + 1)
-      {
-        ++header_lines;
-        std::istringstream words (line);
-        std::string key;
-        words >> key;
-        std::vector<std::string> values;
-        for (std::string value; words >> value;)
-          values.push_back (value);
-        if (key == "SIZE")
-          sizes = values;
-        else if (key == "COUNT")
-          counts = values;
-        else if (key == "DATA")
-          data = values.empty () ? "?" : values[0];
-        else if (key == "WIDTH" || key == "HEIGHT" || key == "POINTS")
-        {
-          if (values.size () != 1 || !fan_mesh_tools::wholeNumber (values[0], key == "WIDTH" ? width : key == "HEIGHT" ? height : points))
-          {
-            error = key + " is not a whole number";
-            return (false);
-          }
-          has_points = has_points || key == "POINTS";
-        }
-      }
-      if (data.empty ())
-      {
-        error = "not a PCD file (no DATA line)";
-        return (false);
-      }
-      if (counts.empty ())
-        counts.assign (sizes.size (), "1");
-      std::uintmax_t step = 0;
-      std::size_t values = 0;
-      for (std::size_t f = 0; f < sizes.size () && f < counts.size (); ++f)
-      {
-        std::size_t size = 0, count = 0;
-        if (!fan_mesh_tools::wholeNumber (sizes[f], size) || !fan_mesh_tools::wholeNumber (counts[f], count) || size == 0 || size > 8 || count == 0 || count > 65536)
-        {
-          error = "unusable SIZE or COUNT";
-          return (false);
-        }
-        step += size * count;
-        values += count;
-      }
-      if (step == 0 || sizes.size () != counts.size ())
-      {
-        error = "not a PCD file (no usable SIZE and COUNT lines)";
-        return (false);
-      }
-      if (!has_points)
-        points = width * height;
-      // Bytes the points take at the least: binary in full, ASCII two a value, compressed 1/100.
-      const std::uintmax_t least = data == "binary" ? points * step : data == "ascii" ? points * 2 : points * step / 100;
-      if ((width != 0 && points / width > height + 1) || least > file_size)
-      {
-        error = "the file is shorter than its " + std::to_string (points) + " points";
-        return (false);
-      }
-      if (data == "ascii" && !checkTextNumbers (in, points, values, header_lines, "points", error))
-        return (false);
-    }
     pcl::PCDReader reader;
     pcl::PCLPointCloud2 header;
     Eigen::Vector4f origin;
@@ -174,57 +124,24 @@ namespace
   /** Whether a PLY file's element counts are ones PCL's reader can take (PCL 1.13 allocates whatever
     * count the header states, and asserts on some): each a whole number no larger than the file. */
   bool
-  checkPlyHeader (const std::string& path, std::uintmax_t file_size, std::string& error)
+  checkPlyHeader (std::istream& in, std::uintmax_t file_size, std::string& error)
   {
-    std::ifstream in (path, std::ios::binary);
-    std::string line;
-    // The text format's first element (the vertices, as a rule) is checked value by value too.
-    bool ascii = false, first_has_list = false;
-    std::string first_element;
-    std::size_t first_count = 0, first_properties = 0, header_lines = 0, elements_seen = 0;
-    for (std::size_t read = 0; std::getline (in, line) && read < (std::size_t (64) << 20); read += line.size () + 1)
-    {
-      ++header_lines;
-      while (!line.empty () && (line.back () == '\r' || line.back () == ' ' || line.back () == '\t'))
-        line.pop_back ();
-      if (line == "end_header")
-        return (!ascii || first_element.empty () ||
-                checkTextNumbers (in, first_count, first_has_list ? 0 : first_properties, header_lines, first_element + " elements", error));
-      std::istringstream words (line);
-      std::string keyword, name, count;
-      if (!(words >> keyword))
-        continue;
-      if (keyword == "format")
+    fan_mesh_tools::PlyHeader ply;
+    if (!fan_mesh_tools::readPlyHeader (in, ply, error))
+      return (false);
+    for (const fan_mesh_tools::PlyHeader::Element& element : ply.elements)
+      if (element.count > file_size)
       {
-        words >> name;
-        ascii = name == "ascii";
-        continue;
-      }
-      if (keyword == "property")
-      {
-        words >> name;
-        const bool in_first = elements_seen == 1;
-        first_properties += in_first;
-        first_has_list = first_has_list || (in_first && name == "list");
-        continue;
-      }
-      if (keyword != "element")
-        continue;
-      words >> name >> count;
-      std::size_t elements = 0;
-      if (!fan_mesh_tools::wholeNumber (count, elements) || elements > file_size)
-      {
-        error = "element '" + name + "' has an unusable count '" + count + "'";
+        error = "element '" + element.name + "' has an unusable count '" + std::to_string (element.count) + "'";
         return (false);
       }
-      if (++elements_seen == 1)
-      {
-        first_element = name;
-        first_count = elements;
-      }
-    }
-    error = "not a PLY file (no end_header)";
-    return (false);
+    // The text format's first element (the vertices, as a rule) is checked value by value too.
+    if (ply.format.empty () || ply.format[0] != "ascii" || ply.elements.empty ())
+      return (true);
+    const fan_mesh_tools::PlyHeader::Element& first = ply.elements[0];
+    const bool has_list = std::any_of (first.properties.begin (), first.properties.end (),
+                                       [] (const fan_mesh_tools::PlyHeader::Property& p) { return (p.list); });
+    return (checkTextNumbers (in, first.count, has_list ? 0 : first.properties.size (), ply.lines, first.name + " elements", error));
   }
 
   /** Whether an OBJ file's vertex and normal lines are ones PCL's reader can take: PCL 1.13 counts
@@ -232,9 +149,8 @@ namespace
     * into that many points, and reads three values of a 'v' or 'vn' line with fewer. The lines are
     * cut as PCL cuts them: trimmed, then split at tabs, carriage returns and spaces. */
   bool
-  checkObjLines (const std::string& path, std::string& error)
+  checkObjLines (std::istream& in, std::string& error)
   {
-    std::ifstream in (path, std::ios::binary);
     std::string line;
     std::size_t line_number = 0;
     while (std::getline (in, line))
@@ -278,10 +194,11 @@ fan_mesh_tools::checkCloudFile (const std::string& path, std::string& error)
   {
     const std::string ext = extensionOf (path);
     const QuietPcl quiet;
+    std::ifstream in (path, std::ios::binary);
     try
     {
-      if ((ext == "pcd" && !checkPcdHeader (path, size, problem)) || (ext == "ply" && !checkPlyHeader (path, size, problem)) ||
-          (ext == "obj" && !checkObjLines (path, problem)))
+      if ((ext == "pcd" && !(checkPcdCounts (in, size, problem) && checkPcdHeader (path, size, problem))) ||
+          (ext == "ply" && !checkPlyHeader (in, size, problem)) || (ext == "obj" && !checkObjLines (in, problem)))
         problem = "cannot parse '" + path + "' as " + ext + ": " + problem;
     }
     catch (const std::exception& e)  // PCL's header reader throws on some (a negative count)
