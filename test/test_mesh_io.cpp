@@ -25,10 +25,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <csignal>
 #include <cstring>
 #include <filesystem>
 #include <limits>
 #include <fstream>
+
+#include <sys/wait.h>
+#include <unistd.h>
 
 namespace
 {
@@ -533,4 +537,49 @@ TEST (MeshIo, MovePositionsKeepsDoublePrecisionAndOtherFields)
   EXPECT_EQ (value (1, "intensity"), 8.0);
   moved.resize (1);
   EXPECT_FALSE (fan_mesh_tools::movePositions (blob, cloud, moved));  // sizes differ
+}
+
+TEST (MeshIo, TemporaryFileIsRemovedUnlessCommittedAndOnASignal)
+{
+  const std::string target = scratch ("atomic.ply");
+  std::filesystem::remove (target);
+  std::string error;
+  std::filesystem::path left;
+  {
+    const fan_mesh_tools::TemporaryFile temporary (target, ".tmp", ".ply", true);
+    left = temporary.path ();
+    EXPECT_EQ (left.parent_path (), std::filesystem::path (target).parent_path ());
+    EXPECT_EQ (left.filename ().string ().rfind (".atomic.tmp", 0), 0u) << left;
+    write (left.string (), "partial");
+  }
+  EXPECT_FALSE (std::filesystem::exists (left)) << "not committed: removed";
+  {
+    fan_mesh_tools::TemporaryFile temporary (target, ".tmp", ".ply", true);
+    write (temporary.path ().string (), "whole");
+    ASSERT_TRUE (temporary.commit (error)) << error;
+  }
+  EXPECT_TRUE (std::filesystem::exists (target));
+  // A folder of files, as the tiles tool's scratch folder, goes with all in it.
+  {
+    const fan_mesh_tools::TemporaryFile folder (target, ".tiles", "", false);
+    left = folder.path ();
+    std::filesystem::create_directory (left);
+    write ((left / "piece").string (), "points");
+  }
+  EXPECT_FALSE (std::filesystem::exists (left));
+  // A signal that ends the program while it writes removes the registered temporary.
+  const pid_t child = fork ();
+  if (child == 0)
+  {
+    fan_mesh_tools::removeTemporaryOnSignal ();
+    const fan_mesh_tools::TemporaryFile temporary (target, ".tmp", ".ply", true);
+    write (temporary.path ().string (), "partial");
+    std::raise (SIGTERM);
+    _exit (0);
+  }
+  int status = 0;
+  ASSERT_EQ (waitpid (child, &status, 0), child);
+  EXPECT_TRUE (WIFSIGNALED (status) && WTERMSIG (status) == SIGTERM);
+  const std::string leftover = "." + std::string ("atomic") + ".tmp" + std::to_string (child) + ".ply";
+  EXPECT_FALSE (std::filesystem::exists (std::filesystem::path (target).parent_path () / leftover)) << leftover;
 }

@@ -5,7 +5,8 @@
 
 #include "out_of_core/out_of_core_mesher.h"
 #include "io/cloud_stream.h"
-#include "io/mesh_io.h"
+#include "io/atomic_file.h"
+#include "io/file_names.h"
 #include "out_of_core/piece_files.h"
 
 #include <pcl/common/time.h>
@@ -86,13 +87,6 @@ namespace
     void operator() (std::FILE* file) const { std::fclose (file); }
   };
   using File = std::unique_ptr<std::FILE, FileCloser>;
-
-  /** Removes its path (a folder and all in it) on the way out. */
-  struct TemporaryPath
-  {
-    fs::path path;
-    ~TemporaryPath () { std::error_code ignored; fs::remove_all (path, ignored); }
-  };
 
   /** What the first pass learns: bounds of the finite points and every stride-th finite point. */
   struct FirstPass
@@ -509,14 +503,8 @@ fan_mesh_tools::meshOutOfCore (const OutOfCoreSettings& settings, OutOfCoreRepor
     error = "the output would overwrite the input '" + settings.input + "'";
     return (false);
   }
-  if (!checkWritableFolder (settings.output, error))
+  if (!checkWritableTarget (settings.output, error))
     return (false);
-  std::error_code folder_error;
-  if (fs::is_directory (settings.output, folder_error))
-  {
-    error = "cannot write '" + settings.output + "': it is a folder";
-    return (false);
-  }
   CloudStream stream;
   if (!stream.open (settings.input, error))
     return (false);
@@ -542,27 +530,26 @@ fan_mesh_tools::meshOutOfCore (const OutOfCoreSettings& settings, OutOfCoreRepor
   report.tile_size = grid.tileSize ();
   report.halo = grid.halo ();
 
-  const fs::path target (settings.output);
-  const fs::path folder = target.has_parent_path () ? target.parent_path () : fs::path (".");
-  const std::string tag = "." + target.stem ().string ().substr (0, 64) + ".tiles" + std::to_string (getpid ());
-  TemporaryPath scratch {folder / tag};
-  TemporaryPath partial {folder / (tag + ".ply")};
+  // The piece files in a folder beside the output, the output written beside it and renamed onto it
+  // at the end: both removed on a failure or a stop (stopOutOfCore).
+  TemporaryFile scratch (settings.output, ".tiles", "", false);
+  TemporaryFile partial (settings.output, ".tiles", ".ply", true);
   std::error_code failure;
-  if (!fs::create_directory (scratch.path, failure))
+  if (!fs::create_directory (scratch.path (), failure))
   {
-    error = "cannot create the folder '" + scratch.path.string () + "'";
+    error = "cannot create the folder '" + scratch.path ().string () + "'";
     return (false);
   }
   {
     MeshWriter out;
-    if (!out.open (partial.path, stream.size (), stream.hasDoubleAxes ()))
+    if (!out.open (partial.path (), stream.size (), stream.hasDoubleAxes ()))
     {
       error = "cannot write '" + settings.output + "'";
       return (false);
     }
     // A quarter of the budget, or less when the cloud's records (about one and a bit per point) fit.
     const double records_bytes = (2.0 * static_cast<double> (stream.size ()) + 1024.0) * (3 * sizeof (PieceRecord) + 2 * sizeof (std::uint32_t));
-    PieceWriter pieces (scratch.path.string (), static_cast<std::size_t> (std::min (budget / 4.0, records_bytes)));
+    PieceWriter pieces (scratch.path ().string (), static_cast<std::size_t> (std::min (budget / 4.0, records_bytes)));
     bool done = false;
     const auto writePoints = [&] (const std::vector<Eigen::Vector3f>& block, const std::vector<Eigen::Vector3d>& exact) {
       if (out.writePoints (block, exact))
@@ -577,7 +564,7 @@ fan_mesh_tools::meshOutOfCore (const OutOfCoreSettings& settings, OutOfCoreRepor
       return (false);
     pass.sample.reset (new pcl::PointCloud<pcl::PointXYZ>);
     stage.reset ();
-    done = meshPieces (settings, scratch.path, pass, pieces, threads, out, report, error);
+    done = meshPieces (settings, scratch.path (), pass, pieces, threads, out, report, error);
     report.mesh_seconds = stage.getTimeSeconds ();
     if (!done)
       return (false);
@@ -595,11 +582,5 @@ fan_mesh_tools::meshOutOfCore (const OutOfCoreSettings& settings, OutOfCoreRepor
       return (false);
     }
   }
-  fs::rename (partial.path, target, failure);
-  if (failure)
-  {
-    error = "cannot write '" + settings.output + "': " + failure.message ();
-    return (false);
-  }
-  return (true);
+  return (partial.commit (error));
 }
