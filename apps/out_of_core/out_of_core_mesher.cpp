@@ -8,22 +8,18 @@
 #include "io/atomic_file.h"
 #include "io/file_names.h"
 #include "out_of_core/piece_files.h"
+#include "out_of_core/streamed_mesh_writer.h"
 
 #include <pcl/common/time.h>
 #include <pcl/surface/fan_mesh_tiler.h>
 #include <pcl/surface/fan_mesh/tile_grid.h>
-#include <pcl/surface/triangle_selection_record.h>
 
 #include <algorithm>
-#include <array>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
 #include <limits>
-#include <map>
-#include <memory>
 #include <mutex>
 #include <numeric>
 #include <system_error>
@@ -38,55 +34,6 @@ namespace
   namespace fs = std::filesystem;
   using Tiler = pcl::FanMeshTiler<pcl::PointXYZ>;
   constexpr std::size_t block_points = 65536;
-
-  /** The bytes of one PLY face: the vertex count (3), then the three vertex indices. */
-  constexpr std::size_t face_bytes = 1 + 3 * sizeof (std::int32_t);
-
-  /** The triangles kept from a piece, in cloud indices: those within its points as the output's
-    * face records already (converted by the worker that meshed the piece), and the seam ones (with
-    * a vertex in the piece's halo), which another piece may also give. */
-  struct PieceTriangles
-  {
-    pcl::fan_mesh::LargeVector<unsigned char> inner;
-    std::vector<std::array<std::int32_t, 3>> seam;
-
-    /** From \a kept, in indices of \a piece. */
-    void
-    assign (const Tiler::TriangleList& kept, const fan_mesh_tools::LoadedPiece& piece)
-    {
-      const auto isSeam = [&] (const std::array<pcl::index_t, 3>& v) {
-        return (!piece.core[v[0]] || !piece.core[v[1]] || !piece.core[v[2]]);
-      };
-      const auto seams = static_cast<std::size_t> (std::count_if (kept.begin (), kept.end (), isSeam));
-      inner.resize (face_bytes * (kept.size () - seams));
-      seam.clear ();
-      seam.reserve (seams);
-      unsigned char* face = inner.data ();
-      for (const auto& triangle : kept)
-      {
-        std::array<std::int32_t, 3> v;
-        for (int c = 0; c < 3; ++c)
-          v[c] = static_cast<std::int32_t> (piece.cloud_index[triangle[c]]);
-        if (isSeam (triangle))
-          seam.push_back (v);
-        else
-        {
-          face[0] = 3;
-          std::memcpy (face + 1, v.data (), sizeof (v));
-          face += face_bytes;
-        }
-      }
-    }
-
-    std::size_t
-    size () const { return (inner.size () / face_bytes + seam.size ()); }
-  };
-
-  struct FileCloser
-  {
-    void operator() (std::FILE* file) const { std::fclose (file); }
-  };
-  using File = std::unique_ptr<std::FILE, FileCloser>;
 
   /** What the first pass learns: bounds of the finite points and every stride-th finite point. */
   struct FirstPass
@@ -198,6 +145,8 @@ namespace
     pcl::Indices all (pass.sample->size ());
     for (std::size_t i = 0; i < all.size (); ++i)
       all[i] = static_cast<pcl::index_t> (i);
+    // The K-th neighbour distance of pcl::FanMeshTiler::estimateNeighborDistance, not eval's
+    // meanSpacing (the nearest one's): -halo_scale counts what FanMeshTiler::setHaloScale counts.
     const double halo = settings.halo > 0.0 ? settings.halo
                         : settings.halo_scale * Tiler::estimateNeighborDistance (pass.sample, all, settings.k)
                           / std::sqrt (static_cast<double> (pass.stride));
@@ -278,110 +227,6 @@ namespace
     return (written && output && error.empty ());
   }
 
-  /** The output PLY, written as it goes: a header of a fixed length (the face count is known at
-    * the end, when the header is written again, padded to the same length), the input's points in
-    * order (during the distribution; as double when the input has a double axis, with the file's
-    * values), then each piece's kept triangles (its inner ones, then its seam ones), in the
-    * schedule's order whatever order the pieces finish in, less the seam triangles that an earlier
-    * piece already gave: a Triangle Selection Record over the seam triangles only, keyed by compact vertex ids,
-    * so that memory follows the seams, not the cloud. */
-  class MeshWriter
-  {
-    public:
-      bool
-      open (const fs::path& path, std::size_t points, bool double_positions)
-      {
-        file_.reset (std::fopen (path.c_str (), "wb"));
-        points_ = points;
-        double_positions_ = double_positions;
-        const std::string header = headerFor (std::numeric_limits<std::size_t>::max (), 0);
-        header_length_ = header.size ();
-        return (file_ && std::fwrite (header.data (), 1, header.size (), file_.get ()) == header.size ());
-      }
-
-      /** The points of \a block, or their file values \a exact for double positions. */
-      bool
-      writePoints (const std::vector<Eigen::Vector3f>& block, const std::vector<Eigen::Vector3d>& exact)
-      {
-        if (double_positions_)
-          return (exact.size () == block.size () &&
-                  std::fwrite (exact.data (), sizeof (Eigen::Vector3d), exact.size (), file_.get ()) == exact.size ());
-        return (std::fwrite (block.data (), sizeof (Eigen::Vector3f), block.size (), file_.get ()) == block.size ());
-      }
-
-      /** Piece \a position of the schedule is done with \a triangles; writes every piece whose turn has come. */
-      bool
-      pieceDone (std::size_t position, PieceTriangles&& triangles, fan_mesh_tools::OutOfCoreReport& report)
-      {
-        done_.emplace (position, std::move (triangles));
-        bool good = true;
-        for (auto next = done_.find (next_); next != done_.end (); next = done_.find (++next_))
-        {
-          good = writeTriangles (next->second, report) && good;
-          done_.erase (next);
-        }
-        return (good);
-      }
-
-      /** The header with the face count, then the file closed. */
-      bool
-      close ()
-      {
-        const std::string header = headerFor (faces_, header_length_);
-        bool good = std::fflush (file_.get ()) == 0 && std::fseek (file_.get (), 0, SEEK_SET) == 0 &&
-                    std::fwrite (header.data (), 1, header.size (), file_.get ()) == header.size ();
-        good = std::fclose (file_.release ()) == 0 && good;
-        return (good);
-      }
-
-    private:
-      /** The header for \a faces, its comment padded to \a length bytes in all (none when 0). */
-      std::string
-      headerFor (std::size_t faces, std::size_t length) const
-      {
-        const std::string type = double_positions_ ? "double" : "float";
-        const std::string comment = "comment pcl_fan_mesh_tiles", rest =
-          "\nelement vertex " + std::to_string (points_) + "\nproperty " + type + " x\nproperty " + type + " y\nproperty " + type + " z\n"
-          "element face " + std::to_string (faces) + "\nproperty list uchar int vertex_indices\nend_header\n";
-        const std::string start = "ply\nformat binary_little_endian 1.0\n";
-        const std::size_t unpadded = start.size () + comment.size () + rest.size ();
-        return (start + comment + std::string (length > unpadded ? length - unpadded : 0, ' ') + rest);
-      }
-
-      /** The piece's inner faces, then those of its seam triangles that no earlier piece gave. */
-      bool
-      writeTriangles (const PieceTriangles& triangles, fan_mesh_tools::OutOfCoreReport& report)
-      {
-        bool good = std::fwrite (triangles.inner.data (), 1, triangles.inner.size (), file_.get ()) == triangles.inner.size ();
-        faces_ += triangles.inner.size () / face_bytes;
-        bytes_.clear ();
-        for (const std::array<std::int32_t, 3>& triangle : triangles.seam)
-        {
-          pcl::index_t v[3];
-          for (int c = 0; c < 3; ++c)
-            v[c] = compact_.emplace (triangle[c], static_cast<pcl::index_t> (compact_.size ())).first->second;
-          if (!seams_.insert (v[0], v[1], v[2]))
-          {
-            ++report.seam_duplicates_removed;
-            continue;
-          }
-          bytes_.push_back (3);
-          const auto* bytes = reinterpret_cast<const unsigned char*> (triangle.data ());
-          bytes_.insert (bytes_.end (), bytes, bytes + sizeof (triangle));
-          ++faces_;
-        }
-        return (std::fwrite (bytes_.data (), 1, bytes_.size (), file_.get ()) == bytes_.size () && good);
-      }
-
-      File file_;
-      std::size_t points_ = 0, header_length_ = 0, faces_ = 0, next_ = 0;
-      bool double_positions_ = false;
-      std::map<std::size_t, PieceTriangles> done_;  ///< pieces done before their turn, by position
-      pcl::TriangleSelectionRecord seams_;
-      std::unordered_map<std::int32_t, pcl::index_t> compact_;
-      std::vector<unsigned char> bytes_;
-  };
-
   /** Pieces meshed side by side, each within its share of the budget. The layout follows from the
     * budget alone, so that the output is the same for any thread count; two, so that one piece's
     * serial parts (its file read, its triangles turned into the output's, its search's serial build)
@@ -394,7 +239,7 @@ namespace
     * depends on the layout only. */
   bool
   meshPieces (const fan_mesh_tools::OutOfCoreSettings& settings, const fs::path& folder, const FirstPass& pass,
-              const fan_mesh_tools::PieceWriter& pieces, int threads, MeshWriter& out,
+              const fan_mesh_tools::PieceWriter& pieces, int threads, fan_mesh_tools::StreamedMeshWriter& out,
               fan_mesh_tools::OutOfCoreReport& report, std::string& error)
   {
     const std::vector<std::pair<std::uint32_t, std::pair<std::size_t, std::size_t>>> jobs (pieces.counts ().begin (),
@@ -429,7 +274,7 @@ namespace
         const std::string path = fan_mesh_tools::PieceWriter::pathOf (folder.string (), tile);
         const bool loaded = count.second == 0 || fan_mesh_tools::loadPiece (path, count.first, piece);
         std::remove (path.c_str ());
-        PieceTriangles triangles;
+        fan_mesh_tools::PieceTriangles triangles;
         if (loaded && count.second > 0)  // a file of halo points only is no piece
         {
           Tiler::meshPiece (reconstruction, piece.cloud, piece.core, pass.lower, pass.upper, Tiler::SeamRule::core_center, kept);
@@ -541,7 +386,7 @@ fan_mesh_tools::meshOutOfCore (const OutOfCoreSettings& settings, OutOfCoreRepor
     return (false);
   }
   {
-    MeshWriter out;
+    StreamedMeshWriter out;
     if (!out.open (partial.path (), stream.size (), stream.hasDoubleAxes ()))
     {
       error = "cannot write '" + settings.output + "'";
