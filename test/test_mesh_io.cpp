@@ -2,9 +2,10 @@
  * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
  * SPDX-License-Identifier: BSD-3-Clause
  *
- * Cloud loading and atomic mesh saving of the tools.
+ * Cloud loading, the PCD and PLY header parsers, and atomic mesh saving of the tools.
  */
 
+#include "io/cloud_headers.h"
 #include "io/mesh_io.h"
 
 #include <pcl/common/io.h>
@@ -30,6 +31,7 @@
 #include <filesystem>
 #include <limits>
 #include <fstream>
+#include <sstream>
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -49,16 +51,25 @@ namespace
   {
     std::ofstream (path) << text;
   }
+  /** Whether \a text, written to the scratch file \a name, loads (loadCloud) into \a blob and \a cloud,
+    * relative to *origin when given; the error when it does not. */
+  ::testing::AssertionResult
+  loadsText (const std::string& name, const std::string& text, pcl::PCLPointCloud2& blob, pcl::PointCloud<pcl::PointXYZ>& cloud,
+             Eigen::Vector3d* origin = nullptr)
+  {
+    write (scratch (name), text);
+    std::string error;
+    if (fan_mesh_tools::loadCloud (scratch (name), blob, cloud, error, origin))
+      return (::testing::AssertionSuccess ());
+    return (::testing::AssertionFailure () << error);
+  }
   /** The cloud of \a text (written to the scratch file \a name and loaded) with the triangle (0, 1, 2). */
   pcl::PolygonMesh
   triangleOf (const std::string& name, const std::string& text)
   {
-    const std::string path = scratch (name);
-    write (path, text);
     pcl::PolygonMesh mesh;
     pcl::PointCloud<pcl::PointXYZ> cloud;
-    std::string error;
-    EXPECT_TRUE (fan_mesh_tools::loadCloud (path, mesh.cloud, cloud, error)) << error;
+    EXPECT_TRUE (loadsText (name, text, mesh.cloud, cloud));
     pcl::Vertices t;
     t.vertices = {0, 1, 2};
     mesh.polygons.push_back (t);
@@ -398,20 +409,18 @@ TEST (MeshIo, TextVtkRefusesNonFiniteValuesAndFieldNamesAreEncoded)
 TEST (MeshIo, DoubleAxesLoadRelativeToAnOrigin)
 {
   // UTM-like doubles: as float, 5000000.25 and 5000000.5 are one value; relative to the origin, exact.
-  const std::string path = scratch ("utm_origin.ply");
-  write (path, "ply\nformat ascii 1.0\nelement vertex 2\nproperty double x\nproperty double y\nproperty float z\n"
-               "end_header\n5000000.25 4000000.125 10.5\n5000000.5 4000001.75 11\n");
   pcl::PCLPointCloud2 blob;
   pcl::PointCloud<pcl::PointXYZ> cloud;
-  std::string error;
   Eigen::Vector3d origin;
-  ASSERT_TRUE (fan_mesh_tools::loadCloud (path, blob, cloud, error, &origin)) << error;
+  ASSERT_TRUE (loadsText ("utm_origin.ply", "ply\nformat ascii 1.0\nelement vertex 2\nproperty double x\nproperty double y\n"
+                          "property float z\nend_header\n5000000.25 4000000.125 10.5\n5000000.5 4000001.75 11\n", blob, cloud, &origin));
   EXPECT_EQ (origin, Eigen::Vector3d (5000000.0, 4000000.0, 0.0));  // z is float: no origin
   EXPECT_EQ (cloud[0].x, 0.25f);
   EXPECT_EQ (cloud[1].x, 0.5f);
   EXPECT_EQ (cloud[1].y, 1.75f);
   EXPECT_EQ (cloud[1].z, 11.0f);
-  ASSERT_TRUE (fan_mesh_tools::loadCloud (path, blob, cloud, error)) << error;  // without: the file's values as float
+  std::string error;
+  ASSERT_TRUE (fan_mesh_tools::loadCloud (scratch ("utm_origin.ply"), blob, cloud, error)) << error;  // without: the file's values as float
   EXPECT_EQ (cloud[0].x, 5000000.25f);
 }
 
@@ -516,13 +525,10 @@ TEST (MeshIo, SavesAtomicallyAndRefusesBadTargets)
 TEST (MeshIo, MovePositionsKeepsDoublePrecisionAndOtherFields)
 {
   // UTM-like doubles: float holds 5000000.25 only to 0.5, the move must not round the field to it.
-  const std::string path = scratch ("utm.ply");
-  write (path, "ply\nformat ascii 1.0\nelement vertex 2\nproperty double x\nproperty double y\nproperty double z\n"
-               "property float intensity\nend_header\n5000000.25 4000000.125 10.5 7\n5000001.75 4000000.5 11 8\n");
   pcl::PCLPointCloud2 blob;
   pcl::PointCloud<pcl::PointXYZ> cloud;
-  std::string error;
-  ASSERT_TRUE (fan_mesh_tools::loadCloud (path, blob, cloud, error)) << error;
+  ASSERT_TRUE (loadsText ("utm.ply", "ply\nformat ascii 1.0\nelement vertex 2\nproperty double x\nproperty double y\nproperty double z\n"
+                          "property float intensity\nend_header\n5000000.25 4000000.125 10.5 7\n5000001.75 4000000.5 11 8\n", blob, cloud));
   pcl::PointCloud<pcl::PointXYZ> moved = cloud;
   moved[0].z += 0.25f;  // a smoothing step along z only
   ASSERT_TRUE (fan_mesh_tools::movePositions (blob, cloud, moved));
@@ -582,4 +588,66 @@ TEST (MeshIo, TemporaryFileIsRemovedUnlessCommittedAndOnASignal)
   EXPECT_TRUE (WIFSIGNALED (status) && WTERMSIG (status) == SIGTERM);
   const std::string leftover = "." + std::string ("atomic") + ".tmp" + std::to_string (child) + ".ply";
   EXPECT_FALSE (std::filesystem::exists (std::filesystem::path (target).parent_path () / leftover)) << leftover;
+}
+
+TEST (MeshIo, HeaderParsersGiveTheLayoutAndWhereTheDataBegin)
+{
+  // The one parser of each header, as the checks before PCL's readers and the streamed reader use it.
+  const std::string pcd_header = "# .PCD v0.7\r\nVERSION 0.7\nFIELDS x y z rgb\nSIZE 8 8 4 4\nTYPE F F F U\nWIDTH 2\nHEIGHT 1\n"
+                                 "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA binary\n";
+  std::istringstream pcd_in (pcd_header + std::string (48, '\0'));
+  fan_mesh_tools::PcdHeader pcd;
+  std::string error;
+  ASSERT_TRUE (fan_mesh_tools::readPcdHeader (pcd_in, pcd, error)) << error;
+  ASSERT_EQ (pcd.fields.size (), 4u);
+  EXPECT_TRUE (pcd.named);
+  EXPECT_EQ (pcd.fields[2].name, "z");
+  EXPECT_EQ (pcd.fields[2].offset, 16u);
+  EXPECT_EQ (pcd.fields[3].count, 1u);  // no COUNT line: one value each
+  EXPECT_EQ (pcd.point_step, 24u);
+  EXPECT_EQ (pcd.values, 4u);
+  EXPECT_EQ (pcd.pointCount (), 2u);
+  EXPECT_EQ (pcd.data, "binary");
+  EXPECT_EQ (pcd.lines, 10u);
+  EXPECT_EQ (pcd.data_offset, pcd_header.size ());
+  EXPECT_EQ (static_cast<std::size_t> (pcd_in.tellg ()), pcd_header.size ());
+
+  const std::string ply_header = "ply\r\nformat binary_little_endian 1.0\r\ncomment made by hand\r\nelement vertex 3\r\n"
+                                 "property double x\r\nproperty double y\r\nproperty float z\r\nelement face 1\r\n"
+                                 "property list uchar int vertex_indices\r\nend_header\r\n";
+  std::istringstream ply_in (ply_header + std::string (100, '\0'));
+  fan_mesh_tools::PlyHeader ply;
+  ASSERT_TRUE (fan_mesh_tools::readPlyHeader (ply_in, ply, error)) << error;
+  EXPECT_EQ (ply.format, (std::vector<std::string> {"binary_little_endian", "1.0"}));
+  ASSERT_EQ (ply.elements.size (), 2u);
+  EXPECT_EQ (ply.elements[0].name, "vertex");
+  EXPECT_EQ (ply.elements[0].count, 3u);
+  ASSERT_EQ (ply.elements[0].properties.size (), 3u);
+  EXPECT_EQ (ply.elements[0].properties[2].type, "float");
+  EXPECT_EQ (ply.elements[0].properties[2].name, "z");
+  const fan_mesh_tools::PlyHeader::Property& indices = ply.elements[1].properties.at (0);
+  EXPECT_TRUE (indices.list && indices.well_formed);
+  EXPECT_EQ (indices.type, "int");
+  EXPECT_EQ (ply.lines, 10u);
+  EXPECT_EQ (ply.data_offset, ply_header.size ());
+
+  // Counts that are no whole numbers, and headers without an end.
+  const std::pair<std::string, std::string> bad_pcd[] = {{"WIDTH -5\nDATA binary\n", "WIDTH is not a whole number"},
+                                                          {"SIZE 4 4\nCOUNT 1\nDATA binary\n", "no usable SIZE and COUNT"},
+                                                          {"SIZE 4 16\nDATA binary\n", "unusable SIZE or COUNT"},
+                                                          {"FIELDS x y z\n", "no DATA line"}};
+  for (const auto& [text, expected] : bad_pcd)
+  {
+    std::istringstream in (text);
+    EXPECT_FALSE (fan_mesh_tools::readPcdHeader (in, pcd, error)) << text;
+    EXPECT_NE (error.find (expected), std::string::npos) << text << ": " << error;
+  }
+  const std::pair<std::string, std::string> bad_ply[] = {{"ply\nelement vertex -5\nend_header\n", "unusable count '-5'"},
+                                                          {"ply\nformat ascii 1.0\n", "no end_header"}};
+  for (const auto& [text, expected] : bad_ply)
+  {
+    std::istringstream in (text);
+    EXPECT_FALSE (fan_mesh_tools::readPlyHeader (in, ply, error)) << text;
+    EXPECT_NE (error.find (expected), std::string::npos) << text << ": " << error;
+  }
 }
