@@ -42,6 +42,26 @@ fan_mesh_tools::appendValueText (std::uint8_t datatype, const std::uint8_t* valu
   out += text;
 }
 
+fan_mesh_tools::TypeNames
+fan_mesh_tools::typeNamesOf (std::uint8_t datatype)
+{
+  switch (datatype)
+  {
+    case pcl::PCLPointField::INT8: return {"char", "char"};
+    case pcl::PCLPointField::UINT8: return {"uchar", "unsigned_char"};
+    case pcl::PCLPointField::BOOL: return {"uchar", "unsigned_char"};
+    case pcl::PCLPointField::INT16: return {"short", "short"};
+    case pcl::PCLPointField::UINT16: return {"ushort", "unsigned_short"};
+    case pcl::PCLPointField::INT32: return {"int", "int"};
+    case pcl::PCLPointField::UINT32: return {"uint", "unsigned_int"};
+    case pcl::PCLPointField::FLOAT32: return {"float", "float"};
+    case pcl::PCLPointField::INT64: return {nullptr, "vtktypeint64"};
+    case pcl::PCLPointField::UINT64: return {nullptr, "vtktypeuint64"};
+    case pcl::PCLPointField::FLOAT64: return {"double", "double"};
+    default: return {nullptr, nullptr};
+  }
+}
+
 void
 fan_mesh_tools::appendValueBytes (const std::uint8_t* value, std::size_t size, bool big_endian, std::string& out)
 {

@@ -63,14 +63,11 @@ namespace
     return (true);
   }
 
-  /** Whether the counts of the PCD header at the start of \a in fit the file: PCL's header reader
-    * allocates for the points it is told of. Text data are checked value by value too. */
+  /** Whether the counts of \a pcd, the header read from \a in, fit the file: PCL's header reader
+    * allocates for the points it is told of. Text data (the rest of \a in) are checked value by value too. */
   bool
-  checkPcdCounts (std::istream& in, std::uintmax_t file_size, std::string& error)
+  checkPcdCounts (const fan_mesh_tools::PcdHeader& pcd, std::istream& in, std::uintmax_t file_size, std::string& error)
   {
-    fan_mesh_tools::PcdHeader pcd;
-    if (!fan_mesh_tools::readPcdHeader (in, pcd, error))
-      return (false);
     const std::uintmax_t points = pcd.pointCount (), step = pcd.point_step;
     // Bytes the points take at the least: binary in full, ASCII two a value, compressed 1/100.
     const std::uintmax_t least = pcd.data == "binary" ? points * step : pcd.data == "ascii" ? points * 2 : points * step / 100;
@@ -121,21 +118,18 @@ namespace
     return (true);
   }
 
-  /** Whether a PLY file's element counts are ones PCL's reader can take (PCL 1.13 allocates whatever
-    * count the header states, and asserts on some): each a whole number no larger than the file. */
+  /** Whether the element counts of \a ply, the header read from \a in, are ones PCL's reader can take
+    * (PCL 1.13 allocates whatever count the header states, and asserts on some): none larger than the
+    * file. The first element of a text file (the rest of \a in) is checked value by value too. */
   bool
-  checkPlyHeader (std::istream& in, std::uintmax_t file_size, std::string& error)
+  checkPlyCounts (const fan_mesh_tools::PlyHeader& ply, std::istream& in, std::uintmax_t file_size, std::string& error)
   {
-    fan_mesh_tools::PlyHeader ply;
-    if (!fan_mesh_tools::readPlyHeader (in, ply, error))
-      return (false);
     for (const fan_mesh_tools::PlyHeader::Element& element : ply.elements)
       if (element.count > file_size)
       {
         error = "element '" + element.name + "' has an unusable count '" + std::to_string (element.count) + "'";
         return (false);
       }
-    // The text format's first element (the vertices, as a rule) is checked value by value too.
     if (ply.format.empty () || ply.format[0] != "ascii" || ply.elements.empty ())
       return (true);
     const fan_mesh_tools::PlyHeader::Element& first = ply.elements[0];
@@ -195,10 +189,16 @@ fan_mesh_tools::checkCloudFile (const std::string& path, std::string& error)
     const std::string ext = extensionOf (path);
     const QuietPcl quiet;
     std::ifstream in (path, std::ios::binary);
+    PcdHeader pcd;
+    PlyHeader ply;
     try
     {
-      if ((ext == "pcd" && !(checkPcdCounts (in, size, problem) && checkPcdHeader (path, size, problem))) ||
-          (ext == "ply" && !checkPlyHeader (in, size, problem)) || (ext == "obj" && !checkObjLines (in, problem)))
+      const bool usable = ext == "pcd"   ? readPcdHeader (in, pcd, problem) && checkPcdCounts (pcd, in, size, problem) &&
+                                             checkPcdHeader (path, size, problem)
+                          : ext == "ply" ? readPlyHeader (in, ply, problem) && checkPlyCounts (ply, in, size, problem)
+                          : ext == "obj" ? checkObjLines (in, problem)
+                                         : true;
+      if (!usable)
         problem = "cannot parse '" + path + "' as " + ext + ": " + problem;
     }
     catch (const std::exception& e)  // PCL's header reader throws on some (a negative count)

@@ -27,24 +27,6 @@ namespace
     int colour_shift = -1;  // >= 0: one byte (red 16, green 8, blue 0, alpha 24) of a packed rgb(a)
   };
 
-  const char*
-  plyTypeOf (std::uint8_t datatype)
-  {
-    switch (datatype)
-    {
-      case pcl::PCLPointField::INT8: return ("char");
-      case pcl::PCLPointField::UINT8: return ("uchar");
-      case pcl::PCLPointField::BOOL: return ("uchar");
-      case pcl::PCLPointField::INT16: return ("short");
-      case pcl::PCLPointField::UINT16: return ("ushort");
-      case pcl::PCLPointField::INT32: return ("int");
-      case pcl::PCLPointField::UINT32: return ("uint");
-      case pcl::PCLPointField::FLOAT32: return ("float");
-      case pcl::PCLPointField::FLOAT64: return ("double");
-      default: return (nullptr);
-    }
-  }
-
   /** The properties of \a cloud's fields; false when a field has an unknown type or lies outside the
     * point. */
   bool
@@ -54,7 +36,7 @@ namespace
     {
       if (field.name == "_")
         continue;
-      const char* type = plyTypeOf (field.datatype);
+      const char* type = fan_mesh_tools::typeNamesOf (field.datatype).ply;
       const std::size_t count = field.count == 0 ? 1 : field.count;
       const std::size_t size = type ? pcl::getFieldSize (field.datatype) : 0;
       if (field.datatype == pcl::PCLPointField::INT64 || field.datatype == pcl::PCLPointField::UINT64)

@@ -23,21 +23,7 @@ namespace
   const char*
   vtkTypeOf (std::uint8_t datatype)
   {
-    switch (datatype)
-    {
-      case pcl::PCLPointField::INT8: return ("char");
-      case pcl::PCLPointField::UINT8: return ("unsigned_char");
-      case pcl::PCLPointField::BOOL: return ("unsigned_char");
-      case pcl::PCLPointField::INT16: return ("short");
-      case pcl::PCLPointField::UINT16: return ("unsigned_short");
-      case pcl::PCLPointField::INT32: return ("int");
-      case pcl::PCLPointField::UINT32: return ("unsigned_int");
-      case pcl::PCLPointField::FLOAT32: return ("float");
-      case pcl::PCLPointField::INT64: return ("vtktypeint64");
-      case pcl::PCLPointField::UINT64: return ("vtktypeuint64");
-      case pcl::PCLPointField::FLOAT64: return ("double");
-      default: return (nullptr);
-    }
+    return (fan_mesh_tools::typeNamesOf (datatype).vtk);
   }
 
   /** The field \a name of \a cloud with one value of a known type inside the point, or null. */
