@@ -1,7 +1,11 @@
 /*
+ * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
  * The uniform hashed grid behind meanSpacing and TriangleDistance: cells holding ranges of items,
  * ring searches around a query, and a k-d tree of the occupied cells for queries far from every item.
  */
+
 #pragma once
 
 #include <pcl/point_cloud.h>

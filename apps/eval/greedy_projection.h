@@ -31,8 +31,8 @@ namespace fan_mesh_tools
     describe (double h) const;
   };
 
-  /** \brief The defaults for a cloud of mean spacing \a h: radius 6 h (sparse patches on scans need
-    * edges of several h), mu 2.5. */
+  /** \brief The defaults for a cloud of mean spacing \a h (meanSpacing, mesh_metrics.h): radius 6 h
+    * (sparse patches on scans need edges of several h), mu 2.5. */
   GreedyProjectionParameters
   greedyProjectionParametersFor (double h);
 

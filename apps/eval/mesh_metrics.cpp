@@ -1,6 +1,10 @@
 /*
+ * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
  * Mesh quality metrics, the C++ twin of tools/eval_mesh.py.
  */
+
 #include "eval/mesh_metrics.h"
 
 #include <pcl/common/point_tests.h>

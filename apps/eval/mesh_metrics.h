@@ -1,6 +1,10 @@
 /*
+ * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
  * Mesh quality metrics: the C++ twin of tools/eval_mesh.py (same definitions, same units).
  */
+
 #pragma once
 
 #include "eval/scan_simulator.h"
@@ -22,7 +26,8 @@ namespace fan_mesh_tools {
 
 /** \brief h: mean distance of each point to its nearest other point (0 for exact duplicates), as
   * Open3D's compute_nearest_neighbor_distance; exact, through a grid of the points. 0 for fewer than
-  * two points.
+  * two points. The one spacing estimate of the tools, benchmarks and tests (GP3's parameters,
+  * greedyProjectionParametersFor, take it).
   */
 double
 meanSpacing (const std::vector<Eigen::Vector3f>& points);

@@ -1,3 +1,8 @@
+/*
+ * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+
 #include "eval/mesh_ray_caster.h"
 #include "eval/ray_box.h"
 

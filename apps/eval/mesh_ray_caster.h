@@ -1,7 +1,11 @@
 /*
+ * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
  * First hits of rays on a triangle mesh, so that the virtual scanner can scan meshes (the horse) as
  * well as analytic shapes.
  */
+
 #pragma once
 
 #include "eval/scan_simulator.h"

@@ -1,6 +1,10 @@
 /*
+ * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
  * Clipping a ray to an axis-aligned box: shared by the virtual scanner's ray casters.
  */
+
 #pragma once
 
 #include <Eigen/Core>

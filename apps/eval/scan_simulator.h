@@ -1,7 +1,11 @@
 /*
+ * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
  * Virtual range scanner over analytic shapes: scan-like clouds (a regular angular grid per view,
  * density jumps where views overlap, optional range noise) of surfaces whose truth is known.
  */
+
 #pragma once
 
 #include <pcl/point_cloud.h>

@@ -1,6 +1,10 @@
 /*
+ * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
  * Exact point-to-triangle-set distance through a uniform hashed grid of the triangles.
  */
+
 #include "eval/triangle_distance.h"
 
 #include "eval/bucket_grid.h"

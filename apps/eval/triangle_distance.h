@@ -1,6 +1,10 @@
 /*
+ * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
  * Exact distance of points to a triangle set, for the mesh metrics and the tests.
  */
+
 #pragma once
 
 #include "eval/triangle_soup.h"
