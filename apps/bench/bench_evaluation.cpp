@@ -8,15 +8,13 @@
  * (FLANN); TriangleDistance against vtkStaticCellLocator::FindClosestPoint; MeshRayCaster against
  * vtkStaticCellLocator::IntersectWithLine. Build time, query time (1 and 2 threads where the
  * structure allows it), heap held by the built structure, and the agreement of the results.
- * Times are medians of -runs runs; file I/O is not involved.
+ * Times are medians of -runs runs after an untimed one (the queries' in interleaved rounds); no file I/O.
  */
 
 #include "eval/mesh_metrics.h"
 #include "eval/mesh_ray_caster.h"
 #include "eval/run_timing.h"
 #include "eval/scan_simulator.h"
-#include "eval/triangle_distance.h"
-#include "eval/triangle_soup.h"
 #include "support/tool_options.h"
 
 #include <pcl/console/print.h>
@@ -84,17 +82,19 @@ namespace
   /** A timed job and the threads it runs in (OpenMP's and vtkSMPTools'). */
   struct Job { int threads; std::function<void ()> run; };
 
-  /** The median seconds of each job over \a runs rounds, each round running every job once in turn, so
-    * that the drift of a shared machine falls on all of them alike. */
+  /** Each job's median seconds over \a runs rounds of all jobs in turn (a shared machine's drift falls on all
+    * alike), after an untimed round (the first touch of the results' memory). */
   std::vector<double>
   interleaved (int runs, const std::vector<Job>& jobs)
   {
     std::vector<std::vector<double>> times (jobs.size ());
-    for (int r = 0; r < runs; ++r)
+    for (int r = 0; r <= runs; ++r)
       for (std::size_t j = 0; j < jobs.size (); ++j)
       {
         setThreads (jobs[j].threads);
-        times[j].push_back (fan_mesh_tools::secondsOf (jobs[j].run));
+        const double seconds = fan_mesh_tools::secondsOf (jobs[j].run);
+        if (r > 0)
+          times[j].push_back (seconds);
       }
     std::vector<double> medians;
     for (const std::vector<double>& t : times)
@@ -102,11 +102,13 @@ namespace
     return (medians);
   }
 
-  /** Median seconds of \a runs builds into \a out (\a make returns the structure), and the heap the last one holds. */
+  /** Median seconds of \a runs builds into \a out (\a make returns the structure), and the heap the last one holds.
+    * An untimed build first: the timed ones reuse memory a build freed (no first touch of fresh pages). */
   template <typename Holder, typename Make> double
   timedBuild (int runs, Holder& out, double& heap_mb, Make make)
   {
     std::vector<double> times;
+    out = make ();
     for (int r = 0; r < runs; ++r)
     {
       out = Holder ();
@@ -157,22 +159,18 @@ namespace
                      format ("rel. diff %.1e", std::abs (tree_h - grid_h) / grid_h)});
   }
 
-  /** The soup as VTK's triangles (float points, as the soup's), with its cells built. */
+  /** The soup as VTK's triangles, with its cells built. */
   vtkSmartPointer<vtkPolyData>
   toPolyData (const fan_mesh_tools::TriangleSoup& soup)
   {
-    vtkNew<vtkPoints> points;
-    points->SetDataTypeToFloat ();
+    vtkNew<vtkPoints> points;  // float, as the soup's
     points->SetNumberOfPoints (static_cast<vtkIdType> (soup.vertices.size ()));
     for (std::size_t i = 0; i < soup.vertices.size (); ++i)
       points->SetPoint (static_cast<vtkIdType> (i), soup.vertices[i].x (), soup.vertices[i].y (), soup.vertices[i].z ());
     vtkNew<vtkCellArray> triangles;
     triangles->AllocateExact (static_cast<vtkIdType> (soup.triangles.size ()), 3 * static_cast<vtkIdType> (soup.triangles.size ()));
     for (const fan_mesh_tools::Triangle& t : soup.triangles)
-    {
-      const vtkIdType ids[3] = {t[0], t[1], t[2]};
-      triangles->InsertNextCell (3, ids);
-    }
+      triangles->InsertNextCell ({vtkIdType (t[0]), vtkIdType (t[1]), vtkIdType (t[2])});
     auto poly = vtkSmartPointer<vtkPolyData>::New ();
     poly->SetPoints (points);
     poly->SetPolys (triangles);
@@ -184,9 +182,8 @@ namespace
   std::string
   loadAverage ()
   {
-    std::ifstream file ("/proc/loadavg");
     std::string one, five, fifteen;
-    file >> one >> five >> fifteen;
+    std::ifstream ("/proc/loadavg") >> one >> five >> fifteen;
     return (one + " " + five + " " + fifteen);
   }
 
@@ -211,10 +208,7 @@ main (int argc, char** argv)
   if (const std::optional<int> exit_code = line.read ())
     return (*exit_code);
   if (runs < 1 || points < 1000 || points > 20000000)
-  {
-    std::fprintf (stderr, "error: -runs needs at least 1, -points from 1000 to 20000000\n");
-    return (1);
-  }
+    return (std::fprintf (stderr, "error: -runs needs at least 1, -points from 1000 to 20000000\n"), 1);
   pcl::console::setVerbosityLevel (pcl::console::L_ERROR);
   const std::string load_before = loadAverage ();
   const auto torus = fan_mesh_tools::makeTorus (Eigen::Vector3d::Zero (), 1.0, 0.35);
@@ -269,9 +263,7 @@ main (int argc, char** argv)
     setThreads (threads);
     locator_build[threads] = timedBuild (runs, locator, heap_locator, [&] {
       auto made = vtkSmartPointer<vtkStaticCellLocator>::New ();
-      made->SetDataSet (poly);
-      made->BuildLocator ();
-      return (made);
+      return (made->SetDataSet (poly), made->BuildLocator (), made);
     });
   }
   const std::string vtk_build = format ("%.3f / %.3f", locator_build[1], locator_build[2]);
@@ -316,24 +308,23 @@ main (int argc, char** argv)
   const std::vector<double> t = interleaved (runs, {{1, triangle_distance}, {1, closest_point}, {2, triangle_distance},
                                                     {1, ray_caster}, {1, intersect_with_line}, {2, ray_caster}});
 
-  double worst = 0.0, worst_t = 0.0, mean_ours = 0.0, mean_theirs = 0.0;
+  double worst = 0.0, worst_t = 0.0;
   long long same = 0, our_hits = 0, their_hits = 0;
   for (long long i = 0; i < n; ++i)
   {
     worst = std::max (worst, std::abs (ours[i] - theirs[i]));
-    mean_ours += ours[i] / static_cast<double> (n);
-    mean_theirs += theirs[i] / static_cast<double> (n);
     same += our_hit[i] == their_hit[i];
     our_hits += our_hit[i];
     their_hits += their_hit[i];
     if (our_hit[i] && their_hit[i])
       worst_t = std::max (worst_t, std::abs (our_t[i] - their_t[i]));
   }
+  const auto mean = [n] (const std::vector<double>& v) { return (std::accumulate (v.begin (), v.end (), 0.0) / static_cast<double> (n)); };
   const std::string query_name = std::to_string (n) + " queries, jitter h";
   rows.push_back ({query_name, "TriangleDistance", format ("%.3f (serial)", distance_build), format ("%.3f", t[0]),
-                   format ("%.3f", t[2]), format ("%.1f", heap_distance), format ("mean d = %.4g h", mean_ours / h), "reference"});
+                   format ("%.3f", t[2]), format ("%.1f", heap_distance), format ("mean d = %.4g h", mean (ours) / h), "reference"});
   rows.push_back ({query_name, "vtkStaticCellLocator::FindClosestPoint", vtk_build, format ("%.3f", t[1]),
-                   "not documented thread-safe", format ("%.1f", heap_locator), format ("mean d = %.4g h", mean_theirs / h),
+                   "not documented thread-safe", format ("%.1f", heap_locator), format ("mean d = %.4g h", mean (theirs) / h),
                    format ("max abs. diff %.1e h", worst / h)});
   const std::string ray_name = std::to_string (n) + " rays, one view point";
   const auto share = [n] (long long count) { return (100.0 * static_cast<double> (count) / static_cast<double> (n)); };
@@ -344,9 +335,10 @@ main (int argc, char** argv)
                    format ("same hit/miss %.3f %%, max abs. diff of t %.1e h", share (same), worst_t / h)});
 
   std::printf ("torus (R 1, r 0.35) scanned from 6 views; mesh: FanMeshReconstruction (defaults) of the %zu-point scan,\n"
-               "h = %.6g (its mean spacing); times in seconds, median of %d interleaved runs; build '1 / 2 thr' =\n"
-               "vtkSMPTools threads; heap = what the built structure holds (glibc mallinfo2, after a 1-thread build;\n"
-               "the locator's row: the locator alone, besides the vtkPolyData); BucketGrid's grid lives inside meanSpacing;\n"
+               "h = %.6g (its mean spacing); times in seconds, median of %d runs after an untimed one (queries: interleaved\n"
+               "rounds of the methods compared); build '1 / 2 thr' = vtkSMPTools threads; heap = what the built structure\n"
+               "holds (glibc mallinfo2, after a 1-thread build; the locator's row: the locator alone, besides the\n"
+               "vtkPolyData); BucketGrid's grid lives inside meanSpacing only; 'queries' of meanSpacing = its whole call;\n"
                "load average (1, 5, 15 min) %s at the start, %s at the end\n\n",
                small->size (), h, runs, load_before.c_str (), loadAverage ().c_str ());
   std::printf ("| data | method | build s (1 / 2 thr) | queries s, 1 thread | queries s, 2 threads | heap MB | result | agreement |\n"

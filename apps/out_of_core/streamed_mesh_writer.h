@@ -11,7 +11,7 @@
 #include "out_of_core/out_of_core_mesher.h"
 #include "out_of_core/piece_files.h"
 
-#include <pcl/surface/fan_mesh/triangle_lists.h>
+#include <pcl/surface/fan_mesh/triangle_merge.h>
 #include <pcl/surface/triangle_selection_record.h>
 
 #include <Eigen/Core>
