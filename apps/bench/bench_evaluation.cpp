@@ -4,7 +4,7 @@
  *
  * bench_evaluation: the evaluation layer's hand-written spatial structures against the libraries'
  * own, side by side in one run, on torus scans (6 views) and a FanMeshReconstruction mesh of one:
- * meanSpacing (BucketGrid) against the mean nearest-neighbour distance through pcl::search::KdTree
+ * meanSpacing (CellItemIndex) against the mean nearest-neighbour distance through pcl::search::KdTree
  * (FLANN); TriangleDistance against vtkStaticCellLocator::FindClosestPoint; MeshRayCaster against
  * vtkStaticCellLocator::IntersectWithLine. Build time, query time (1 and 2 threads where the
  * structure allows it), heap held by the built structure, and the agreement of the results.
@@ -152,7 +152,7 @@ namespace
     const auto flann = [&] { tree_h = kdTreeSpacing (*tree, *cloud); };
     const std::vector<double> t = interleaved (runs, {{1, grid}, {1, flann}, {2, grid}, {2, flann}});
     const std::string data = std::to_string (cloud->size ()) + " scan points";
-    rows.push_back ({data, "BucketGrid (meanSpacing)", "in the queries", format ("%.3f", t[0]), format ("%.3f", t[2]),
+    rows.push_back ({data, "CellItemIndex (meanSpacing)", "in the queries", format ("%.3f", t[0]), format ("%.3f", t[2]),
                      "transient", format ("h = %.6g", grid_h), "reference"});
     rows.push_back ({data, "pcl::search::KdTree (FLANN), k = 2", format ("%.3f (serial)", build), format ("%.3f", t[1]),
                      format ("%.3f", t[3]), format ("%.1f", heap), format ("h = %.6g", tree_h),
@@ -191,7 +191,7 @@ namespace
   printHelp (const char* program)
   {
     std::printf ("usage: %s [-points N (200000)] [-runs R (5)] [-h, --help]\n"
-                 "Scans a torus from 6 views to N and 5 N points; compares meanSpacing (BucketGrid) with FLANN on both,\n"
+                 "Scans a torus from 6 views to N and 5 N points; compares meanSpacing (CellItemIndex) with FLANN on both,\n"
                  "and on a FanMeshReconstruction mesh of the N-point scan TriangleDistance and MeshRayCaster with\n"
                  "vtkStaticCellLocator (N jittered surface samples, N rays from one view point). Times: median of R runs.\n",
                  program);
@@ -338,7 +338,7 @@ main (int argc, char** argv)
                "h = %.6g (its mean spacing); times in seconds, median of %d runs after an untimed one (queries: interleaved\n"
                "rounds of the methods compared); build '1 / 2 thr' = vtkSMPTools threads; heap = what the built structure\n"
                "holds (glibc mallinfo2, after a 1-thread build; the locator's row: the locator alone, besides the\n"
-               "vtkPolyData); BucketGrid's grid lives inside meanSpacing only; 'queries' of meanSpacing = its whole call;\n"
+               "vtkPolyData); CellItemIndex's grid lives inside meanSpacing only; 'queries' of meanSpacing = its whole call;\n"
                "load average (1, 5, 15 min) %s at the start, %s at the end\n\n",
                small->size (), h, runs, load_before.c_str (), loadAverage ().c_str ());
   std::printf ("| data | method | build s (1 / 2 thr) | queries s, 1 thread | queries s, 2 threads | heap MB | result | agreement |\n"

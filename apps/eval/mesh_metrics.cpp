@@ -9,7 +9,7 @@
 
 #include <pcl/common/point_tests.h>
 
-#include "eval/bucket_grid.h"
+#include "eval/cell_item_index.h"
 
 
 #include <algorithm>
@@ -76,10 +76,10 @@ sortedKey (const Triangle& t)
 }
 
 /** The points in a grid of the given cell size, filled in cell order. */
-BucketGrid
+CellItemIndex
 bucketPoints (const std::vector<Eigen::Vector3f>& points, const Eigen::AlignedBox3d& box, double cell)
 {
-  BucketGrid g (box, cell);
+  CellItemIndex g (box, cell);
   std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed (points.size ());
   for (std::uint32_t i = 0; i < points.size (); ++i)
     keyed[i] = {packKey (g.cellOf (points[i].cast<double> ())), i};
@@ -94,10 +94,10 @@ bucketPoints (const std::vector<Eigen::Vector3f>& points, const Eigen::AlignedBo
   return g;
 }
 
-/** Grid of the points with 4 to 32 points per occupied cell where possible; starts from the
+/** Cells of the points with 4 to 32 points per occupied cell where possible; starts from the
   * spacing of a surface, about extent / sqrt (n). */
-BucketGrid
-spacingGrid (const std::vector<Eigen::Vector3f>& points)
+CellItemIndex
+spacingCells (const std::vector<Eigen::Vector3f>& points)
 {
   Eigen::AlignedBox3d box;
   for (const auto& p : points)
@@ -106,7 +106,7 @@ spacingGrid (const std::vector<Eigen::Vector3f>& points)
   double cell = std::max (4.0 * extent / std::sqrt (static_cast<double> (points.size ())), min_cell);
   if (!(cell > 0.0))
     cell = 1.0;  // all points equal
-  BucketGrid g = bucketPoints (points, box, cell);
+  CellItemIndex g = bucketPoints (points, box, cell);
   int direction = 0;
   for (int i = 0; i < 12; ++i) {
     const auto occupied = std::count_if (g.keys.begin (), g.keys.end (),
@@ -257,7 +257,7 @@ meanSpacing (const std::vector<Eigen::Vector3f>& points)
 {
   if (points.size () < 2)
     return 0.0;
-  const BucketGrid g = spacingGrid (points);
+  const CellItemIndex g = spacingCells (points);
   std::vector<Eigen::Vector3f> sorted (points.size ());  // in cell order: cells are contiguous
   for (std::size_t k = 0; k < sorted.size (); ++k)
     sorted[k] = points[g.items[k]];

@@ -12,7 +12,7 @@
 
 namespace fan_mesh_tools {
 
-struct MeshRayCaster::Grid {
+struct MeshRayCaster::TriangleCells {
   Eigen::AlignedBox3d box;
   Eigen::Array3i cells;
   Eigen::Array3d cell_size;
@@ -60,7 +60,7 @@ struct MeshRayCaster::Grid {
 
 MeshRayCaster::MeshRayCaster (const TriangleSoup& mesh)
 {
-  auto grid = std::make_shared<Grid> ();
+  auto grid = std::make_shared<TriangleCells> ();
   for (const auto& v : mesh.vertices)
     grid->box.extend (v.cast<double> ());
   const double diag = grid->box.isEmpty () ? 1.0 : std::max (grid->box.diagonal ().norm (), 1e-12);
@@ -101,19 +101,19 @@ MeshRayCaster::MeshRayCaster (const TriangleSoup& mesh)
         for (int x = lo.x (); x <= hi.x (); ++x)
           grid->items[count[grid->cellIndex ({x, y, z})]++] = i;
   }
-  grid_ = std::move (grid);
+  cells_ = std::move (grid);
 }
 
 const Eigen::AlignedBox3d&
 MeshRayCaster::bounds () const
 {
-  return grid_->box;
+  return cells_->box;
 }
 
 bool
 MeshRayCaster::firstHit (const Eigen::Vector3d& o, const Eigen::Vector3d& d, double& t_hit) const
 {
-  const Grid& g = *grid_;
+  const TriangleCells& g = *cells_;
   double t_enter, t_exit;
   if (g.items.empty () || !clipToBox (g.box, o, d, t_enter, t_exit))
     return false;

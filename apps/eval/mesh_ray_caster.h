@@ -36,8 +36,8 @@ public:
   bounds () const;
 
 private:
-  struct Grid;
-  std::shared_ptr<const Grid> grid_;
+  struct TriangleCells;
+  std::shared_ptr<const TriangleCells> cells_;
 };
 
 /** \brief A scan target over the mesh (copies the caster). */

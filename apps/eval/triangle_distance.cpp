@@ -7,7 +7,7 @@
 
 #include "eval/triangle_distance.h"
 
-#include "eval/bucket_grid.h"
+#include "eval/cell_item_index.h"
 
 #include <algorithm>
 #include <cmath>
@@ -73,7 +73,7 @@ distanceSquared (const Eigen::Vector3d& p, const std::vector<Eigen::Vector3f>& v
 /** Keys of the cells of a triangle: those of its bounding box that its plane crosses (all of the
   * box when the triangle is too thin for a reliable normal). */
 template <typename Visitor> void
-forEachTriangleCell (const BucketGrid& g, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+forEachTriangleCell (const CellItemIndex& g, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                      const Eigen::Vector3d& c, Visitor visit)
 {
   const Index3 lo = g.cellOf (a.cwiseMin (b).cwiseMin (c)), hi = g.cellOf (a.cwiseMax (b).cwiseMax (c));
@@ -118,14 +118,14 @@ chooseCellSize (const std::vector<Eigen::Vector3f>& v, const std::vector<Triangl
 
 } // namespace
 
-struct TriangleDistance::Grid {
+struct TriangleDistance::TriangleCells {
   std::vector<Eigen::Vector3f> vertices;
   std::vector<Triangle> triangles;  ///< valid ones, in cell order
-  BucketGrid cells;
+  CellItemIndex cells;
   mutable std::once_flag tree_once;
   mutable std::unique_ptr<const CellTree> tree;  ///< built on the first far query
 
-  explicit Grid (const TriangleSoup& mesh);
+  explicit TriangleCells (const TriangleSoup& mesh);
 
   void
   visitSlot (std::int64_t slot, const Eigen::Vector3d& p, double& best_squared) const
@@ -136,7 +136,7 @@ struct TriangleDistance::Grid {
 
 };
 
-TriangleDistance::Grid::Grid (const TriangleSoup& mesh) : vertices (mesh.vertices)
+TriangleDistance::TriangleCells::TriangleCells (const TriangleSoup& mesh) : vertices (mesh.vertices)
 {
   Eigen::AlignedBox3d box;
   for (const auto& t : mesh.triangles)
@@ -147,7 +147,7 @@ TriangleDistance::Grid::Grid (const TriangleSoup& mesh) : vertices (mesh.vertice
     }
   if (triangles.empty ())
     return;
-  cells = BucketGrid (box, chooseCellSize (vertices, triangles, box.diagonal ().maxCoeff ()));
+  cells = CellItemIndex (box, chooseCellSize (vertices, triangles, box.diagonal ().maxCoeff ()));
   // Sorted by the cell of the centroid, so that the registrations stay cache-local.
   std::vector<std::pair<std::uint64_t, Triangle>> keyed (triangles.size ());
   std::size_t distinct = 0;
@@ -172,13 +172,13 @@ TriangleDistance::Grid::Grid (const TriangleSoup& mesh) : vertices (mesh.vertice
   }, distinct + distinct / 2);
 }
 
-TriangleDistance::TriangleDistance (const TriangleSoup& mesh) : grid_ (std::make_shared<const Grid> (mesh))
+TriangleDistance::TriangleDistance (const TriangleSoup& mesh) : cells_ (std::make_shared<const TriangleCells> (mesh))
 {}
 
 double
 TriangleDistance::distance (const Eigen::Vector3f& point) const
 {
-  const Grid& g = *grid_;
+  const TriangleCells& g = *cells_;
   if (g.triangles.empty ())
     return kInf;
   const Eigen::Vector3d p = point.cast<double> ();
@@ -193,7 +193,7 @@ TriangleDistance::distance (const Eigen::Vector3f& point) const
 bool
 TriangleDistance::within (const Eigen::Vector3f& point, double radius) const
 {
-  const Grid& g = *grid_;
+  const TriangleCells& g = *cells_;
   if (g.triangles.empty () || !(radius >= 0.0))
     return false;
   const Eigen::Vector3d p = point.cast<double> ();

@@ -38,8 +38,8 @@ public:
   within (const Eigen::Vector3f& p, double radius) const;
 
 private:
-  struct Grid;
-  std::shared_ptr<const Grid> grid_;
+  struct TriangleCells;
+  std::shared_ptr<const TriangleCells> cells_;
 };
 
 } // namespace fan_mesh_tools

@@ -2,7 +2,7 @@
  * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
  * SPDX-License-Identifier: BSD-3-Clause
  *
- * The uniform hashed grid behind meanSpacing and TriangleDistance: cells holding ranges of items,
+ * CellItemIndex, the uniform hashed cells behind meanSpacing and TriangleDistance: cells holding ranges of items,
  * ring searches around a query, and a k-d tree of the occupied cells for queries far from every item.
  */
 
@@ -90,7 +90,7 @@ growTable (std::vector<std::uint64_t>& keys, std::vector<std::uint32_t>& counts)
 
 /** A uniform grid whose occupied cells hold ranges of items (triangles or points), found through an
   * open-addressing table of cell keys at most half full. */
-struct BucketGrid {
+struct CellItemIndex {
   Eigen::Vector3d origin = Eigen::Vector3d::Zero ();
   double cell = 1.0;
   Index3 count = Index3::Zero ();
@@ -98,9 +98,9 @@ struct BucketGrid {
   std::vector<std::uint32_t> begin, end;  ///< per slot: its range in items
   std::vector<std::uint32_t> items;
 
-  BucketGrid () = default;
+  CellItemIndex () = default;
 
-  BucketGrid (const Eigen::AlignedBox3d& box, double cell_size)
+  CellItemIndex (const Eigen::AlignedBox3d& box, double cell_size)
   : origin (box.min ()), cell (cell_size)
   , count ((box.diagonal () / cell_size).array ().floor ().cast<std::int64_t> () + 1)
   {}
@@ -162,7 +162,7 @@ struct BucketGrid {
 
 /** Cells of grid g at Chebyshev index distance r from cell c. */
 template <typename Visit> void
-forEachRingCell (const BucketGrid& g, const Index3& c, std::int64_t r, Visit visit)
+forEachRingCell (const CellItemIndex& g, const Index3& c, std::int64_t r, Visit visit)
 {
   const Index3 lo = (c - r).max (0), hi = (c + r).min (g.count - 1);
   for (std::int64_t x = lo.x (); x <= hi.x (); ++x)
@@ -182,7 +182,7 @@ forEachRingCell (const BucketGrid& g, const Index3& c, std::int64_t r, Visit vis
   * best_squared with the items of a table slot (-1: empty cell). True when the result is final,
   * false when rings beyond max_ring would be needed. */
 template <typename Visit> bool
-ringSearch (const BucketGrid& g, const Eigen::Vector3d& p, std::int64_t max_ring,
+ringSearch (const CellItemIndex& g, const Eigen::Vector3d& p, std::int64_t max_ring,
             double& best_squared, Visit visit)
 {
   const Eigen::Array3d f = ((p - g.origin) / g.cell).array ().max (-1e15).min (1e15);
@@ -210,7 +210,7 @@ struct CellTree {
   pcl::search::KdTree<pcl::PointXYZ> tree;
   std::vector<std::uint32_t> slots;  ///< table slot of each centre
 
-  explicit CellTree (const BucketGrid& g)
+  explicit CellTree (const CellItemIndex& g)
   {
     auto centres = std::make_shared<pcl::PointCloud<pcl::PointXYZ>> ();
     for (std::size_t s = 0; s < g.keys.size (); ++s)
@@ -228,7 +228,7 @@ struct CellTree {
   * cells, then every cell whose centre lies within the best distance + half a cell diagonal (+ the
   * float slack of the tree), nearest first. Returns the final best distance. */
 template <typename Visit> double
-farSearch (const BucketGrid& g, const CellTree& cells, const Eigen::Vector3d& p, double best_squared,
+farSearch (const CellItemIndex& g, const CellTree& cells, const Eigen::Vector3d& p, double best_squared,
            Visit visit)
 {
   const pcl::PointXYZ q (static_cast<float> (p.x ()), static_cast<float> (p.y ()),
