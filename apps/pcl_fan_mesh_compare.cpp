@@ -2,35 +2,36 @@
  * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
  * SPDX-License-Identifier: BSD-3-Clause
  *
- * pcl_fan_mesh_compare: meshes one cloud with FanMeshReconstruction (UniformGrid, FLANN and SortedAxis search) and
- * PCL's GreedyProjectionTriangulation (normals estimated, radius and mu from the spacing) in one
- * process, and prints one Markdown table of time, triangles and the project's mesh metrics (with a
- * ground truth: coverage and accuracy). Optionally writes the meshes and a side-by-side picture.
+ * pcl_fan_mesh_compare: meshes one cloud with FanMeshReconstruction (UniformGrid, FLANN
+ * and SortedAxis search) and PCL's GreedyProjectionTriangulation (normals estimated,
+ * radius and mu from the spacing) in one process, and prints one Markdown table of
+ * time, triangles and the project's mesh metrics (with a ground truth: coverage and
+ * accuracy). Optionally writes the meshes and a side-by-side picture.
  */
 
+#include <pcl/common/io.h>
+#include <pcl/common/point_tests.h>
+#include <pcl/console/print.h>
+#include <pcl/search/kdtree.h>
+#include <pcl/search/sorted_axis.h>
+#include <pcl/search/uniform_grid.h>
+#include <pcl/surface/fan_mesh.h>
+#include <pcl/surface/fan_mesh_parameters.h>
+
+#include <Eigen/Geometry>
+
 #include "eval/greedy_projection.h"
-#include "io/mesh_io.h"
 #include "eval/mesh_metrics.h"
 #include "eval/run_timing.h"
+#include "io/mesh_io.h"
 #include "support/main_guard.h"
 #include "support/mesh_render.h"
 #include "support/tool_options.h"
 
-#include <pcl/surface/fan_mesh.h>
-#include <pcl/surface/fan_mesh_parameters.h>
-#include <pcl/search/kdtree.h>
-#include <pcl/search/sorted_axis.h>
-#include <pcl/search/uniform_grid.h>
-#include <pcl/common/point_tests.h>
-#include <pcl/common/io.h>
-#include <pcl/console/print.h>
-
-#include <Eigen/Geometry>
-
 #include <algorithm>
-#include <cstring>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <functional>
 #include <optional>
@@ -38,304 +39,395 @@
 #include <utility>
 #include <vector>
 
-namespace
+namespace {
+using Cloud = pcl::PointCloud<pcl::PointXYZ>;
+
+struct Options {
+  int runs = 3, k = 8, png_width = 1920, png_height = 960;
+  std::string gt_path, out_dir, png, png_size = "1920x960";
+};
+
+/** -runs: 1 to 1000. */
+constexpr pcl::fan_mesh::ParameterRange run_range{1.0, 1000.0};
+
+void
+printHelp (const char* name)
 {
-  using Cloud = pcl::PointCloud<pcl::PointXYZ>;
+  const Options d;
+  std::printf ("Syntax is: %s cloud.{pcd,ply,obj,xyz} [options]\n"
+               "Meshes the cloud with FanMeshReconstruction (UniformGrid: the default "
+               "search, FLANN, SortedAxis) and PCL GP3\n"
+               "and prints one Markdown table.\n"
+               "  where options are:\n"
+               "    -gt MESH.ply    ground-truth mesh: adds coverage at 0.05/0.1/0.25 "
+               "h and accuracy mean/p99 (default none)\n"
+               "    -runs N         repetitions of each method, %s; times are medians "
+               "(default %d)\n"
+               "    -k K            neighbours per fan, %s (default %d)\n"
+               "    -out DIR        write fan_mesh_uniform_grid.ply, "
+               "fan_mesh_flann.ply, fan_mesh_sorted_axis.ply and gp3.ply\n"
+               "                    into DIR (default none)\n"
+               "    -png FILE.png   render FanMeshReconstruction (UniformGrid) and GP3 "
+               "side by side (needs an X display)\n"
+               "                    (default none)\n"
+               "    -png_size WxH   size of the -png image (default %s)\n"
+               "    -h, --help      this help\n",
+               name,
+               fan_mesh_tools::rangeText (run_range).c_str(),
+               d.runs,
+               fan_mesh_tools::rangeText (pcl::fan_mesh::k_range).c_str(),
+               d.k,
+               d.png_size.c_str());
+}
 
-  struct Options
-  {
-    int runs = 3, k = 8, png_width = 1920, png_height = 960;
-    std::string gt_path, out_dir, png, png_size = "1920x960";
+struct Method {
+  Method (std::string n, std::string f, std::function<void (pcl::PolygonMesh&)> r)
+  : name (std::move (n)), file (std::move (f)), run (std::move (r))
+  {}
+
+  std::string name, file;
+  std::function<void (pcl::PolygonMesh&)> run;
+  /// share of points used as centres (FanMeshReconstruction)
+  std::string centers = "-";
+  std::vector<double> times;
+  pcl::PolygonMesh mesh;
+};
+
+/** One table row: time, speed-up, counts and the metrics of fan_mesh_tools (with \a gt,
+ * against it). */
+void
+printRow (const Method& method,
+          double gp3_seconds,
+          std::size_t points,
+          const fan_mesh_tools::TriangleSoup* gt)
+{
+  const double seconds = fan_mesh_tools::median (method.times);
+  const fan_mesh_tools::TriangleSoup soup =
+      fan_mesh_tools::toTriangleSoup (method.mesh);
+  const auto q = gt ? fan_mesh_tools::evaluateAgainstMesh (soup, *gt)
+                    : fan_mesh_tools::evaluateTopology (soup);
+  std::printf ("| %s | %.3f | %.2fx | %zu | %.2f | %s | %.1f | %zu | %.3f | %.2f |",
+               method.name.c_str(),
+               seconds,
+               gp3_seconds / seconds,
+               q.triangles,
+               static_cast<double> (q.triangles) / static_cast<double> (points),
+               method.centers.c_str(),
+               q.regular_pct,
+               q.duplicate_triangles,
+               q.nonmanifold_edge_pct,
+               q.boundary_edge_pct);
+  if (gt)
+    std::printf (" %.2f | %.2f | %.2f | %.3f | %.2f |",
+                 q.coverage_005h_pct,
+                 q.coverage_01h_pct,
+                 q.coverage_025h_pct,
+                 q.accuracy_mean_h,
+                 q.accuracy_p99_h);
+  std::printf ("\n");
+}
+
+/** Reads the command line into \a o and checks it. \return nothing when the tool goes
+ * on, else its exit code (1 after a message: an option is bad, or -png is asked for
+ * without a display) */
+std::optional<int>
+parseOptions (int argc, char** argv, Options& o)
+{
+  fan_mesh_tools::CommandLine line (argc, argv, printHelp);
+  line.positionals (1, 1, "no input cloud")
+      .text ("-gt", o.gt_path)
+      .number ("-runs", o.runs)
+      .number ("-k", o.k)
+      .text ("-out", o.out_dir)
+      .text ("-png", o.png)
+      .text ("-png_size", o.png_size);
+  if (const std::optional<int> exit_code = line.read())
+    return (exit_code);
+  std::string error;
+  if (!fan_mesh_tools::checkRange ("-runs", o.runs, run_range) ||
+      !fan_mesh_tools::checkRange ("-k", o.k, pcl::fan_mesh::k_range))
+    return (1);
+  if (!fan_mesh_tools::parseImageSize (o.png_size, o.png_width, o.png_height)) {
+    std::fprintf (
+        stderr,
+        "error: -png_size must be WxH with 16 to 8192 pixels each, not '%s'\n",
+        o.png_size.c_str());
+    return (1);
+  }
+  if (!o.png.empty() && fan_mesh_tools::extensionOf (o.png) != "png") {
+    std::fprintf (stderr,
+                  "error: -png needs a file name ending in .png, not '%s'\n",
+                  o.png.c_str());
+    return (1);
+  }
+  std::error_code ec;
+  if (!o.out_dir.empty() && !std::filesystem::is_directory (o.out_dir, ec)) {
+    std::fprintf (stderr, "error: -out '%s' is not a folder\n", o.out_dir.c_str());
+    return (1);
+  }
+  if (!o.png.empty() && !fan_mesh_tools::checkWritableFolder (o.png, error)) {
+    std::fprintf (stderr, "error: %s\n", error.c_str());
+    return (1);
+  }
+  if (!o.png.empty() && !fan_mesh_tools::displayAvailable (error)) {
+    std::fprintf (stderr, "error: %s\n", error.c_str());
+    return (1);
+  }
+  return (std::nullopt);
+}
+
+/** The x, y, z fields of \a cloud alone, as the file stores them (float or double):
+ * what the meshes written with a cloud's own values carry, as the others carry x, y, z
+ * only. */
+pcl::PCLPointCloud2
+positionsOnly (const pcl::PCLPointCloud2& cloud)
+{
+  pcl::PCLPointCloud2 out;
+  out.header = cloud.header;
+  out.width = cloud.width;
+  out.height = cloud.height;
+  std::vector<const pcl::PCLPointField*> from;
+  for (const char* name : {"x", "y", "z"})
+    if (const pcl::PCLPointField* field = fan_mesh_tools::realField (cloud, name)) {
+      pcl::PCLPointField copy = *field;
+      copy.offset = out.point_step;
+      copy.count = 1;
+      out.point_step += static_cast<pcl::uindex_t> (pcl::getFieldSize (copy.datatype));
+      out.fields.push_back (copy);
+      from.push_back (field);
+    }
+  out.row_step = out.point_step * out.width;
+  const std::size_t n = static_cast<std::size_t> (cloud.width) * cloud.height;
+  out.data.resize (n * out.point_step);
+  for (std::size_t i = 0; i < n && (i + 1) * cloud.point_step <= cloud.data.size(); ++i)
+    for (std::size_t f = 0; f < from.size(); ++f)
+      std::memcpy (out.data.data() + i * out.point_step + out.fields[f].offset,
+                   cloud.data.data() + i * cloud.point_step + from[f]->offset,
+                   pcl::getFieldSize (from[f]->datatype));
+  return (out);
+}
+
+/** Writes the meshes into -out and the picture of the first (the default
+ * FanMeshReconstruction) and the last (GP3) into -png, when asked. */
+bool
+writeOutputs (const Options& o,
+              std::vector<Method>& methods,
+              pcl::PCLPointCloud2* file_points)
+{
+  std::string error;
+  // All or nothing: when one output fails, the ones this run wrote are removed.
+  std::vector<std::string> written;
+  const auto fail = [&] {
+    std::fprintf (stderr, "error: %s\n", error.c_str());
+    for (const std::string& path : written)
+      std::remove (path.c_str());
+    return (false);
   };
-
-  /** -runs: 1 to 1000. */
-  constexpr pcl::fan_mesh::ParameterRange run_range {1.0, 1000.0};
-
-  void
-  printHelp (const char* name)
-  {
-    const Options d;
-    std::printf (
-        "Syntax is: %s cloud.{pcd,ply,obj,xyz} [options]\n"
-        "Meshes the cloud with FanMeshReconstruction (UniformGrid: the default search, FLANN, SortedAxis) and PCL GP3\n"
-        "and prints one Markdown table.\n"
-        "  where options are:\n"
-        "    -gt MESH.ply    ground-truth mesh: adds coverage at 0.05/0.1/0.25 h and accuracy mean/p99 (default none)\n"
-        "    -runs N         repetitions of each method, %s; times are medians (default %d)\n"
-        "    -k K            neighbours per fan, %s (default %d)\n"
-        "    -out DIR        write fan_mesh_uniform_grid.ply, fan_mesh_flann.ply, fan_mesh_sorted_axis.ply and gp3.ply\n"
-        "                    into DIR (default none)\n"
-        "    -png FILE.png   render FanMeshReconstruction (UniformGrid) and GP3 side by side (needs an X display)\n"
-        "                    (default none)\n"
-        "    -png_size WxH   size of the -png image (default %s)\n"
-        "    -h, --help      this help\n",
-        name, fan_mesh_tools::rangeText (run_range).c_str (), d.runs, fan_mesh_tools::rangeText (pcl::fan_mesh::k_range).c_str (), d.k,
-        d.png_size.c_str ());
+  for (std::size_t i = 0; i < methods.size() && !o.out_dir.empty(); ++i) {
+    const std::string path =
+        (std::filesystem::path (o.out_dir) / methods[i].file).string();
+    // With file_points (a cloud meshed relative to an origin), the meshes are written
+    // with the file's own values in place of their cloud, swapped in and back (the
+    // triangles index the input's points in its order; the picture below shows the
+    // meshed positions).
+    if (file_points)
+      std::swap (methods[i].mesh.cloud, *file_points);
+    const bool saved = fan_mesh_tools::saveMesh (path, methods[i].mesh, false, error);
+    if (file_points)
+      std::swap (methods[i].mesh.cloud, *file_points);
+    if (!saved)
+      return (fail());
+    written.push_back (path);
   }
+  if (!o.png.empty() &&
+      !fan_mesh_tools::renderToPng ({{&methods.front().mesh, methods.front().name},
+                                     {&methods.back().mesh, methods.back().name}},
+                                    o.png_width,
+                                    o.png_height,
+                                    o.png,
+                                    error))
+    return (fail());
+  return (true);
+}
 
-  struct Method
-  {
-    Method (std::string n, std::string f, std::function<void (pcl::PolygonMesh&)> r)
-      : name (std::move (n)), file (std::move (f)), run (std::move (r)) {}
-
-    std::string name, file;
-    std::function<void (pcl::PolygonMesh&)> run;
-    std::string centers = "-";  ///< share of points used as centres (FanMeshReconstruction)
-    std::vector<double> times;
-    pcl::PolygonMesh mesh;
-  };
-
-  /** One table row: time, speed-up, counts and the metrics of fan_mesh_tools (with \a gt, against it). */
-  void
-  printRow (const Method& method, double gp3_seconds, std::size_t points, const fan_mesh_tools::TriangleSoup* gt)
-  {
-    const double seconds = fan_mesh_tools::median (method.times);
-    const fan_mesh_tools::TriangleSoup soup = fan_mesh_tools::toTriangleSoup (method.mesh);
-    const auto q = gt ? fan_mesh_tools::evaluateAgainstMesh (soup, *gt) : fan_mesh_tools::evaluateTopology (soup);
-    std::printf ("| %s | %.3f | %.2fx | %zu | %.2f | %s | %.1f | %zu | %.3f | %.2f |", method.name.c_str (), seconds,
-                 gp3_seconds / seconds, q.triangles, static_cast<double> (q.triangles) / static_cast<double> (points),
-                 method.centers.c_str (), q.regular_pct, q.duplicate_triangles, q.nonmanifold_edge_pct, q.boundary_edge_pct);
-    if (gt)
-      std::printf (" %.2f | %.2f | %.2f | %.3f | %.2f |", q.coverage_005h_pct, q.coverage_01h_pct, q.coverage_025h_pct,
-                   q.accuracy_mean_h, q.accuracy_p99_h);
-    std::printf ("\n");
-  }
-
-  /** Reads the command line into \a o and checks it. \return nothing when the tool goes on, else its
-    * exit code (1 after a message: an option is bad, or -png is asked for without a display) */
-  std::optional<int>
-  parseOptions (int argc, char** argv, Options& o)
-  {
-    fan_mesh_tools::CommandLine line (argc, argv, printHelp);
-    line.positionals (1, 1, "no input cloud")
-        .text ("-gt", o.gt_path).number ("-runs", o.runs).number ("-k", o.k).text ("-out", o.out_dir).text ("-png", o.png)
-        .text ("-png_size", o.png_size);
-    if (const std::optional<int> exit_code = line.read ())
-      return (exit_code);
-    std::string error;
-    if (!fan_mesh_tools::checkRange ("-runs", o.runs, run_range) || !fan_mesh_tools::checkRange ("-k", o.k, pcl::fan_mesh::k_range))
-      return (1);
-    if (!fan_mesh_tools::parseImageSize (o.png_size, o.png_width, o.png_height))
-    {
-      std::fprintf (stderr, "error: -png_size must be WxH with 16 to 8192 pixels each, not '%s'\n", o.png_size.c_str ());
-      return (1);
-    }
-    if (!o.png.empty () && fan_mesh_tools::extensionOf (o.png) != "png")
-    {
-      std::fprintf (stderr, "error: -png needs a file name ending in .png, not '%s'\n", o.png.c_str ());
-      return (1);
-    }
-    std::error_code ec;
-    if (!o.out_dir.empty () && !std::filesystem::is_directory (o.out_dir, ec))
-    {
-      std::fprintf (stderr, "error: -out '%s' is not a folder\n", o.out_dir.c_str ());
-      return (1);
-    }
-    if (!o.png.empty () && !fan_mesh_tools::checkWritableFolder (o.png, error))
-    {
-      std::fprintf (stderr, "error: %s\n", error.c_str ());
-      return (1);
-    }
-    if (!o.png.empty () && !fan_mesh_tools::displayAvailable (error))
-    {
-      std::fprintf (stderr, "error: %s\n", error.c_str ());
-      return (1);
-    }
-    return (std::nullopt);
-  }
-
-  /** The x, y, z fields of \a cloud alone, as the file stores them (float or double): what the
-    * meshes written with a cloud's own values carry, as the others carry x, y, z only. */
-  pcl::PCLPointCloud2
-  positionsOnly (const pcl::PCLPointCloud2& cloud)
-  {
-    pcl::PCLPointCloud2 out;
-    out.header = cloud.header;
-    out.width = cloud.width;
-    out.height = cloud.height;
-    std::vector<const pcl::PCLPointField*> from;
-    for (const char* name : {"x", "y", "z"})
-      if (const pcl::PCLPointField* field = fan_mesh_tools::realField (cloud, name))
-      {
-        pcl::PCLPointField copy = *field;
-        copy.offset = out.point_step;
-        copy.count = 1;
-        out.point_step += static_cast<pcl::uindex_t> (pcl::getFieldSize (copy.datatype));
-        out.fields.push_back (copy);
-        from.push_back (field);
-      }
-    out.row_step = out.point_step * out.width;
-    const std::size_t n = static_cast<std::size_t> (cloud.width) * cloud.height;
-    out.data.resize (n * out.point_step);
-    for (std::size_t i = 0; i < n && (i + 1) * cloud.point_step <= cloud.data.size (); ++i)
-      for (std::size_t f = 0; f < from.size (); ++f)
-        std::memcpy (out.data.data () + i * out.point_step + out.fields[f].offset,
-                     cloud.data.data () + i * cloud.point_step + from[f]->offset, pcl::getFieldSize (from[f]->datatype));
-    return (out);
-  }
-
-  /** Writes the meshes into -out and the picture of the first (the default FanMeshReconstruction) and
-    * the last (GP3) into -png, when asked. */
-  bool
-  writeOutputs (const Options& o, std::vector<Method>& methods, pcl::PCLPointCloud2* file_points)
-  {
-    std::string error;
-    // All or nothing: when one output fails, the ones this run wrote are removed.
-    std::vector<std::string> written;
-    const auto fail = [&] {
-      std::fprintf (stderr, "error: %s\n", error.c_str ());
-      for (const std::string& path : written)
-        std::remove (path.c_str ());
-      return (false);
-    };
-    for (std::size_t i = 0; i < methods.size () && !o.out_dir.empty (); ++i)
-    {
-      const std::string path = (std::filesystem::path (o.out_dir) / methods[i].file).string ();
-      // With file_points (a cloud meshed relative to an origin), the meshes are written with the
-      // file's own values in place of their cloud, swapped in and back (the triangles index the
-      // input's points in its order; the picture below shows the meshed positions).
-      if (file_points)
-        std::swap (methods[i].mesh.cloud, *file_points);
-      const bool saved = fan_mesh_tools::saveMesh (path, methods[i].mesh, false, error);
-      if (file_points)
-        std::swap (methods[i].mesh.cloud, *file_points);
-      if (!saved)
-        return (fail ());
-      written.push_back (path);
-    }
-    if (!o.png.empty () &&
-        !fan_mesh_tools::renderToPng ({{&methods.front ().mesh, methods.front ().name}, {&methods.back ().mesh, methods.back ().name}},
-                                      o.png_width, o.png_height, o.png, error))
-      return (fail ());
-    return (true);
-  }
-
-  int
-  run (int argc, char** argv)
-  {
+int
+run (int argc, char** argv)
+{
   Options o;
   if (const std::optional<int> exit_code = parseOptions (argc, argv, o))
     return (*exit_code);
   std::string error;
-  pcl::console::setVerbosityLevel (pcl::console::L_ALWAYS);  // GP3's and the readers' own messages
+  pcl::console::setVerbosityLevel (
+      pcl::console::L_ALWAYS); // GP3's and the readers' own messages
 
-  // An axis stored as double (UTM coordinates) is meshed relative to an origin, subtracted in double,
-  // as pcl_fan_mesh does; the ground truth is moved by the same, and the meshes written with the
-  // file's own values.
+  // An axis stored as double (UTM coordinates) is meshed relative to an origin,
+  // subtracted in double, as pcl_fan_mesh does; the ground truth is moved by the same,
+  // and the meshes written with the file's own values.
   Cloud::Ptr cloud (new Cloud);
   pcl::PCLPointCloud2 fields;
   Eigen::Vector3d origin;
-  if (!fan_mesh_tools::loadCloud (argv[1], fields, *cloud, error, &origin))
-  {
-    std::fprintf (stderr, "error: %s\n", error.c_str ());
+  if (!fan_mesh_tools::loadCloud (argv[1], fields, *cloud, error, &origin)) {
+    std::fprintf (stderr, "error: %s\n", error.c_str());
     return (EXIT_FAILURE);
   }
   fan_mesh_tools::TriangleSoup gt;
   pcl::PolygonMesh gt_mesh;
   std::string gt_error;
-  if (!o.gt_path.empty () && (!fan_mesh_tools::loadMesh (o.gt_path, gt_mesh, gt_error) ||
-                              (gt = fan_mesh_tools::toTriangleSoup (gt_mesh, origin)).triangles.empty () ||
-                              !std::all_of (gt.vertices.begin (), gt.vertices.end (), [] (const Eigen::Vector3f& v) { return (v.allFinite ()); })))
-  {
-    std::fprintf (stderr, "error: cannot read '%s' as a PLY mesh with triangles and finite vertices\n", o.gt_path.c_str ());
+  if (!o.gt_path.empty() &&
+      (!fan_mesh_tools::loadMesh (o.gt_path, gt_mesh, gt_error) ||
+       (gt = fan_mesh_tools::toTriangleSoup (gt_mesh, origin)).triangles.empty() ||
+       !std::all_of (gt.vertices.begin(),
+                     gt.vertices.end(),
+                     [] (const Eigen::Vector3f& v) { return (v.allFinite()); }))) {
+    std::fprintf (
+        stderr,
+        "error: cannot read '%s' as a PLY mesh with triangles and finite vertices\n",
+        o.gt_path.c_str());
     return (EXIT_FAILURE);
   }
   std::vector<Eigen::Vector3f> positions;
   for (const auto& p : *cloud)
     if (pcl::isFinite (p))
-      positions.push_back (p.getVector3fMap ());
-  // The spacing of the distinct points: a scan merged with a copy of itself has the same surface.
+      positions.push_back (p.getVector3fMap());
+  // The spacing of the distinct points: a scan merged with a copy of itself has the
+  // same surface.
   std::vector<Eigen::Vector3f> distinct = positions;
   const auto less = [] (const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
-    return (std::lexicographical_compare (a.data (), a.data () + 3, b.data (), b.data () + 3));
+    return (
+        std::lexicographical_compare (a.data(), a.data() + 3, b.data(), b.data() + 3));
   };
-  std::sort (distinct.begin (), distinct.end (), less);
-  distinct.erase (std::unique (distinct.begin (), distinct.end ()), distinct.end ());
+  std::sort (distinct.begin(), distinct.end(), less);
+  distinct.erase (std::unique (distinct.begin(), distinct.end()), distinct.end());
   const double h = fan_mesh_tools::meanSpacing (distinct);
-  if (distinct.size () < 3 || !(h > 0.0))
-  {
-    std::fprintf (stderr, "error: '%s' holds fewer than three distinct finite points\n", argv[1]);
+  if (distinct.size() < 3 || !(h > 0.0)) {
+    std::fprintf (
+        stderr, "error: '%s' holds fewer than three distinct finite points\n", argv[1]);
     return (EXIT_FAILURE);
   }
-  if (!o.gt_path.empty ())
-  {
-    // A ground truth apart from the cloud (another frame, other units) makes no metric, and its
-    // distance searches would each visit a whole face of it.
+  if (!o.gt_path.empty()) {
+    // A ground truth apart from the cloud (another frame, other units) makes no metric,
+    // and its distance searches would each visit a whole face of it.
     Eigen::AlignedBox3d cloud_box, gt_box;
     for (const Eigen::Vector3f& p : distinct)
-      cloud_box.extend (p.cast<double> ());
+      cloud_box.extend (p.cast<double>());
     for (const auto& t : gt.triangles)
       for (const std::uint32_t v : t)
-        if (v < gt.vertices.size ())
-          gt_box.extend (gt.vertices[v].cast<double> ());
-    const double size = std::max (cloud_box.diagonal ().norm (), gt_box.diagonal ().norm ());
-    const double gap = (cloud_box.min () - gt_box.max ()).cwiseMax (gt_box.min () - cloud_box.max ()).cwiseMax (0.0).norm ();
-    if (!(gap <= 0.1 * size))
-    {
-      std::fprintf (stderr, "error: the -gt mesh '%s' lies %g away from the cloud's bounding box, %.3g times the larger "
-                    "diagonal: is it in another frame or unit?\n", o.gt_path.c_str (), gap, gap / std::max (size, 1e-300));
+        if (v < gt.vertices.size())
+          gt_box.extend (gt.vertices[v].cast<double>());
+    const double size =
+        std::max (cloud_box.diagonal().norm(), gt_box.diagonal().norm());
+    const double gap = (cloud_box.min() - gt_box.max())
+                           .cwiseMax (gt_box.min() - cloud_box.max())
+                           .cwiseMax (0.0)
+                           .norm();
+    if (!(gap <= 0.1 * size)) {
+      std::fprintf (stderr,
+                    "error: the -gt mesh '%s' lies %g away from the cloud's bounding "
+                    "box, %.3g times the larger "
+                    "diagonal: is it in another frame or unit?\n",
+                    o.gt_path.c_str(),
+                    gap,
+                    gap / std::max (size, 1e-300));
       return (EXIT_FAILURE);
     }
   }
 
   using Reconstruction = pcl::FanMeshReconstruction<pcl::PointXYZ>;
   Reconstruction uniform_grid, flann, sorted_axis;
-  uniform_grid.setSearchMethod (pcl::search::UniformGrid<pcl::PointXYZ>::Ptr (new pcl::search::UniformGrid<pcl::PointXYZ> (false)));
-  flann.setSearchMethod (pcl::search::KdTree<pcl::PointXYZ>::Ptr (new pcl::search::KdTree<pcl::PointXYZ> (false)));
-  sorted_axis.setSearchMethod (pcl::search::SortedAxis<pcl::PointXYZ>::Ptr (new pcl::search::SortedAxis<pcl::PointXYZ> (false)));
-  for (Reconstruction* r : {&uniform_grid, &flann, &sorted_axis})
-  {
+  uniform_grid.setSearchMethod (pcl::search::UniformGrid<pcl::PointXYZ>::Ptr (
+      new pcl::search::UniformGrid<pcl::PointXYZ> (false)));
+  flann.setSearchMethod (pcl::search::KdTree<pcl::PointXYZ>::Ptr (
+      new pcl::search::KdTree<pcl::PointXYZ> (false)));
+  sorted_axis.setSearchMethod (pcl::search::SortedAxis<pcl::PointXYZ>::Ptr (
+      new pcl::search::SortedAxis<pcl::PointXYZ> (false)));
+  for (Reconstruction* r : {&uniform_grid, &flann, &sorted_axis}) {
     r->setInputCloud (cloud);
     r->setK (o.k);
-    r->setNumberOfThreads (1);  // one thread, as GP3
+    r->setNumberOfThreads (1); // one thread, as GP3
   }
   const auto gp3_parameters = fan_mesh_tools::greedyProjectionParametersFor (h);
   std::vector<Method> methods = {
-      {"FanMeshReconstruction (UniformGrid)", "fan_mesh_uniform_grid.ply", [&] (pcl::PolygonMesh& m) { uniform_grid.reconstruct (m); }},
-      {"FanMeshReconstruction (FLANN)", "fan_mesh_flann.ply", [&] (pcl::PolygonMesh& m) { flann.reconstruct (m); }},
-      {"FanMeshReconstruction (SortedAxis)", "fan_mesh_sorted_axis.ply", [&] (pcl::PolygonMesh& m) { sorted_axis.reconstruct (m); }},
-      {"GreedyProjectionTriangulation", "gp3.ply",
-       [&] (pcl::PolygonMesh& m) { fan_mesh_tools::greedyProjection (cloud, gp3_parameters, m); }}};
-  for (const Method& method : methods)  // no output may replace an input
+      {"FanMeshReconstruction (UniformGrid)",
+       "fan_mesh_uniform_grid.ply",
+       [&] (pcl::PolygonMesh& m) { uniform_grid.reconstruct (m); }},
+      {"FanMeshReconstruction (FLANN)",
+       "fan_mesh_flann.ply",
+       [&] (pcl::PolygonMesh& m) { flann.reconstruct (m); }},
+      {"FanMeshReconstruction (SortedAxis)",
+       "fan_mesh_sorted_axis.ply",
+       [&] (pcl::PolygonMesh& m) { sorted_axis.reconstruct (m); }},
+      {"GreedyProjectionTriangulation", "gp3.ply", [&] (pcl::PolygonMesh& m) {
+         fan_mesh_tools::greedyProjection (cloud, gp3_parameters, m);
+       }}};
+  for (const Method& method : methods) // no output may replace an input
   {
-    const std::string target = (std::filesystem::path (o.out_dir) / method.file).string ();
-    if (!o.out_dir.empty () && (fan_mesh_tools::sameFile (target, argv[1]) || (!o.gt_path.empty () && fan_mesh_tools::sameFile (target, o.gt_path))))
-    {
-      std::fprintf (stderr, "error: -out would overwrite the input '%s'\n", target.c_str ());
+    const std::string target =
+        (std::filesystem::path (o.out_dir) / method.file).string();
+    if (!o.out_dir.empty() &&
+        (fan_mesh_tools::sameFile (target, argv[1]) ||
+         (!o.gt_path.empty() && fan_mesh_tools::sameFile (target, o.gt_path)))) {
+      std::fprintf (
+          stderr, "error: -out would overwrite the input '%s'\n", target.c_str());
       return (EXIT_FAILURE);
     }
   }
-  // Interleaved repetitions, so that a load change on the machine hits every method alike.
+  // Interleaved repetitions, so that a load change on the machine hits every method
+  // alike.
   for (int r = 0; r < o.runs; ++r)
     for (Method& method : methods)
-      method.times.push_back (fan_mesh_tools::secondsOf ([&] { method.run (method.mesh); }));
-  if (methods[0].mesh.polygons.empty ())
-  {
-    std::fprintf (stderr, "error: no triangle could be built from '%s' (too few, collinear or non-finite points)\n", argv[1]);
+      method.times.push_back (
+          fan_mesh_tools::secondsOf ([&] { method.run (method.mesh); }));
+  if (methods[0].mesh.polygons.empty()) {
+    std::fprintf (stderr,
+                  "error: no triangle could be built from '%s' (too few, collinear or "
+                  "non-finite points)\n",
+                  argv[1]);
     return (EXIT_FAILURE);
   }
   char centers[32];
-  std::snprintf (centers, sizeof (centers), "%.1f %%", 100.0 * uniform_grid.getStatistics ().centerFraction ());
+  std::snprintf (centers,
+                 sizeof (centers),
+                 "%.1f %%",
+                 100.0 * uniform_grid.getStatistics().centerFraction());
   for (std::size_t i = 0; i < 3; ++i)
-    methods[i].centers = centers;  // the same triangles whatever the search (exact searches)
+    methods[i].centers =
+        centers; // the same triangles whatever the search (exact searches)
 
-  std::printf ("cloud %s: %zu points, h = %.6g; median of %d run%s each, one process, file I/O excluded%s\n", argv[1],
-               cloud->size (), h, o.runs, o.runs == 1 ? "" : "s",
-               origin.isZero () ? "" : ("; meshed relative to (" + std::to_string (origin.x ()) + ", " + std::to_string (origin.y ()) +
-                                        ", " + std::to_string (origin.z ()) + ")").c_str ());
-  std::printf ("FanMeshReconstruction: K = %d, defaults; GP3: %s\n\n", o.k, gp3_parameters.describe (h).c_str ());
-  std::printf ("| method | time s | speed-up vs GP3 | triangles | tri/point | centers | regular %% | duplicates | non-manifold edge %% "
+  std::printf ("cloud %s: %zu points, h = %.6g; median of %d run%s each, one process, "
+               "file I/O excluded%s\n",
+               argv[1],
+               cloud->size(),
+               h,
+               o.runs,
+               o.runs == 1 ? "" : "s",
+               origin.isZero()
+                   ? ""
+                   : ("; meshed relative to (" + std::to_string (origin.x()) + ", " +
+                      std::to_string (origin.y()) + ", " + std::to_string (origin.z()) +
+                      ")")
+                         .c_str());
+  std::printf ("FanMeshReconstruction: K = %d, defaults; GP3: %s\n\n",
+               o.k,
+               gp3_parameters.describe (h).c_str());
+  std::printf ("| method | time s | speed-up vs GP3 | triangles | tri/point | centers "
+               "| regular %% | duplicates | non-manifold edge %% "
                "| boundary edge %% |%s\n",
-               o.gt_path.empty () ? "" : " cov@0.05h % | cov@0.1h % | cov@0.25h % | accuracy mean h | accuracy p99 h |");
-  std::printf ("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|%s\n", o.gt_path.empty () ? "" : "---:|---:|---:|---:|---:|");
-  const double gp3_seconds = fan_mesh_tools::median (methods.back ().times);
+               o.gt_path.empty() ? ""
+                                 : " cov@0.05h % | cov@0.1h % | cov@0.25h % | accuracy "
+                                   "mean h | accuracy p99 h |");
+  std::printf ("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|%s\n",
+               o.gt_path.empty() ? "" : "---:|---:|---:|---:|---:|");
+  const double gp3_seconds = fan_mesh_tools::median (methods.back().times);
   for (const Method& method : methods)
-    printRow (method, gp3_seconds, cloud->size (), o.gt_path.empty () ? nullptr : &gt);
+    printRow (method, gp3_seconds, cloud->size(), o.gt_path.empty() ? nullptr : &gt);
   std::fflush (stdout);
 
-  pcl::PCLPointCloud2 file_points = origin.isZero () ? pcl::PCLPointCloud2 () : positionsOnly (fields);
-  return (writeOutputs (o, methods, origin.isZero () ? nullptr : &file_points) ? EXIT_SUCCESS : EXIT_FAILURE);
-  }
+  pcl::PCLPointCloud2 file_points =
+      origin.isZero() ? pcl::PCLPointCloud2() : positionsOnly (fields);
+  return (writeOutputs (o, methods, origin.isZero() ? nullptr : &file_points)
+              ? EXIT_SUCCESS
+              : EXIT_FAILURE);
+}
 } // namespace
 
 int

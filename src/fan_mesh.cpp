@@ -3,8 +3,9 @@
  * SPDX-License-Identifier: BSD-3-Clause
  */
 
-#include <pcl/surface/impl/fan_mesh.hpp>
-#include <pcl/impl/instantiate.hpp>
 #include <pcl/point_types.h>
+
+#include <pcl/impl/instantiate.hpp>
+#include <pcl/surface/impl/fan_mesh.hpp>
 
 PCL_INSTANTIATE (FanMeshReconstruction, PCL_XYZ_POINT_TYPES)

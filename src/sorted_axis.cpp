@@ -6,33 +6,37 @@
  * XYZ point types.
  */
 
-#include <pcl/search/impl/sorted_axis.hpp>
-#include <pcl/impl/instantiate.hpp>
-#include <pcl/point_types.h>
 #include <pcl/fan_mesh/radix_sort.h>
+#include <pcl/point_types.h>
+
+#include <pcl/impl/instantiate.hpp>
+#include <pcl/search/impl/sorted_axis.hpp>
 
 #include <cstring>
 
-namespace
+namespace {
+/** \brief Unsigned key with the order of the (finite) float: flip all bits of
+ * negatives, the sign bit of the others. */
+inline std::uint32_t
+sortKey (float value)
 {
-  /** \brief Unsigned key with the order of the (finite) float: flip all bits of negatives, the
-    * sign bit of the others. */
-  inline std::uint32_t
-  sortKey (float value)
-  {
-    std::uint32_t bits;
-    std::memcpy (&bits, &value, sizeof (bits));
-    return ((bits & 0x80000000u) ? ~bits : (bits | 0x80000000u));
-  }
+  std::uint32_t bits;
+  std::memcpy (&bits, &value, sizeof (bits));
+  return ((bits & 0x80000000u) ? ~bits : (bits | 0x80000000u));
+}
 } // namespace
 
 using pcl::fan_mesh::radixSort;
 using pcl::search::detail::SearchPoint;
 
 void
-pcl::search::detail::sortByCoordinate (SearchPoints& records, int axis, SearchPoints& buffer)
+pcl::search::detail::sortByCoordinate (SearchPoints& records,
+                                       int axis,
+                                       SearchPoints& buffer)
 {
-  radixSort<11> (records, buffer, 32, [axis] (const SearchPoint& record) { return (sortKey (record.xyz[axis])); });
+  radixSort<11> (records, buffer, 32, [axis] (const SearchPoint& record) {
+    return (sortKey (record.xyz[axis]));
+  });
 }
 
-PCL_INSTANTIATE(SortedAxis, PCL_XYZ_POINT_TYPES)
+PCL_INSTANTIATE (SortedAxis, PCL_XYZ_POINT_TYPES)

@@ -7,14 +7,13 @@
 
 #pragma once
 
-#include "eval/mesh_metrics.h"
-#include "eval/triangle_soup.h"
-
 #include <pcl/io/ply_io.h>
-
 #include <pcl/surface/fan_mesh.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
+
+#include "eval/mesh_metrics.h"
+#include "eval/triangle_soup.h"
 
 #include <algorithm>
 #include <array>
@@ -25,86 +24,92 @@
 #include <string>
 #include <vector>
 
-namespace fan_mesh_test
+namespace fan_mesh_test {
+using Cloud = pcl::PointCloud<pcl::PointXYZ>;
+using Reconstruction = pcl::FanMeshReconstruction<pcl::PointXYZ>;
+
+/** A planar nx x ny grid of the given spacing at z = 0, without the points for which \a
+ * removed is true; \a jitter (fraction of the spacing, fixed seed) perturbs x and y. */
+inline Cloud::Ptr
+makeGrid (int nx,
+          int ny,
+          double spacing,
+          const std::function<bool (int, int)>& removed = {},
+          double jitter = 0.0,
+          std::uint32_t seed = 7)
 {
-  using Cloud = pcl::PointCloud<pcl::PointXYZ>;
-  using Reconstruction = pcl::FanMeshReconstruction<pcl::PointXYZ>;
-
-  /** A planar nx x ny grid of the given spacing at z = 0, without the points for which \a removed
-    * is true; \a jitter (fraction of the spacing, fixed seed) perturbs x and y. */
-  inline Cloud::Ptr
-  makeGrid (int nx, int ny, double spacing, const std::function<bool (int, int)>& removed = {},
-            double jitter = 0.0, std::uint32_t seed = 7)
-  {
-    Cloud::Ptr cloud (new Cloud);
-    std::mt19937 rng (seed);
-    std::uniform_real_distribution<double> offset (-jitter * spacing, jitter * spacing);
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i)
-      {
-        if (removed && removed (i, j))
-          continue;
-        const double dx = offset (rng), dy = offset (rng);
-        cloud->push_back (pcl::PointXYZ (static_cast<float> (i * spacing + dx), static_cast<float> (j * spacing + dy), 0.0f));
-      }
-    return (cloud);
-  }
-
-  /** Reconstruct \a cloud with the defaults, then \a configure applied. */
-  inline pcl::PolygonMesh
-  reconstruct (const Cloud::ConstPtr& cloud, const std::function<void (Reconstruction&)>& configure = {},
-               pcl::FanMeshStatistics* statistics = nullptr)
-  {
-    Reconstruction fan_mesh;
-    fan_mesh.setInputCloud (cloud);
-    if (configure)
-      configure (fan_mesh);
-    pcl::PolygonMesh mesh;
-    fan_mesh.reconstruct (mesh);
-    if (statistics)
-      *statistics = fan_mesh.getStatistics ();
-    return (mesh);
-  }
-
-  /** The triangles of \a mesh as sorted vertex triples (a set: duplicates collapse). */
-  inline std::set<std::array<pcl::index_t, 3>>
-  triangleSet (const std::vector<pcl::Vertices>& polygons)
-  {
-    std::set<std::array<pcl::index_t, 3>> set;
-    for (const pcl::Vertices& p : polygons)
-    {
-      std::array<pcl::index_t, 3> t {p.vertices[0], p.vertices[1], p.vertices[2]};
-      std::sort (t.begin (), t.end ());
-      set.insert (t);
+  Cloud::Ptr cloud (new Cloud);
+  std::mt19937 rng (seed);
+  std::uniform_real_distribution<double> offset (-jitter * spacing, jitter * spacing);
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      if (removed && removed (i, j))
+        continue;
+      const double dx = offset (rng), dy = offset (rng);
+      cloud->push_back (pcl::PointXYZ (static_cast<float> (i * spacing + dx),
+                                       static_cast<float> (j * spacing + dy),
+                                       0.0f));
     }
-    return (set);
-  }
+  return (cloud);
+}
 
-  /** Mean nearest-neighbour spacing of a cloud. */
-  inline double
-  spacingOf (const Cloud& cloud)
-  {
-    return (fan_mesh_tools::meanSpacing (cloud));
-  }
+/** Reconstruct \a cloud with the defaults, then \a configure applied. */
+inline pcl::PolygonMesh
+reconstruct (const Cloud::ConstPtr& cloud,
+             const std::function<void (Reconstruction&)>& configure = {},
+             pcl::FanMeshStatistics* statistics = nullptr)
+{
+  Reconstruction fan_mesh;
+  fan_mesh.setInputCloud (cloud);
+  if (configure)
+    configure (fan_mesh);
+  pcl::PolygonMesh mesh;
+  fan_mesh.reconstruct (mesh);
+  if (statistics)
+    *statistics = fan_mesh.getStatistics();
+  return (mesh);
+}
 
-  /** Reads a PLY mesh the test wrote or the shared data holds into \a soup, its vertices relative to
-    * \a origin; false when PCL cannot read it or it has no triangle. */
-  inline bool
-  readPlyMesh (const std::string& path, fan_mesh_tools::TriangleSoup& soup, const Eigen::Vector3d& origin = Eigen::Vector3d::Zero ())
-  {
-    pcl::PolygonMesh mesh;
-    if (pcl::io::loadPLYFile (path, mesh) < 0)
-      return (false);
-    soup = fan_mesh_tools::toTriangleSoup (mesh, origin);
-    return (!soup.triangles.empty ());
+/** The triangles of \a mesh as sorted vertex triples (a set: duplicates collapse). */
+inline std::set<std::array<pcl::index_t, 3>>
+triangleSet (const std::vector<pcl::Vertices>& polygons)
+{
+  std::set<std::array<pcl::index_t, 3>> set;
+  for (const pcl::Vertices& p : polygons) {
+    std::array<pcl::index_t, 3> t{p.vertices[0], p.vertices[1], p.vertices[2]};
+    std::sort (t.begin(), t.end());
+    set.insert (t);
   }
+  return (set);
+}
 
-  /** Folder of the shared data (horse.ply), or "" when it is absent. */
-  inline std::string
-  sharedDataFile (const std::string& name)
-  {
-    const std::string path = std::string (FAN_MESH_SHARED_DATA_DIR) + "/" + name;
-    std::ifstream probe (path);
-    return (probe.good () ? path : std::string ());
-  }
+/** Mean nearest-neighbour spacing of a cloud. */
+inline double
+spacingOf (const Cloud& cloud)
+{
+  return (fan_mesh_tools::meanSpacing (cloud));
+}
+
+/** Reads a PLY mesh the test wrote or the shared data holds into \a soup, its vertices
+ * relative to \a origin; false when PCL cannot read it or it has no triangle. */
+inline bool
+readPlyMesh (const std::string& path,
+             fan_mesh_tools::TriangleSoup& soup,
+             const Eigen::Vector3d& origin = Eigen::Vector3d::Zero())
+{
+  pcl::PolygonMesh mesh;
+  if (pcl::io::loadPLYFile (path, mesh) < 0)
+    return (false);
+  soup = fan_mesh_tools::toTriangleSoup (mesh, origin);
+  return (!soup.triangles.empty());
+}
+
+/** Folder of the shared data (horse.ply), or "" when it is absent. */
+inline std::string
+sharedDataFile (const std::string& name)
+{
+  const std::string path = std::string (FAN_MESH_SHARED_DATA_DIR) + "/" + name;
+  std::ifstream probe (path);
+  return (probe.good() ? path : std::string());
+}
 } // namespace fan_mesh_test

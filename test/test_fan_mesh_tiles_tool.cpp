@@ -2,12 +2,9 @@
  * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
  * SPDX-License-Identifier: BSD-3-Clause
  *
- * pcl_fan_mesh_tiles (out of core) against the in-memory FanMeshTiler, its memory, its bad input.
+ * pcl_fan_mesh_tiles (out of core) against the in-memory FanMeshTiler, its memory, its
+ * bad input.
  */
-
-#include "fan_mesh_test_support.h"
-#include "eval/mesh_metrics.h"
-#include "eval/scan_simulator.h"
 
 #include <pcl/io/pcd_io.h>
 #include <pcl/io/ply_io.h>
@@ -15,267 +12,342 @@
 
 #include <gtest/gtest.h>
 
+#include "eval/mesh_metrics.h"
+#include "eval/scan_simulator.h"
+#include "fan_mesh_test_support.h"
+#include <fcntl.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <csignal>
 #include <cstring>
-#include <sys/stat.h>
-
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <sstream>
 
-#include <fcntl.h>
-#include <sys/resource.h>
-#include <sys/wait.h>
-#include <unistd.h>
+namespace {
+namespace fs = std::filesystem;
+using namespace fan_mesh_test;
 
-namespace
+struct ToolRun {
+  int exit_code = -1;
+  long peak_rss_kb = 0; ///< of the tool's process alone (wait4)
+  std::string out, err;
+};
+
+std::string
+contentsOf (const fs::path& path)
 {
-  namespace fs = std::filesystem;
-  using namespace fan_mesh_test;
+  std::ifstream in (path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return (text.str());
+}
 
-  struct ToolRun
-  {
-    int exit_code = -1;
-    long peak_rss_kb = 0;  ///< of the tool's process alone (wait4)
-    std::string out, err;
-  };
-
-  std::string
-  contentsOf (const fs::path& path)
-  {
-    std::ifstream in (path);
-    std::stringstream text;
-    text << in.rdbuf ();
-    return (text.str ());
+/** Runs the tool with \a args, its stdout and stderr caught, its peak RSS measured;
+ * with \a terminate_after > 0, sent SIGTERM after that many seconds. */
+ToolRun
+runTool (const std::vector<std::string>& args,
+         const fs::path& folder,
+         double terminate_after = 0.0)
+{
+  const fs::path out = folder / "tool.stdout", err = folder / "tool.stderr";
+  std::vector<std::string> words{FAN_MESH_TILES_TOOL};
+  words.insert (words.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& word : words)
+    argv.push_back (word.data());
+  argv.push_back (nullptr);
+  ToolRun run;
+  const pid_t child = fork();
+  if (child == 0) {
+    const int out_fd = open (out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int err_fd = open (err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2 (out_fd, 1);
+    dup2 (err_fd, 2);
+    execv (argv[0], argv.data());
+    _exit (127);
   }
-
-  /** Runs the tool with \a args, its stdout and stderr caught, its peak RSS measured; with
-    * \a terminate_after > 0, sent SIGTERM after that many seconds. */
-  ToolRun
-  runTool (const std::vector<std::string>& args, const fs::path& folder, double terminate_after = 0.0)
-  {
-    const fs::path out = folder / "tool.stdout", err = folder / "tool.stderr";
-    std::vector<std::string> words {FAN_MESH_TILES_TOOL};
-    words.insert (words.end (), args.begin (), args.end ());
-    std::vector<char*> argv;
-    for (std::string& word : words)
-      argv.push_back (word.data ());
-    argv.push_back (nullptr);
-    ToolRun run;
-    const pid_t child = fork ();
-    if (child == 0)
-    {
-      const int out_fd = open (out.c_str (), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      const int err_fd = open (err.c_str (), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      dup2 (out_fd, 1);
-      dup2 (err_fd, 2);
-      execv (argv[0], argv.data ());
-      _exit (127);
-    }
-    if (child > 0 && terminate_after > 0.0)
-    {
-      usleep (static_cast<useconds_t> (terminate_after * 1e6));
-      kill (child, SIGTERM);
-    }
-    int status = 0;
-    struct rusage usage {};
-    if (child > 0 && wait4 (child, &status, 0, &usage) == child && WIFEXITED (status))
-    {
-      run.exit_code = WEXITSTATUS (status);
-      run.peak_rss_kb = usage.ru_maxrss;
-    }
-    run.out = contentsOf (out);
-    run.err = contentsOf (err);
-    fs::remove (out);
-    fs::remove (err);
-    return (run);
+  if (child > 0 && terminate_after > 0.0) {
+    usleep (static_cast<useconds_t> (terminate_after * 1e6));
+    kill (child, SIGTERM);
   }
-
-  /** A fresh folder for one test. */
-  fs::path
-  workFolder (const std::string& name)
-  {
-    const fs::path folder = fs::path (FAN_MESH_BINARY_DIR) / "test" / "tiles_tool" / name;
-    fs::remove_all (folder);
-    fs::create_directories (folder);
-    return (folder);
+  int status = 0;
+  struct rusage usage {};
+  if (child > 0 && wait4 (child, &status, 0, &usage) == child && WIFEXITED (status)) {
+    run.exit_code = WEXITSTATUS (status);
+    run.peak_rss_kb = usage.ru_maxrss;
   }
+  run.out = contentsOf (out);
+  run.err = contentsOf (err);
+  fs::remove (out);
+  fs::remove (err);
+  return (run);
+}
 
-  Cloud::Ptr
-  torusScan (std::size_t points)
-  {
-    const auto torus = fan_mesh_tools::makeTorus (Eigen::Vector3d::Zero (), 1.0, 0.35);
-    return (Cloud::Ptr (new Cloud (fan_mesh_tools::scanToSize (*torus, fan_mesh_tools::viewsAround (*torus, 6), points))));
-  }
+/** A fresh folder for one test. */
+fs::path
+workFolder (const std::string& name)
+{
+  const fs::path folder = fs::path (FAN_MESH_BINARY_DIR) / "test" / "tiles_tool" / name;
+  fs::remove_all (folder);
+  fs::create_directories (folder);
+  return (folder);
+}
 
-  std::vector<std::string>
-  filesIn (const fs::path& folder)
-  {
-    std::vector<std::string> names;
-    for (const auto& entry : fs::directory_iterator (folder))
-      names.push_back (entry.path ().filename ().string ());
-    std::sort (names.begin (), names.end ());
-    return (names);
-  }
+Cloud::Ptr
+torusScan (std::size_t points)
+{
+  const auto torus = fan_mesh_tools::makeTorus (Eigen::Vector3d::Zero(), 1.0, 0.35);
+  return (Cloud::Ptr (new Cloud (fan_mesh_tools::scanToSize (
+      *torus, fan_mesh_tools::viewsAround (*torus, 6), points))));
+}
+
+std::vector<std::string>
+filesIn (const fs::path& folder)
+{
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator (folder))
+    names.push_back (entry.path().filename().string());
+  std::sort (names.begin(), names.end());
+  return (names);
+}
 } // namespace
 
 TEST (FanMeshTilesTool, MeshesWithinTheBudgetAsTheInMemoryTiler)
 {
   const fs::path folder = workFolder ("budget");
   const Cloud::Ptr tiny = torusScan (2000), cloud = torusScan (300000);
-  ASSERT_EQ (pcl::io::savePCDFileBinary ((folder / "tiny.pcd").string (), *tiny), 0);
-  ASSERT_EQ (pcl::io::savePCDFileBinary ((folder / "torus.pcd").string (), *cloud), 0);
+  ASSERT_EQ (pcl::io::savePCDFileBinary ((folder / "tiny.pcd").string(), *tiny), 0);
+  ASSERT_EQ (pcl::io::savePCDFileBinary ((folder / "torus.pcd").string(), *cloud), 0);
 
-  // The process's own footprint (code, libraries, small buffers): the tool on a tiny cloud.
-  const ToolRun baseline = runTool ({(folder / "tiny.pcd").string (), (folder / "tiny.ply").string (), "-memory_mb", "24"}, folder);
+  // The process's own footprint (code, libraries, small buffers): the tool on a tiny
+  // cloud.
+  const ToolRun baseline = runTool ({(folder / "tiny.pcd").string(),
+                                     (folder / "tiny.ply").string(),
+                                     "-memory_mb",
+                                     "24"},
+                                    folder);
   ASSERT_EQ (baseline.exit_code, 0) << baseline.err;
   const double budget_mb = 24.0;
-  const ToolRun run = runTool ({(folder / "torus.pcd").string (), (folder / "torus.ply").string (), "-memory_mb", "24"}, folder);
+  const ToolRun run = runTool ({(folder / "torus.pcd").string(),
+                                (folder / "torus.ply").string(),
+                                "-memory_mb",
+                                "24"},
+                               folder);
   ASSERT_EQ (run.exit_code, 0) << run.err;
-  std::cout << run.out << "peak RSS: tiny cloud " << baseline.peak_rss_kb / 1024.0 << " MB, " << cloud->size ()
-            << " points " << run.peak_rss_kb / 1024.0 << " MB (budget " << budget_mb << " MB)\n";
-  EXPECT_LE (run.peak_rss_kb, baseline.peak_rss_kb + static_cast<long> (budget_mb * 1024.0));
+  std::cout << run.out << "peak RSS: tiny cloud " << baseline.peak_rss_kb / 1024.0
+            << " MB, " << cloud->size() << " points " << run.peak_rss_kb / 1024.0
+            << " MB (budget " << budget_mb << " MB)\n";
+  EXPECT_LE (run.peak_rss_kb,
+             baseline.peak_rss_kb + static_cast<long> (budget_mb * 1024.0));
 
   // The same layout in memory gives the same triangles.
   const std::size_t at = run.out.find ("layout: tile ");
   ASSERT_NE (at, std::string::npos) << run.out;
   double tile = 0.0, halo = 0.0;
-  ASSERT_EQ (std::sscanf (run.out.c_str () + at, "layout: tile %lf halo %lf", &tile, &halo), 2);
+  ASSERT_EQ (
+      std::sscanf (run.out.c_str() + at, "layout: tile %lf halo %lf", &tile, &halo), 2);
   pcl::FanMeshTiler<pcl::PointXYZ> tiler;
   tiler.setInputCloud (cloud);
   tiler.setTileSize (tile);
   tiler.setHalo (halo);
   pcl::PolygonMesh in_memory;
   tiler.reconstruct (in_memory);
-  EXPECT_GE (tiler.getStatistics ().pieces, 16u);
+  EXPECT_GE (tiler.getStatistics().pieces, 16u);
 
   fan_mesh_tools::TriangleSoup streamed;
-  ASSERT_TRUE (readPlyMesh ((folder / "torus.ply").string (), streamed));
-  ASSERT_EQ (streamed.vertices.size (), cloud->size ());
-  for (std::size_t i = 0; i < cloud->size (); i += 997)
-    EXPECT_EQ (streamed.vertices[i], (*cloud)[i].getVector3fMap ());
-  std::vector<pcl::Vertices> polygons (streamed.triangles.size ());
-  for (std::size_t i = 0; i < polygons.size (); ++i)
-    polygons[i].vertices.assign (streamed.triangles[i].begin (), streamed.triangles[i].end ());
-  const auto streamed_set = triangleSet (polygons), in_memory_set = triangleSet (in_memory.polygons);
-  EXPECT_EQ (streamed_set.size (), polygons.size ()) << "a duplicate triangle survived";
+  ASSERT_TRUE (readPlyMesh ((folder / "torus.ply").string(), streamed));
+  ASSERT_EQ (streamed.vertices.size(), cloud->size());
+  for (std::size_t i = 0; i < cloud->size(); i += 997)
+    EXPECT_EQ (streamed.vertices[i], (*cloud)[i].getVector3fMap());
+  std::vector<pcl::Vertices> polygons (streamed.triangles.size());
+  for (std::size_t i = 0; i < polygons.size(); ++i)
+    polygons[i].vertices.assign (streamed.triangles[i].begin(),
+                                 streamed.triangles[i].end());
+  const auto streamed_set = triangleSet (polygons),
+             in_memory_set = triangleSet (in_memory.polygons);
+  EXPECT_EQ (streamed_set.size(), polygons.size()) << "a duplicate triangle survived";
   EXPECT_EQ (streamed_set, in_memory_set);
-  EXPECT_EQ (filesIn (folder), (std::vector<std::string> {"tiny.pcd", "tiny.ply", "torus.pcd", "torus.ply"}));
+  EXPECT_EQ (
+      filesIn (folder),
+      (std::vector<std::string>{"tiny.pcd", "tiny.ply", "torus.pcd", "torus.ply"}));
 }
 
 TEST (FanMeshTilesTool, BadInputFailsWithOneLineAndLeavesNothing)
 {
   const fs::path folder = workFolder ("bad");
   const Cloud::Ptr cloud = torusScan (2000);
-  ASSERT_EQ (pcl::io::savePCDFileASCII ((folder / "ascii.pcd").string (), *cloud), 0);
-  ASSERT_EQ (pcl::io::savePCDFileBinary ((folder / "binary.pcd").string (), *cloud), 0);
+  ASSERT_EQ (pcl::io::savePCDFileASCII ((folder / "ascii.pcd").string(), *cloud), 0);
+  ASSERT_EQ (pcl::io::savePCDFileBinary ((folder / "binary.pcd").string(), *cloud), 0);
   fs::copy_file (folder / "binary.pcd", folder / "truncated.pcd");
-  fs::resize_file (folder / "truncated.pcd", fs::file_size (folder / "binary.pcd") - 100);
+  fs::resize_file (folder / "truncated.pcd",
+                   fs::file_size (folder / "binary.pcd") - 100);
   std::ofstream (folder / "garbage.ply") << "ply\nformat ascii 1.0\nend_header\n";
   std::ofstream (folder / "text.ply") << "not a ply\n";
   std::ofstream (folder / "zero.pcd");
   std::ofstream (folder / "zero.ply");
   fs::copy_file (folder / "binary.pcd", folder / "cloud.las");
-  ASSERT_EQ (mkfifo ((folder / "fifo.pcd").c_str (), 0600), 0);  // opening it would block
-  std::ofstream (folder / "twice.ply") << "ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty float x\n"
-                                          "property float x\nproperty float y\nproperty float z\nend_header\n" << std::string (16, '\0');
-  std::ofstream (folder / "no_format.ply") << "ply\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\n"
-                                              "end_header\n" << std::string (12, '\0');
-  std::ofstream (folder / "negative.pcd") << "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
-                                             "WIDTH -5\nHEIGHT 1\nPOINTS -5\nDATA binary\n" << std::string (60, '\0');
-  const std::vector<std::string> inputs {"missing.pcd", "ascii.pcd", "truncated.pcd", "garbage.ply", "text.ply",
-                                         "zero.pcd", "zero.ply", "cloud.las", "fifo.pcd", "twice.ply", "no_format.ply", "negative.pcd"};
-  for (const std::string& input : inputs)
-  {
-    const ToolRun run = runTool ({(folder / input).string (), (folder / "out.ply").string (), "-memory_mb", "16"}, folder);
+  ASSERT_EQ (mkfifo ((folder / "fifo.pcd").c_str(), 0600), 0); // opening it would block
+  std::ofstream (folder / "twice.ply")
+      << "ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty float x\n"
+         "property float x\nproperty float y\nproperty float z\nend_header\n"
+      << std::string (16, '\0');
+  std::ofstream (folder / "no_format.ply")
+      << "ply\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\n"
+         "end_header\n"
+      << std::string (12, '\0');
+  std::ofstream (folder / "negative.pcd")
+      << "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+         "WIDTH -5\nHEIGHT 1\nPOINTS -5\nDATA binary\n"
+      << std::string (60, '\0');
+  const std::vector<std::string> inputs{"missing.pcd",
+                                        "ascii.pcd",
+                                        "truncated.pcd",
+                                        "garbage.ply",
+                                        "text.ply",
+                                        "zero.pcd",
+                                        "zero.ply",
+                                        "cloud.las",
+                                        "fifo.pcd",
+                                        "twice.ply",
+                                        "no_format.ply",
+                                        "negative.pcd"};
+  for (const std::string& input : inputs) {
+    const ToolRun run = runTool (
+        {(folder / input).string(), (folder / "out.ply").string(), "-memory_mb", "16"},
+        folder);
     EXPECT_EQ (run.exit_code, 1) << input;
-    EXPECT_EQ (std::count (run.err.begin (), run.err.end (), '\n'), 1) << input << ": " << run.err;
+    EXPECT_EQ (std::count (run.err.begin(), run.err.end(), '\n'), 1)
+        << input << ": " << run.err;
   }
-  // Malformed values, a tile smaller than its halo (runaway piece files), a budget beyond the machine,
-  // an unknown option.
-  for (const std::vector<std::string>& option : {std::vector<std::string> {"-k", "abc"}, {"-memory_mb", "1e400"}, {"-threads"},
-                                                 {"-tile", "0.001"}, {"-memory_mb", "9999999"}, {"-foo"}})
-  {
-    std::vector<std::string> arguments {(folder / "binary.pcd").string (), (folder / "out.ply").string ()};
-    arguments.insert (arguments.end (), option.begin (), option.end ());
+  // Malformed values, a tile smaller than its halo (runaway piece files), a budget
+  // beyond the machine, an unknown option.
+  for (const std::vector<std::string>& option : {std::vector<std::string>{"-k", "abc"},
+                                                 {"-memory_mb", "1e400"},
+                                                 {"-threads"},
+                                                 {"-tile", "0.001"},
+                                                 {"-memory_mb", "9999999"},
+                                                 {"-foo"}}) {
+    std::vector<std::string> arguments{(folder / "binary.pcd").string(),
+                                       (folder / "out.ply").string()};
+    arguments.insert (arguments.end(), option.begin(), option.end());
     const ToolRun run = runTool (arguments, folder);
     EXPECT_EQ (run.exit_code, 1) << option[0];
-    EXPECT_EQ (std::count (run.err.begin (), run.err.end (), '\n'), 1) << option[0] << ": " << run.err;
+    EXPECT_EQ (std::count (run.err.begin(), run.err.end(), '\n'), 1)
+        << option[0] << ": " << run.err;
   }
-  // A halo as wide as the cloud: every piece holds all of it, more than a piece's share of 4 MB.
-  ASSERT_EQ (pcl::io::savePCDFileBinary ((folder / "larger.pcd").string (), *torusScan (6000)), 0);
-  const ToolRun small = runTool ({(folder / "larger.pcd").string (), (folder / "out.ply").string (), "-memory_mb", "4",
-                                  "-halo", "5"}, folder);
+  // A halo as wide as the cloud: every piece holds all of it, more than a piece's share
+  // of 4 MB.
+  ASSERT_EQ (
+      pcl::io::savePCDFileBinary ((folder / "larger.pcd").string(), *torusScan (6000)),
+      0);
+  const ToolRun small = runTool ({(folder / "larger.pcd").string(),
+                                  (folder / "out.ply").string(),
+                                  "-memory_mb",
+                                  "4",
+                                  "-halo",
+                                  "5"},
+                                 folder);
   fs::remove (folder / "larger.pcd");
   EXPECT_EQ (small.exit_code, 1);
-  EXPECT_NE (small.err.find ("the memory budget is too small"), std::string::npos) << small.err;
-  EXPECT_EQ (std::count (small.err.begin (), small.err.end (), '\n'), 1) << small.err;
+  EXPECT_NE (small.err.find ("the memory budget is too small"), std::string::npos)
+      << small.err;
+  EXPECT_EQ (std::count (small.err.begin(), small.err.end(), '\n'), 1) << small.err;
   // The output over the input: refused, the input intact.
-  ASSERT_EQ (pcl::io::savePLYFileBinary ((folder / "binary.ply").string (), *cloud), 0);
+  ASSERT_EQ (pcl::io::savePLYFileBinary ((folder / "binary.ply").string(), *cloud), 0);
   const auto before = fs::file_size (folder / "binary.ply");
-  const ToolRun over = runTool ({(folder / "binary.ply").string (), (folder / "binary.ply").string ()}, folder);
+  const ToolRun over = runTool (
+      {(folder / "binary.ply").string(), (folder / "binary.ply").string()}, folder);
   EXPECT_EQ (over.exit_code, 1);
   EXPECT_NE (over.err.find ("overwrite"), std::string::npos) << over.err;
   EXPECT_EQ (fs::file_size (folder / "binary.ply"), before);
-  const ToolRun tiny_budget = runTool ({(folder / "binary.pcd").string (), (folder / "out.ply").string (), "-memory_mb", "1"}, folder);
+  const ToolRun tiny_budget = runTool ({(folder / "binary.pcd").string(),
+                                        (folder / "out.ply").string(),
+                                        "-memory_mb",
+                                        "1"},
+                                       folder);
   EXPECT_EQ (tiny_budget.exit_code, 1);
-  EXPECT_EQ (filesIn (folder), (std::vector<std::string> {"ascii.pcd", "binary.pcd", "binary.ply", "cloud.las", "fifo.pcd", "garbage.ply",
-                                                          "negative.pcd", "no_format.ply", "text.ply", "truncated.pcd", "twice.ply",
-                                                          "zero.pcd", "zero.ply"}));
+  EXPECT_EQ (filesIn (folder),
+             (std::vector<std::string>{"ascii.pcd",
+                                       "binary.pcd",
+                                       "binary.ply",
+                                       "cloud.las",
+                                       "fifo.pcd",
+                                       "garbage.ply",
+                                       "negative.pcd",
+                                       "no_format.ply",
+                                       "text.ply",
+                                       "truncated.pcd",
+                                       "twice.ply",
+                                       "zero.pcd",
+                                       "zero.ply"}));
 }
 
 TEST (FanMeshTilesTool, TerminatedRunLeavesNothing)
 {
   const fs::path folder = workFolder ("terminated");
-  ASSERT_EQ (pcl::io::savePCDFileBinary ((folder / "torus.pcd").string (), *torusScan (300000)), 0);
+  ASSERT_EQ (
+      pcl::io::savePCDFileBinary ((folder / "torus.pcd").string(), *torusScan (300000)),
+      0);
   // A small budget: many pieces, seconds of work; SIGTERM in the middle of it.
-  const ToolRun run = runTool ({(folder / "torus.pcd").string (), (folder / "out.ply").string (), "-memory_mb", "24", "-q"},
-                               folder, 0.5);
+  const ToolRun run = runTool ({(folder / "torus.pcd").string(),
+                                (folder / "out.ply").string(),
+                                "-memory_mb",
+                                "24",
+                                "-q"},
+                               folder,
+                               0.5);
   if (run.exit_code == 0)
-    GTEST_SKIP () << "the run ended before the signal";
+    GTEST_SKIP() << "the run ended before the signal";
   EXPECT_EQ (run.exit_code, 1);
   EXPECT_NE (run.err.find ("interrupted"), std::string::npos) << run.err;
-  EXPECT_EQ (filesIn (folder), (std::vector<std::string> {"torus.pcd"}));
+  EXPECT_EQ (filesIn (folder), (std::vector<std::string>{"torus.pcd"}));
 }
 
 TEST (FanMeshTilesTool, BinaryPlyInputMeshesAsPcd)
 {
   const fs::path folder = workFolder ("ply");
   const Cloud::Ptr cloud = torusScan (30000);
-  ASSERT_EQ (pcl::io::savePCDFileBinary ((folder / "torus.pcd").string (), *cloud), 0);
-  ASSERT_EQ (pcl::io::savePLYFileBinary ((folder / "torus.ply").string (), *cloud), 0);
+  ASSERT_EQ (pcl::io::savePCDFileBinary ((folder / "torus.pcd").string(), *cloud), 0);
+  ASSERT_EQ (pcl::io::savePLYFileBinary ((folder / "torus.ply").string(), *cloud), 0);
   std::set<std::array<pcl::index_t, 3>> sets[2];
   const std::string inputs[2] = {"torus.pcd", "torus.ply"};
-  for (int i = 0; i < 2; ++i)
-  {
-    const ToolRun run = runTool ({(folder / inputs[i]).string (), (folder / "mesh.ply").string (), "-memory_mb", "16", "-q"}, folder);
+  for (int i = 0; i < 2; ++i) {
+    const ToolRun run = runTool ({(folder / inputs[i]).string(),
+                                  (folder / "mesh.ply").string(),
+                                  "-memory_mb",
+                                  "16",
+                                  "-q"},
+                                 folder);
     ASSERT_EQ (run.exit_code, 0) << run.err;
-    EXPECT_TRUE (run.out.empty ()) << "-q prints nothing: " << run.out;
+    EXPECT_TRUE (run.out.empty()) << "-q prints nothing: " << run.out;
     fan_mesh_tools::TriangleSoup mesh;
-    ASSERT_TRUE (readPlyMesh ((folder / "mesh.ply").string (), mesh));
-    std::vector<pcl::Vertices> polygons (mesh.triangles.size ());
-    for (std::size_t t = 0; t < polygons.size (); ++t)
-      polygons[t].vertices.assign (mesh.triangles[t].begin (), mesh.triangles[t].end ());
+    ASSERT_TRUE (readPlyMesh ((folder / "mesh.ply").string(), mesh));
+    std::vector<pcl::Vertices> polygons (mesh.triangles.size());
+    for (std::size_t t = 0; t < polygons.size(); ++t)
+      polygons[t].vertices.assign (mesh.triangles[t].begin(), mesh.triangles[t].end());
     sets[i] = triangleSet (polygons);
   }
-  EXPECT_GT (sets[0].size (), 2 * cloud->size ());
+  EXPECT_GT (sets[0].size(), 2 * cloud->size());
   EXPECT_EQ (sets[0], sets[1]);
 }
 
 TEST (FanMeshTilesTool, UtmDoubleInputMeshesAsAtTheOriginAndKeepsItsValues)
 {
-  // A scan with double x, y, z at UTM-like coordinates: as float, points 0.5 m apart would be one.
-  // Streamed relative to an origin it meshes like the same scan near the origin, and the output
-  // keeps the file's values as double.
+  // A scan with double x, y, z at UTM-like coordinates: as float, points 0.5 m apart
+  // would be one. Streamed relative to an origin it meshes like the same scan near the
+  // origin, and the output keeps the file's values as double.
   const fs::path folder = workFolder ("utm");
   const Cloud::Ptr cloud = torusScan (30000);
   const Eigen::Vector3d offset (500000.0, 5000000.0, 100.0);
   pcl::PCLPointCloud2 blob;
-  blob.width = static_cast<pcl::uindex_t> (cloud->size ());
+  blob.width = static_cast<pcl::uindex_t> (cloud->size());
   blob.height = 1;
-  for (int a = 0; a < 3; ++a)
-  {
+  for (int a = 0; a < 3; ++a) {
     pcl::PCLPointField field;
     field.name = std::string (1, "xyz"[a]);
     field.offset = static_cast<pcl::uindex_t> (8 * a);
@@ -289,78 +361,102 @@ TEST (FanMeshTilesTool, UtmDoubleInputMeshesAsAtTheOriginAndKeepsItsValues)
   for (const pcl::PointXYZ& p : *cloud)
     for (int a = 0; a < 3; ++a)
       values.push_back (static_cast<double> (p.data[a]) + offset[a]);
-  blob.data.resize (values.size () * sizeof (double));
-  std::memcpy (blob.data.data (), values.data (), blob.data.size ());
-  ASSERT_EQ (pcl::PCDWriter ().writeBinary ((folder / "utm.pcd").string (), blob), 0);
-  ASSERT_EQ (pcl::io::savePCDFileBinary ((folder / "near.pcd").string (), *cloud), 0);
+  blob.data.resize (values.size() * sizeof (double));
+  std::memcpy (blob.data.data(), values.data(), blob.data.size());
+  ASSERT_EQ (pcl::PCDWriter().writeBinary ((folder / "utm.pcd").string(), blob), 0);
+  ASSERT_EQ (pcl::io::savePCDFileBinary ((folder / "near.pcd").string(), *cloud), 0);
   std::size_t triangles[2] = {0, 0};
   const std::string inputs[2] = {"near.pcd", "utm.pcd"};
-  for (int i = 0; i < 2; ++i)
-  {
-    const ToolRun run = runTool ({(folder / inputs[i]).string (), (folder / "mesh.ply").string (), "-memory_mb", "16", "-q"}, folder);
+  for (int i = 0; i < 2; ++i) {
+    const ToolRun run = runTool ({(folder / inputs[i]).string(),
+                                  (folder / "mesh.ply").string(),
+                                  "-memory_mb",
+                                  "16",
+                                  "-q"},
+                                 folder);
     ASSERT_EQ (run.exit_code, 0) << run.err;
     fan_mesh_tools::TriangleSoup mesh;
-    ASSERT_TRUE (readPlyMesh ((folder / "mesh.ply").string (), mesh));
-    triangles[i] = mesh.triangles.size ();
+    ASSERT_TRUE (readPlyMesh ((folder / "mesh.ply").string(), mesh));
+    triangles[i] = mesh.triangles.size();
   }
-  EXPECT_GT (triangles[0], 2 * cloud->size ());
-  // The same scan, shifted by whole units: float rounds its relative positions a little differently.
-  EXPECT_NEAR (static_cast<double> (triangles[1]), static_cast<double> (triangles[0]), 0.01 * static_cast<double> (triangles[0]));
+  EXPECT_GT (triangles[0], 2 * cloud->size());
+  // The same scan, shifted by whole units: float rounds its relative positions a little
+  // differently.
+  EXPECT_NEAR (static_cast<double> (triangles[1]),
+               static_cast<double> (triangles[0]),
+               0.01 * static_cast<double> (triangles[0]));
   const std::string written = contentsOf (folder / "mesh.ply");
   const std::size_t end = written.find ("end_header\n");
   ASSERT_NE (end, std::string::npos);
-  EXPECT_NE (written.find ("property double x\nproperty double y\nproperty double z\n"), std::string::npos);
-  ASSERT_GE (written.size (), end + 11 + values.size () * sizeof (double));
-  EXPECT_EQ (std::memcmp (written.data () + end + 11, values.data (), values.size () * sizeof (double)), 0)
+  EXPECT_NE (written.find ("property double x\nproperty double y\nproperty double z\n"),
+             std::string::npos);
+  ASSERT_GE (written.size(), end + 11 + values.size() * sizeof (double));
+  EXPECT_EQ (std::memcmp (written.data() + end + 11,
+                          values.data(),
+                          values.size() * sizeof (double)),
+             0)
       << "the output's vertices are the input's values";
 }
 
 TEST (FanMeshTilesTool, SameFileForAnyThreadCount)
 {
-  // The layout follows from the budget alone; 3 and 4 threads also mesh pieces with 2 threads each.
+  // The layout follows from the budget alone; 3 and 4 threads also mesh pieces with 2
+  // threads each.
   const fs::path folder = workFolder ("threads");
   const Cloud::Ptr cloud = torusScan (60000);
-  ASSERT_EQ (pcl::io::savePCDFileBinary ((folder / "torus.pcd").string (), *cloud), 0);
-  const std::string input = (folder / "torus.pcd").string ();
+  ASSERT_EQ (pcl::io::savePCDFileBinary ((folder / "torus.pcd").string(), *cloud), 0);
+  const std::string input = (folder / "torus.pcd").string();
   std::string contents[4], layouts[4];
-  for (int i = 0; i < 4; ++i)
-  {
+  for (int i = 0; i < 4; ++i) {
     const fs::path out = folder / ("mesh" + std::to_string (i) + ".ply");
-    const ToolRun run = runTool ({input, out.string (), "-memory_mb", "16", "-threads", std::to_string (i + 1)}, folder);
+    const ToolRun run = runTool (
+        {input, out.string(), "-memory_mb", "16", "-threads", std::to_string (i + 1)},
+        folder);
     ASSERT_EQ (run.exit_code, 0) << run.err;
     const std::size_t at = run.out.find ("layout:");
     ASSERT_NE (at, std::string::npos) << run.out;
     layouts[i] = run.out.substr (at, run.out.find ('\n', at) - at);
     std::size_t pieces = 0;
-    ASSERT_EQ (std::sscanf (run.out.c_str () + run.out.find (", pieces") + 2, "pieces %zu", &pieces), 1);
+    ASSERT_EQ (std::sscanf (run.out.c_str() + run.out.find (", pieces") + 2,
+                            "pieces %zu",
+                            &pieces),
+               1);
     EXPECT_GE (pieces, 4u) << "the test needs several pieces";
     contents[i] = contentsOf (out);
   }
-  EXPECT_GT (contents[0].size (), 13 * 2 * cloud->size ());
-  for (int i = 1; i < 4; ++i)
-  {
+  EXPECT_GT (contents[0].size(), 13 * 2 * cloud->size());
+  for (int i = 1; i < 4; ++i) {
     EXPECT_EQ (layouts[i], layouts[0]) << i + 1 << " threads";
-    EXPECT_TRUE (contents[i] == contents[0]) << i + 1 << " threads wrote another file than 1";
+    EXPECT_TRUE (contents[i] == contents[0])
+        << i + 1 << " threads wrote another file than 1";
   }
 }
 
 TEST (FanMeshTilesTool, SmallHaloLaysTheLargestTilesThatFit)
 {
-  // A halo this small would start the tile search at tiles of half of it: far more tiles than a
-  // grid holds. The search starts at the smallest side the grid can hold instead.
+  // A halo this small would start the tile search at tiles of half of it: far more
+  // tiles than a grid holds. The search starts at the smallest side the grid can hold
+  // instead.
   const fs::path folder = workFolder ("small_halo");
   const Cloud::Ptr cloud = torusScan (60000);
-  ASSERT_EQ (pcl::io::savePCDFileBinary ((folder / "torus.pcd").string (), *cloud), 0);
-  const ToolRun run = runTool ({(folder / "torus.pcd").string (), (folder / "mesh.ply").string (), "-memory_mb", "16",
-                                "-halo", "0.0005"}, folder);
+  ASSERT_EQ (pcl::io::savePCDFileBinary ((folder / "torus.pcd").string(), *cloud), 0);
+  const ToolRun run = runTool ({(folder / "torus.pcd").string(),
+                                (folder / "mesh.ply").string(),
+                                "-memory_mb",
+                                "16",
+                                "-halo",
+                                "0.0005"},
+                               folder);
   ASSERT_EQ (run.exit_code, 0) << run.err;
   double tile = 0.0, halo = 0.0;
   const std::size_t at = run.out.find ("layout:");
   ASSERT_NE (at, std::string::npos) << run.out;
-  ASSERT_EQ (std::sscanf (run.out.c_str () + at, "layout: tile %lf halo %lf", &tile, &halo), 2);
+  ASSERT_EQ (
+      std::sscanf (run.out.c_str() + at, "layout: tile %lf halo %lf", &tile, &halo), 2);
   EXPECT_DOUBLE_EQ (halo, 0.0005);
-  EXPECT_GT (tile, 0.1) << "the tiles are as large as the budget allows, not as small as the halo";
+  EXPECT_GT (tile, 0.1)
+      << "the tiles are as large as the budget allows, not as small as the halo";
   pcl::PolygonMesh mesh;
-  ASSERT_EQ (pcl::io::loadPLYFile ((folder / "mesh.ply").string (), mesh), 0);
-  EXPECT_GT (mesh.polygons.size (), 2 * cloud->size ());
+  ASSERT_EQ (pcl::io::loadPLYFile ((folder / "mesh.ply").string(), mesh), 0);
+  EXPECT_GT (mesh.polygons.size(), 2 * cloud->size());
 }

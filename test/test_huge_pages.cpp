@@ -2,9 +2,10 @@
  * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
  * SPDX-License-Identifier: BSD-3-Clause
  *
- * pcl::fan_mesh::HugePageAllocator: buffers of every size class (std::allocator's memory, a
- * mapping of their own, std::allocator's again) keep their contents through growth, copies and
- * frees; the mappings are on 2 MiB boundaries; the mapping functions refuse the sizes they do not map.
+ * pcl::fan_mesh::HugePageAllocator: buffers of every size class (std::allocator's
+ * memory, a mapping of their own, std::allocator's again) keep their contents through
+ * growth, copies and frees; the mappings are on 2 MiB boundaries; the mapping functions
+ * refuse the sizes they do not map.
  */
 
 #include <pcl/fan_mesh/huge_pages.h>
@@ -17,34 +18,41 @@
 
 namespace {
 
-using pcl::fan_mesh::LargeVector;
 using pcl::fan_mesh::huge_mapping_bytes;
 using pcl::fan_mesh::largest_huge_mapping_bytes;
+using pcl::fan_mesh::LargeVector;
 
 constexpr std::uintptr_t huge_page = std::uintptr_t (1) << 21;
 
 /** Elements of 4 bytes that make a buffer of \a bytes. */
 std::size_t
-elementsOf (std::size_t bytes) { return (bytes / sizeof (std::uint32_t)); }
+elementsOf (std::size_t bytes)
+{
+  return (bytes / sizeof (std::uint32_t));
+}
 
 TEST (HugePageAllocator, EverySizeClassKeepsItsContents)
 {
-  for (const std::size_t bytes : {std::size_t (4096), huge_mapping_bytes - 4, huge_mapping_bytes, std::size_t (3) << 20,
-                                  largest_huge_mapping_bytes - 4, largest_huge_mapping_bytes, std::size_t (9) << 20})
-  {
+  for (const std::size_t bytes : {std::size_t (4096),
+                                  huge_mapping_bytes - 4,
+                                  huge_mapping_bytes,
+                                  std::size_t (3) << 20,
+                                  largest_huge_mapping_bytes - 4,
+                                  largest_huge_mapping_bytes,
+                                  std::size_t (9) << 20}) {
     SCOPED_TRACE (bytes);
     LargeVector<std::uint32_t> v (elementsOf (bytes));
-    std::iota (v.begin (), v.end (), 7u);
+    std::iota (v.begin(), v.end(), 7u);
     const LargeVector<std::uint32_t> copy (v);
     // Growth moves the elements into a buffer of the next size class.
     for (std::uint32_t i = 0; i < elementsOf (bytes) / 2 + 1; ++i)
       v.push_back (i);
-    for (std::size_t i = 0; i < copy.size (); ++i)
+    for (std::size_t i = 0; i < copy.size(); ++i)
       ASSERT_EQ (v[i], copy[i]);
-    EXPECT_EQ (v[copy.size ()], 0u);
-    EXPECT_EQ (copy.back (), static_cast<std::uint32_t> (7 + copy.size () - 1));
-    LargeVector<std::uint32_t> ().swap (v);
-    EXPECT_EQ (v.capacity (), 0u);
+    EXPECT_EQ (v[copy.size()], 0u);
+    EXPECT_EQ (copy.back(), static_cast<std::uint32_t> (7 + copy.size() - 1));
+    LargeVector<std::uint32_t>().swap (v);
+    EXPECT_EQ (v.capacity(), 0u);
   }
 }
 
@@ -58,7 +66,7 @@ TEST (HugePageAllocator, BuffersOfTheMappedSizesStartOnHugePages)
   static_cast<char*> (mapped)[huge_page - 1] = 1;
   EXPECT_TRUE (pcl::fan_mesh::unmapHugePages (mapped, huge_mapping_bytes));
   const LargeVector<std::uint32_t> v (elementsOf (3u << 20));
-  EXPECT_EQ (reinterpret_cast<std::uintptr_t> (v.data ()) % huge_page, 0u);
+  EXPECT_EQ (reinterpret_cast<std::uintptr_t> (v.data()) % huge_page, 0u);
 #else
   EXPECT_EQ (mapped, nullptr);
 #endif

@@ -2,17 +2,17 @@
  * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
  * SPDX-License-Identifier: BSD-3-Clause
  *
- * Cloud loading of the tools: the formats, the header checks before PCL's readers, the PCD and PLY
- * header parsers, double coordinates.
+ * Cloud loading of the tools: the formats, the header checks before PCL's readers, the
+ * PCD and PLY header parsers, double coordinates.
  */
-
-#include "io/cloud_headers.h"
-#include "io/mesh_io.h"
-#include "mesh_io_test_support.h"
 
 #include <pcl/common/io.h>
 
 #include <gtest/gtest.h>
+
+#include "io/cloud_headers.h"
+#include "io/mesh_io.h"
+#include "mesh_io_test_support.h"
 
 #include <cmath>
 #include <cstring>
@@ -26,12 +26,14 @@ using mesh_io_test::write;
 TEST (MeshIo, LoadsDoubleCoordinatePly)
 {
   const std::string path = scratch ("double.ply");
-  write (path, "ply\nformat ascii 1.0\nelement vertex 3\nproperty double x\nproperty double y\nproperty double z\n"
-               "end_header\n1.5 -2.25 3\n4 5 6.5\n-7 8 9\n");
+  write (path,
+         "ply\nformat ascii 1.0\nelement vertex 3\nproperty double x\nproperty double "
+         "y\nproperty double z\n"
+         "end_header\n1.5 -2.25 3\n4 5 6.5\n-7 8 9\n");
   pcl::PointCloud<pcl::PointXYZ> cloud;
   std::string error;
   ASSERT_TRUE (fan_mesh_tools::loadCloud (path, cloud, error)) << error;
-  ASSERT_EQ (cloud.size (), 3u);
+  ASSERT_EQ (cloud.size(), 3u);
   EXPECT_FLOAT_EQ (cloud[0].y, -2.25f);
   EXPECT_FLOAT_EQ (cloud[1].z, 6.5f);
   EXPECT_FLOAT_EQ (cloud[2].x, -7.0f);
@@ -45,7 +47,7 @@ TEST (MeshIo, LoadsXyzTextAndRejectsMalformedLines)
   pcl::PointCloud<pcl::PointXYZ> cloud;
   std::string error;
   ASSERT_TRUE (fan_mesh_tools::loadCloud (good, cloud, error)) << error;
-  EXPECT_EQ (cloud.size (), 2u);
+  EXPECT_EQ (cloud.size(), 2u);
   EXPECT_FALSE (fan_mesh_tools::loadCloud (bad, cloud, error));
   EXPECT_NE (error.find ("line 2"), std::string::npos) << error;
 }
@@ -55,21 +57,23 @@ TEST (MeshIo, MissingCorruptAndUnsupportedFilesAreErrors)
   pcl::PointCloud<pcl::PointXYZ> cloud;
   std::string error;
   EXPECT_FALSE (fan_mesh_tools::loadCloud (scratch ("absent.pcd"), cloud, error));
-  const std::string corrupt_ply = scratch ("corrupt.ply"), corrupt_pcd = scratch ("corrupt.pcd"), odd = scratch ("cloud.las");
-  write (corrupt_ply, "ply\nformat binary_little_endian 1.0\nelement vertex 1000\nproperty float x\nend_header\n\x01\x02");
+  const std::string corrupt_ply = scratch ("corrupt.ply"),
+                    corrupt_pcd = scratch ("corrupt.pcd"), odd = scratch ("cloud.las");
+  write (corrupt_ply,
+         "ply\nformat binary_little_endian 1.0\nelement vertex 1000\nproperty float "
+         "x\nend_header\n\x01\x02");
   write (corrupt_pcd, "# .PCD v0.7\nFIELDS x y\nnonsense\n");
   write (odd, "0 0 0\n");
-  error.clear ();
+  error.clear();
   EXPECT_FALSE (fan_mesh_tools::loadCloud (corrupt_ply, cloud, error));
-  EXPECT_FALSE (error.empty ());
+  EXPECT_FALSE (error.empty());
   EXPECT_FALSE (fan_mesh_tools::loadCloud (corrupt_pcd, cloud, error));
   EXPECT_FALSE (fan_mesh_tools::loadCloud (odd, cloud, error));
   EXPECT_NE (error.find ("unsupported"), std::string::npos) << error;
-  for (const char* name : {"zero.pcd", "zero.ply", "zero.obj", "zero.xyz"})
-  {
+  for (const char* name : {"zero.pcd", "zero.ply", "zero.obj", "zero.xyz"}) {
     const std::string zero = scratch (name);
     write (zero, "");
-    error.clear ();
+    error.clear();
     EXPECT_FALSE (fan_mesh_tools::loadCloud (zero, cloud, error)) << name;
     EXPECT_NE (error.find ("is empty"), std::string::npos) << error;
   }
@@ -78,40 +82,63 @@ TEST (MeshIo, MissingCorruptAndUnsupportedFilesAreErrors)
 TEST (MeshIo, HeadersThatCrashPclsReadersAreRefused)
 {
   // PCL 1.13's readers crash, abort or allocate without bound on each of these.
-  const std::string binary_header = "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n";
+  const std::string binary_header =
+      "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n";
   const std::vector<std::pair<std::string, std::string>> files = {
       {"no_fields.pcd", "hello"},
       {"data_only.pcd", std::string ("DATA binary\n") + std::string (36, '\0')},
-      {"negative.pcd", binary_header + "WIDTH -5\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS -5\nDATA binary\n" + std::string (60, '\0')},
-      {"bomb.pcd", binary_header + "WIDTH 3\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 3\nDATA binary_compressed\n" +
-                       std::string ("\x64\0\0\0\0\0\0\x80", 8) + std::string (100, '\0')},
-      {"negative_count.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 -1\nWIDTH 1\nHEIGHT 1\nPOINTS 1\n"
-                             "DATA binary\n0123456789ab"},
-      {"many_points.pcd", binary_header + "WIDTH 100000000\nHEIGHT 1\nPOINTS 100000000\nDATA binary\n0123456789ab"},
-      {"many_ascii_points.pcd", binary_header + "WIDTH 100000000\nHEIGHT 1\nPOINTS 100000000\nDATA ascii\n0 0 0\n"},
-      {"negative.ply", "ply\nformat binary_little_endian 1.0\nelement vertex -5\nproperty float x\nproperty float y\n"
-                       "property float z\nend_header\n" + std::string (200, '\0')},
-      {"huge.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 1099511627776\nproperty float x\nproperty float y\n"
-                   "property float z\nend_header\n" + std::string (200, '\0')},
+      {"negative.pcd",
+       binary_header +
+           "WIDTH -5\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS -5\nDATA binary\n" +
+           std::string (60, '\0')},
+      {"bomb.pcd",
+       binary_header +
+           "WIDTH 3\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 3\nDATA "
+           "binary_compressed\n" +
+           std::string ("\x64\0\0\0\0\0\0\x80", 8) + std::string (100, '\0')},
+      {"negative_count.pcd",
+       "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 -1\nWIDTH "
+       "1\nHEIGHT 1\nPOINTS 1\n"
+       "DATA binary\n0123456789ab"},
+      {"many_points.pcd",
+       binary_header +
+           "WIDTH 100000000\nHEIGHT 1\nPOINTS 100000000\nDATA binary\n0123456789ab"},
+      {"many_ascii_points.pcd",
+       binary_header +
+           "WIDTH 100000000\nHEIGHT 1\nPOINTS 100000000\nDATA ascii\n0 0 0\n"},
+      {"negative.ply",
+       "ply\nformat binary_little_endian 1.0\nelement vertex -5\nproperty float "
+       "x\nproperty float y\n"
+       "property float z\nend_header\n" +
+           std::string (200, '\0')},
+      {"huge.ply",
+       "ply\nformat binary_little_endian 1.0\nelement vertex 1099511627776\nproperty "
+       "float x\nproperty float y\n"
+       "property float z\nend_header\n" +
+           std::string (200, '\0')},
   };
   pcl::PointCloud<pcl::PointXYZ> cloud;
-  for (const auto& file : files)
-  {
+  for (const auto& file : files) {
     const std::string path = scratch (file.first);
     write (path, file.second);
     std::string error;
     EXPECT_FALSE (fan_mesh_tools::loadCloud (path, cloud, error)) << file.first;
-    EXPECT_NE (error.find ("cannot parse"), std::string::npos) << file.first << ": " << error;
+    EXPECT_NE (error.find ("cannot parse"), std::string::npos)
+        << file.first << ": " << error;
   }
 }
 
 TEST (MeshIo, TextValuesThatAreNoNumbersAreRefused)
 {
-  // PCL's text readers take these as 0 (or stop the line) without a word: refused with the line.
-  const std::string pcd = "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 3\n"
+  // PCL's text readers take these as 0 (or stop the line) without a word: refused with
+  // the line.
+  const std::string pcd = "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F "
+                          "F F\nCOUNT 1 1 1\nWIDTH 3\n"
                           "HEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 3\nDATA ascii\n";
-  const std::string ply = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
-                          "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  const std::string ply =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float "
+      "y\nproperty float z\n"
+      "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
   const std::vector<std::pair<std::string, std::string>> bad = {
       {"word.pcd", pcd + "0 0 0\n1 0 zz\n0 1 0\n"},
       {"short_line.pcd", pcd + "0 0 0\n1 0\n0 1 0\n"},
@@ -121,51 +148,64 @@ TEST (MeshIo, TextValuesThatAreNoNumbersAreRefused)
       {"word.ply", ply + "0 0 0\n1 0 0\n0 1 abc\n3 0 1 2\n"},
       {"short_line.ply", ply + "0 0 0\n1 0 0\n0 1\n3 0 1 2\n"}};
   pcl::PointCloud<pcl::PointXYZ> cloud;
-  for (const auto& [name, text] : bad)
-  {
+  for (const auto& [name, text] : bad) {
     const std::string path = scratch (name);
     write (path, text);
     std::string error;
     EXPECT_FALSE (fan_mesh_tools::loadCloud (path, cloud, error)) << name;
-    EXPECT_TRUE (error.find ("line ") != std::string::npos || error.find ("ends after") != std::string::npos) << name << ": " << error;
+    EXPECT_TRUE (error.find ("line ") != std::string::npos ||
+                 error.find ("ends after") != std::string::npos)
+        << name << ": " << error;
   }
-  // Numbers in any form C reads, nan and inf (PCL writes nan for a missing point), blank lines and
-  // carriage returns are fine.
+  // Numbers in any form C reads, nan and inf (PCL writes nan for a missing point),
+  // blank lines and carriage returns are fine.
   const std::vector<std::pair<std::string, std::string>> good = {
       {"forms.pcd", pcd + "0 0 0\r\n\n1e0 -0.0 +2.5E-1\nnan nan nan\n"},
       {"forms.ply", ply + "0 0 0\n1 0 inf\n.5 1 0\n3 0 1 2\n"},
-      {"blank_after_end_header.ply", ply.substr (0, ply.size () - 1) + " \r\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"}};
-  for (const auto& [name, text] : good)
-  {
+      {"blank_after_end_header.ply",
+       ply.substr (0, ply.size() - 1) + " \r\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"}};
+  for (const auto& [name, text] : good) {
     const std::string path = scratch (name);
     write (path, text);
     std::string error;
-    EXPECT_TRUE (fan_mesh_tools::loadCloud (path, cloud, error)) << name << ": " << error;
-    EXPECT_EQ (cloud.size (), 3u) << name;
+    EXPECT_TRUE (fan_mesh_tools::loadCloud (path, cloud, error))
+        << name << ": " << error;
+    EXPECT_EQ (cloud.size(), 3u) << name;
   }
 }
 
 TEST (MeshIo, DoubleAxesLoadRelativeToAnOrigin)
 {
-  // UTM-like doubles: as float, 5000000.25 and 5000000.5 are one value; relative to the origin, exact.
+  // UTM-like doubles: as float, 5000000.25 and 5000000.5 are one value; relative to the
+  // origin, exact.
   pcl::PCLPointCloud2 blob;
   pcl::PointCloud<pcl::PointXYZ> cloud;
   Eigen::Vector3d origin;
-  ASSERT_TRUE (loadsText ("utm_origin.ply", "ply\nformat ascii 1.0\nelement vertex 2\nproperty double x\nproperty double y\n"
-                          "property float z\nend_header\n5000000.25 4000000.125 10.5\n5000000.5 4000001.75 11\n", blob, cloud, &origin));
-  EXPECT_EQ (origin, Eigen::Vector3d (5000000.0, 4000000.0, 0.0));  // z is float: no origin
+  ASSERT_TRUE (loadsText (
+      "utm_origin.ply",
+      "ply\nformat ascii 1.0\nelement vertex 2\nproperty double x\nproperty double y\n"
+      "property float z\nend_header\n5000000.25 4000000.125 10.5\n5000000.5 4000001.75 "
+      "11\n",
+      blob,
+      cloud,
+      &origin));
+  EXPECT_EQ (origin,
+             Eigen::Vector3d (5000000.0, 4000000.0, 0.0)); // z is float: no origin
   EXPECT_EQ (cloud[0].x, 0.25f);
   EXPECT_EQ (cloud[1].x, 0.5f);
   EXPECT_EQ (cloud[1].y, 1.75f);
   EXPECT_EQ (cloud[1].z, 11.0f);
   std::string error;
-  ASSERT_TRUE (fan_mesh_tools::loadCloud (scratch ("utm_origin.ply"), blob, cloud, error)) << error;  // without: the file's values as float
+  ASSERT_TRUE (
+      fan_mesh_tools::loadCloud (scratch ("utm_origin.ply"), blob, cloud, error))
+      << error; // without: the file's values as float
   EXPECT_EQ (cloud[0].x, 5000000.25f);
 }
 
-/** \a far (the points (5000000.25, 4000000.125, 10.5), (5000000.5, 4000001.75, 11), (5000003, 4000000,
-  * 12.25)) loads with double x, y, z, relative to its origin, keeping the file's values for the output;
-  * \a near (the same less (5000000, 4000000, 0)) loads with float x, y, z and no origin. */
+/** \a far (the points (5000000.25, 4000000.125, 10.5), (5000000.5, 4000001.75, 11),
+ * (5000003, 4000000, 12.25)) loads with double x, y, z, relative to its origin, keeping
+ * the file's values for the output; \a near (the same less (5000000, 4000000, 0)) loads
+ * with float x, y, z and no origin. */
 void
 expectFarStaysDouble (const std::string& far, const std::string& near)
 {
@@ -178,7 +218,7 @@ expectFarStaysDouble (const std::string& far, const std::string& near)
     return (at < 0 ? std::uint8_t (0) : blob.fields[at].datatype);
   };
   ASSERT_TRUE (fan_mesh_tools::loadCloud (far, blob, cloud, error, &origin)) << error;
-  ASSERT_EQ (cloud.size (), 3u);
+  ASSERT_EQ (cloud.size(), 3u);
   for (const char* axis : {"x", "y", "z"})
     EXPECT_EQ (typeOf (axis), pcl::PCLPointField::FLOAT64) << axis;
   EXPECT_EQ (origin, Eigen::Vector3d (5000000.0, 4000000.0, 10.0));
@@ -187,33 +227,41 @@ expectFarStaysDouble (const std::string& far, const std::string& near)
   EXPECT_EQ (cloud[1].y, 1.75f);
   EXPECT_EQ (cloud[2].z, 2.25f);
   double x1 = 0.0;
-  std::memcpy (&x1, blob.data.data () + blob.point_step + blob.fields[pcl::getFieldIndex (blob, "x")].offset, sizeof (x1));
-  EXPECT_EQ (x1, 5000000.5);  // the file's value, kept for the output
+  std::memcpy (&x1,
+               blob.data.data() + blob.point_step +
+                   blob.fields[pcl::getFieldIndex (blob, "x")].offset,
+               sizeof (x1));
+  EXPECT_EQ (x1, 5000000.5); // the file's value, kept for the output
   ASSERT_TRUE (fan_mesh_tools::loadCloud (near, blob, cloud, error, &origin)) << error;
   for (const char* axis : {"x", "y", "z"})
     EXPECT_EQ (typeOf (axis), pcl::PCLPointField::FLOAT32) << axis;
-  EXPECT_EQ (origin, Eigen::Vector3d::Zero ());
+  EXPECT_EQ (origin, Eigen::Vector3d::Zero());
   EXPECT_EQ (cloud[1].y, 1.75f);
 }
 
 TEST (MeshIo, XyzTextFarFromItsOriginStaysDouble)
 {
-  // Text has no type: UTM-like values stay double (float would make 5000000.25 and 5000000.5 one
-  // value), and load relative to an origin; a cloud near its origin loads as float.
+  // Text has no type: UTM-like values stay double (float would make 5000000.25 and
+  // 5000000.5 one value), and load relative to an origin; a cloud near its origin loads
+  // as float.
   const std::string far = scratch ("utm.xyz"), near = scratch ("near.xyz");
-  write (far, "5000000.25 4000000.125 10.5\n5000000.5 4000001.75 11\n5000003 4000000 12.25\n");
+  write (
+      far,
+      "5000000.25 4000000.125 10.5\n5000000.5 4000001.75 11\n5000003 4000000 12.25\n");
   write (near, "0.25 0.125 10.5\n0.5 1.75 11\n3 0 12.25\n");
   expectFarStaysDouble (far, near);
 }
 
 TEST (MeshIo, ObjFarFromItsOriginStaysDouble)
 {
-  // PCL reads OBJ vertices as float: UTM-like ones are read again in double, in front of the file's
-  // other fields (its normals here), and load relative to an origin; an OBJ near its origin keeps
-  // PCL's float fields.
+  // PCL reads OBJ vertices as float: UTM-like ones are read again in double, in front
+  // of the file's other fields (its normals here), and load relative to an origin; an
+  // OBJ near its origin keeps PCL's float fields.
   const std::string far = scratch ("utm.obj"), near = scratch ("near.obj");
-  write (far, "# UTM\nv 5000000.25 4000000.125 10.5\n  v 5000000.5 4000001.75 11\nv  5000003 4000000 12.25\r\n"
-              "vn 0 0 1\nf 1 2 3\n");  // an indented vertex too (PCL trims the lines)
+  write (far,
+         "# UTM\nv 5000000.25 4000000.125 10.5\n  v 5000000.5 4000001.75 11\nv  "
+         "5000003 4000000 12.25\r\n"
+         "vn 0 0 1\nf 1 2 3\n"); // an indented vertex too (PCL trims the lines)
   write (near, "v 0.25 0.125 10.5\nv 0.5 1.75 11\nv 3 0 12.25\nf 1 2 3\n");
   expectFarStaysDouble (far, near);
   pcl::PCLPointCloud2 blob;
@@ -223,19 +271,25 @@ TEST (MeshIo, ObjFarFromItsOriginStaysDouble)
   const int normal_z = pcl::getFieldIndex (blob, "normal_z");
   ASSERT_GE (normal_z, 0);
   float n0 = 0.0f;
-  std::memcpy (&n0, blob.data.data () + blob.fields[normal_z].offset, sizeof (n0));
-  EXPECT_EQ (n0, 1.0f);  // the first point's normal, as PCL read it
+  std::memcpy (&n0, blob.data.data() + blob.fields[normal_z].offset, sizeof (n0));
+  EXPECT_EQ (n0, 1.0f); // the first point's normal, as PCL read it
 }
 
 TEST (MeshIo, MovePositionsKeepsDoublePrecisionAndOtherFields)
 {
-  // UTM-like doubles: float holds 5000000.25 only to 0.5, the move must not round the field to it.
+  // UTM-like doubles: float holds 5000000.25 only to 0.5, the move must not round the
+  // field to it.
   pcl::PCLPointCloud2 blob;
   pcl::PointCloud<pcl::PointXYZ> cloud;
-  ASSERT_TRUE (loadsText ("utm.ply", "ply\nformat ascii 1.0\nelement vertex 2\nproperty double x\nproperty double y\nproperty double z\n"
-                          "property float intensity\nend_header\n5000000.25 4000000.125 10.5 7\n5000001.75 4000000.5 11 8\n", blob, cloud));
+  ASSERT_TRUE (loadsText ("utm.ply",
+                          "ply\nformat ascii 1.0\nelement vertex 2\nproperty double "
+                          "x\nproperty double y\nproperty double z\n"
+                          "property float intensity\nend_header\n5000000.25 "
+                          "4000000.125 10.5 7\n5000001.75 4000000.5 11 8\n",
+                          blob,
+                          cloud));
   pcl::PointCloud<pcl::PointXYZ> moved = cloud;
-  moved[0].z += 0.25f;  // a smoothing step along z only
+  moved[0].z += 0.25f; // a smoothing step along z only
   ASSERT_TRUE (fan_mesh_tools::movePositions (blob, cloud, moved));
   const auto value = [&] (std::size_t point, const std::string& name) {
     const pcl::PCLPointField* field = fan_mesh_tools::realField (blob, name);
@@ -247,65 +301,70 @@ TEST (MeshIo, MovePositionsKeepsDoublePrecisionAndOtherFields)
   EXPECT_EQ (value (1, "x"), 5000001.75);
   EXPECT_EQ (value (1, "intensity"), 8.0);
   moved.resize (1);
-  EXPECT_FALSE (fan_mesh_tools::movePositions (blob, cloud, moved));  // sizes differ
+  EXPECT_FALSE (fan_mesh_tools::movePositions (blob, cloud, moved)); // sizes differ
 }
 
 TEST (MeshIo, HeaderParsersGiveTheLayoutAndWhereTheDataBegin)
 {
-  // The one parser of each header, as the checks before PCL's readers and the streamed reader use it.
-  const std::string pcd_header = "# .PCD v0.7\r\nVERSION 0.7\nFIELDS x y z rgb\nSIZE 8 8 4 4\nTYPE F F F U\nWIDTH 2\nHEIGHT 1\n"
+  // The one parser of each header, as the checks before PCL's readers and the streamed
+  // reader use it.
+  const std::string pcd_header = "# .PCD v0.7\r\nVERSION 0.7\nFIELDS x y z rgb\nSIZE 8 "
+                                 "8 4 4\nTYPE F F F U\nWIDTH 2\nHEIGHT 1\n"
                                  "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA binary\n";
   std::istringstream pcd_in (pcd_header + std::string (48, '\0'));
   fan_mesh_tools::PcdHeader pcd;
   std::string error;
   ASSERT_TRUE (fan_mesh_tools::readPcdHeader (pcd_in, pcd, error)) << error;
-  ASSERT_EQ (pcd.fields.size (), 4u);
+  ASSERT_EQ (pcd.fields.size(), 4u);
   EXPECT_TRUE (pcd.named);
   EXPECT_EQ (pcd.fields[2].name, "z");
   EXPECT_EQ (pcd.fields[2].offset, 16u);
-  EXPECT_EQ (pcd.fields[3].count, 1u);  // no COUNT line: one value each
+  EXPECT_EQ (pcd.fields[3].count, 1u); // no COUNT line: one value each
   EXPECT_EQ (pcd.point_step, 24u);
   EXPECT_EQ (pcd.values, 4u);
-  EXPECT_EQ (pcd.pointCount (), 2u);
+  EXPECT_EQ (pcd.pointCount(), 2u);
   EXPECT_EQ (pcd.data, "binary");
   EXPECT_EQ (pcd.lines, 10u);
-  EXPECT_EQ (pcd.data_offset, pcd_header.size ());
-  EXPECT_EQ (static_cast<std::size_t> (pcd_in.tellg ()), pcd_header.size ());
+  EXPECT_EQ (pcd.data_offset, pcd_header.size());
+  EXPECT_EQ (static_cast<std::size_t> (pcd_in.tellg()), pcd_header.size());
 
-  const std::string ply_header = "ply\r\nformat binary_little_endian 1.0\r\ncomment made by hand\r\nelement vertex 3\r\n"
-                                 "property double x\r\nproperty double y\r\nproperty float z\r\nelement face 1\r\n"
-                                 "property list uchar int vertex_indices\r\nend_header\r\n";
+  const std::string ply_header =
+      "ply\r\nformat binary_little_endian 1.0\r\ncomment made by hand\r\nelement "
+      "vertex 3\r\n"
+      "property double x\r\nproperty double y\r\nproperty float z\r\nelement face 1\r\n"
+      "property list uchar int vertex_indices\r\nend_header\r\n";
   std::istringstream ply_in (ply_header + std::string (100, '\0'));
   fan_mesh_tools::PlyHeader ply;
   ASSERT_TRUE (fan_mesh_tools::readPlyHeader (ply_in, ply, error)) << error;
-  EXPECT_EQ (ply.format, (std::vector<std::string> {"binary_little_endian", "1.0"}));
-  ASSERT_EQ (ply.elements.size (), 2u);
+  EXPECT_EQ (ply.format, (std::vector<std::string>{"binary_little_endian", "1.0"}));
+  ASSERT_EQ (ply.elements.size(), 2u);
   EXPECT_EQ (ply.elements[0].name, "vertex");
   EXPECT_EQ (ply.elements[0].count, 3u);
-  ASSERT_EQ (ply.elements[0].properties.size (), 3u);
+  ASSERT_EQ (ply.elements[0].properties.size(), 3u);
   EXPECT_EQ (ply.elements[0].properties[2].type, "float");
   EXPECT_EQ (ply.elements[0].properties[2].name, "z");
-  const fan_mesh_tools::PlyHeader::Property& indices = ply.elements[1].properties.at (0);
+  const fan_mesh_tools::PlyHeader::Property& indices =
+      ply.elements[1].properties.at (0);
   EXPECT_TRUE (indices.list && indices.well_formed);
   EXPECT_EQ (indices.type, "int");
   EXPECT_EQ (ply.lines, 10u);
-  EXPECT_EQ (ply.data_offset, ply_header.size ());
+  EXPECT_EQ (ply.data_offset, ply_header.size());
 
   // Counts that are no whole numbers, and headers without an end.
-  const std::pair<std::string, std::string> bad_pcd[] = {{"WIDTH -5\nDATA binary\n", "WIDTH is not a whole number"},
-                                                          {"SIZE 4 4\nCOUNT 1\nDATA binary\n", "no usable SIZE and COUNT"},
-                                                          {"SIZE 4 16\nDATA binary\n", "unusable SIZE or COUNT"},
-                                                          {"FIELDS x y z\n", "no DATA line"}};
-  for (const auto& [text, expected] : bad_pcd)
-  {
+  const std::pair<std::string, std::string> bad_pcd[] = {
+      {"WIDTH -5\nDATA binary\n", "WIDTH is not a whole number"},
+      {"SIZE 4 4\nCOUNT 1\nDATA binary\n", "no usable SIZE and COUNT"},
+      {"SIZE 4 16\nDATA binary\n", "unusable SIZE or COUNT"},
+      {"FIELDS x y z\n", "no DATA line"}};
+  for (const auto& [text, expected] : bad_pcd) {
     std::istringstream in (text);
     EXPECT_FALSE (fan_mesh_tools::readPcdHeader (in, pcd, error)) << text;
     EXPECT_NE (error.find (expected), std::string::npos) << text << ": " << error;
   }
-  const std::pair<std::string, std::string> bad_ply[] = {{"ply\nelement vertex -5\nend_header\n", "unusable count '-5'"},
-                                                          {"ply\nformat ascii 1.0\n", "no end_header"}};
-  for (const auto& [text, expected] : bad_ply)
-  {
+  const std::pair<std::string, std::string> bad_ply[] = {
+      {"ply\nelement vertex -5\nend_header\n", "unusable count '-5'"},
+      {"ply\nformat ascii 1.0\n", "no end_header"}};
+  for (const auto& [text, expected] : bad_ply) {
     std::istringstream in (text);
     EXPECT_FALSE (fan_mesh_tools::readPlyHeader (in, ply, error)) << text;
     EXPECT_NE (error.find (expected), std::string::npos) << text << ": " << error;

@@ -2,19 +2,20 @@
  * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
  * SPDX-License-Identifier: BSD-3-Clause
  *
- * pcl::search::SortedAxis: exact mode against pcl::search::KdTree (FLANN) on random, scan-like,
- * duplicated and NaN-riddled clouds, full and index subsets; the paper mode's recall; bad input.
+ * pcl::search::SortedAxis: exact mode against pcl::search::KdTree (FLANN) on random,
+ * scan-like, duplicated and NaN-riddled clouds, full and index subsets; the paper
+ * mode's recall; bad input.
  */
 
-#include "search_test_support.h"
-#include "eval/scan_simulator.h"
-
 #include <pcl/common/point_tests.h>
-#include <pcl/point_types.h>
 #include <pcl/search/kdtree.h>
 #include <pcl/search/sorted_axis.h>
+#include <pcl/point_types.h>
 
 #include <gtest/gtest.h>
+
+#include "eval/scan_simulator.h"
+#include "search_test_support.h"
 
 #include <algorithm>
 #include <cmath>
@@ -30,17 +31,20 @@ namespace {
 using namespace search_test;
 using SortedAxis = pcl::search::SortedAxis<Point>;
 
-/** \brief Exact mode equals KdTree for k-NN (k = 1, 8, 50, by point and by index) and radius
-  * search (all, max_nn, sorted and not) on cloud (or cloud[indices]). */
+/** \brief Exact mode equals KdTree for k-NN (k = 1, 8, 50, by point and by index) and
+ * radius search (all, max_nn, sorted and not) on cloud (or cloud[indices]). */
 void
-expectExactMatchesKdTree (const Cloud::ConstPtr& cloud, const pcl::IndicesConstPtr& indices,
+expectExactMatchesKdTree (const Cloud::ConstPtr& cloud,
+                          const pcl::IndicesConstPtr& indices,
                           const std::string& name)
 {
   SortedAxis sorted_axis;
   sorted_axis.setInputCloud (cloud, indices);
   const std::vector<bool> allowed = allowedIndices (*cloud, indices);
-  ASSERT_EQ (sorted_axis.size (), static_cast<std::size_t> (std::count (allowed.cbegin (), allowed.cend (), true)));
-  const float h = sorted_axis.getSpacingEstimate ();
+  ASSERT_EQ (
+      sorted_axis.size(),
+      static_cast<std::size_t> (std::count (allowed.cbegin(), allowed.cend(), true)));
+  const float h = sorted_axis.getSpacingEstimate();
   ASSERT_GT (h, 0.0f) << name;
   expectSameNeighboursAsKdTree (sorted_axis, cloud, indices, allowed, h, name);
 }
@@ -64,8 +68,10 @@ TEST (SortedAxis, ExactModeEqualsKdTreeOnScanOfAxisAlignedBox)
 
 TEST (SortedAxis, ExactModeEqualsKdTreeWithDuplicatesAndNaNs)
 {
-  expectExactMatchesKdTree (duplicatesAndNaNs (*randomCloud (4000, 2)), nullptr, "random dup/NaN");
-  expectExactMatchesKdTree (duplicatesAndNaNs (*torusScan (10000)), nullptr, "torus dup/NaN");
+  expectExactMatchesKdTree (
+      duplicatesAndNaNs (*randomCloud (4000, 2)), nullptr, "random dup/NaN");
+  expectExactMatchesKdTree (
+      duplicatesAndNaNs (*torusScan (10000)), nullptr, "torus dup/NaN");
 }
 
 TEST (SortedAxis, ExactModeEqualsKdTreeOnIndexSubsets)
@@ -83,21 +89,23 @@ TEST (SortedAxis, UnsortedRadiusSearchReturnsTheSameSet)
   sorted_axis.setInputCloud (cloud);
   KdTree kdtree;
   kdtree.setInputCloud (cloud);
-  EXPECT_FALSE (sorted_axis.getSortedResults ());
+  EXPECT_FALSE (sorted_axis.getSortedResults());
   pcl::Indices ref_i, got_i;
   std::vector<float> ref_d, got_d;
-  const double r = 4.0 * sorted_axis.getSpacingEstimate ();
+  const double r = 4.0 * sorted_axis.getSpacingEstimate();
   const std::vector<bool> allowed = allowedIndices (*cloud, nullptr);
   for (const Point& q : queries (*cloud, 200, 8)) {
     kdtree.radiusSearch (q, r, ref_i, ref_d);
     sorted_axis.radiusSearch (q, r, got_i, got_d);
-    expectSameNeighbours (*cloud, allowed, q, ref_i, ref_d, got_i, got_d, false, "unsorted radius");
+    expectSameNeighbours (
+        *cloud, allowed, q, ref_i, ref_d, got_i, got_d, false, "unsorted radius");
   }
 }
 
 TEST (SortedAxis, LargeKUsesTheWholeCloudInOrder)
 {
-  // k above the small-k container (32) and k = n: the heap path, sorted, every point once.
+  // k above the small-k container (32) and k = n: the heap path, sorted, every point
+  // once.
   const Cloud::Ptr cloud = duplicatesAndNaNs (*randomCloud (600, 9));
   SortedAxis sorted_axis;
   sorted_axis.setInputCloud (cloud);
@@ -106,15 +114,25 @@ TEST (SortedAxis, LargeKUsesTheWholeCloudInOrder)
   const std::vector<bool> allowed = allowedIndices (*cloud, nullptr);
   pcl::Indices ref_i, got_i;
   std::vector<float> ref_d, got_d;
-  for (const int k : {33, 200, static_cast<int> (sorted_axis.size ())}) {
+  for (const int k : {33, 200, static_cast<int> (sorted_axis.size())}) {
     for (const Point& q : queries (*cloud, 20, 10)) {
       kdtree.nearestKSearch (q, k, ref_i, ref_d);
       sorted_axis.nearestKSearch (q, k, got_i, got_d);
-      expectSameNeighbours (*cloud, allowed, q, ref_i, ref_d, got_i, got_d, true, "k=" + std::to_string (k));
+      expectSameNeighbours (*cloud,
+                            allowed,
+                            q,
+                            ref_i,
+                            ref_d,
+                            got_i,
+                            got_d,
+                            true,
+                            "k=" + std::to_string (k));
     }
   }
-  EXPECT_EQ (sorted_axis.nearestKSearch (Point (0.0f, 0.0f, 0.0f), 100000, got_i, got_d),
-             static_cast<int> (sorted_axis.size ())) << "k > n is clamped to n";
+  EXPECT_EQ (
+      sorted_axis.nearestKSearch (Point (0.0f, 0.0f, 0.0f), 100000, got_i, got_d),
+      static_cast<int> (sorted_axis.size()))
+      << "k > n is clamped to n";
 }
 
 TEST (SortedAxis, PaperModeRecallOnDenseScanAtDefaultWindow)
@@ -125,18 +143,20 @@ TEST (SortedAxis, PaperModeRecallOnDenseScanAtDefaultWindow)
   exact.setInputCloud (cloud);
   paper.setInputCloud (cloud);
   paper.setMode (SortedAxis::Mode::paper);
-  EXPECT_EQ (paper.getMode (), SortedAxis::Mode::paper);
-  EXPECT_EQ (paper.getWindowSize (), SortedAxis::default_window_size);
+  EXPECT_EQ (paper.getMode(), SortedAxis::Mode::paper);
+  EXPECT_EQ (paper.getWindowSize(), SortedAxis::default_window_size);
   pcl::Indices ref_i, got_i;
   std::vector<float> ref_d, got_d;
   for (const int k : {8, 16}) {
     std::size_t hits = 0, total = 0;
-    for (pcl::index_t i = 0; i < static_cast<pcl::index_t> (cloud->size ()); i += 10) {
+    for (pcl::index_t i = 0; i < static_cast<pcl::index_t> (cloud->size()); i += 10) {
       exact.nearestKSearch (i, k, ref_i, ref_d);
       ASSERT_EQ (paper.nearestKSearch (i, k, got_i, got_d), k);
-      ASSERT_TRUE (std::is_sorted (got_d.cbegin (), got_d.cend ()));
-      ASSERT_EQ (std::set<pcl::index_t> (got_i.cbegin (), got_i.cend ()).size (), got_i.size ());
-      hits += std::count_if (got_d.cbegin (), got_d.cend (), [&] (float d) { return d <= ref_d.back (); });
+      ASSERT_TRUE (std::is_sorted (got_d.cbegin(), got_d.cend()));
+      ASSERT_EQ (std::set<pcl::index_t> (got_i.cbegin(), got_i.cend()).size(),
+                 got_i.size());
+      hits += std::count_if (
+          got_d.cbegin(), got_d.cend(), [&] (float d) { return d <= ref_d.back(); });
       total += k;
     }
     const double recall = static_cast<double> (hits) / static_cast<double> (total);
@@ -146,10 +166,11 @@ TEST (SortedAxis, PaperModeRecallOnDenseScanAtDefaultWindow)
   // The window matters: a tiny one loses neighbours (the paper's mode is approximate).
   paper.setWindowSize (16);
   std::size_t hits = 0, total = 0;
-  for (pcl::index_t i = 0; i < static_cast<pcl::index_t> (cloud->size ()); i += 10) {
+  for (pcl::index_t i = 0; i < static_cast<pcl::index_t> (cloud->size()); i += 10) {
     exact.nearestKSearch (i, 8, ref_i, ref_d);
     paper.nearestKSearch (i, 8, got_i, got_d);
-    hits += std::count_if (got_d.cbegin (), got_d.cend (), [&] (float d) { return d <= ref_d.back (); });
+    hits += std::count_if (
+        got_d.cbegin(), got_d.cend(), [&] (float d) { return d <= ref_d.back(); });
     total += 8;
   }
   EXPECT_LT (static_cast<double> (hits) / static_cast<double> (total), 0.9);
@@ -161,21 +182,21 @@ TEST (SortedAxis, BadInputGivesNoNeighboursWithoutCrashing)
   expectBadInputGivesNoNeighbours (sorted_axis);
   // A window < 1 is refused.
   sorted_axis.setWindowSize (0);
-  EXPECT_EQ (sorted_axis.getWindowSize (), SortedAxis::default_window_size);
+  EXPECT_EQ (sorted_axis.getWindowSize(), SortedAxis::default_window_size);
 }
 
 TEST (SortedAxis, SinglePointAndAllEqualPoints)
 {
   SortedAxis sorted_axis;
   expectSinglePointAndAllEqualPoints (sorted_axis);
-  EXPECT_EQ (sorted_axis.getSpacingEstimate (), 0.0f);  // 50 copies of one point
+  EXPECT_EQ (sorted_axis.getSpacingEstimate(), 0.0f); // 50 copies of one point
 }
 
 TEST (SortedAxis, IsAPclSearchWithItsNameAndOtherPointTypes)
 {
   expectAPclSearchWithItsNameAndOtherPointTypes<pcl::search::SortedAxis> ("SortedAxis");
   SortedAxis::ConstPtr const_ptr (new SortedAxis);
-  EXPECT_EQ (const_ptr->getMode (), SortedAxis::Mode::exact);
+  EXPECT_EQ (const_ptr->getMode(), SortedAxis::Mode::exact);
 }
 
 TEST (SortedAxis, ConcurrentQueriesGiveTheSameResults)

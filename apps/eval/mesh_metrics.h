@@ -2,20 +2,21 @@
  * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
  * SPDX-License-Identifier: BSD-3-Clause
  *
- * Mesh quality metrics: the C++ twin of tools/eval_mesh.py (same definitions, same units).
+ * Mesh quality metrics: the C++ twin of tools/eval_mesh.py (same definitions, same
+ * units).
  */
 
 #pragma once
 
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+#include <pcl/PolygonMesh.h>
+
+#include <Eigen/Core>
+
 #include "eval/scan_simulator.h"
 #include "eval/triangle_distance.h"
 #include "eval/triangle_soup.h"
-
-#include <pcl/PolygonMesh.h>
-#include <pcl/point_cloud.h>
-#include <pcl/point_types.h>
-
-#include <Eigen/Core>
 
 #include <cstddef>
 #include <cstdint>
@@ -24,11 +25,11 @@
 
 namespace fan_mesh_tools {
 
-/** \brief h: mean distance of each point to its nearest other point (0 for exact duplicates), as
-  * Open3D's compute_nearest_neighbor_distance; exact, through a grid of the points. 0 for fewer than
-  * two points. The one spacing estimate of the tools, benchmarks and tests (GP3's parameters,
-  * greedyProjectionParametersFor, take it).
-  */
+/** \brief h: mean distance of each point to its nearest other point (0 for exact
+ * duplicates), as Open3D's compute_nearest_neighbor_distance; exact, through a grid of
+ * the points. 0 for fewer than two points. The one spacing estimate of the tools,
+ * benchmarks and tests (GP3's parameters, greedyProjectionParametersFor, take it).
+ */
 double
 meanSpacing (const std::vector<Eigen::Vector3f>& points);
 
@@ -36,38 +37,47 @@ meanSpacing (const std::vector<Eigen::Vector3f>& points);
 double
 meanSpacing (const pcl::PointCloud<pcl::PointXYZ>& cloud);
 
-/** \brief n points uniformly by area on the triangles (sqrt(r1) barycentrics, as eval_mesh.py). */
+/** \brief n points uniformly by area on the triangles (sqrt(r1) barycentrics, as
+ * eval_mesh.py). */
 std::vector<Eigen::Vector3f>
 sampleTriangles (const TriangleSoup& mesh, std::size_t n, std::uint32_t seed);
 
 struct MeshQuality {
-  std::size_t vertices = 0, triangles = 0, duplicate_triangles = 0, degenerate_triangles = 0,
-              edges = 0;
-  double tri_per_point = 0, regular_pct = 0, min_angle_median_deg = 0, boundary_edge_pct = 0,
-         nonmanifold_edge_pct = 0, area = 0;
+  std::size_t vertices = 0, triangles = 0, duplicate_triangles = 0,
+              degenerate_triangles = 0, edges = 0;
+  double tri_per_point = 0, regular_pct = 0, min_angle_median_deg = 0,
+         boundary_edge_pct = 0, nonmanifold_edge_pct = 0, area = 0;
   // filled by evaluateAgainst* only:
   double spacing_h = 0, area_ratio = 0;
   double coverage_005h_pct = 0, coverage_01h_pct = 0, coverage_025h_pct = 0;
-  double accuracy_mean_h = 0, accuracy_p99_h = 0, accuracy_max_h = 0, completeness_p99_h = 0;
+  double accuracy_mean_h = 0, accuracy_p99_h = 0, accuracy_max_h = 0,
+         completeness_p99_h = 0;
 };
 
-/** \brief Counts, angles, edge usage and area (tri_per_point = triangles / vertices). */
+/** \brief Counts, angles, edge usage and area (tri_per_point = triangles / vertices).
+ */
 MeshQuality
 evaluateTopology (const TriangleSoup& mesh);
 
-/** \brief Against a ground-truth mesh; h = meanSpacing of the ground truth's vertices, or h_override
-  * when > 0 (e.g. the reconstruction's spacing for scans). Recon samples use seed 1, GT samples seed 2.
-  * Without triangles, as eval_mesh.py: coverage 0, accuracy and completeness +inf, boundary 100 %.
-  */
+/** \brief Against a ground-truth mesh; h = meanSpacing of the ground truth's vertices,
+ * or h_override when > 0 (e.g. the reconstruction's spacing for scans). Recon samples
+ * use seed 1, GT samples seed 2. Without triangles, as eval_mesh.py: coverage 0,
+ * accuracy and completeness +inf, boundary 100 %.
+ */
 MeshQuality
-evaluateAgainstMesh (const TriangleSoup& recon, const TriangleSoup& ground_truth,
-                     std::size_t samples = 200000, double h_override = 0.0);
+evaluateAgainstMesh (const TriangleSoup& recon,
+                     const TriangleSoup& ground_truth,
+                     std::size_t samples = 200000,
+                     double h_override = 0.0);
 
-/** \brief Against an analytic shape: coverage from shape.sampleSurface (seed 2), accuracy from
-  * |signedDistance| of recon samples (seed 1), all in units of the given h.
-  */
+/** \brief Against an analytic shape: coverage from shape.sampleSurface (seed 2),
+ * accuracy from |signedDistance| of recon samples (seed 1), all in units of the given
+ * h.
+ */
 MeshQuality
-evaluateAgainstShape (const TriangleSoup& recon, const Shape& shape, double h,
+evaluateAgainstShape (const TriangleSoup& recon,
+                      const Shape& shape,
+                      double h,
                       std::size_t samples = 200000);
 
 } // namespace fan_mesh_tools

@@ -10,13 +10,13 @@
 #include <functional>
 #include <vector>
 
-namespace fan_mesh_tools
-{
-  /** \brief Wall time of one call of \a job (seconds). */
-  double
-  secondsOf (const std::function<void ()>& job);
+namespace fan_mesh_tools {
+/** \brief Wall time of one call of \a job (seconds). */
+double
+secondsOf (const std::function<void()>& job);
 
-  /** \brief Median of \a times (of an even count, the mean of the middle two; 0 when empty). */
-  double
-  median (std::vector<double> times);
+/** \brief Median of \a times (of an even count, the mean of the middle two; 0 when
+ * empty). */
+double
+median (std::vector<double> times);
 } // namespace fan_mesh_tools

@@ -4,6 +4,7 @@
  */
 
 #include "eval/scan_simulator.h"
+
 #include "eval/ray_box.h"
 
 #include <algorithm>
@@ -25,12 +26,14 @@ uniform01 (std::mt19937& rng)
 
 class Sphere : public Shape {
 public:
-  Sphere (const Eigen::Vector3d& center, double radius) : center_ (center), radius_ (radius) {}
+  Sphere (const Eigen::Vector3d& center, double radius)
+  : center_ (center), radius_ (radius)
+  {}
 
   double
   signedDistance (const Eigen::Vector3d& p) const override
   {
-    return (p - center_).norm () - radius_;
+    return (p - center_).norm() - radius_;
   }
 
   double
@@ -53,9 +56,9 @@ public:
     std::normal_distribution<double> normal;
     std::vector<Eigen::Vector3d> out;
     out.reserve (n);
-    while (out.size () < n) {
+    while (out.size() < n) {
       const Eigen::Vector3d g (normal (rng), normal (rng), normal (rng));
-      const double len = g.norm ();
+      const double len = g.norm();
       if (len > 1e-12)
         out.emplace_back (center_ + g * (radius_ / len));
     }
@@ -77,8 +80,8 @@ public:
   signedDistance (const Eigen::Vector3d& p) const override
   {
     const Eigen::Vector3d d = p - center_;
-    const double ring = std::sqrt (d.x () * d.x () + d.y () * d.y ()) - major_;
-    return std::sqrt (ring * ring + d.z () * d.z ()) - minor_;
+    const double ring = std::sqrt (d.x() * d.x() + d.y() * d.y()) - major_;
+    return std::sqrt (ring * ring + d.z() * d.z()) - minor_;
   }
 
   double
@@ -101,13 +104,14 @@ public:
     std::mt19937 rng (seed);
     std::vector<Eigen::Vector3d> out;
     out.reserve (n);
-    while (out.size () < n) {
+    while (out.size() < n) {
       const double theta = 2.0 * kPi * uniform01 (rng);
       const double phi = 2.0 * kPi * uniform01 (rng);
       const double ring = major_ + minor_ * std::cos (phi);
       if (uniform01 (rng) * (major_ + minor_) > ring)
         continue;
-      out.emplace_back (center_ + Eigen::Vector3d (ring * std::cos (theta), ring * std::sin (theta),
+      out.emplace_back (center_ + Eigen::Vector3d (ring * std::cos (theta),
+                                                   ring * std::sin (theta),
                                                    minor_ * std::sin (phi)));
     }
     return out;
@@ -120,20 +124,22 @@ private:
 
 class Box : public Shape {
 public:
-  Box (const Eigen::Vector3d& center, const Eigen::Vector3d& half) : center_ (center), half_ (half) {}
+  Box (const Eigen::Vector3d& center, const Eigen::Vector3d& half)
+  : center_ (center), half_ (half)
+  {}
 
   double
   signedDistance (const Eigen::Vector3d& p) const override
   {
-    const Eigen::Vector3d q = (p - center_).cwiseAbs () - half_;
-    return q.cwiseMax (0.0).norm () + std::min (q.maxCoeff (), 0.0);
+    const Eigen::Vector3d q = (p - center_).cwiseAbs() - half_;
+    return q.cwiseMax (0.0).norm() + std::min (q.maxCoeff(), 0.0);
   }
 
   double
   area () const override
   {
     const Eigen::Vector3d& h = half_;
-    return 8.0 * (h.x () * h.y () + h.y () * h.z () + h.x () * h.z ());
+    return 8.0 * (h.x() * h.y() + h.y() * h.z() + h.x() * h.z());
   }
 
   Eigen::AlignedBox3d
@@ -142,12 +148,13 @@ public:
     return {center_ - half_, center_ + half_};
   }
 
-  // A face pair (normal axis) is chosen by area, then a side and a uniform point on that face.
+  // A face pair (normal axis) is chosen by area, then a side and a uniform point on
+  // that face.
   std::vector<Eigen::Vector3d>
   sampleSurface (std::size_t n, std::uint32_t seed) const override
   {
     const Eigen::Vector3d& h = half_;
-    const double pair[3] = {h.y () * h.z (), h.x () * h.z (), h.x () * h.y ()};
+    const double pair[3] = {h.y() * h.z(), h.x() * h.z(), h.x() * h.y()};
     std::mt19937 rng (seed);
     std::vector<Eigen::Vector3d> out;
     out.reserve (n);
@@ -176,25 +183,32 @@ Frame
 makeFrame (const ScanView& view)
 {
   Frame f;
-  f.forward = (view.target - view.position).normalized ();
-  const Eigen::Vector3d helper =
-      std::abs (f.forward.z ()) < 0.9 ? Eigen::Vector3d::UnitZ () : Eigen::Vector3d::UnitX ();
-  f.right = f.forward.cross (helper).normalized ();
+  f.forward = (view.target - view.position).normalized();
+  const Eigen::Vector3d helper = std::abs (f.forward.z()) < 0.9
+                                     ? Eigen::Vector3d::UnitZ()
+                                     : Eigen::Vector3d::UnitX();
+  f.right = f.forward.cross (helper).normalized();
   f.up = f.right.cross (f.forward);
   return f;
 }
 
 /** Ray-tracing tolerances, in absolute units of the shape. */
 struct TraceParams {
-  double tolerance;  ///< |signed distance| accepted as a hit
-  double min_step;   ///< smallest marching step near the surface
+  double tolerance; ///< |signed distance| accepted as a hit
+  double min_step;  ///< smallest marching step near the surface
   int max_steps;
 };
 
 /** Refines a bracket [lo, hi] (outside at lo, inside at hi) by the Illinois method. */
 double
-refineRoot (const Shape& shape, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double lo,
-            double f_lo, double hi, double f_hi, double tolerance)
+refineRoot (const Shape& shape,
+            const Eigen::Vector3d& o,
+            const Eigen::Vector3d& d,
+            double lo,
+            double f_lo,
+            double hi,
+            double f_hi,
+            double tolerance)
 {
   int side = 0;
   for (int i = 0; i < 100 && hi - lo > tolerance; ++i) {
@@ -222,20 +236,24 @@ refineRoot (const Shape& shape, const Eigen::Vector3d& o, const Eigen::Vector3d&
 
 /** First hit of the ray o + t d (|d| = 1) with the surface; false when it misses. */
 bool
-traceRay (const Shape& shape, const Eigen::AlignedBox3d& box, const TraceParams& params,
-          const Eigen::Vector3d& o, const Eigen::Vector3d& d, double& t_hit)
+traceRay (const Shape& shape,
+          const Eigen::AlignedBox3d& box,
+          const TraceParams& params,
+          const Eigen::Vector3d& o,
+          const Eigen::Vector3d& d,
+          double& t_hit)
 {
   double t, t_end;
   if (!clipToBox (box, o, d, t, t_end))
     return false;
-  double t_prev = t, f_prev = std::numeric_limits<double>::infinity ();
+  double t_prev = t, f_prev = std::numeric_limits<double>::infinity();
   for (int i = 0; i < params.max_steps && t <= t_end; ++i) {
     const double f = shape.signedDistance (o + t * d);
     if (std::abs (f) <= params.tolerance) {
       t_hit = t;
       return true;
     }
-    if (f < 0.0) {  // crossed by a minimum step
+    if (f < 0.0) { // crossed by a minimum step
       t_hit = refineRoot (shape, o, d, t_prev, f_prev, t, f, params.tolerance);
       return true;
     }
@@ -255,19 +273,22 @@ mix (std::uint64_t z)
   return z ^ (z >> 31);
 }
 
-/** Standard normal deviate of one ray (Box-Muller on hashes of seed, view, row, column), so the
-  * noise of a ray does not depend on the other rays or on the thread count. */
+/** Standard normal deviate of one ray (Box-Muller on hashes of seed, view, row,
+ * column), so the noise of a ray does not depend on the other rays or on the thread
+ * count. */
 double
 rayGaussian (std::uint32_t seed, std::size_t view, int row, int col)
 {
-  const std::uint64_t h = mix (mix (mix (mix (seed) + view) + static_cast<std::uint64_t> (row)) +
-                               static_cast<std::uint64_t> (col));
-  const double u1 = (static_cast<double> (h >> 11) + 1.0) * 0x1.0p-53;  // (0, 1]
-  const double u2 = static_cast<double> (mix (h) >> 11) * 0x1.0p-53;    // [0, 1)
+  const std::uint64_t h =
+      mix (mix (mix (mix (seed) + view) + static_cast<std::uint64_t> (row)) +
+           static_cast<std::uint64_t> (col));
+  const double u1 = (static_cast<double> (h >> 11) + 1.0) * 0x1.0p-53; // (0, 1]
+  const double u2 = static_cast<double> (mix (h) >> 11) * 0x1.0p-53;   // [0, 1)
   return std::sqrt (-2.0 * std::log (u1)) * std::cos (2.0 * kPi * u2);
 }
 
-/** Cosines and sines of a regular angular grid of n steps over the full field of view. */
+/** Cosines and sines of a regular angular grid of n steps over the full field of view.
+ */
 struct AngleTable {
   std::vector<double> cos, sin;
 
@@ -282,8 +303,14 @@ struct AngleTable {
 };
 
 void
-scanRow (const ScanTarget& target, const ScanView& view, std::size_t view_index, int row, const ScanSettings& settings,
-         const AngleTable& elevations, const AngleTable& azimuths, std::vector<pcl::PointXYZ>& out)
+scanRow (const ScanTarget& target,
+         const ScanView& view,
+         std::size_t view_index,
+         int row,
+         const ScanSettings& settings,
+         const AngleTable& elevations,
+         const AngleTable& azimuths,
+         std::vector<pcl::PointXYZ>& out)
 {
   const Frame f = makeFrame (view);
   const Eigen::Vector3d vertical = elevations.sin[row] * f.up;
@@ -291,15 +318,17 @@ scanRow (const ScanTarget& target, const ScanView& view, std::size_t view_index,
   const double sigma = settings.range_noise_sigma;
   for (int col = 0; col < settings.cols; ++col) {
     const Eigen::Vector3d d =
-        (ce * (azimuths.cos[col] * f.forward + azimuths.sin[col] * f.right) + vertical).normalized ();
+        (ce * (azimuths.cos[col] * f.forward + azimuths.sin[col] * f.right) + vertical)
+            .normalized();
     double t;
     if (!target.first_hit (view.position, d, t))
       continue;
     if (sigma > 0.0)
       t += sigma * rayGaussian (settings.seed, view_index, row, col);
     const Eigen::Vector3d p = view.position + t * d;
-    out.emplace_back (static_cast<float> (p.x ()), static_cast<float> (p.y ()),
-                      static_cast<float> (p.z ()));
+    out.emplace_back (static_cast<float> (p.x()),
+                      static_cast<float> (p.y()),
+                      static_cast<float> (p.z()));
   }
 }
 
@@ -326,17 +355,17 @@ makeBox (const Eigen::Vector3d& center, const Eigen::Vector3d& half_extents)
 std::vector<ScanView>
 viewsAround (const Shape& shape, int count, double distance_factor)
 {
-  return viewsAround (shape.bounds (), count, distance_factor);
+  return viewsAround (shape.bounds(), count, distance_factor);
 }
 
 std::vector<ScanView>
 viewsAround (const Eigen::AlignedBox3d& box, int count, double distance_factor)
 {
-  const Eigen::Vector3d center = box.center ();
-  const double distance = distance_factor * box.diagonal ().norm ();
+  const Eigen::Vector3d center = box.center();
+  const double distance = distance_factor * box.diagonal().norm();
   std::vector<ScanView> views;
   for (int i = 0; i < std::min (count, 6); ++i) {
-    Eigen::Vector3d dir = Eigen::Vector3d::Zero ();
+    Eigen::Vector3d dir = Eigen::Vector3d::Zero();
     dir[i / 2] = (i % 2 == 0) ? 1.0 : -1.0;
     views.push_back ({center + distance * dir, center});
   }
@@ -355,74 +384,97 @@ viewsAround (const Eigen::AlignedBox3d& box, int count, double distance_factor)
 ScanTarget
 targetOf (const Shape& shape)
 {
-  const Eigen::AlignedBox3d tight = shape.bounds ();
-  const double diag = tight.diagonal ().norm ();
+  const Eigen::AlignedBox3d tight = shape.bounds();
+  const double diag = tight.diagonal().norm();
   const TraceParams params{1e-9 * diag, 1e-4 * diag, 4096};
-  const Eigen::AlignedBox3d box (tight.min ().array () - 1e-3 * diag,
-                                 tight.max ().array () + 1e-3 * diag);
-  return {tight, [&shape, box, params] (const Eigen::Vector3d& o, const Eigen::Vector3d& d, double& t) {
+  const Eigen::AlignedBox3d box (tight.min().array() - 1e-3 * diag,
+                                 tight.max().array() + 1e-3 * diag);
+  return {tight,
+          [&shape, box, params] (
+              const Eigen::Vector3d& o, const Eigen::Vector3d& d, double& t) {
             return traceRay (shape, box, params, o, d, t);
           }};
 }
 
 pcl::PointCloud<pcl::PointXYZ>
-scan (const ScanTarget& target, const std::vector<ScanView>& views, const ScanSettings& settings)
+scan (const ScanTarget& target,
+      const std::vector<ScanView>& views,
+      const ScanSettings& settings)
 {
   if (settings.rows <= 0 || settings.cols <= 0)
     throw std::invalid_argument ("scan: rows and cols must be positive");
-  const long long lines = static_cast<long long> (views.size ()) * settings.rows;
+  const long long lines = static_cast<long long> (views.size()) * settings.rows;
   const double fov = settings.field_of_view_deg * kPi / 180.0;
   const AngleTable elevations (settings.rows, fov), azimuths (settings.cols, fov);
   std::vector<std::vector<pcl::PointXYZ>> per_line (static_cast<std::size_t> (lines));
 #pragma omp parallel for schedule(dynamic, 4)
   for (long long line = 0; line < lines; ++line) {
     const std::size_t v = static_cast<std::size_t> (line / settings.rows);
-    scanRow (target, views[v], v, static_cast<int> (line % settings.rows), settings, elevations,
-             azimuths, per_line[static_cast<std::size_t> (line)]);
+    scanRow (target,
+             views[v],
+             v,
+             static_cast<int> (line % settings.rows),
+             settings,
+             elevations,
+             azimuths,
+             per_line[static_cast<std::size_t> (line)]);
   }
   pcl::PointCloud<pcl::PointXYZ> cloud;
   std::size_t total = 0;
   for (const auto& l : per_line)
-    total += l.size ();
+    total += l.size();
   cloud.reserve (total);
   for (const auto& l : per_line)
-    cloud.insert (cloud.end (), l.begin (), l.end ());
-  cloud.width = static_cast<std::uint32_t> (cloud.size ());
+    cloud.insert (cloud.end(), l.begin(), l.end());
+  cloud.width = static_cast<std::uint32_t> (cloud.size());
   cloud.height = 1;
   cloud.is_dense = true;
   return cloud;
 }
 
 pcl::PointCloud<pcl::PointXYZ>
-scan (const Shape& shape, const std::vector<ScanView>& views, const ScanSettings& settings)
+scan (const Shape& shape,
+      const std::vector<ScanView>& views,
+      const ScanSettings& settings)
 {
   return scan (targetOf (shape), views, settings);
 }
 
 pcl::PointCloud<pcl::PointXYZ>
-scanToSize (const Shape& shape, const std::vector<ScanView>& views, std::size_t target_points,
-            double range_noise_sigma, std::uint32_t seed)
+scanToSize (const Shape& shape,
+            const std::vector<ScanView>& views,
+            std::size_t target_points,
+            double range_noise_sigma,
+            std::uint32_t seed)
 {
   return scanToSize (targetOf (shape), views, target_points, range_noise_sigma, seed);
 }
 
 pcl::PointCloud<pcl::PointXYZ>
-scanToSize (const ScanTarget& target, const std::vector<ScanView>& views, std::size_t target_points,
-            double range_noise_sigma, std::uint32_t seed)
+scanToSize (const ScanTarget& target,
+            const std::vector<ScanView>& views,
+            std::size_t target_points,
+            double range_noise_sigma,
+            std::uint32_t seed)
 {
   ScanSettings settings;
   settings.rows = settings.cols = 128;
   settings.seed = seed;
-  const double pilot_rays = 128.0 * 128.0 * static_cast<double> (views.size ());
-  const double hit_fraction = scan (target, views, settings).size () / std::max (pilot_rays, 1.0);
+  const double pilot_rays = 128.0 * 128.0 * static_cast<double> (views.size());
+  const double hit_fraction =
+      scan (target, views, settings).size() / std::max (pilot_rays, 1.0);
   if (hit_fraction <= 0.0 || target_points == 0)
     return {};
-  const double per_view = static_cast<double> (target_points) / (hit_fraction * views.size ());
-  settings.rows = settings.cols = std::max (1, static_cast<int> (std::lround (std::sqrt (per_view))));
+  const double per_view =
+      static_cast<double> (target_points) / (hit_fraction * views.size());
+  settings.rows = settings.cols =
+      std::max (1, static_cast<int> (std::lround (std::sqrt (per_view))));
   settings.range_noise_sigma = range_noise_sigma;
   pcl::PointCloud<pcl::PointXYZ> cloud = scan (target, views, settings);
-  const double ratio = static_cast<double> (target_points) / std::max<std::size_t> (cloud.size (), 1);
-  if (std::abs (ratio - 1.0) > 0.03) {  // pilot estimate too coarse (tiny targets): one correction
+  const double ratio =
+      static_cast<double> (target_points) / std::max<std::size_t> (cloud.size(), 1);
+  if (std::abs (ratio - 1.0) >
+      0.03) { // pilot estimate too coarse (tiny targets): one correction
     const double n = settings.rows * std::sqrt (ratio);
     settings.rows = settings.cols = std::max (1, static_cast<int> (std::lround (n)));
     cloud = scan (target, views, settings);

@@ -2,8 +2,9 @@
  * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
  * SPDX-License-Identifier: BSD-3-Clause
  *
- * Virtual range scanner over analytic shapes: scan-like clouds (a regular angular grid per view,
- * density jumps where views overlap, optional range noise) of surfaces whose truth is known.
+ * Virtual range scanner over analytic shapes: scan-like clouds (a regular angular grid
+ * per view, density jumps where views overlap, optional range noise) of surfaces whose
+ * truth is known.
  */
 
 #pragma once
@@ -22,14 +23,14 @@
 
 namespace fan_mesh_tools {
 
-/** \brief A closed surface given by a signed distance (negative inside). signedDistance () is exact
-  * or a conservative lower bound, so it can be used for sphere tracing.
-  */
+/** \brief A closed surface given by a signed distance (negative inside). signedDistance
+ * () is exact or a conservative lower bound, so it can be used for sphere tracing.
+ */
 class Shape {
 public:
   using ConstPtr = std::shared_ptr<const Shape>;
 
-  virtual ~Shape () = default;
+  virtual ~Shape() = default;
 
   virtual double
   signedDistance (const Eigen::Vector3d& p) const = 0;
@@ -41,7 +42,8 @@ public:
   virtual Eigen::AlignedBox3d
   bounds () const = 0;
 
-  /** \brief n points uniformly distributed by area on the true surface (deterministic for a seed). */
+  /** \brief n points uniformly distributed by area on the true surface (deterministic
+   * for a seed). */
   virtual std::vector<Eigen::Vector3d>
   sampleSurface (std::size_t n, std::uint32_t seed) const = 0;
 };
@@ -63,29 +65,32 @@ struct ScanView {
 };
 
 struct ScanSettings {
-  int rows = 200;                   ///< regular angular grid per view (elevation steps)
-  int cols = 200;                   ///< regular angular grid per view (azimuth steps)
-  double field_of_view_deg = 40.0;  ///< full angle of the square view frustum
-  double range_noise_sigma = 0.0;   ///< Gaussian noise along the ray (absolute units)
+  int rows = 200;                  ///< regular angular grid per view (elevation steps)
+  int cols = 200;                  ///< regular angular grid per view (azimuth steps)
+  double field_of_view_deg = 40.0; ///< full angle of the square view frustum
+  double range_noise_sigma = 0.0;  ///< Gaussian noise along the ray (absolute units)
   std::uint32_t seed = 1;
 };
 
 /** \brief What a scanner sees: a bounding box and the first hit of a ray. */
 struct ScanTarget {
   Eigen::AlignedBox3d bounds;
-  /** First hit of origin + t direction (|direction| = 1) at t >= 0; false when the ray misses. */
-  std::function<bool (const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double& t)> first_hit;
+  /** First hit of origin + t direction (|direction| = 1) at t >= 0; false when the ray
+   * misses. */
+  std::function<bool (
+      const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double& t)>
+      first_hit;
 };
 
-/** \brief Sphere tracing of the shape's signed distance, with root refinement to ~1e-9 of the
-  * bounding-box diagonal. The target refers to shape, which must outlive it. */
+/** \brief Sphere tracing of the shape's signed distance, with root refinement to ~1e-9
+ * of the bounding-box diagonal. The target refers to shape, which must outlive it. */
 ScanTarget
 targetOf (const Shape& shape);
 
-/** \brief Views aimed at the centre of the shape's bounding box, at distance_factor x its diagonal.
-  * The first six are the +x,-x,+y,-y,+z,-z views (fewer when count < 6); views beyond six lie on a
-  * Fibonacci sphere. Deterministic.
-  */
+/** \brief Views aimed at the centre of the shape's bounding box, at distance_factor x
+ * its diagonal. The first six are the +x,-x,+y,-y,+z,-z views (fewer when count < 6);
+ * views beyond six lie on a Fibonacci sphere. Deterministic.
+ */
 std::vector<ScanView>
 viewsAround (const Shape& shape, int count, double distance_factor = 2.0);
 
@@ -93,26 +98,37 @@ viewsAround (const Shape& shape, int count, double distance_factor = 2.0);
 std::vector<ScanView>
 viewsAround (const Eigen::AlignedBox3d& box, int count, double distance_factor = 2.0);
 
-/** \brief Casts rows x cols rays per view and keeps the first hit of each ray (occluded parts are not
-  * seen), then moves it along the ray by the range noise. Points are ordered by view, row, column. The noise of a
-  * ray depends only on (seed, view, row, column), so the cloud is the same for any thread count.
-  */
+/** \brief Casts rows x cols rays per view and keeps the first hit of each ray (occluded
+ * parts are not seen), then moves it along the ray by the range noise. Points are
+ * ordered by view, row, column. The noise of a ray depends only on (seed, view, row,
+ * column), so the cloud is the same for any thread count.
+ */
 pcl::PointCloud<pcl::PointXYZ>
-scan (const ScanTarget& target, const std::vector<ScanView>& views, const ScanSettings& settings);
+scan (const ScanTarget& target,
+      const std::vector<ScanView>& views,
+      const ScanSettings& settings);
 
 /** \brief scan () of targetOf (shape). */
 pcl::PointCloud<pcl::PointXYZ>
-scan (const Shape& shape, const std::vector<ScanView>& views, const ScanSettings& settings);
+scan (const Shape& shape,
+      const std::vector<ScanView>& views,
+      const ScanSettings& settings);
 
-/** \brief scan () with rows = cols chosen (from a coarse pilot scan) so that the whole scan has about
-  * target_points points over the views.
-  */
+/** \brief scan () with rows = cols chosen (from a coarse pilot scan) so that the whole
+ * scan has about target_points points over the views.
+ */
 pcl::PointCloud<pcl::PointXYZ>
-scanToSize (const ScanTarget& target, const std::vector<ScanView>& views, std::size_t target_points,
-            double range_noise_sigma = 0.0, std::uint32_t seed = 1);
+scanToSize (const ScanTarget& target,
+            const std::vector<ScanView>& views,
+            std::size_t target_points,
+            double range_noise_sigma = 0.0,
+            std::uint32_t seed = 1);
 
 pcl::PointCloud<pcl::PointXYZ>
-scanToSize (const Shape& shape, const std::vector<ScanView>& views, std::size_t target_points,
-            double range_noise_sigma = 0.0, std::uint32_t seed = 1);
+scanToSize (const Shape& shape,
+            const std::vector<ScanView>& views,
+            std::size_t target_points,
+            double range_noise_sigma = 0.0,
+            std::uint32_t seed = 1);
 
 } // namespace fan_mesh_tools

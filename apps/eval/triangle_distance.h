@@ -7,9 +7,9 @@
 
 #pragma once
 
-#include "eval/triangle_soup.h"
-
 #include <Eigen/Core>
+
+#include "eval/triangle_soup.h"
 
 #include <array>
 #include <cstdint>
@@ -18,13 +18,14 @@
 
 namespace fan_mesh_tools {
 
-/** \brief Exact point-to-triangle-set distance through a uniform hashed grid (cells about one
-  * median edge long, wider when a few huge triangles would cover too many). A triangle is registered
-  * in every cell of its bounding box that its plane crosses; queries visit rings of cells until no
-  * nearer triangle can exist, so results are exact for any triangle sizes. Queries still open after
-  * two rings (far from the surface) visit the occupied cells by distance through a k-d tree of cell
-  * centres, built on first need. Thread-safe queries; cheap to copy. Distance +inf without triangles.
-  */
+/** \brief Exact point-to-triangle-set distance through a uniform hashed grid (cells
+ * about one median edge long, wider when a few huge triangles would cover too many). A
+ * triangle is registered in every cell of its bounding box that its plane crosses;
+ * queries visit rings of cells until no nearer triangle can exist, so results are exact
+ * for any triangle sizes. Queries still open after two rings (far from the surface)
+ * visit the occupied cells by distance through a k-d tree of cell centres, built on
+ * first need. Thread-safe queries; cheap to copy. Distance +inf without triangles.
+ */
 class TriangleDistance {
 public:
   explicit TriangleDistance (const TriangleSoup& mesh);

@@ -8,89 +8,95 @@
 #include <algorithm>
 #include <sstream>
 
-namespace
-{
-  /** A header line may be this long (comments included), a header this long in all. */
-  constexpr std::size_t max_header_line = std::size_t (1) << 20;
-  constexpr std::uintmax_t max_header = std::uintmax_t (64) << 20;
+namespace {
+/** A header line may be this long (comments included), a header this long in all. */
+constexpr std::size_t max_header_line = std::size_t (1) << 20;
+constexpr std::uintmax_t max_header = std::uintmax_t (64) << 20;
 
-  /** The lines of a header, read up to a limit: a binary file that is no PCD or PLY, or a header
-    * without an end, is not read to its end. */
-  class HeaderLines
+/** The lines of a header, read up to a limit: a binary file that is no PCD or PLY, or a
+ * header without an end, is not read to its end. */
+class HeaderLines {
+public:
+  explicit HeaderLines (std::istream& in) : in_ (in) {}
+
+  /** The next line without its end of line (\n or \r\n); false at the end of the file,
+   * past the header's limit or when the line runs past its limit (tooLong ()). */
+  bool
+  next (std::string& line)
   {
-    public:
-      explicit HeaderLines (std::istream& in) : in_ (in) {}
-
-      /** The next line without its end of line (\n or \r\n); false at the end of the file, past the
-        * header's limit or when the line runs past its limit (tooLong ()). */
-      bool
-      next (std::string& line)
-      {
-        line.clear ();
-        if (offset_ >= max_header)
-          return (false);
-        for (int c; (c = in_.get ()) != std::char_traits<char>::eof ();)
-        {
-          ++offset_;
-          if (c == '\n')
-          {
-            if (!line.empty () && line.back () == '\r')
-              line.pop_back ();
-            ++count_;
-            return (true);
-          }
-          if (line.size () >= max_header_line)
-          {
-            too_long_ = true;
-            return (false);
-          }
-          line.push_back (static_cast<char> (c));
-        }
-        if (!line.empty () && line.back () == '\r')
-          line.pop_back ();
-        count_ += !line.empty ();
-        return (!line.empty ());
+    line.clear();
+    if (offset_ >= max_header)
+      return (false);
+    for (int c; (c = in_.get()) != std::char_traits<char>::eof();) {
+      ++offset_;
+      if (c == '\n') {
+        if (!line.empty() && line.back() == '\r')
+          line.pop_back();
+        ++count_;
+        return (true);
       }
-
-      /** Whether reading stopped at a line longer than the limit. */
-      bool
-      tooLong () const { return (too_long_); }
-
-      /** The error of a header whose end was not found: \a missing, or the line that was too long. */
-      std::string
-      endMissing (const std::string& missing) const
-      {
-        return (too_long_ ? "a header line is longer than 1 MiB" : missing);
+      if (line.size() >= max_header_line) {
+        too_long_ = true;
+        return (false);
       }
-
-      std::size_t
-      count () const { return (count_); }
-
-      std::uintmax_t
-      offset () const { return (offset_); }
-
-    private:
-      std::istream& in_;
-      std::size_t count_ = 0;
-      std::uintmax_t offset_ = 0;
-      bool too_long_ = false;
-  };
-
-  std::vector<std::string>
-  wordsOf (const std::string& line)
-  {
-    std::istringstream in (line);
-    std::vector<std::string> words;
-    for (std::string word; in >> word;)
-      words.push_back (word);
-    return (words);
+      line.push_back (static_cast<char> (c));
+    }
+    if (!line.empty() && line.back() == '\r')
+      line.pop_back();
+    count_ += !line.empty();
+    return (!line.empty());
   }
+
+  /** Whether reading stopped at a line longer than the limit. */
+  bool
+  tooLong () const
+  {
+    return (too_long_);
+  }
+
+  /** The error of a header whose end was not found: \a missing, or the line that was
+   * too long. */
+  std::string
+  endMissing (const std::string& missing) const
+  {
+    return (too_long_ ? "a header line is longer than 1 MiB" : missing);
+  }
+
+  std::size_t
+  count () const
+  {
+    return (count_);
+  }
+
+  std::uintmax_t
+  offset () const
+  {
+    return (offset_);
+  }
+
+private:
+  std::istream& in_;
+  std::size_t count_ = 0;
+  std::uintmax_t offset_ = 0;
+  bool too_long_ = false;
+};
+
+std::vector<std::string>
+wordsOf (const std::string& line)
+{
+  std::istringstream in (line);
+  std::vector<std::string> words;
+  for (std::string word; in >> word;)
+    words.push_back (word);
+  return (words);
+}
 } // namespace
 
 bool
 fan_mesh_tools::wholeNumber (const std::string& text, std::size_t& value)
 {
-  if (text.empty () || text.size () > 19 || text.find_first_not_of ("0123456789") != std::string::npos)
+  if (text.empty() || text.size() > 19 ||
+      text.find_first_not_of ("0123456789") != std::string::npos)
     return (false);
   value = std::stoull (text);
   return (true);
@@ -103,7 +109,8 @@ fan_mesh_tools::plyTypeSize (const std::string& type)
     return (1);
   if (type == "short" || type == "ushort" || type == "int16" || type == "uint16")
     return (2);
-  if (type == "int" || type == "uint" || type == "int32" || type == "uint32" || type == "float" || type == "float32")
+  if (type == "int" || type == "uint" || type == "int32" || type == "uint32" ||
+      type == "float" || type == "float32")
     return (4);
   if (type == "double" || type == "float64")
     return (8);
@@ -113,17 +120,16 @@ fan_mesh_tools::plyTypeSize (const std::string& type)
 bool
 fan_mesh_tools::readPcdHeader (std::istream& in, PcdHeader& header, std::string& error)
 {
-  header = PcdHeader ();
+  header = PcdHeader();
   HeaderLines lines (in);
   std::vector<std::string> names, sizes, types, counts;
   bool data_seen = false;
-  for (std::string line; !data_seen && lines.next (line);)
-  {
+  for (std::string line; !data_seen && lines.next (line);) {
     const std::vector<std::string> words = wordsOf (line);
-    if (words.empty ())
+    if (words.empty())
       continue;
     const std::string& key = words[0];
-    const std::vector<std::string> values (words.begin () + 1, words.end ());
+    const std::vector<std::string> values (words.begin() + 1, words.end());
     if (key == "FIELDS")
       names = values;
     else if (key == "SIZE")
@@ -132,40 +138,37 @@ fan_mesh_tools::readPcdHeader (std::istream& in, PcdHeader& header, std::string&
       types = values;
     else if (key == "COUNT")
       counts = values;
-    else if (key == "DATA")
-    {
-      header.data = values.empty () ? std::string () : values[0];
+    else if (key == "DATA") {
+      header.data = values.empty() ? std::string() : values[0];
       data_seen = true;
     }
-    else if (key == "WIDTH" || key == "HEIGHT" || key == "POINTS")
-    {
-      std::size_t& value = key == "WIDTH" ? header.width : key == "HEIGHT" ? header.height : header.points;
-      if (values.size () != 1 || !wholeNumber (values[0], value))
-      {
+    else if (key == "WIDTH" || key == "HEIGHT" || key == "POINTS") {
+      std::size_t& value = key == "WIDTH"    ? header.width
+                           : key == "HEIGHT" ? header.height
+                                             : header.points;
+      if (values.size() != 1 || !wholeNumber (values[0], value)) {
         error = key + " is not a whole number: '" + line + "'";
         return (false);
       }
       header.has_points = header.has_points || key == "POINTS";
     }
   }
-  header.lines = lines.count ();
-  header.data_offset = lines.offset ();
-  if (!data_seen)
-  {
+  header.lines = lines.count();
+  header.data_offset = lines.offset();
+  if (!data_seen) {
     error = lines.endMissing ("not a PCD file (no DATA line)");
     return (false);
   }
-  if (counts.empty ())
-    counts.assign (sizes.size (), "1");
-  for (std::size_t f = 0; f < sizes.size () && f < counts.size (); ++f)
-  {
+  if (counts.empty())
+    counts.assign (sizes.size(), "1");
+  for (std::size_t f = 0; f < sizes.size() && f < counts.size(); ++f) {
     PcdHeader::Field field;
-    field.name = f < names.size () ? names[f] : std::string ();
-    field.type = f < types.size () ? types[f] : std::string ();
-    if (!wholeNumber (sizes[f], field.size) || !wholeNumber (counts[f], field.count) || field.size == 0 || field.size > 8 ||
-        field.count == 0 || field.count > 65536)
-    {
-      error = "unusable SIZE or COUNT" + (field.name.empty () ? std::string () : " of field '" + field.name + "'");
+    field.name = f < names.size() ? names[f] : std::string();
+    field.type = f < types.size() ? types[f] : std::string();
+    if (!wholeNumber (sizes[f], field.size) || !wholeNumber (counts[f], field.count) ||
+        field.size == 0 || field.size > 8 || field.count == 0 || field.count > 65536) {
+      error = "unusable SIZE or COUNT" +
+              (field.name.empty() ? std::string() : " of field '" + field.name + "'");
       return (false);
     }
     field.offset = header.point_step;
@@ -173,58 +176,53 @@ fan_mesh_tools::readPcdHeader (std::istream& in, PcdHeader& header, std::string&
     header.values += field.count;
     header.fields.push_back (field);
   }
-  if (header.point_step == 0 || sizes.size () != counts.size ())
-  {
+  if (header.point_step == 0 || sizes.size() != counts.size()) {
     error = "not a PCD file (no usable SIZE and COUNT lines)";
     return (false);
   }
-  header.named = names.size () == sizes.size () && types.size () == sizes.size ();
+  header.named = names.size() == sizes.size() && types.size() == sizes.size();
   return (true);
 }
 
 bool
 fan_mesh_tools::readPlyHeader (std::istream& in, PlyHeader& header, std::string& error)
 {
-  header = PlyHeader ();
+  header = PlyHeader();
   HeaderLines lines (in);
-  for (std::string line; lines.next (line);)
-  {
+  for (std::string line; lines.next (line);) {
     const std::vector<std::string> words = wordsOf (line);
-    if (words.empty ())
+    if (words.empty())
       continue;
     const std::string& keyword = words[0];
-    if (keyword == "end_header")
-    {
-      header.lines = lines.count ();
-      header.data_offset = lines.offset ();
+    if (keyword == "end_header") {
+      header.lines = lines.count();
+      header.data_offset = lines.offset();
       return (true);
     }
-    if (keyword == "format")
-    {
+    if (keyword == "format") {
       header.format_line = line;
-      header.format.assign (words.begin () + 1, words.end ());
+      header.format.assign (words.begin() + 1, words.end());
     }
-    else if (keyword == "element")
-    {
+    else if (keyword == "element") {
       PlyHeader::Element element;
-      element.name = words.size () > 1 ? words[1] : std::string ();
-      const std::string count = words.size () > 2 ? words[2] : std::string ();
-      if (!wholeNumber (count, element.count))
-      {
+      element.name = words.size() > 1 ? words[1] : std::string();
+      const std::string count = words.size() > 2 ? words[2] : std::string();
+      if (!wholeNumber (count, element.count)) {
         error = "element '" + element.name + "' has an unusable count '" + count + "'";
         return (false);
       }
       header.elements.push_back (element);
     }
-    else if (keyword == "property" && !header.elements.empty ())
-    {
+    else if (keyword == "property" && !header.elements.empty()) {
       PlyHeader::Property property;
       property.line = line;
-      property.list = words.size () > 1 && words[1] == "list";
-      property.well_formed = words.size () == (property.list ? 5u : 3u);
-      property.type = words.size () > (property.list ? 3u : 1u) ? words[property.list ? 3 : 1] : std::string ();
-      property.name = words.back ();
-      header.elements.back ().properties.push_back (property);
+      property.list = words.size() > 1 && words[1] == "list";
+      property.well_formed = words.size() == (property.list ? 5u : 3u);
+      property.type = words.size() > (property.list ? 3u : 1u)
+                          ? words[property.list ? 3 : 1]
+                          : std::string();
+      property.name = words.back();
+      header.elements.back().properties.push_back (property);
     }
   }
   error = lines.endMissing ("not a PLY file (no end_header)");

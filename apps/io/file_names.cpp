@@ -13,10 +13,12 @@
 std::string
 fan_mesh_tools::extensionOf (const std::string& path)
 {
-  std::string ext = std::filesystem::path (path).extension ().string ();
-  if (!ext.empty ())
+  std::string ext = std::filesystem::path (path).extension().string();
+  if (!ext.empty())
     ext.erase (0, 1);
-  std::transform (ext.begin (), ext.end (), ext.begin (), [] (unsigned char c) { return (std::tolower (c)); });
+  std::transform (ext.begin(), ext.end(), ext.begin(), [] (unsigned char c) {
+    return (std::tolower (c));
+  });
   return (ext);
 }
 

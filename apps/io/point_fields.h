@@ -2,8 +2,9 @@
  * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
  * SPDX-License-Identifier: BSD-3-Clause
  *
- * The real-valued fields of a pcl::PCLPointCloud2 (x, y, z as float or double ...): finding them,
- * reading a value (through pcl::fan_mesh::fieldValue), and moving the points in their own precision.
+ * The real-valued fields of a pcl::PCLPointCloud2 (x, y, z as float or double ...):
+ * finding them, reading a value (through pcl::fan_mesh::fieldValue), and moving the
+ * points in their own precision.
  */
 
 #pragma once
@@ -15,21 +16,24 @@
 #include <cstddef>
 #include <string>
 
-namespace fan_mesh_tools
-{
-  /** \brief The FLOAT32 or FLOAT64 field \a name of \a blob, or nullptr. */
-  const pcl::PCLPointField*
-  realField (const pcl::PCLPointCloud2& blob, const std::string& name);
+namespace fan_mesh_tools {
+/** \brief The FLOAT32 or FLOAT64 field \a name of \a blob, or nullptr. */
+const pcl::PCLPointField*
+realField (const pcl::PCLPointCloud2& blob, const std::string& name);
 
-  /** \brief The value of \a field (FLOAT32 or FLOAT64, of \a blob) at \a point, as double. */
-  double
-  realAt (const pcl::PCLPointCloud2& blob, const pcl::PCLPointField& field, std::size_t point);
+/** \brief The value of \a field (FLOAT32 or FLOAT64, of \a blob) at \a point, as
+ * double. */
+double
+realAt (const pcl::PCLPointCloud2& blob,
+        const pcl::PCLPointField& field,
+        std::size_t point);
 
-  /** \brief Move the points of \a blob by \a to - \a from (clouds of its size, e.g. positions before
-    * and after smoothing), in the numeric type of its x, y, z fields (float or double: a double
-    * field, e.g. UTM coordinates, keeps its precision); the other fields stay. False when the
-    * sizes or the fields do not fit. */
-  bool
-  movePositions (pcl::PCLPointCloud2& blob, const pcl::PointCloud<pcl::PointXYZ>& from,
-                 const pcl::PointCloud<pcl::PointXYZ>& to);
+/** \brief Move the points of \a blob by \a to - \a from (clouds of its size, e.g.
+ * positions before and after smoothing), in the numeric type of its x, y, z fields
+ * (float or double: a double field, e.g. UTM coordinates, keeps its precision); the
+ * other fields stay. False when the sizes or the fields do not fit. */
+bool
+movePositions (pcl::PCLPointCloud2& blob,
+               const pcl::PointCloud<pcl::PointXYZ>& from,
+               const pcl::PointCloud<pcl::PointXYZ>& to);
 } // namespace fan_mesh_tools

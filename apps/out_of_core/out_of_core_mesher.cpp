@@ -4,15 +4,17 @@
  */
 
 #include "out_of_core/out_of_core_mesher.h"
-#include "io/cloud_stream.h"
+
+#include <pcl/common/time.h>
+#include <pcl/surface/fan_mesh/tile_grid.h>
+#include <pcl/surface/fan_mesh_tiler.h>
+
 #include "io/atomic_file.h"
+#include "io/cloud_stream.h"
 #include "io/file_names.h"
 #include "out_of_core/piece_files.h"
 #include "out_of_core/streamed_mesh_writer.h"
-
-#include <pcl/common/time.h>
-#include <pcl/surface/fan_mesh_tiler.h>
-#include <pcl/surface/fan_mesh/tile_grid.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
@@ -24,327 +26,362 @@
 #include <numeric>
 #include <system_error>
 #include <thread>
-#include <unistd.h>
 #include <unordered_map>
 #include <unordered_set>
 #include <utility>
 
-namespace
+namespace {
+namespace fs = std::filesystem;
+using Tiler = pcl::FanMeshTiler<pcl::PointXYZ>;
+constexpr std::size_t block_points = 65536;
+
+/** What the first pass learns: bounds of the finite points and every stride-th finite
+ * point. */
+struct FirstPass {
+  Eigen::Vector3f lower{Eigen::Vector3f::Constant (std::numeric_limits<float>::max())};
+  Eigen::Vector3f upper{Eigen::Vector3f::Constant (-std::numeric_limits<float>::max())};
+  std::size_t finite = 0, stride = 1;
+  pcl::PointCloud<pcl::PointXYZ>::Ptr sample{new pcl::PointCloud<pcl::PointXYZ>};
+};
+
+/** Set by stopOutOfCore (from a signal handler): the passes end at their next block or
+ * piece. */
+std::atomic<bool> stop_requested{false};
+
+bool
+stopped (std::string& error)
 {
-  namespace fs = std::filesystem;
-  using Tiler = pcl::FanMeshTiler<pcl::PointXYZ>;
-  constexpr std::size_t block_points = 65536;
+  if (!stop_requested.load())
+    return (false);
+  error = "interrupted";
+  return (true);
+}
 
-  /** What the first pass learns: bounds of the finite points and every stride-th finite point. */
-  struct FirstPass
-  {
-    Eigen::Vector3f lower {Eigen::Vector3f::Constant (std::numeric_limits<float>::max ())};
-    Eigen::Vector3f upper {Eigen::Vector3f::Constant (-std::numeric_limits<float>::max ())};
-    std::size_t finite = 0, stride = 1;
-    pcl::PointCloud<pcl::PointXYZ>::Ptr sample {new pcl::PointCloud<pcl::PointXYZ>};
-  };
-
-  /** Set by stopOutOfCore (from a signal handler): the passes end at their next block or piece. */
-  std::atomic<bool> stop_requested {false};
-
-  bool
-  stopped (std::string& error)
-  {
-    if (!stop_requested.load ())
-      return (false);
-    error = "interrupted";
-    return (true);
-  }
-
-  bool
-  scanCloud (fan_mesh_tools::CloudStream& stream, std::size_t max_sample, FirstPass& pass, std::string& error)
-  {
-    pass.stride = std::max<std::size_t> (1, (stream.size () + max_sample - 1) / max_sample);
-    std::vector<Eigen::Vector3f> block;
-    while (!stopped (error) && stream.read (block, block_points, error) && !block.empty ())
-      for (const Eigen::Vector3f& p : block)
-        if (p.allFinite ())
-        {
-          pass.lower = pass.lower.cwiseMin (p);
-          pass.upper = pass.upper.cwiseMax (p);
-          if (pass.finite++ % pass.stride == 0)
-            pass.sample->push_back (pcl::PointXYZ (p.x (), p.y (), p.z ()));
-        }
-    if (!error.empty ())
-      return (false);
-    if (pass.finite == 0)
-      error = "no finite point in the cloud";
-    return (pass.finite > 0 && stream.rewind (error));
-  }
-
-  /** The largest piece (core + halo) with tiles of \a side, estimated from the sample; only tiles
-    * with a core point count, so the count map is never larger than the sample. */
-  double
-  largestPiece (const FirstPass& pass, double side, double halo)
-  {
-    pcl::fan_mesh::TileGrid grid;
-    if (!grid.setup (pass.lower, pass.upper, side, halo))
-      return (std::numeric_limits<double>::infinity ());
-    // Counts by tile: a flat array for the usual sides, a map when the grid is much larger than
-    // the sample. \a counterOf (tile) is the tile's count, or null for a tile without a core point.
-    std::size_t largest = 0;
-    const auto countPieces = [&] (const auto& counterOf)
-    {
-      for (const pcl::PointXYZ& p : *pass.sample)
-        grid.forEachPiece (p.getVector3fMap (), [&] (std::uint32_t tile, bool)
-        {
-          if (std::size_t* count = counterOf (tile))
-            largest = std::max (largest, ++*count);
-        });
-    };
-    if (grid.size () <= 4 * pass.sample->size ())
-    {
-      const std::size_t no_core = std::numeric_limits<std::size_t>::max ();
-      std::vector<std::size_t> counts (grid.size (), no_core);
-      for (const pcl::PointXYZ& p : *pass.sample)
-        counts[grid.coreTile (p.getVector3fMap ())] = 0;
-      countPieces ([&] (std::uint32_t tile) { return (counts[tile] == no_core ? nullptr : &counts[tile]); });
-    }
-    else
-    {
-      std::unordered_map<std::uint32_t, std::size_t> counts;
-      for (const pcl::PointXYZ& p : *pass.sample)
-        counts.emplace (grid.coreTile (p.getVector3fMap ()), 0);
-      countPieces ([&] (std::uint32_t tile) {
-        const auto found = counts.find (tile);
-        return (found == counts.end () ? nullptr : &found->second);
-      });
-    }
-    return (static_cast<double> (largest) * static_cast<double> (pass.stride));
-  }
-
-  /** Pieces a layout may have (a file each). */
-  constexpr std::size_t max_pieces = 100000;
-
-  /** [low, high] (logarithms of tile sides) narrowed to within 1e-3 around where \a larger starts to
-    * hold, given that it does not at \a low and does at \a high (and holds for larger sides). */
-  template <typename Predicate> std::pair<double, double>
-  narrow (double low, double high, const Predicate& larger)
-  {
-    for (int step = 0; step < 60 && high - low > 1e-3; ++step)
-    {
-      const double middle = 0.5 * (low + high);
-      (larger (middle) ? high : low) = middle;
-    }
-    return {low, high};
-  }
-
-  /** Halo from the sample's K-th neighbour distance (a surface: distances scale as 1 / sqrt (density)),
-    * tile side the largest whose pieces fit \a max_piece points, at least half the halo (smaller tiles
-    * would spend the budget on halos) and no smaller than the grid can hold (a small halo on a large
-    * cloud would otherwise start the search at more tiles than TileGrid::maxTiles ()). */
-  bool
-  layTiles (const fan_mesh_tools::OutOfCoreSettings& settings, const FirstPass& pass, std::size_t max_piece,
-            pcl::fan_mesh::TileGrid& grid, std::string& error)
-  {
-    pcl::Indices all (pass.sample->size ());
-    for (std::size_t i = 0; i < all.size (); ++i)
-      all[i] = static_cast<pcl::index_t> (i);
-    // The K-th neighbour distance of pcl::FanMeshTiler::estimateNeighborDistance, not eval's
-    // meanSpacing (the nearest one's): -halo_scale counts what FanMeshTiler::setHaloScale counts.
-    const double halo = settings.halo > 0.0 ? settings.halo
-                        : settings.halo_scale * Tiler::estimateNeighborDistance (pass.sample, all, settings.k)
-                          / std::sqrt (static_cast<double> (pass.stride));
-    double side = settings.tile_size;
-    if (!(side > 0.0))
-    {
-      const double extent = std::max (static_cast<double> ((pass.upper - pass.lower).maxCoeff ()), 1e-30);
-      double low = std::log (std::max (halo / 2.0, extent * 1e-6)), high = std::log (extent * 1.01);
-      const auto tooLarge = [&] (double log_side) {
-        return (largestPiece (pass, std::exp (log_side), halo) > static_cast<double> (max_piece));
-      };
-      const auto gridHolds = [&] (double log_side) {
-        pcl::fan_mesh::TileGrid trial;
-        return (trial.setup (pass.lower, pass.upper, std::exp (log_side), halo));
-      };
-      if (!gridHolds (low))
-        low = narrow (low, high, gridHolds).second;
-      // The smallest sides are checked last: in tiles smaller than the halo, every point falls in
-      // many pieces, and counting them takes longer than the rest of the search.
-      low = tooLarge (high) ? narrow (low, high, tooLarge).first : high;
-      if (tooLarge (low))
-      {
-        error = "the memory budget is too small: pieces of " + std::to_string (max_piece) +
-                " points cannot hold a tile with its halo of " + std::to_string (halo);
-        return (false);
+bool
+scanCloud (fan_mesh_tools::CloudStream& stream,
+           std::size_t max_sample,
+           FirstPass& pass,
+           std::string& error)
+{
+  pass.stride =
+      std::max<std::size_t> (1, (stream.size() + max_sample - 1) / max_sample);
+  std::vector<Eigen::Vector3f> block;
+  while (!stopped (error) && stream.read (block, block_points, error) && !block.empty())
+    for (const Eigen::Vector3f& p : block)
+      if (p.allFinite()) {
+        pass.lower = pass.lower.cwiseMin (p);
+        pass.upper = pass.upper.cwiseMax (p);
+        if (pass.finite++ % pass.stride == 0)
+          pass.sample->push_back (pcl::PointXYZ (p.x(), p.y(), p.z()));
       }
-      side = std::exp (low);
-    }
-    if (settings.tile_size > 0.0 && settings.tile_size < halo)
-    {
-      error = "-tile " + std::to_string (settings.tile_size) + " is smaller than the halo " + std::to_string (halo) +
-              ": every piece would be mostly halo (give a larger -tile or a smaller -halo)";
-      return (false);
-    }
-    if (!grid.setup (pass.lower, pass.upper, side, halo))
-    {
-      error = "cannot lay tiles of " + std::to_string (side) + " with a halo of " + std::to_string (halo) +
-              " over the cloud (at most " + std::to_string (pcl::fan_mesh::TileGrid::maxTiles ()) + " tiles)";
-      return (false);
-    }
-    // A given tile side may cut the cloud into more pieces than files are worth.
-    std::unordered_set<std::uint32_t> occupied;
+  if (!error.empty())
+    return (false);
+  if (pass.finite == 0)
+    error = "no finite point in the cloud";
+  return (pass.finite > 0 && stream.rewind (error));
+}
+
+/** The largest piece (core + halo) with tiles of \a side, estimated from the sample;
+ * only tiles with a core point count, so the count map is never larger than the sample.
+ */
+double
+largestPiece (const FirstPass& pass, double side, double halo)
+{
+  pcl::fan_mesh::TileGrid grid;
+  if (!grid.setup (pass.lower, pass.upper, side, halo))
+    return (std::numeric_limits<double>::infinity());
+  // Counts by tile: a flat array for the usual sides, a map when the grid is much
+  // larger than the sample. \a counterOf (tile) is the tile's count, or null for a tile
+  // without a core point.
+  std::size_t largest = 0;
+  const auto countPieces = [&] (const auto& counterOf) {
     for (const pcl::PointXYZ& p : *pass.sample)
-      if (occupied.insert (grid.coreTile (p.getVector3fMap ())).second && occupied.size () > max_pieces)
-      {
-        error = "-tile " + std::to_string (side) + " cuts the cloud into more than " + std::to_string (max_pieces) +
-                " pieces: give a larger -tile";
-        return (false);
-      }
-    return (true);
-  }
-
-  /** Second pass: every finite point into its core piece and the halos it falls in; every point to
-    * the output (\a write_points (block, exact): the positions relative to the stream's origin and,
-    * for a cloud with double axes, the file's values; it sets \a error when it fails). */
-  template <typename WritePoints> bool
-  distribute (fan_mesh_tools::CloudStream& stream, const pcl::fan_mesh::TileGrid& grid,
-              fan_mesh_tools::PieceWriter& pieces, const WritePoints& write_points, std::string& error)
-  {
-    std::vector<Eigen::Vector3f> block;
-    std::vector<Eigen::Vector3d> exact;
-    std::vector<Eigen::Vector3d>* const file_values = stream.hasDoubleAxes () ? &exact : nullptr;
-    std::uint32_t index = 0;
-    bool written = true, output = true;
-    while (written && output && !stopped (error) && stream.read (block, block_points, error, file_values) && !block.empty ())
-    {
-      for (const Eigen::Vector3f& p : block)
-      {
-        if (p.allFinite ())
-          grid.forEachPiece (p, [&] (std::uint32_t tile, bool core) { written = pieces.add (tile, index, p, core) && written; });
-        ++index;
-      }
-      output = write_points (block, exact);
-    }
-    written = pieces.close () && written;
-    if (!written)
-      error = "cannot write the piece files";
-    return (written && output && error.empty ());
-  }
-
-  /** Pieces meshed side by side, each within its share of the budget. The layout follows from the
-    * budget alone, so that the output is the same for any thread count; two, so that one piece's
-    * serial parts (its file read, its triangles turned into the output's, its search's serial build)
-    * overlap the other's meshing. */
-  constexpr int pieces_in_memory = 2;
-
-  /** Mesh the pieces, up to pieces_in_memory at a time (each by a worker of its own, with a piece
-    * file of its own; the workers share \a threads), the largest pieces first; each piece's kept
-    * triangles go to \a out in that order, whatever order the pieces finish in, so that the output
-    * depends on the layout only. */
-  bool
-  meshPieces (const fan_mesh_tools::OutOfCoreSettings& settings, const fs::path& folder, const FirstPass& pass,
-              const fan_mesh_tools::PieceWriter& pieces, int threads, fan_mesh_tools::StreamedMeshWriter& out,
-              fan_mesh_tools::OutOfCoreReport& report, std::string& error)
-  {
-    const std::vector<std::pair<std::uint32_t, std::pair<std::size_t, std::size_t>>> jobs (pieces.counts ().begin (),
-                                                                                            pieces.counts ().end ());
-    std::mutex mutex, writing;
-    // Largest pieces first (the workers finish together); ties in tile order.
-    std::vector<std::size_t> schedule (jobs.size ());
-    std::iota (schedule.begin (), schedule.end (), std::size_t (0));
-    std::stable_sort (schedule.begin (), schedule.end (), [&] (std::size_t a, std::size_t b) {
-      return (jobs[a].second.first > jobs[b].second.first);
+      grid.forEachPiece (p.getVector3fMap(), [&] (std::uint32_t tile, bool) {
+        if (std::size_t* count = counterOf (tile))
+          largest = std::max (largest, ++*count);
+      });
+  };
+  if (grid.size() <= 4 * pass.sample->size()) {
+    const std::size_t no_core = std::numeric_limits<std::size_t>::max();
+    std::vector<std::size_t> counts (grid.size(), no_core);
+    for (const pcl::PointXYZ& p : *pass.sample)
+      counts[grid.coreTile (p.getVector3fMap())] = 0;
+    countPieces ([&] (std::uint32_t tile) {
+      return (counts[tile] == no_core ? nullptr : &counts[tile]);
     });
-    std::size_t next_job = 0;
-    bool failed = false;
-    const auto work = [&] (int worker_threads) {
-      pcl::FanMeshReconstruction<pcl::PointXYZ> reconstruction;
-      reconstruction.setK (settings.k);
-      reconstruction.setNumberOfThreads (static_cast<unsigned int> (worker_threads));
-      fan_mesh_tools::LoadedPiece piece;
-      Tiler::TriangleList kept;
-      for (;;)
+  }
+  else {
+    std::unordered_map<std::uint32_t, std::size_t> counts;
+    for (const pcl::PointXYZ& p : *pass.sample)
+      counts.emplace (grid.coreTile (p.getVector3fMap()), 0);
+    countPieces ([&] (std::uint32_t tile) {
+      const auto found = counts.find (tile);
+      return (found == counts.end() ? nullptr : &found->second);
+    });
+  }
+  return (static_cast<double> (largest) * static_cast<double> (pass.stride));
+}
+
+/** Pieces a layout may have (a file each). */
+constexpr std::size_t max_pieces = 100000;
+
+/** [low, high] (logarithms of tile sides) narrowed to within 1e-3 around where \a
+ * larger starts to hold, given that it does not at \a low and does at \a high (and
+ * holds for larger sides). */
+template <typename Predicate>
+std::pair<double, double>
+narrow (double low, double high, const Predicate& larger)
+{
+  for (int step = 0; step < 60 && high - low > 1e-3; ++step) {
+    const double middle = 0.5 * (low + high);
+    (larger (middle) ? high : low) = middle;
+  }
+  return {low, high};
+}
+
+/** Halo from the sample's K-th neighbour distance (a surface: distances scale as 1 /
+ * sqrt (density)), tile side the largest whose pieces fit \a max_piece points, at least
+ * half the halo (smaller tiles would spend the budget on halos) and no smaller than the
+ * grid can hold (a small halo on a large cloud would otherwise start the search at more
+ * tiles than TileGrid::maxTiles ()). */
+bool
+layTiles (const fan_mesh_tools::OutOfCoreSettings& settings,
+          const FirstPass& pass,
+          std::size_t max_piece,
+          pcl::fan_mesh::TileGrid& grid,
+          std::string& error)
+{
+  pcl::Indices all (pass.sample->size());
+  for (std::size_t i = 0; i < all.size(); ++i)
+    all[i] = static_cast<pcl::index_t> (i);
+  // The K-th neighbour distance of pcl::FanMeshTiler::estimateNeighborDistance, not
+  // eval's meanSpacing (the nearest one's): -halo_scale counts what
+  // FanMeshTiler::setHaloScale counts.
+  const double halo =
+      settings.halo > 0.0
+          ? settings.halo
+          : settings.halo_scale *
+                Tiler::estimateNeighborDistance (pass.sample, all, settings.k) /
+                std::sqrt (static_cast<double> (pass.stride));
+  double side = settings.tile_size;
+  if (!(side > 0.0)) {
+    const double extent =
+        std::max (static_cast<double> ((pass.upper - pass.lower).maxCoeff()), 1e-30);
+    double low = std::log (std::max (halo / 2.0, extent * 1e-6)),
+           high = std::log (extent * 1.01);
+    const auto tooLarge = [&] (double log_side) {
+      return (largestPiece (pass, std::exp (log_side), halo) >
+              static_cast<double> (max_piece));
+    };
+    const auto gridHolds = [&] (double log_side) {
+      pcl::fan_mesh::TileGrid trial;
+      return (trial.setup (pass.lower, pass.upper, std::exp (log_side), halo));
+    };
+    if (!gridHolds (low))
+      low = narrow (low, high, gridHolds).second;
+    // The smallest sides are checked last: in tiles smaller than the halo, every point
+    // falls in many pieces, and counting them takes longer than the rest of the search.
+    low = tooLarge (high) ? narrow (low, high, tooLarge).first : high;
+    if (tooLarge (low)) {
+      error = "the memory budget is too small: pieces of " +
+              std::to_string (max_piece) +
+              " points cannot hold a tile with its halo of " + std::to_string (halo);
+      return (false);
+    }
+    side = std::exp (low);
+  }
+  if (settings.tile_size > 0.0 && settings.tile_size < halo) {
+    error =
+        "-tile " + std::to_string (settings.tile_size) + " is smaller than the halo " +
+        std::to_string (halo) +
+        ": every piece would be mostly halo (give a larger -tile or a smaller -halo)";
+    return (false);
+  }
+  if (!grid.setup (pass.lower, pass.upper, side, halo)) {
+    error = "cannot lay tiles of " + std::to_string (side) + " with a halo of " +
+            std::to_string (halo) + " over the cloud (at most " +
+            std::to_string (pcl::fan_mesh::TileGrid::maxTiles()) + " tiles)";
+    return (false);
+  }
+  // A given tile side may cut the cloud into more pieces than files are worth.
+  std::unordered_set<std::uint32_t> occupied;
+  for (const pcl::PointXYZ& p : *pass.sample)
+    if (occupied.insert (grid.coreTile (p.getVector3fMap())).second &&
+        occupied.size() > max_pieces) {
+      error = "-tile " + std::to_string (side) + " cuts the cloud into more than " +
+              std::to_string (max_pieces) + " pieces: give a larger -tile";
+      return (false);
+    }
+  return (true);
+}
+
+/** Second pass: every finite point into its core piece and the halos it falls in; every
+ * point to the output (\a write_points (block, exact): the positions relative to the
+ * stream's origin and, for a cloud with double axes, the file's values; it sets \a
+ * error when it fails). */
+template <typename WritePoints>
+bool
+distribute (fan_mesh_tools::CloudStream& stream,
+            const pcl::fan_mesh::TileGrid& grid,
+            fan_mesh_tools::PieceWriter& pieces,
+            const WritePoints& write_points,
+            std::string& error)
+{
+  std::vector<Eigen::Vector3f> block;
+  std::vector<Eigen::Vector3d> exact;
+  std::vector<Eigen::Vector3d>* const file_values =
+      stream.hasDoubleAxes() ? &exact : nullptr;
+  std::uint32_t index = 0;
+  bool written = true, output = true;
+  while (written && output && !stopped (error) &&
+         stream.read (block, block_points, error, file_values) && !block.empty()) {
+    for (const Eigen::Vector3f& p : block) {
+      if (p.allFinite())
+        grid.forEachPiece (p, [&] (std::uint32_t tile, bool core) {
+          written = pieces.add (tile, index, p, core) && written;
+        });
+      ++index;
+    }
+    output = write_points (block, exact);
+  }
+  written = pieces.close() && written;
+  if (!written)
+    error = "cannot write the piece files";
+  return (written && output && error.empty());
+}
+
+/** Pieces meshed side by side, each within its share of the budget. The layout follows
+ * from the budget alone, so that the output is the same for any thread count; two, so
+ * that one piece's serial parts (its file read, its triangles turned into the output's,
+ * its search's serial build) overlap the other's meshing. */
+constexpr int pieces_in_memory = 2;
+
+/** Mesh the pieces, up to pieces_in_memory at a time (each by a worker of its own, with
+ * a piece file of its own; the workers share \a threads), the largest pieces first;
+ * each piece's kept triangles go to \a out in that order, whatever order the pieces
+ * finish in, so that the output depends on the layout only. */
+bool
+meshPieces (const fan_mesh_tools::OutOfCoreSettings& settings,
+            const fs::path& folder,
+            const FirstPass& pass,
+            const fan_mesh_tools::PieceWriter& pieces,
+            int threads,
+            fan_mesh_tools::StreamedMeshWriter& out,
+            fan_mesh_tools::OutOfCoreReport& report,
+            std::string& error)
+{
+  const std::vector<std::pair<std::uint32_t, std::pair<std::size_t, std::size_t>>>
+      jobs (pieces.counts().begin(), pieces.counts().end());
+  std::mutex mutex, writing;
+  // Largest pieces first (the workers finish together); ties in tile order.
+  std::vector<std::size_t> schedule (jobs.size());
+  std::iota (schedule.begin(), schedule.end(), std::size_t (0));
+  std::stable_sort (
+      schedule.begin(), schedule.end(), [&] (std::size_t a, std::size_t b) {
+        return (jobs[a].second.first > jobs[b].second.first);
+      });
+  std::size_t next_job = 0;
+  bool failed = false;
+  const auto work = [&] (int worker_threads) {
+    pcl::FanMeshReconstruction<pcl::PointXYZ> reconstruction;
+    reconstruction.setK (settings.k);
+    reconstruction.setNumberOfThreads (static_cast<unsigned int> (worker_threads));
+    fan_mesh_tools::LoadedPiece piece;
+    Tiler::TriangleList kept;
+    for (;;) {
+      std::size_t position;
       {
-        std::size_t position;
-        {
-          std::lock_guard<std::mutex> lock (mutex);
-          if (!failed && stopped (error))
-            failed = true;
-          if (failed || next_job == jobs.size ())
-            return;
-          position = next_job++;
-        }
-        const auto& [tile, count] = jobs[schedule[position]];
-        const std::string path = fan_mesh_tools::PieceWriter::pathOf (folder.string (), tile);
-        const bool loaded = count.second == 0 || fan_mesh_tools::loadPiece (path, count.first, piece);
-        std::remove (path.c_str ());
-        fan_mesh_tools::PieceTriangles triangles;
-        if (loaded && count.second > 0)  // a file of halo points only is no piece
-        {
-          Tiler::meshPiece (reconstruction, piece.cloud, piece.core, pass.lower, pass.upper, Tiler::SeamRule::core_center, kept);
-          triangles.assign (kept, piece);
-        }
-        {
-          std::lock_guard<std::mutex> lock (mutex);
-          if (!loaded || failed)
-          {
-            if (!failed)
-              error = "cannot read the piece file '" + path + "'";
-            failed = true;
-            return;
-          }
-          if (count.second > 0)
-          {
-            ++report.pieces;
-            report.max_piece_points = std::max (report.max_piece_points, count.first);
-          }
-          report.triangles += triangles.size ();
-          report.seam_triangles += triangles.seam.size ();
-        }
-        std::lock_guard<std::mutex> lock (writing);
-        if (!out.pieceDone (position, std::move (triangles), report))
-        {
-          std::lock_guard<std::mutex> failing (mutex);
-          error = "cannot write '" + settings.output + "'";
+        std::lock_guard<std::mutex> lock (mutex);
+        if (!failed && stopped (error))
+          failed = true;
+        if (failed || next_job == jobs.size())
+          return;
+        position = next_job++;
+      }
+      const auto& [tile, count] = jobs[schedule[position]];
+      const std::string path =
+          fan_mesh_tools::PieceWriter::pathOf (folder.string(), tile);
+      const bool loaded =
+          count.second == 0 || fan_mesh_tools::loadPiece (path, count.first, piece);
+      std::remove (path.c_str());
+      fan_mesh_tools::PieceTriangles triangles;
+      if (loaded && count.second > 0) // a file of halo points only is no piece
+      {
+        Tiler::meshPiece (reconstruction,
+                          piece.cloud,
+                          piece.core,
+                          pass.lower,
+                          pass.upper,
+                          Tiler::SeamRule::core_center,
+                          kept);
+        triangles.assign (kept, piece);
+      }
+      {
+        std::lock_guard<std::mutex> lock (mutex);
+        if (!loaded || failed) {
+          if (!failed)
+            error = "cannot read the piece file '" + path + "'";
           failed = true;
           return;
         }
+        if (count.second > 0) {
+          ++report.pieces;
+          report.max_piece_points = std::max (report.max_piece_points, count.first);
+        }
+        report.triangles += triangles.size();
+        report.seam_triangles += triangles.seam.size();
       }
-    };
-    const int workers = std::clamp (threads, 1, pieces_in_memory);
-    std::vector<std::thread> others;
-    for (int w = 1; w < workers; ++w)
-      others.emplace_back (work, threads / workers);
-    work (threads / workers + threads % workers);
-    for (std::thread& other : others)
-      other.join ();
-    return (!failed);
-  }
+      std::lock_guard<std::mutex> lock (writing);
+      if (!out.pieceDone (position, std::move (triangles), report)) {
+        std::lock_guard<std::mutex> failing (mutex);
+        error = "cannot write '" + settings.output + "'";
+        failed = true;
+        return;
+      }
+    }
+  };
+  const int workers = std::clamp (threads, 1, pieces_in_memory);
+  std::vector<std::thread> others;
+  for (int w = 1; w < workers; ++w)
+    others.emplace_back (work, threads / workers);
+  work (threads / workers + threads % workers);
+  for (std::thread& other : others)
+    other.join();
+  return (!failed);
+}
 } // namespace
 
 void
-fan_mesh_tools::stopOutOfCore ()
+fan_mesh_tools::stopOutOfCore()
 {
   stop_requested.store (true);
 }
 
 bool
-fan_mesh_tools::meshOutOfCore (const OutOfCoreSettings& settings, OutOfCoreReport& report, std::string& error)
+fan_mesh_tools::meshOutOfCore (const OutOfCoreSettings& settings,
+                               OutOfCoreReport& report,
+                               std::string& error)
 {
-  report = OutOfCoreReport ();
-  error.clear ();
-  if (!(settings.memory_mb >= 4.0 && settings.memory_mb <= 1e7) || settings.k < 3 || settings.k > 64 ||
-      !(settings.halo_scale > 0.0) || !(settings.tile_size >= 0.0) || !(settings.halo >= 0.0) ||
-      settings.threads < 0 || settings.threads > 1024)
-  {
-    error = "-memory_mb must be 4 to 1e7, -k 3 to 64, -halo_scale above 0, -tile and -halo 0 or more, -threads 0 to 1024";
+  report = OutOfCoreReport();
+  error.clear();
+  if (!(settings.memory_mb >= 4.0 && settings.memory_mb <= 1e7) || settings.k < 3 ||
+      settings.k > 64 || !(settings.halo_scale > 0.0) || !(settings.tile_size >= 0.0) ||
+      !(settings.halo >= 0.0) || settings.threads < 0 || settings.threads > 1024) {
+    error = "-memory_mb must be 4 to 1e7, -k 3 to 64, -halo_scale above 0, -tile and "
+            "-halo 0 or more, -threads 0 to 1024";
     return (false);
   }
-  const double physical_mb = static_cast<double> (sysconf (_SC_PHYS_PAGES)) * static_cast<double> (sysconf (_SC_PAGESIZE)) / (1024.0 * 1024.0);
-  if (physical_mb > 0.0 && settings.memory_mb > physical_mb)
-  {
-    error = "-memory_mb " + std::to_string (static_cast<long long> (settings.memory_mb)) + " is more than this machine's memory (" +
+  const double physical_mb = static_cast<double> (sysconf (_SC_PHYS_PAGES)) *
+                             static_cast<double> (sysconf (_SC_PAGESIZE)) /
+                             (1024.0 * 1024.0);
+  if (physical_mb > 0.0 && settings.memory_mb > physical_mb) {
+    error = "-memory_mb " +
+            std::to_string (static_cast<long long> (settings.memory_mb)) +
+            " is more than this machine's memory (" +
             std::to_string (static_cast<long long> (physical_mb)) + " MB)";
     return (false);
   }
-  if (sameFile (settings.input, settings.output))
-  {
+  if (sameFile (settings.input, settings.output)) {
     error = "the output would overwrite the input '" + settings.input + "'";
     return (false);
   }
@@ -353,76 +390,91 @@ fan_mesh_tools::meshOutOfCore (const OutOfCoreSettings& settings, OutOfCoreRepor
   CloudStream stream;
   if (!stream.open (settings.input, error))
     return (false);
-  if (stream.size () >= (std::size_t (1) << 31))
-  {
+  if (stream.size() >= (std::size_t (1) << 31)) {
     error = "'" + settings.input + "' has more than 2^31 points";
     return (false);
   }
-  report.points = stream.size ();
+  report.points = stream.size();
   const double budget = settings.memory_mb * 1024.0 * 1024.0;
-  const int threads = settings.threads > 0 ? settings.threads : std::max (1, static_cast<int> (std::thread::hardware_concurrency ()));
+  const int threads =
+      settings.threads > 0
+          ? settings.threads
+          : std::max (1, static_cast<int> (std::thread::hardware_concurrency()));
   FirstPass pass;
   pcl::fan_mesh::TileGrid grid;
   bool laid = false;
   pcl::StopWatch stage;
-  if (!scanCloud (stream, static_cast<std::size_t> (std::clamp (budget / 8.0 / 64.0, 1000.0, 200000.0)), pass, error))
+  if (!scanCloud (
+          stream,
+          static_cast<std::size_t> (std::clamp (budget / 8.0 / 64.0, 1000.0, 200000.0)),
+          pass,
+          error))
     error = "'" + settings.input + "': " + error;
   else
-    laid = layTiles (settings, pass, static_cast<std::size_t> (0.6 * budget / mesh_bytes_per_point / pieces_in_memory), grid, error);
-  report.scan_seconds = stage.getTimeSeconds ();
+    laid = layTiles (settings,
+                     pass,
+                     static_cast<std::size_t> (0.6 * budget / mesh_bytes_per_point /
+                                               pieces_in_memory),
+                     grid,
+                     error);
+  report.scan_seconds = stage.getTimeSeconds();
   if (!laid)
     return (false);
-  report.tile_size = grid.tileSize ();
-  report.halo = grid.halo ();
+  report.tile_size = grid.tileSize();
+  report.halo = grid.halo();
 
-  // The piece files in a folder beside the output, the output written beside it and renamed onto it
-  // at the end: both removed on a failure or a stop (stopOutOfCore).
+  // The piece files in a folder beside the output, the output written beside it and
+  // renamed onto it at the end: both removed on a failure or a stop (stopOutOfCore).
   TemporaryFile scratch (settings.output, ".tiles", "", false);
   TemporaryFile partial (settings.output, ".tiles", ".ply", true);
   std::error_code failure;
-  if (!fs::create_directory (scratch.path (), failure))
-  {
-    error = "cannot create the folder '" + scratch.path ().string () + "'";
+  if (!fs::create_directory (scratch.path(), failure)) {
+    error = "cannot create the folder '" + scratch.path().string() + "'";
     return (false);
   }
   {
     StreamedMeshWriter out;
-    if (!out.open (partial.path (), stream.size (), stream.hasDoubleAxes ()))
-    {
+    if (!out.open (partial.path(), stream.size(), stream.hasDoubleAxes())) {
       error = "cannot write '" + settings.output + "'";
       return (false);
     }
-    // A quarter of the budget, or less when the cloud's records (about one and a bit per point) fit.
-    const double records_bytes = (2.0 * static_cast<double> (stream.size ()) + 1024.0) * (3 * sizeof (PieceRecord) + 2 * sizeof (std::uint32_t));
-    PieceWriter pieces (scratch.path ().string (), static_cast<std::size_t> (std::min (budget / 4.0, records_bytes)));
+    // A quarter of the budget, or less when the cloud's records (about one and a bit
+    // per point) fit.
+    const double records_bytes =
+        (2.0 * static_cast<double> (stream.size()) + 1024.0) *
+        (3 * sizeof (PieceRecord) + 2 * sizeof (std::uint32_t));
+    PieceWriter pieces (
+        scratch.path().string(),
+        static_cast<std::size_t> (std::min (budget / 4.0, records_bytes)));
     bool done = false;
-    const auto writePoints = [&] (const std::vector<Eigen::Vector3f>& block, const std::vector<Eigen::Vector3d>& exact) {
+    const auto writePoints = [&] (const std::vector<Eigen::Vector3f>& block,
+                                  const std::vector<Eigen::Vector3d>& exact) {
       if (out.writePoints (block, exact))
         return (true);
       error = "cannot write '" + settings.output + "'";
       return (false);
     };
-    stage.reset ();
+    stage.reset();
     done = distribute (stream, grid, pieces, writePoints, error);
-    report.distribute_seconds = stage.getTimeSeconds ();
+    report.distribute_seconds = stage.getTimeSeconds();
     if (!done)
       return (false);
     pass.sample.reset (new pcl::PointCloud<pcl::PointXYZ>);
-    stage.reset ();
-    done = meshPieces (settings, scratch.path (), pass, pieces, threads, out, report, error);
-    report.mesh_seconds = stage.getTimeSeconds ();
+    stage.reset();
+    done = meshPieces (
+        settings, scratch.path(), pass, pieces, threads, out, report, error);
+    report.mesh_seconds = stage.getTimeSeconds();
     if (!done)
       return (false);
-    if (report.triangles == report.seam_duplicates_removed)
-    {
-      error = "no triangle could be built from '" + settings.input + "' (too few, collinear or non-finite points)";
+    if (report.triangles == report.seam_duplicates_removed) {
+      error = "no triangle could be built from '" + settings.input +
+              "' (too few, collinear or non-finite points)";
       return (false);
     }
-    stage.reset ();
-    done = out.close ();
-    report.write_seconds = stage.getTimeSeconds ();
-    if (!done)
-    {
+    stage.reset();
+    done = out.close();
+    report.write_seconds = stage.getTimeSeconds();
+    if (!done) {
       error = "cannot write '" + settings.output + "'";
       return (false);
     }

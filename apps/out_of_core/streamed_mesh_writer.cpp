@@ -12,59 +12,70 @@
 #include <utility>
 
 void
-fan_mesh_tools::PieceTriangles::assign (const pcl::fan_mesh::TriangleList& kept, const LoadedPiece& piece)
+fan_mesh_tools::PieceTriangles::assign (const pcl::fan_mesh::TriangleList& kept,
+                                        const LoadedPiece& piece)
 {
   const auto isSeam = [&] (const std::array<pcl::index_t, 3>& v) {
     return (!piece.core[v[0]] || !piece.core[v[1]] || !piece.core[v[2]]);
   };
-  const auto seams = static_cast<std::size_t> (std::count_if (kept.begin (), kept.end (), isSeam));
-  inner.resize (ply_face_bytes * (kept.size () - seams));
-  seam.clear ();
+  const auto seams =
+      static_cast<std::size_t> (std::count_if (kept.begin(), kept.end(), isSeam));
+  inner.resize (ply_face_bytes * (kept.size() - seams));
+  seam.clear();
   seam.reserve (seams);
-  unsigned char* face = inner.data ();
-  for (const auto& triangle : kept)
-  {
+  unsigned char* face = inner.data();
+  for (const auto& triangle : kept) {
     std::array<std::int32_t, 3> v;
     for (int c = 0; c < 3; ++c)
       v[c] = static_cast<std::int32_t> (piece.cloud_index[triangle[c]]);
     if (isSeam (triangle))
       seam.push_back (v);
-    else
-    {
+    else {
       face[0] = 3;
-      std::memcpy (face + 1, v.data (), sizeof (v));
+      std::memcpy (face + 1, v.data(), sizeof (v));
       face += ply_face_bytes;
     }
   }
 }
 
 bool
-fan_mesh_tools::StreamedMeshWriter::open (const std::filesystem::path& path, std::size_t points, bool double_positions)
+fan_mesh_tools::StreamedMeshWriter::open (const std::filesystem::path& path,
+                                          std::size_t points,
+                                          bool double_positions)
 {
-  file_.reset (std::fopen (path.c_str (), "wb"));
+  file_.reset (std::fopen (path.c_str(), "wb"));
   points_ = points;
   double_positions_ = double_positions;
-  const std::string header = headerFor (std::numeric_limits<std::size_t>::max (), 0);
-  header_length_ = header.size ();
-  return (file_ && std::fwrite (header.data (), 1, header.size (), file_.get ()) == header.size ());
+  const std::string header = headerFor (std::numeric_limits<std::size_t>::max(), 0);
+  header_length_ = header.size();
+  return (file_ &&
+          std::fwrite (header.data(), 1, header.size(), file_.get()) == header.size());
 }
 
 bool
-fan_mesh_tools::StreamedMeshWriter::writePoints (const std::vector<Eigen::Vector3f>& block, const std::vector<Eigen::Vector3d>& exact)
+fan_mesh_tools::StreamedMeshWriter::writePoints (
+    const std::vector<Eigen::Vector3f>& block,
+    const std::vector<Eigen::Vector3d>& exact)
 {
   if (double_positions_)
-    return (exact.size () == block.size () &&
-            std::fwrite (exact.data (), sizeof (Eigen::Vector3d), exact.size (), file_.get ()) == exact.size ());
-  return (std::fwrite (block.data (), sizeof (Eigen::Vector3f), block.size (), file_.get ()) == block.size ());
+    return (exact.size() == block.size() && std::fwrite (exact.data(),
+                                                         sizeof (Eigen::Vector3d),
+                                                         exact.size(),
+                                                         file_.get()) == exact.size());
+  return (
+      std::fwrite (block.data(), sizeof (Eigen::Vector3f), block.size(), file_.get()) ==
+      block.size());
 }
 
 bool
-fan_mesh_tools::StreamedMeshWriter::pieceDone (std::size_t position, PieceTriangles&& triangles, OutOfCoreReport& report)
+fan_mesh_tools::StreamedMeshWriter::pieceDone (std::size_t position,
+                                               PieceTriangles&& triangles,
+                                               OutOfCoreReport& report)
 {
   done_.emplace (position, std::move (triangles));
   bool good = true;
-  for (auto next = done_.find (next_); next != done_.end (); next = done_.find (++next_))
-  {
+  for (auto next = done_.find (next_); next != done_.end();
+       next = done_.find (++next_)) {
     good = writeTriangles (next->second, report) && good;
     done_.erase (next);
   }
@@ -72,47 +83,58 @@ fan_mesh_tools::StreamedMeshWriter::pieceDone (std::size_t position, PieceTriang
 }
 
 bool
-fan_mesh_tools::StreamedMeshWriter::close ()
+fan_mesh_tools::StreamedMeshWriter::close()
 {
   const std::string header = headerFor (faces_, header_length_);
-  bool good = std::fflush (file_.get ()) == 0 && std::fseek (file_.get (), 0, SEEK_SET) == 0 &&
-              std::fwrite (header.data (), 1, header.size (), file_.get ()) == header.size ();
-  good = std::fclose (file_.release ()) == 0 && good;
+  bool good =
+      std::fflush (file_.get()) == 0 && std::fseek (file_.get(), 0, SEEK_SET) == 0 &&
+      std::fwrite (header.data(), 1, header.size(), file_.get()) == header.size();
+  good = std::fclose (file_.release()) == 0 && good;
   return (good);
 }
 
 std::string
-fan_mesh_tools::StreamedMeshWriter::headerFor (std::size_t faces, std::size_t length) const
+fan_mesh_tools::StreamedMeshWriter::headerFor (std::size_t faces,
+                                               std::size_t length) const
 {
   const std::string type = double_positions_ ? "double" : "float";
-  const std::string comment = "comment pcl_fan_mesh_tiles", rest =
-    "\nelement vertex " + std::to_string (points_) + "\nproperty " + type + " x\nproperty " + type + " y\nproperty " + type + " z\n"
-    "element face " + std::to_string (faces) + "\nproperty list uchar int vertex_indices\nend_header\n";
+  const std::string comment = "comment pcl_fan_mesh_tiles",
+                    rest = "\nelement vertex " + std::to_string (points_) +
+                           "\nproperty " + type + " x\nproperty " + type +
+                           " y\nproperty " + type +
+                           " z\n"
+                           "element face " +
+                           std::to_string (faces) +
+                           "\nproperty list uchar int vertex_indices\nend_header\n";
   const std::string start = "ply\nformat binary_little_endian 1.0\n";
-  const std::size_t unpadded = start.size () + comment.size () + rest.size ();
-  return (start + comment + std::string (length > unpadded ? length - unpadded : 0, ' ') + rest);
+  const std::size_t unpadded = start.size() + comment.size() + rest.size();
+  return (start + comment +
+          std::string (length > unpadded ? length - unpadded : 0, ' ') + rest);
 }
 
 bool
-fan_mesh_tools::StreamedMeshWriter::writeTriangles (const PieceTriangles& triangles, OutOfCoreReport& report)
+fan_mesh_tools::StreamedMeshWriter::writeTriangles (const PieceTriangles& triangles,
+                                                    OutOfCoreReport& report)
 {
-  bool good = std::fwrite (triangles.inner.data (), 1, triangles.inner.size (), file_.get ()) == triangles.inner.size ();
-  faces_ += triangles.inner.size () / ply_face_bytes;
-  bytes_.clear ();
-  for (const std::array<std::int32_t, 3>& triangle : triangles.seam)
-  {
+  bool good =
+      std::fwrite (triangles.inner.data(), 1, triangles.inner.size(), file_.get()) ==
+      triangles.inner.size();
+  faces_ += triangles.inner.size() / ply_face_bytes;
+  bytes_.clear();
+  for (const std::array<std::int32_t, 3>& triangle : triangles.seam) {
     pcl::index_t v[3];
     for (int c = 0; c < 3; ++c)
-      v[c] = compact_.emplace (triangle[c], static_cast<pcl::index_t> (compact_.size ())).first->second;
-    if (!seams_.insert (v[0], v[1], v[2]))
-    {
+      v[c] = compact_.emplace (triangle[c], static_cast<pcl::index_t> (compact_.size()))
+                 .first->second;
+    if (!seams_.insert (v[0], v[1], v[2])) {
       ++report.seam_duplicates_removed;
       continue;
     }
     bytes_.push_back (3);
-    const auto* bytes = reinterpret_cast<const unsigned char*> (triangle.data ());
-    bytes_.insert (bytes_.end (), bytes, bytes + sizeof (triangle));
+    const auto* bytes = reinterpret_cast<const unsigned char*> (triangle.data());
+    bytes_.insert (bytes_.end(), bytes, bytes + sizeof (triangle));
     ++faces_;
   }
-  return (std::fwrite (bytes_.data (), 1, bytes_.size (), file_.get ()) == bytes_.size () && good);
+  return (std::fwrite (bytes_.data(), 1, bytes_.size(), file_.get()) == bytes_.size() &&
+          good);
 }

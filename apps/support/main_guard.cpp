@@ -15,20 +15,17 @@
 int
 fan_mesh_tools::guardedMain (int argc, char** argv, int (*body) (int argc, char** argv))
 {
-  removeTemporaryOnSignal ();
-  try
-  {
+  removeTemporaryOnSignal();
+  try {
     return (body (argc, argv));
   }
-  catch (const std::bad_alloc&)
-  {
+  catch (const std::bad_alloc&) {
     std::fflush (stdout);
     std::fprintf (stderr, "error: out of memory\n");
   }
-  catch (const std::exception& e)
-  {
+  catch (const std::exception& e) {
     std::fflush (stdout);
-    std::fprintf (stderr, "error: %s\n", e.what ());
+    std::fprintf (stderr, "error: %s\n", e.what());
   }
   return (1);
 }

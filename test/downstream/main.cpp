@@ -23,9 +23,10 @@ main ()
   pcl::PolygonMesh mesh;
   fan_mesh.reconstruct (mesh);
 
-  const auto& statistics = fan_mesh.getStatistics ();
-  std::printf ("%zu triangles, %.1f %% of the points used as centres\n", mesh.polygons.size (),
-               100.0 * statistics.centerFraction ());
+  const auto& statistics = fan_mesh.getStatistics();
+  std::printf ("%zu triangles, %.1f %% of the points used as centres\n",
+               mesh.polygons.size(),
+               100.0 * statistics.centerFraction());
   // A 50 x 50 grid has 2 * 49 * 49 cells' worth of triangles at least.
-  return (mesh.polygons.size () >= 2u * 49u * 49u ? 0 : 1);
+  return (mesh.polygons.size() >= 2u * 49u * 49u ? 0 : 1);
 }

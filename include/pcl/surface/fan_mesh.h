@@ -6,241 +6,408 @@
 #pragma once
 
 #include <pcl/fan_mesh/exports.h>
-#include <pcl/surface/fan_mesh_statistics.h>
 #include <pcl/surface/fan_mesh/fan_walk.h>
+#include <pcl/surface/fan_mesh_statistics.h>
 #include <pcl/surface/laplacian_smoothing.h>
 #include <pcl/surface/reconstruction.h>
-#include <pcl/PolygonMesh.h>
-#include <pcl/Vertices.h>
 #include <pcl/memory.h>
 #include <pcl/point_cloud.h>
+#include <pcl/PolygonMesh.h>
 #include <pcl/types.h>
+#include <pcl/Vertices.h>
 
-#include <array>
 #include <algorithm>
+#include <array>
 #include <functional>
 #include <limits>
 #include <string>
 #include <vector>
 
-namespace pcl
-{
-  /** \brief Fan-Meshes surface reconstruction (Yan, Meng, Zha): a fast, local triangulation of dense
-    * scanned point clouds by triangle fans around selected centre points.
-    *
-    * For each centre P0 (chosen by the paper's rule: a point stops being a centre once it has been a
-    * neighbour in K-2 fans), its K nearest neighbours are ordered by angle around the best-fit plane
-    * and joined into the fan of triangles (P0, Pi, Pi+1). Local remeshing drops a neighbour at a vertex
-    * angle below the minimum angle and inserts a further neighbour into one above the maximum angle;
-    * a gap that cannot be closed is a boundary and emits no triangle. The Triangle Selection Record
-    * then removes duplicate (and, optionally, overlapping) triangles among the fans.
-    *
-    * Use it as pcl::GreedyProjectionTriangulation, without normals:
-    * \code
-    * pcl::FanMeshReconstruction<pcl::PointXYZ> fan_mesh;
-    * fan_mesh.setInputCloud (cloud);
-    * fan_mesh.setK (8);
-    * pcl::PolygonMesh mesh;
-    * fan_mesh.reconstruct (mesh);
-    * \endcode
-    * Neighbours come from the search set with setSearchMethod (any pcl::search::Search, e.g.
-    * pcl::search::KdTree for FLANN); without one, a pcl::search::UniformGrid is used: exact, and on
-    * dense scans the fastest of those measured (README). Non-finite points, and indices outside the cloud, take no part.
-    *
-    * \author pcl_fan_mesh developers
-    * \ingroup surface
-    */
-  template <typename PointInT>
-  class FanMeshReconstruction : public MeshConstruction<PointInT>
+namespace pcl {
+/** \brief Fan-Meshes surface reconstruction (Yan, Meng, Zha): a fast, local
+ * triangulation of dense scanned point clouds by triangle fans around selected centre
+ * points.
+ *
+ * For each centre P0 (chosen by the paper's rule: a point stops being a centre once it
+ * has been a neighbour in K-2 fans), its K nearest neighbours are ordered by angle
+ * around the best-fit plane and joined into the fan of triangles (P0, Pi, Pi+1). Local
+ * remeshing drops a neighbour at a vertex angle below the minimum angle and inserts a
+ * further neighbour into one above the maximum angle; a gap that cannot be closed is a
+ * boundary and emits no triangle. The Triangle Selection Record then removes duplicate
+ * (and, optionally, overlapping) triangles among the fans.
+ *
+ * Use it as pcl::GreedyProjectionTriangulation, without normals:
+ * \code
+ * pcl::FanMeshReconstruction<pcl::PointXYZ> fan_mesh;
+ * fan_mesh.setInputCloud (cloud);
+ * fan_mesh.setK (8);
+ * pcl::PolygonMesh mesh;
+ * fan_mesh.reconstruct (mesh);
+ * \endcode
+ * Neighbours come from the search set with setSearchMethod (any pcl::search::Search,
+ * e.g. pcl::search::KdTree for FLANN); without one, a pcl::search::UniformGrid is used:
+ * exact, and on dense scans the fastest of those measured (README). Non-finite points,
+ * and indices outside the cloud, take no part.
+ *
+ * \author pcl_fan_mesh developers
+ * \ingroup surface
+ */
+template <typename PointInT>
+class FanMeshReconstruction : public MeshConstruction<PointInT> {
+public:
+  using Ptr = shared_ptr<FanMeshReconstruction<PointInT>>;
+  using ConstPtr = shared_ptr<const FanMeshReconstruction<PointInT>>;
+
+  using MeshConstruction<PointInT>::reconstruct;
+  using PointCloudIn = pcl::PointCloud<PointInT>;
+  using SearchPtr = typename pcl::search::Search<PointInT>::Ptr;
+  using Triangle = std::array<index_t, 3>;
+  using TriangleList = fan_mesh::TriangleList;
+  using Smoothing = LaplacianSmoothing<PointInT>;
+  using SmoothingPtr = typename Smoothing::Ptr;
+
+  FanMeshReconstruction()
   {
-    public:
-      using Ptr = shared_ptr<FanMeshReconstruction<PointInT> >;
-      using ConstPtr = shared_ptr<const FanMeshReconstruction<PointInT> >;
+    check_tree_ = false;
+  } // the search is set up by performReconstruction
 
-      using MeshConstruction<PointInT>::reconstruct;
-      using PointCloudIn = pcl::PointCloud<PointInT>;
-      using SearchPtr = typename pcl::search::Search<PointInT>::Ptr;
-      using Triangle = std::array<index_t, 3>;
-      using TriangleList = fan_mesh::TriangleList;
-      using Smoothing = LaplacianSmoothing<PointInT>;
-      using SmoothingPtr = typename Smoothing::Ptr;
+  /** \brief Mesh the input cloud; the output cloud is the input converted, its polygons
+   * the triangles. Without an input cloud: an error and an empty mesh (the base class
+   * would dereference it). Otherwise as MeshConstruction::reconstruct, with the cloud
+   * converted while the search is built. */
+  void
+  reconstruct (pcl::PolygonMesh& output) override;
 
-      FanMeshReconstruction () { check_tree_ = false; }  // the search is set up by performReconstruction
+  /** \brief Mesh the input cloud into plain index triples (cloud indices), in the order
+   * of the polygons reconstruct (pcl::PolygonMesh&) gives, without a pcl::Vertices (one
+   * allocation) per triangle: for callers that write or process the triangles
+   * themselves. With smoothing the triangles are those of the smoothed points. Without
+   * an input cloud: an error and no triangle. */
+  void
+  reconstruct (TriangleList& triangles);
 
-      /** \brief Mesh the input cloud; the output cloud is the input converted, its polygons the triangles.
-        * Without an input cloud: an error and an empty mesh (the base class would dereference it).
-        * Otherwise as MeshConstruction::reconstruct, with the cloud converted while the search is built. */
-      void reconstruct (pcl::PolygonMesh& output) override;
+  /** \brief Number of nearest neighbours of a fan (K of the paper), 3 to 64. Default 8.
+   */
+  inline void
+  setK (int k)
+  {
+    k_ = k;
+  }
+  inline int
+  getK () const
+  {
+    return (k_);
+  }
 
-      /** \brief Mesh the input cloud into plain index triples (cloud indices), in the order of the
-        * polygons reconstruct (pcl::PolygonMesh&) gives, without a pcl::Vertices (one allocation) per
-        * triangle: for callers that write or process the triangles themselves. With smoothing the
-        * triangles are those of the smoothed points. Without an input cloud: an error and no triangle. */
-      void reconstruct (TriangleList& triangles);
+  /** \brief Vertex angle (radians) below which a fan drops a neighbour (§4.2). Default
+   * 30°. */
+  inline void
+  setMinimumAngle (double angle)
+  {
+    parameters_.min_angle = static_cast<float> (angle);
+  }
+  inline double
+  getMinimumAngle () const
+  {
+    return (parameters_.min_angle);
+  }
 
-      /** \brief Number of nearest neighbours of a fan (K of the paper), 3 to 64. Default 8. */
-      inline void setK (int k) { k_ = k; }
-      inline int getK () const { return (k_); }
+  /** \brief Vertex angle (radians) above which a fan inserts a further neighbour (§4.3)
+   * and, failing that, leaves the gap open. Default 135°. */
+  inline void
+  setMaximumAngle (double angle)
+  {
+    parameters_.max_angle = static_cast<float> (angle);
+  }
+  inline double
+  getMaximumAngle () const
+  {
+    return (parameters_.max_angle);
+  }
 
-      /** \brief Vertex angle (radians) below which a fan drops a neighbour (§4.2). Default 30°. */
-      inline void setMinimumAngle (double angle) { parameters_.min_angle = static_cast<float> (angle); }
-      inline double getMinimumAngle () const { return (parameters_.min_angle); }
+  /** \brief How many nearest neighbours (counting the K of the fan) are searched for a
+   * neighbour to insert into a wide vertex angle: the paper's "threshold number of
+   * neighbours". Default 200 (reaches about 10 h on a scan). */
+  inline void
+  setInsertionLimit (int limit)
+  {
+    insertion_limit_ = limit;
+  }
+  inline int
+  getInsertionLimit () const
+  {
+    return (insertion_limit_);
+  }
 
-      /** \brief Vertex angle (radians) above which a fan inserts a further neighbour (§4.3) and, failing
-        * that, leaves the gap open. Default 135°. */
-      inline void setMaximumAngle (double angle) { parameters_.max_angle = static_cast<float> (angle); }
-      inline double getMaximumAngle () const { return (parameters_.max_angle); }
+  /** \brief Largest angle (radians) to the fan's plane at which a neighbour may be
+   * inserted, so that an insertion never reaches across to another sheet of the
+   * surface. Default 45°. */
+  inline void
+  setMaximumInsertionElevation (double angle)
+  {
+    parameters_.max_elevation = static_cast<float> (angle);
+  }
+  inline double
+  getMaximumInsertionElevation () const
+  {
+    return (parameters_.max_elevation);
+  }
 
-      /** \brief How many nearest neighbours (counting the K of the fan) are searched for a neighbour to
-        * insert into a wide vertex angle: the paper's "threshold number of neighbours". Default 200 (reaches about 10 h on a scan). */
-      inline void setInsertionLimit (int limit) { insertion_limit_ = limit; }
-      inline int getInsertionLimit () const { return (insertion_limit_); }
+  /** \brief A point is no longer a centre once fans gave it this many edges (§3.2: a
+   * neighbour gains one to three edges per fan); 0 means the paper's K-2. Default 0. */
+  inline void
+  setCenterUseLimit (int limit)
+  {
+    center_use_limit_ = limit;
+  }
+  inline int
+  getCenterUseLimit () const
+  {
+    return (center_use_limit_);
+  }
 
-      /** \brief Largest angle (radians) to the fan's plane at which a neighbour may be inserted, so that
-        * an insertion never reaches across to another sheet of the surface. Default 45°. */
-      inline void setMaximumInsertionElevation (double angle) { parameters_.max_elevation = static_cast<float> (angle); }
-      inline double getMaximumInsertionElevation () const { return (parameters_.max_elevation); }
+  /** \brief When a point stops being a centre (§3.2). */
+  using CenterRule = fan_mesh::CenterRule;
+  inline void
+  setCenterRule (CenterRule rule)
+  {
+    center_rule_ = rule;
+  }
+  inline CenterRule
+  getCenterRule () const
+  {
+    return (center_rule_);
+  }
 
-      /** \brief A point is no longer a centre once fans gave it this many edges (§3.2: a neighbour gains
-        * one to three edges per fan); 0 means the paper's K-2. Default 0. */
-      inline void setCenterUseLimit (int limit) { center_use_limit_ = limit; }
-      inline int getCenterUseLimit () const { return (center_use_limit_); }
+  /** \brief closed_umbrella: the corner angles (in turns of 2 pi) that a point's
+   * triangles must sum to before the umbrella pass spends it. Above one turn because
+   * overlapping triangles of neighbouring fans count twice. 0.5 to 4. Default 1.2. */
+  inline void
+  setUmbrellaClosure (double turns)
+  {
+    umbrella_closure_ = static_cast<float> (turns);
+  }
+  inline double
+  getUmbrellaClosure () const
+  {
+    return (umbrella_closure_);
+  }
 
-      /** \brief When a point stops being a centre (§3.2). */
-      using CenterRule = fan_mesh::CenterRule;
-      inline void setCenterRule (CenterRule rule) { center_rule_ = rule; }
-      inline CenterRule getCenterRule () const { return (center_rule_); }
+  /** \brief How a wide vertex angle is filled (§4.3). Default empty_circle. */
+  inline void
+  setInsertionRule (fan_mesh::InsertionRule rule)
+  {
+    parameters_.insertion_rule = rule;
+  }
+  inline fan_mesh::InsertionRule
+  getInsertionRule () const
+  {
+    return (parameters_.insertion_rule);
+  }
 
-      /** \brief closed_umbrella: the corner angles (in turns of 2 pi) that a point's triangles must sum to
-        * before the umbrella pass spends it. Above one turn because overlapping triangles of
-        * neighbouring fans count twice. 0.5 to 4. Default 1.2. */
-      inline void setUmbrellaClosure (double turns) { umbrella_closure_ = static_cast<float> (turns); }
-      inline double getUmbrellaClosure () const { return (umbrella_closure_); }
+  /** \brief Retry a fan whose gap cannot be closed on the plane of the largest
+   * eigenvalue (the paper's sharp-edge rule, §4.3). Default on. */
+  inline void
+  setSharpEdgeRebuild (bool enabled)
+  {
+    parameters_.sharp_edge_rebuild = enabled;
+  }
+  inline bool
+  getSharpEdgeRebuild () const
+  {
+    return (parameters_.sharp_edge_rebuild);
+  }
 
-      /** \brief How a wide vertex angle is filled (§4.3). Default empty_circle. */
-      inline void setInsertionRule (fan_mesh::InsertionRule rule) { parameters_.insertion_rule = rule; }
-      inline fan_mesh::InsertionRule getInsertionRule () const { return (parameters_.insertion_rule); }
+  /** \brief Remove duplicate triangles among the fans with the Triangle Selection
+   * Record. Default on. */
+  inline void
+  setUseTriangleSelectionRecord (bool enabled)
+  {
+    use_tsr_ = enabled;
+  }
+  inline bool
+  getUseTriangleSelectionRecord () const
+  {
+    return (use_tsr_);
+  }
 
-      /** \brief Retry a fan whose gap cannot be closed on the plane of the largest eigenvalue (the
-        * paper's sharp-edge rule, §4.3). Default on. */
-      inline void setSharpEdgeRebuild (bool enabled) { parameters_.sharp_edge_rebuild = enabled; }
-      inline bool getSharpEdgeRebuild () const { return (parameters_.sharp_edge_rebuild); }
+  /** \brief Also skip a triangle that shares its first edge with a recorded one on the
+   * same side (the paper's partial overlap step, §5). Default off: it costs coverage
+   * (see README). */
+  inline void
+  setSkipOverlaps (bool enabled)
+  {
+    skip_overlaps_ = enabled;
+  }
+  inline bool
+  getSkipOverlaps () const
+  {
+    return (skip_overlaps_);
+  }
 
-      /** \brief Remove duplicate triangles among the fans with the Triangle Selection Record. Default on. */
-      inline void setUseTriangleSelectionRecord (bool enabled) { use_tsr_ = enabled; }
-      inline bool getUseTriangleSelectionRecord () const { return (use_tsr_); }
+  /** \brief Threads that build the batches' fans (OpenMP); 0 means all cores. Default
+   * 0. The triangles are the same for any number of threads. */
+  void
+  setNumberOfThreads (unsigned int threads = 0);
+  inline unsigned int
+  getNumberOfThreads () const
+  {
+    return (threads_);
+  }
 
-      /** \brief Also skip a triangle that shares its first edge with a recorded one on the same side
-        * (the paper's partial overlap step, §5). Default off: it costs coverage (see README). */
-      inline void setSkipOverlaps (bool enabled) { skip_overlaps_ = enabled; }
-      inline bool getSkipOverlaps () const { return (skip_overlaps_); }
+  /** \brief The walk over the centres (§3.2) is cut into batches of this many
+   * consecutive points of its spatial order, meshed independently (in parallel) and
+   * merged with the Triangle Selection Record; a batch's fans see every point, but its
+   * centre rule counts only its own fans. The triangles depend on this size (and the
+   * cloud's), never on the thread count. 0 means one batch. Default automatic_batches:
+   * the size pointsPerBatchFor () picks for the cloud. */
+  inline void
+  setPointsPerBatch (std::size_t points)
+  {
+    points_per_batch_ = points;
+  }
+  inline std::size_t
+  getPointsPerBatch () const
+  {
+    return (points_per_batch_);
+  }
 
-      /** \brief Threads that build the batches' fans (OpenMP); 0 means all cores. Default 0. The
-        * triangles are the same for any number of threads. */
-      void setNumberOfThreads (unsigned int threads = 0);
-      inline unsigned int getNumberOfThreads () const { return (threads_); }
+  /** \brief setPointsPerBatch's value that lets the cloud's size choose the batches
+   * (pointsPerBatchFor). */
+  static constexpr std::size_t automatic_batches =
+      std::numeric_limits<std::size_t>::max();
 
-      /** \brief The walk over the centres (§3.2) is cut into batches of this many consecutive points of
-        * its spatial order, meshed independently (in parallel) and merged with the Triangle Selection
-        * Record; a batch's fans see every point, but its centre rule counts only its own fans. The
-        * triangles depend on this size (and the cloud's), never on the thread count. 0 means one batch.
-        * Default automatic_batches: the size pointsPerBatchFor () picks for the cloud. */
-      inline void setPointsPerBatch (std::size_t points) { points_per_batch_ = points; }
-      inline std::size_t getPointsPerBatch () const { return (points_per_batch_); }
+  /** \brief The batch size of automatic_batches for large clouds. */
+  static constexpr std::size_t largest_batch = 131072;
 
-      /** \brief setPointsPerBatch's value that lets the cloud's size choose the batches (pointsPerBatchFor). */
-      static constexpr std::size_t automatic_batches = std::numeric_limits<std::size_t>::max ();
+  /** \brief The batch size of automatic_batches for a walk of \a points points: batches
+   * of largest_batch points, but a cloud of fewer than 16 such batches is cut into up
+   * to 16 batches of equal size, each of at least 4096 points, so that small clouds are
+   * meshed in parallel, in batches small enough to balance unequal cores (one batch
+   * under 8192 points). Each batch adds a seam; at 4096 points and up its share of the
+   * triangles is small (doc/parameters.md: the horse's coverage is unchanged). */
+  static std::size_t
+  pointsPerBatchFor (std::size_t points)
+  {
+    constexpr std::size_t smallest = 4096, batches_wanted = 16;
+    const std::size_t batches = (points + largest_batch - 1) / largest_batch;
+    if (batches >= batches_wanted)
+      return (largest_batch);
+    const std::size_t count = std::max<std::size_t> (
+        {batches, std::min (batches_wanted, points / smallest), 1});
+    return (std::max<std::size_t> ((points + count - 1) / count, 1));
+  }
 
-      /** \brief The batch size of automatic_batches for large clouds. */
-      static constexpr std::size_t largest_batch = 131072;
+  /** \brief Smooth the points first (§4.1) with a copy of \a smoothing, configured by
+   * the caller; null turns smoothing off. Default off. The fans are built on the
+   * smoothed positions, and the output mesh's cloud holds them (the triangles' indices
+   * are still the input's). */
+  inline void
+  setSmoothing (const SmoothingPtr& smoothing)
+  {
+    smoothing_ = smoothing;
+  }
+  inline SmoothingPtr
+  getSmoothing () const
+  {
+    return (smoothing_);
+  }
 
-      /** \brief The batch size of automatic_batches for a walk of \a points points: batches of
-        * largest_batch points, but a cloud of fewer than 16 such batches is cut into up to 16 batches
-        * of equal size, each of at least 4096 points, so that small clouds are meshed in parallel, in
-        * batches small enough to balance unequal cores (one batch under 8192 points). Each batch adds
-        * a seam; at 4096 points and up its share of the triangles is small (doc/parameters.md: the
-        * horse's coverage is unchanged). */
-      static std::size_t
-      pointsPerBatchFor (std::size_t points)
-      {
-        constexpr std::size_t smallest = 4096, batches_wanted = 16;
-        const std::size_t batches = (points + largest_batch - 1) / largest_batch;
-        if (batches >= batches_wanted)
-          return (largest_batch);
-        const std::size_t count = std::max<std::size_t> ({batches, std::min (batches_wanted, points / smallest), 1});
-        return (std::max<std::size_t> ((points + count - 1) / count, 1));
-      }
+  /** \brief Called on the thread running reconstruct () with the share of the walk over
+   * the centres done, rising from 0 to 1 about 100 times a run (e.g. for a progress
+   * bar); empty (default) for none. */
+  using ProgressCallback = std::function<void (float fraction)>;
+  inline void
+  setProgressCallback (const ProgressCallback& callback)
+  {
+    progress_ = callback;
+  }
 
-      /** \brief Smooth the points first (§4.1) with a copy of \a smoothing, configured by the caller;
-        * null turns smoothing off. Default off. The fans are built on the smoothed positions, and the
-        * output mesh's cloud holds them (the triangles' indices are still the input's). */
-      inline void setSmoothing (const SmoothingPtr& smoothing) { smoothing_ = smoothing; }
-      inline SmoothingPtr getSmoothing () const { return (smoothing_); }
+  /** \brief The smoothed cloud of the last reconstruction (the input's size; what the
+   * output PolygonMesh's cloud holds), or null when it did not smooth. */
+  inline typename PointCloudIn::ConstPtr
+  getSmoothedCloud () const
+  {
+    return (smoothed_);
+  }
 
-      /** \brief Called on the thread running reconstruct () with the share of the walk over the
-        * centres done, rising from 0 to 1 about 100 times a run (e.g. for a progress bar); empty
-        * (default) for none. */
-      using ProgressCallback = std::function<void (float fraction)>;
-      inline void setProgressCallback (const ProgressCallback& callback) { progress_ = callback; }
+  /** \brief Figures of the last reconstruction. */
+  inline const FanMeshStatistics&
+  getStatistics () const
+  {
+    return (statistics_);
+  }
 
-      /** \brief The smoothed cloud of the last reconstruction (the input's size; what the output
-        * PolygonMesh's cloud holds), or null when it did not smooth. */
-      inline typename PointCloudIn::ConstPtr getSmoothedCloud () const { return (smoothed_); }
+protected:
+  using MeshConstruction<PointInT>::input_;
+  using MeshConstruction<PointInT>::indices_;
+  using MeshConstruction<PointInT>::tree_;
+  using MeshConstruction<PointInT>::check_tree_;
 
-      /** \brief Figures of the last reconstruction. */
-      inline const FanMeshStatistics& getStatistics () const { return (statistics_); }
+  std::string
+  getClassName () const override
+  {
+    return ("FanMeshReconstruction");
+  }
 
-    protected:
-      using MeshConstruction<PointInT>::input_;
-      using MeshConstruction<PointInT>::indices_;
-      using MeshConstruction<PointInT>::tree_;
-      using MeshConstruction<PointInT>::check_tree_;
+  void
+  performReconstruction (pcl::PolygonMesh& output) override;
+  void
+  performReconstruction (std::vector<pcl::Vertices>& polygons) override;
 
-      std::string getClassName () const override { return ("FanMeshReconstruction"); }
+private:
+  /** \brief Whether an input cloud is set; an error when not (both reconstruct
+   * overloads). */
+  bool
+  hasInput () const;
 
-      void performReconstruction (pcl::PolygonMesh& output) override;
-      void performReconstruction (std::vector<pcl::Vertices>& polygons) override;
+  /** \brief Every reconstruct: the triangles (pcl::Vertices or a TriangleList), and
+   * into \a cloud (when not null) the input converted, or with smoothing the smoothed
+   * cloud. */
+  template <typename TriangleOutput>
+  void
+  meshCloud (TriangleOutput& triangles, pcl::PCLPointCloud2* cloud);
 
-    private:
-      /** \brief Whether an input cloud is set; an error when not (both reconstruct overloads). */
-      bool hasInput () const;
+  /** \brief §4.1: the input with the valid points smoothed by a copy of smoothing_. */
+  typename PointCloudIn::ConstPtr
+  smoothPoints (const Indices& valid) const;
 
-      /** \brief Every reconstruct: the triangles (pcl::Vertices or a TriangleList), and into \a cloud
-        * (when not null) the input converted, or with smoothing the smoothed cloud. */
-      template <typename TriangleOutput> void
-      meshCloud (TriangleOutput& triangles, pcl::PCLPointCloud2* cloud);
+  /** \brief Reject parameters out of range with a PCL_ERROR; true when all are usable.
+   */
+  bool
+  checkParameters () const;
 
-      /** \brief §4.1: the input with the valid points smoothed by a copy of smoothing_. */
-      typename PointCloudIn::ConstPtr smoothPoints (const Indices& valid) const;
+  /** \brief Cloud indices of the points taking part: indices_ (or all) that are in
+   * range and finite. */
+  bool
+  collectValidPoints (Indices& valid) const;
 
-      /** \brief Reject parameters out of range with a PCL_ERROR; true when all are usable. */
-      bool checkParameters () const;
+  /** \brief The order in which centres are tried: a Morton (Z-order) walk, cache
+   * friendly and independent of the input order's quirks; deterministic. */
+  Indices
+  spatialWalkOrder (const Indices& valid) const;
 
-      /** \brief Cloud indices of the points taking part: indices_ (or all) that are in range and finite. */
-      bool collectValidPoints (Indices& valid) const;
+  /** \brief What the walk over the centres (fan_mesh::walkFans) is told, for a walk of
+   * \a points points. */
+  fan_mesh::FanWalkParameters
+  walkParameters (std::size_t points) const;
 
-      /** \brief The order in which centres are tried: a Morton (Z-order) walk, cache friendly and
-        * independent of the input order's quirks; deterministic. */
-      Indices spatialWalkOrder (const Indices& valid) const;
-
-      /** \brief What the walk over the centres (fan_mesh::walkFans) is told, for a walk of \a points points. */
-      fan_mesh::FanWalkParameters walkParameters (std::size_t points) const;
-
-      int k_ {8};
-      unsigned int threads_ {0};
-      std::size_t points_per_batch_ {automatic_batches};
-      int insertion_limit_ {200};
-      int center_use_limit_ {0};
-      CenterRule center_rule_ {CenterRule::closed_umbrella};
-      float umbrella_closure_ {1.2f};
-      bool use_tsr_ {true};
-      bool skip_overlaps_ {false};
-      fan_mesh::FanParameters parameters_;
-      SmoothingPtr smoothing_;
-      ProgressCallback progress_;
-      typename PointCloudIn::ConstPtr smoothed_;  ///< the smoothed cloud of the last reconstruction
-      FanMeshStatistics statistics_;
-  };
+  int k_{8};
+  unsigned int threads_{0};
+  std::size_t points_per_batch_{automatic_batches};
+  int insertion_limit_{200};
+  int center_use_limit_{0};
+  CenterRule center_rule_{CenterRule::closed_umbrella};
+  float umbrella_closure_{1.2f};
+  bool use_tsr_{true};
+  bool skip_overlaps_{false};
+  fan_mesh::FanParameters parameters_;
+  SmoothingPtr smoothing_;
+  ProgressCallback progress_;
+  typename PointCloudIn::ConstPtr
+      smoothed_; ///< the smoothed cloud of the last reconstruction
+  FanMeshStatistics statistics_;
+};
 } // namespace pcl
 
 #ifdef PCL_NO_PRECOMPILE

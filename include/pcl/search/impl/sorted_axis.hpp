@@ -7,10 +7,10 @@
 
 #pragma once
 
-#include <pcl/search/sorted_axis.h>
-#include <pcl/fan_mesh/k_best.h>
-#include <pcl/common/point_tests.h>  // pcl::isFinite
+#include <pcl/common/point_tests.h> // pcl::isFinite
 #include <pcl/console/print.h>
+#include <pcl/fan_mesh/k_best.h>
+#include <pcl/search/sorted_axis.h>
 
 #include <algorithm>
 #include <cmath>
@@ -21,66 +21,70 @@
 ///////////////////////////////////////////////////////////////////////////////////////////
 template <typename PointT>
 pcl::search::SortedAxis<PointT>::SortedAxis (bool sorted)
-  : pcl::search::Search<PointT> ("SortedAxis", sorted)
-{
-}
+: pcl::search::Search<PointT> ("SortedAxis", sorted)
+{}
 
 ///////////////////////////////////////////////////////////////////////////////////////////
-template <typename PointT> void
+template <typename PointT>
+void
 pcl::search::SortedAxis<PointT>::setWindowSize (int window_size)
 {
-  if (window_size < 1)
-  {
-    PCL_ERROR ("[pcl::search::%s::setWindowSize] Window size must be ≥ 1, got %d; keeping %d.\n",
-               getName ().c_str (), window_size, window_size_);
+  if (window_size < 1) {
+    PCL_ERROR ("[pcl::search::%s::setWindowSize] Window size must be ≥ 1, got %d; "
+               "keeping %d.\n",
+               getName().c_str(),
+               window_size,
+               window_size_);
     return;
   }
   window_size_ = window_size;
 }
 
 ///////////////////////////////////////////////////////////////////////////////////////////
-template <typename PointT> void
+template <typename PointT>
+void
 pcl::search::SortedAxis<PointT>::setInputCloud (const PointCloudConstPtr& cloud,
                                                 const IndicesConstPtr& indices)
 {
   input_ = cloud;
   indices_ = indices;
   for (auto& table : tables_)
-    table = AxisTable ();
+    table = AxisTable();
   spacing_ = 0.0f;
 
-  detail::SearchPoints points = detail::pointsToSearch<PointT> (getName (), cloud, indices);
-  if (points.empty ())
+  detail::SearchPoints points =
+      detail::pointsToSearch<PointT> (getName(), cloud, indices);
+  if (points.empty())
     return;
   // Sorted in turn by x, y and z (stable: the order of ties is deterministic).
   detail::SearchPoints buffer;
-  for (int axis = 0; axis < 3; ++axis)
-  {
+  for (int axis = 0; axis < 3; ++axis) {
     detail::sortByCoordinate (points, axis, buffer);
     buildTable (axis, points);
   }
-  estimateSpacing ();
+  estimateSpacing();
 }
 
 ///////////////////////////////////////////////////////////////////////////////////////////
-template <typename PointT> void
+template <typename PointT>
+void
 pcl::search::SortedAxis<PointT>::buildTable (int axis,
                                              const detail::SearchPoints& sorted)
 {
-  const std::size_t n = sorted.size ();
+  const std::size_t n = sorted.size();
   AxisTable& table = tables_[axis];
   table.index.resize (n);
   for (auto& c : table.coord)
     c.resize (n);
-  for (std::size_t rank = 0; rank < n; ++rank)
-  {
+  for (std::size_t rank = 0; rank < n; ++rank) {
     for (int c = 0; c < 3; ++c)
       table.coord[c][rank] = sorted[rank].xyz[c];
     table.index[rank] = sorted[rank].index;
   }
 
-  // About 4 points per bucket; bucketOf is monotone, so a value's rank lies in its bucket.
-  const float* key = table.coord[axis].data ();
+  // About 4 points per bucket; bucketOf is monotone, so a value's rank lies in its
+  // bucket.
+  const float* key = table.coord[axis].data();
   const std::size_t buckets = std::max<std::size_t> (1, n / 4);
   const float extent = key[n - 1] - key[0];
   table.origin = key[0];
@@ -88,16 +92,17 @@ pcl::search::SortedAxis<PointT>::buildTable (int axis,
   table.bucket_start.assign (buckets + 1, static_cast<uindex_t> (n));
   for (std::size_t rank = n; rank-- > 0;)
     table.bucket_start[bucketOf (table, key[rank])] = static_cast<uindex_t> (rank);
-  for (std::size_t b = buckets; b-- > 0;)  // empty buckets start where the next one does
+  for (std::size_t b = buckets; b-- > 0;) // empty buckets start where the next one does
     table.bucket_start[b] = std::min (table.bucket_start[b], table.bucket_start[b + 1]);
 }
 
 ///////////////////////////////////////////////////////////////////////////////////////////
-template <typename PointT> void
-pcl::search::SortedAxis<PointT>::estimateSpacing ()
+template <typename PointT>
+void
+pcl::search::SortedAxis<PointT>::estimateSpacing()
 {
   // Median distance to the nearest other point over an evenly spread sample of ranks.
-  const std::size_t n = size ();
+  const std::size_t n = size();
   if (n < 2)
     return;
   const std::size_t samples = std::min<std::size_t> (n, 101);
@@ -106,64 +111,70 @@ pcl::search::SortedAxis<PointT>::estimateSpacing ()
   Indices k_indices;
   std::vector<float> k_sqr_distances;
   const AxisTable& table = tables_[0];
-  const float inf = std::numeric_limits<float>::infinity ();
-  for (std::size_t s = 0; s < samples; ++s)
-  {
+  const float inf = std::numeric_limits<float>::infinity();
+  for (std::size_t s = 0; s < samples; ++s) {
     const std::size_t rank = s * (n - 1) / std::max<std::size_t> (1, samples - 1);
-    const float query[3] = {table.coord[0][rank], table.coord[1][rank], table.coord[2][rank]};
+    const float query[3] = {
+        table.coord[0][rank], table.coord[1][rank], table.coord[2][rank]};
     const int axis = chooseAxis (query, 0.0f);
     const auto scan = [&] (auto& best) { scanOutward (query, axis, best); };
     if (keepBest (2, inf, nullptr, k_indices, k_sqr_distances, scan) == 2)
       nearest.push_back (k_sqr_distances[1]);
   }
-  if (nearest.empty ())
+  if (nearest.empty())
     return;
-  auto median = nearest.begin () + nearest.size () / 2;
-  std::nth_element (nearest.begin (), median, nearest.end ());
+  auto median = nearest.begin() + nearest.size() / 2;
+  std::nth_element (nearest.begin(), median, nearest.end());
   spacing_ = std::sqrt (*median);
 }
 
 ///////////////////////////////////////////////////////////////////////////////////////////
-template <typename PointT> inline std::size_t
+template <typename PointT>
+inline std::size_t
 pcl::search::SortedAxis<PointT>::bucketOf (const AxisTable& table, float value) const
 {
   const float b = (value - table.origin) * table.inv_bucket_width;
-  const std::size_t last = table.bucket_start.size () - 2;
+  const std::size_t last = table.bucket_start.size() - 2;
   if (!(b > 0.0f))
     return (0);
   return (b >= static_cast<float> (last) ? last : static_cast<std::size_t> (b));
 }
 
 ///////////////////////////////////////////////////////////////////////////////////////////
-template <typename PointT> inline std::size_t
+template <typename PointT>
+inline std::size_t
 pcl::search::SortedAxis<PointT>::rankOf (int axis, float value) const
 {
   const AxisTable& table = tables_[axis];
   const std::size_t b = bucketOf (table, value);
-  const float* key = table.coord[axis].data ();
-  return (std::lower_bound (key + table.bucket_start[b], key + table.bucket_start[b + 1], value) - key);
+  const float* key = table.coord[axis].data();
+  return (std::lower_bound (
+              key + table.bucket_start[b], key + table.bucket_start[b + 1], value) -
+          key);
 }
 
 ///////////////////////////////////////////////////////////////////////////////////////////
-template <typename PointT> inline std::size_t
+template <typename PointT>
+inline std::size_t
 pcl::search::SortedAxis<PointT>::slabPopulation (int axis, float lo, float hi) const
 {
   const AxisTable& table = tables_[axis];
-  return (table.bucket_start[bucketOf (table, hi) + 1] - table.bucket_start[bucketOf (table, lo)]);
+  return (table.bucket_start[bucketOf (table, hi) + 1] -
+          table.bucket_start[bucketOf (table, lo)]);
 }
 
 ///////////////////////////////////////////////////////////////////////////////////////////
-template <typename PointT> inline int
-pcl::search::SortedAxis<PointT>::chooseAxis (const float query[3], float half_width) const
+template <typename PointT>
+inline int
+pcl::search::SortedAxis<PointT>::chooseAxis (const float query[3],
+                                             float half_width) const
 {
   int best_axis = 0;
-  std::size_t best_population = std::numeric_limits<std::size_t>::max ();
-  for (int axis = 0; axis < 3; ++axis)
-  {
+  std::size_t best_population = std::numeric_limits<std::size_t>::max();
+  for (int axis = 0; axis < 3; ++axis) {
     const std::size_t population =
         slabPopulation (axis, query[axis] - half_width, query[axis] + half_width);
-    if (population < best_population)
-    {
+    if (population < best_population) {
       best_population = population;
       best_axis = axis;
     }
@@ -172,13 +183,17 @@ pcl::search::SortedAxis<PointT>::chooseAxis (const float query[3], float half_wi
 }
 
 ///////////////////////////////////////////////////////////////////////////////////////////
-template <typename PointT> template <typename ScanT> int
-pcl::search::SortedAxis<PointT>::keepBest (int k, float sqr_bound, const index_t* id_to_index,
-                                           Indices& k_indices, std::vector<float>& k_sqr_distances,
+template <typename PointT>
+template <typename ScanT>
+int
+pcl::search::SortedAxis<PointT>::keepBest (int k,
+                                           float sqr_bound,
+                                           const index_t* id_to_index,
+                                           Indices& k_indices,
+                                           std::vector<float>& k_sqr_distances,
                                            const ScanT& scan) const
 {
-  if (k <= detail::sorted_best_capacity)
-  {
+  if (k <= detail::sorted_best_capacity) {
     detail::SortedBest best (k, sqr_bound);
     scan (best);
     return (best.write (id_to_index, k_indices, k_sqr_distances));
@@ -189,83 +204,91 @@ pcl::search::SortedAxis<PointT>::keepBest (int k, float sqr_bound, const index_t
 }
 
 ///////////////////////////////////////////////////////////////////////////////////////////
-template <typename PointT> template <typename BestT> void
-pcl::search::SortedAxis<PointT>::scanOutward (const float query[3], int axis, BestT& best) const
+template <typename PointT>
+template <typename BestT>
+void
+pcl::search::SortedAxis<PointT>::scanOutward (const float query[3],
+                                              int axis,
+                                              BestT& best) const
 {
-  // Ranks are visited in order of increasing gap |key - q| (two fronts, a chunk at a time).
-  // Every point has sqr distance ≥ its sqr gap (float sums of non-negative terms are
-  // monotone), so once the nearer front's sqr gap reaches worst () nothing closer is left.
+  // Ranks are visited in order of increasing gap |key - q| (two fronts, a chunk at a
+  // time). Every point has sqr distance ≥ its sqr gap (float sums of non-negative terms
+  // are monotone), so once the nearer front's sqr gap reaches worst () nothing closer
+  // is left.
   constexpr std::ptrdiff_t chunk = detail::scan_chunk;
-  constexpr float inf = std::numeric_limits<float>::infinity ();
+  constexpr float inf = std::numeric_limits<float>::infinity();
   const AxisTable& table = tables_[axis];
-  const float* x = table.coord[0].data ();
-  const float* y = table.coord[1].data ();
-  const float* z = table.coord[2].data ();
-  const float* key = table.coord[axis].data ();
+  const float* x = table.coord[0].data();
+  const float* y = table.coord[1].data();
+  const float* z = table.coord[2].data();
+  const float* key = table.coord[axis].data();
   const float q = query[axis];
-  const std::ptrdiff_t n = static_cast<std::ptrdiff_t> (size ());
-  std::ptrdiff_t up = static_cast<std::ptrdiff_t> (rankOf (axis, q));  // next rank upward
-  std::ptrdiff_t down = up;                                              // one past next downward
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t> (size());
+  std::ptrdiff_t up =
+      static_cast<std::ptrdiff_t> (rankOf (axis, q)); // next rank upward
+  std::ptrdiff_t down = up;                           // one past next downward
   float d2[chunk];
-  float worst = best.worst ();
-  while (true)
-  {
+  float worst = best.worst();
+  while (true) {
     const float gap_up = up < n ? key[up] - q : inf;
     const float gap_down = down > 0 ? q - key[down - 1] : inf;
     std::ptrdiff_t begin, end;
-    if (gap_up <= gap_down)
-    {
+    if (gap_up <= gap_down) {
       if (gap_up * gap_up >= worst)
         break;
       begin = up;
       end = up = std::min (up + chunk, n);
     }
-    else
-    {
+    else {
       if (gap_down * gap_down >= worst)
         break;
       end = down;
       begin = down = std::max<std::ptrdiff_t> (down - chunk, 0);
     }
-    for (std::uint32_t mask = detail::closerMask (x + begin, y + begin, z + begin, query,
-                                                  end - begin, worst, d2);
-         mask != 0; mask &= mask - 1)
-    {
+    for (std::uint32_t mask = detail::closerMask (
+             x + begin, y + begin, z + begin, query, end - begin, worst, d2);
+         mask != 0;
+         mask &= mask - 1) {
       const int i = detail::lowestBit (mask);
       if (d2[i] < worst)
-        worst = best.insert (d2[i], static_cast<index_t> (begin + i));  // a rank: see SortedBest
+        worst = best.insert (
+            d2[i], static_cast<index_t> (begin + i)); // a rank: see SortedBest
     }
   }
 }
 
 ///////////////////////////////////////////////////////////////////////////////////////////
-template <typename PointT> template <typename BestT> void
+template <typename PointT>
+template <typename BestT>
+void
 pcl::search::SortedAxis<PointT>::scanWindows (const float query[3], BestT& best) const
 {
   constexpr std::ptrdiff_t chunk = detail::scan_chunk;
-  const std::ptrdiff_t n = static_cast<std::ptrdiff_t> (size ());
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t> (size());
   const std::ptrdiff_t w = std::min<std::ptrdiff_t> (window_size_, n);
   float d2[chunk];
-  for (int axis = 0; axis < 3; ++axis)
-  {
+  for (int axis = 0; axis < 3; ++axis) {
     const AxisTable& table = tables_[axis];
-    const std::ptrdiff_t rank = static_cast<std::ptrdiff_t> (rankOf (axis, query[axis]));
+    const std::ptrdiff_t rank =
+        static_cast<std::ptrdiff_t> (rankOf (axis, query[axis]));
     const std::ptrdiff_t first = std::clamp<std::ptrdiff_t> (rank - w / 2, 0, n - w);
-    for (std::ptrdiff_t begin = first; begin < first + w; begin += chunk)
-    {
+    for (std::ptrdiff_t begin = first; begin < first + w; begin += chunk) {
       const std::ptrdiff_t count = std::min (chunk, first + w - begin);
-      for (std::uint32_t mask = detail::closerMask (table.coord[0].data () + begin,
-                                                    table.coord[1].data () + begin,
-                                                    table.coord[2].data () + begin, query,
-                                                    count, best.worst (), d2);
-           mask != 0; mask &= mask - 1)
-      {
+      for (std::uint32_t mask = detail::closerMask (table.coord[0].data() + begin,
+                                                    table.coord[1].data() + begin,
+                                                    table.coord[2].data() + begin,
+                                                    query,
+                                                    count,
+                                                    best.worst(),
+                                                    d2);
+           mask != 0;
+           mask &= mask - 1) {
         const int i = detail::lowestBit (mask);
-        if (d2[i] >= best.worst ())
+        if (d2[i] >= best.worst())
           continue;
-        if (axis == 0)  // the first window cannot repeat a point
+        if (axis == 0) // the first window cannot repeat a point
           best.insert (d2[i], table.index[begin + i]);
-        else  // the windows overlap
+        else // the windows overlap
           best.insertUnique (d2[i], table.index[begin + i]);
       }
     }
@@ -273,38 +296,49 @@ pcl::search::SortedAxis<PointT>::scanWindows (const float query[3], BestT& best)
 }
 
 ///////////////////////////////////////////////////////////////////////////////////////////
-template <typename PointT> int
-pcl::search::SortedAxis<PointT>::nearestKSearch (const PointT& point, int k, Indices& k_indices,
-                                                 std::vector<float>& k_sqr_distances) const
+template <typename PointT>
+int
+pcl::search::SortedAxis<PointT>::nearestKSearch (
+    const PointT& point,
+    int k,
+    Indices& k_indices,
+    std::vector<float>& k_sqr_distances) const
 {
-  k = detail::startKnnQuery (getName (), size (), point, k, k_indices, k_sqr_distances);
+  k = detail::startKnnQuery (getName(), size(), point, k, k_indices, k_sqr_distances);
   if (k == 0)
     return (0);
 
   const float query[3] = {point.x, point.y, point.z};
-  const float inf = std::numeric_limits<float>::infinity ();
+  const float inf = std::numeric_limits<float>::infinity();
   if (mode_ == Mode::paper)
-    return (keepBest (k, inf, nullptr, k_indices, k_sqr_distances,
-                      [&] (auto& best) { scanWindows (query, best); }));
+    return (keepBest (k, inf, nullptr, k_indices, k_sqr_distances, [&] (auto& best) {
+      scanWindows (query, best);
+    }));
   // Slab half-width where about k points lie on a surface sampled at spacing_.
   const float half_width = spacing_ * std::sqrt (static_cast<float> (k) / 3.0f);
   const int axis = chooseAxis (query, half_width);
-  return (keepBest (k, inf, tables_[axis].index.data (), k_indices, k_sqr_distances,
-                    [&] (auto& best) { scanOutward (query, axis, best); }));
+  return (keepBest (
+      k, inf, tables_[axis].index.data(), k_indices, k_sqr_distances, [&] (auto& best) {
+        scanOutward (query, axis, best);
+      }));
 }
 
 ///////////////////////////////////////////////////////////////////////////////////////////
-template <typename PointT> void
-pcl::search::SortedAxis<PointT>::collectSlab (const float query[3], int axis, float sqr_radius,
+template <typename PointT>
+void
+pcl::search::SortedAxis<PointT>::collectSlab (const float query[3],
+                                              int axis,
+                                              float sqr_radius,
                                               Indices& k_indices,
                                               std::vector<float>& k_sqr_distances) const
 {
   const AxisTable& table = tables_[axis];
-  const float* key = table.coord[axis].data ();
+  const float* key = table.coord[axis].data();
   const float q = query[axis];
-  const std::ptrdiff_t n = static_cast<std::ptrdiff_t> (size ());
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t> (size());
   const std::ptrdiff_t rank = static_cast<std::ptrdiff_t> (rankOf (axis, q));
-  // The slab: the same gap test as scanOutward, so no point closer than the radius is missed.
+  // The slab: the same gap test as scanOutward, so no point closer than the radius is
+  // missed.
   std::ptrdiff_t begin = rank, end = rank;
   while (begin > 0 && (q - key[begin - 1]) * (q - key[begin - 1]) < sqr_radius)
     --begin;
@@ -312,14 +346,16 @@ pcl::search::SortedAxis<PointT>::collectSlab (const float query[3], int axis, fl
     ++end;
   constexpr std::ptrdiff_t chunk = detail::scan_chunk;
   float d2[chunk];
-  for (std::ptrdiff_t first = begin; first < end; first += chunk)
-  {
-    for (std::uint32_t mask = detail::closerMask (table.coord[0].data () + first,
-                                                  table.coord[1].data () + first,
-                                                  table.coord[2].data () + first, query,
-                                                  std::min (chunk, end - first), sqr_radius, d2);
-         mask != 0; mask &= mask - 1)
-    {
+  for (std::ptrdiff_t first = begin; first < end; first += chunk) {
+    for (std::uint32_t mask = detail::closerMask (table.coord[0].data() + first,
+                                                  table.coord[1].data() + first,
+                                                  table.coord[2].data() + first,
+                                                  query,
+                                                  std::min (chunk, end - first),
+                                                  sqr_radius,
+                                                  d2);
+         mask != 0;
+         mask &= mask - 1) {
       const int i = detail::lowestBit (mask);
       k_indices.push_back (table.index[first + i]);
       k_sqr_distances.push_back (d2[i]);
@@ -328,30 +364,37 @@ pcl::search::SortedAxis<PointT>::collectSlab (const float query[3], int axis, fl
 }
 
 ///////////////////////////////////////////////////////////////////////////////////////////
-template <typename PointT> int
-pcl::search::SortedAxis<PointT>::radiusSearch (const PointT& point, double radius,
+template <typename PointT>
+int
+pcl::search::SortedAxis<PointT>::radiusSearch (const PointT& point,
+                                               double radius,
                                                Indices& k_indices,
                                                std::vector<float>& k_sqr_distances,
                                                unsigned int max_nn) const
 {
-  if (!detail::startRadiusQuery (getName (), size (), point, radius, k_indices, k_sqr_distances))
+  if (!detail::startRadiusQuery (
+          getName(), size(), point, radius, k_indices, k_sqr_distances))
     return (0);
   const float query[3] = {point.x, point.y, point.z};
   const float sqr_radius = static_cast<float> (radius * radius);
   const int axis = chooseAxis (query, static_cast<float> (radius));
 
-  if (max_nn > 0 && max_nn < size ())
-  {
-    // The max_nn closest within the radius (as FLANN): an exact k-NN bounded by the radius.
-    return (keepBest (static_cast<int> (max_nn), sqr_radius, tables_[axis].index.data (),
-                      k_indices, k_sqr_distances,
+  if (max_nn > 0 && max_nn < size()) {
+    // The max_nn closest within the radius (as FLANN): an exact k-NN bounded by the
+    // radius.
+    return (keepBest (static_cast<int> (max_nn),
+                      sqr_radius,
+                      tables_[axis].index.data(),
+                      k_indices,
+                      k_sqr_distances,
                       [&] (auto& best) { scanOutward (query, axis, best); }));
   }
 
   collectSlab (query, axis, sqr_radius, k_indices, k_sqr_distances);
   if (sorted_results_)
     detail::sortByDistance (k_indices, k_sqr_distances);
-  return (static_cast<int> (k_indices.size ()));
+  return (static_cast<int> (k_indices.size()));
 }
 
-#define PCL_INSTANTIATE_SortedAxis(T) template class PCL_FAN_MESH_EXPORTS pcl::search::SortedAxis<T>;
+#define PCL_INSTANTIATE_SortedAxis(T)                                                  \
+  template class PCL_FAN_MESH_EXPORTS pcl::search::SortedAxis<T>;

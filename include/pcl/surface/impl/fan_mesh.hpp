@@ -6,14 +6,13 @@
 #ifndef PCL_SURFACE_IMPL_FAN_MESH_HPP_
 #define PCL_SURFACE_IMPL_FAN_MESH_HPP_
 
+#include <pcl/common/point_tests.h>
+#include <pcl/console/print.h>
+#include <pcl/fan_mesh/thread_count.h>
+#include <pcl/search/uniform_grid.h>
 #include <pcl/surface/fan_mesh.h>
 #include <pcl/surface/fan_mesh_parameters.h>
-#include <pcl/fan_mesh/thread_count.h>
-#include <pcl/common/point_tests.h>
 #include <pcl/conversions.h>
-#include <pcl/search/uniform_grid.h>
-#include <pcl/console/print.h>
-
 
 #include <algorithm>
 #include <cmath>
@@ -21,165 +20,179 @@
 #include <limits>
 #include <utility>
 
-namespace pcl
-{
-  namespace fan_mesh
+namespace pcl {
+namespace fan_mesh {
+/** \brief A pcl::search::Search over \a cloud, asked for the neighbours of its points
+ * by index. */
+template <typename PointT>
+class CloudSearch : public NeighborSearch {
+public:
+  CloudSearch (const pcl::search::Search<PointT>& search,
+               const pcl::PointCloud<PointT>& cloud)
+  : search_ (search), cloud_ (cloud)
+  {}
+
+  int
+  nearestKSearch (index_t point,
+                  int k,
+                  Indices& indices,
+                  std::vector<float>& sqr_distances) const override
   {
-    /** \brief A pcl::search::Search over \a cloud, asked for the neighbours of its points by index. */
-    template <typename PointT>
-    class CloudSearch : public NeighborSearch
-    {
-      public:
-        CloudSearch (const pcl::search::Search<PointT>& search, const pcl::PointCloud<PointT>& cloud)
-          : search_ (search), cloud_ (cloud)
-        {}
+    return (search_.nearestKSearch (cloud_[point], k, indices, sqr_distances));
+  }
 
-        int
-        nearestKSearch (index_t point, int k, Indices& indices, std::vector<float>& sqr_distances) const override
-        {
-          return (search_.nearestKSearch (cloud_[point], k, indices, sqr_distances));
-        }
-
-      private:
-        const pcl::search::Search<PointT>& search_;
-        const pcl::PointCloud<PointT>& cloud_;
-    };
-  } // namespace fan_mesh
+private:
+  const pcl::search::Search<PointT>& search_;
+  const pcl::PointCloud<PointT>& cloud_;
+};
+} // namespace fan_mesh
 } // namespace pcl
 
-template <typename PointInT> bool
-pcl::FanMeshReconstruction<PointInT>::hasInput () const
+template <typename PointInT>
+bool
+pcl::FanMeshReconstruction<PointInT>::hasInput() const
 {
   if (input_)
     return (true);
-  PCL_ERROR ("[pcl::%s::reconstruct] no input cloud set.\n", getClassName ().c_str ());
+  PCL_ERROR ("[pcl::%s::reconstruct] no input cloud set.\n", getClassName().c_str());
   return (false);
 }
 
-template <typename PointInT> void
+template <typename PointInT>
+void
 pcl::FanMeshReconstruction<PointInT>::reconstruct (pcl::PolygonMesh& output)
 {
-  if (!hasInput ())
-  {
-    output = pcl::PolygonMesh ();
+  if (!hasInput()) {
+    output = pcl::PolygonMesh();
     return;
   }
-  // MeshConstruction::reconstruct's steps, except that performReconstruction converts the cloud
-  // (alongside the search's build).
+  // MeshConstruction::reconstruct's steps, except that performReconstruction converts
+  // the cloud (alongside the search's build).
   output.header = input_->header;
-  if (!this->initCompute ())
-  {
+  if (!this->initCompute()) {
     output.cloud.width = output.cloud.height = 1;
-    output.cloud.data.clear ();
-    output.polygons.clear ();
+    output.cloud.data.clear();
+    output.polygons.clear();
     return;
   }
   performReconstruction (output);
-  this->deinitCompute ();
+  this->deinitCompute();
 }
 
-template <typename PointInT> void
+template <typename PointInT>
+void
 pcl::FanMeshReconstruction<PointInT>::reconstruct (TriangleList& triangles)
 {
-  triangles.clear ();
-  if (!hasInput () || !this->initCompute ())
+  triangles.clear();
+  if (!hasInput() || !this->initCompute())
     return;
   meshCloud (triangles, nullptr);
-  this->deinitCompute ();
+  this->deinitCompute();
 }
 
-template <typename PointInT> void
+template <typename PointInT>
+void
 pcl::FanMeshReconstruction<PointInT>::performReconstruction (pcl::PolygonMesh& output)
 {
   meshCloud (output.polygons, &output.cloud);
 }
 
-template <typename PointInT> void
-pcl::FanMeshReconstruction<PointInT>::performReconstruction (std::vector<pcl::Vertices>& polygons)
+template <typename PointInT>
+void
+pcl::FanMeshReconstruction<PointInT>::performReconstruction (
+    std::vector<pcl::Vertices>& polygons)
 {
   meshCloud (polygons, nullptr);
 }
 
-template <typename PointInT> template <typename TriangleOutput> void
-pcl::FanMeshReconstruction<PointInT>::meshCloud (TriangleOutput& triangles, pcl::PCLPointCloud2* cloud)
+template <typename PointInT>
+template <typename TriangleOutput>
+void
+pcl::FanMeshReconstruction<PointInT>::meshCloud (TriangleOutput& triangles,
+                                                 pcl::PCLPointCloud2* cloud)
 {
-  triangles.clear ();
-  statistics_ = FanMeshStatistics ();
-  smoothed_.reset ();
+  triangles.clear();
+  statistics_ = FanMeshStatistics();
+  smoothed_.reset();
   const auto convertCloud = [&] {
     if (!cloud)
       return;
-    cloud->data.clear ();  // room mapped at once (toPCLPointCloud2 resizes, keeping the capacity)
-    fan_mesh::reserveOnHugePages (cloud->data, input_->size () * sizeof (PointInT));
+    cloud->data.clear(); // room mapped at once (toPCLPointCloud2 resizes, keeping the
+                         // capacity)
+    fan_mesh::reserveOnHugePages (cloud->data, input_->size() * sizeof (PointInT));
     pcl::toPCLPointCloud2 (*input_, *cloud);
   };
   Indices valid;
-  if (!checkParameters () || !collectValidPoints (valid))
-  {
-    convertCloud ();
+  if (!checkParameters() || !collectValidPoints (valid)) {
+    convertCloud();
     return;
   }
-  statistics_.points = valid.size ();
+  statistics_.points = valid.size();
 
-  // With smoothing, the steps below see the smoothed cloud as input_; the user's cloud is restored
-  // on the way out, whatever happens.
-  struct InputRestorer
-  {
+  // With smoothing, the steps below see the smoothed cloud as input_; the user's cloud
+  // is restored on the way out, whatever happens.
+  struct InputRestorer {
     typename PointCloudIn::ConstPtr& input;
     const typename PointCloudIn::ConstPtr original;
-    ~InputRestorer () { input = original; }
-  } restorer {input_, input_};
+    ~InputRestorer() { input = original; }
+  } restorer{input_, input_};
   if (smoothing_)
     input_ = smoothed_ = smoothPoints (valid);
 
-  // The user's search is given the points taking part; without one, a local uniform grid serves
-  // (tree_ is the user's parameter and is not replaced).
+  // The user's search is given the points taking part; without one, a local uniform
+  // grid serves (tree_ is the user's parameter and is not replaced).
   SearchPtr search = tree_;
   if (!search)
     search.reset (new pcl::search::UniformGrid<PointInT> (false));
-  // The search's build, the walk's order and the output cloud (the smoothed one with smoothing) are
-  // independent steps: with threads, two take them in turn (the first free thread the next one), and
-  // the first out of steps makes room for the output (prepareRoom) until the last step is done.
+  // The search's build, the walk's order and the output cloud (the smoothed one with
+  // smoothing) are independent steps: with threads, two take them in turn (the first
+  // free thread the next one), and the first out of steps makes room for the output
+  // (prepareRoom) until the last step is done.
   Indices walk;
   constexpr int steps = 3;
-  const auto runStep = [&] (int step)
-  {
+  const auto runStep = [&] (int step) {
     if (step == 0)
       search->setInputCloud (input_, pcl::make_shared<const Indices> (valid));
     else if (step == 1)
       walk = spatialWalkOrder (valid);
     else
-      convertCloud ();
+      convertCloud();
   };
-  if (fan_mesh::threadCount (threads_) > 1)
-  {
-    std::atomic<int> next {0}, done {0};
-    std::atomic<bool> preparing {false};
-#pragma omp parallel num_threads (2)
+  if (fan_mesh::threadCount (threads_) > 1) {
+    std::atomic<int> next{0}, done{0};
+    std::atomic<bool> preparing{false};
+#pragma omp parallel num_threads(2)
     {
-      for (int step = next++; step < steps; step = next++)
-      {
+      for (int step = next++; step < steps; step = next++) {
         runStep (step);
         ++done;
       }
-      // Room for up to a triangle a point, within room for 3.5 a point (scans give 3.2 to 3.3; more
-      // only moves the prepared room).
+      // Room for up to a triangle a point, within room for 3.5 a point (scans give 3.2
+      // to 3.3; more only moves the prepared room).
       if (!preparing.exchange (true))
-        fan_mesh::prepareRoom (triangles, valid.size (), valid.size () * 7 / 2, [&] { return (done.load () < steps); });
+        fan_mesh::prepareRoom (triangles, valid.size(), valid.size() * 7 / 2, [&] {
+          return (done.load() < steps);
+        });
     }
   }
   else
     for (int step = 0; step < steps; ++step)
       runStep (step);
   const fan_mesh::CloudSearch<PointInT> neighbors (*search, *input_);
-  fan_mesh::walkFans (walkParameters (walk.size ()), fan_mesh::PointPositions (*input_), neighbors, walk, triangles, statistics_);
-  statistics_.triangles = triangles.size ();
+  fan_mesh::walkFans (walkParameters (walk.size()),
+                      fan_mesh::PointPositions (*input_),
+                      neighbors,
+                      walk,
+                      triangles,
+                      statistics_);
+  statistics_.triangles = triangles.size();
 }
 
-template <typename PointInT> typename pcl::PointCloud<PointInT>::ConstPtr
+template <typename PointInT>
+typename pcl::PointCloud<PointInT>::ConstPtr
 pcl::FanMeshReconstruction<PointInT>::smoothPoints (const Indices& valid) const
 {
-  Smoothing smoothing (*smoothing_);  // the caller's object keeps its own input
+  Smoothing smoothing (*smoothing_); // the caller's object keeps its own input
   smoothing.setInputCloud (input_);
   smoothing.setIndices (pcl::make_shared<Indices> (valid));
   typename PointCloudIn::Ptr smoothed (new PointCloudIn);
@@ -187,77 +200,108 @@ pcl::FanMeshReconstruction<PointInT>::smoothPoints (const Indices& valid) const
   return (smoothed);
 }
 
-template <typename PointInT> bool
-pcl::FanMeshReconstruction<PointInT>::checkParameters () const
+template <typename PointInT>
+bool
+pcl::FanMeshReconstruction<PointInT>::checkParameters() const
 {
-  const std::string prefix = "[pcl::" + getClassName () + "::performReconstruction] ";
-  // The angles are kept as float: pi and pi / 2 as given to the setters are float-rounded up, and so
-  // are the highest angles of the ranges here.
-  const fan_mesh::ParameterRange angles {fan_mesh::angle_range.lowest, static_cast<float> (fan_mesh::angle_range.highest)};
-  const fan_mesh::ParameterRange elevations {fan_mesh::max_elevation_range.lowest,
-                                             static_cast<float> (fan_mesh::max_elevation_range.highest)};
+  const std::string prefix = "[pcl::" + getClassName() + "::performReconstruction] ";
+  // The angles are kept as float: pi and pi / 2 as given to the setters are
+  // float-rounded up, and so are the highest angles of the ranges here.
+  const fan_mesh::ParameterRange angles{
+      fan_mesh::angle_range.lowest, static_cast<float> (fan_mesh::angle_range.highest)};
+  const fan_mesh::ParameterRange elevations{
+      fan_mesh::max_elevation_range.lowest,
+      static_cast<float> (fan_mesh::max_elevation_range.highest)};
   const fan_mesh::ParameterRange& ks = fan_mesh::k_range;
   const fan_mesh::ParameterRange limits = fan_mesh::insertionLimitRange (k_);
   const fan_mesh::ParameterRange& closures = fan_mesh::umbrella_closure_range;
   const fan_mesh::ParameterRange& uses = fan_mesh::center_use_limit_range;
   const double min_angle = parameters_.min_angle, max_angle = parameters_.max_angle;
   if (!ks.contains (k_))
-    PCL_ERROR ("%sK = %d is out of range: use %g to %g.\n", prefix.c_str (), k_, ks.lowest, ks.highest);
-  else if (!(angles.contains (min_angle) && angles.contains (max_angle) && min_angle < max_angle))
-    PCL_ERROR ("%sangle bounds [%g, %g] rad are unusable: need %g <= minimum < maximum <= pi.\n",
-               prefix.c_str (), min_angle, max_angle, angles.lowest);
+    PCL_ERROR ("%sK = %d is out of range: use %g to %g.\n",
+               prefix.c_str(),
+               k_,
+               ks.lowest,
+               ks.highest);
+  else if (!(angles.contains (min_angle) && angles.contains (max_angle) &&
+             min_angle < max_angle))
+    PCL_ERROR ("%sangle bounds [%g, %g] rad are unusable: need %g <= minimum < maximum "
+               "<= pi.\n",
+               prefix.c_str(),
+               min_angle,
+               max_angle,
+               angles.lowest);
   else if (!limits.contains (insertion_limit_))
-    PCL_ERROR ("%sinsertion limit %d is out of range: use K (%d) to %g.\n", prefix.c_str (), insertion_limit_, k_, limits.highest);
+    PCL_ERROR ("%sinsertion limit %d is out of range: use K (%d) to %g.\n",
+               prefix.c_str(),
+               insertion_limit_,
+               k_,
+               limits.highest);
   else if (!elevations.contains (parameters_.max_elevation))
-    PCL_ERROR ("%smaximum insertion elevation %g rad is out of range: use %g to pi/2.\n",
-               prefix.c_str (), static_cast<double> (parameters_.max_elevation), elevations.lowest);
+    PCL_ERROR (
+        "%smaximum insertion elevation %g rad is out of range: use %g to pi/2.\n",
+        prefix.c_str(),
+        static_cast<double> (parameters_.max_elevation),
+        elevations.lowest);
   else if (!closures.contains (umbrella_closure_))
-    PCL_ERROR ("%sumbrella closure %g is out of range: use %g to %g turns.\n", prefix.c_str (),
-               static_cast<double> (umbrella_closure_), closures.lowest, closures.highest);
+    PCL_ERROR ("%sumbrella closure %g is out of range: use %g to %g turns.\n",
+               prefix.c_str(),
+               static_cast<double> (umbrella_closure_),
+               closures.lowest,
+               closures.highest);
   else if (!uses.contains (center_use_limit_))
-    PCL_ERROR ("%scenter use limit %d is out of range: use %g (K-2) to %g.\n", prefix.c_str (), center_use_limit_, uses.lowest,
+    PCL_ERROR ("%scenter use limit %d is out of range: use %g (K-2) to %g.\n",
+               prefix.c_str(),
+               center_use_limit_,
+               uses.lowest,
                uses.highest);
   else
     return (true);
   return (false);
 }
 
-template <typename PointInT> bool
+template <typename PointInT>
+bool
 pcl::FanMeshReconstruction<PointInT>::collectValidPoints (Indices& valid) const
 {
-  const std::string name = getClassName ();
-  valid.clear ();
-  fan_mesh::reserveOnHugePages (valid, indices_->size ());
+  const std::string name = getClassName();
+  valid.clear();
+  fan_mesh::reserveOnHugePages (valid, indices_->size());
   std::size_t out_of_range = 0;
-  for (const index_t index : *indices_)
-  {
-    if (index < 0 || static_cast<std::size_t> (index) >= input_->size ())
+  for (const index_t index : *indices_) {
+    if (index < 0 || static_cast<std::size_t> (index) >= input_->size())
       ++out_of_range;
     else if (pcl::isXYZFinite ((*input_)[index]))
       valid.push_back (index);
   }
-  if (out_of_range > 0)
-  {
-    PCL_ERROR ("[pcl::%s::performReconstruction] %zu of %zu indices lie outside the cloud of %zu points.\n",
-               name.c_str (), out_of_range, indices_->size (), static_cast<std::size_t> (input_->size ()));
+  if (out_of_range > 0) {
+    PCL_ERROR ("[pcl::%s::performReconstruction] %zu of %zu indices lie outside the "
+               "cloud of %zu points.\n",
+               name.c_str(),
+               out_of_range,
+               indices_->size(),
+               static_cast<std::size_t> (input_->size()));
     return (false);
   }
-  if (valid.empty ())
-  {
-    PCL_ERROR ("[pcl::%s::performReconstruction] no finite point to mesh (%zu points given).\n",
-               name.c_str (), indices_->size ());
+  if (valid.empty()) {
+    PCL_ERROR ("[pcl::%s::performReconstruction] no finite point to mesh (%zu points "
+               "given).\n",
+               name.c_str(),
+               indices_->size());
     return (false);
   }
   return (true);
 }
 
-template <typename PointInT> pcl::Indices
+template <typename PointInT>
+pcl::Indices
 pcl::FanMeshReconstruction<PointInT>::spatialWalkOrder (const Indices& valid) const
 {
   return (fan_mesh::mortonOrder (fan_mesh::PointPositions (*input_), valid));
 }
 
-template <typename PointInT> pcl::fan_mesh::FanWalkParameters
+template <typename PointInT>
+pcl::fan_mesh::FanWalkParameters
 pcl::FanMeshReconstruction<PointInT>::walkParameters (std::size_t points) const
 {
   fan_mesh::FanWalkParameters walk;
@@ -270,19 +314,22 @@ pcl::FanMeshReconstruction<PointInT>::walkParameters (std::size_t points) const
   walk.use_tsr = use_tsr_;
   walk.skip_overlaps = skip_overlaps_;
   walk.threads = threads_;
-  walk.points_per_batch = points_per_batch_ == automatic_batches ? pointsPerBatchFor (points)
-                          : points_per_batch_ > 0                ? points_per_batch_
-                                                                 : std::max<std::size_t> (points, 1);
+  walk.points_per_batch = points_per_batch_ == automatic_batches
+                              ? pointsPerBatchFor (points)
+                          : points_per_batch_ > 0 ? points_per_batch_
+                                                  : std::max<std::size_t> (points, 1);
   walk.progress = progress_;
   return (walk);
 }
 
-template <typename PointInT> void
+template <typename PointInT>
+void
 pcl::FanMeshReconstruction<PointInT>::setNumberOfThreads (unsigned int threads)
 {
-  threads_ = fan_mesh::acceptThreads (threads, getClassName ());
+  threads_ = fan_mesh::acceptThreads (threads, getClassName());
 }
 
-#define PCL_INSTANTIATE_FanMeshReconstruction(T) template class PCL_FAN_MESH_EXPORTS pcl::FanMeshReconstruction<T>;
+#define PCL_INSTANTIATE_FanMeshReconstruction(T)                                       \
+  template class PCL_FAN_MESH_EXPORTS pcl::FanMeshReconstruction<T>;
 
-#endif  // PCL_SURFACE_IMPL_FAN_MESH_HPP_
+#endif // PCL_SURFACE_IMPL_FAN_MESH_HPP_

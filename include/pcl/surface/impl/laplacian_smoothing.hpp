@@ -6,54 +6,60 @@
 #ifndef PCL_SURFACE_IMPL_LAPLACIAN_SMOOTHING_HPP_
 #define PCL_SURFACE_IMPL_LAPLACIAN_SMOOTHING_HPP_
 
-#include <pcl/surface/laplacian_smoothing.h>
-#include <pcl/surface/fan_mesh_parameters.h>
-#include <pcl/surface/fan_mesh/fan_walk.h>
-#include <pcl/fan_mesh/thread_count.h>
-#include <pcl/surface/impl/processing.hpp>
 #include <pcl/common/point_tests.h>
-#include <pcl/search/uniform_grid.h>
 #include <pcl/console/print.h>
+#include <pcl/fan_mesh/thread_count.h>
+#include <pcl/search/uniform_grid.h>
+#include <pcl/surface/fan_mesh/fan_walk.h>
+#include <pcl/surface/fan_mesh_parameters.h>
+#include <pcl/surface/laplacian_smoothing.h>
 
+#include <pcl/surface/impl/processing.hpp>
 
 #include <cmath>
 #include <cstdint>
 
-template <typename PointT> void
+template <typename PointT>
+void
 pcl::LaplacianSmoothing<PointT>::performProcessing (PointCloud& output)
 {
-  output = *input_;  // every point and field; only the positions of the smoothed points change
-  if (!checkParameters ())
+  output = *input_; // every point and field; only the positions of the smoothed points
+                    // change
+  if (!checkParameters())
     return;
   Indices members;
-  members.reserve (indices_->size ());
+  members.reserve (indices_->size());
   for (const index_t index : *indices_)
-    if (index >= 0 && static_cast<std::size_t> (index) < input_->size () && pcl::isXYZFinite ((*input_)[index]))
+    if (index >= 0 && static_cast<std::size_t> (index) < input_->size() &&
+        pcl::isXYZFinite ((*input_)[index]))
       members.push_back (index);
-  if (members.size () < 2 || iterations_ == 0)
+  if (members.size() < 2 || iterations_ == 0)
     return;
-  // In spatial order, the neighbourhoods of consecutive points share cache lines: in the search and
-  // in every iteration.
+  // In spatial order, the neighbourhoods of consecutive points share cache lines: in
+  // the search and in every iteration.
   members = fan_mesh::mortonOrder (fan_mesh::PointPositions (*input_), members);
 
   Eigen::Vector3d origin;
   fan_mesh::NeighborhoodLaplacian laplacian = collectNeighborhoods (members, origin);
   smooth (laplacian);
-  const auto& positions = laplacian.positions ();
-  for (std::size_t m = 0; m < members.size (); ++m)
-    output[members[m]].getVector3fMap () = (positions[m] + origin).template cast<float> ();
+  const auto& positions = laplacian.positions();
+  for (std::size_t m = 0; m < members.size(); ++m)
+    output[members[m]].getVector3fMap() =
+        (positions[m] + origin).template cast<float>();
 }
 
-template <typename PointT> void
+template <typename PointT>
+void
 pcl::LaplacianSmoothing<PointT>::setNumberOfThreads (unsigned int threads)
 {
-  threads_ = fan_mesh::acceptThreads (threads, getClassName ());
+  threads_ = fan_mesh::acceptThreads (threads, getClassName());
 }
 
-template <typename PointT> bool
-pcl::LaplacianSmoothing<PointT>::checkParameters () const
+template <typename PointT>
+bool
+pcl::LaplacianSmoothing<PointT>::checkParameters() const
 {
-  const std::string prefix = "[pcl::" + getClassName () + "::process] ";
+  const std::string prefix = "[pcl::" + getClassName() + "::process] ";
   const fan_mesh::ParameterRange& ks = fan_mesh::smoothing_k_range;
   const fan_mesh::ParameterRange& iterations = fan_mesh::smoothing_iterations_range;
   const fan_mesh::ParameterRange& lambdas = fan_mesh::lambda_range;
@@ -61,58 +67,81 @@ pcl::LaplacianSmoothing<PointT>::checkParameters () const
   const fan_mesh::ParameterRange& distance_sigmas = fan_mesh::distance_sigma_range;
   const fan_mesh::ParameterRange& normal_sigmas = fan_mesh::normal_sigma_range;
   if (!ks.contains (k_))
-    PCL_ERROR ("%sK = %d is out of range: use %g to %g.\n", prefix.c_str (), k_, ks.lowest, ks.highest);
+    PCL_ERROR ("%sK = %d is out of range: use %g to %g.\n",
+               prefix.c_str(),
+               k_,
+               ks.lowest,
+               ks.highest);
   else if (!iterations.contains (iterations_))
-    PCL_ERROR ("%s%d iterations is out of range: use %g to %g.\n", prefix.c_str (), iterations_, iterations.lowest,
+    PCL_ERROR ("%s%d iterations is out of range: use %g to %g.\n",
+               prefix.c_str(),
+               iterations_,
+               iterations.lowest,
                iterations.highest);
   else if (!lambdas.contains (lambda_))
-    PCL_ERROR ("%slambda = %g is out of range: use (%g, %g].\n", prefix.c_str (), lambda_, lambdas.lowest, lambdas.highest);
+    PCL_ERROR ("%slambda = %g is out of range: use (%g, %g].\n",
+               prefix.c_str(),
+               lambda_,
+               lambdas.lowest,
+               lambdas.highest);
   else if (scheme_ == Scheme::taubin && !mus.contains (mu_))
-    PCL_ERROR ("%smu = %g is out of range: use [%g, -lambda) = [%g, %g).\n", prefix.c_str (), mu_, mus.lowest, mus.lowest,
+    PCL_ERROR ("%smu = %g is out of range: use [%g, -lambda) = [%g, %g).\n",
+               prefix.c_str(),
+               mu_,
+               mus.lowest,
+               mus.lowest,
                mus.highest);
   else if (!distance_sigmas.contains (distance_sigma_))
-    PCL_ERROR ("%sdistance sigma %g is out of range: use %g to %g.\n", prefix.c_str (), distance_sigma_, distance_sigmas.lowest,
+    PCL_ERROR ("%sdistance sigma %g is out of range: use %g to %g.\n",
+               prefix.c_str(),
+               distance_sigma_,
+               distance_sigmas.lowest,
                distance_sigmas.highest);
   else if (!normal_sigmas.contains (normal_sigma_))
-    PCL_ERROR ("%snormal sigma %g rad is out of range: use %g to pi.\n", prefix.c_str (), normal_sigma_, normal_sigmas.lowest);
+    PCL_ERROR ("%snormal sigma %g rad is out of range: use %g to pi.\n",
+               prefix.c_str(),
+               normal_sigma_,
+               normal_sigmas.lowest);
   else
     return (true);
   return (false);
 }
 
-template <typename PointT> pcl::fan_mesh::NeighborhoodLaplacian
-pcl::LaplacianSmoothing<PointT>::collectNeighborhoods (const Indices& members, Eigen::Vector3d& origin) const
+template <typename PointT>
+pcl::fan_mesh::NeighborhoodLaplacian
+pcl::LaplacianSmoothing<PointT>::collectNeighborhoods (const Indices& members,
+                                                       Eigen::Vector3d& origin) const
 {
-  origin = Eigen::Vector3d::Zero ();
+  origin = Eigen::Vector3d::Zero();
   for (const index_t index : members)
-    origin += (*input_)[index].getVector3fMap ().template cast<double> ();
-  origin /= static_cast<double> (members.size ());
+    origin += (*input_)[index].getVector3fMap().template cast<double>();
+  origin /= static_cast<double> (members.size());
 
-  // Member positions by cloud index, to turn the search's cloud indices into positions' indices.
-  std::vector<std::uint32_t> member_of (input_->size (), 0);
-  fan_mesh::NeighborhoodLaplacian::Positions positions (members.size ());
-  for (std::size_t m = 0; m < members.size (); ++m)
-  {
+  // Member positions by cloud index, to turn the search's cloud indices into positions'
+  // indices.
+  std::vector<std::uint32_t> member_of (input_->size(), 0);
+  fan_mesh::NeighborhoodLaplacian::Positions positions (members.size());
+  for (std::size_t m = 0; m < members.size(); ++m) {
     member_of[members[m]] = static_cast<std::uint32_t> (m);
-    positions[m] = (*input_)[members[m]].getVector3fMap ().template cast<double> () - origin;
+    positions[m] =
+        (*input_)[members[m]].getVector3fMap().template cast<double>() - origin;
   }
 
-  SearchPtr search = search_;  // the user's parameter is set up, never replaced
+  SearchPtr search = search_; // the user's parameter is set up, never replaced
   if (!search)
     search.reset (new pcl::search::UniformGrid<PointT> (false));
   search->setInputCloud (input_, pcl::make_shared<const Indices> (members));
   // Up to k_ neighbours per point in fixed slots (filled in parallel), then packed.
   const std::size_t k = static_cast<std::size_t> (k_);
-  std::vector<std::uint32_t> slots (members.size () * k), counts (members.size (), 0);
-#pragma omp parallel num_threads (fan_mesh::threadCount (threads_))
+  std::vector<std::uint32_t> slots (members.size() * k), counts (members.size(), 0);
+#pragma omp parallel num_threads(fan_mesh::threadCount(threads_))
   {
     Indices found;
     std::vector<float> sqr_distances;
 #ifdef _OPENMP
-#pragma omp for schedule (dynamic, 1024)
+#pragma omp for schedule(dynamic, 1024)
 #endif
-    for (long long m = 0; m < static_cast<long long> (members.size ()); ++m)
-    {
+    for (long long m = 0; m < static_cast<long long> (members.size()); ++m) {
       search->nearestKSearch ((*input_)[members[m]], k_ + 1, found, sqr_distances);
       for (const index_t neighbor : found)
         if (neighbor != members[m] && counts[m] < k)
@@ -120,32 +149,36 @@ pcl::LaplacianSmoothing<PointT>::collectNeighborhoods (const Indices& members, E
     }
   }
   std::vector<std::uint32_t> offsets (1, 0), neighbors;
-  neighbors.reserve (slots.size ());
-  for (std::size_t m = 0; m < members.size (); ++m)
-  {
-    neighbors.insert (neighbors.end (), slots.begin () + m * k, slots.begin () + m * k + counts[m]);
-    offsets.push_back (static_cast<std::uint32_t> (neighbors.size ()));
+  neighbors.reserve (slots.size());
+  for (std::size_t m = 0; m < members.size(); ++m) {
+    neighbors.insert (
+        neighbors.end(), slots.begin() + m * k, slots.begin() + m * k + counts[m]);
+    offsets.push_back (static_cast<std::uint32_t> (neighbors.size()));
   }
-  fan_mesh::NeighborhoodLaplacian laplacian (std::move (positions), std::move (offsets), std::move (neighbors));
+  fan_mesh::NeighborhoodLaplacian laplacian (
+      std::move (positions), std::move (offsets), std::move (neighbors));
   laplacian.setGeometricSigmas (distance_sigma_, normal_sigma_);
   laplacian.setNumberOfThreads (threads_);
   return (laplacian);
 }
 
-template <typename PointT> void
-pcl::LaplacianSmoothing<PointT>::smooth (fan_mesh::NeighborhoodLaplacian& laplacian) const
+template <typename PointT>
+void
+pcl::LaplacianSmoothing<PointT>::smooth (
+    fan_mesh::NeighborhoodLaplacian& laplacian) const
 {
-  for (int iteration = 0; iteration < iterations_; ++iteration)
-  {
-    // Normals settle as the noise goes: they are estimated before iterations 1, 2, 3, 5, 9, 17, ...
+  for (int iteration = 0; iteration < iterations_; ++iteration) {
+    // Normals settle as the noise goes: they are estimated before iterations 1, 2, 3,
+    // 5, 9, 17, ...
     if (weighting_ == Weighting::geometric && (iteration & (iteration - 1)) == 0)
-      laplacian.estimateNormals ();
+      laplacian.estimateNormals();
     laplacian.step (lambda_, weighting_);
     if (scheme_ == Scheme::taubin)
       laplacian.step (mu_, weighting_);
   }
 }
 
-#define PCL_INSTANTIATE_LaplacianSmoothing(T) template class PCL_FAN_MESH_EXPORTS pcl::LaplacianSmoothing<T>;
+#define PCL_INSTANTIATE_LaplacianSmoothing(T)                                          \
+  template class PCL_FAN_MESH_EXPORTS pcl::LaplacianSmoothing<T>;
 
 #endif // PCL_SURFACE_IMPL_LAPLACIAN_SMOOTHING_HPP_
