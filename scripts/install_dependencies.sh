@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Installs what pcl_fan_mesh needs on Debian 12 (as root, or with sudo), skipping what is present.
 set -euo pipefail
-# xvfb: the off-screen rendering tests (xvfb-run); they skip without it. nanoflann: bench_search only;
+# clang-format: the style check of scripts/run_tests.sh. xvfb: the off-screen rendering tests (xvfb-run); they skip without it. nanoflann: bench_search only;
 # gnuplot-nox: bench_scale -plot.
-packages=(cmake g++ make libpcl-dev libgtest-dev libeigen3-dev libflann-dev libnanoflann-dev libboost-dev libvtk9-dev libx11-dev xvfb gnuplot-nox)
+packages=(cmake g++ make clang-format libpcl-dev libgtest-dev libeigen3-dev libflann-dev libnanoflann-dev libboost-dev libvtk9-dev libx11-dev xvfb gnuplot-nox)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -3,6 +3,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_dependencies.sh
+bash scripts/check_format.sh
 cmake -S . -B build-test -DCMAKE_BUILD_TYPE=Release -DPCL_FAN_MESH_BUILD_TESTS=ON
 cmake --build build-test -j2
 ctest --test-dir build-test --output-on-failure -j2
