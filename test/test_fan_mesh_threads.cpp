@@ -91,9 +91,9 @@ TEST (FanMeshReconstruction, SameTrianglesForAnyThreadCountAndRun)
 
 TEST (FanMeshReconstruction, BatchesChangeOnlyTheirSeamsAndLeaveNoDuplicate)
 {
-  pcl::FanMeshStatistics unbatched_statistics, tiled_statistics;
+  pcl::FanMeshStatistics unbatched_statistics, batched_statistics;
   const pcl::PolygonMesh unbatched = mesh (2, 0, &unbatched_statistics);
-  const pcl::PolygonMesh batched = mesh (2, 40000, &tiled_statistics);
+  const pcl::PolygonMesh batched = mesh (2, 40000, &batched_statistics);
   EXPECT_EQ (unbatched_statistics.batches, 1u);
   const std::set<Triangle> a = triangleSet (unbatched), b = triangleSet (batched);
   EXPECT_EQ (b.size(), batched.polygons.size()); // no duplicate survives the merge
@@ -104,20 +104,20 @@ TEST (FanMeshReconstruction, BatchesChangeOnlyTheirSeamsAndLeaveNoDuplicate)
     only_b += !a.count (t);
   const double changed =
       static_cast<double> (only_a + only_b) / static_cast<double> (a.size());
-  RecordProperty ("batches", std::to_string (tiled_statistics.batches));
+  RecordProperty ("batches", std::to_string (batched_statistics.batches));
   RecordProperty ("only_unbatched", std::to_string (only_a));
-  RecordProperty ("only_tiled", std::to_string (only_b));
+  RecordProperty ("only_batched", std::to_string (only_b));
   RecordProperty ("seam_duplicates_removed",
-                  std::to_string (tiled_statistics.seam_duplicates_removed));
+                  std::to_string (batched_statistics.seam_duplicates_removed));
   RecordProperty ("changed_fraction", std::to_string (changed));
-  EXPECT_GT (tiled_statistics.seam_duplicates_removed, 0u);
+  EXPECT_GT (batched_statistics.seam_duplicates_removed, 0u);
   EXPECT_LT (changed, 0.02); // the seams' share of the fans (measured: see the README)
 
   const double unbatched_coverage = coverageOf (unbatched),
-               tiled_coverage = coverageOf (batched);
+               batched_coverage = coverageOf (batched);
   RecordProperty ("coverage_unbatched", std::to_string (unbatched_coverage));
-  RecordProperty ("coverage_tiled", std::to_string (tiled_coverage));
-  EXPECT_GE (tiled_coverage, unbatched_coverage - 0.1);
+  RecordProperty ("coverage_batched", std::to_string (batched_coverage));
+  EXPECT_GE (batched_coverage, unbatched_coverage - 0.1);
 }
 
 TEST (FanMeshReconstruction, AutomaticBatchesCutSmallCloudsIntoEqualBatches)
