@@ -83,6 +83,29 @@ pcl::search::detail::UniformGridIndex::withinBudget (
 }
 
 ///////////////////////////////////////////////////////////////////////////////////////////
+inline bool
+pcl::search::detail::UniformGridIndex::columnCells (const QueryCell& q,
+                                                    double gx,
+                                                    double gy,
+                                                    float sqr_bound,
+                                                    std::int64_t limit,
+                                                    std::int64_t& lo,
+                                                    std::int64_t& hi) const
+{
+  const float gxy = sqrBound (std::sqrt (gx * gx + gy * gy), cell_size_);
+  if (!(gxy < sqr_bound))
+    return (false);
+  const double budget = std::sqrt (static_cast<double> (sqr_bound - gxy) *
+                                   inv_cell_size_ * inv_cell_size_) /
+                            shrink +
+                        q.slack;
+  // Capped as collectRadius caps its x and y budgets (the cap lies far above a ring's
+  // limit, so that searchRings is not affected).
+  withinBudget (q.f[2], std::min (budget, 1e12), limit, lo, hi);
+  return (true);
+}
+
+///////////////////////////////////////////////////////////////////////////////////////////
 template <typename BestT>
 inline void
 pcl::search::detail::UniformGridIndex::scanRange (std::size_t begin,
@@ -164,17 +187,9 @@ pcl::search::detail::UniformGridIndex::searchRings (const float point[3],
       for (std::int64_t dy = -r; dy <= r; ++dy) {
         const bool boundary = dx == -r || dx == r || dy == -r || dy == r;
         const double gy = gap (dy, q.f[1], q.slack);
-        const float worst = best.worst();
-        const float gxy = sqrBound (std::sqrt (gx * gx + gy * gy), cell_size_);
-        if (!(gxy < worst))
-          continue;
         std::int64_t lo, hi;
-        const double budget = std::sqrt (static_cast<double> (worst - gxy) *
-                                         inv_cell_size_ * inv_cell_size_) /
-                                  shrink +
-                              q.slack;
-        withinBudget (q.f[2], budget, r, lo, hi);
-        if (lo > hi || (!boundary && lo > -r && hi < r))
+        if (!columnCells (q, gx, gy, best.worst(), r, lo, hi) || lo > hi ||
+            (!boundary && lo > -r && hi < r))
           continue;
         const Column* column = findColumn (q.cell[0] + dx, q.cell[1] + dy);
         if (!column)
@@ -345,15 +360,9 @@ pcl::search::detail::UniformGridIndex::collectRadius (
     return;
   const auto visit = [&] (const Column& column, std::int64_t dx, std::int64_t dy) {
     const double gx = gap (dx, q.f[0], q.slack), gy = gap (dy, q.f[1], q.slack);
-    const float gxy = sqrBound (std::sqrt (gx * gx + gy * gy), cell_size_);
-    if (!(gxy < sqr_radius))
-      return;
     std::int64_t lo, hi;
-    const double z_budget = std::sqrt (static_cast<double> (sqr_radius - gxy) *
-                                       inv_cell_size_ * inv_cell_size_) /
-                                shrink +
-                            q.slack;
-    withinBudget (q.f[2], std::min (z_budget, 1e12), unlimited, lo, hi);
+    if (!columnCells (q, gx, gy, sqr_radius, unlimited, lo, hi))
+      return;
     lo = std::max (lo,
                    std::int64_t (std::numeric_limits<std::int32_t>::min()) - q.cell[2]);
     hi = std::min (hi,

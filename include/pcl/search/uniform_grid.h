@@ -133,6 +133,19 @@ private:
   withinBudget (
       double f, double budget, std::int64_t limit, std::int64_t& lo, std::int64_t& hi);
 
+  /** \brief The cell offsets [lo, hi] along z, within [-limit, limit], of the cells of
+   * a column at lower-bound gaps gx and gy (cell units) from the query q that may hold
+   * points at squared distances below sqr_bound. \return false when the whole column
+   * lies beyond the bound. */
+  inline bool
+  columnCells (const QueryCell& q,
+               double gx,
+               double gy,
+               float sqr_bound,
+               std::int64_t limit,
+               std::int64_t& lo,
+               std::int64_t& hi) const;
+
   template <typename BestT>
   void
   scanRange (std::size_t begin,
