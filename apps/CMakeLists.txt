@@ -35,8 +35,9 @@ if(NOT PCL_FAN_MESH_BUILD_APPS)
   return()
 endif()
 
-# Adds a program per "name:layers" entry: name.cpp of the calling folder, linking the layers named
-# (space-separated); PCL_FAN_MESH_PROGRAMS is set to their targets. pcl_fan_mesh's target is
+# Adds a program per "name:layers[:sources]" entry: name.cpp of the calling folder, and the further
+# sources of its own listed after a second colon, linking the layers named (both lists
+# space-separated); PCL_FAN_MESH_PROGRAMS is set to their targets. pcl_fan_mesh's target is
 # pcl_fan_mesh_tool (the library owns the name), its program pcl_fan_mesh.
 function(pcl_fan_mesh_programs)
   set(targets "")
@@ -45,11 +46,17 @@ function(pcl_fan_mesh_programs)
     list(GET parts 0 name)
     list(GET parts 1 layers)
     string(REPLACE " " ";" layers "${layers}")
+    set(sources "")
+    list(LENGTH parts fields)
+    if(fields GREATER 2)
+      list(GET parts 2 sources)
+      string(REPLACE " " ";" sources "${sources}")
+    endif()
     set(target ${name})
     if(name STREQUAL "pcl_fan_mesh")
       set(target pcl_fan_mesh_tool)
     endif()
-    add_executable(${target} ${name}.cpp)
+    add_executable(${target} ${name}.cpp ${sources})
     set_target_properties(${target} PROPERTIES OUTPUT_NAME ${name})
     foreach(layer ${layers})
       target_link_libraries(${target} PRIVATE pcl_fan_mesh_${layer})
@@ -62,7 +69,7 @@ endfunction()
 
 # Each tool, the layers it uses; the pcl_* tools are installed.
 pcl_fan_mesh_programs(
-  "pcl_fan_mesh:support"
+  "pcl_fan_mesh:support:pcl_fan_mesh_options.cpp"
   "pcl_fan_mesh_scan:eval support"
   "pcl_fan_mesh_tiles:out_of_core support"
   "pcl_fan_mesh_compare:eval support")

@@ -1,0 +1,277 @@
+/*
+ * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+
+#include "pcl_fan_mesh_options.h"
+
+#include <pcl/console/print.h>
+#include <pcl/surface/fan_mesh_parameters.h>
+
+#include "support/tool_options.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+using pcl::console::print_error;
+
+namespace pcl_fan_mesh_tool {
+namespace {
+/** -threads: 0 (all cores) to 1024. */
+constexpr pcl::fan_mesh::ParameterRange thread_range{0.0, 1024.0};
+
+void
+printHelp (const char* name)
+{
+  using fan_mesh_tools::rangeText;
+  namespace ranges = pcl::fan_mesh;
+  const Options d;
+  std::printf (
+      "Syntax is: %s input.{pcd,ply,obj,xyz} output.{ply,vtk,obj,stl} <options>\n"
+      "  where options are:\n"
+      "    -k K                 neighbours per fan, %s (default %d)\n"
+      "    -min_angle DEG       vertex angle below which a neighbour is dropped, %s, "
+      "below -max_angle (default %.0f)\n"
+      "    -max_angle DEG       vertex angle above which a neighbour is inserted, else "
+      "left open, %s (default %.0f)\n"
+      "    -insertion_limit N   nearest neighbours searched for an insertion, K to %g "
+      "(default %d)\n"
+      "    -max_elevation DEG   steepest angle to the fan plane of an inserted "
+      "neighbour, %s (default %.0f)\n"
+      "    -center_use_limit N  edges after which a point is no longer a centre, %s, 0 "
+      "= K-2 (default %d)\n"
+      "    -center_rule R       closed-umbrella | edge-count (the paper's) (default "
+      "closed-umbrella)\n"
+      "    -umbrella_closure T  turns of corner angles that close an umbrella, %s "
+      "(default %.2g)\n"
+      "    -insertion_rule R    empty-circle | regular-split (the paper's) (default "
+      "empty-circle)\n"
+      "    -search S            uniform-grid | flann | sorted-axis | sorted-axis-paper "
+      "(default uniform-grid)\n"
+      "    -no_sharp_edge       do not retry fans on the largest-eigenvalue plane "
+      "(default off)\n"
+      "    -no_tsr              keep duplicate triangles (no Triangle Selection "
+      "Record) (default off)\n"
+      "    -skip_overlaps       also skip triangles overlapping across their first "
+      "edge (default off)\n"
+      "    -smooth N            smooth the points first with N iterations (paper "
+      "§4.1), %s, 0 = off (default 0)\n"
+      "    -smooth_k K          neighbours of a point in smoothing, %s (default %d)\n"
+      "    -smooth_scheme S     taubin | laplacian (the paper's; shrinks) (default "
+      "taubin)\n"
+      "    -smooth_weights W    uniform | geometric (distance and normal aware: keeps "
+      "sharp edges) (default uniform)\n"
+      "    -smooth_lambda L     step factor lambda, %s (default %.4g)\n"
+      "    -smooth_mu M         Taubin's mu, [%g, -lambda) (default %.4g)\n"
+      "    -smooth_normal_sigma DEG  geometric weights: normal deviation sigma, %s "
+      "(default %.0f)\n"
+      "    -threads N           threads of smoothing and meshing, %s, 0 = all cores; "
+      "the mesh is the same for\n"
+      "                         any N (default 0)\n"
+      "    -batch_points N|auto points per batch of the walk (batches are meshed in "
+      "parallel), 0 = one batch;\n"
+      "                         auto: %zu, but clouds under 16 such batches get up to "
+      "16 batches of at\n"
+      "                         least 4096 points (default auto)\n"
+      "    -ascii               write PLY/VTK as text (default binary)\n"
+      "    -png FILE.png        also render the mesh off screen into FILE.png (needs "
+      "an X display,\n"
+      "                         e.g. xvfb-run -a; default none)\n"
+      "    -png_size WxH        size of the -png image in pixels (default 1280x960)\n"
+      "    -view                show the mesh in PCLVisualizer when done (default "
+      "off)\n"
+      "    -q                   print errors only, no progress bar (default: stage "
+      "lines on stdout and,\n"
+      "                         for clouds over 200000 points, a progress bar on "
+      "stderr when it is a terminal)\n"
+      "    -h, --help           this help\n",
+      name,
+      rangeText (ranges::k_range).c_str(),
+      d.k,
+      rangeText (ranges::angle_range, true).c_str(),
+      d.min_angle,
+      rangeText (ranges::angle_range, true).c_str(),
+      d.max_angle,
+      ranges::insertionLimitRange (0).highest,
+      d.insertion_limit,
+      rangeText (ranges::max_elevation_range, true).c_str(),
+      d.max_elevation,
+      rangeText (ranges::center_use_limit_range).c_str(),
+      d.center_use_limit,
+      rangeText (ranges::umbrella_closure_range).c_str(),
+      d.umbrella_closure,
+      rangeText (ranges::smoothing_iterations_range).c_str(),
+      rangeText (ranges::smoothing_k_range).c_str(),
+      d.smooth_k,
+      rangeText (ranges::lambda_range).c_str(),
+      d.smooth_lambda,
+      ranges::taubinMuRange (0.0).lowest,
+      d.smooth_mu,
+      rangeText (ranges::normal_sigma_range, true).c_str(),
+      d.smooth_normal_sigma,
+      rangeText (thread_range).c_str(),
+      Reconstruction::largest_batch);
+}
+
+/** Whether \a name is one of \a choices; else false with the error line "-option must
+ * be a, b or c, not 'name'". */
+bool
+isOneOf (const std::string& option,
+         const std::string& name,
+         const std::vector<std::string>& choices)
+{
+  if (std::find (choices.begin(), choices.end(), name) != choices.end())
+    return (true);
+  std::string listed;
+  for (std::size_t i = 0; i < choices.size(); ++i)
+    listed += (i == 0 ? "" : i + 1 == choices.size() ? " or " : ", ") + choices[i];
+  print_error (
+      "error: %s must be %s, not '%s'\n", option.c_str(), listed.c_str(), name.c_str());
+  return (false);
+}
+} // namespace
+
+Options::Options()
+{
+  const Reconstruction r;
+  const Smoothing s;
+  k = r.getK();
+  insertion_limit = r.getInsertionLimit();
+  center_use_limit = r.getCenterUseLimit();
+  min_angle = r.getMinimumAngle() * 180.0 / M_PI;
+  max_angle = r.getMaximumAngle() * 180.0 / M_PI;
+  max_elevation = r.getMaximumInsertionElevation() * 180.0 / M_PI;
+  umbrella_closure = r.getUmbrellaClosure();
+  smooth_k = s.getKSearch();
+  smooth_lambda = s.getLambda();
+  smooth_mu = s.getMu();
+  smooth_normal_sigma = s.getNormalSigma() * 180.0 / M_PI;
+}
+
+/** Reads the command line into \a o. \return nothing when the tool goes on, else its
+ * exit code */
+std::optional<int>
+readOptions (int argc, char** argv, Options& o)
+{
+  fan_mesh_tools::CommandLine line (argc, argv, printHelp);
+  line.positionals (2, 2, "need an input cloud and an output mesh")
+      .number ("-k", o.k)
+      .number ("-min_angle", o.min_angle)
+      .number ("-max_angle", o.max_angle)
+      .number ("-insertion_limit", o.insertion_limit)
+      .number ("-max_elevation", o.max_elevation)
+      .number ("-center_use_limit", o.center_use_limit)
+      .text ("-center_rule", o.center_rule)
+      .number ("-umbrella_closure", o.umbrella_closure)
+      .text ("-insertion_rule", o.insertion_rule)
+      .text ("-search", o.search)
+      .flag ("-no_sharp_edge", o.no_sharp_edge)
+      .flag ("-no_tsr", o.no_tsr)
+      .flag ("-skip_overlaps", o.skip_overlaps)
+      .number ("-smooth", o.smooth)
+      .number ("-smooth_k", o.smooth_k)
+      .text ("-smooth_scheme", o.smooth_scheme)
+      .text ("-smooth_weights", o.smooth_weights)
+      .number ("-smooth_lambda", o.smooth_lambda)
+      .number ("-smooth_mu", o.smooth_mu)
+      .number ("-smooth_normal_sigma", o.smooth_normal_sigma)
+      .number ("-threads", o.threads)
+      .numberOr (
+          "-batch_points", o.batch_points, "auto", Reconstruction::automatic_batches)
+      .flag ("-ascii", o.ascii)
+      .text ("-png", o.png)
+      .text ("-png_size", o.png_size)
+      .flag ("-view", o.view)
+      .flag ("-q", o.quiet);
+  return (line.read());
+}
+
+/** Checks \a o's reconstruction options and sets them into \a r; false (with a message)
+ * on a value out of range. */
+bool
+configure (const Options& o, Reconstruction& r)
+{
+  namespace ranges = pcl::fan_mesh;
+  using fan_mesh_tools::checkRange;
+  if (!checkRange ("-k", o.k, ranges::k_range) ||
+      !checkRange (
+          "-insertion_limit", o.insertion_limit, ranges::insertionLimitRange (o.k)) ||
+      !checkRange (
+          "-center_use_limit", o.center_use_limit, ranges::center_use_limit_range) ||
+      !checkRange ("-min_angle", o.min_angle, ranges::angle_range, true) ||
+      !checkRange ("-max_angle", o.max_angle, ranges::angle_range, true) ||
+      !checkRange (
+          "-max_elevation", o.max_elevation, ranges::max_elevation_range, true) ||
+      !checkRange (
+          "-umbrella_closure", o.umbrella_closure, ranges::umbrella_closure_range) ||
+      !checkRange ("-threads", o.threads, thread_range))
+    return (false);
+  if (!(o.min_angle < o.max_angle)) {
+    print_error ("error: -min_angle must be below -max_angle, not %g against %g\n",
+                 o.min_angle,
+                 o.max_angle);
+    return (false);
+  }
+  if (!isOneOf ("-center_rule", o.center_rule, {"closed-umbrella", "edge-count"}) ||
+      !isOneOf (
+          "-insertion_rule", o.insertion_rule, {"empty-circle", "regular-split"}) ||
+      !isOneOf ("-search",
+                o.search,
+                {"uniform-grid", "flann", "sorted-axis", "sorted-axis-paper"}))
+    return (false);
+  r.setNumberOfThreads (static_cast<unsigned int> (o.threads));
+  r.setPointsPerBatch (o.batch_points);
+  r.setUmbrellaClosure (o.umbrella_closure);
+  r.setK (o.k);
+  r.setInsertionLimit (o.insertion_limit);
+  r.setCenterUseLimit (o.center_use_limit);
+  r.setMinimumAngle (o.min_angle * M_PI / 180.0);
+  r.setMaximumAngle (o.max_angle * M_PI / 180.0);
+  r.setMaximumInsertionElevation (o.max_elevation * M_PI / 180.0);
+  r.setSharpEdgeRebuild (!o.no_sharp_edge);
+  r.setUseTriangleSelectionRecord (!o.no_tsr);
+  r.setSkipOverlaps (o.skip_overlaps);
+  r.setCenterRule (o.center_rule == "edge-count"
+                       ? Reconstruction::CenterRule::edge_count
+                       : Reconstruction::CenterRule::closed_umbrella);
+  r.setInsertionRule (o.insertion_rule == "regular-split"
+                          ? pcl::fan_mesh::InsertionRule::regular_split
+                          : pcl::fan_mesh::InsertionRule::empty_circle);
+  return (true);
+}
+
+/** Checks \a o's -smooth* options and sets them into \a smoothing; false (with a
+ * message) on a value out of range. */
+bool
+configureSmoothing (const Options& o, Smoothing& smoothing)
+{
+  namespace ranges = pcl::fan_mesh;
+  using fan_mesh_tools::checkRange;
+  if (!isOneOf ("-smooth_scheme", o.smooth_scheme, {"taubin", "laplacian"}) ||
+      !isOneOf ("-smooth_weights", o.smooth_weights, {"uniform", "geometric"}) ||
+      !checkRange ("-smooth", o.smooth, ranges::smoothing_iterations_range) ||
+      !checkRange ("-smooth_k", o.smooth_k, ranges::smoothing_k_range) ||
+      !checkRange ("-smooth_lambda", o.smooth_lambda, ranges::lambda_range) ||
+      (o.smooth_scheme == "taubin" &&
+       !checkRange (
+           "-smooth_mu", o.smooth_mu, ranges::taubinMuRange (o.smooth_lambda))) ||
+      !checkRange ("-smooth_normal_sigma",
+                   o.smooth_normal_sigma,
+                   ranges::normal_sigma_range,
+                   true))
+    return (false);
+  smoothing.setIterations (o.smooth);
+  smoothing.setKSearch (o.smooth_k);
+  smoothing.setLambda (o.smooth_lambda);
+  smoothing.setMu (o.smooth_mu);
+  smoothing.setNormalSigma (o.smooth_normal_sigma * M_PI / 180.0);
+  smoothing.setScheme (o.smooth_scheme == "taubin" ? Smoothing::Scheme::taubin
+                                                   : Smoothing::Scheme::laplacian);
+  smoothing.setWeighting (o.smooth_weights == "geometric"
+                              ? Smoothing::Weighting::geometric
+                              : Smoothing::Weighting::uniform);
+  return (true);
+}
+} // namespace pcl_fan_mesh_tool
