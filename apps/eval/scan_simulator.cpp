@@ -381,6 +381,8 @@ viewsAround (const Eigen::AlignedBox3d& box, int count, double distance_factor)
   return views;
 }
 
+ScanTarget::ScanTarget (const Shape& shape) : ScanTarget (targetOf (shape)) {}
+
 ScanTarget
 targetOf (const Shape& shape)
 {
@@ -430,24 +432,6 @@ scan (const ScanTarget& target,
   cloud.height = 1;
   cloud.is_dense = true;
   return cloud;
-}
-
-pcl::PointCloud<pcl::PointXYZ>
-scan (const Shape& shape,
-      const std::vector<ScanView>& views,
-      const ScanSettings& settings)
-{
-  return scan (targetOf (shape), views, settings);
-}
-
-pcl::PointCloud<pcl::PointXYZ>
-scanToSize (const Shape& shape,
-            const std::vector<ScanView>& views,
-            std::size_t target_points,
-            double range_noise_sigma,
-            std::uint32_t seed)
-{
-  return scanToSize (targetOf (shape), views, target_points, range_noise_sigma, seed);
 }
 
 pcl::PointCloud<pcl::PointXYZ>

@@ -19,6 +19,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <utility>
 #include <vector>
 
 namespace fan_mesh_tools {
@@ -74,12 +75,22 @@ struct ScanSettings {
 
 /** \brief What a scanner sees: a bounding box and the first hit of a ray. */
 struct ScanTarget {
-  Eigen::AlignedBox3d bounds;
   /** First hit of origin + t direction (|direction| = 1) at t >= 0; false when the ray
    * misses. */
-  std::function<bool (
-      const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double& t)>
-      first_hit;
+  using FirstHit = std::function<bool (
+      const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double& t)>;
+
+  ScanTarget (const Eigen::AlignedBox3d& box, FirstHit hit)
+  : bounds (box), first_hit (std::move (hit))
+  {}
+
+  /** \brief targetOf (shape): so a Shape is scanned wherever a target is, e.g. scan
+   * (*makeTorus (...), views, settings). The target refers to \a shape, which must
+   * outlive it. */
+  ScanTarget (const Shape& shape);
+
+  Eigen::AlignedBox3d bounds;
+  FirstHit first_hit;
 };
 
 /** \brief Sphere tracing of the shape's signed distance, with root refinement to ~1e-9
@@ -108,24 +119,11 @@ scan (const ScanTarget& target,
       const std::vector<ScanView>& views,
       const ScanSettings& settings);
 
-/** \brief scan () of targetOf (shape). */
-pcl::PointCloud<pcl::PointXYZ>
-scan (const Shape& shape,
-      const std::vector<ScanView>& views,
-      const ScanSettings& settings);
-
 /** \brief scan () with rows = cols chosen (from a coarse pilot scan) so that the whole
  * scan has about target_points points over the views.
  */
 pcl::PointCloud<pcl::PointXYZ>
 scanToSize (const ScanTarget& target,
-            const std::vector<ScanView>& views,
-            std::size_t target_points,
-            double range_noise_sigma = 0.0,
-            std::uint32_t seed = 1);
-
-pcl::PointCloud<pcl::PointXYZ>
-scanToSize (const Shape& shape,
             const std::vector<ScanView>& views,
             std::size_t target_points,
             double range_noise_sigma = 0.0,
