@@ -192,20 +192,24 @@ expectSameNeighbours (const Cloud& cloud,
   ASSERT_EQ (below_ref, below_got) << what;
 }
 
-/** \brief \a search (set on cloud, or cloud[indices]) equals KdTree for k-NN (k = 1, 8,
- * 50, by point and by index) and radius search (0.7, 2.3 and 6.1 h; all, and max_nn 5)
- * at 300 queries plus \a extra_queries; \a allowed says which cloud indices may be
- * found. */
+/** \brief \a search (set on cloud, or cloud[indices]) holds the finite points of the
+ * set and equals KdTree for k-NN (k = 1, 8, 50, by point and by index) and radius
+ * search (0.7, 2.3 and 6.1 h; all, and max_nn 5) at 300 queries plus \a extra_queries.
+ */
 template <typename SearchT>
 void
 expectSameNeighboursAsKdTree (const SearchT& search,
                               const Cloud::ConstPtr& cloud,
                               const pcl::IndicesConstPtr& indices,
-                              const std::vector<bool>& allowed,
                               double h,
                               const std::string& name,
                               const std::vector<Point>& extra_queries = {})
 {
+  const std::vector<bool> allowed = allowedIndices (*cloud, indices);
+  ASSERT_EQ (
+      search.size(),
+      static_cast<std::size_t> (std::count (allowed.cbegin(), allowed.cend(), true)))
+      << name;
   KdTree kdtree;
   kdtree.setInputCloud (cloud, indices);
   pcl::Indices ref_i, got_i;
@@ -255,6 +259,64 @@ expectSameNeighboursAsKdTree (const SearchT& search,
                           name + " index " + std::to_string (i));
     EXPECT_EQ (got_d.front(), 0.0f) << "a cloud point is its own nearest neighbour";
   }
+}
+
+/** \brief Radius search of \a search (set on \a cloud, its results not sorted) finds
+ * the same neighbours as KdTree within \a radius, at 200 queries. */
+template <typename SearchT>
+void
+expectUnsortedRadiusSearchReturnsTheSameSet (SearchT& search,
+                                             const Cloud::ConstPtr& cloud,
+                                             double radius)
+{
+  EXPECT_FALSE (search.getSortedResults());
+  KdTree kdtree;
+  kdtree.setInputCloud (cloud);
+  pcl::Indices ref_i, got_i;
+  std::vector<float> ref_d, got_d;
+  const std::vector<bool> allowed = allowedIndices (*cloud, nullptr);
+  for (const Point& q : queries (*cloud, 200, 8)) {
+    kdtree.radiusSearch (q, radius, ref_i, ref_d);
+    search.radiusSearch (q, radius, got_i, got_d);
+    expectSameNeighbours (
+        *cloud, allowed, q, ref_i, ref_d, got_i, got_d, false, "unsorted radius");
+  }
+}
+
+/** \brief k-NN of \a search for each k of \a large_ks and k = n, on a random cloud with
+ * duplicates and non-finite points, equals KdTree's (sorted, every point once); a k
+ * above n is clamped to n. */
+template <typename SearchT>
+void
+expectLargeKUsesTheWholeCloudInOrder (SearchT& search, const std::vector<int>& large_ks)
+{
+  const Cloud::Ptr cloud = duplicatesAndNaNs (*randomCloud (600, 9));
+  search.setInputCloud (cloud);
+  KdTree kdtree;
+  kdtree.setInputCloud (cloud);
+  const std::vector<bool> allowed = allowedIndices (*cloud, nullptr);
+  pcl::Indices ref_i, got_i;
+  std::vector<float> ref_d, got_d;
+  std::vector<int> ks = large_ks;
+  ks.push_back (static_cast<int> (search.size()));
+  for (const int k : ks) {
+    for (const Point& q : queries (*cloud, 20, 10)) {
+      kdtree.nearestKSearch (q, k, ref_i, ref_d);
+      search.nearestKSearch (q, k, got_i, got_d);
+      expectSameNeighbours (*cloud,
+                            allowed,
+                            q,
+                            ref_i,
+                            ref_d,
+                            got_i,
+                            got_d,
+                            true,
+                            "k=" + std::to_string (k));
+    }
+  }
+  EXPECT_EQ (search.nearestKSearch (Point (0.0f, 0.0f, 0.0f), 100000, got_i, got_d),
+             static_cast<int> (search.size()))
+      << "k > n is clamped to n";
 }
 
 /** \brief The contract for bad input that every search of the project keeps: no input,

@@ -40,13 +40,9 @@ expectExactMatchesKdTree (const Cloud::ConstPtr& cloud,
 {
   SortedAxis sorted_axis;
   sorted_axis.setInputCloud (cloud, indices);
-  const std::vector<bool> allowed = allowedIndices (*cloud, indices);
-  ASSERT_EQ (
-      sorted_axis.size(),
-      static_cast<std::size_t> (std::count (allowed.cbegin(), allowed.cend(), true)));
   const float h = sorted_axis.getSpacingEstimate();
   ASSERT_GT (h, 0.0f) << name;
-  expectSameNeighboursAsKdTree (sorted_axis, cloud, indices, allowed, h, name);
+  expectSameNeighboursAsKdTree (sorted_axis, cloud, indices, h, name);
 }
 
 } // namespace
@@ -87,52 +83,16 @@ TEST (SortedAxis, UnsortedRadiusSearchReturnsTheSameSet)
   const Cloud::Ptr cloud = torusScan (10000);
   SortedAxis sorted_axis (false);
   sorted_axis.setInputCloud (cloud);
-  KdTree kdtree;
-  kdtree.setInputCloud (cloud);
-  EXPECT_FALSE (sorted_axis.getSortedResults());
-  pcl::Indices ref_i, got_i;
-  std::vector<float> ref_d, got_d;
-  const double r = 4.0 * sorted_axis.getSpacingEstimate();
-  const std::vector<bool> allowed = allowedIndices (*cloud, nullptr);
-  for (const Point& q : queries (*cloud, 200, 8)) {
-    kdtree.radiusSearch (q, r, ref_i, ref_d);
-    sorted_axis.radiusSearch (q, r, got_i, got_d);
-    expectSameNeighbours (
-        *cloud, allowed, q, ref_i, ref_d, got_i, got_d, false, "unsorted radius");
-  }
+  expectUnsortedRadiusSearchReturnsTheSameSet (
+      sorted_axis, cloud, 4.0 * sorted_axis.getSpacingEstimate());
 }
 
 TEST (SortedAxis, LargeKUsesTheWholeCloudInOrder)
 {
   // k above the small-k container (32) and k = n: the heap path, sorted, every point
   // once.
-  const Cloud::Ptr cloud = duplicatesAndNaNs (*randomCloud (600, 9));
   SortedAxis sorted_axis;
-  sorted_axis.setInputCloud (cloud);
-  KdTree kdtree;
-  kdtree.setInputCloud (cloud);
-  const std::vector<bool> allowed = allowedIndices (*cloud, nullptr);
-  pcl::Indices ref_i, got_i;
-  std::vector<float> ref_d, got_d;
-  for (const int k : {33, 200, static_cast<int> (sorted_axis.size())}) {
-    for (const Point& q : queries (*cloud, 20, 10)) {
-      kdtree.nearestKSearch (q, k, ref_i, ref_d);
-      sorted_axis.nearestKSearch (q, k, got_i, got_d);
-      expectSameNeighbours (*cloud,
-                            allowed,
-                            q,
-                            ref_i,
-                            ref_d,
-                            got_i,
-                            got_d,
-                            true,
-                            "k=" + std::to_string (k));
-    }
-  }
-  EXPECT_EQ (
-      sorted_axis.nearestKSearch (Point (0.0f, 0.0f, 0.0f), 100000, got_i, got_d),
-      static_cast<int> (sorted_axis.size()))
-      << "k > n is clamped to n";
+  expectLargeKUsesTheWholeCloudInOrder (sorted_axis, {33, 200});
 }
 
 TEST (SortedAxis, PaperModeRecallOnDenseScanAtDefaultWindow)

@@ -47,12 +47,8 @@ expectMatchesKdTree (const Cloud::ConstPtr& cloud,
   UniformGrid grid;
   grid.setCellSize (cell_size);
   grid.setInputCloud (cloud, indices);
-  const std::vector<bool> allowed = allowedIndices (*cloud, indices);
-  ASSERT_EQ (
-      grid.size(),
-      static_cast<std::size_t> (std::count (allowed.cbegin(), allowed.cend(), true)));
   ASSERT_GT (grid.getEffectiveCellSize(), 0.0) << name;
-  expectSameNeighboursAsKdTree (grid, cloud, indices, allowed, h, name, extra_queries);
+  expectSameNeighboursAsKdTree (grid, cloud, indices, h, name, extra_queries);
 }
 
 double
@@ -184,49 +180,13 @@ TEST (UniformGrid, UnsortedRadiusSearchReturnsTheSameSet)
   const Cloud::Ptr cloud = torusScan (10000);
   UniformGrid grid (false);
   grid.setInputCloud (cloud);
-  KdTree kdtree;
-  kdtree.setInputCloud (cloud);
-  EXPECT_FALSE (grid.getSortedResults());
-  pcl::Indices ref_i, got_i;
-  std::vector<float> ref_d, got_d;
-  const double r = 4.0 * spacing (*cloud);
-  const std::vector<bool> allowed = allowedIndices (*cloud, nullptr);
-  for (const Point& q : queries (*cloud, 200, 8)) {
-    kdtree.radiusSearch (q, r, ref_i, ref_d);
-    grid.radiusSearch (q, r, got_i, got_d);
-    expectSameNeighbours (
-        *cloud, allowed, q, ref_i, ref_d, got_i, got_d, false, "unsorted radius");
-  }
+  expectUnsortedRadiusSearchReturnsTheSameSet (grid, cloud, 4.0 * spacing (*cloud));
 }
 
 TEST (UniformGrid, LargeKUsesTheWholeCloudInOrder)
 {
-  const Cloud::Ptr cloud = duplicatesAndNaNs (*randomCloud (600, 9));
   UniformGrid grid;
-  grid.setInputCloud (cloud);
-  KdTree kdtree;
-  kdtree.setInputCloud (cloud);
-  const std::vector<bool> allowed = allowedIndices (*cloud, nullptr);
-  pcl::Indices ref_i, got_i;
-  std::vector<float> ref_d, got_d;
-  for (const int k : {33, 64, 200, static_cast<int> (grid.size())}) {
-    for (const Point& q : queries (*cloud, 20, 10)) {
-      kdtree.nearestKSearch (q, k, ref_i, ref_d);
-      grid.nearestKSearch (q, k, got_i, got_d);
-      expectSameNeighbours (*cloud,
-                            allowed,
-                            q,
-                            ref_i,
-                            ref_d,
-                            got_i,
-                            got_d,
-                            true,
-                            "k=" + std::to_string (k));
-    }
-  }
-  EXPECT_EQ (grid.nearestKSearch (Point (0.0f, 0.0f, 0.0f), 100000, got_i, got_d),
-             static_cast<int> (grid.size()))
-      << "k > n is clamped to n";
+  expectLargeKUsesTheWholeCloudInOrder (grid, {33, 64, 200});
 }
 
 TEST (UniformGrid, BadInputGivesNoNeighboursWithoutCrashing)
