@@ -83,6 +83,16 @@ triangleSet (const std::vector<pcl::Vertices>& polygons)
   return (set);
 }
 
+/** The triangles of \a soup as sorted vertex triples (a set: duplicates collapse). */
+inline std::set<std::array<pcl::index_t, 3>>
+triangleSet (const fan_mesh_tools::TriangleSoup& soup)
+{
+  std::vector<pcl::Vertices> polygons (soup.triangles.size());
+  for (std::size_t i = 0; i < polygons.size(); ++i)
+    polygons[i].vertices.assign (soup.triangles[i].begin(), soup.triangles[i].end());
+  return (triangleSet (polygons));
+}
+
 /** Mean nearest-neighbour spacing of a cloud. */
 inline double
 spacingOf (const Cloud& cloud)

@@ -88,6 +88,43 @@ runTool (const std::vector<std::string>& args,
   return (run);
 }
 
+/** Runs the tool on \a input of \a folder into \a output there, with \a options (as
+ * runTool, \a terminate_after too). */
+ToolRun
+meshIn (const fs::path& folder,
+        const std::string& input,
+        const std::string& output,
+        const std::vector<std::string>& options,
+        double terminate_after = 0.0)
+{
+  std::vector<std::string> args{(folder / input).string(), (folder / output).string()};
+  args.insert (args.end(), options.begin(), options.end());
+  return (runTool (args, folder, terminate_after));
+}
+
+/** Meshes \a input of \a folder into mesh.ply there (-memory_mb 16 -q), which must
+ * succeed printing nothing, and reads the mesh into \a mesh. */
+void
+meshQuietly (const fs::path& folder,
+             const std::string& input,
+             fan_mesh_tools::TriangleSoup& mesh)
+{
+  const ToolRun run = meshIn (folder, input, "mesh.ply", {"-memory_mb", "16", "-q"});
+  ASSERT_EQ (run.exit_code, 0) << run.err;
+  EXPECT_TRUE (run.out.empty()) << "-q prints nothing: " << run.out;
+  ASSERT_TRUE (readPlyMesh ((folder / "mesh.ply").string(), mesh));
+}
+
+/** The tile side and halo of the line "layout: tile T halo H ..." the tool printed. */
+void
+readLayout (const std::string& out, double& tile, double& halo)
+{
+  const std::size_t at = out.find ("layout: tile ");
+  ASSERT_NE (at, std::string::npos) << out;
+  ASSERT_EQ (std::sscanf (out.c_str() + at, "layout: tile %lf halo %lf", &tile, &halo),
+             2);
+}
+
 /** A fresh folder for one test. */
 fs::path
 workFolder (const std::string& name)
@@ -126,18 +163,11 @@ TEST (FanMeshTilesTool, MeshesWithinTheBudgetAsTheInMemoryTiler)
 
   // The process's own footprint (code, libraries, small buffers): the tool on a tiny
   // cloud.
-  const ToolRun baseline = runTool ({(folder / "tiny.pcd").string(),
-                                     (folder / "tiny.ply").string(),
-                                     "-memory_mb",
-                                     "24"},
-                                    folder);
+  const ToolRun baseline =
+      meshIn (folder, "tiny.pcd", "tiny.ply", {"-memory_mb", "24"});
   ASSERT_EQ (baseline.exit_code, 0) << baseline.err;
   const double budget_mb = 24.0;
-  const ToolRun run = runTool ({(folder / "torus.pcd").string(),
-                                (folder / "torus.ply").string(),
-                                "-memory_mb",
-                                "24"},
-                               folder);
+  const ToolRun run = meshIn (folder, "torus.pcd", "torus.ply", {"-memory_mb", "24"});
   ASSERT_EQ (run.exit_code, 0) << run.err;
   std::cout << run.out << "peak RSS: tiny cloud " << baseline.peak_rss_kb / 1024.0
             << " MB, " << cloud->size() << " points " << run.peak_rss_kb / 1024.0
@@ -146,11 +176,8 @@ TEST (FanMeshTilesTool, MeshesWithinTheBudgetAsTheInMemoryTiler)
              baseline.peak_rss_kb + static_cast<long> (budget_mb * 1024.0));
 
   // The same layout in memory gives the same triangles.
-  const std::size_t at = run.out.find ("layout: tile ");
-  ASSERT_NE (at, std::string::npos) << run.out;
   double tile = 0.0, halo = 0.0;
-  ASSERT_EQ (
-      std::sscanf (run.out.c_str() + at, "layout: tile %lf halo %lf", &tile, &halo), 2);
+  ASSERT_NO_FATAL_FAILURE (readLayout (run.out, tile, halo));
   pcl::FanMeshTiler<pcl::PointXYZ> tiler;
   tiler.setInputCloud (cloud);
   tiler.setTileSize (tile);
@@ -164,13 +191,10 @@ TEST (FanMeshTilesTool, MeshesWithinTheBudgetAsTheInMemoryTiler)
   ASSERT_EQ (streamed.vertices.size(), cloud->size());
   for (std::size_t i = 0; i < cloud->size(); i += 997)
     EXPECT_EQ (streamed.vertices[i], (*cloud)[i].getVector3fMap());
-  std::vector<pcl::Vertices> polygons (streamed.triangles.size());
-  for (std::size_t i = 0; i < polygons.size(); ++i)
-    polygons[i].vertices.assign (streamed.triangles[i].begin(),
-                                 streamed.triangles[i].end());
-  const auto streamed_set = triangleSet (polygons),
+  const auto streamed_set = triangleSet (streamed),
              in_memory_set = triangleSet (in_memory.polygons);
-  EXPECT_EQ (streamed_set.size(), polygons.size()) << "a duplicate triangle survived";
+  EXPECT_EQ (streamed_set.size(), streamed.triangles.size())
+      << "a duplicate triangle survived";
   EXPECT_EQ (streamed_set, in_memory_set);
   EXPECT_EQ (
       filesIn (folder),
@@ -217,9 +241,7 @@ TEST (FanMeshTilesTool, BadInputFailsWithOneLineAndLeavesNothing)
                                         "no_format.ply",
                                         "negative.pcd"};
   for (const std::string& input : inputs) {
-    const ToolRun run = runTool (
-        {(folder / input).string(), (folder / "out.ply").string(), "-memory_mb", "16"},
-        folder);
+    const ToolRun run = meshIn (folder, input, "out.ply", {"-memory_mb", "16"});
     EXPECT_EQ (run.exit_code, 1) << input;
     EXPECT_EQ (std::count (run.err.begin(), run.err.end(), '\n'), 1)
         << input << ": " << run.err;
@@ -232,10 +254,7 @@ TEST (FanMeshTilesTool, BadInputFailsWithOneLineAndLeavesNothing)
                                                  {"-tile", "0.001"},
                                                  {"-memory_mb", "9999999"},
                                                  {"-foo"}}) {
-    std::vector<std::string> arguments{(folder / "binary.pcd").string(),
-                                       (folder / "out.ply").string()};
-    arguments.insert (arguments.end(), option.begin(), option.end());
-    const ToolRun run = runTool (arguments, folder);
+    const ToolRun run = meshIn (folder, "binary.pcd", "out.ply", option);
     EXPECT_EQ (run.exit_code, 1) << option[0];
     EXPECT_EQ (std::count (run.err.begin(), run.err.end(), '\n'), 1)
         << option[0] << ": " << run.err;
@@ -245,13 +264,8 @@ TEST (FanMeshTilesTool, BadInputFailsWithOneLineAndLeavesNothing)
   ASSERT_EQ (
       pcl::io::savePCDFileBinary ((folder / "larger.pcd").string(), *torusScan (6000)),
       0);
-  const ToolRun small = runTool ({(folder / "larger.pcd").string(),
-                                  (folder / "out.ply").string(),
-                                  "-memory_mb",
-                                  "4",
-                                  "-halo",
-                                  "5"},
-                                 folder);
+  const ToolRun small =
+      meshIn (folder, "larger.pcd", "out.ply", {"-memory_mb", "4", "-halo", "5"});
   fs::remove (folder / "larger.pcd");
   EXPECT_EQ (small.exit_code, 1);
   EXPECT_NE (small.err.find ("the memory budget is too small"), std::string::npos)
@@ -260,16 +274,12 @@ TEST (FanMeshTilesTool, BadInputFailsWithOneLineAndLeavesNothing)
   // The output over the input: refused, the input intact.
   ASSERT_EQ (pcl::io::savePLYFileBinary ((folder / "binary.ply").string(), *cloud), 0);
   const auto before = fs::file_size (folder / "binary.ply");
-  const ToolRun over = runTool (
-      {(folder / "binary.ply").string(), (folder / "binary.ply").string()}, folder);
+  const ToolRun over = meshIn (folder, "binary.ply", "binary.ply", {});
   EXPECT_EQ (over.exit_code, 1);
   EXPECT_NE (over.err.find ("overwrite"), std::string::npos) << over.err;
   EXPECT_EQ (fs::file_size (folder / "binary.ply"), before);
-  const ToolRun tiny_budget = runTool ({(folder / "binary.pcd").string(),
-                                        (folder / "out.ply").string(),
-                                        "-memory_mb",
-                                        "1"},
-                                       folder);
+  const ToolRun tiny_budget =
+      meshIn (folder, "binary.pcd", "out.ply", {"-memory_mb", "1"});
   EXPECT_EQ (tiny_budget.exit_code, 1);
   EXPECT_EQ (filesIn (folder),
              (std::vector<std::string>{"ascii.pcd",
@@ -294,13 +304,8 @@ TEST (FanMeshTilesTool, TerminatedRunLeavesNothing)
       pcl::io::savePCDFileBinary ((folder / "torus.pcd").string(), *torusScan (300000)),
       0);
   // A small budget: many pieces, seconds of work; SIGTERM in the middle of it.
-  const ToolRun run = runTool ({(folder / "torus.pcd").string(),
-                                (folder / "out.ply").string(),
-                                "-memory_mb",
-                                "24",
-                                "-q"},
-                               folder,
-                               0.5);
+  const ToolRun run =
+      meshIn (folder, "torus.pcd", "out.ply", {"-memory_mb", "24", "-q"}, 0.5);
   if (run.exit_code == 0)
     GTEST_SKIP() << "the run ended before the signal";
   EXPECT_EQ (run.exit_code, 1);
@@ -317,20 +322,9 @@ TEST (FanMeshTilesTool, BinaryPlyInputMeshesAsPcd)
   std::set<std::array<pcl::index_t, 3>> sets[2];
   const std::string inputs[2] = {"torus.pcd", "torus.ply"};
   for (int i = 0; i < 2; ++i) {
-    const ToolRun run = runTool ({(folder / inputs[i]).string(),
-                                  (folder / "mesh.ply").string(),
-                                  "-memory_mb",
-                                  "16",
-                                  "-q"},
-                                 folder);
-    ASSERT_EQ (run.exit_code, 0) << run.err;
-    EXPECT_TRUE (run.out.empty()) << "-q prints nothing: " << run.out;
     fan_mesh_tools::TriangleSoup mesh;
-    ASSERT_TRUE (readPlyMesh ((folder / "mesh.ply").string(), mesh));
-    std::vector<pcl::Vertices> polygons (mesh.triangles.size());
-    for (std::size_t t = 0; t < polygons.size(); ++t)
-      polygons[t].vertices.assign (mesh.triangles[t].begin(), mesh.triangles[t].end());
-    sets[i] = triangleSet (polygons);
+    ASSERT_NO_FATAL_FAILURE (meshQuietly (folder, inputs[i], mesh));
+    sets[i] = triangleSet (mesh);
   }
   EXPECT_GT (sets[0].size(), 2 * cloud->size());
   EXPECT_EQ (sets[0], sets[1]);
@@ -368,15 +362,8 @@ TEST (FanMeshTilesTool, UtmDoubleInputMeshesAsAtTheOriginAndKeepsItsValues)
   std::size_t triangles[2] = {0, 0};
   const std::string inputs[2] = {"near.pcd", "utm.pcd"};
   for (int i = 0; i < 2; ++i) {
-    const ToolRun run = runTool ({(folder / inputs[i]).string(),
-                                  (folder / "mesh.ply").string(),
-                                  "-memory_mb",
-                                  "16",
-                                  "-q"},
-                                 folder);
-    ASSERT_EQ (run.exit_code, 0) << run.err;
     fan_mesh_tools::TriangleSoup mesh;
-    ASSERT_TRUE (readPlyMesh ((folder / "mesh.ply").string(), mesh));
+    ASSERT_NO_FATAL_FAILURE (meshQuietly (folder, inputs[i], mesh));
     triangles[i] = mesh.triangles.size();
   }
   EXPECT_GT (triangles[0], 2 * cloud->size());
@@ -405,13 +392,14 @@ TEST (FanMeshTilesTool, SameFileForAnyThreadCount)
   const fs::path folder = workFolder ("threads");
   const Cloud::Ptr cloud = torusScan (60000);
   ASSERT_EQ (pcl::io::savePCDFileBinary ((folder / "torus.pcd").string(), *cloud), 0);
-  const std::string input = (folder / "torus.pcd").string();
   std::string contents[4], layouts[4];
   for (int i = 0; i < 4; ++i) {
-    const fs::path out = folder / ("mesh" + std::to_string (i) + ".ply");
-    const ToolRun run = runTool (
-        {input, out.string(), "-memory_mb", "16", "-threads", std::to_string (i + 1)},
-        folder);
+    const std::string out = "mesh" + std::to_string (i) + ".ply";
+    const ToolRun run =
+        meshIn (folder,
+                "torus.pcd",
+                out,
+                {"-memory_mb", "16", "-threads", std::to_string (i + 1)});
     ASSERT_EQ (run.exit_code, 0) << run.err;
     const std::size_t at = run.out.find ("layout:");
     ASSERT_NE (at, std::string::npos) << run.out;
@@ -422,7 +410,7 @@ TEST (FanMeshTilesTool, SameFileForAnyThreadCount)
                             &pieces),
                1);
     EXPECT_GE (pieces, 4u) << "the test needs several pieces";
-    contents[i] = contentsOf (out);
+    contents[i] = contentsOf (folder / out);
   }
   EXPECT_GT (contents[0].size(), 13 * 2 * cloud->size());
   for (int i = 1; i < 4; ++i) {
@@ -440,19 +428,11 @@ TEST (FanMeshTilesTool, SmallHaloLaysTheLargestTilesThatFit)
   const fs::path folder = workFolder ("small_halo");
   const Cloud::Ptr cloud = torusScan (60000);
   ASSERT_EQ (pcl::io::savePCDFileBinary ((folder / "torus.pcd").string(), *cloud), 0);
-  const ToolRun run = runTool ({(folder / "torus.pcd").string(),
-                                (folder / "mesh.ply").string(),
-                                "-memory_mb",
-                                "16",
-                                "-halo",
-                                "0.0005"},
-                               folder);
+  const ToolRun run =
+      meshIn (folder, "torus.pcd", "mesh.ply", {"-memory_mb", "16", "-halo", "0.0005"});
   ASSERT_EQ (run.exit_code, 0) << run.err;
   double tile = 0.0, halo = 0.0;
-  const std::size_t at = run.out.find ("layout:");
-  ASSERT_NE (at, std::string::npos) << run.out;
-  ASSERT_EQ (
-      std::sscanf (run.out.c_str() + at, "layout: tile %lf halo %lf", &tile, &halo), 2);
+  ASSERT_NO_FATAL_FAILURE (readLayout (run.out, tile, halo));
   EXPECT_DOUBLE_EQ (halo, 0.0005);
   EXPECT_GT (tile, 0.1)
       << "the tiles are as large as the budget allows, not as small as the halo";
