@@ -64,6 +64,30 @@ format (const char* pattern, double a, double b = 0.0)
   return (text);
 }
 
+/** What was timed of a structure built on one thread and queried on one and two: the
+ * seconds of the build and of the queries, the MB the built structure holds. */
+struct Timing {
+  double build, query_1, query_2, heap;
+};
+
+/** The row of a structure timed as \a timing says. */
+Row
+threadedRow (const std::string& data,
+             const std::string& method,
+             const Timing& timing,
+             const std::string& result,
+             const std::string& agreement = "reference")
+{
+  return {data,
+          method,
+          format ("%.3f (serial)", timing.build),
+          format ("%.3f", timing.query_1),
+          format ("%.3f", timing.query_2),
+          format ("%.1f", timing.heap),
+          result,
+          agreement};
+}
+
 /** Bytes the main arena and the mmapped blocks hold (MB). Built structures are measured
  * on one thread. */
 double
@@ -172,14 +196,12 @@ compareSpacing (const Cloud::ConstPtr& cloud, int runs, std::vector<Row>& rows)
                    "transient",
                    format ("h = %.6g", grid_h),
                    "reference"});
-  rows.push_back ({data,
+  rows.push_back (
+      threadedRow (data,
                    "pcl::search::KdTree (FLANN), k = 2",
-                   format ("%.3f (serial)", build),
-                   format ("%.3f", t[1]),
-                   format ("%.3f", t[3]),
-                   format ("%.1f", heap),
+                   {build, t[1], t[3], heap},
                    format ("h = %.6g", tree_h),
-                   format ("rel. diff %.1e", std::abs (tree_h - grid_h) / grid_h)});
+                   format ("rel. diff %.1e", std::abs (tree_h - grid_h) / grid_h)));
 }
 
 /** The soup as VTK's triangles, with its cells built. */
@@ -382,45 +404,47 @@ main (int argc, char** argv)
   const auto mean = [n] (const std::vector<double>& v) {
     return (std::accumulate (v.begin(), v.end(), 0.0) / static_cast<double> (n));
   };
+  // VTK's locator: built on 1 and 2 threads, queried on one.
+  const auto locatorRow = [&] (const std::string& data,
+                               const std::string& method,
+                               double query,
+                               const std::string& result,
+                               const std::string& agreement) {
+    return (Row{data,
+                method,
+                vtk_build,
+                format ("%.3f", query),
+                "not documented thread-safe",
+                format ("%.1f", heap_locator),
+                result,
+                agreement});
+  };
   const std::string query_name = std::to_string (n) + " queries, jitter h";
-  rows.push_back ({query_name,
-                   "TriangleDistance",
-                   format ("%.3f (serial)", distance_build),
-                   format ("%.3f", t[0]),
-                   format ("%.3f", t[2]),
-                   format ("%.1f", heap_distance),
-                   format ("mean d = %.4g h", mean (ours) / h),
-                   "reference"});
-  rows.push_back ({query_name,
-                   "vtkStaticCellLocator::FindClosestPoint",
-                   vtk_build,
-                   format ("%.3f", t[1]),
-                   "not documented thread-safe",
-                   format ("%.1f", heap_locator),
-                   format ("mean d = %.4g h", mean (theirs) / h),
-                   format ("max abs. diff %.1e h", worst / h)});
+  rows.push_back (threadedRow (query_name,
+                               "TriangleDistance",
+                               {distance_build, t[0], t[2], heap_distance},
+                               format ("mean d = %.4g h", mean (ours) / h)));
+  rows.push_back (locatorRow (query_name,
+                              "vtkStaticCellLocator::FindClosestPoint",
+                              t[1],
+                              format ("mean d = %.4g h", mean (theirs) / h),
+                              format ("max abs. diff %.1e h", worst / h)));
   const std::string ray_name = std::to_string (n) + " rays, one view point";
   const auto share = [n] (long long count) {
     return (100.0 * static_cast<double> (count) / static_cast<double> (n));
   };
-  rows.push_back ({ray_name,
-                   "MeshRayCaster",
-                   format ("%.3f (serial)", caster_build),
-                   format ("%.3f", t[3]),
-                   format ("%.3f", t[5]),
-                   format ("%.1f", heap_caster),
-                   format ("%.2f %% hit", share (our_hits)),
-                   "reference"});
-  rows.push_back ({ray_name,
-                   "vtkStaticCellLocator::IntersectWithLine",
-                   vtk_build,
-                   format ("%.3f", t[4]),
-                   "not documented thread-safe",
-                   format ("%.1f", heap_locator),
-                   format ("%.2f %% hit", share (their_hits)),
-                   format ("same hit/miss %.3f %%, max abs. diff of t %.1e h",
-                           share (same),
-                           worst_t / h)});
+  rows.push_back (threadedRow (ray_name,
+                               "MeshRayCaster",
+                               {caster_build, t[3], t[5], heap_caster},
+                               format ("%.2f %% hit", share (our_hits))));
+  rows.push_back (
+      locatorRow (ray_name,
+                  "vtkStaticCellLocator::IntersectWithLine",
+                  t[4],
+                  format ("%.2f %% hit", share (their_hits)),
+                  format ("same hit/miss %.3f %%, max abs. diff of t %.1e h",
+                          share (same),
+                          worst_t / h)));
 
   std::printf ("torus (R 1, r 0.35) scanned from 6 views; mesh: FanMeshReconstruction "
                "(defaults) of the %zu-point scan,\n"
