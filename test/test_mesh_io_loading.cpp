@@ -18,10 +18,31 @@
 #include <cstring>
 #include <filesystem>
 #include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
 
 using mesh_io_test::loadsText;
 using mesh_io_test::scratch;
 using mesh_io_test::write;
+
+namespace {
+/** Each header text of \a refused fails \a read (readPcdHeader or readPlyHeader) with
+ * an error that holds the words paired with it. */
+template <typename Header>
+void
+expectHeadersRefused (bool (*read) (std::istream&, Header&, std::string&),
+                      const std::vector<std::pair<std::string, std::string>>& refused)
+{
+  Header header;
+  std::string error;
+  for (const auto& [text, expected] : refused) {
+    std::istringstream in (text);
+    EXPECT_FALSE (read (in, header, error)) << text;
+    EXPECT_NE (error.find (expected), std::string::npos) << text << ": " << error;
+  }
+}
+} // namespace
 
 TEST (MeshIo, LoadsDoubleCoordinatePly)
 {
@@ -351,22 +372,14 @@ TEST (MeshIo, HeaderParsersGiveTheLayoutAndWhereTheDataBegin)
   EXPECT_EQ (ply.data_offset, ply_header.size());
 
   // Counts that are no whole numbers, and headers without an end.
-  const std::pair<std::string, std::string> bad_pcd[] = {
-      {"WIDTH -5\nDATA binary\n", "WIDTH is not a whole number"},
-      {"SIZE 4 4\nCOUNT 1\nDATA binary\n", "no usable SIZE and COUNT"},
-      {"SIZE 4 16\nDATA binary\n", "unusable SIZE or COUNT"},
-      {"FIELDS x y z\n", "no DATA line"}};
-  for (const auto& [text, expected] : bad_pcd) {
-    std::istringstream in (text);
-    EXPECT_FALSE (fan_mesh_tools::readPcdHeader (in, pcd, error)) << text;
-    EXPECT_NE (error.find (expected), std::string::npos) << text << ": " << error;
-  }
-  const std::pair<std::string, std::string> bad_ply[] = {
-      {"ply\nelement vertex -5\nend_header\n", "unusable count '-5'"},
-      {"ply\nformat ascii 1.0\n", "no end_header"}};
-  for (const auto& [text, expected] : bad_ply) {
-    std::istringstream in (text);
-    EXPECT_FALSE (fan_mesh_tools::readPlyHeader (in, ply, error)) << text;
-    EXPECT_NE (error.find (expected), std::string::npos) << text << ": " << error;
-  }
+  expectHeadersRefused (
+      fan_mesh_tools::readPcdHeader,
+      {{"WIDTH -5\nDATA binary\n", "WIDTH is not a whole number"},
+       {"SIZE 4 4\nCOUNT 1\nDATA binary\n", "no usable SIZE and COUNT"},
+       {"SIZE 4 16\nDATA binary\n", "unusable SIZE or COUNT"},
+       {"FIELDS x y z\n", "no DATA line"}});
+  expectHeadersRefused (
+      fan_mesh_tools::readPlyHeader,
+      {{"ply\nelement vertex -5\nend_header\n", "unusable count '-5'"},
+       {"ply\nformat ascii 1.0\n", "no end_header"}});
 }
