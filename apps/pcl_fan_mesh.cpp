@@ -137,21 +137,9 @@ parseOutputs (const Options& o, const std::string& mesh, Outputs& out)
     return (false);
   }
   std::string error;
-  if (!fan_mesh_tools::parseImageSize (o.png_size, out.png_width, out.png_height)) {
-    print_error ("error: -png_size must be WxH with 16 to 8192 pixels each, not '%s'\n",
-                 o.png_size.c_str());
-    return (false);
-  }
-  if (!out.png.empty() && fan_mesh_tools::extensionOf (out.png) != "png") {
-    print_error ("error: -png needs a file name ending in .png, not '%s'\n",
-                 out.png.c_str());
-    return (false);
-  }
-  if (!out.png.empty() && !fan_mesh_tools::checkWritableFolder (out.png, error)) {
-    print_error ("error: %s\n", error.c_str());
-    return (false);
-  }
-  if ((!out.png.empty() || out.view) && !fan_mesh_tools::displayAvailable (error)) {
+  if (!fan_mesh_tools::checkPngOptions (
+          out.png, o.png_size, out.png_width, out.png_height, error) ||
+      !fan_mesh_tools::checkCanShow (out.png, out.view, error)) {
     print_error ("error: %s\n", error.c_str());
     return (false);
   }

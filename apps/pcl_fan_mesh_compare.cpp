@@ -147,17 +147,9 @@ parseOptions (int argc, char** argv, Options& o)
   if (!fan_mesh_tools::checkRange ("-runs", o.runs, run_range) ||
       !fan_mesh_tools::checkRange ("-k", o.k, pcl::fan_mesh::k_range))
     return (1);
-  if (!fan_mesh_tools::parseImageSize (o.png_size, o.png_width, o.png_height)) {
-    std::fprintf (
-        stderr,
-        "error: -png_size must be WxH with 16 to 8192 pixels each, not '%s'\n",
-        o.png_size.c_str());
-    return (1);
-  }
-  if (!o.png.empty() && fan_mesh_tools::extensionOf (o.png) != "png") {
-    std::fprintf (stderr,
-                  "error: -png needs a file name ending in .png, not '%s'\n",
-                  o.png.c_str());
+  if (!fan_mesh_tools::checkPngOptions (
+          o.png, o.png_size, o.png_width, o.png_height, error)) {
+    std::fprintf (stderr, "error: %s\n", error.c_str());
     return (1);
   }
   std::error_code ec;
@@ -165,11 +157,7 @@ parseOptions (int argc, char** argv, Options& o)
     std::fprintf (stderr, "error: -out '%s' is not a folder\n", o.out_dir.c_str());
     return (1);
   }
-  if (!o.png.empty() && !fan_mesh_tools::checkWritableFolder (o.png, error)) {
-    std::fprintf (stderr, "error: %s\n", error.c_str());
-    return (1);
-  }
-  if (!o.png.empty() && !fan_mesh_tools::displayAvailable (error)) {
+  if (!fan_mesh_tools::checkCanShow (o.png, false, error)) {
     std::fprintf (stderr, "error: %s\n", error.c_str());
     return (1);
   }

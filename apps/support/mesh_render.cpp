@@ -199,6 +199,31 @@ fan_mesh_tools::parseImageSize (const std::string& text, int& width, int& height
 }
 
 bool
+fan_mesh_tools::checkPngOptions (const std::string& png,
+                                 const std::string& size,
+                                 int& width,
+                                 int& height,
+                                 std::string& error)
+{
+  if (!parseImageSize (size, width, height)) {
+    error = "-png_size must be WxH with 16 to 8192 pixels each, not '" + size + "'";
+    return (false);
+  }
+  if (!png.empty() && extensionOf (png) != "png") {
+    error = "-png needs a file name ending in .png, not '" + png + "'";
+    return (false);
+  }
+  return (true);
+}
+
+bool
+fan_mesh_tools::checkCanShow (const std::string& png, bool view, std::string& error)
+{
+  return ((png.empty() || checkWritableFolder (png, error)) &&
+          ((png.empty() && !view) || displayAvailable (error)));
+}
+
+bool
 fan_mesh_tools::renderToPng (const std::vector<MeshView>& views,
                              int width,
                              int height,

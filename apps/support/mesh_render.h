@@ -50,4 +50,20 @@ displayAvailable (std::string& error);
  * malformed. */
 bool
 parseImageSize (const std::string& text, int& width, int& height);
+
+/** \brief The checks of a tool's -png and -png_size options: \a size "WxH" as
+ * parseImageSize reads it into \a width and \a height, and \a png, when given, a name
+ * ending in .png. False with \a error set to the message of the first that fails. */
+bool
+checkPngOptions (const std::string& png,
+                 const std::string& size,
+                 int& width,
+                 int& height,
+                 std::string& error);
+
+/** \brief Whether the picture asked for can be made: \a png, when given, in a folder
+ * that can be written, and an X display when there is \a png or \a view (the
+ * interactive viewer). False with \a error set otherwise. */
+bool
+checkCanShow (const std::string& png, bool view, std::string& error);
 } // namespace fan_mesh_tools
