@@ -57,19 +57,10 @@ sortByCoordinate (SearchPoints& records, int axis, SearchPoints& buffer);
  * (pcl/fan_mesh/finite_points.h).
  */
 template <typename PointT>
-class SortedAxis : public pcl::search::Search<PointT> {
+class SortedAxis : public detail::FinitePointSearch<PointT, SortedAxis<PointT>> {
 public:
   using Ptr = shared_ptr<SortedAxis<PointT>>;
   using ConstPtr = shared_ptr<const SortedAxis<PointT>>;
-
-  using PointCloud = typename pcl::search::Search<PointT>::PointCloud;
-  using PointCloudConstPtr = typename pcl::search::Search<PointT>::PointCloudConstPtr;
-  using IndicesConstPtr = pcl::IndicesConstPtr;
-
-  using pcl::search::Search<PointT>::getName;
-  using pcl::search::Search<PointT>::getSortedResults;
-  using pcl::search::Search<PointT>::nearestKSearch;
-  using pcl::search::Search<PointT>::radiusSearch;
 
   /** \brief How nearestKSearch picks its candidates. */
   enum class Mode {
@@ -127,31 +118,42 @@ public:
     return (spacing_);
   }
 
-  /** \brief Build the three sorted tables over the finite points of cloud (or of
-   * cloud[indices] when indices are given). O(n log n). */
-  void
-  setInputCloud (const PointCloudConstPtr& cloud,
-                 const IndicesConstPtr& indices = IndicesConstPtr()) override;
-
-  /** \brief The k nearest finite points of point, sorted by ascending squared distance.
-   * \return the number of neighbours found (min (k, size ())), 0 on bad input */
-  int
-  nearestKSearch (const PointT& point,
-                  int k,
-                  Indices& k_indices,
-                  std::vector<float>& k_sqr_distances) const override;
-
-  /** \brief All finite points strictly closer than radius to point (the max_nn closest
-   * of them when max_nn > 0). Sorted by ascending distance when getSortedResults ().
-   * \return the number of neighbours found, 0 on bad input */
-  int
-  radiusSearch (const PointT& point,
-                double radius,
-                Indices& k_indices,
-                std::vector<float>& k_sqr_distances,
-                unsigned int max_nn = 0) const override;
-
 private:
+  using Base = detail::FinitePointSearch<PointT, SortedAxis<PointT>>;
+  friend Base;
+
+  // The engine of FinitePointSearch (see there).
+  void
+  clearPoints ();
+
+  /** \brief The three sorted tables over the points, O(n) (radix sort). */
+  void
+  buildFrom (detail::SearchPoints& points);
+
+  int
+  nearestFinite (const float query[3],
+                 int k,
+                 Indices& k_indices,
+                 std::vector<float>& k_sqr_distances) const;
+
+  /** \brief An exact k-NN bounded by the radius, in either mode. */
+  int
+  nearestWithin (const float query[3],
+                 double radius,
+                 float sqr_radius,
+                 int max_nn,
+                 Indices& k_indices,
+                 std::vector<float>& k_sqr_distances) const;
+
+  /** \brief The slab [q - radius, q + radius] of the table where it holds fewest
+   * points, in table order. */
+  void
+  collectWithin (const float query[3],
+                 double radius,
+                 float sqr_radius,
+                 Indices& k_indices,
+                 std::vector<float>& k_sqr_distances) const;
+
   /** \brief The points sorted by one coordinate (the table's axis), with a bucket index
    * over that coordinate: bucket_start[b] is the first rank whose bucket is ≥ b. */
   struct AxisTable {
@@ -208,18 +210,6 @@ private:
   template <typename BestT>
   void
   scanWindows (const float query[3], BestT& best) const;
-
-  /** \brief Every point strictly closer than sqrt (sqr_radius), in table order. */
-  void
-  collectSlab (const float query[3],
-               int axis,
-               float sqr_radius,
-               Indices& k_indices,
-               std::vector<float>& k_sqr_distances) const;
-
-  using pcl::search::Search<PointT>::input_;
-  using pcl::search::Search<PointT>::indices_;
-  using pcl::search::Search<PointT>::sorted_results_;
 
   std::array<AxisTable, 3> tables_;
   float spacing_{0.0f};

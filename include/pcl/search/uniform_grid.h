@@ -14,6 +14,7 @@
 #include <pcl/point_cloud.h>
 
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace pcl {
@@ -234,19 +235,10 @@ private:
  * (pcl/fan_mesh/finite_points.h).
  */
 template <typename PointT>
-class UniformGrid : public pcl::search::Search<PointT> {
+class UniformGrid : public detail::FinitePointSearch<PointT, UniformGrid<PointT>> {
 public:
   using Ptr = shared_ptr<UniformGrid<PointT>>;
   using ConstPtr = shared_ptr<const UniformGrid<PointT>>;
-
-  using PointCloud = typename pcl::search::Search<PointT>::PointCloud;
-  using PointCloudConstPtr = typename pcl::search::Search<PointT>::PointCloudConstPtr;
-  using IndicesConstPtr = pcl::IndicesConstPtr;
-
-  using pcl::search::Search<PointT>::getName;
-  using pcl::search::Search<PointT>::getSortedResults;
-  using pcl::search::Search<PointT>::nearestKSearch;
-  using pcl::search::Search<PointT>::radiusSearch;
 
   /** \param[in] sorted whether radiusSearch sorts its results (k-NN results always are)
    */
@@ -282,34 +274,55 @@ public:
     return (grid_.size());
   }
 
-  /** \brief Build the grid over the finite points of cloud (or of cloud[indices] when
-   * indices are given). O(n). */
-  void
-  setInputCloud (const PointCloudConstPtr& cloud,
-                 const IndicesConstPtr& indices = IndicesConstPtr()) override;
-
-  /** \brief The k nearest finite points of point, sorted by ascending squared distance.
-   * \return the number of neighbours found (min (k, size ())), 0 on bad input */
-  int
-  nearestKSearch (const PointT& point,
-                  int k,
-                  Indices& k_indices,
-                  std::vector<float>& k_sqr_distances) const override;
-
-  /** \brief All finite points strictly closer than radius to point (the max_nn closest
-   * of them when max_nn > 0). Sorted by ascending distance when getSortedResults ().
-   * \return the number of neighbours found, 0 on bad input */
-  int
-  radiusSearch (const PointT& point,
-                double radius,
-                Indices& k_indices,
-                std::vector<float>& k_sqr_distances,
-                unsigned int max_nn = 0) const override;
-
 private:
-  using pcl::search::Search<PointT>::input_;
-  using pcl::search::Search<PointT>::indices_;
-  using pcl::search::Search<PointT>::sorted_results_;
+  using Base = detail::FinitePointSearch<PointT, UniformGrid<PointT>>;
+  friend Base;
+  using Base::indices_;
+  using Base::input_;
+
+  // The engine of FinitePointSearch: the grid's build (O(n)) and queries.
+  inline void
+  clearPoints ()
+  {
+    grid_.clear();
+  }
+
+  inline void
+  buildFrom (const detail::SearchPoints& points)
+  {
+    grid_.build (points, cell_size_);
+  }
+
+  inline int
+  nearestFinite (const float query[3],
+                 int k,
+                 Indices& k_indices,
+                 std::vector<float>& k_sqr_distances) const
+  {
+    return (grid_.nearestK (
+        query, k, std::numeric_limits<float>::infinity(), k_indices, k_sqr_distances));
+  }
+
+  inline int
+  nearestWithin (const float query[3],
+                 double,
+                 float sqr_radius,
+                 int max_nn,
+                 Indices& k_indices,
+                 std::vector<float>& k_sqr_distances) const
+  {
+    return (grid_.nearestK (query, max_nn, sqr_radius, k_indices, k_sqr_distances));
+  }
+
+  inline void
+  collectWithin (const float query[3],
+                 double,
+                 float sqr_radius,
+                 Indices& k_indices,
+                 std::vector<float>& k_sqr_distances) const
+  {
+    grid_.collectRadius (query, sqr_radius, k_indices, k_sqr_distances);
+  }
 
   detail::UniformGridIndex grid_;
   double cell_size_{0.0};

@@ -7,7 +7,6 @@
 
 #pragma once
 
-#include <pcl/common/point_tests.h> // pcl::isFinite
 #include <pcl/console/print.h>
 #include <pcl/fan_mesh/k_best.h>
 #include <pcl/search/sorted_axis.h>
@@ -20,8 +19,7 @@
 
 ///////////////////////////////////////////////////////////////////////////////////////////
 template <typename PointT>
-pcl::search::SortedAxis<PointT>::SortedAxis (bool sorted)
-: pcl::search::Search<PointT> ("SortedAxis", sorted)
+pcl::search::SortedAxis<PointT>::SortedAxis (bool sorted) : Base ("SortedAxis", sorted)
 {}
 
 ///////////////////////////////////////////////////////////////////////////////////////////
@@ -32,7 +30,7 @@ pcl::search::SortedAxis<PointT>::setWindowSize (int window_size)
   if (window_size < 1) {
     PCL_ERROR ("[pcl::search::%s::setWindowSize] Window size must be ≥ 1, got %d; "
                "keeping %d.\n",
-               getName().c_str(),
+               this->getName().c_str(),
                window_size,
                window_size_);
     return;
@@ -43,19 +41,18 @@ pcl::search::SortedAxis<PointT>::setWindowSize (int window_size)
 ///////////////////////////////////////////////////////////////////////////////////////////
 template <typename PointT>
 void
-pcl::search::SortedAxis<PointT>::setInputCloud (const PointCloudConstPtr& cloud,
-                                                const IndicesConstPtr& indices)
+pcl::search::SortedAxis<PointT>::clearPoints()
 {
-  input_ = cloud;
-  indices_ = indices;
   for (auto& table : tables_)
     table = AxisTable();
   spacing_ = 0.0f;
+}
 
-  detail::SearchPoints points =
-      detail::pointsToSearch<PointT> (getName(), cloud, indices);
-  if (points.empty())
-    return;
+///////////////////////////////////////////////////////////////////////////////////////////
+template <typename PointT>
+void
+pcl::search::SortedAxis<PointT>::buildFrom (detail::SearchPoints& points)
+{
   // Sorted in turn by x, y and z (stable: the order of ties is deterministic).
   detail::SearchPoints buffer;
   for (int axis = 0; axis < 3; ++axis) {
@@ -298,17 +295,12 @@ pcl::search::SortedAxis<PointT>::scanWindows (const float query[3], BestT& best)
 ///////////////////////////////////////////////////////////////////////////////////////////
 template <typename PointT>
 int
-pcl::search::SortedAxis<PointT>::nearestKSearch (
-    const PointT& point,
+pcl::search::SortedAxis<PointT>::nearestFinite (
+    const float query[3],
     int k,
     Indices& k_indices,
     std::vector<float>& k_sqr_distances) const
 {
-  k = detail::startKnnQuery (getName(), size(), point, k, k_indices, k_sqr_distances);
-  if (k == 0)
-    return (0);
-
-  const float query[3] = {point.x, point.y, point.z};
   const float inf = std::numeric_limits<float>::infinity();
   if (mode_ == Mode::paper)
     return (keepBest (k, inf, nullptr, k_indices, k_sqr_distances, [&] (auto& best) {
@@ -325,13 +317,35 @@ pcl::search::SortedAxis<PointT>::nearestKSearch (
 
 ///////////////////////////////////////////////////////////////////////////////////////////
 template <typename PointT>
-void
-pcl::search::SortedAxis<PointT>::collectSlab (const float query[3],
-                                              int axis,
-                                              float sqr_radius,
-                                              Indices& k_indices,
-                                              std::vector<float>& k_sqr_distances) const
+int
+pcl::search::SortedAxis<PointT>::nearestWithin (
+    const float query[3],
+    double radius,
+    float sqr_radius,
+    int max_nn,
+    Indices& k_indices,
+    std::vector<float>& k_sqr_distances) const
 {
+  const int axis = chooseAxis (query, static_cast<float> (radius));
+  return (keepBest (max_nn,
+                    sqr_radius,
+                    tables_[axis].index.data(),
+                    k_indices,
+                    k_sqr_distances,
+                    [&] (auto& best) { scanOutward (query, axis, best); }));
+}
+
+///////////////////////////////////////////////////////////////////////////////////////////
+template <typename PointT>
+void
+pcl::search::SortedAxis<PointT>::collectWithin (
+    const float query[3],
+    double radius,
+    float sqr_radius,
+    Indices& k_indices,
+    std::vector<float>& k_sqr_distances) const
+{
+  const int axis = chooseAxis (query, static_cast<float> (radius));
   const AxisTable& table = tables_[axis];
   const float* key = table.coord[axis].data();
   const float q = query[axis];
@@ -361,39 +375,6 @@ pcl::search::SortedAxis<PointT>::collectSlab (const float query[3],
       k_sqr_distances.push_back (d2[i]);
     }
   }
-}
-
-///////////////////////////////////////////////////////////////////////////////////////////
-template <typename PointT>
-int
-pcl::search::SortedAxis<PointT>::radiusSearch (const PointT& point,
-                                               double radius,
-                                               Indices& k_indices,
-                                               std::vector<float>& k_sqr_distances,
-                                               unsigned int max_nn) const
-{
-  if (!detail::startRadiusQuery (
-          getName(), size(), point, radius, k_indices, k_sqr_distances))
-    return (0);
-  const float query[3] = {point.x, point.y, point.z};
-  const float sqr_radius = static_cast<float> (radius * radius);
-  const int axis = chooseAxis (query, static_cast<float> (radius));
-
-  if (max_nn > 0 && max_nn < size()) {
-    // The max_nn closest within the radius (as FLANN): an exact k-NN bounded by the
-    // radius.
-    return (keepBest (static_cast<int> (max_nn),
-                      sqr_radius,
-                      tables_[axis].index.data(),
-                      k_indices,
-                      k_sqr_distances,
-                      [&] (auto& best) { scanOutward (query, axis, best); }));
-  }
-
-  collectSlab (query, axis, sqr_radius, k_indices, k_sqr_distances);
-  if (sorted_results_)
-    detail::sortByDistance (k_indices, k_sqr_distances);
-  return (static_cast<int> (k_indices.size()));
 }
 
 #define PCL_INSTANTIATE_SortedAxis(T)                                                  \
