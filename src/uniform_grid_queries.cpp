@@ -16,6 +16,7 @@
 #include <functional>
 #include <limits>
 #include <numeric>
+#include <type_traits>
 
 using namespace pcl::search::detail::grid_layout;
 
@@ -252,30 +253,6 @@ pcl::search::detail::UniformGridIndex::searchAllColumns (const float point[3],
 }
 
 ///////////////////////////////////////////////////////////////////////////////////////////
-template <typename BestT>
-int
-pcl::search::detail::UniformGridIndex::nearestKWith (
-    const float point[3],
-    int k,
-    float sqr_bound,
-    Indices& k_indices,
-    std::vector<float>& k_sqr_distances) const
-{
-  const float query[3] = {
-      point[0] - origin_[0], point[1] - origin_[1], point[2] - origin_[2]};
-  const QueryCell q = locate (point);
-  BestT best (k, sqr_bound);
-  if (!q.far && searchRings (query, q, best))
-    return (best.write (index_.data(), k_indices, k_sqr_distances));
-  BestT all (k, sqr_bound); // a fresh start: searchAllColumns visits every column once
-  searchAllColumns (query, q, all);
-  const int found = all.write (index_.data(), k_indices, k_sqr_distances);
-  if (found < k && sqr_bound == std::numeric_limits<float>::infinity())
-    appendInfinite (query, k, k_indices, k_sqr_distances);
-  return (static_cast<int> (k_indices.size()));
-}
-
-///////////////////////////////////////////////////////////////////////////////////////////
 void
 pcl::search::detail::UniformGridIndex::appendInfinite (
     const float query[3],
@@ -308,11 +285,20 @@ pcl::search::detail::UniformGridIndex::nearestK (
     Indices& k_indices,
     std::vector<float>& k_sqr_distances) const
 {
-  if (k <= detail::sorted_best_capacity)
-    return (nearestKWith<detail::SortedBest> (
-        point, k, sqr_bound, k_indices, k_sqr_distances));
-  return (
-      nearestKWith<detail::HeapBest> (point, k, sqr_bound, k_indices, k_sqr_distances));
+  const float query[3] = {
+      point[0] - origin_[0], point[1] - origin_[1], point[2] - origin_[2]};
+  const QueryCell q = locate (point);
+  return (detail::withKBest (k, sqr_bound, [&] (auto& best) {
+    if (!q.far && searchRings (query, q, best))
+      return (best.write (index_.data(), k_indices, k_sqr_distances));
+    // A fresh start: searchAllColumns visits every column once.
+    std::decay_t<decltype (best)> all (k, sqr_bound);
+    searchAllColumns (query, q, all);
+    const int found = all.write (index_.data(), k_indices, k_sqr_distances);
+    if (found < k && sqr_bound == std::numeric_limits<float>::infinity())
+      appendInfinite (query, k, k_indices, k_sqr_distances);
+    return (static_cast<int> (k_indices.size()));
+  }));
 }
 
 ///////////////////////////////////////////////////////////////////////////////////////////

@@ -116,6 +116,22 @@ private:
   float bound_;
 };
 
+/** \brief scan (best) with the k-best container for \a k, accepting squared distances
+ * below \a sqr_bound: a SortedBest up to sorted_best_capacity, a HeapBest beyond. The
+ * container is local to this call, so that where scan is inlined a SortedBest's state
+ * stays in registers. \return what scan returns */
+template <typename ScanT>
+inline int
+withKBest (int k, float sqr_bound, const ScanT& scan)
+{
+  if (k <= sorted_best_capacity) {
+    SortedBest best (k, sqr_bound);
+    return (scan (best));
+  }
+  HeapBest best (k, sqr_bound);
+  return (scan (best));
+}
+
 /** \brief Points a scan takes between two checks of its stopping rule (≤ 32: a bit
  * mask). */
 constexpr std::ptrdiff_t scan_chunk = 32;

@@ -182,14 +182,6 @@ private:
                   Indices& k_indices,
                   std::vector<float>& k_sqr_distances) const;
 
-  template <typename BestT>
-  int
-  nearestKWith (const float point[3],
-                int k,
-                float sqr_bound,
-                Indices& k_indices,
-                std::vector<float>& k_sqr_distances) const;
-
   float origin_[3]{0.0f, 0.0f, 0.0f}; ///< stored coordinates are input - origin_, exact
   double cell_size_{0.0};
   double inv_cell_size_{0.0};

@@ -190,14 +190,10 @@ pcl::search::SortedAxis<PointT>::keepBest (int k,
                                            std::vector<float>& k_sqr_distances,
                                            const ScanT& scan) const
 {
-  if (k <= detail::sorted_best_capacity) {
-    detail::SortedBest best (k, sqr_bound);
+  return (detail::withKBest (k, sqr_bound, [&] (auto& best) {
     scan (best);
     return (best.write (id_to_index, k_indices, k_sqr_distances));
-  }
-  detail::HeapBest best (k, sqr_bound);
-  scan (best);
-  return (best.write (id_to_index, k_indices, k_sqr_distances));
+  }));
 }
 
 ///////////////////////////////////////////////////////////////////////////////////////////
