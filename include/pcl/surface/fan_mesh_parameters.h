@@ -9,7 +9,10 @@
 
 #pragma once
 
+#include <pcl/console/print.h>
+
 #include <cmath>
+#include <string>
 
 namespace pcl {
 namespace fan_mesh {
@@ -27,6 +30,21 @@ struct ParameterRange {
             (highest_excluded ? value < highest : value <= highest));
   }
 };
+
+/** \brief Whether K = \a k lies in \a range (k_range, smoothing_k_range); if not, a
+ * PCL_ERROR after \a prefix (the class and the method) that gives the range. */
+inline bool
+checkK (const std::string& prefix, int k, const ParameterRange& range)
+{
+  if (range.contains (k))
+    return (true);
+  PCL_ERROR ("%sK = %d is out of range: use %g to %g.\n",
+             prefix.c_str(),
+             k,
+             range.lowest,
+             range.highest);
+  return (false);
+}
 
 // FanMeshReconstruction
 

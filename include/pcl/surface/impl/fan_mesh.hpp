@@ -212,19 +212,14 @@ pcl::FanMeshReconstruction<PointInT>::checkParameters() const
   const fan_mesh::ParameterRange elevations{
       fan_mesh::max_elevation_range.lowest,
       static_cast<float> (fan_mesh::max_elevation_range.highest)};
-  const fan_mesh::ParameterRange& ks = fan_mesh::k_range;
   const fan_mesh::ParameterRange limits = fan_mesh::insertionLimitRange (k_);
   const fan_mesh::ParameterRange& closures = fan_mesh::umbrella_closure_range;
   const fan_mesh::ParameterRange& uses = fan_mesh::center_use_limit_range;
   const double min_angle = parameters_.min_angle, max_angle = parameters_.max_angle;
-  if (!ks.contains (k_))
-    PCL_ERROR ("%sK = %d is out of range: use %g to %g.\n",
-               prefix.c_str(),
-               k_,
-               ks.lowest,
-               ks.highest);
-  else if (!(angles.contains (min_angle) && angles.contains (max_angle) &&
-             min_angle < max_angle))
+  if (!fan_mesh::checkK (prefix, k_, fan_mesh::k_range))
+    return (false);
+  if (!(angles.contains (min_angle) && angles.contains (max_angle) &&
+        min_angle < max_angle))
     PCL_ERROR ("%sangle bounds [%g, %g] rad are unusable: need %g <= minimum < maximum "
                "<= pi.\n",
                prefix.c_str(),

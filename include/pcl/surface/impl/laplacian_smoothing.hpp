@@ -60,19 +60,14 @@ bool
 pcl::LaplacianSmoothing<PointT>::checkParameters() const
 {
   const std::string prefix = "[pcl::" + getClassName() + "::process] ";
-  const fan_mesh::ParameterRange& ks = fan_mesh::smoothing_k_range;
   const fan_mesh::ParameterRange& iterations = fan_mesh::smoothing_iterations_range;
   const fan_mesh::ParameterRange& lambdas = fan_mesh::lambda_range;
   const fan_mesh::ParameterRange mus = fan_mesh::taubinMuRange (lambda_);
   const fan_mesh::ParameterRange& distance_sigmas = fan_mesh::distance_sigma_range;
   const fan_mesh::ParameterRange& normal_sigmas = fan_mesh::normal_sigma_range;
-  if (!ks.contains (k_))
-    PCL_ERROR ("%sK = %d is out of range: use %g to %g.\n",
-               prefix.c_str(),
-               k_,
-               ks.lowest,
-               ks.highest);
-  else if (!iterations.contains (iterations_))
+  if (!fan_mesh::checkK (prefix, k_, fan_mesh::smoothing_k_range))
+    return (false);
+  if (!iterations.contains (iterations_))
     PCL_ERROR ("%s%d iterations is out of range: use %g to %g.\n",
                prefix.c_str(),
                iterations_,
