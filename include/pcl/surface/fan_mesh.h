@@ -7,6 +7,7 @@
 
 #include <pcl/fan_mesh/exports.h>
 #include <pcl/surface/fan_mesh/fan_walk.h>
+#include <pcl/surface/fan_mesh/manifold_mesh.h>
 #include <pcl/surface/fan_mesh_statistics.h>
 #include <pcl/surface/laplacian_smoothing.h>
 #include <pcl/surface/reconstruction.h>
@@ -64,6 +65,7 @@ public:
   using Triangle = std::array<index_t, 3>;
   using TriangleList = fan_mesh::TriangleList;
   using Smoothing = LaplacianSmoothing<PointInT>;
+  using OutputMode = fan_mesh::OutputMode;
   using SmoothingPtr = typename Smoothing::Ptr;
 
   FanMeshReconstruction()
@@ -245,6 +247,38 @@ public:
     return (skip_overlaps_);
   }
 
+  /** \brief What reconstruct returns. OutputMode::manifold (default): a mesh, made of
+   * the fans' triangles (fan_mesh::buildManifoldMesh): every edge in at most two
+   * triangles running along it in opposite directions, one fan around each vertex, no
+   * surface covered twice, holes up to the maximum hole size closed, closed components
+   * facing outward and open ones the cloud's sensor origin (sensor_origin_, a PCD's
+   * VIEWPOINT; PCL's default (0, 0, 0) when the cloud sets none). OutputMode::fans: the
+   * paper's fans after the Triangle Selection Record, which overlap. */
+  inline void
+  setOutputMode (OutputMode mode)
+  {
+    output_mode_ = mode;
+  }
+  inline OutputMode
+  getOutputMode () const
+  {
+    return (output_mode_);
+  }
+
+  /** \brief In manifold mode, boundary loops of up to this many edges are closed with
+   * triangles over their points (no point is added); longer loops, the true borders,
+   * stay open. 0 closes none; up to 1000. Default 40 (doc/manifold.md). */
+  inline void
+  setMaximumHoleSize (int edges)
+  {
+    max_hole_edges_ = edges;
+  }
+  inline int
+  getMaximumHoleSize () const
+  {
+    return (max_hole_edges_);
+  }
+
   /** \brief Threads that build the batches' fans (OpenMP); 0 means all cores. Default
    * 0. The triangles are the same for any number of threads. */
   void
@@ -401,6 +435,8 @@ private:
   float umbrella_closure_{1.2f};
   bool use_tsr_{true};
   bool skip_overlaps_{false};
+  OutputMode output_mode_{OutputMode::manifold};
+  int max_hole_edges_{40};
   fan_mesh::FanParameters parameters_;
   SmoothingPtr smoothing_;
   ProgressCallback progress_;

@@ -72,6 +72,9 @@ constexpr ParameterRange umbrella_closure_range{0.5, 4.0};
 /** \brief The center use limit (0: K - 2). */
 constexpr ParameterRange center_use_limit_range{0.0, 1024.0};
 
+/** \brief The maximum hole size of the manifold output, in boundary edges. */
+constexpr ParameterRange max_hole_size_range{0.0, 1000.0};
+
 // LaplacianSmoothing
 
 /** \brief K of the smoothing, the neighbours of a point. */

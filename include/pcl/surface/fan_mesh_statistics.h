@@ -30,7 +30,23 @@ struct FanMeshStatistics {
   std::size_t seam_duplicates_removed = 0;
   /// batches of the walk meshed independently (setPointsPerBatch)
   std::size_t batches = 0;
-  std::size_t triangles = 0; ///< triangles in the output
+  // The manifold output (setOutputMode), made of the fans' triangles:
+  std::size_t candidates = 0; ///< the fans' triangles the mesh was made of
+  /// refused: an edge would have been in a third triangle
+  std::size_t refused_edge = 0;
+  /// refused: would have overlapped a triangle around one of its vertices (a surface
+  /// covered twice, or a second fan at a vertex)
+  std::size_t refused_overlap = 0;
+  /// refused: would have joined a component to itself the other way round
+  std::size_t refused_orientation = 0;
+  /// taken, then removed: the smaller fans at a vertex that had more than one
+  std::size_t removed_extra_fans = 0;
+  std::size_t holes_filled = 0;   ///< boundary loops closed
+  std::size_t hole_triangles = 0; ///< triangles that closed them
+  std::size_t boundary_loops = 0; ///< boundary loops left open (borders)
+  std::size_t components = 0;     ///< edge-connected components
+  std::size_t closed_components = 0; ///< of them with no boundary edge
+  std::size_t triangles = 0;         ///< triangles in the output
 
   /** \brief Add the counts of a part (a batch) of the run; points and batches are not
    * counted. */
@@ -84,6 +100,14 @@ operator<< (std::ostream& os, const FanMeshStatistics& s)
      << "batches              " << s.batches << " (seam duplicates removed "
      << s.seam_duplicates_removed << ")\n"
      << "triangles            " << s.triangles << '\n';
+  if (s.candidates > 0)
+    os << "manifold: candidates " << s.candidates << ", refused " << s.refused_edge
+       << " (edge) " << s.refused_overlap << " (overlap) " << s.refused_orientation
+       << " (orientation), removed " << s.removed_extra_fans << " (extra fans)\n"
+       << "holes filled         " << s.holes_filled << " (" << s.hole_triangles
+       << " triangles), " << s.boundary_loops << " boundary loops left\n"
+       << "components           " << s.components << " (" << s.closed_components
+       << " closed)\n";
   return (os);
 }
 } // namespace pcl

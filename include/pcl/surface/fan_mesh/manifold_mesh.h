@@ -1,0 +1,65 @@
+/*
+ * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
+ * From the fans' triangles to a mesh (src/manifold_mesh.cpp): the candidates are taken
+ * best first into a mesh that refuses any triangle that would break it, small holes are
+ * closed over the existing points, and each component is oriented.
+ */
+
+#pragma once
+
+#include <pcl/fan_mesh/exports.h>
+#include <pcl/surface/fan_mesh/fan_walk.h>
+#include <pcl/surface/fan_mesh/triangle_merge.h>
+#include <pcl/surface/fan_mesh_statistics.h>
+#include <pcl/types.h>
+#include <pcl/Vertices.h>
+
+#include <Eigen/Core>
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace pcl {
+namespace fan_mesh {
+/** \brief What FanMeshReconstruction returns. */
+enum class OutputMode : std::uint8_t {
+  manifold, ///< a mesh: see buildManifoldMesh
+  fans      ///< the paper's fan set after the Triangle Selection Record
+};
+
+/** \brief What buildManifoldMesh is told. */
+struct ManifoldParameters {
+  /// boundary loops of up to this many edges are closed (0: none)
+  int max_hole_edges = 40;
+  /// an open component faces this point (the cloud's sensor origin)
+  Eigen::Vector3f viewpoint = Eigen::Vector3f::Zero();
+  unsigned int threads = 0; ///< 0: all cores
+};
+
+/** \brief The mesh made of \a candidates (triangles of the fans, no two with the same
+ * vertex set; cloud indices into \a positions), into \a triangles (what it held is
+ * overwritten):
+ * - every edge lies in at most two triangles, and the two run along it in opposite
+ *   directions;
+ * - the triangles around each vertex form one fan (a disk, or a half-disk on a border),
+ *   whose corners do not overlap around the vertex's normal: no part of the surface is
+ *   covered twice;
+ * - boundary loops of up to parameters.max_hole_edges edges are closed by triangles
+ *   over their own points;
+ * - a closed component faces outward (positive signed volume), an open one faces
+ *   parameters.viewpoint (the side its area-weighted normals point to).
+ *
+ * Candidates are taken by quality (regular first, ties in their order), each one kept
+ * unless it breaks one of the rules above; the result depends on the candidates alone,
+ * never on the thread count. The figures are added to \a statistics. */
+PCL_FAN_MESH_EXPORTS void
+buildManifoldMesh (const ManifoldParameters& parameters,
+                   const PointPositions& positions,
+                   const TriangleList& candidates,
+                   TriangleList& triangles,
+                   FanMeshStatistics& statistics);
+} // namespace fan_mesh
+} // namespace pcl
