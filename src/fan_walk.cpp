@@ -62,6 +62,7 @@ FanWalk::run (const Indices& walk,
   for (std::size_t w = 0; w < walk.size(); ++w)
     position_of[walk[w]] = static_cast<std::uint32_t> (w);
   std::vector<TriangleList> batch_triangles (batches);
+  std::vector<TriangleList> batch_duplicates (parameters_.duplicates ? batches : 0);
   std::vector<FanMeshStatistics> batch_statistics (batches);
   std::atomic<std::size_t> steps_done{0};
   FinishedBatches finished;
@@ -83,13 +84,16 @@ FanWalk::run (const Indices& walk,
       // it is done: neighbouring slots share cache lines, and threads mesh neighbouring
       // batches at the same time.
       FanMeshStatistics counted;
-      TriangleList batch;
+      TriangleList batch, duplicates;
       state.workspace.statistics = &counted;
+      state.duplicates = parameters_.duplicates ? &duplicates : nullptr;
       const std::size_t begin = static_cast<std::size_t> (b) * batch_points;
       const std::size_t end = std::min (begin + batch_points, walk.size());
       meshBatch (walk, begin, end, state, batch);
       batch_statistics[b] = counted;
       batch_triangles[b].swap (batch);
+      if (parameters_.duplicates)
+        batch_duplicates[b].swap (duplicates);
       finished.add (end - begin, batch_triangles[b].size());
     };
     if (!shared) {
@@ -124,6 +128,9 @@ FanWalk::run (const Indices& walk,
 #endif
     }
   }
+  if (parameters_.duplicates)
+    concatenate (
+        batch_duplicates, *parameters_.duplicates, threadCount (parameters_.threads));
   mergeBatches (position_of,
                 batch_points,
                 batch_triangles,

@@ -222,6 +222,8 @@ FanWalk::selectTriangles (index_t center,
     statistics.duplicates_removed +=
         outcome == TriangleSelectionRecord::Outcome::duplicate;
     statistics.overlaps_skipped += outcome == TriangleSelectionRecord::Outcome::overlap;
+    if (outcome == TriangleSelectionRecord::Outcome::duplicate && state.duplicates)
+      state.duplicates->push_back (t);
     if (outcome != TriangleSelectionRecord::Outcome::inserted)
       continue;
     // Only a triangle new to the mesh adds to the umbrellas of its corners.

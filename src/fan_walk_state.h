@@ -66,7 +66,8 @@ struct BatchState {
   /// walk steps of all batches, for the progress
   std::atomic<std::size_t>* steps_done = nullptr;
   std::size_t total_steps = 0;
-  bool reports_progress = false; ///< the thread that runs reconstruct ()
+  bool reports_progress = false;      ///< the thread that runs reconstruct ()
+  TriangleList* duplicates = nullptr; ///< the batch's duplicates, when wanted
 
   /** The slot of \a point in the record, or none when it is not in the batch. */
   inline std::size_t

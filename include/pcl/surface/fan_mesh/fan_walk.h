@@ -68,6 +68,9 @@ struct FanWalkParameters {
   unsigned int threads = 0;             ///< 0: all cores
   std::size_t points_per_batch = 0;     ///< the walk's batch size, > 0
   std::function<void (float)> progress; ///< empty for none
+  /// when set: every fan triangle the Triangle Selection Record of its batch found a
+  /// duplicate of, in walk order (how many fans proposed a triangle: its votes)
+  TriangleList* duplicates = nullptr;
 };
 
 /** \brief The positions of a cloud's points without a copy: x, y and z are the first
