@@ -41,10 +41,15 @@ struct FanMeshStatistics {
   std::size_t refused_orientation = 0;
   /// taken, then removed: the smaller fans at a vertex that had more than one
   std::size_t removed_extra_fans = 0;
+  /// taken, then removed: components of under 4 triangles beside one of 100 times as
+  /// many
+  std::size_t removed_slivers = 0;
   std::size_t holes_filled = 0;   ///< boundary loops closed
   std::size_t hole_triangles = 0; ///< triangles that closed them
   std::size_t boundary_loops = 0; ///< boundary loops left open (borders)
-  std::size_t components = 0;     ///< edge-connected components
+  /// edges flipped towards the Delaunay triangulation of the points
+  std::size_t edges_flipped = 0;
+  std::size_t components = 0;        ///< edge-connected components
   std::size_t closed_components = 0; ///< of them with no boundary edge
   std::size_t triangles = 0;         ///< triangles in the output
 
@@ -103,9 +108,11 @@ operator<< (std::ostream& os, const FanMeshStatistics& s)
   if (s.candidates > 0)
     os << "manifold: candidates " << s.candidates << ", refused " << s.refused_edge
        << " (edge) " << s.refused_overlap << " (overlap) " << s.refused_orientation
-       << " (orientation), removed " << s.removed_extra_fans << " (extra fans)\n"
+       << " (orientation), removed " << s.removed_extra_fans << " (extra fans) "
+       << s.removed_slivers << " (slivers)\n"
        << "holes filled         " << s.holes_filled << " (" << s.hole_triangles
-       << " triangles), " << s.boundary_loops << " boundary loops left\n"
+       << " triangles), " << s.boundary_loops << " boundary loops left, "
+       << s.edges_flipped << " edges flipped\n"
        << "components           " << s.components << " (" << s.closed_components
        << " closed)\n";
   return (os);

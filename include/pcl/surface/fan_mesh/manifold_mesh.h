@@ -52,13 +52,16 @@ struct ManifoldParameters {
  * - a closed component faces outward (positive signed volume), an open one faces
  *   parameters.viewpoint (the side its area-weighted normals point to).
  *
- * Candidates are taken by quality (regular first, ties in their order), each one kept
- * unless it breaks one of the rules above; the result depends on the candidates alone,
+ * Candidates are taken by votes (the fans that proposed them: one, and one more for
+ * each of \a duplicates, the fans' triangles the Triangle Selection Record dropped as
+ * repeats), then by quality (regular first), ties in their order, each one kept unless
+ * it breaks one of the rules above; the result depends on the candidates alone,
  * never on the thread count. The figures are added to \a statistics. */
 PCL_FAN_MESH_EXPORTS void
 buildManifoldMesh (const ManifoldParameters& parameters,
                    const PointPositions& positions,
                    const TriangleList& candidates,
+                   const TriangleList& duplicates,
                    TriangleList& triangles,
                    FanMeshStatistics& statistics);
 } // namespace fan_mesh

@@ -179,12 +179,29 @@ pcl::FanMeshReconstruction<PointInT>::meshCloud (TriangleOutput& triangles,
     for (int step = 0; step < steps; ++step)
       runStep (step);
   const fan_mesh::CloudSearch<PointInT> neighbors (*search, *input_);
-  fan_mesh::walkFans (walkParameters (walk.size()),
-                      fan_mesh::PointPositions (*input_),
-                      neighbors,
-                      walk,
-                      triangles,
-                      statistics_);
+  const fan_mesh::PointPositions positions (*input_);
+  if (output_mode_ == OutputMode::fans)
+    fan_mesh::walkFans (walkParameters (walk.size()),
+                        positions,
+                        neighbors,
+                        walk,
+                        triangles,
+                        statistics_);
+  else {
+    TriangleList candidates, duplicates;
+    fan_mesh::FanWalkParameters walk_parameters = walkParameters (walk.size());
+    walk_parameters.duplicates = &duplicates;
+    fan_mesh::walkFans (
+        walk_parameters, positions, neighbors, walk, candidates, statistics_);
+    fan_mesh::ManifoldParameters manifold;
+    manifold.max_hole_edges = max_hole_edges_;
+    manifold.viewpoint = restorer.original->sensor_origin_.template head<3>();
+    manifold.threads = threads_;
+    std::vector<TriangleList> mesh (1);
+    fan_mesh::buildManifoldMesh (
+        manifold, positions, candidates, duplicates, mesh[0], statistics_);
+    fan_mesh::concatenate (mesh, triangles, fan_mesh::threadCount (threads_));
+  }
   statistics_.triangles = triangles.size();
 }
 
@@ -244,6 +261,12 @@ pcl::FanMeshReconstruction<PointInT>::checkParameters() const
                static_cast<double> (umbrella_closure_),
                closures.lowest,
                closures.highest);
+  else if (!fan_mesh::max_hole_size_range.contains (max_hole_edges_))
+    PCL_ERROR ("%smaximum hole size %d is out of range: use %g to %g edges.\n",
+               prefix.c_str(),
+               max_hole_edges_,
+               fan_mesh::max_hole_size_range.lowest,
+               fan_mesh::max_hole_size_range.highest);
   else if (!uses.contains (center_use_limit_))
     PCL_ERROR ("%scenter use limit %d is out of range: use %g (K-2) to %g.\n",
                prefix.c_str(),

@@ -1,0 +1,177 @@
+/*
+ * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+
+#include "hole_filling.h"
+
+#include <Eigen/Geometry>
+
+#include <cmath>
+#include <limits>
+
+namespace pcl {
+namespace fan_mesh {
+namespace manifold {
+namespace {
+/** (l1² + l2² + l3²) / (4 √3 area): 1 for an equilateral triangle, growing as it thins;
+ * infinite when degenerate. */
+double
+irregularity (const PointPositions& positions, index_t a, index_t b, index_t c)
+{
+  const Eigen::Vector3d pa = positions[a].cast<double>();
+  const Eigen::Vector3d ab = positions[b].cast<double>() - pa;
+  const Eigen::Vector3d ac = positions[c].cast<double>() - pa;
+  const double area = 0.5 * ab.cross (ac).norm();
+  const double squares = ab.squaredNorm() + ac.squaredNorm() + (ac - ab).squaredNorm();
+  return (area > 0.0 ? squares / (4.0 * std::sqrt (3.0) * area)
+                     : std::numeric_limits<double>::infinity());
+}
+} // namespace
+
+bool
+closeLoop (const VertexFans& fans,
+           const PointPositions& positions,
+           const std::vector<index_t>& loop,
+           TriangleList& triangles)
+{
+  const std::size_t n = loop.size();
+  if (n < 3)
+    return (false);
+  constexpr double none = std::numeric_limits<double>::infinity();
+  const auto at = [n] (std::size_t i, std::size_t j) { return (i * n + j); };
+  // Which chords the mesh has already (a loop edge is in the mesh's triangle only).
+  std::vector<std::uint8_t> taken_chord (n * n, 0);
+  std::uint32_t on_edge[2];
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 2; j < n; ++j)
+      if (!(i == 0 && j == n - 1) &&
+          fans.takenOnEdge (loop[i], loop[j], on_edge) > 0)
+        taken_chord[at (i, j)] = 1;
+  // Around each loop vertex, in the tangent plane of its normal: the direction to each
+  // other loop vertex, and the gap its triangles leave, counter-clockwise from the
+  // previous loop vertex to the next.
+  constexpr double turn = 2.0 * M_PI;
+  const auto ccw = [turn] (double from, double to) {
+    const double a = std::fmod (to - from, turn);
+    return (a < 0.0 ? a + turn : a);
+  };
+  std::vector<double> direction (n * n, 0.0), gap (n, 0.0);
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto& frame = fans.frame (loop[k]);
+    const Eigen::Vector3f p = positions[loop[k]];
+    for (std::size_t o = 0; o < n; ++o) {
+      const Eigen::Vector3f d = Eigen::Vector3f (positions[loop[o]]) - p;
+      direction[at (k, o)] = std::atan2 (d.dot (frame[1]), d.dot (frame[0]));
+    }
+    gap[k] = ccw (direction[at (k, (k + n - 1) % n)], direction[at (k, (k + 1) % n)]);
+  }
+  // Whether the corner at loop vertex x of a triangle running x, y, z (counter-clockwise
+  // from y to z) lies in x's gap.
+  constexpr double slack = 1e-4;
+  const auto inGap = [&] (std::size_t x, std::size_t y, std::size_t z) {
+    const double start = direction[at (x, (x + n - 1) % n)];
+    const double from = y == (x + n - 1) % n ? 0.0 : ccw (start, direction[at (x, y)]);
+    const double to = z == (x + 1) % n ? gap[x] : ccw (start, direction[at (x, z)]);
+    return (from < to && to - from < M_PI && to <= gap[x] + slack);
+  };
+  // The triangles run against the loop: (j, m, i) for i < m < j.
+  const auto fitsGaps = [&] (std::size_t i, std::size_t m, std::size_t j) {
+    return (inGap (j, m, i) && inGap (m, i, j) && inGap (i, j, m));
+  };
+  // cost[i][j]: the best triangulation of the polygon loop[i..j]; split[i][j] its apex.
+  std::vector<double> cost (n * n, 0.0);
+  std::vector<std::uint32_t> split (n * n, 0);
+  for (std::size_t length = 2; length < n; ++length)
+    for (std::size_t i = 0; i + length < n; ++i) {
+      const std::size_t j = i + length;
+      double best = none;
+      if (!taken_chord[at (i, j)])
+        for (std::size_t m = i + 1; m < j; ++m) {
+          const double below = cost[at (i, m)] + cost[at (m, j)];
+          if (!(below < best))
+            continue;
+          const double own = irregularity (positions, loop[i], loop[m], loop[j]);
+          if (!(below + own < best) || !fitsGaps (i, m, j))
+            continue;
+          best = below + own;
+          split[at (i, j)] = static_cast<std::uint32_t> (m);
+        }
+      cost[at (i, j)] = best;
+    }
+  if (!(cost[at (0, n - 1)] < none))
+    return (false);
+  // The loop runs along its edges as the mesh's triangles do: the new ones run back.
+  std::vector<std::pair<std::size_t, std::size_t>> pending{{0, n - 1}};
+  while (!pending.empty()) {
+    const auto [i, j] = pending.back();
+    pending.pop_back();
+    if (j - i < 2)
+      continue;
+    const std::size_t m = split[at (i, j)];
+    triangles.push_back ({loop[j], loop[m], loop[i]});
+    pending.emplace_back (i, m);
+    pending.emplace_back (m, j);
+  }
+  return (true);
+}
+
+void
+findBoundaryLoops (const TriangleList& oriented,
+                   std::size_t vertices,
+                   std::size_t max_edges,
+                   std::vector<std::vector<index_t>>& loops,
+                   std::vector<index_t>& long_starts)
+{
+  loops.clear();
+  long_starts.clear();
+  // The directed edges out of each vertex.
+  std::vector<std::size_t> first (vertices + 1, 0);
+  for (const auto& t : oriented)
+    for (const index_t v : t)
+      ++first[static_cast<std::size_t> (v) + 1];
+  for (std::size_t v = 0; v < vertices; ++v)
+    first[v + 1] += first[v];
+  std::vector<index_t> heads (first[vertices]);
+  {
+    std::vector<std::size_t> next (first.begin(), first.end() - 1);
+    for (const auto& t : oriented)
+      for (int i = 0; i < 3; ++i)
+        heads[next[t[i]]++] = t[(i + 1) % 3];
+  }
+  const auto hasEdge = [&] (index_t from, index_t to) {
+    for (std::size_t e = first[from]; e < first[from + 1]; ++e)
+      if (heads[e] == to)
+        return (true);
+    return (false);
+  };
+  // A boundary edge has no twin running the other way; each vertex has at most one
+  // leaving it.
+  std::vector<index_t> next (vertices, -1);
+  for (std::size_t v = 0; v < vertices; ++v)
+    for (std::size_t e = first[v]; e < first[v + 1]; ++e)
+      if (!hasEdge (heads[e], static_cast<index_t> (v)))
+        next[v] = heads[e];
+  std::vector<std::uint8_t> visited (vertices, 0);
+  std::vector<index_t> loop;
+  for (std::size_t start = 0; start < vertices; ++start) {
+    if (next[start] < 0 || visited[start])
+      continue;
+    loop.clear();
+    index_t v = static_cast<index_t> (start);
+    while (v >= 0 && !visited[v]) {
+      visited[v] = 1;
+      if (loop.size() <= max_edges)
+        loop.push_back (v);
+      v = next[v];
+    }
+    const bool closed = v == static_cast<index_t> (start);
+    if (closed && loop.size() <= max_edges)
+      loops.push_back (loop);
+    else
+      long_starts.push_back (static_cast<index_t> (start));
+  }
+}
+} // namespace manifold
+} // namespace fan_mesh
+} // namespace pcl

@@ -1,0 +1,559 @@
+/*
+ * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
+ * The manifold mesh: candidates best first into VertexFans, the extra fans at a vertex
+ * removed, the small holes closed, each component oriented.
+ */
+
+#include <pcl/fan_mesh/radix_sort.h>
+#include <pcl/fan_mesh/thread_count.h>
+#include <pcl/surface/fan_mesh/manifold_mesh.h>
+
+#include "delaunay_flips.h"
+#include "hole_filling.h"
+#include "orientation_forest.h"
+#include "vertex_fans.h"
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <numeric>
+
+namespace pcl {
+namespace fan_mesh {
+namespace manifold {
+namespace {
+/** What became of a candidate. */
+enum class State : std::uint8_t {
+  untried,
+  taken,
+  refused_edge,
+  refused_overlap,
+  refused_orientation,
+  removed,       ///< taken, then removed as part of an extra fan or around a hole
+  removed_sliver ///< taken, then removed as a sliver component
+};
+
+/** The candidates in the order they are tried: those most fans proposed first (their
+ * votes: 1 plus their repeats among \a duplicates, up to 3), and of equal votes the most
+ * regular first (4 √3 area / (l1² + l2² + l3²), 1 for an equilateral triangle), equal
+ * ones in candidate order. */
+std::vector<std::uint32_t>
+voteOrder (const PointPositions& positions,
+           const TriangleList& candidates,
+           const TriangleList& duplicates,
+           const VertexFans& fans,
+           int threads)
+{
+  std::vector<std::uint8_t> votes (candidates.size(), 1);
+  for (const auto& t : duplicates) {
+    const std::uint32_t c = fans.find (t[0], t[1], t[2]);
+    if (c != VertexFans::none && votes[c] < 3)
+      ++votes[c];
+  }
+  std::vector<std::uint32_t> keys (candidates.size());
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (long long t = 0; t < static_cast<long long> (candidates.size()); ++t) {
+    const auto& v = candidates[t];
+    const Eigen::Vector3f p = positions[v[0]];
+    const Eigen::Vector3f ab = Eigen::Vector3f (positions[v[1]]) - p;
+    const Eigen::Vector3f ac = Eigen::Vector3f (positions[v[2]]) - p;
+    const float squares = ab.squaredNorm() + ac.squaredNorm() + (ac - ab).squaredNorm();
+    const float quality = 2.0f * std::sqrt (3.0f) * ab.cross (ac).norm() / squares;
+    const std::uint32_t irregularity =
+        std::isfinite (quality)
+            ? static_cast<std::uint32_t> (
+                  std::lround ((1.0f - std::clamp (quality, 0.0f, 1.0f)) * 65535.0f))
+            : 65535u;
+    keys[t] = (static_cast<std::uint32_t> (3 - votes[t]) << 16) | irregularity;
+  }
+  std::vector<std::uint32_t> order (candidates.size()), buffer;
+  std::iota (order.begin(), order.end(), 0u);
+  radixSort<9> (order, buffer, 18, [&] (std::uint32_t t) { return (keys[t]); });
+  return (order);
+}
+
+/** The candidates taken into a manifold mesh, with their orientation. */
+class ManifoldBuilder {
+public:
+  ManifoldBuilder (const PointPositions& positions,
+                   const TriangleList& candidates,
+                   int threads)
+  : fans_ (positions, candidates, threads)
+  , forest_ (candidates.size())
+  , state_ (candidates.size(), State::untried)
+  , freed_ (positions.size(), 0)
+  {}
+
+  /** Take each candidate of \a order that fits; the refused ones into \a refused (in
+   * order), when given. */
+  void
+  takeInOrder (const std::vector<std::uint32_t>& order,
+               std::vector<std::uint32_t>* refused)
+  {
+    for (const std::uint32_t t : order) {
+      state_[t] = tryToTake (t);
+      if (refused && state_[t] != State::taken)
+        refused->push_back (t);
+    }
+  }
+
+  /** Remove the taken triangles around the vertices of \a loop (a hole that could not
+   * be closed grows by a ring), then the extra fans that leaves. */
+  void
+  widenHole (const std::vector<index_t>& loop)
+  {
+    std::vector<std::uint32_t> around;
+    std::vector<index_t> touched;
+    for (const index_t v : loop) {
+      fans_.takenAt (v, around);
+      for (const std::uint32_t t : around) {
+        fans_.drop (t);
+        state_[t] = State::removed;
+        for (const index_t u : fans_.candidate (t)) {
+          freed_[u] = 1;
+          touched.push_back (u);
+        }
+      }
+    }
+    removeExtraFans (touched);
+  }
+
+  /** Remove the components of fewer than \a fewest triangles, and those of fewer than
+   * \a leftover_size that lost triangles to a removal (what widening a hole leaves in
+   * it), when one has a hundred times as many: slivers beside the surface, in the holes
+   * of its mesh. */
+  void
+  removeSlivers (std::uint32_t fewest, std::uint32_t leftover_size)
+  {
+    const std::size_t n = freed_.size();
+    std::vector<index_t> parent (n);
+    std::iota (parent.begin(), parent.end(), index_t (0));
+    const auto root = [&] (index_t v) {
+      while (parent[v] != v)
+        v = parent[v] = parent[parent[v]];
+      return (v);
+    };
+    for (std::uint32_t t = 0; t < fans_.size(); ++t)
+      if (fans_.taken (t)) {
+        const Triangle& v = fans_.candidate (t);
+        for (int i = 1; i < 3; ++i) {
+          const index_t a = root (v[0]), b = root (v[i]);
+          if (a != b)
+            parent[std::max (a, b)] = std::min (a, b);
+        }
+      }
+    std::vector<std::uint32_t> size (n, 0);
+    for (std::uint32_t t = 0; t < fans_.size(); ++t)
+      if (fans_.taken (t))
+        ++size[root (fans_.candidate (t)[0])];
+    if (*std::max_element (size.begin(), size.end()) < 100 * fewest)
+      return;
+    // Components of a widened hole's leftovers: a vertex freed by a removal.
+    std::vector<std::uint8_t> leftover (n, 0);
+    for (std::size_t v = 0; v < n; ++v)
+      if (freed_[v])
+        leftover[root (static_cast<index_t> (v))] = 1;
+    for (std::uint32_t t = 0; t < fans_.size(); ++t) {
+      const index_t r = root (fans_.candidate (t)[0]);
+      if (fans_.taken (t) &&
+          (size[r] < fewest || (leftover[r] && size[r] < leftover_size))) {
+        fans_.drop (t);
+        state_[t] = State::removed_sliver;
+      }
+    }
+  }
+
+  /** Of the candidates \a refused, those with a vertex where a triangle has been
+   * removed since: those that may fit now. */
+  std::vector<std::uint32_t>
+  freedOf (const std::vector<std::uint32_t>& refused) const
+  {
+    std::vector<std::uint32_t> freed;
+    for (const std::uint32_t t : refused) {
+      const Triangle& v = fans_.candidate (t);
+      if (freed_[v[0]] || freed_[v[1]] || freed_[v[2]])
+        freed.push_back (t);
+    }
+    return (freed);
+  }
+
+  /** Remove the smaller fans at each vertex that has more than one, until none has: of
+   * a vertex's fans, the one whose corners span the widest angle (the first of equal
+   * ones) stays. */
+  void
+  removeExtraFans (std::size_t vertices)
+  {
+    std::vector<index_t> all (vertices);
+    std::iota (all.begin(), all.end(), index_t (0));
+    removeExtraFans (all);
+  }
+
+  /** removeExtraFans from the vertices \a start on: those where fans may have split. */
+  void
+  removeExtraFans (const std::vector<index_t>& start)
+  {
+    std::vector<std::uint8_t> queued (freed_.size(), 0);
+    std::deque<index_t> work;
+    for (const index_t v : start)
+      if (!queued[v]) {
+        queued[v] = 1;
+        work.push_back (v);
+      }
+    std::vector<std::uint32_t> around;
+    std::vector<std::uint32_t> fan_of;
+    while (!work.empty()) {
+      const index_t v = work.front();
+      work.pop_front();
+      queued[v] = 0;
+      fans_.takenAt (v, around);
+      if (around.size() < 2)
+        continue;
+      const std::size_t fans = fansAround (v, around, fan_of);
+      if (fans < 2)
+        continue;
+      std::vector<std::uint32_t> width (fans, 0);
+      for (std::size_t i = 0; i < around.size(); ++i)
+        width[fan_of[i]] += fans_.cornerOf (around[i], v).width;
+      const std::size_t kept = static_cast<std::size_t> (
+          std::max_element (width.begin(), width.end()) - width.begin());
+      for (std::size_t i = 0; i < around.size(); ++i) {
+        if (fan_of[i] == kept)
+          continue;
+        fans_.drop (around[i]);
+        state_[around[i]] = State::removed;
+        for (const index_t u : fans_.candidate (around[i])) {
+          freed_[u] = 1;
+          if (u != v && !queued[u]) {
+            queued[u] = 1;
+            work.push_back (u);
+          }
+        }
+      }
+    }
+  }
+
+  /** The taken triangles, each running its way round, in candidate order. */
+  void
+  orientedTriangles (TriangleList& oriented)
+  {
+    oriented.clear();
+    for (std::uint32_t t = 0; t < fans_.size(); ++t)
+      if (fans_.taken (t)) {
+        const auto& v = fans_.candidate (t);
+        oriented.push_back (forest_.flipped (t) ? Triangle{v[0], v[2], v[1]} : v);
+      }
+  }
+
+  /** Give each vertex of \a loop the normal of the taken triangles around it, as they
+   * run: for the corners of the triangles that close the loop. Returns whether the
+   * loop is a hole: whether the area it spans, as its edges run, faces against the
+   * triangles around it (an outer border faces with them). */
+  bool
+  frameByTaken (const std::vector<index_t>& loop, const PointPositions& positions)
+  {
+    std::vector<std::uint32_t> around;
+    Eigen::Vector3d around_normal = Eigen::Vector3d::Zero();
+    for (const index_t v : loop) {
+      fans_.takenAt (v, around);
+      Eigen::Vector3f normal = Eigen::Vector3f::Zero();
+      for (const std::uint32_t t : around) {
+        const Triangle& w = fans_.candidate (t);
+        const Eigen::Vector3f p0 = positions[w[0]];
+        const Eigen::Vector3f cross =
+            (Eigen::Vector3f (positions[w[1]]) - p0).cross (positions[w[2]] - p0);
+        normal += forest_.flipped (t) ? -cross : cross;
+      }
+      const float length = normal.norm();
+      if (length > 0.0f && std::isfinite (length)) {
+        fans_.setNormal (v, normal / length);
+        around_normal += (normal / length).cast<double>();
+      }
+    }
+    const Eigen::Vector3d o = positions[loop[0]].cast<double>();
+    Eigen::Vector3d spanned = Eigen::Vector3d::Zero();
+    for (std::size_t i = 1; i + 1 < loop.size(); ++i)
+      spanned += (positions[loop[i]].cast<double>() - o)
+                     .cross (positions[loop[i + 1]].cast<double>() - o);
+    return (spanned.dot (around_normal) < 0.0);
+  }
+
+  /** Add the counts of what became of the candidates to \a statistics. */
+  void
+  count (FanMeshStatistics& statistics) const
+  {
+    for (const State s : state_) {
+      statistics.refused_edge += s == State::refused_edge;
+      statistics.refused_overlap += s == State::refused_overlap;
+      statistics.refused_orientation += s == State::refused_orientation;
+      statistics.removed_extra_fans += s == State::removed;
+      statistics.removed_slivers += s == State::removed_sliver;
+    }
+  }
+
+  VertexFans&
+  fans ()
+  {
+    return (fans_);
+  }
+
+private:
+  using Triangle = VertexFans::Triangle;
+
+  /** Take candidate \a t if it fits and can run the way its neighbours need: each
+   * shared edge run along the other way. Components it joins that run the other way
+   * round are turned; one joined to itself the other way round refuses it. */
+  State
+  tryToTake (std::uint32_t t)
+  {
+    switch (fans_.fit (t)) {
+    case Fit::fits:
+      break;
+    case Fit::edge:
+      return (State::refused_edge);
+    default:
+      return (State::refused_overlap);
+    }
+    // For each taken neighbour across an edge: its component and the flip it needs t
+    // to have.
+    const Triangle& v = fans_.candidate (t);
+    struct Need {
+      std::uint32_t neighbor, root;
+      bool flip;
+    };
+    Need needs[3];
+    int count = 0;
+    for (int i = 0; i < 3; ++i) {
+      std::uint32_t on_edge[2];
+      if (fans_.takenOnEdge (v[i], v[(i + 1) % 3], on_edge) == 0)
+        continue;
+      const std::uint32_t u = on_edge[0];
+      const auto [root, flipped] = forest_.find (u);
+      // Shared edges run opposite ways: t runs v[i] to v[i + 1] unless flipped.
+      needs[count++] = {u, root, sameDirection (u, v[i], v[(i + 1) % 3]) != flipped};
+    }
+    for (int a = 0; a < count; ++a)
+      for (int b = a + 1; b < count; ++b)
+        if (needs[a].root == needs[b].root && needs[a].flip != needs[b].flip)
+          return (State::refused_orientation);
+    forest_.setFlip (t, count > 0 && needs[0].flip);
+    for (int i = 0; i < count; ++i) {
+      const auto [own_root, t_flipped] = forest_.find (t);
+      const std::uint32_t root = forest_.find (needs[i].neighbor).first;
+      if (root == own_root)
+        continue;
+      if (needFor (needs[i].neighbor, t) != t_flipped)
+        forest_.turn (root);
+      forest_.join (own_root, root);
+    }
+    fans_.take (t);
+    return (State::taken);
+  }
+
+  /** Whether taken triangle \a u runs its stored order from \a from to \a to. */
+  bool
+  sameDirection (std::uint32_t u, index_t from, index_t to) const
+  {
+    const Triangle& w = fans_.candidate (u);
+    for (int i = 0; i < 3; ++i)
+      if (w[i] == from)
+        return (w[(i + 1) % 3] == to);
+    return (false);
+  }
+
+  /** The flip candidate \a t needs for its shared edge with taken \a u to run opposite
+   * ways, as \a u is flipped now. */
+  bool
+  needFor (std::uint32_t u, std::uint32_t t)
+  {
+    const Triangle& v = fans_.candidate (t);
+    const bool u_flipped = forest_.find (u).second;
+    for (int i = 0; i < 3; ++i) {
+      const Triangle& w = fans_.candidate (u);
+      const index_t a = v[i], b = v[(i + 1) % 3];
+      if ((w[0] == a || w[1] == a || w[2] == a) && (w[0] == b || w[1] == b || w[2] == b))
+        return (sameDirection (u, a, b) != u_flipped);
+    }
+    return (false);
+  }
+
+  /** The fans at \a v of its taken triangles \a around: fan_of[i] for around[i], the
+   * fans numbered from 0 in order of their first triangle. Returns their number. */
+  std::size_t
+  fansAround (index_t v,
+              const std::vector<std::uint32_t>& around,
+              std::vector<std::uint32_t>& fan_of) const
+  {
+    const std::size_t n = around.size();
+    fan_of.resize (n);
+    std::iota (fan_of.begin(), fan_of.end(), 0u);
+    const auto root = [&] (std::uint32_t i) {
+      while (fan_of[i] != i)
+        i = fan_of[i] = fan_of[fan_of[i]];
+      return (i);
+    };
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = i + 1; j < n; ++j) {
+        const Triangle& a = fans_.candidate (around[i]);
+        const Triangle& b = fans_.candidate (around[j]);
+        bool shared = false; // a vertex other than v
+        for (const index_t x : a)
+          shared |= x != v && (b[0] == x || b[1] == x || b[2] == x);
+        if (shared) {
+          const std::uint32_t ri = root (static_cast<std::uint32_t> (i));
+          const std::uint32_t rj = root (static_cast<std::uint32_t> (j));
+          fan_of[std::max (ri, rj)] = std::min (ri, rj);
+        }
+      }
+    std::vector<std::uint32_t> number (n, ~0u);
+    std::size_t fans = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::uint32_t r = root (static_cast<std::uint32_t> (i));
+      if (number[r] == ~0u)
+        number[r] = static_cast<std::uint32_t> (fans++);
+    }
+    for (std::size_t i = 0; i < n; ++i) // roots first: numbering them changes no root
+      fan_of[i] = root (static_cast<std::uint32_t> (i));
+    for (std::size_t i = 0; i < n; ++i)
+      fan_of[i] = number[fan_of[i]];
+    return (fans);
+  }
+
+  VertexFans fans_;
+  OrientationForest forest_;
+  std::vector<State> state_;
+  std::vector<std::uint8_t> freed_; ///< per vertex: a triangle of it was removed
+};
+
+/** Turn each edge-connected component of \a triangles (vertex-connected is the same
+ * where every vertex is one fan) that faces the wrong way. A component that encloses a
+ * volume faces outward (positive signed volume): a closed one, or one whose vector area
+ * (the sum of its triangles' area vectors, the area its boundary loops span) is under a
+ * tenth of its area. Any other faces \a viewpoint: the side its area-weighted normals
+ * point to, seen from there. Counts the components, and the closed ones (none of their
+ * vertices on \a open_starts' loops), into \a statistics. */
+void
+orientComponents (const PointPositions& positions,
+                  const Eigen::Vector3f& viewpoint,
+                  const std::vector<index_t>& open_starts,
+                  TriangleList& triangles,
+                  FanMeshStatistics& statistics)
+{
+  const std::size_t n = positions.size();
+  std::vector<index_t> parent (n);
+  std::iota (parent.begin(), parent.end(), index_t (0));
+  const auto root = [&] (index_t v) {
+    while (parent[v] != v)
+      v = parent[v] = parent[parent[v]];
+    return (v);
+  };
+  const auto join = [&] (index_t a, index_t b) {
+    a = root (a);
+    b = root (b);
+    if (a != b)
+      parent[std::max (a, b)] = std::min (a, b);
+  };
+  for (const auto& t : triangles) {
+    join (t[0], t[1]);
+    join (t[0], t[2]);
+  }
+  // Per component (by its root, the smallest vertex): signed volume about the root's
+  // point, and the facing of the area-weighted normals towards the viewpoint.
+  std::vector<double> volume (n, 0.0), facing (n, 0.0), area (n, 0.0);
+  std::vector<Eigen::Vector3d> vector_area (n, Eigen::Vector3d::Zero());
+  std::vector<std::uint8_t> used (n, 0), open (n, 0);
+  for (const auto& t : triangles) {
+    const index_t r = root (t[0]);
+    used[r] = 1;
+    const Eigen::Vector3d o = positions[r].cast<double>();
+    const Eigen::Vector3d a = positions[t[0]].cast<double>() - o;
+    const Eigen::Vector3d b = positions[t[1]].cast<double>() - o;
+    const Eigen::Vector3d c = positions[t[2]].cast<double>() - o;
+    volume[r] += a.dot (b.cross (c));
+    const Eigen::Vector3d normal = (b - a).cross (c - a);
+    facing[r] += normal.dot (viewpoint.cast<double>() - o - (a + b + c) / 3.0);
+    area[r] += normal.norm();
+    vector_area[r] += normal;
+  }
+  for (const index_t v : open_starts)
+    open[root (v)] = 1;
+  std::vector<std::uint8_t> turn (n, 0);
+  for (std::size_t r = 0; r < n; ++r)
+    if (used[r]) {
+      ++statistics.components;
+      statistics.closed_components += !open[r];
+      const bool encloses = !open[r] || vector_area[r].norm() < 0.1 * area[r];
+      turn[r] = (encloses ? volume[r] : facing[r]) < 0.0;
+    }
+  for (auto& t : triangles)
+    if (turn[root (t[0])])
+      std::swap (t[1], t[2]);
+}
+} // namespace
+} // namespace manifold
+} // namespace fan_mesh
+} // namespace pcl
+
+void
+pcl::fan_mesh::buildManifoldMesh (const ManifoldParameters& parameters,
+                                  const PointPositions& positions,
+                                  const TriangleList& candidates,
+                                  const TriangleList& duplicates,
+                                  TriangleList& triangles,
+                                  FanMeshStatistics& statistics)
+{
+  using namespace manifold;
+  const int threads = threadCount (parameters.threads);
+  statistics.candidates += candidates.size();
+  ManifoldBuilder builder (positions, candidates, threads);
+  // Best first; what the removal of extra fans frees may take refused ones after all.
+  std::vector<std::uint32_t> refused;
+  builder.takeInOrder (
+      voteOrder (positions, candidates, duplicates, builder.fans(), threads), &refused);
+  builder.removeExtraFans (positions.size());
+  builder.takeInOrder (builder.freedOf (refused), nullptr);
+  builder.removeExtraFans (positions.size());
+
+  // Each loop short enough is closed; a loop that cannot be is widened by a ring of
+  // triangles and tried again, a few times, before its neighbours' closing is kept.
+  const std::size_t max_edges =
+      static_cast<std::size_t> (std::max (parameters.max_hole_edges, 0));
+  std::vector<std::vector<index_t>> loops;
+  std::vector<index_t> open_starts;
+  TriangleList closing;
+  std::size_t closed = 0;
+  constexpr int widenings = 4;
+  for (int round = 0;; ++round) {
+    builder.removeSlivers (4, 50);
+    builder.orientedTriangles (triangles);
+    findBoundaryLoops (triangles, positions.size(), max_edges, loops, open_starts);
+    closing.clear();
+    bool widened = false;
+    closed = 0;
+    for (const auto& loop : loops) {
+      const bool hole = builder.frameByTaken (loop, positions);
+      if (hole && closeLoop (builder.fans(), positions, loop, closing))
+        ++closed;
+      else {
+        if (hole && round < widenings) {
+          builder.widenHole (loop);
+          widened = true;
+        }
+        else
+          open_starts.push_back (loop.front());
+      }
+    }
+    if (!widened)
+      break;
+  }
+  statistics.holes_filled += closed;
+  builder.count (statistics);
+  statistics.hole_triangles += closing.size();
+  triangles.insert (triangles.end(), closing.begin(), closing.end());
+  statistics.edges_flipped += flipTowardsDelaunay (positions, triangles, 8);
+  statistics.boundary_loops += open_starts.size();
+  orientComponents (positions, parameters.viewpoint, open_starts, triangles, statistics);
+}

@@ -1,0 +1,233 @@
+/*
+ * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+
+#include "vertex_fans.h"
+
+#include <Eigen/Geometry>
+
+#include <cmath>
+
+namespace pcl {
+namespace fan_mesh {
+namespace manifold {
+namespace {
+/** The direction of (x, y) as a pseudo-angle (monotonic in the angle, 0 at +x, a full
+ * turn 65536), without trigonometry. */
+inline Direction
+directionOf (float x, float y)
+{
+  const float ax = std::abs (x), ay = std::abs (y);
+  const float r = ay / (ax + ay); // 0 .. 1 within a quadrant
+  float turn;                    // 0 .. 4
+  if (y >= 0.0f)
+    turn = x >= 0.0f ? r : 2.0f - r;
+  else
+    turn = x < 0.0f ? 2.0f + r : 4.0f - r;
+  return (static_cast<Direction> (
+      static_cast<std::uint32_t> (std::lround (turn * 16384.0f)) & 0xFFFFu));
+}
+
+/** A unit vector perpendicular to the unit vector \a n. */
+inline Eigen::Vector3f
+perpendicularTo (const Eigen::Vector3f& n)
+{
+  const Eigen::Vector3f axis = std::abs (n.x()) < 0.6f ? Eigen::Vector3f::UnitX()
+                               : std::abs (n.y()) < 0.6f ? Eigen::Vector3f::UnitY()
+                                                         : Eigen::Vector3f::UnitZ();
+  return (n.cross (axis).normalized());
+}
+} // namespace
+
+VertexFans::VertexFans (const PointPositions& positions,
+                        const TriangleList& candidates,
+                        int threads)
+: positions_ (positions), candidates_ (candidates)
+{
+  const std::size_t n = positions.size();
+  first_.assign (n + 1, 0);
+  for (const Triangle& t : candidates)
+    for (const index_t v : t)
+      ++first_[static_cast<std::size_t> (v) + 1];
+  for (std::size_t v = 0; v < n; ++v)
+    first_[v + 1] += first_[v];
+  entries_.resize (first_[n]);
+  {
+    std::vector<std::size_t> next (first_.begin(), first_.end() - 1);
+    for (std::size_t t = 0; t < candidates.size(); ++t)
+      for (int i = 0; i < 3; ++i) {
+        Entry& entry = entries_[next[candidates[t][i]]++];
+        entry.triangle = static_cast<std::uint32_t> (t);
+        entry.others = {candidates[t][(i + 1) % 3], candidates[t][(i + 2) % 3]};
+      }
+  }
+  taken_.assign (candidates.size(), 0);
+  taken_at_.assign (n, 0);
+  frames_.resize (n);
+#pragma omp parallel for schedule(dynamic, 4096) num_threads(threads)
+  for (long long v = 0; v < static_cast<long long> (n); ++v) {
+    Eigen::Vector3f normal = Eigen::Vector3f::Zero(), reference = normal;
+    for (std::size_t e = first_[v]; e < first_[v + 1]; ++e) {
+      const Triangle& t = candidates[entries_[e].triangle];
+      const Eigen::Vector3f p0 = positions[t[0]];
+      const Eigen::Vector3f cross =
+          (Eigen::Vector3f (positions[t[1]]) - p0).cross (positions[t[2]] - p0);
+      if (reference.isZero())
+        reference = cross;
+      normal += reference.dot (cross) < 0.0f ? -cross : cross;
+    }
+    const float length = normal.norm();
+    frameVertex (static_cast<index_t> (v),
+                 length > 0.0f && std::isfinite (length)
+                     ? Eigen::Vector3f (normal / length)
+                     : Eigen::Vector3f::UnitZ());
+  }
+}
+
+void
+VertexFans::frameVertex (index_t v, const Eigen::Vector3f& normal)
+{
+  frames_[v][0] = perpendicularTo (normal);
+  frames_[v][1] = normal.cross (frames_[v][0]);
+  for (std::size_t e = first_[v]; e < first_[v + 1]; ++e)
+    entries_[e].corner = cornerAt (v, entries_[e].others[0], entries_[e].others[1]);
+}
+
+void
+VertexFans::setNormal (index_t vertex, const Eigen::Vector3f& normal)
+{
+  frameVertex (vertex, normal);
+}
+
+Corner
+VertexFans::cornerAt (index_t vertex, index_t a, index_t b) const
+{
+  const Eigen::Vector3f p = positions_[vertex];
+  const Eigen::Vector3f to_a = Eigen::Vector3f (positions_[a]) - p;
+  const Eigen::Vector3f to_b = Eigen::Vector3f (positions_[b]) - p;
+  const auto& frame = frames_[vertex];
+  const float ax = to_a.dot (frame[0]), ay = to_a.dot (frame[1]);
+  const float bx = to_b.dot (frame[0]), by = to_b.dot (frame[1]);
+  const float cross = ax * by - ay * bx;
+  Corner corner;
+  if (!(std::abs (cross) > 1e-6f * (ax * ax + ay * ay + bx * bx + by * by)))
+    return (corner); // no width (or not finite)
+  const Direction da = directionOf (ax, ay), db = directionOf (bx, by);
+  corner.start = cross > 0.0f ? da : db;
+  corner.width = static_cast<Direction> (cross > 0.0f ? db - da : da - db);
+  return (corner);
+}
+
+std::size_t
+VertexFans::locate (index_t vertex, std::uint32_t t) const
+{
+  std::size_t e = first_[vertex];
+  while (entries_[e].triangle != t)
+    ++e;
+  return (e);
+}
+
+std::uint32_t
+VertexFans::find (index_t a, index_t b, index_t c) const
+{
+  for (std::size_t e = first_[a]; e < first_[a + 1]; ++e) {
+    const auto& others = entries_[e].others;
+    if ((others[0] == b && others[1] == c) || (others[0] == c && others[1] == b))
+      return (entries_[e].triangle);
+  }
+  return (none);
+}
+
+void
+VertexFans::take (std::uint32_t t)
+{
+  taken_[t] = 1;
+  for (const index_t v : candidates_[t]) // to the end of the row's taken ones
+    std::swap (entries_[locate (v, t)], entries_[first_[v] + taken_at_[v]++]);
+}
+
+void
+VertexFans::drop (std::uint32_t t)
+{
+  taken_[t] = 0;
+  for (const index_t v : candidates_[t])
+    std::swap (entries_[locate (v, t)], entries_[first_[v] + --taken_at_[v]]);
+}
+
+int
+VertexFans::takenOnEdge (index_t a, index_t b, std::uint32_t* triangles) const
+{
+  int found = 0;
+  const std::size_t end = first_[a] + taken_at_[a];
+  for (std::size_t e = first_[a]; e < end && found < 2; ++e)
+    if (entries_[e].others[0] == b || entries_[e].others[1] == b)
+      triangles[found++] = entries_[e].triangle;
+  return (found);
+}
+
+void
+VertexFans::takenAt (index_t vertex, std::vector<std::uint32_t>& triangles) const
+{
+  triangles.clear();
+  const std::size_t end = first_[vertex] + taken_at_[vertex];
+  for (std::size_t e = first_[vertex]; e < end; ++e)
+    triangles.push_back (entries_[e].triangle);
+}
+
+Corner
+VertexFans::cornerOf (std::uint32_t t, index_t vertex) const
+{
+  return (entries_[locate (vertex, t)].corner);
+}
+
+Fit
+VertexFans::fitAt (index_t vertex,
+                   const Corner& corner,
+                   index_t other,
+                   int limit) const
+{
+  if (corner.width == 0)
+    return (Fit::degenerate);
+  int on_edge = 0;
+  bool overlap = false;
+  const std::size_t end = first_[vertex] + taken_at_[vertex];
+  for (std::size_t e = first_[vertex]; e < end; ++e) {
+    const Entry& entry = entries_[e];
+    on_edge += entry.others[0] == other || entry.others[1] == other;
+    overlap |= entry.corner.overlaps (corner);
+  }
+  return (on_edge >= limit ? Fit::edge : overlap ? Fit::overlap : Fit::fits);
+}
+
+Fit
+VertexFans::fit (std::uint32_t t) const
+{
+  const Triangle& v = candidates_[t];
+  Fit worst = Fit::fits;
+  for (int i = 0; i < 3 && worst != Fit::edge; ++i) {
+    const Fit at =
+        fitAt (v[i], entries_[locate (v[i], t)].corner, v[(i + 1) % 3], 2);
+    if (at != Fit::fits && (worst == Fit::fits || at == Fit::edge))
+      worst = at;
+  }
+  return (worst);
+}
+
+Fit
+VertexFans::fitNew (const Triangle& v) const
+{
+  Fit worst = Fit::fits;
+  for (int i = 0; i < 3 && worst != Fit::edge; ++i) {
+    const Fit at = fitAt (v[i],
+                          cornerAt (v[i], v[(i + 1) % 3], v[(i + 2) % 3]),
+                          v[(i + 1) % 3],
+                          2);
+    if (at != Fit::fits && (worst == Fit::fits || at == Fit::edge))
+      worst = at;
+  }
+  return (worst);
+}
+} // namespace manifold
+} // namespace fan_mesh
+} // namespace pcl

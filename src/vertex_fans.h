@@ -1,0 +1,180 @@
+/*
+ * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
+ * The triangles around each vertex while the manifold mesh is built: which candidates
+ * are taken, and whether one more fits.
+ */
+
+#pragma once
+
+#include <pcl/fan_mesh/exports.h>
+#include <pcl/surface/fan_mesh/fan_walk.h>
+#include <pcl/surface/fan_mesh/triangle_merge.h>
+
+#include <Eigen/Core>
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace pcl {
+namespace fan_mesh {
+namespace manifold {
+/** \brief Directions around a vertex as pseudo-angles: a monotonic map of the angle in
+ * its tangent plane onto 0 .. 65535 (a full turn), so that arcs compare exactly. */
+using Direction = std::uint16_t;
+
+/** \brief The corner of a triangle at a vertex, projected onto the vertex's tangent
+ * plane: the arc from \a start, counter-clockwise, of \a width (under half a turn). */
+struct Corner {
+  Direction start = 0;
+  Direction width = 0;
+
+  /** \brief Whether the two corners share more than a boundary direction. */
+  inline bool
+  overlaps (const Corner& other) const
+  {
+    const Direction to_other = static_cast<Direction> (other.start - start);
+    const Direction to_this = static_cast<Direction> (start - other.start);
+    return (to_other < width || to_this < other.width);
+  }
+};
+
+/** \brief Why a triangle does not fit. */
+enum class Fit : std::uint8_t {
+  fits,
+  edge,     ///< one of its edges is in two triangles already
+  overlap,  ///< its corner at a vertex overlaps a taken one's
+  degenerate ///< a corner with no width around the vertex's normal
+};
+
+/** \brief The candidates around each vertex (the triangles with it, in candidate order)
+ * with their corners around the vertex's normal, and which of them are taken. The
+ * normal of a vertex is the sum of its candidates' normals, each turned to the side of
+ * its first candidate's. */
+class PCL_FAN_MESH_EXPORTS VertexFans {
+public:
+  using Triangle = std::array<index_t, 3>;
+
+  /** \brief Index \a candidates (cloud indices into \a positions) by vertex; \a threads
+   * threads (OpenMP) work out the normals and corners. */
+  VertexFans (const PointPositions& positions,
+              const TriangleList& candidates,
+              int threads);
+
+  /** \brief Whether candidate \a t could be taken now: each edge in at most one taken
+   * triangle, and its corners overlapping no taken triangle's at each vertex. */
+  Fit
+  fit (std::uint32_t t) const;
+
+  /** \brief Whether a triangle (not a candidate) over the three vertices \a triangle
+   * could be added now: its edges in at most one taken triangle, its corners
+   * overlapping none (its own edges may be taken triangles' edges). */
+  Fit
+  fitNew (const Triangle& triangle) const;
+
+  /** \brief Take candidate \a t (not taken). */
+  void
+  take (std::uint32_t t);
+
+  /** \brief Drop candidate \a t (taken). */
+  void
+  drop (std::uint32_t t);
+  inline bool
+  taken (std::uint32_t t) const
+  {
+    return (taken_[t] != 0);
+  }
+
+  /** \brief Take \a normal (unit) as the normal of \a vertex from now on: its tangent
+   * plane, and its candidates' corners in it. */
+  void
+  setNormal (index_t vertex, const Eigen::Vector3f& normal);
+
+  /** \brief The candidate over the vertices {\a a, \a b, \a c}, or none. */
+  std::uint32_t
+  find (index_t a, index_t b, index_t c) const;
+  static constexpr std::uint32_t none = ~0u;
+
+  /** \brief The taken triangles around \a vertex. */
+  void
+  takenAt (index_t vertex, std::vector<std::uint32_t>& triangles) const;
+
+  /** \brief The taken triangles on the edge (\a a, \a b): up to two. */
+  int
+  takenOnEdge (index_t a, index_t b, std::uint32_t* triangles) const;
+
+  /** \brief The corner of taken triangle \a t at its vertex \a vertex. */
+  Corner
+  cornerOf (std::uint32_t t, index_t vertex) const;
+
+  /** \brief Two unit vectors spanning \a vertex's tangent plane; their cross product
+   * is its normal. */
+  inline const std::array<Eigen::Vector3f, 2>&
+  frame (index_t vertex) const
+  {
+    return (frames_[vertex]);
+  }
+
+  /** \brief The unit normal of \a vertex (either side). */
+  inline Eigen::Vector3f
+  normal (index_t vertex) const
+  {
+    return (frames_[vertex][0].cross (frames_[vertex][1]));
+  }
+
+  inline const Triangle&
+  candidate (std::uint32_t t) const
+  {
+    return (candidates_[t]);
+  }
+
+  inline std::size_t
+  size () const
+  {
+    return (candidates_.size());
+  }
+
+private:
+  /** \brief A candidate at a vertex: its other two vertices, and its corner. */
+  struct Entry {
+    std::uint32_t triangle;
+    Corner corner;
+    std::array<index_t, 2> others;
+  };
+
+  /** \brief The entry of candidate \a t in \a vertex's row. */
+  std::size_t
+  locate (index_t vertex, std::uint32_t t) const;
+
+  /** \brief Whether \a corner at \a vertex overlaps a taken triangle's, or the edge
+   * to \a other is in \a limit taken triangles or more. */
+  Fit
+  fitAt (index_t vertex, const Corner& corner, index_t other, int limit) const;
+
+  /** \brief Frame \a vertex's tangent plane by \a normal, and work out its candidates'
+   * corners in it. */
+  void
+  frameVertex (index_t vertex, const Eigen::Vector3f& normal);
+
+  /** \brief The corner over the points \a a and \a b seen from \a vertex; width 0 when
+   * degenerate. */
+  Corner
+  cornerAt (index_t vertex, index_t a, index_t b) const;
+
+  const PointPositions& positions_;
+  const TriangleList& candidates_;
+  /// per vertex, its first entry (one more at the end): the taken ones first, then the
+  /// others
+  std::vector<std::size_t> first_;
+  std::vector<std::uint16_t> taken_at_; ///< per vertex, its taken triangles
+  LargeVector<Entry> entries_;
+  /// per vertex, a basis of its tangent plane (two unit vectors)
+  LargeVector<std::array<Eigen::Vector3f, 2>> frames_;
+  std::vector<std::uint8_t> taken_;
+};
+} // namespace manifold
+} // namespace fan_mesh
+} // namespace pcl
