@@ -25,7 +25,10 @@ namespace pcl {
  * along a regular grid (pcl::fan_mesh::TileGrid) into pieces, each its tile's core plus
  * a halo of the neighbouring points, each piece is meshed on its own by a copy of a
  * FanMeshReconstruction, and the pieces are merged by concatenation in tile order, then
- * a Triangle Selection Record removes the duplicates at the seams.
+ * a Triangle Selection Record removes the duplicates at the seams. In the
+ * reconstruction's manifold mode (its default) the pieces give their fans, and one
+ * manifold mesh is made of the merged fans (fan_mesh::buildManifoldMesh), across the
+ * seams as elsewhere; in fans mode the merged fans are the output.
  *
  * The result matches the untiled FanMeshReconstruction as far as the halo allows: each
  * piece is meshed in the untiled walk order (the pieces share the cloud's frame), and
@@ -195,7 +198,9 @@ public:
    * (e.g. on disk): \a piece holds the piece's points in cloud order, \a core tells
    * which are its core, \a lower and \a upper are the bounds of the whole cloud. \a
    * kept gets the triangles \a rule keeps, in indices into \a piece; \a smoothed, when
-   * not null, the piece's points as \a reconstruction smoothed them. */
+   * not null, the piece's points as \a reconstruction smoothed them. The piece is
+   * meshed in OutputMode::fans whatever \a reconstruction's mode: in manifold mode the
+   * tiler makes one manifold mesh of the merged pieces' fans. */
   static void
   meshPiece (const Reconstruction& reconstruction,
              const PointCloudIn& piece,

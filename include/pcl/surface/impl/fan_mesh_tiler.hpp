@@ -110,7 +110,28 @@ pcl::FanMeshTiler<PointInT>::runTiles (std::vector<pcl::Vertices>& polygons,
           out.z = in.z;
         }
   }
-  fan_mesh::concatenate (kept, polygons, fan_mesh::threadCount (threads_), &removed);
+  const int threads = fan_mesh::threadCount (threads_);
+  if (reconstruction_->getOutputMode() == Reconstruction::OutputMode::fans)
+    fan_mesh::concatenate (kept, polygons, threads, &removed);
+  else {
+    // The pieces' fans, merged, are the candidates of one manifold mesh: its seams are
+    // no different from the rest of it.
+    std::vector<TriangleList> merged (1), mesh (1);
+    fan_mesh::concatenate (kept, merged[0], threads, &removed);
+    fan_mesh::ManifoldParameters manifold;
+    manifold.max_hole_edges = reconstruction_->getMaximumHoleSize();
+    manifold.viewpoint = input_->sensor_origin_.template head<3>();
+    manifold.threads = threads_;
+    FanMeshStatistics figures;
+    fan_mesh::buildManifoldMesh (
+        manifold,
+        fan_mesh::PointPositions (smoothed ? *smoothed : *input_),
+        merged[0],
+        TriangleList(),
+        mesh[0],
+        figures);
+    fan_mesh::concatenate (mesh, polygons, threads);
+  }
   statistics_.triangles = polygons.size();
 }
 
@@ -257,6 +278,7 @@ pcl::FanMeshTiler<PointInT>::meshPiece (const Reconstruction& reconstruction,
     return;
   Reconstruction copy (reconstruction);
   copy.setProgressCallback ({});
+  copy.setOutputMode (Reconstruction::OutputMode::fans); // the merge's candidates
   // The pieces are meshed side by side already: a piece is not cut into more walk
   // batches than its size needs (automatic_batches would cut small pieces for the
   // threads).
