@@ -31,6 +31,13 @@ printHelp (const char* name)
   std::printf (
       "Syntax is: %s input.{pcd,ply,obj,xyz} output.{ply,vtk,obj,stl} <options>\n"
       "  where options are:\n"
+      "    -output O            manifold (a mesh: no edge in more than two triangles, "
+      "one fan around\n"
+      "                         each vertex, oriented, small holes closed) | fans (the "
+      "paper's fan set,\n"
+      "                         which overlaps) (default manifold)\n"
+      "    -max_hole N          manifold: close boundary loops of up to N edges, %s, 0 "
+      "= none (default %d)\n"
       "    -k K                 neighbours per fan, %s (default %d)\n"
       "    -min_angle DEG       vertex angle below which a neighbour is dropped, %s, "
       "below -max_angle (default %.0f)\n"
@@ -88,6 +95,8 @@ printHelp (const char* name)
       "stderr when it is a terminal)\n"
       "    -h, --help           this help\n",
       name,
+      rangeText (ranges::max_hole_size_range).c_str(),
+      d.max_hole,
       rangeText (ranges::k_range).c_str(),
       d.k,
       rangeText (ranges::angle_range, true).c_str(),
@@ -138,6 +147,7 @@ Options::Options()
   const Reconstruction r;
   const Smoothing s;
   k = r.getK();
+  max_hole = r.getMaximumHoleSize();
   insertion_limit = r.getInsertionLimit();
   center_use_limit = r.getCenterUseLimit();
   min_angle = r.getMinimumAngle() * 180.0 / M_PI;
@@ -157,6 +167,8 @@ readOptions (int argc, char** argv, Options& o)
 {
   fan_mesh_tools::CommandLine line (argc, argv, printHelp);
   line.positionals (2, 2, "need an input cloud and an output mesh")
+      .text ("-output", o.output)
+      .number ("-max_hole", o.max_hole)
       .number ("-k", o.k)
       .number ("-min_angle", o.min_angle)
       .number ("-max_angle", o.max_angle)
@@ -196,6 +208,7 @@ configure (const Options& o, Reconstruction& r)
   namespace ranges = pcl::fan_mesh;
   using fan_mesh_tools::checkRange;
   if (!checkRange ("-k", o.k, ranges::k_range) ||
+      !checkRange ("-max_hole", o.max_hole, ranges::max_hole_size_range) ||
       !checkRange (
           "-insertion_limit", o.insertion_limit, ranges::insertionLimitRange (o.k)) ||
       !checkRange (
@@ -214,13 +227,17 @@ configure (const Options& o, Reconstruction& r)
                  o.max_angle);
     return (false);
   }
-  if (!isOneOf ("-center_rule", o.center_rule, {"closed-umbrella", "edge-count"}) ||
+  if (!isOneOf ("-output", o.output, {"manifold", "fans"}) ||
+      !isOneOf ("-center_rule", o.center_rule, {"closed-umbrella", "edge-count"}) ||
       !isOneOf (
           "-insertion_rule", o.insertion_rule, {"empty-circle", "regular-split"}) ||
       !isOneOf ("-search",
                 o.search,
                 {"uniform-grid", "flann", "sorted-axis", "sorted-axis-paper"}))
     return (false);
+  r.setOutputMode (o.output == "fans" ? Reconstruction::OutputMode::fans
+                                      : Reconstruction::OutputMode::manifold);
+  r.setMaximumHoleSize (o.max_hole);
   r.setNumberOfThreads (static_cast<unsigned int> (o.threads));
   r.setPointsPerBatch (o.batch_points);
   r.setUmbrellaClosure (o.umbrella_closure);

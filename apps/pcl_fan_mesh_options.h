@@ -23,13 +23,14 @@ using Smoothing = pcl::LaplacianSmoothing<pcl::PointXYZ>;
 struct Options {
   Options();
 
-  int k, insertion_limit, center_use_limit, threads = 0, smooth = 0, smooth_k;
+  int k, insertion_limit, center_use_limit, max_hole, threads = 0, smooth = 0, smooth_k;
   std::size_t batch_points = Reconstruction::automatic_batches;
   double min_angle, max_angle, max_elevation, umbrella_closure, smooth_lambda,
       smooth_mu, smooth_normal_sigma;
-  std::string center_rule = "closed-umbrella", insertion_rule = "empty-circle",
-              search = "uniform-grid", smooth_scheme = "taubin",
-              smooth_weights = "uniform", png, png_size = "1280x960";
+  std::string output = "manifold", center_rule = "closed-umbrella",
+              insertion_rule = "empty-circle", search = "uniform-grid",
+              smooth_scheme = "taubin", smooth_weights = "uniform", png,
+              png_size = "1280x960";
   bool no_sharp_edge = false, no_tsr = false, skip_overlaps = false, ascii = false,
        view = false, quiet = false;
 };
