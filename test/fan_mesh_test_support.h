@@ -53,6 +53,18 @@ makeGrid (int nx,
   return (cloud);
 }
 
+/** \a then, after the output mode set to the paper's fan set (OutputMode::fans): for
+ * the tests of the fans' own properties. */
+inline std::function<void (Reconstruction&)>
+inFansMode (const std::function<void (Reconstruction&)>& then = {})
+{
+  return [then] (Reconstruction& r) {
+    r.setOutputMode (Reconstruction::OutputMode::fans);
+    if (then)
+      then (r);
+  };
+}
+
 /** Reconstruct \a cloud with the defaults, then \a configure applied. */
 inline pcl::PolygonMesh
 reconstruct (const Cloud::ConstPtr& cloud,

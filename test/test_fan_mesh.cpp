@@ -85,12 +85,12 @@ meshScan (const fan_mesh_tools::Shape& shape,
   return (result);
 }
 
-/** A 60k-point scan of \a shape from the six axis views is covered at 0.1 h,
- * accurately, once. */
+/** A 60k-point scan of \a shape from the six axis views is covered at 0.1 h by the
+ * fans, accurately, once. */
 void
 expectCoveredScan (const fan_mesh_tools::Shape& shape)
 {
-  const ShapeResult r = meshScan (shape, 6, 60000);
+  const ShapeResult r = meshScan (shape, 6, 60000, inFansMode());
   EXPECT_GE (r.quality.coverage_01h_pct, 99.0);
   EXPECT_LE (r.quality.accuracy_mean_h, 0.05);
   EXPECT_EQ (r.quality.duplicate_triangles, 0u);
@@ -101,7 +101,7 @@ TEST (FanMeshReconstruction, RegularPlaneGivesRegularFans)
 {
   const Cloud::Ptr cloud = makeGrid (40, 40, 1.0);
   pcl::FanMeshStatistics statistics;
-  const pcl::PolygonMesh mesh = reconstruct (cloud, {}, &statistics);
+  const pcl::PolygonMesh mesh = reconstruct (cloud, inFansMode(), &statistics);
   ASSERT_GT (mesh.polygons.size(), 2u * 39u * 39u);
   for (const pcl::Vertices& t : mesh.polygons) {
     ASSERT_EQ (t.vertices.size(), 3u);
@@ -135,7 +135,7 @@ TEST (FanMeshReconstruction, WideHoleStaysOpen)
   };
   const Cloud::Ptr cloud = makeGrid (60, 60, 1.0, in_hole);
   pcl::FanMeshStatistics statistics;
-  const pcl::PolygonMesh mesh = reconstruct (cloud, {}, &statistics);
+  const pcl::PolygonMesh mesh = reconstruct (cloud, inFansMode(), &statistics);
   EXPECT_GT (statistics.fans_boundary, 0u);
   for (const pcl::Vertices& t : mesh.polygons) {
     const Eigen::Vector3f c = centroidOf (*cloud, t);
@@ -147,8 +147,8 @@ TEST (FanMeshReconstruction, WideHoleStaysOpen)
   EXPECT_LT (rectangleCoverage (mesh, 22.0f, 37.0f, 22.0f, 37.0f, 0.1), 0.1);
   EXPECT_GT (rectangleCoverage (mesh, 0.0f, 59.0f, 0.0f, 17.0f, 1e-4), 99.9);
   // With a reach below the corner's span, the hole keeps its square corners.
-  const pcl::PolygonMesh square =
-      reconstruct (cloud, [] (Reconstruction& r) { r.setInsertionLimit (48); });
+  const pcl::PolygonMesh square = reconstruct (
+      cloud, inFansMode ([] (Reconstruction& r) { r.setInsertionLimit (48); }));
   for (const pcl::Vertices& t : square.polygons) {
     const Eigen::Vector3f c = centroidOf (*cloud, t);
     EXPECT_FALSE (c.x() > 19.0f && c.x() < 40.0f && c.y() > 19.0f && c.y() < 40.0f)
@@ -162,12 +162,12 @@ TEST (FanMeshReconstruction, ShortReachKeepsSmallHoleOpen)
     return (i >= 14 && i <= 17 && j >= 14 && j <= 17);
   };
   const Cloud::Ptr cloud = makeGrid (32, 32, 1.0, in_hole);
-  const pcl::PolygonMesh open =
-      reconstruct (cloud, [] (Reconstruction& r) { r.setInsertionLimit (12); });
+  const pcl::PolygonMesh open = reconstruct (
+      cloud, inFansMode ([] (Reconstruction& r) { r.setInsertionLimit (12); }));
   EXPECT_LT (rectangleCoverage (open, 14.2f, 16.8f, 14.2f, 16.8f, 0.1), 1.0);
   // With the default reach the hole's middle stays open too: a hole has no points to
   // insert.
-  const pcl::PolygonMesh default_reach = reconstruct (cloud);
+  const pcl::PolygonMesh default_reach = reconstruct (cloud, inFansMode());
   EXPECT_LT (rectangleCoverage (default_reach, 14.8f, 16.2f, 14.8f, 16.2f, 0.1), 1.0);
 }
 
@@ -184,12 +184,12 @@ TEST (FanMeshReconstruction, SparsePatchIsSpannedByFarInsertion)
             pcl::PointXYZ (static_cast<float> (i), static_cast<float> (j), 0.0f));
     }
   pcl::FanMeshStatistics statistics;
-  const pcl::PolygonMesh mesh = reconstruct (cloud, {}, &statistics);
+  const pcl::PolygonMesh mesh = reconstruct (cloud, inFansMode(), &statistics);
   EXPECT_GT (statistics.fans_searched_far, 0u);
   EXPECT_GT (statistics.fans_inserted, 0u);
   EXPECT_GT (rectangleCoverage (mesh, 0.0f, 40.0f, 0.0f, 40.0f, 1e-4), 99.5);
-  const pcl::PolygonMesh short_reach =
-      reconstruct (cloud, [] (Reconstruction& r) { r.setInsertionLimit (8); });
+  const pcl::PolygonMesh short_reach = reconstruct (
+      cloud, inFansMode ([] (Reconstruction& r) { r.setInsertionLimit (8); }));
   EXPECT_LT (rectangleCoverage (short_reach, 0.0f, 40.0f, 0.0f, 40.0f, 1e-4),
              rectangleCoverage (mesh, 0.0f, 40.0f, 0.0f, 40.0f, 1e-4) - 1.0);
 }
@@ -219,6 +219,7 @@ TEST (FanMeshReconstruction, SharpEdgeRuleRunsOnCubeAndCostsNoCoverage)
                                              Eigen::Vector3d::Constant (1.0));
   const auto paper = [] (bool rebuild) {
     return [rebuild] (Reconstruction& r) {
+      r.setOutputMode (Reconstruction::OutputMode::fans);
       r.setInsertionRule (pcl::fan_mesh::InsertionRule::regular_split);
       r.setInsertionLimit (r.getK());
       r.setSharpEdgeRebuild (rebuild);
@@ -289,7 +290,7 @@ TEST (FanMeshReconstruction, OtherPointTypesKeepTheirFields)
   fan_mesh.setInputCloud (cloud);
   pcl::PolygonMesh mesh;
   fan_mesh.reconstruct (mesh);
-  EXPECT_GT (mesh.polygons.size(), 2u * 19u * 19u);
+  EXPECT_GE (mesh.polygons.size(), 2u * 19u * 19u);
   pcl::PointCloud<pcl::PointXYZRGB> back;
   pcl::fromPCLPointCloud2 (mesh.cloud, back);
   ASSERT_EQ (back.size(), cloud->size());

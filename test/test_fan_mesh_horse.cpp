@@ -12,7 +12,7 @@
 
 using namespace fan_mesh_test;
 
-TEST (FanMeshHorse, CoversTheHorseWithRegularTrianglesAndNoDuplicate)
+TEST (FanMeshHorse, FansCoverTheHorseWithRegularTrianglesAndNoDuplicate)
 {
   const std::string path = sharedDataFile ("horse.ply");
   if (path.empty())
@@ -25,7 +25,7 @@ TEST (FanMeshHorse, CoversTheHorseWithRegularTrianglesAndNoDuplicate)
   ASSERT_EQ (cloud->size(), 48485u);
 
   pcl::FanMeshStatistics statistics;
-  const pcl::PolygonMesh mesh = reconstruct (cloud, {}, &statistics);
+  const pcl::PolygonMesh mesh = reconstruct (cloud, inFansMode(), &statistics);
   const auto quality = fan_mesh_tools::evaluateAgainstMesh (
       fan_mesh_tools::toTriangleSoup (mesh), ground_truth);
   RecordProperty ("coverage_0.1h_pct", std::to_string (quality.coverage_01h_pct));

@@ -79,7 +79,7 @@ TEST (FanMeshReconstruction, SameTrianglesForAnyThreadCountAndRun)
   pcl::FanMeshStatistics statistics;
   const pcl::PolygonMesh one = mesh (1, 40000, &statistics);
   ASSERT_GE (statistics.batches, 6u);
-  ASSERT_GT (one.polygons.size(), 500000u);
+  ASSERT_GT (one.polygons.size(), 400000u);
   for (const unsigned int threads : {2u, 3u, 0u, 2u}) {
     const pcl::PolygonMesh other = mesh (threads, 40000);
     ASSERT_EQ (other.polygons.size(), one.polygons.size()) << threads << " threads";

@@ -37,7 +37,9 @@ differenceOf (const TriangleSet& tiled, const TriangleSet& untiled)
   return (static_cast<double> (only) / static_cast<double> (untiled.size()));
 }
 
-/** A scan of a torus (~200k points) and its untiled mesh, made once. */
+/** A scan of a torus (~200k points) and its untiled fans, made once; the tiles' fans
+ * are compared with them (OutputMode::fans), and the tiles' manifold mesh is checked
+ * across its seams. */
 class TiledTorus : public ::testing::Test {
 protected:
   static void
@@ -49,17 +51,20 @@ protected:
     // One walk over the whole cloud (no internal tiles:
     // FanMeshReconstruction::setPointsPerTile).
     untiled_ = reconstruct (
-        cloud_, [] (fan_mesh_test::Reconstruction& r) { r.setPointsPerBatch (0); });
+        cloud_, fan_mesh_test::inFansMode ([] (auto& r) { r.setPointsPerBatch (0); }));
     untiled_set_ = triangleSet (untiled_.polygons);
   }
 
   static pcl::PolygonMesh
-  tiled (unsigned int threads,
-         double halo_scale = 32.0,
-         Tiler::SeamRule rule = Tiler::SeamRule::core_center,
-         Tiler::Statistics* statistics = nullptr)
+  tiled (
+      unsigned int threads,
+      double halo_scale = 32.0,
+      Tiler::SeamRule rule = Tiler::SeamRule::core_center,
+      Tiler::Statistics* statistics = nullptr,
+      Tiler::Reconstruction::OutputMode mode = Tiler::Reconstruction::OutputMode::fans)
   {
     Tiler tiler;
+    tiler.getReconstruction()->setOutputMode (mode);
     tiler.setInputCloud (cloud_);
     tiler.setHaloScale (halo_scale);
     tiler.setTileSize (0.6); // 5 x 5 x 2 tiles over the torus' 2.7 x 2.7 x 0.7

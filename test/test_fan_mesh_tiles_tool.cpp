@@ -179,6 +179,9 @@ TEST (FanMeshTilesTool, MeshesWithinTheBudgetAsTheInMemoryTiler)
   double tile = 0.0, halo = 0.0;
   ASSERT_NO_FATAL_FAILURE (readLayout (run.out, tile, halo));
   pcl::FanMeshTiler<pcl::PointXYZ> tiler;
+  tiler.getReconstruction()->setOutputMode (
+      pcl::FanMeshReconstruction<pcl::PointXYZ>::OutputMode::fans); // as the tool's
+                                                                    // pieces
   tiler.setInputCloud (cloud);
   tiler.setTileSize (tile);
   tiler.setHalo (halo);

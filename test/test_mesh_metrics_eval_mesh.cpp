@@ -130,7 +130,7 @@ TEST_F (MetricsAgainstEvalMesh, FanMeshOfTheHorseWithinOnePercent)
   fan_mesh.setInputCloud (cloud_);
   pcl::PolygonMesh mesh;
   fan_mesh.reconstruct (mesh);
-  ASSERT_GT (mesh.polygons.size(), 100000u);
+  ASSERT_GT (mesh.polygons.size(), 90000u);
   compareWithReference ("fan_mesh", mesh, gt_);
 }
 
