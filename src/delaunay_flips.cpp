@@ -7,6 +7,7 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -17,57 +18,57 @@ namespace manifold {
 namespace {
 using Triangle = std::array<index_t, 3>;
 
-/** The triangles around each vertex, as they change with the flips. */
+/** The triangles around each vertex, as they change with the flips: a row per vertex
+ * with room for a few more than it starts with. */
 class VertexTriangles {
 public:
   VertexTriangles (std::size_t vertices, const TriangleList& triangles)
-  : around_ (vertices)
+  : first_ (vertices + 1, 0), count_ (vertices, 0)
   {
+    for (const Triangle& t : triangles)
+      for (const index_t v : t)
+        ++count_[v];
+    for (std::size_t v = 0; v < vertices; ++v)
+      first_[v + 1] = first_[v] + count_[v] + (count_[v] > 0 ? room : 0);
+    slots_.resize (first_[vertices]);
+    std::fill (count_.begin(), count_.end(), 0);
     for (std::uint32_t t = 0; t < triangles.size(); ++t)
       for (const index_t v : triangles[t])
-        around_[v].push_back (t);
+        slots_[first_[v] + count_[v]++] = t;
   }
 
   /** The triangle other than \a t with the edge (\a a, \a b), or none. */
   std::uint32_t
-  across (const TriangleList& triangles,
-          std::uint32_t t,
-          index_t a,
-          index_t b) const
+  across (const TriangleList& triangles, std::uint32_t t, index_t a, index_t b) const
   {
-    for (const std::uint32_t u : around_[a])
-      if (u != t && contains (triangles[u], b))
-        return (u);
+    for (std::size_t s = first_[a]; s < first_[a] + count_[a]; ++s)
+      if (slots_[s] != t && contains (triangles[slots_[s]], b))
+        return (slots_[s]);
     return (none);
   }
 
   bool
   hasEdge (const TriangleList& triangles, index_t a, index_t b) const
   {
-    for (const std::uint32_t u : around_[a])
-      if (contains (triangles[u], b))
+    for (std::size_t s = first_[a]; s < first_[a] + count_[a]; ++s)
+      if (contains (triangles[slots_[s]], b))
         return (true);
     return (false);
   }
 
-  void
-  replace (index_t v, std::uint32_t from, std::uint32_t to)
+  /** Whether \a v has room for one more triangle. */
+  bool
+  hasRoom (index_t v) const
   {
-    for (std::uint32_t& u : around_[v])
-      if (u == from) {
-        u = to;
-        return;
-      }
+    return (first_[v] + count_[v] < first_[v + 1]);
   }
 
   void
   remove (index_t v, std::uint32_t t)
   {
-    auto& list = around_[v];
-    for (std::size_t i = 0; i < list.size(); ++i)
-      if (list[i] == t) {
-        list[i] = list.back();
-        list.pop_back();
+    for (std::size_t s = first_[v]; s < first_[v] + count_[v]; ++s)
+      if (slots_[s] == t) {
+        slots_[s] = slots_[first_[v] + --count_[v]];
         return;
       }
   }
@@ -75,27 +76,37 @@ public:
   void
   add (index_t v, std::uint32_t t)
   {
-    around_[v].push_back (t);
+    slots_[first_[v] + count_[v]++] = t;
   }
 
   static constexpr std::uint32_t none = ~0u;
 
 private:
+  static constexpr std::uint32_t room = 4;
+
   static bool
   contains (const Triangle& t, index_t v)
   {
     return (t[0] == v || t[1] == v || t[2] == v);
   }
 
-  std::vector<std::vector<std::uint32_t>> around_;
+  std::vector<std::size_t> first_;
+  std::vector<std::uint32_t> count_;
+  std::vector<std::uint32_t> slots_;
 };
 
-/** The angle at \a at between the points \a a and \a b. */
-double
-angleAt (const Eigen::Vector3d& at, const Eigen::Vector3d& a, const Eigen::Vector3d& b)
+/** Whether the angles at \a c and \a d opposite the edge (\a a, \a b) sum to more
+ * than pi: sin (alpha + beta) < 0, without trigonometry. */
+bool
+opposedAnglesExceedPi (const Eigen::Vector3d& a,
+                       const Eigen::Vector3d& b,
+                       const Eigen::Vector3d& c,
+                       const Eigen::Vector3d& d)
 {
-  const Eigen::Vector3d u = a - at, w = b - at;
-  return (std::atan2 (u.cross (w).norm(), u.dot (w)));
+  const Eigen::Vector3d ca = a - c, cb = b - c, da = a - d, db = b - d;
+  const double sine =
+      ca.cross (cb).norm() * da.dot (db) + ca.dot (cb) * da.cross (db).norm();
+  return (sine < -1e-12 * ca.norm() * cb.norm() * da.norm() * db.norm());
 }
 
 Eigen::Vector3d
@@ -113,25 +124,29 @@ flipTowardsDelaunay (const PointPositions& positions,
   VertexTriangles around (positions.size(), triangles);
   std::size_t flips = 0;
   const auto point = [&] (index_t v) { return (positions[v].cast<double>()); };
+  // A pass looks at the edges of the triangles the pass before changed (the first at
+  // all): only there can a flip have made an edge flippable.
+  std::vector<std::uint8_t> changed (triangles.size(), 1), next (triangles.size(), 0);
   for (int pass = 0; pass < passes; ++pass) {
     std::size_t flipped = 0;
     for (std::uint32_t t = 0; t < triangles.size(); ++t)
-      for (int i = 0; i < 3; ++i) {
+      for (int i = 0; i < 3 && changed[t]; ++i) {
         const Triangle& first = triangles[t];
         const index_t a = first[i], b = first[(i + 1) % 3], c = first[(i + 2) % 3];
         const std::uint32_t u = around.across (triangles, t, a, b);
-        if (u == VertexTriangles::none || u < t)
+        if (u == VertexTriangles::none || (u < t && changed[u]))
           continue; // a border, or the pair seen from u
         const Triangle& second = triangles[u];
         index_t d = -1;
         for (const index_t x : second)
           if (x != a && x != b)
             d = x;
-        if (d < 0 || d == c || around.hasEdge (triangles, c, d))
+        if (d < 0 || d == c || !around.hasRoom (c) || !around.hasRoom (d) ||
+            around.hasEdge (triangles, c, d))
           continue;
         const Eigen::Vector3d pa = point (a), pb = point (b), pc = point (c),
                               pd = point (d);
-        if (angleAt (pc, pa, pb) + angleAt (pd, pa, pb) <= M_PI + 1e-6)
+        if (!opposedAnglesExceedPi (pa, pb, pc, pd))
           continue;
         // The flipped pair (a, d, c), (d, b, c) must fold no more than (a, b, c),
         // (b, a, d) did, and neither may turn over.
@@ -150,9 +165,12 @@ flipTowardsDelaunay (const PointPositions& positions,
         around.remove (b, t);
         around.add (c, u);
         around.add (d, t);
+        next[t] = next[u] = 1;
         ++flipped;
       }
     flips += flipped;
+    changed.swap (next);
+    std::fill (next.begin(), next.end(), 0);
     if (flipped == 0)
       break;
   }

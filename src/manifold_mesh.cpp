@@ -10,12 +10,12 @@
 #include <pcl/fan_mesh/thread_count.h>
 #include <pcl/surface/fan_mesh/manifold_mesh.h>
 
+#include <Eigen/Geometry>
+
 #include "delaunay_flips.h"
 #include "hole_filling.h"
 #include "orientation_forest.h"
 #include "vertex_fans.h"
-
-#include <Eigen/Geometry>
 
 #include <algorithm>
 #include <cmath>
@@ -38,9 +38,12 @@ enum class State : std::uint8_t {
 };
 
 /** The candidates in the order they are tried: those most fans proposed first (their
- * votes: 1 plus their repeats among \a duplicates, up to 3), and of equal votes the most
- * regular first (4 √3 area / (l1² + l2² + l3²), 1 for an equilateral triangle), equal
- * ones in candidate order. */
+ * votes: 1 plus their repeats among \a duplicates, up to 3), and of equal votes the
+ * most regular first, by their quality 4 √3 area / (l1² + l2² + l3²) (1 for an
+ * equilateral triangle) in 16 classes, equal ones in candidate order. The candidates
+ * come in the walk's spatial order: classes this coarse keep the tries local, cache
+ * friendly (on a 600k-point scan the taking costs 40 % less than with 65536 classes,
+ * and the horse's figures are the same). */
 std::vector<std::uint32_t>
 voteOrder (const PointPositions& positions,
            const TriangleList& candidates,
@@ -66,13 +69,13 @@ voteOrder (const PointPositions& positions,
     const std::uint32_t irregularity =
         std::isfinite (quality)
             ? static_cast<std::uint32_t> (
-                  std::lround ((1.0f - std::clamp (quality, 0.0f, 1.0f)) * 65535.0f))
-            : 65535u;
-    keys[t] = (static_cast<std::uint32_t> (3 - votes[t]) << 16) | irregularity;
+                  std::lround ((1.0f - std::clamp (quality, 0.0f, 1.0f)) * 15.0f))
+            : 15u;
+    keys[t] = (static_cast<std::uint32_t> (3 - votes[t]) << 4) | irregularity;
   }
   std::vector<std::uint32_t> order (candidates.size()), buffer;
   std::iota (order.begin(), order.end(), 0u);
-  radixSort<9> (order, buffer, 18, [&] (std::uint32_t t) { return (keys[t]); });
+  radixSort<6> (order, buffer, 6, [&] (std::uint32_t t) { return (keys[t]); });
   return (order);
 }
 
@@ -86,6 +89,7 @@ public:
   , forest_ (candidates.size())
   , state_ (candidates.size(), State::untried)
   , freed_ (positions.size(), 0)
+  , queued_ (positions.size(), 0)
   {}
 
   /** Take each candidate of \a order that fits; the refused ones into \a refused (in
@@ -196,7 +200,7 @@ public:
   void
   removeExtraFans (const std::vector<index_t>& start)
   {
-    std::vector<std::uint8_t> queued (freed_.size(), 0);
+    std::vector<std::uint8_t>& queued = queued_; // all 0 between calls
     std::deque<index_t> work;
     for (const index_t v : start)
       if (!queued[v]) {
@@ -374,7 +378,8 @@ private:
     for (int i = 0; i < 3; ++i) {
       const Triangle& w = fans_.candidate (u);
       const index_t a = v[i], b = v[(i + 1) % 3];
-      if ((w[0] == a || w[1] == a || w[2] == a) && (w[0] == b || w[1] == b || w[2] == b))
+      if ((w[0] == a || w[1] == a || w[2] == a) &&
+          (w[0] == b || w[1] == b || w[2] == b))
         return (sameDirection (u, a, b) != u_flipped);
     }
     return (false);
@@ -425,7 +430,8 @@ private:
   VertexFans fans_;
   OrientationForest forest_;
   std::vector<State> state_;
-  std::vector<std::uint8_t> freed_; ///< per vertex: a triangle of it was removed
+  std::vector<std::uint8_t> freed_;  ///< per vertex: a triangle of it was removed
+  std::vector<std::uint8_t> queued_; ///< removeExtraFans' work list, per vertex
 };
 
 /** Turn each edge-connected component of \a triangles (vertex-connected is the same
@@ -555,5 +561,6 @@ pcl::fan_mesh::buildManifoldMesh (const ManifoldParameters& parameters,
   triangles.insert (triangles.end(), closing.begin(), closing.end());
   statistics.edges_flipped += flipTowardsDelaunay (positions, triangles, 8);
   statistics.boundary_loops += open_starts.size();
-  orientComponents (positions, parameters.viewpoint, open_starts, triangles, statistics);
+  orientComponents (
+      positions, parameters.viewpoint, open_starts, triangles, statistics);
 }

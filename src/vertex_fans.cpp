@@ -20,7 +20,7 @@ directionOf (float x, float y)
 {
   const float ax = std::abs (x), ay = std::abs (y);
   const float r = ay / (ax + ay); // 0 .. 1 within a quadrant
-  float turn;                    // 0 .. 4
+  float turn;                     // 0 .. 4
   if (y >= 0.0f)
     turn = x >= 0.0f ? r : 2.0f - r;
   else
@@ -33,7 +33,7 @@ directionOf (float x, float y)
 inline Eigen::Vector3f
 perpendicularTo (const Eigen::Vector3f& n)
 {
-  const Eigen::Vector3f axis = std::abs (n.x()) < 0.6f ? Eigen::Vector3f::UnitX()
+  const Eigen::Vector3f axis = std::abs (n.x()) < 0.6f   ? Eigen::Vector3f::UnitX()
                                : std::abs (n.y()) < 0.6f ? Eigen::Vector3f::UnitY()
                                                          : Eigen::Vector3f::UnitZ();
   return (n.cross (axis).normalized());
@@ -64,6 +64,7 @@ VertexFans::VertexFans (const PointPositions& positions,
   }
   taken_.assign (candidates.size(), 0);
   taken_at_.assign (n, 0);
+  corners_.resize (candidates.size());
   frames_.resize (n);
 #pragma omp parallel for schedule(dynamic, 4096) num_threads(threads)
   for (long long v = 0; v < static_cast<long long> (n); ++v) {
@@ -90,8 +91,12 @@ VertexFans::frameVertex (index_t v, const Eigen::Vector3f& normal)
 {
   frames_[v][0] = perpendicularTo (normal);
   frames_[v][1] = normal.cross (frames_[v][0]);
-  for (std::size_t e = first_[v]; e < first_[v + 1]; ++e)
-    entries_[e].corner = cornerAt (v, entries_[e].others[0], entries_[e].others[1]);
+  for (std::size_t e = first_[v]; e < first_[v + 1]; ++e) {
+    Entry& entry = entries_[e];
+    entry.corner = cornerAt (v, entry.others[0], entry.others[1]);
+    const Triangle& t = candidates_[entry.triangle];
+    corners_[entry.triangle][t[0] == v ? 0 : t[1] == v ? 1 : 2] = entry.corner;
+  }
 }
 
 void
@@ -178,14 +183,12 @@ VertexFans::takenAt (index_t vertex, std::vector<std::uint32_t>& triangles) cons
 Corner
 VertexFans::cornerOf (std::uint32_t t, index_t vertex) const
 {
-  return (entries_[locate (vertex, t)].corner);
+  const Triangle& v = candidates_[t];
+  return (corners_[t][v[0] == vertex ? 0 : v[1] == vertex ? 1 : 2]);
 }
 
 Fit
-VertexFans::fitAt (index_t vertex,
-                   const Corner& corner,
-                   index_t other,
-                   int limit) const
+VertexFans::fitAt (index_t vertex, const Corner& corner, index_t other, int limit) const
 {
   if (corner.width == 0)
     return (Fit::degenerate);
@@ -206,8 +209,7 @@ VertexFans::fit (std::uint32_t t) const
   const Triangle& v = candidates_[t];
   Fit worst = Fit::fits;
   for (int i = 0; i < 3 && worst != Fit::edge; ++i) {
-    const Fit at =
-        fitAt (v[i], entries_[locate (v[i], t)].corner, v[(i + 1) % 3], 2);
+    const Fit at = fitAt (v[i], corners_[t][i], v[(i + 1) % 3], 2);
     if (at != Fit::fits && (worst == Fit::fits || at == Fit::edge))
       worst = at;
   }
@@ -219,10 +221,8 @@ VertexFans::fitNew (const Triangle& v) const
 {
   Fit worst = Fit::fits;
   for (int i = 0; i < 3 && worst != Fit::edge; ++i) {
-    const Fit at = fitAt (v[i],
-                          cornerAt (v[i], v[(i + 1) % 3], v[(i + 2) % 3]),
-                          v[(i + 1) % 3],
-                          2);
+    const Fit at = fitAt (
+        v[i], cornerAt (v[i], v[(i + 1) % 3], v[(i + 2) % 3]), v[(i + 1) % 3], 2);
     if (at != Fit::fits && (worst == Fit::fits || at == Fit::edge))
       worst = at;
   }

@@ -45,8 +45,8 @@ struct Corner {
 /** \brief Why a triangle does not fit. */
 enum class Fit : std::uint8_t {
   fits,
-  edge,     ///< one of its edges is in two triangles already
-  overlap,  ///< its corner at a vertex overlaps a taken one's
+  edge,      ///< one of its edges is in two triangles already
+  overlap,   ///< its corner at a vertex overlaps a taken one's
   degenerate ///< a corner with no width around the vertex's normal
 };
 
@@ -174,6 +174,8 @@ private:
   /// per vertex, a basis of its tangent plane (two unit vectors)
   LargeVector<std::array<Eigen::Vector3f, 2>> frames_;
   std::vector<std::uint8_t> taken_;
+  /// per candidate, its corners at its three vertices (as its entries hold them)
+  LargeVector<std::array<Corner, 3>> corners_;
 };
 } // namespace manifold
 } // namespace fan_mesh
