@@ -115,8 +115,8 @@ printRow (const Method& method,
                method.centers.c_str(),
                q.regular_pct,
                q.duplicate_triangles,
-               q.nonmanifold_edge_pct,
-               q.boundary_edge_pct);
+               q.topology.nonmanifold_edge_pct,
+               q.topology.boundary_edge_pct);
   if (gt)
     std::printf (" %.2f | %.2f | %.2f | %.3f | %.2f |",
                  q.coverage_005h_pct,

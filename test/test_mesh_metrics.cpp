@@ -129,10 +129,10 @@ TEST (MeshMetrics, GridWithHalfHeightRowsGivesExactTopologyFigures)
   EXPECT_NEAR (q.regular_pct, 100.0 * 80 / 120, 1e-9);
   EXPECT_NEAR (q.min_angle_median_deg, 45.0, 1e-6);
   // edges: horizontal 10 * 7 + vertical 11 * 6 + diagonals 60; boundary 2 * (10 + 6)
-  EXPECT_EQ (q.edges, 196u);
-  EXPECT_NEAR (q.boundary_edge_pct, 100.0 * 32 / 196, 1e-9);
-  EXPECT_EQ (q.nonmanifold_edge_pct, 0.0);
-  EXPECT_NEAR (q.area, 50.0, 1e-9);
+  EXPECT_EQ (q.topology.edges, 196u);
+  EXPECT_NEAR (q.topology.boundary_edge_pct, 100.0 * 32 / 196, 1e-9);
+  EXPECT_EQ (q.topology.nonmanifold_edge_pct, 0.0);
+  EXPECT_NEAR (q.topology.area, 50.0, 1e-9);
   EXPECT_NEAR (q.tri_per_point, 120.0 / 77.0, 1e-12);
 }
 
@@ -150,14 +150,14 @@ TEST (MeshMetrics, PlantedDuplicateAndDegenerateTrianglesAreCounted)
 TEST (MeshMetrics, FinOnAnInteriorEdgeIsOneNonManifoldEdge)
 {
   TriangleSoup m = makeUnitGrid (4, 4); // 56 edges, 16 on the boundary
-  ASSERT_EQ (evaluateTopology (m).edges, 56u);
+  ASSERT_EQ (evaluateTopology (m).topology.edges, 56u);
   m.vertices.emplace_back (1.0f, 1.0f, 1.0f);
   m.triangles.push_back (
       {6, 7, static_cast<std::uint32_t> (m.vertices.size() - 1)}); // on edge 6-7
   const MeshQuality q = evaluateTopology (m);
-  EXPECT_EQ (q.edges, 58u);
-  EXPECT_NEAR (q.nonmanifold_edge_pct, 100.0 / 58, 1e-9);
-  EXPECT_NEAR (q.boundary_edge_pct, 100.0 * 18 / 58, 1e-9);
+  EXPECT_EQ (q.topology.edges, 58u);
+  EXPECT_NEAR (q.topology.nonmanifold_edge_pct, 100.0 / 58, 1e-9);
+  EXPECT_NEAR (q.topology.boundary_edge_pct, 100.0 * 18 / 58, 1e-9);
 }
 
 TEST (MeshMetrics, TriangleDistanceEqualsBruteForceForMixedTriangleSizes)
@@ -242,7 +242,7 @@ TEST (MeshMetrics, EmptyMeshHasInfiniteDistanceAndWorstFigures)
   const MeshQuality q = evaluateAgainstMesh (empty, makeUnitGrid (5, 5), 1000);
   EXPECT_EQ (q.coverage_01h_pct, 0.0);
   EXPECT_TRUE (std::isinf (q.accuracy_mean_h));
-  EXPECT_EQ (q.boundary_edge_pct, 100.0);
+  EXPECT_EQ (q.topology.boundary_edge_pct, 100.0);
   EXPECT_NEAR (q.spacing_h, 1.0, 1e-12);
 }
 
@@ -254,7 +254,7 @@ TEST (MeshMetrics, MeshAgainstItselfIsFullyCoveredWithZeroError)
   EXPECT_EQ (q.coverage_025h_pct, 100.0);
   EXPECT_LT (q.accuracy_max_h, 1e-4); // float rounding of the samples only
   EXPECT_LT (q.completeness_p99_h, 1e-4);
-  EXPECT_NEAR (q.area_ratio, 1.0, 1e-12);
+  EXPECT_NEAR (q.topology.area_ratio, 1.0, 1e-12);
 }
 
 TEST (MeshMetrics, HoleOfFourPercentOfTheAreaLowersCoverageByFourPoints)
@@ -265,7 +265,7 @@ TEST (MeshMetrics, HoleOfFourPercentOfTheAreaLowersCoverageByFourPoints)
       100, rows, [] (int i, int j) { return i >= 40 && i < 60 && j >= 40 && j < 60; });
   const MeshQuality q = evaluateAgainstMesh (holed, truth);
   EXPECT_NEAR (q.spacing_h, 1.0, 1e-12);
-  EXPECT_NEAR (q.area_ratio, 0.96, 1e-12);
+  EXPECT_NEAR (q.topology.area_ratio, 0.96, 1e-12);
   // Only a band t*h wide around the 80 h long rim adds to 96 %: <= 0.2 % at 0.25 h.
   EXPECT_NEAR (q.coverage_005h_pct, 96.0, 0.5);
   EXPECT_NEAR (q.coverage_01h_pct, 96.0, 0.5);
@@ -284,7 +284,7 @@ TEST (MeshMetrics, AnalyticSphereFitsItsFineMesh)
   EXPECT_GT (q.coverage_005h_pct, 99.0);
   // The chord error is r (1 - cos (pi / 300)) = 5.5e-5 = 0.007 h here.
   EXPECT_LT (q.accuracy_max_h, 0.05);
-  EXPECT_NEAR (q.area_ratio, 1.0, 1e-3);
+  EXPECT_NEAR (q.topology.area_ratio, 1.0, 1e-3);
 }
 
 TEST (MeshMetrics, UtmMeshLoadsRelativeToAnOriginInDouble)
@@ -366,6 +366,6 @@ TEST (MeshMetrics, HorseSpacingAndTopologyMatchEvalMesh)
   const MeshQuality q = evaluateTopology (horse);
   EXPECT_NEAR (q.regular_pct, 91.47845636614896, 1e-6);
   EXPECT_NEAR (q.min_angle_median_deg, 36.24811748019101, 1e-6);
-  EXPECT_EQ (q.edges, 145449u);
-  EXPECT_EQ (q.boundary_edge_pct, 0.0);
+  EXPECT_EQ (q.topology.edges, 145449u);
+  EXPECT_EQ (q.topology.boundary_edge_pct, 0.0);
 }

@@ -97,9 +97,27 @@ compareWithReference (const std::string& name,
                           static_cast<double> (q.duplicate_triangles),
                           jsonNumber (json, "duplicate_triangles"));
   expectWithinOnePercent ("non-manifold edge %",
-                          q.nonmanifold_edge_pct,
+                          q.topology.nonmanifold_edge_pct,
                           jsonNumber (json, "nonmanifold_edge_pct"));
   expectWithinOnePercent ("spacing h", q.spacing_h, jsonNumber (json, "spacing_h"));
+  const MeshTopology& t = q.topology;
+  expectWithinOnePercent (
+      "boundary edge %", t.boundary_edge_pct, jsonNumber (json, "boundary_edge_pct"));
+  expectWithinOnePercent (
+      "edges", static_cast<double> (t.edges), jsonNumber (json, "edges"));
+  expectWithinOnePercent ("non-manifold vertex %",
+                          t.nonmanifold_vertex_pct,
+                          jsonNumber (json, "nonmanifold_vertex_pct"));
+  expectWithinOnePercent ("inconsistent edge %",
+                          t.inconsistent_edge_pct,
+                          jsonNumber (json, "inconsistent_edge_pct"));
+  expectWithinOnePercent ("components",
+                          static_cast<double> (t.components),
+                          jsonNumber (json, "components"));
+  expectWithinOnePercent ("boundary loops",
+                          static_cast<double> (t.boundary_loops),
+                          jsonNumber (json, "boundary_loops"));
+  expectWithinOnePercent ("area ratio", t.area_ratio, jsonNumber (json, "area_ratio"));
 }
 
 class MetricsAgainstEvalMesh : public ::testing::Test {
@@ -132,6 +150,17 @@ TEST_F (MetricsAgainstEvalMesh, FanMeshOfTheHorseWithinOnePercent)
   fan_mesh.reconstruct (mesh);
   ASSERT_GT (mesh.polygons.size(), 100000u);
   compareWithReference ("fan_mesh", mesh, gt_);
+}
+
+TEST_F (MetricsAgainstEvalMesh, FanSetOfTheHorseWithinOnePercent)
+{
+  pcl::FanMeshReconstruction<pcl::PointXYZ> fan_mesh;
+  fan_mesh.setInputCloud (cloud_);
+  fan_mesh.setOutputMode (pcl::fan_mesh::OutputMode::fans);
+  pcl::PolygonMesh mesh;
+  fan_mesh.reconstruct (mesh);
+  ASSERT_GT (mesh.polygons.size(), 100000u);
+  compareWithReference ("fan_mesh_fans", mesh, gt_);
 }
 
 TEST_F (MetricsAgainstEvalMesh, GreedyProjectionOfTheHorseWithinOnePercent)

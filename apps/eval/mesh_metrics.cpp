@@ -152,11 +152,9 @@ countRuns (std::size_t n, Emit emit, Run run)
   }
 }
 
-/** Duplicates (same vertex set), degenerate triangles (a repeated vertex index) and the
- * edges: how many, and the share used once (boundary) and more than twice
- * (non-manifold). */
+/** Duplicates (same vertex set) and degenerate triangles (a repeated vertex index). */
 void
-countTopology (const std::vector<Triangle>& triangles, MeshQuality& q)
+countDuplicates (const std::vector<Triangle>& triangles, MeshQuality& q)
 {
   std::uint32_t n = 0;
   for (const auto& t : triangles) {
@@ -172,30 +170,14 @@ countTopology (const std::vector<Triangle>& triangles, MeshQuality& q)
         }
       },
       [&q] (std::uint32_t run) { q.duplicate_triangles += run - 1; });
-  std::size_t boundary = 0, nonmanifold = 0;
-  countRuns (
-      n,
-      [&triangles] (auto sink) {
-        for (const auto& t : triangles) {
-          const Triangle k = sortedKey (t);
-          sink (k[0], k[1]), sink (k[1], k[2]), sink (k[0], k[2]);
-        }
-      },
-      [&] (std::uint32_t run) {
-        ++q.edges;
-        boundary += run == 1 ? 1 : 0;
-        nonmanifold += run > 2 ? 1 : 0;
-      });
-  q.boundary_edge_pct = 100.0 * boundary / q.edges;
-  q.nonmanifold_edge_pct = 100.0 * nonmanifold / q.edges;
 }
 
-/** Regular share, median of the smallest angles, and total area. */
+/** Regular share and median of the smallest angles. */
 void
 measureAngles (const TriangleSoup& mesh, MeshQuality& q)
 {
   const long long n = static_cast<long long> (mesh.triangles.size());
-  std::vector<double> min_angle (n), area (n);
+  std::vector<double> min_angle (n);
   std::vector<unsigned char> regular (n);
 #pragma omp parallel for schedule(static)
   for (long long i = 0; i < n; ++i) {
@@ -208,13 +190,10 @@ measureAngles (const TriangleSoup& mesh, MeshQuality& q)
     const auto [lo, hi] = std::minmax ({angles[0], angles[1], angles[2]});
     regular[i] = (lo >= 30.0 && hi <= 135.0) ? 1 : 0;
     min_angle[i] = lo;
-    area[i] = 0.5 * (b - a).cross (c - a).norm();
   }
   std::size_t regular_count = 0;
-  for (long long i = 0; i < n; ++i) {
+  for (long long i = 0; i < n; ++i)
     regular_count += regular[i];
-    q.area += area[i];
-  }
   q.regular_pct = 100.0 * regular_count / n;
   q.min_angle_median_deg = percentile (min_angle, 50.0);
 }
@@ -348,12 +327,11 @@ evaluateTopology (const TriangleSoup& mesh)
   MeshQuality q;
   q.vertices = mesh.vertices.size();
   q.triangles = mesh.triangles.size();
-  if (mesh.triangles.empty()) {
-    q.boundary_edge_pct = 100.0;
+  q.topology = measureTopology (mesh);
+  if (mesh.triangles.empty())
     return q;
-  }
   q.tri_per_point = static_cast<double> (q.triangles) / q.vertices;
-  countTopology (mesh.triangles, q);
+  countDuplicates (mesh.triangles, q);
   measureAngles (mesh, q);
   return q;
 }
@@ -366,10 +344,8 @@ evaluateAgainstMesh (const TriangleSoup& recon,
 {
   MeshQuality q = evaluateTopology (recon);
   q.spacing_h = h_override > 0.0 ? h_override : meanSpacing (ground_truth.vertices);
-  double gt_area = 0.0;
-  for (const auto& t : ground_truth.triangles)
-    gt_area += triangleArea (ground_truth.vertices, t);
-  q.area_ratio = gt_area > 0.0 ? q.area / gt_area : 0.0;
+  const double gt_area = surfaceArea (ground_truth);
+  q.topology.area_ratio = gt_area > 0.0 ? q.topology.area / gt_area : 0.0;
   if (recon.triangles.empty()) {
     setNothingReconstructed (q);
     return q;
@@ -391,7 +367,7 @@ evaluateAgainstShape (const TriangleSoup& recon,
 {
   MeshQuality q = evaluateTopology (recon);
   q.spacing_h = h;
-  q.area_ratio = q.area / shape.area();
+  q.topology.area_ratio = q.topology.area / shape.area();
   if (recon.triangles.empty()) {
     setNothingReconstructed (q);
     return q;

@@ -14,6 +14,7 @@
 
 #include <Eigen/Core>
 
+#include "eval/mesh_topology.h"
 #include "eval/scan_simulator.h"
 #include "eval/triangle_distance.h"
 #include "eval/triangle_soup.h"
@@ -44,17 +45,19 @@ sampleTriangles (const TriangleSoup& mesh, std::size_t n, std::uint32_t seed);
 
 struct MeshQuality {
   std::size_t vertices = 0, triangles = 0, duplicate_triangles = 0,
-              degenerate_triangles = 0, edges = 0;
-  double tri_per_point = 0, regular_pct = 0, min_angle_median_deg = 0,
-         boundary_edge_pct = 0, nonmanifold_edge_pct = 0, area = 0;
+              degenerate_triangles = 0;
+  double tri_per_point = 0, regular_pct = 0, min_angle_median_deg = 0;
+  /// edges, non-manifold vertices, orientation, components, loops, area (area_ratio
+  /// filled by evaluateAgainst* only)
+  MeshTopology topology;
   // filled by evaluateAgainst* only:
-  double spacing_h = 0, area_ratio = 0;
+  double spacing_h = 0;
   double coverage_005h_pct = 0, coverage_01h_pct = 0, coverage_025h_pct = 0;
   double accuracy_mean_h = 0, accuracy_p99_h = 0, accuracy_max_h = 0,
          completeness_p99_h = 0;
 };
 
-/** \brief Counts, angles, edge usage and area (tri_per_point = triangles / vertices).
+/** \brief Counts, angles and measureTopology (tri_per_point = triangles / vertices).
  */
 MeshQuality
 evaluateTopology (const TriangleSoup& mesh);
