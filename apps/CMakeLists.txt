@@ -2,6 +2,10 @@
 # only what it uses; their headers are included as "layer/file.h" from this folder:
 #   io          loading and saving clouds and meshes (header checks, atomic files, the writers)
 #   eval        the virtual scanner, distances, ray casting, the metrics and the peers (GP3)
+#   eval_cgal   what needs CGAL: the advancing front peer and the intersecting triangle pairs;
+#               built only where CMake finds CGAL (Debian's header-only libcgal-dev), which its
+#               users learn from the definition PCL_FAN_MESH_WITH_CGAL. CGAL stays private to
+#               it: neither the library nor another layer includes or links CGAL.
 #   support     the tools' options, main guard, progress and rendering (the only one with VTK
 #               rendering and X11)
 #   out_of_core the out-of-core mesher of pcl_fan_mesh_tiles
@@ -19,6 +23,14 @@ endfunction()
 
 pcl_fan_mesh_layer(io PUBLIC pcl_io)
 pcl_fan_mesh_layer(eval PUBLIC pcl_features)
+find_package(CGAL QUIET)
+if(CGAL_FOUND)
+  pcl_fan_mesh_layer(eval_cgal PUBLIC pcl_fan_mesh_eval PRIVATE CGAL::CGAL)
+  target_compile_definitions(pcl_fan_mesh_eval_cgal PUBLIC PCL_FAN_MESH_WITH_CGAL)
+  message(STATUS "CGAL ${CGAL_VERSION} found: the compare tool runs the advancing front peer")
+else()
+  message(STATUS "CGAL not found: the compare tool runs without the advancing front peer")
+endif()
 pcl_fan_mesh_layer(out_of_core PUBLIC pcl_fan_mesh_io)
 
 find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel RenderingCore RenderingOpenGL2
@@ -68,11 +80,15 @@ function(pcl_fan_mesh_programs)
 endfunction()
 
 # Each tool, the layers it uses; the pcl_* tools are installed.
+set(compare_layers "eval support")
+if(TARGET pcl_fan_mesh_eval_cgal)
+  string(APPEND compare_layers " eval_cgal")
+endif()
 pcl_fan_mesh_programs(
   "pcl_fan_mesh:support:pcl_fan_mesh_options.cpp"
   "pcl_fan_mesh_scan:eval support"
   "pcl_fan_mesh_tiles:out_of_core support"
-  "pcl_fan_mesh_compare:eval support")
+  "pcl_fan_mesh_compare:${compare_layers}")
 # Installed tools find the installed library beside them, wherever the prefix is.
 set_target_properties(${PCL_FAN_MESH_PROGRAMS} PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 install(TARGETS ${PCL_FAN_MESH_PROGRAMS} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

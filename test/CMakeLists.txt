@@ -14,14 +14,22 @@ set_tests_properties(InstallIntoScratchPrefix PROPERTIES FIXTURES_SETUP installe
 
 # Every test/test_<name>.cpp is one GoogleTest program.
 file(GLOB FAN_MESH_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+# test_cgal_<name>.cpp test the layer that needs CGAL: built where it is (apps/CMakeLists.txt).
 foreach(source ${FAN_MESH_TEST_SOURCES})
   get_filename_component(name ${source} NAME_WE)
+  if(name MATCHES "^test_cgal_" AND NOT TARGET pcl_fan_mesh_eval_cgal)
+    message(STATUS "${name} not built: CGAL was not found")
+    continue()
+  endif()
   add_executable(${name} ${source})
   # The library's tests link the evaluation layer alone; the tests of the file layer link io too.
   target_link_libraries(${name} PRIVATE pcl_fan_mesh_eval pcl_io GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)  # the library's private headers
   if(name MATCHES "^test_mesh_(io|metrics)")
     target_link_libraries(${name} PRIVATE pcl_fan_mesh_io)
+  endif()
+  if(name MATCHES "^test_cgal_")
+    target_link_libraries(${name} PRIVATE pcl_fan_mesh_eval_cgal)
   endif()
   target_compile_definitions(${name} PRIVATE
     FAN_MESH_SHARED_DATA_DIR="${FAN_MESH_SHARED_DATA_DIR}"
