@@ -64,12 +64,17 @@ TEST (AdvancingFront, SphereGivesOneClosedConsistentComponentOfItsArea)
   EXPECT_EQ (countIntersectingTrianglePairs (soup).pairs, 0u);
 }
 
-TEST (AdvancingFront, FewerThanFourPointsGiveNoTriangle)
+TEST (AdvancingFront, PointsOnALineGiveNoTriangleAndThreeOffItOne)
 {
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud (new pcl::PointCloud<pcl::PointXYZ>);
-  cloud->push_back (pcl::PointXYZ (0, 0, 0));
-  cloud->push_back (pcl::PointXYZ (1, 0, 0));
+  for (int i = 0; i < 10; ++i)
+    cloud->push_back (pcl::PointXYZ (0.1f * i, 0.2f * i, 0.0f));
   pcl::PolygonMesh mesh;
   advancingFront (cloud, AdvancingFrontParameters(), mesh);
   EXPECT_TRUE (mesh.polygons.empty());
+  cloud->resize (2);
+  cloud->push_back (pcl::PointXYZ (1.0f, 0.0f, 0.0f));
+  advancingFront (cloud, AdvancingFrontParameters(), mesh);
+  ASSERT_EQ (mesh.polygons.size(), 1u);
+  EXPECT_EQ (measureTopology (toTriangleSoup (mesh)).boundary_loops, 1u);
 }

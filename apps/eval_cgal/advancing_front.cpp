@@ -16,6 +16,24 @@
 #include <iterator>
 #include <vector>
 
+namespace {
+using Point = CGAL::Exact_predicates_inexact_constructions_kernel::Point_3;
+
+/** Whether \a points hold three that are not collinear: CGAL's reconstruction of fewer
+ * dimensions makes no triangle and says "not 3D" on std::cerr. */
+bool
+spansAPlane (const std::vector<Point>& points)
+{
+  std::size_t second = 1;
+  while (second < points.size() && points[second] == points[0])
+    ++second;
+  for (std::size_t i = second + 1; i < points.size(); ++i)
+    if (!CGAL::collinear (points[0], points[second], points[i]))
+      return (true);
+  return (false);
+}
+} // namespace
+
 std::string
 fan_mesh_tools::AdvancingFrontParameters::describe() const
 {
@@ -33,7 +51,6 @@ fan_mesh_tools::advancingFront (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& 
                                 const AdvancingFrontParameters& parameters,
                                 pcl::PolygonMesh& mesh)
 {
-  using Point = CGAL::Exact_predicates_inexact_constructions_kernel::Point_3;
   std::vector<Point> points;
   pcl::Indices cloud_index; // of each point given to CGAL
   points.reserve (cloud->size());
@@ -46,11 +63,12 @@ fan_mesh_tools::advancingFront (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& 
     cloud_index.push_back (static_cast<pcl::index_t> (i));
   }
   std::vector<std::array<std::size_t, 3>> faces;
-  CGAL::advancing_front_surface_reconstruction (points.begin(),
-                                                points.end(),
-                                                std::back_inserter (faces),
-                                                parameters.radius_ratio_bound,
-                                                parameters.beta);
+  if (spansAPlane (points))
+    CGAL::advancing_front_surface_reconstruction (points.begin(),
+                                                  points.end(),
+                                                  std::back_inserter (faces),
+                                                  parameters.radius_ratio_bound,
+                                                  parameters.beta);
   pcl::toPCLPointCloud2 (*cloud, mesh.cloud);
   mesh.header = cloud->header;
   mesh.polygons.resize (faces.size());

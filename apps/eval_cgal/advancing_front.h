@@ -33,7 +33,7 @@ struct AdvancingFrontParameters {
 /** \brief Meshes the finite points of \a cloud into \a mesh: the Delaunay
  * triangulation of the points, then the surface grown from it triangle by triangle in
  * order of plausibility. \a mesh's cloud is \a cloud (x, y, z), its triangles index
- * it. */
+ * it; without three finite points off one line, it has no triangle. */
 void
 advancingFront (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
                 const AdvancingFrontParameters& parameters,

@@ -15,8 +15,10 @@
 namespace fan_mesh_tools {
 namespace {
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
-/// the bounding box of a triangle, with its position in the mesh
-using TriangleBox = CGAL::Box_intersection_d::Box_with_info_d<double, 3, std::size_t>;
+/// the bounding box of a triangle, exact in float as its positions are; its handle is
+/// the triangle (and its id the triangle's address)
+using TriangleBox =
+    CGAL::Box_intersection_d::Box_with_handle_d<float, 3, const Triangle*>;
 
 bool
 shareVertex (const Triangle& a, const Triangle& b)
@@ -26,34 +28,44 @@ shareVertex (const Triangle& a, const Triangle& b)
       return (true);
   return (false);
 }
+
+Kernel::Triangle_3
+shapeOf (const TriangleSoup& mesh, const Triangle& t)
+{
+  const auto point = [&mesh] (std::uint32_t v) {
+    const Eigen::Vector3f& p = mesh.vertices[v];
+    return (Kernel::Point_3 (p.x(), p.y(), p.z()));
+  };
+  return (Kernel::Triangle_3 (point (t[0]), point (t[1]), point (t[2])));
+}
 } // namespace
 
 IntersectingTrianglePairs
 countIntersectingTrianglePairs (const TriangleSoup& mesh)
 {
   IntersectingTrianglePairs found;
-  std::vector<Kernel::Triangle_3> shapes;
   std::vector<TriangleBox> boxes;
-  shapes.reserve (mesh.triangles.size());
   boxes.reserve (mesh.triangles.size());
   for (const Triangle& t : mesh.triangles) {
-    const auto point = [&mesh] (std::uint32_t v) {
-      const Eigen::Vector3f& p = mesh.vertices[v];
-      return (Kernel::Point_3 (p.x(), p.y(), p.z()));
-    };
-    const Kernel::Triangle_3 shape (point (t[0]), point (t[1]), point (t[2]));
-    if (shape.is_degenerate()) {
+    if (shapeOf (mesh, t).is_degenerate()) {
       ++found.degenerate;
-      shapes.emplace_back(); // keeps shapes[i] the i-th triangle's
       continue;
     }
-    boxes.emplace_back (shape.bbox(), shapes.size());
-    shapes.push_back (shape);
+    float low[3], high[3];
+    for (int axis = 0; axis < 3; ++axis) {
+      low[axis] = high[axis] = mesh.vertices[t[0]][axis];
+      for (int k = 1; k < 3; ++k) {
+        low[axis] = std::min (low[axis], mesh.vertices[t[k]][axis]);
+        high[axis] = std::max (high[axis], mesh.vertices[t[k]][axis]);
+      }
+    }
+    boxes.emplace_back (low, high, &t);
   }
   CGAL::box_self_intersection_d (
       boxes.begin(), boxes.end(), [&] (const TriangleBox& a, const TriangleBox& b) {
-        if (!shareVertex (mesh.triangles[a.info()], mesh.triangles[b.info()]) &&
-            CGAL::do_intersect (shapes[a.info()], shapes[b.info()]))
+        if (!shareVertex (*a.handle(), *b.handle()) &&
+            CGAL::do_intersect (shapeOf (mesh, *a.handle()),
+                                shapeOf (mesh, *b.handle())))
           ++found.pairs;
       });
   return (found);
