@@ -88,7 +88,7 @@ pcl_fan_mesh_programs(
   "pcl_fan_mesh:support:pcl_fan_mesh_options.cpp"
   "pcl_fan_mesh_scan:eval support"
   "pcl_fan_mesh_tiles:out_of_core support"
-  "pcl_fan_mesh_compare:${compare_layers}")
+  "pcl_fan_mesh_compare:${compare_layers}:pcl_fan_mesh_compare_table.cpp")
 # Installed tools find the installed library beside them, wherever the prefix is.
 set_target_properties(${PCL_FAN_MESH_PROGRAMS} PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 install(TARGETS ${PCL_FAN_MESH_PROGRAMS} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -2,11 +2,13 @@
  * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
  * SPDX-License-Identifier: BSD-3-Clause
  *
- * pcl_fan_mesh_compare: meshes one cloud with FanMeshReconstruction (UniformGrid, FLANN
- * and SortedAxis search) and PCL's GreedyProjectionTriangulation (normals estimated,
- * radius and mu from the spacing) in one process, and prints one Markdown table of
- * time, triangles and the project's mesh metrics (with a ground truth: coverage and
- * accuracy). Optionally writes the meshes and a side-by-side picture.
+ * pcl_fan_mesh_compare: meshes one cloud with FanMeshReconstruction (its manifold
+ * output, and its fan set with the UniformGrid, FLANN and SortedAxis searches), PCL's
+ * GreedyProjectionTriangulation (normals estimated, radius and mu from the spacing)
+ * and, where built with CGAL, CGAL's advancing front, in one process, and prints one
+ * Markdown table of time, triangles and the project's mesh metrics (with a ground
+ * truth: coverage, accuracy and area ratio; with CGAL: intersecting triangle pairs).
+ * Optionally writes the meshes and a side-by-side picture.
  */
 
 #include <pcl/common/io.h>
@@ -23,7 +25,11 @@
 #include "eval/greedy_projection.h"
 #include "eval/mesh_metrics.h"
 #include "eval/run_timing.h"
+#ifdef PCL_FAN_MESH_WITH_CGAL
+#include "eval_cgal/advancing_front.h"
+#endif
 #include "io/mesh_io.h"
+#include "pcl_fan_mesh_compare_table.h"
 #include "support/main_guard.h"
 #include "support/mesh_render.h"
 #include "support/tool_options.h"
@@ -41,6 +47,10 @@
 
 namespace {
 using Cloud = pcl::PointCloud<pcl::PointXYZ>;
+using Reconstruction = pcl::FanMeshReconstruction<pcl::PointXYZ>;
+
+using pcl_fan_mesh_compare::kWithCgal;
+using pcl_fan_mesh_compare::Method;
 
 struct Options {
   int runs = 3, k = 8, png_width = 1920, png_height = 960;
@@ -54,76 +64,143 @@ void
 printHelp (const char* name)
 {
   const Options d;
-  std::printf ("Syntax is: %s cloud.{pcd,ply,obj,xyz} [options]\n"
-               "Meshes the cloud with FanMeshReconstruction (UniformGrid: the default "
-               "search, FLANN, SortedAxis) and PCL GP3\n"
-               "and prints one Markdown table.\n"
-               "  where options are:\n"
-               "    -gt MESH.ply    ground-truth mesh: adds coverage at 0.05/0.1/0.25 "
-               "h and accuracy mean/p99 (default none)\n"
-               "    -runs N         repetitions of each method, %s; times are medians "
-               "(default %d)\n"
-               "    -k K            neighbours per fan, %s (default %d)\n"
-               "    -out DIR        write fan_mesh_uniform_grid.ply, "
-               "fan_mesh_flann.ply, fan_mesh_sorted_axis.ply and gp3.ply\n"
-               "                    into DIR (default none)\n"
-               "    -png FILE.png   render FanMeshReconstruction (UniformGrid) and GP3 "
-               "side by side (needs an X display)\n"
-               "                    (default none)\n"
-               "    -png_size WxH   size of the -png image (default %s)\n"
-               "    -h, --help      this help\n",
-               name,
-               fan_mesh_tools::rangeText (run_range).c_str(),
-               d.runs,
-               fan_mesh_tools::rangeText (pcl::fan_mesh::k_range).c_str(),
-               d.k,
-               d.png_size.c_str());
+  std::printf (
+      "Syntax is: %s cloud.{pcd,ply,obj,xyz} [options]\n"
+      "Meshes the cloud with FanMeshReconstruction (FM: its manifold output, "
+      "and its fans with the UniformGrid,\n"
+      "FLANN and SortedAxis searches), PCL GP3%s, and prints one Markdown "
+      "table.\n"
+      "  where options are:\n"
+      "    -gt MESH.ply    ground-truth mesh: adds coverage at 0.05/0.1/0.25 "
+      "h, accuracy mean/p99 and area ratio\n"
+      "                    (default none)\n"
+      "    -runs N         repetitions of each method, %s; times are medians "
+      "(default %d)\n"
+      "    -k K            neighbours per fan, %s (default %d)\n"
+      "    -out DIR        write fan_mesh_manifold.ply, fan_mesh_fans.ply, "
+      "fan_mesh_fans_flann.ply,\n"
+      "                    fan_mesh_fans_sorted_axis.ply, gp3.ply%s into DIR "
+      "(default none)\n"
+      "    -png FILE.png   render FM manifold and GP3 side by side (needs an X "
+      "display)\n"
+      "                    (default none)\n"
+      "    -png_size WxH   size of the -png image (default %s)\n"
+      "    -h, --help      this help\n",
+      name,
+      kWithCgal ? " and CGAL's advancing front (AFSR)" : "",
+      fan_mesh_tools::rangeText (run_range).c_str(),
+      d.runs,
+      fan_mesh_tools::rangeText (pcl::fan_mesh::k_range).c_str(),
+      d.k,
+      kWithCgal ? ", afsr.ply" : "",
+      d.png_size.c_str());
 }
 
-struct Method {
-  Method (std::string n, std::string f, std::function<void (pcl::PolygonMesh&)> r)
-  : name (std::move (n)), file (std::move (f)), run (std::move (r))
-  {}
+/** FanMeshReconstruction as the table runs it: its manifold output, and its fans with
+ * each exact search (UniformGrid, the default; FLANN; SortedAxis). */
+struct FanMeshRuns {
+  Reconstruction manifold, fans, fans_flann, fans_sorted_axis;
 
-  std::string name, file;
-  std::function<void (pcl::PolygonMesh&)> run;
-  /// share of points used as centres (FanMeshReconstruction)
-  std::string centers = "-";
-  std::vector<double> times;
-  pcl::PolygonMesh mesh;
+  /** The four, in the table's order. */
+  std::vector<Reconstruction*>
+  all ()
+  {
+    return {&manifold, &fans, &fans_flann, &fans_sorted_axis};
+  }
 };
 
-/** One table row: time, speed-up, counts and the metrics of fan_mesh_tools (with \a gt,
- * against it). */
+/** Row of GP3 in the table: after the four FanMeshReconstruction rows; AFSR follows. */
+constexpr std::size_t kGp3Row = 4;
+
+/** Sets \a fm up for \a cloud with \a k neighbours, one thread each (as GP3). */
 void
-printRow (const Method& method,
-          double gp3_seconds,
-          std::size_t points,
-          const fan_mesh_tools::TriangleSoup* gt)
+setUpFanMeshRuns (FanMeshRuns& fm, const Cloud::Ptr& cloud, int k)
 {
-  const double seconds = fan_mesh_tools::median (method.times);
-  const fan_mesh_tools::TriangleSoup soup =
-      fan_mesh_tools::toTriangleSoup (method.mesh);
-  const auto q = gt ? fan_mesh_tools::evaluateAgainstMesh (soup, *gt)
-                    : fan_mesh_tools::evaluateTopology (soup);
-  std::printf ("| %s | %.3f | %.2fx | %zu | %.2f | %s | %.1f | %zu | %.3f | %.2f |",
-               method.name.c_str(),
-               seconds,
-               gp3_seconds / seconds,
-               q.triangles,
-               static_cast<double> (q.triangles) / static_cast<double> (points),
-               method.centers.c_str(),
-               q.regular_pct,
-               q.duplicate_triangles,
-               q.topology.nonmanifold_edge_pct,
-               q.topology.boundary_edge_pct);
-  if (gt)
-    std::printf (" %.2f | %.2f | %.2f | %.3f | %.2f |",
-                 q.coverage_005h_pct,
-                 q.coverage_01h_pct,
-                 q.coverage_025h_pct,
-                 q.accuracy_mean_h,
-                 q.accuracy_p99_h);
+  fm.manifold.setOutputMode (pcl::fan_mesh::OutputMode::manifold);
+  for (Reconstruction* r : {&fm.fans, &fm.fans_flann, &fm.fans_sorted_axis})
+    r->setOutputMode (pcl::fan_mesh::OutputMode::fans);
+  for (Reconstruction* r : {&fm.manifold, &fm.fans})
+    r->setSearchMethod (pcl::search::UniformGrid<pcl::PointXYZ>::Ptr (
+        new pcl::search::UniformGrid<pcl::PointXYZ> (false)));
+  fm.fans_flann.setSearchMethod (pcl::search::KdTree<pcl::PointXYZ>::Ptr (
+      new pcl::search::KdTree<pcl::PointXYZ> (false)));
+  fm.fans_sorted_axis.setSearchMethod (pcl::search::SortedAxis<pcl::PointXYZ>::Ptr (
+      new pcl::search::SortedAxis<pcl::PointXYZ> (false)));
+  for (Reconstruction* r : fm.all()) {
+    r->setInputCloud (cloud);
+    r->setK (k);
+    r->setNumberOfThreads (1);
+  }
+}
+
+/** The table's methods, in its order: the runs of \a fm, GP3 with \a gp3 and, with
+ * CGAL, the advancing front with its defaults. */
+std::vector<Method>
+makeMethods (FanMeshRuns& fm,
+             const Cloud::Ptr& cloud,
+             const fan_mesh_tools::GreedyProjectionParameters& gp3)
+{
+  std::vector<Method> methods = {
+      {"FM manifold",
+       "fan_mesh_manifold.ply",
+       [&fm] (pcl::PolygonMesh& m) { fm.manifold.reconstruct (m); }},
+      {"FM fans",
+       "fan_mesh_fans.ply",
+       [&fm] (pcl::PolygonMesh& m) { fm.fans.reconstruct (m); }},
+      {"FM fans (FLANN)",
+       "fan_mesh_fans_flann.ply",
+       [&fm] (pcl::PolygonMesh& m) { fm.fans_flann.reconstruct (m); }},
+      {"FM fans (SortedAxis)",
+       "fan_mesh_fans_sorted_axis.ply",
+       [&fm] (pcl::PolygonMesh& m) { fm.fans_sorted_axis.reconstruct (m); }},
+      {"GP3", "gp3.ply", [cloud, gp3] (pcl::PolygonMesh& m) {
+         fan_mesh_tools::greedyProjection (cloud, gp3, m);
+       }}};
+#ifdef PCL_FAN_MESH_WITH_CGAL
+  methods.emplace_back ("AFSR", "afsr.ply", [cloud] (pcl::PolygonMesh& m) {
+    fan_mesh_tools::advancingFront (
+        cloud, fan_mesh_tools::AdvancingFrontParameters(), m);
+  });
+#endif
+  return (methods);
+}
+
+/** The lines above the table: the cloud, the runs, each method's parameters and, with
+ * a ground truth and CGAL, its own intersecting pairs. */
+void
+printPreamble (const char* path,
+               const Cloud& cloud,
+               double h,
+               const Options& o,
+               const Eigen::Vector3d& origin,
+               const fan_mesh_tools::TriangleSoup& gt)
+{
+  std::printf ("cloud %s: %zu points, h = %.6g; median of %d run%s each, one process, "
+               "one thread, file I/O excluded%s\n",
+               path,
+               cloud.size(),
+               h,
+               o.runs,
+               o.runs == 1 ? "" : "s",
+               origin.isZero()
+                   ? ""
+                   : ("; meshed relative to (" + std::to_string (origin.x()) + ", " +
+                      std::to_string (origin.y()) + ", " + std::to_string (origin.z()) +
+                      ")")
+                         .c_str());
+  std::printf ("FM: FanMeshReconstruction, K = %d, defaults, UniformGrid search unless "
+               "named; GP3: PCL GreedyProjectionTriangulation, %s\n",
+               o.k,
+               fan_mesh_tools::greedyProjectionParametersFor (h).describe (h).c_str());
+#ifdef PCL_FAN_MESH_WITH_CGAL
+  std::printf ("AFSR: CGAL advancing_front_surface_reconstruction, %s\n",
+               fan_mesh_tools::AdvancingFrontParameters().describe().c_str());
+  if (!gt.triangles.empty())
+    std::printf ("ground truth: %zu vertex-disjoint triangle pairs intersect\n",
+                 pcl_fan_mesh_compare::intersectingPairs (gt));
+#else
+  (void)gt;
+#endif
   std::printf ("\n");
 }
 
@@ -196,7 +273,7 @@ positionsOnly (const pcl::PCLPointCloud2& cloud)
 }
 
 /** Writes the meshes into -out and the picture of the first (the default
- * FanMeshReconstruction) and the last (GP3) into -png, when asked. */
+ * FanMeshReconstruction) and GP3 into -png, when asked. */
 bool
 writeOutputs (const Options& o,
               std::vector<Method>& methods,
@@ -229,7 +306,7 @@ writeOutputs (const Options& o,
   }
   if (!o.png.empty() &&
       !fan_mesh_tools::renderToPng ({{&methods.front().mesh, methods.front().name},
-                                     {&methods.back().mesh, methods.back().name}},
+                                     {&methods[kGp3Row].mesh, methods[kGp3Row].name}},
                                     o.png_width,
                                     o.png_height,
                                     o.png,
@@ -320,33 +397,10 @@ run (int argc, char** argv)
     }
   }
 
-  using Reconstruction = pcl::FanMeshReconstruction<pcl::PointXYZ>;
-  Reconstruction uniform_grid, flann, sorted_axis;
-  uniform_grid.setSearchMethod (pcl::search::UniformGrid<pcl::PointXYZ>::Ptr (
-      new pcl::search::UniformGrid<pcl::PointXYZ> (false)));
-  flann.setSearchMethod (pcl::search::KdTree<pcl::PointXYZ>::Ptr (
-      new pcl::search::KdTree<pcl::PointXYZ> (false)));
-  sorted_axis.setSearchMethod (pcl::search::SortedAxis<pcl::PointXYZ>::Ptr (
-      new pcl::search::SortedAxis<pcl::PointXYZ> (false)));
-  for (Reconstruction* r : {&uniform_grid, &flann, &sorted_axis}) {
-    r->setInputCloud (cloud);
-    r->setK (o.k);
-    r->setNumberOfThreads (1); // one thread, as GP3
-  }
-  const auto gp3_parameters = fan_mesh_tools::greedyProjectionParametersFor (h);
-  std::vector<Method> methods = {
-      {"FanMeshReconstruction (UniformGrid)",
-       "fan_mesh_uniform_grid.ply",
-       [&] (pcl::PolygonMesh& m) { uniform_grid.reconstruct (m); }},
-      {"FanMeshReconstruction (FLANN)",
-       "fan_mesh_flann.ply",
-       [&] (pcl::PolygonMesh& m) { flann.reconstruct (m); }},
-      {"FanMeshReconstruction (SortedAxis)",
-       "fan_mesh_sorted_axis.ply",
-       [&] (pcl::PolygonMesh& m) { sorted_axis.reconstruct (m); }},
-      {"GreedyProjectionTriangulation", "gp3.ply", [&] (pcl::PolygonMesh& m) {
-         fan_mesh_tools::greedyProjection (cloud, gp3_parameters, m);
-       }}};
+  FanMeshRuns fan_mesh;
+  setUpFanMeshRuns (fan_mesh, cloud, o.k);
+  std::vector<Method> methods =
+      makeMethods (fan_mesh, cloud, fan_mesh_tools::greedyProjectionParametersFor (h));
   for (const Method& method : methods) // no output may replace an input
   {
     const std::string target =
@@ -372,42 +426,18 @@ run (int argc, char** argv)
                   argv[1]);
     return (EXIT_FAILURE);
   }
-  char centers[32];
-  std::snprintf (centers,
-                 sizeof (centers),
-                 "%.1f %%",
-                 100.0 * uniform_grid.getStatistics().centerFraction());
-  for (std::size_t i = 0; i < 3; ++i)
-    methods[i].centers =
-        centers; // the same triangles whatever the search (exact searches)
-
-  std::printf ("cloud %s: %zu points, h = %.6g; median of %d run%s each, one process, "
-               "file I/O excluded%s\n",
-               argv[1],
-               cloud->size(),
-               h,
-               o.runs,
-               o.runs == 1 ? "" : "s",
-               origin.isZero()
-                   ? ""
-                   : ("; meshed relative to (" + std::to_string (origin.x()) + ", " +
-                      std::to_string (origin.y()) + ", " + std::to_string (origin.z()) +
-                      ")")
-                         .c_str());
-  std::printf ("FanMeshReconstruction: K = %d, defaults; GP3: %s\n\n",
-               o.k,
-               gp3_parameters.describe (h).c_str());
-  std::printf ("| method | time s | speed-up vs GP3 | triangles | tri/point | centers "
-               "| regular %% | duplicates | non-manifold edge %% "
-               "| boundary edge %% |%s\n",
-               o.gt_path.empty() ? ""
-                                 : " cov@0.05h % | cov@0.1h % | cov@0.25h % | accuracy "
-                                   "mean h | accuracy p99 h |");
-  std::printf ("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|%s\n",
-               o.gt_path.empty() ? "" : "---:|---:|---:|---:|---:|");
-  const double gp3_seconds = fan_mesh_tools::median (methods.back().times);
-  for (const Method& method : methods)
-    printRow (method, gp3_seconds, cloud->size(), o.gt_path.empty() ? nullptr : &gt);
+  const std::vector<Reconstruction*> fan_mesh_runs = fan_mesh.all();
+  for (std::size_t i = 0; i < fan_mesh_runs.size(); ++i) {
+    char centers[32];
+    std::snprintf (centers,
+                   sizeof (centers),
+                   "%.1f %%",
+                   100.0 * fan_mesh_runs[i]->getStatistics().centerFraction());
+    methods[i].centers = centers;
+  }
+  printPreamble (argv[1], *cloud, h, o, origin, gt);
+  pcl_fan_mesh_compare::printTable (
+      methods, kGp3Row, cloud->size(), o.gt_path.empty() ? nullptr : &gt);
   std::fflush (stdout);
 
   pcl::PCLPointCloud2 file_points =

@@ -62,12 +62,36 @@ add_test(NAME DownstreamFindPackage
     -P ${CMAKE_CURRENT_SOURCE_DIR}/downstream/run_downstream.cmake)
 set_tests_properties(DownstreamFindPackage PROPERTIES TIMEOUT 900)
 
+# Whether the compare tool was built with its CGAL peer (apps/CMakeLists.txt).
+if(TARGET pcl_fan_mesh_eval_cgal)
+  set(PCL_FAN_MESH_WITH_CGAL ON)
+else()
+  set(PCL_FAN_MESH_WITH_CGAL OFF)
+endif()
+
+# The compare tool's mesh-ness figures on the horse agree with eval_mesh.py within 1 % (skipped,
+# exit 77, without the horse, eval_mesh.py or Debian's python3-open3d for /usr/bin/python3).
+if(PCL_FAN_MESH_BUILD_APPS)
+  if(EXISTS /usr/bin/python3)
+    add_test(NAME CompareTopologyAgreesWithEvalMesh
+      COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/compare_topology/check_compare_topology.py
+        $<TARGET_FILE:pcl_fan_mesh_compare> ${FAN_MESH_SHARED_DATA_DIR}/../tools/eval_mesh.py
+        ${FAN_MESH_SHARED_DATA_DIR}/horse.ply ${CMAKE_CURRENT_BINARY_DIR}/compare_topology)
+  else()
+    add_test(NAME CompareTopologyAgreesWithEvalMesh
+      COMMAND ${CMAKE_COMMAND} -E echo "skipped: no /usr/bin/python3")
+    set_tests_properties(CompareTopologyAgreesWithEvalMesh PROPERTIES SKIP_REGULAR_EXPRESSION "skipped:")
+  endif()
+  set_tests_properties(CompareTopologyAgreesWithEvalMesh PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+endif()
+
 # The installed command-line tools on bad input (exit 1, one line, no output file) and on good ones.
 if(PCL_FAN_MESH_BUILD_APPS)
   add_test(NAME CommandLineBadInputAndRoundTrip
     COMMAND ${CMAKE_COMMAND}
       -DBIN_DIR=${FAN_MESH_INSTALL_PREFIX}/bin
       -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli
+      -DWITH_CGAL=${PCL_FAN_MESH_WITH_CGAL}
       -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_cli_cases.cmake)
   set_tests_properties(CommandLineBadInputAndRoundTrip PROPERTIES FIXTURES_REQUIRED installed_tree TIMEOUT 600)
 

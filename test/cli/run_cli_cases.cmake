@@ -215,9 +215,9 @@ expect_failure(compare_png_without_display ${no_display} ${COMPARE} ${WORK_DIR}/
 file(MAKE_DIRECTORY ${WORK_DIR}/utm_out)
 execute_process(COMMAND ${COMPARE} ${WORK_DIR}/utm_grid.ply -runs 1 -out ${WORK_DIR}/utm_out
                 RESULT_VARIABLE result OUTPUT_VARIABLE out ERROR_VARIABLE err)
-string(REGEX MATCH "FanMeshReconstruction \\(UniformGrid\\) \\| [0-9.]+ \\| [0-9.]+x \\| ([0-9]+)" match "${out}")
+string(REGEX MATCH "FM manifold \\| [0-9.]+ \\| [0-9.]+x \\| ([0-9]+)" match "${out}")
 set(triangles "${CMAKE_MATCH_1}")
-file(READ ${WORK_DIR}/utm_out/fan_mesh_uniform_grid.ply header LIMIT 300)
+file(READ ${WORK_DIR}/utm_out/fan_mesh_manifold.ply header LIMIT 300)
 if(result OR NOT triangles GREATER 2000 OR NOT header MATCHES "property double x" OR NOT out MATCHES "meshed relative to")
   message(FATAL_ERROR "compare on UTM doubles: exit ${result}, ${triangles} triangles, stderr '${err}', header '${header}'")
 endif()
@@ -264,7 +264,15 @@ if(NOT vertex STREQUAL "37 2 0 222 12 39 37.5")
 endif()
 message(STATUS "grid mesh: 1600 vertices with red, green, blue and intensity kept, ${CMAKE_MATCH_1} faces")
 
-# The compare tool: one table of four methods, the meshes written.
+# The compare tool: one table of the FM manifold and fans rows, GP3 and (built with CGAL) AFSR, each
+# row with the mesh-ness columns, the meshes written.
+set(compare_files fan_mesh_manifold.ply fan_mesh_fans.ply fan_mesh_fans_flann.ply
+                  fan_mesh_fans_sorted_axis.ply gp3.ply)
+set(compare_rows 5)
+if(WITH_CGAL)
+  list(APPEND compare_files afsr.ply)
+  set(compare_rows 6)
+endif()
 execute_process(COMMAND ${COMPARE} ${WORK_DIR}/box.pcd -gt ${WORK_DIR}/good.ply -runs 1 -out ${WORK_DIR}/out_dir
                 RESULT_VARIABLE result OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(result OR NOT err STREQUAL "")
@@ -272,17 +280,24 @@ if(result OR NOT err STREQUAL "")
 endif()
 string(REGEX MATCHALL "\n\\| [A-Za-z]+[^\n]*" rows "${out}")
 list(LENGTH rows count)
+math(EXPR expected_lines "${compare_rows} + 1")
 string(REGEX MATCHALL "\n\\|---" separators "${out}")
 list(LENGTH separators tables)
-if(NOT count EQUAL 5 OR NOT tables EQUAL 1 OR NOT out MATCHES "cov@0.1h" OR NOT out MATCHES "GreedyProjectionTriangulation")
-  message(FATAL_ERROR "compare: expected one table of a header and four rows, got:\n${out}")
+if(NOT count EQUAL expected_lines OR NOT tables EQUAL 1 OR NOT out MATCHES "cov@0.1h"
+   OR NOT out MATCHES "\\| FM manifold \\|" OR NOT out MATCHES "\\| FM fans \\|" OR NOT out MATCHES "\\| GP3 \\|"
+   OR NOT out MATCHES "non-manifold vertex % \\| inconsistent edge % \\| components \\| boundary loops"
+   OR NOT out MATCHES "area ratio")
+  message(FATAL_ERROR "compare: expected one table of a header and ${compare_rows} rows with the mesh-ness columns, got:\n${out}")
 endif()
-foreach(file fan_mesh_uniform_grid.ply fan_mesh_flann.ply fan_mesh_sorted_axis.ply gp3.ply)
+if(WITH_CGAL AND (NOT out MATCHES "\\| AFSR \\|" OR NOT out MATCHES "intersecting pairs"))
+  message(FATAL_ERROR "compare: built with CGAL, but no AFSR row or intersecting pairs column:\n${out}")
+endif()
+foreach(file ${compare_files})
   if(NOT EXISTS ${WORK_DIR}/out_dir/${file})
     message(FATAL_ERROR "compare: -out did not write ${file}")
   endif()
 endforeach()
-message(STATUS "compare: one table of four methods, four meshes written")
+message(STATUS "compare: one table of ${compare_rows} methods, ${compare_rows} meshes written")
 
 # Smoothing: a copy of the grid with z = +-0.05 comes out flatter, every vertex keeping its colour and
 # intensity, in the input's order.
