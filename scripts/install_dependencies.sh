@@ -2,8 +2,11 @@
 # Installs what pcl_fan_mesh needs on Debian 12 (as root, or with sudo), skipping what is present.
 set -euo pipefail
 # clang-format: the style check of scripts/run_tests.sh. xvfb: the off-screen rendering tests (xvfb-run); they skip without it. nanoflann: bench_search only;
-# gnuplot-nox: bench_scale -plot.
-packages=(cmake g++ make clang-format libpcl-dev libgtest-dev libeigen3-dev libflann-dev libnanoflann-dev libboost-dev libvtk9-dev libx11-dev xvfb gnuplot-nox)
+# gnuplot-nox: bench_scale -plot. libcgal-dev: pcl_fan_mesh_compare's advancing front peer and its intersecting
+# triangle pairs (built only where CMake finds CGAL; the library never uses it). python3-open3d: the tests
+# that check the metrics against ../shared/tools/eval_mesh.py with /usr/bin/python3 (they skip without it).
+packages=(cmake g++ make clang-format libpcl-dev libgtest-dev libeigen3-dev libflann-dev libnanoflann-dev libboost-dev libvtk9-dev libx11-dev xvfb gnuplot-nox
+          libcgal-dev python3-open3d)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
