@@ -14,14 +14,22 @@ set_tests_properties(InstallIntoScratchPrefix PROPERTIES FIXTURES_SETUP installe
 
 # Every test/test_<name>.cpp is one GoogleTest program.
 file(GLOB FAN_MESH_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+# test_cgal_<name>.cpp test the layer that needs CGAL: built where it is (apps/CMakeLists.txt).
 foreach(source ${FAN_MESH_TEST_SOURCES})
   get_filename_component(name ${source} NAME_WE)
+  if(name MATCHES "^test_cgal_" AND NOT TARGET pcl_fan_mesh_eval_cgal)
+    message(STATUS "${name} not built: CGAL was not found")
+    continue()
+  endif()
   add_executable(${name} ${source})
   # The library's tests link the evaluation layer alone; the tests of the file layer link io too.
   target_link_libraries(${name} PRIVATE pcl_fan_mesh_eval pcl_io GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)  # the library's private headers
   if(name MATCHES "^test_mesh_(io|metrics)")
     target_link_libraries(${name} PRIVATE pcl_fan_mesh_io)
+  endif()
+  if(name MATCHES "^test_cgal_")
+    target_link_libraries(${name} PRIVATE pcl_fan_mesh_eval_cgal)
   endif()
   target_compile_definitions(${name} PRIVATE
     FAN_MESH_SHARED_DATA_DIR="${FAN_MESH_SHARED_DATA_DIR}"
@@ -54,12 +62,36 @@ add_test(NAME DownstreamFindPackage
     -P ${CMAKE_CURRENT_SOURCE_DIR}/downstream/run_downstream.cmake)
 set_tests_properties(DownstreamFindPackage PROPERTIES TIMEOUT 900)
 
+# Whether the compare tool was built with its CGAL peer (apps/CMakeLists.txt).
+if(TARGET pcl_fan_mesh_eval_cgal)
+  set(PCL_FAN_MESH_WITH_CGAL ON)
+else()
+  set(PCL_FAN_MESH_WITH_CGAL OFF)
+endif()
+
+# The compare tool's mesh-ness figures on the horse agree with eval_mesh.py within 1 % (skipped,
+# exit 77, without the horse, eval_mesh.py or Debian's python3-open3d for /usr/bin/python3).
+if(PCL_FAN_MESH_BUILD_APPS)
+  if(EXISTS /usr/bin/python3)
+    add_test(NAME CompareTopologyAgreesWithEvalMesh
+      COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/compare_topology/check_compare_topology.py
+        $<TARGET_FILE:pcl_fan_mesh_compare> ${FAN_MESH_SHARED_DATA_DIR}/../tools/eval_mesh.py
+        ${FAN_MESH_SHARED_DATA_DIR}/horse.ply ${CMAKE_CURRENT_BINARY_DIR}/compare_topology)
+  else()
+    add_test(NAME CompareTopologyAgreesWithEvalMesh
+      COMMAND ${CMAKE_COMMAND} -E echo "skipped: no /usr/bin/python3")
+    set_tests_properties(CompareTopologyAgreesWithEvalMesh PROPERTIES SKIP_REGULAR_EXPRESSION "skipped:")
+  endif()
+  set_tests_properties(CompareTopologyAgreesWithEvalMesh PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+endif()
+
 # The installed command-line tools on bad input (exit 1, one line, no output file) and on good ones.
 if(PCL_FAN_MESH_BUILD_APPS)
   add_test(NAME CommandLineBadInputAndRoundTrip
     COMMAND ${CMAKE_COMMAND}
       -DBIN_DIR=${FAN_MESH_INSTALL_PREFIX}/bin
       -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli
+      -DWITH_CGAL=${PCL_FAN_MESH_WITH_CGAL}
       -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_cli_cases.cmake)
   set_tests_properties(CommandLineBadInputAndRoundTrip PROPERTIES FIXTURES_REQUIRED installed_tree TIMEOUT 600)
 
