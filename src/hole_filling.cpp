@@ -45,8 +45,7 @@ closeLoop (const VertexFans& fans,
   std::uint32_t on_edge[2];
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t j = i + 2; j < n; ++j)
-      if (!(i == 0 && j == n - 1) &&
-          fans.takenOnEdge (loop[i], loop[j], on_edge) > 0)
+      if (!(i == 0 && j == n - 1) && fans.takenOnEdge (loop[i], loop[j], on_edge) > 0)
         taken_chord[at (i, j)] = 1;
   // Around each loop vertex, in the tangent plane of its normal: the direction to each
   // other loop vertex, and the gap its triangles leave, counter-clockwise from the
@@ -66,8 +65,8 @@ closeLoop (const VertexFans& fans,
     }
     gap[k] = ccw (direction[at (k, (k + n - 1) % n)], direction[at (k, (k + 1) % n)]);
   }
-  // Whether the corner at loop vertex x of a triangle running x, y, z (counter-clockwise
-  // from y to z) lies in x's gap.
+  // Whether the corner at loop vertex x of a triangle running x, y, z
+  // (counter-clockwise from y to z) lies in x's gap.
   constexpr double slack = 1e-4;
   const auto inGap = [&] (std::size_t x, std::size_t y, std::size_t z) {
     const double start = direction[at (x, (x + n - 1) % n)];

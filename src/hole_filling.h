@@ -7,9 +7,9 @@
 
 #pragma once
 
-#include "vertex_fans.h"
-
 #include <pcl/surface/fan_mesh/triangle_merge.h>
+
+#include "vertex_fans.h"
 
 #include <cstddef>
 #include <vector>
@@ -23,16 +23,16 @@ namespace manifold {
  * (least sum of (l1² + l2² + l3²) / (4 √3 area), 1 for an equilateral one; Liepa's
  * dynamic programme over the polygon), among those that add no edge the mesh has and
  * whose corners lie, around each vertex's normal (VertexFans::normal, as the mesh
- * runs: see frameByTaken), in the gap its triangles leave between its two loop edges. False, and nothing
- * appended, when there is none. */
+ * runs: see frameByTaken), in the gap its triangles leave between its two loop edges.
+ * False, and nothing appended, when there is none. */
 bool
 closeLoop (const VertexFans& fans,
            const PointPositions& positions,
            const std::vector<index_t>& loop,
            TriangleList& triangles);
 
-/** \brief The boundary loops of the oriented triangles \a oriented (every vertex one fan,
- * every edge in at most two triangles running along it opposite ways): each loop's
+/** \brief The boundary loops of the oriented triangles \a oriented (every vertex one
+ * fan, every edge in at most two triangles running along it opposite ways): each loop's
  * vertices in the order its edges run in the triangles. Loops longer than \a max_edges
  * are only counted, into \a long_loops, with their first vertex into \a long_starts.
  * \a vertices sizes the tables. */

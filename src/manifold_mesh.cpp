@@ -105,6 +105,35 @@ public:
     }
   }
 
+  /** The length of \a loop in the edges of the triangles around it: its perimeter over
+   * the median length of those triangles' edges at its vertices. A loop of few but long
+   * edges (triangles that cut across a wide hole's corners) is as long as its
+   * perimeter says. */
+  double
+  lengthInEdges (const std::vector<index_t>& loop,
+                 const PointPositions& positions) const
+  {
+    std::vector<float> lengths;
+    std::vector<std::uint32_t> around;
+    double perimeter = 0.0;
+    for (std::size_t i = 0; i < loop.size(); ++i) {
+      const Eigen::Vector3f p = positions[loop[i]];
+      perimeter +=
+          (Eigen::Vector3f (positions[loop[(i + 1) % loop.size()]]) - p).norm();
+      fans_.takenAt (loop[i], around);
+      for (const std::uint32_t t : around)
+        for (const index_t u : fans_.candidate (t))
+          if (u != loop[i])
+            lengths.push_back ((Eigen::Vector3f (positions[u]) - p).norm());
+    }
+    if (lengths.empty())
+      return (0.0);
+    std::nth_element (
+        lengths.begin(), lengths.begin() + lengths.size() / 2, lengths.end());
+    const double median = lengths[lengths.size() / 2];
+    return (median > 0.0 ? perimeter / median : 0.0);
+  }
+
   /** Remove the taken triangles around the vertices of \a loop (a hole that could not
    * be closed grows by a ring), then the extra fans that leaves. */
   void
@@ -540,7 +569,8 @@ pcl::fan_mesh::buildManifoldMesh (const ManifoldParameters& parameters,
     bool widened = false;
     closed = 0;
     for (const auto& loop : loops) {
-      const bool hole = builder.frameByTaken (loop, positions);
+      const bool hole = builder.frameByTaken (loop, positions) &&
+                        builder.lengthInEdges (loop, positions) <= double (max_edges);
       if (hole && closeLoop (builder.fans(), positions, loop, closing))
         ++closed;
       else {

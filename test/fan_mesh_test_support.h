@@ -13,12 +13,15 @@
 #include <pcl/point_types.h>
 
 #include "eval/mesh_metrics.h"
+#include "eval/triangle_distance.h"
 #include "eval/triangle_soup.h"
 
 #include <algorithm>
 #include <array>
+#include <cstdio>
 #include <fstream>
 #include <functional>
+#include <memory>
 #include <random>
 #include <set>
 #include <string>
@@ -63,6 +66,41 @@ inFansMode (const std::function<void (Reconstruction&)>& then = {})
     if (then)
       then (r);
   };
+}
+
+/** Share (%) of area-uniform samples of the unit-spaced rectangle [x0,x1] x [y0,y1] at
+ * z = 0 that lie within \a tolerance of the mesh. */
+inline double
+rectangleCoverage (const pcl::PolygonMesh& mesh,
+                   float x0,
+                   float x1,
+                   float y0,
+                   float y1,
+                   double tolerance)
+{
+  const fan_mesh_tools::TriangleDistance distance (
+      fan_mesh_tools::toTriangleSoup (mesh));
+  std::mt19937 rng (3);
+  std::uniform_real_distribution<float> ux (x0, x1), uy (y0, y1);
+  const int samples = 20000;
+  int covered = 0;
+  for (int s = 0; s < samples; ++s)
+    covered += distance.within (Eigen::Vector3f (ux (rng), uy (rng), 0.0f), tolerance);
+  return (100.0 * covered / samples);
+}
+
+/** The standard output of the shell command \a command ("" when it cannot run). */
+inline std::string
+commandOutput (const std::string& command)
+{
+  std::unique_ptr<FILE, int (*) (FILE*)> pipe (popen (command.c_str(), "r"), pclose);
+  std::string out;
+  if (!pipe)
+    return (out);
+  char buffer[4096];
+  for (std::size_t n; (n = std::fread (buffer, 1, sizeof (buffer), pipe.get())) > 0;)
+    out.append (buffer, n);
+  return (out);
 }
 
 /** Reconstruct \a cloud with the defaults, then \a configure applied. */

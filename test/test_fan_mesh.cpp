@@ -44,27 +44,6 @@ centroidOf (const Cloud& cloud, const pcl::Vertices& t)
           3.0f);
 }
 
-/** Share (%) of area-uniform samples of the unit-spaced rectangle [x0,x1] x [y0,y1] at
- * z = 0 that lie within \a tolerance of the mesh. */
-double
-rectangleCoverage (const pcl::PolygonMesh& mesh,
-                   float x0,
-                   float x1,
-                   float y0,
-                   float y1,
-                   double tolerance)
-{
-  const fan_mesh_tools::TriangleDistance distance (
-      fan_mesh_tools::toTriangleSoup (mesh));
-  std::mt19937 rng (3);
-  std::uniform_real_distribution<float> ux (x0, x1), uy (y0, y1);
-  const int samples = 20000;
-  int covered = 0;
-  for (int s = 0; s < samples; ++s)
-    covered += distance.within (Eigen::Vector3f (ux (rng), uy (rng), 0.0f), tolerance);
-  return (100.0 * covered / samples);
-}
-
 struct ShapeResult {
   fan_mesh_tools::MeshQuality quality;
   pcl::FanMeshStatistics statistics;

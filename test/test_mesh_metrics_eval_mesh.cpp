@@ -32,20 +32,6 @@ const char* kPython = "/usr/bin/python3";
 // asked.
 constexpr std::size_t kSamples = 4000000;
 
-/** Standard output of \a command ("" when it fails). */
-std::string
-outputOf (const std::string& command)
-{
-  std::unique_ptr<FILE, int (*) (FILE*)> pipe (popen (command.c_str(), "r"), pclose);
-  std::string out;
-  if (!pipe)
-    return out;
-  char buffer[4096];
-  for (std::size_t n; (n = std::fread (buffer, 1, sizeof (buffer), pipe.get())) > 0;)
-    out.append (buffer, n);
-  return out;
-}
-
 /** The number after "key": in eval_mesh.py's one-line JSON (NaN when absent). */
 double
 jsonNumber (const std::string& json, const std::string& key)
@@ -78,9 +64,9 @@ compareWithReference (const std::string& name,
   const std::string path = (dir / (name + ".ply")).string();
   std::string error;
   ASSERT_TRUE (saveMesh (path, mesh, false, error)) << error;
-  const std::string json =
-      outputOf (std::string (kPython) + " " + kEval.string() + " " + kHorse.string() +
-                " " + path + " --json --samples " + std::to_string (kSamples));
+  const std::string json = fan_mesh_test::commandOutput (
+      std::string (kPython) + " " + kEval.string() + " " + kHorse.string() + " " +
+      path + " --json --samples " + std::to_string (kSamples));
   ASSERT_FALSE (json.empty()) << "eval_mesh.py failed on " << path;
   const MeshQuality q = evaluateAgainstMesh (toTriangleSoup (mesh), gt, kSamples);
   std::cout << name << ":\n";
