@@ -15,6 +15,7 @@
 #include "delaunay_flips.h"
 #include "hole_filling.h"
 #include "orientation_forest.h"
+#include "vertex_components.h"
 #include "vertex_fans.h"
 
 #include <algorithm>
@@ -163,22 +164,11 @@ public:
   removeSlivers (std::uint32_t fewest, std::uint32_t leftover_size)
   {
     const std::size_t n = freed_.size();
-    std::vector<index_t> parent (n);
-    std::iota (parent.begin(), parent.end(), index_t (0));
-    const auto root = [&] (index_t v) {
-      while (parent[v] != v)
-        v = parent[v] = parent[parent[v]];
-      return (v);
-    };
+    VertexComponents components (n);
+    const auto root = [&] (index_t v) { return (components.root (v)); };
     for (std::uint32_t t = 0; t < fans_.size(); ++t)
-      if (fans_.taken (t)) {
-        const Triangle& v = fans_.candidate (t);
-        for (int i = 1; i < 3; ++i) {
-          const index_t a = root (v[0]), b = root (v[i]);
-          if (a != b)
-            parent[std::max (a, b)] = std::min (a, b);
-        }
-      }
+      if (fans_.taken (t))
+        components.join (fans_.candidate (t));
     std::vector<std::uint32_t> size (n, 0);
     for (std::uint32_t t = 0; t < fans_.size(); ++t)
       if (fans_.taken (t))
@@ -478,23 +468,10 @@ orientComponents (const PointPositions& positions,
                   FanMeshStatistics& statistics)
 {
   const std::size_t n = positions.size();
-  std::vector<index_t> parent (n);
-  std::iota (parent.begin(), parent.end(), index_t (0));
-  const auto root = [&] (index_t v) {
-    while (parent[v] != v)
-      v = parent[v] = parent[parent[v]];
-    return (v);
-  };
-  const auto join = [&] (index_t a, index_t b) {
-    a = root (a);
-    b = root (b);
-    if (a != b)
-      parent[std::max (a, b)] = std::min (a, b);
-  };
-  for (const auto& t : triangles) {
-    join (t[0], t[1]);
-    join (t[0], t[2]);
-  }
+  VertexComponents components (n);
+  const auto root = [&] (index_t v) { return (components.root (v)); };
+  for (const auto& t : triangles)
+    components.join (t);
   // Per component (by its root, the smallest vertex): signed volume about the root's
   // point, and the facing of the area-weighted normals towards the viewpoint.
   std::vector<double> volume (n, 0.0), facing (n, 0.0), area (n, 0.0);
@@ -560,7 +537,7 @@ pcl::fan_mesh::buildManifoldMesh (const ManifoldParameters& parameters,
   std::vector<index_t> open_starts;
   TriangleList closing;
   std::size_t closed = 0;
-  constexpr int widenings = 4;
+  constexpr int widenings = 2;
   for (int round = 0;; ++round) {
     builder.removeSlivers (4, 50);
     builder.orientedTriangles (triangles);
