@@ -63,7 +63,7 @@ printHelp (const char* name)
   std::printf ("usage: %s [-sizes 50000,500000,3000000] [-gp3_max 3000000] [-dir "
                "folder (/tmp/fan_mesh_scale)]\n"
                "       [-plot out.png] [-runs R (3)] [-in_memory_max N (3000000)] "
-               "[-memory_mb M (2048)] [-h, --help]\n"
+               "[-memory_mb M (2048)] [-output manifold|fans (manifold)] [-h, --help]\n"
                "Meshes torus scans (6 views) of each size with FanMeshReconstruction "
                "in R rounds, each round\n"
                "running every size once with 1 thread (pinned to each core in turn) "
@@ -94,6 +94,7 @@ main (int argc, char** argv)
   long gp3_max = 3000000;
   long in_memory_max = 3000000;
   int runs = 3, memory_mb = 2048;
+  std::string output = "manifold";
   fan_mesh_tools::CommandLine line (argc, argv, printHelp);
   line.list ("-sizes", sizes)
       .number ("-gp3_max", gp3_max)
@@ -101,9 +102,17 @@ main (int argc, char** argv)
       .text ("-plot", png)
       .number ("-runs", runs)
       .number ("-in_memory_max", in_memory_max)
-      .number ("-memory_mb", memory_mb);
+      .number ("-memory_mb", memory_mb)
+      .text ("-output", output);
   if (const std::optional<int> exit_code = line.read())
     return (*exit_code);
+  if (output != "manifold" && output != "fans") {
+    std::fprintf (
+        stderr, "error: -output must be manifold or fans, not '%s'\n", output.c_str());
+    return (1);
+  }
+  // The child's method: FanMeshReconstruction in the output mode asked.
+  const std::string fm = output == "fans" ? "fm_fans" : "fm";
   if (runs < 1 || memory_mb < 4 || sizes.empty()) {
     std::fprintf (stderr,
                   "error: -runs needs a whole number of at least 1, -memory_mb at "
@@ -129,7 +138,7 @@ main (int argc, char** argv)
 
   std::printf (
       "torus scans from 6 views; FanMeshReconstruction defaults (UniformGrid search, "
-      "automatic tiles of the walk);\n"
+      "automatic tiles of the walk), %s output;\n"
       "FM in %d rounds, each running every size once (1 thread, then 2), so that the "
       "machine's drift over the\n"
       "minutes of the benchmark falls on every row alike; GP3 one run per size, after "
@@ -152,6 +161,7 @@ main (int argc, char** argv)
       "in-memory 2-thread run of\n"
       "the last in-memory size right after it (the median over its runs): the two in "
       "the same minutes\n\n",
+      output.c_str(),
       runs,
       in_memory_max,
       memory_mb,
@@ -225,7 +235,7 @@ main (int argc, char** argv)
       const auto fanMesh = [&] (const std::string& threads, int core) {
         return (row.out_of_core
                     ? measure (self, {"-child", "ooc", threads, budget, row.file}, core)
-                    : measure (self, {"-child", "fm", threads, row.file}, core));
+                    : measure (self, {"-child", fm, threads, row.file}, core));
       };
       const auto computeLoop = [&] (const std::string& threads, int core) {
         return (measure (self, {"-child", "loop", threads, "-"}, core));
@@ -236,7 +246,7 @@ main (int argc, char** argv)
       row.twos.push_back (fanMesh ("2", -1));
       if (row.out_of_core && reference != rows.rend())
         row.references.push_back (
-            measure (self, {"-child", "fm", "2", reference->file}, -1));
+            measure (self, {"-child", fm, "2", reference->file}, -1));
       row.loop_twos.push_back (computeLoop ("2", -1));
     }
   for (const Row& row : rows) {

@@ -155,10 +155,12 @@ runChild (int argc, char** argv, int at)
     return (1);
   pcl::PolygonMesh mesh;
   double seconds = 0.0;
-  if (method == "fm") {
+  if (method == "fm" || method == "fm_fans") {
     const auto reconstruct = [&] (pcl::PolygonMesh& out) {
       pcl::FanMeshReconstruction<pcl::PointXYZ> fan_mesh;
       fan_mesh.setInputCloud (cloud);
+      if (method == "fm_fans")
+        fan_mesh.setOutputMode (pcl::fan_mesh::OutputMode::fans);
       fan_mesh.setNumberOfThreads (
           static_cast<unsigned int> (std::atoi (argv[at + 2])));
       return (fan_mesh_tools::secondsOf ([&] { fan_mesh.reconstruct (out); }));
