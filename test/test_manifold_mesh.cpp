@@ -12,10 +12,10 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+
 #include "eval/mesh_topology.h"
 #include "fan_mesh_test_support.h"
-
-#include <Eigen/Geometry>
 
 #include <map>
 #include <set>
@@ -76,8 +76,8 @@ TEST (ManifoldMesh, ClosedShapesAreClosedOneComponentAndFaceOutward)
 {
   const auto sphere = fan_mesh_tools::makeSphere (Eigen::Vector3d::Zero(), 1.0);
   const auto torus = fan_mesh_tools::makeTorus (Eigen::Vector3d::Zero(), 1.0, 0.35);
-  const auto cube =
-      fan_mesh_tools::makeBox (Eigen::Vector3d::Zero(), Eigen::Vector3d::Constant (1.0));
+  const auto cube = fan_mesh_tools::makeBox (Eigen::Vector3d::Zero(),
+                                             Eigen::Vector3d::Constant (1.0));
   const struct {
     const char* name;
     const fan_mesh_tools::Shape* shape;
@@ -254,8 +254,7 @@ TEST (ManifoldMesh, StatisticsAddUp)
   Cloud::Ptr cloud (new Cloud (fan_mesh_tools::scanToSize (
       *torus, fan_mesh_tools::viewsAround (*torus, 6), 30000)));
   pcl::FanMeshStatistics fans, manifold;
-  const pcl::PolygonMesh fan_set =
-      reconstruct (cloud, inFansMode(), &fans);
+  const pcl::PolygonMesh fan_set = reconstruct (cloud, inFansMode(), &fans);
   const pcl::PolygonMesh mesh = reconstruct (cloud, {}, &manifold);
   EXPECT_EQ (manifold.candidates, fan_set.polygons.size())
       << "the candidates are the fan set";
