@@ -193,6 +193,10 @@ pcl::FanMeshReconstruction<PointInT>::meshCloud (TriangleOutput& triangles,
     walk_parameters.duplicates = &duplicates;
     fan_mesh::walkFans (
         walk_parameters, positions, neighbors, walk, candidates, statistics_);
+    // The walk and our own search are done with: their memory goes to the mesh (a
+    // search set by the user stays as it is).
+    search.reset();
+    Indices().swap (walk);
     fan_mesh::ManifoldParameters manifold;
     manifold.max_hole_edges = max_hole_edges_;
     manifold.viewpoint = restorer.original->sensor_origin_.template head<3>();
@@ -200,6 +204,8 @@ pcl::FanMeshReconstruction<PointInT>::meshCloud (TriangleOutput& triangles,
     std::vector<TriangleList> mesh (1);
     fan_mesh::buildManifoldMesh (
         manifold, positions, candidates, duplicates, mesh[0], statistics_);
+    TriangleList().swap (candidates);
+    TriangleList().swap (duplicates);
     fan_mesh::concatenate (mesh, triangles, fan_mesh::threadCount (threads_));
   }
   statistics_.triangles = triangles.size();
