@@ -259,6 +259,18 @@ public:
     }
   }
 
+  /** Settle which way each taken triangle runs, once all are taken: what
+   * orientedTriangles and frameByTaken read (safe from several threads at once, as the
+   * forest's finds are not). */
+  void
+  settleOrientation ()
+  {
+    flipped_.assign (fans_.size(), 0);
+    for (std::uint32_t t = 0; t < fans_.size(); ++t)
+      if (fans_.taken (t))
+        flipped_[t] = forest_.flipped (t);
+  }
+
   /** The taken triangles, each running its way round, in candidate order. */
   void
   orientedTriangles (TriangleList& oriented)
@@ -267,7 +279,7 @@ public:
     for (std::uint32_t t = 0; t < fans_.size(); ++t)
       if (fans_.taken (t)) {
         const auto& v = fans_.candidate (t);
-        oriented.push_back (forest_.flipped (t) ? Triangle{v[0], v[2], v[1]} : v);
+        oriented.push_back (flipped_[t] ? Triangle{v[0], v[2], v[1]} : v);
       }
   }
 
@@ -288,7 +300,7 @@ public:
         const Eigen::Vector3f p0 = positions[w[0]];
         const Eigen::Vector3f cross =
             (Eigen::Vector3f (positions[w[1]]) - p0).cross (positions[w[2]] - p0);
-        normal += forest_.flipped (t) ? -cross : cross;
+        normal += flipped_[t] ? -cross : cross;
       }
       const float length = normal.norm();
       if (length > 0.0f && std::isfinite (length)) {
@@ -449,8 +461,9 @@ private:
   VertexFans fans_;
   OrientationForest forest_;
   std::vector<State> state_;
-  std::vector<std::uint8_t> freed_;  ///< per vertex: a triangle of it was removed
-  std::vector<std::uint8_t> queued_; ///< removeExtraFans' work list, per vertex
+  std::vector<std::uint8_t> freed_;   ///< per vertex: a triangle of it was removed
+  std::vector<std::uint8_t> queued_;  ///< removeExtraFans' work list, per vertex
+  std::vector<std::uint8_t> flipped_; ///< per candidate, settleOrientation's flip
 };
 
 /** Turn each edge-connected component of \a triangles (vertex-connected is the same
@@ -521,13 +534,45 @@ pcl::fan_mesh::buildManifoldMesh (const ManifoldParameters& parameters,
   const int threads = threadCount (parameters.threads);
   statistics.candidates += candidates.size();
   ManifoldBuilder builder (positions, candidates, threads);
-  // Best first; what the removal of extra fans frees may take refused ones after all.
+  // Best first, each part's own candidates in parallel (they touch only the part's
+  // vertices, and the components of its triangles), then those across parts; what the
+  // removal of extra fans frees may take refused ones after all.
   std::vector<std::uint32_t> refused;
-  builder.takeInOrder (
-      voteOrder (positions, candidates, duplicates, builder.fans(), threads), &refused);
+  {
+    const std::vector<std::uint32_t> order =
+        voteOrder (positions, candidates, duplicates, builder.fans(), threads);
+    std::vector<std::vector<std::uint32_t>> parts (1), refused_in (1);
+    std::vector<std::uint32_t> across;
+    if (parameters.part_of) {
+      const std::vector<std::uint32_t>& part_of = *parameters.part_of;
+      std::uint32_t count = 0;
+      for (const std::uint32_t part : part_of)
+        if (part != ~0u)
+          count = std::max (count, part + 1);
+      parts.resize (count);
+      refused_in.resize (count);
+      for (const std::uint32_t t : order) {
+        const auto& v = candidates[t];
+        const std::uint32_t part = part_of[v[0]];
+        if (part != ~0u && part_of[v[1]] == part && part_of[v[2]] == part)
+          parts[part].push_back (t);
+        else
+          across.push_back (t);
+      }
+    }
+    else
+      parts[0] = order;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+    for (long long p = 0; p < static_cast<long long> (parts.size()); ++p)
+      builder.takeInOrder (parts[p], &refused_in[p]);
+    for (const auto& r : refused_in)
+      refused.insert (refused.end(), r.begin(), r.end());
+    builder.takeInOrder (across, &refused);
+  }
   builder.removeExtraFans (positions.size());
   builder.takeInOrder (builder.freedOf (refused), nullptr);
   builder.removeExtraFans (positions.size());
+  builder.settleOrientation();
 
   // Each loop short enough is closed; a loop that cannot be is widened by a ring of
   // triangles and tried again, a few times, before its neighbours' closing is kept.
@@ -545,19 +590,29 @@ pcl::fan_mesh::buildManifoldMesh (const ManifoldParameters& parameters,
     closing.clear();
     bool widened = false;
     closed = 0;
-    for (const auto& loop : loops) {
-      const bool hole = builder.frameByTaken (loop, positions) &&
-                        builder.lengthInEdges (loop, positions) <= double (max_edges);
-      if (hole && closeLoop (builder.fans(), positions, loop, closing))
+    // The loops share no vertex: each is framed and closed on its own, in parallel,
+    // into its own list; then, in loop order, the closings are kept and the holes that
+    // did not close are widened.
+    std::vector<TriangleList> closings (loops.size());
+    std::vector<std::uint8_t> holes (loops.size(), 0), closes (loops.size(), 0);
+#pragma omp parallel for schedule(dynamic, 16) num_threads(threads)
+    for (long long i = 0; i < static_cast<long long> (loops.size()); ++i) {
+      holes[i] = builder.frameByTaken (loops[i], positions) &&
+                 builder.lengthInEdges (loops[i], positions) <= double (max_edges);
+      closes[i] =
+          holes[i] && closeLoop (builder.fans(), positions, loops[i], closings[i]);
+    }
+    for (std::size_t i = 0; i < loops.size(); ++i) {
+      if (closes[i]) {
         ++closed;
-      else {
-        if (hole && round < widenings) {
-          builder.widenHole (loop);
-          widened = true;
-        }
-        else
-          open_starts.push_back (loop.front());
+        closing.insert (closing.end(), closings[i].begin(), closings[i].end());
       }
+      else if (holes[i] && round < widenings) {
+        builder.widenHole (loops[i]);
+        widened = true;
+      }
+      else
+        open_starts.push_back (loops[i].front());
     }
     if (!widened)
       break;

@@ -42,15 +42,19 @@ jsonNumber (const std::string& json, const std::string& key)
              : std::strtod (json.c_str() + at + key.size() + 3, nullptr);
 }
 
-/** |a - b| within 1 % of the larger (equal when both are 0). */
+/** |a - b| within 1 % of the larger (equal when both are 0), or within \a floor. */
 void
-expectWithinOnePercent (const std::string& what, double cpp, double reference)
+expectWithinOnePercent (const std::string& what,
+                        double cpp,
+                        double reference,
+                        double floor = 0.0)
 {
   const double scale = std::max (std::abs (cpp), std::abs (reference));
   const double relative = scale > 0.0 ? std::abs (cpp - reference) / scale : 0.0;
   std::cout << "  " << what << ": C++ " << cpp << ", eval_mesh.py " << reference
             << ", relative difference " << 100.0 * relative << " %\n";
-  EXPECT_LE (relative, 0.01) << what;
+  if (std::abs (cpp - reference) > floor)
+    EXPECT_LE (relative, 0.01) << what;
 }
 
 void
@@ -77,7 +81,12 @@ compareWithReference (const std::string& name,
   expectWithinOnePercent (
       "coverage@0.25h %", q.coverage_025h_pct, jsonNumber (json, "coverage_0.25h_pct"));
   expectWithinOnePercent (
-      "accuracy mean h", q.accuracy_mean_h, jsonNumber (json, "accuracy_mean_h"));
+      "accuracy mean h",
+      q.accuracy_mean_h,
+      jsonNumber (json, "accuracy_mean_h"),
+      // A mesh on its points has a mean distance of a few thousandths of h: there the
+      // samples' noise is larger than 1 % of it.
+      1e-4);
   expectWithinOnePercent ("regular %", q.regular_pct, jsonNumber (json, "regular_pct"));
   expectWithinOnePercent ("duplicates",
                           static_cast<double> (q.duplicate_triangles),

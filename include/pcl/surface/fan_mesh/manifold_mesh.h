@@ -37,6 +37,10 @@ struct ManifoldParameters {
   /// an open component faces this point (the cloud's sensor origin)
   Eigen::Vector3f viewpoint = Eigen::Vector3f::Zero();
   unsigned int threads = 0; ///< 0: all cores
+  /// per cloud index, the part of the cloud it belongs to (the walk's batch), parts
+  /// taken in parallel; a candidate with vertices in two parts is taken after the
+  /// parts. Null: one part. The mesh depends on the parts, never on the thread count.
+  const std::vector<std::uint32_t>* part_of = nullptr;
 };
 
 /** \brief The mesh made of \a candidates (triangles of the fans, no two with the same

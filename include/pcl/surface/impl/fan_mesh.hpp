@@ -193,11 +193,16 @@ pcl::FanMeshReconstruction<PointInT>::meshCloud (TriangleOutput& triangles,
     walk_parameters.duplicates = &duplicates;
     fan_mesh::walkFans (
         walk_parameters, positions, neighbors, walk, candidates, statistics_);
-    // The walk and our own search are done with: their memory goes to the mesh (a
-    // search set by the user stays as it is).
+    // The walk's batches are the mesh's parts. The walk and our own search are done
+    // with: their memory goes to the mesh (a search set by the user stays as it is).
+    std::vector<std::uint32_t> part_of (input_->size(), ~0u);
+    for (std::size_t w = 0; w < walk.size(); ++w)
+      part_of[walk[w]] =
+          static_cast<std::uint32_t> (w / walk_parameters.points_per_batch);
     search.reset();
     Indices().swap (walk);
     fan_mesh::ManifoldParameters manifold;
+    manifold.part_of = &part_of;
     manifold.max_hole_edges = max_hole_edges_;
     manifold.viewpoint = restorer.original->sensor_origin_.template head<3>();
     manifold.threads = threads_;
