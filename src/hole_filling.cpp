@@ -116,41 +116,14 @@ closeLoop (const VertexFans& fans,
 }
 
 void
-findBoundaryLoops (const TriangleList& oriented,
-                   std::size_t vertices,
-                   std::size_t max_edges,
-                   std::vector<std::vector<index_t>>& loops,
-                   std::vector<index_t>& long_starts)
+traceBoundaryLoops (const std::vector<index_t>& next,
+                    std::size_t max_edges,
+                    std::vector<std::vector<index_t>>& loops,
+                    std::vector<index_t>& long_starts)
 {
   loops.clear();
   long_starts.clear();
-  // The directed edges out of each vertex.
-  std::vector<std::size_t> first (vertices + 1, 0);
-  for (const auto& t : oriented)
-    for (const index_t v : t)
-      ++first[static_cast<std::size_t> (v) + 1];
-  for (std::size_t v = 0; v < vertices; ++v)
-    first[v + 1] += first[v];
-  std::vector<index_t> heads (first[vertices]);
-  {
-    std::vector<std::size_t> next (first.begin(), first.end() - 1);
-    for (const auto& t : oriented)
-      for (int i = 0; i < 3; ++i)
-        heads[next[t[i]]++] = t[(i + 1) % 3];
-  }
-  const auto hasEdge = [&] (index_t from, index_t to) {
-    for (std::size_t e = first[from]; e < first[from + 1]; ++e)
-      if (heads[e] == to)
-        return (true);
-    return (false);
-  };
-  // A boundary edge has no twin running the other way; each vertex has at most one
-  // leaving it.
-  std::vector<index_t> next (vertices, -1);
-  for (std::size_t v = 0; v < vertices; ++v)
-    for (std::size_t e = first[v]; e < first[v + 1]; ++e)
-      if (!hasEdge (heads[e], static_cast<index_t> (v)))
-        next[v] = heads[e];
+  const std::size_t vertices = next.size();
   std::vector<std::uint8_t> visited (vertices, 0);
   std::vector<index_t> loop;
   for (std::size_t start = 0; start < vertices; ++start) {

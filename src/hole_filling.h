@@ -31,17 +31,16 @@ closeLoop (const VertexFans& fans,
            const std::vector<index_t>& loop,
            TriangleList& triangles);
 
-/** \brief The boundary loops of the oriented triangles \a oriented (every vertex one
- * fan, every edge in at most two triangles running along it opposite ways): each loop's
- * vertices in the order its edges run in the triangles. Loops longer than \a max_edges
- * are only counted, into \a long_loops, with their first vertex into \a long_starts.
- * \a vertices sizes the tables. */
+/** \brief The boundary loops along \a next (per vertex, the vertex its border edge runs
+ * to, -1 for none; every vertex is one fan, so at most one edge leaves it): each loop's
+ * vertices in the order its edges run in the triangles. Loops longer than \a max_edges,
+ * and chains that do not close, are only counted, with their first vertex into
+ * \a long_starts. */
 void
-findBoundaryLoops (const TriangleList& oriented,
-                   std::size_t vertices,
-                   std::size_t max_edges,
-                   std::vector<std::vector<index_t>>& loops,
-                   std::vector<index_t>& long_starts);
+traceBoundaryLoops (const std::vector<index_t>& next,
+                    std::size_t max_edges,
+                    std::vector<std::vector<index_t>>& loops,
+                    std::vector<index_t>& long_starts);
 } // namespace manifold
 } // namespace fan_mesh
 } // namespace pcl

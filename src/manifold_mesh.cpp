@@ -91,6 +91,7 @@ public:
   , state_ (candidates.size(), State::untried)
   , freed_ (positions.size(), 0)
   , queued_ (positions.size(), 0)
+  , threads_ (threads)
   {}
 
   /** Take each candidate of \a order that fits; the refused ones into \a refused (in
@@ -210,9 +211,23 @@ public:
   void
   removeExtraFans (std::size_t vertices)
   {
-    std::vector<index_t> all (vertices);
-    std::iota (all.begin(), all.end(), index_t (0));
-    removeExtraFans (all);
+    // The vertices with more than one fan, found in parallel, in index order.
+    std::vector<std::uint8_t> extra (vertices, 0);
+#pragma omp parallel num_threads(threads_)
+    {
+      std::vector<std::uint32_t> around, fan_of;
+#pragma omp for schedule(dynamic, 4096)
+      for (long long v = 0; v < static_cast<long long> (vertices); ++v) {
+        fans_.takenAt (static_cast<index_t> (v), around);
+        extra[v] = around.size() > 1 &&
+                   fansAround (static_cast<index_t> (v), around, fan_of) > 1;
+      }
+    }
+    std::vector<index_t> start;
+    for (std::size_t v = 0; v < vertices; ++v)
+      if (extra[v])
+        start.push_back (static_cast<index_t> (v));
+    removeExtraFans (start);
   }
 
   /** removeExtraFans from the vertices \a start on: those where fans may have split. */
@@ -281,6 +296,31 @@ public:
         const auto& v = fans_.candidate (t);
         oriented.push_back (flipped_[t] ? Triangle{v[0], v[2], v[1]} : v);
       }
+  }
+
+  /** Per vertex, the vertex its border edge runs to, as the taken triangles run (-1
+   * where none leaves it): every vertex is one fan, so at most one does. */
+  std::vector<index_t>
+  bordersOut (std::size_t vertices) const
+  {
+    std::vector<index_t> next (vertices, -1);
+#pragma omp parallel num_threads(threads_)
+    {
+      std::vector<std::uint32_t> around;
+      std::uint32_t on_edge[2];
+#pragma omp for schedule(dynamic, 4096)
+      for (long long v = 0; v < static_cast<long long> (vertices); ++v) {
+        fans_.takenAt (static_cast<index_t> (v), around);
+        for (const std::uint32_t t : around) {
+          const Triangle& w = fans_.candidate (t);
+          const int at = w[0] == v ? 0 : w[1] == v ? 1 : 2;
+          const index_t to = w[(at + (flipped_[t] ? 2 : 1)) % 3];
+          if (fans_.takenOnEdge (static_cast<index_t> (v), to, on_edge) == 1)
+            next[v] = to;
+        }
+      }
+    }
+    return (next);
   }
 
   /** Give each vertex of \a loop the normal of the taken triangles around it, as they
@@ -464,6 +504,7 @@ private:
   std::vector<std::uint8_t> freed_;   ///< per vertex: a triangle of it was removed
   std::vector<std::uint8_t> queued_;  ///< removeExtraFans' work list, per vertex
   std::vector<std::uint8_t> flipped_; ///< per candidate, settleOrientation's flip
+  int threads_;
 };
 
 /** Turn each edge-connected component of \a triangles (vertex-connected is the same
@@ -585,8 +626,8 @@ pcl::fan_mesh::buildManifoldMesh (const ManifoldParameters& parameters,
   constexpr int widenings = 2;
   for (int round = 0;; ++round) {
     builder.removeSlivers (4, 50);
-    builder.orientedTriangles (triangles);
-    findBoundaryLoops (triangles, positions.size(), max_edges, loops, open_starts);
+    traceBoundaryLoops (
+        builder.bordersOut (positions.size()), max_edges, loops, open_starts);
     closing.clear();
     bool widened = false;
     closed = 0;
@@ -619,6 +660,7 @@ pcl::fan_mesh::buildManifoldMesh (const ManifoldParameters& parameters,
   }
   statistics.holes_filled += closed;
   builder.count (statistics);
+  builder.orientedTriangles (triangles);
   statistics.hole_triangles += closing.size();
   triangles.insert (triangles.end(), closing.begin(), closing.end());
   statistics.edges_flipped += flipTowardsDelaunay (positions, triangles, 8);
