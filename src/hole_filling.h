@@ -22,7 +22,7 @@ namespace manifold {
  * way: the triangulation of the loop's polygon whose triangles are the most regular
  * (least sum of (l1² + l2² + l3²) / (4 √3 area), 1 for an equilateral one; Liepa's
  * dynamic programme over the polygon), among those that add no edge the mesh has and
- * whose corners lie, around each vertex's normal (VertexFans::normal, as the mesh
+ * whose corners lie, around each vertex's normal (VertexFans::frame, as the mesh
  * runs: see frameByTaken), in the gap its triangles leave between its two loop edges.
  * False, and nothing appended, when there is none. */
 bool

@@ -166,25 +166,25 @@ public:
   {
     const std::size_t n = freed_.size();
     VertexComponents components (n);
-    const auto root = [&] (index_t v) { return (components.root (v)); };
     for (std::uint32_t t = 0; t < fans_.size(); ++t)
       if (fans_.taken (t))
         components.join (fans_.candidate (t));
     std::vector<std::uint32_t> size (n, 0);
     for (std::uint32_t t = 0; t < fans_.size(); ++t)
       if (fans_.taken (t))
-        ++size[root (fans_.candidate (t)[0])];
+        ++size[components.root (fans_.candidate (t)[0])];
     if (*std::max_element (size.begin(), size.end()) < 100 * fewest)
       return;
     // Components of a widened hole's leftovers: a vertex freed by a removal.
     std::vector<std::uint8_t> leftover (n, 0);
     for (std::size_t v = 0; v < n; ++v)
       if (freed_[v])
-        leftover[root (static_cast<index_t> (v))] = 1;
+        leftover[components.root (static_cast<index_t> (v))] = 1;
     for (std::uint32_t t = 0; t < fans_.size(); ++t) {
-      const index_t r = root (fans_.candidate (t)[0]);
-      if (fans_.taken (t) &&
-          (size[r] < fewest || (leftover[r] && size[r] < leftover_size))) {
+      if (!fans_.taken (t))
+        continue;
+      const index_t r = components.root (fans_.candidate (t)[0]);
+      if (size[r] < fewest || (leftover[r] && size[r] < leftover_size)) {
         fans_.drop (t);
         state_[t] = State::removed_sliver;
       }
@@ -414,15 +414,16 @@ private:
       for (int b = a + 1; b < count; ++b)
         if (needs[a].root == needs[b].root && needs[a].flip != needs[b].flip)
           return (State::refused_orientation);
+    // A neighbour's component not joined yet is as it was found: still its own root,
+    // and needing the flip found.
     forest_.setFlip (t, count > 0 && needs[0].flip);
     for (int i = 0; i < count; ++i) {
       const auto [own_root, t_flipped] = forest_.find (t);
-      const std::uint32_t root = forest_.find (needs[i].neighbor).first;
-      if (root == own_root)
+      if (forest_.find (needs[i].neighbor).first == own_root)
         continue;
-      if (needFor (needs[i].neighbor, t) != t_flipped)
-        forest_.turn (root);
-      forest_.join (own_root, root);
+      if (needs[i].flip != t_flipped)
+        forest_.turn (needs[i].root);
+      forest_.join (own_root, needs[i].root);
     }
     fans_.take (t);
     return (State::taken);
@@ -436,23 +437,6 @@ private:
     for (int i = 0; i < 3; ++i)
       if (w[i] == from)
         return (w[(i + 1) % 3] == to);
-    return (false);
-  }
-
-  /** The flip candidate \a t needs for its shared edge with taken \a u to run opposite
-   * ways, as \a u is flipped now. */
-  bool
-  needFor (std::uint32_t u, std::uint32_t t)
-  {
-    const Triangle& v = fans_.candidate (t);
-    const bool u_flipped = forest_.find (u).second;
-    for (int i = 0; i < 3; ++i) {
-      const Triangle& w = fans_.candidate (u);
-      const index_t a = v[i], b = v[(i + 1) % 3];
-      if ((w[0] == a || w[1] == a || w[2] == a) &&
-          (w[0] == b || w[1] == b || w[2] == b))
-        return (sameDirection (u, a, b) != u_flipped);
-    }
     return (false);
   }
 

@@ -79,15 +79,15 @@ VertexFans::VertexFans (const PointPositions& positions,
       normal += reference.dot (cross) < 0.0f ? -cross : cross;
     }
     const float length = normal.norm();
-    frameVertex (static_cast<index_t> (v),
-                 length > 0.0f && std::isfinite (length)
-                     ? Eigen::Vector3f (normal / length)
-                     : Eigen::Vector3f::UnitZ());
+    setNormal (static_cast<index_t> (v),
+               length > 0.0f && std::isfinite (length)
+                   ? Eigen::Vector3f (normal / length)
+                   : Eigen::Vector3f::UnitZ());
   }
 }
 
 void
-VertexFans::frameVertex (index_t v, const Eigen::Vector3f& normal)
+VertexFans::setNormal (index_t v, const Eigen::Vector3f& normal)
 {
   frames_[v][0] = perpendicularTo (normal);
   frames_[v][1] = normal.cross (frames_[v][0]);
@@ -97,12 +97,6 @@ VertexFans::frameVertex (index_t v, const Eigen::Vector3f& normal)
     const Triangle& t = candidates_[entry.triangle];
     corners_[entry.triangle][t[0] == v ? 0 : t[1] == v ? 1 : 2] = entry.corner;
   }
-}
-
-void
-VertexFans::setNormal (index_t vertex, const Eigen::Vector3f& normal)
-{
-  frameVertex (vertex, normal);
 }
 
 Corner
@@ -188,7 +182,7 @@ VertexFans::cornerOf (std::uint32_t t, index_t vertex) const
 }
 
 Fit
-VertexFans::fitAt (index_t vertex, const Corner& corner, index_t other, int limit) const
+VertexFans::fitAt (index_t vertex, const Corner& corner, index_t other) const
 {
   if (corner.width == 0)
     return (Fit::degenerate);
@@ -200,7 +194,7 @@ VertexFans::fitAt (index_t vertex, const Corner& corner, index_t other, int limi
     on_edge += entry.others[0] == other || entry.others[1] == other;
     overlap |= entry.corner.overlaps (corner);
   }
-  return (on_edge >= limit ? Fit::edge : overlap ? Fit::overlap : Fit::fits);
+  return (on_edge >= 2 ? Fit::edge : overlap ? Fit::overlap : Fit::fits);
 }
 
 Fit
@@ -209,25 +203,13 @@ VertexFans::fit (std::uint32_t t) const
   const Triangle& v = candidates_[t];
   Fit worst = Fit::fits;
   for (int i = 0; i < 3 && worst != Fit::edge; ++i) {
-    const Fit at = fitAt (v[i], corners_[t][i], v[(i + 1) % 3], 2);
+    const Fit at = fitAt (v[i], corners_[t][i], v[(i + 1) % 3]);
     if (at != Fit::fits && (worst == Fit::fits || at == Fit::edge))
       worst = at;
   }
   return (worst);
 }
 
-Fit
-VertexFans::fitNew (const Triangle& v) const
-{
-  Fit worst = Fit::fits;
-  for (int i = 0; i < 3 && worst != Fit::edge; ++i) {
-    const Fit at = fitAt (
-        v[i], cornerAt (v[i], v[(i + 1) % 3], v[(i + 2) % 3]), v[(i + 1) % 3], 2);
-    if (at != Fit::fits && (worst == Fit::fits || at == Fit::edge))
-      worst = at;
-  }
-  return (worst);
-}
 } // namespace manifold
 } // namespace fan_mesh
 } // namespace pcl

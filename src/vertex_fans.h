@@ -69,12 +69,6 @@ public:
   Fit
   fit (std::uint32_t t) const;
 
-  /** \brief Whether a triangle (not a candidate) over the three vertices \a triangle
-   * could be added now: its edges in at most one taken triangle, its corners
-   * overlapping none (its own edges may be taken triangles' edges). */
-  Fit
-  fitNew (const Triangle& triangle) const;
-
   /** \brief Take candidate \a t (not taken). */
   void
   take (std::uint32_t t);
@@ -118,13 +112,6 @@ public:
     return (frames_[vertex]);
   }
 
-  /** \brief The unit normal of \a vertex (either side). */
-  inline Eigen::Vector3f
-  normal (index_t vertex) const
-  {
-    return (frames_[vertex][0].cross (frames_[vertex][1]));
-  }
-
   inline const Triangle&
   candidate (std::uint32_t t) const
   {
@@ -150,14 +137,9 @@ private:
   locate (index_t vertex, std::uint32_t t) const;
 
   /** \brief Whether \a corner at \a vertex overlaps a taken triangle's, or the edge
-   * to \a other is in \a limit taken triangles or more. */
+   * to \a other is in two taken triangles already. */
   Fit
-  fitAt (index_t vertex, const Corner& corner, index_t other, int limit) const;
-
-  /** \brief Frame \a vertex's tangent plane by \a normal, and work out its candidates'
-   * corners in it. */
-  void
-  frameVertex (index_t vertex, const Eigen::Vector3f& normal);
+  fitAt (index_t vertex, const Corner& corner, index_t other) const;
 
   /** \brief The corner over the points \a a and \a b seen from \a vertex; width 0 when
    * degenerate. */

@@ -39,7 +39,8 @@ struct FanMeshStatistics {
   std::size_t refused_overlap = 0;
   /// refused: would have joined a component to itself the other way round
   std::size_t refused_orientation = 0;
-  /// taken, then removed: the smaller fans at a vertex that had more than one
+  /// taken, then removed: the smaller fans at a vertex that had more than one, and the
+  /// rings around holes that were widened to be closed
   std::size_t removed_extra_fans = 0;
   /// taken, then removed: components of under 4 triangles beside one of 100 times as
   /// many
@@ -108,8 +109,8 @@ operator<< (std::ostream& os, const FanMeshStatistics& s)
   if (s.candidates > 0)
     os << "manifold: candidates " << s.candidates << ", refused " << s.refused_edge
        << " (edge) " << s.refused_overlap << " (overlap) " << s.refused_orientation
-       << " (orientation), removed " << s.removed_extra_fans << " (extra fans) "
-       << s.removed_slivers << " (slivers)\n"
+       << " (orientation), removed " << s.removed_extra_fans
+       << " (extra fans, widened holes) " << s.removed_slivers << " (slivers)\n"
        << "holes filled         " << s.holes_filled << " (" << s.hole_triangles
        << " triangles), " << s.boundary_loops << " boundary loops left, "
        << s.edges_flipped << " edges flipped\n"
