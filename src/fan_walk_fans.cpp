@@ -7,6 +7,7 @@
  * keeps.
  */
 
+#include <pcl/fan_mesh/nearest_ties.h>
 #include <pcl/surface/triangle_selection_record.h>
 
 #include "fan_walk_state.h"
@@ -107,13 +108,16 @@ FanWalk::searchNeighbors (index_t center, int count, FanWorkspace& workspace) co
   const auto same = [&] (index_t index, const Eigen::Vector3f& position) {
     return (positions_[index] == position);
   };
-  // Wider while copies left out leave fewer than count, up to 8 times as many as asked
+  // Wider while copies left out leave fewer than count, or while the farthest point
+  // found is tied with the count-th (nearest_ties.h), up to 8 times as many as asked
   // for.
+  const int limit = 8 * (count + 1);
   for (int wanted = count + 1;;) {
     search_.nearestKSearch (
         center, wanted, workspace.search_indices, workspace.search_sqr_distances);
     neighbors.clear();
     workspace.has_earlier_twin = false;
+    float farthest = 0.0f;
     for (const index_t index : workspace.search_indices) {
       if (index == center)
         continue;
@@ -123,14 +127,11 @@ FanWalk::searchNeighbors (index_t center, int count, FanWorkspace& workspace) co
       }
       const Eigen::Vector3f offset = positions_[index] - origin;
       neighbors.push_back ({index, offset, offset.squaredNorm()});
+      farthest = std::max (farthest, neighbors.back().sqr_distance);
     }
     // Distances are recomputed from the offsets and ties broken by index, so that every
-    // search method that finds the same neighbours yields the same fan.
-    std::sort (
-        neighbors.begin(), neighbors.end(), [] (const Neighbor& a, const Neighbor& b) {
-          return (a.sqr_distance < b.sqr_distance ||
-                  (a.sqr_distance == b.sqr_distance && a.index < b.index));
-        });
+    // exact search yields the same fan.
+    std::sort (neighbors.begin(), neighbors.end(), nearerOrLowerIndex<Neighbor>);
     // Copies share a distance: each is dropped after the copy of a smaller index in its
     // run of ties.
     std::size_t kept = 0;
@@ -143,12 +144,19 @@ FanWalk::searchNeighbors (index_t center, int count, FanWorkspace& workspace) co
         neighbors[kept++] = neighbors[i];
     }
     neighbors.resize (kept);
-    const bool all_found =
-        workspace.search_indices.size() < static_cast<std::size_t> (wanted);
-    if (kept >= static_cast<std::size_t> (count) || all_found ||
-        wanted >= 8 * (count + 1))
+    const std::size_t returned = workspace.search_indices.size();
+    const bool enough =
+        kept >= static_cast<std::size_t> (count) &&
+        !tieAtCut (returned,
+                   static_cast<std::size_t> (wanted),
+                   farthest,
+                   neighbors[static_cast<std::size_t> (count) - 1].sqr_distance);
+    if (enough || returned < static_cast<std::size_t> (wanted) || wanted >= limit)
       break;
-    wanted = std::min (8 * (count + 1), wanted + (count - static_cast<int> (kept)));
+    wanted = std::min (limit,
+                       kept >= static_cast<std::size_t> (count)
+                           ? 2 * wanted
+                           : wanted + (count - static_cast<int> (kept)));
   }
   if (neighbors.size() > static_cast<std::size_t> (count))
     neighbors.resize (count);

@@ -15,11 +15,14 @@
 #include <iterator>
 #include <limits>
 #include <utility>
+#include <vector>
 
 namespace pcl {
 namespace fan_mesh {
 Indices
-mortonOrder (const PointPositions& positions, const Indices& indices)
+mortonOrder (const PointPositions& positions,
+             const Indices& indices,
+             std::size_t* copies)
 {
   Eigen::Vector3d lower =
       Eigen::Vector3d::Constant (std::numeric_limits<double>::max());
@@ -57,11 +60,27 @@ mortonOrder (const PointPositions& positions, const Indices& indices)
   radixSort<8> (keyed, buffer, 64, [] (const std::pair<std::uint64_t, index_t>& k) {
     return (k.first);
   });
+  // Copies of a position share its code: they are counted in each run of equal codes,
+  // from its positions sorted.
+  std::vector<std::array<float, 3>> run;
+  if (copies)
+    *copies = 0;
   for (std::size_t i = 0, j; i < keyed.size(); i = j) {
     for (j = i + 1; j < keyed.size() && keyed[j].first == keyed[i].first; ++j) {
     }
-    if (j - i > 1)
-      std::sort (keyed.begin() + i, keyed.begin() + j);
+    if (j - i < 2)
+      continue;
+    std::sort (keyed.begin() + i, keyed.begin() + j);
+    if (!copies)
+      continue;
+    run.clear();
+    for (std::size_t r = i; r < j; ++r) {
+      const auto p = positions[keyed[r].second];
+      run.push_back ({p.x(), p.y(), p.z()});
+    }
+    std::sort (run.begin(), run.end());
+    *copies +=
+        static_cast<std::size_t> (run.end() - std::unique (run.begin(), run.end()));
   }
   Indices order;
   reserveOnHugePages (order, keyed.size());

@@ -43,6 +43,10 @@ foreach(source ${FAN_MESH_TEST_SOURCES})
   if(name STREQUAL "test_mesh_io")
     target_link_libraries(${name} PRIVATE VTK::IOLegacy VTK::CommonDataModel)
   endif()
+  if(name STREQUAL "test_fan_mesh_search")
+    # PCL's octree search is one of the exact searches compared.
+    target_link_libraries(${name} PRIVATE pcl_octree)
+  endif()
   if(name STREQUAL "test_installed_tools_render")
     # Runs the installed tools: after InstallIntoScratchPrefix.
     target_link_libraries(${name} PRIVATE VTK::IOImage VTK::CommonDataModel)

@@ -18,6 +18,8 @@
 #include "triangle_fan.h" // src/: the fan of one centre, tested on its own
 
 #include <cmath>
+#include <limits>
+#include <sstream>
 
 using namespace fan_mesh_test;
 
@@ -234,6 +236,31 @@ TEST (FanMeshReconstruction, HonoursIndices)
       EXPECT_LT ((*cloud)[v].x, 14.5f);
   EXPECT_EQ (fan_mesh.getStatistics().points, left->size());
   EXPECT_GT (rectangleCoverage (mesh, 0.0f, 14.0f, 0.0f, 29.0f, 1e-4), 99.9);
+}
+
+TEST (FanMeshReconstruction, StatisticsSayWhatThePointsCount)
+{
+  // 900 grid points, 3 of them not finite, and 60 copies: 20 positions copied 3 times.
+  const Cloud::Ptr cloud = makeGrid (30, 30, 1.0);
+  for (int i = 0; i < 3; ++i)
+    (*cloud)[100 + i].x = std::numeric_limits<float>::quiet_NaN();
+  for (int c = 0; c < 20; ++c)
+    for (int i = 0; i < 3; ++i)
+      cloud->push_back ((*cloud)[static_cast<std::size_t> (200 + 17 * c)]);
+  pcl::FanMeshStatistics statistics;
+  const pcl::PolygonMesh mesh = reconstruct (cloud, {}, &statistics);
+  EXPECT_EQ (statistics.input_points, 960u);
+  EXPECT_EQ (statistics.points, 957u);
+  EXPECT_EQ (statistics.copies, 60u);
+  for (const pcl::Vertices& t : mesh.polygons)
+    for (const pcl::index_t v : t.vertices)
+      EXPECT_LT (v, 900) << "a copy is in a triangle";
+  std::ostringstream printed;
+  printed << statistics;
+  EXPECT_NE (
+      printed.str().find ("957 finite of 960 given, 60 of them copies of another"),
+      std::string::npos)
+      << printed.str();
 }
 
 TEST (FanMeshReconstruction, BothReconstructOverloadsAgreeAndAreDeterministic)

@@ -417,9 +417,10 @@ private:
   collectValidPoints (Indices& valid) const;
 
   /** \brief The order in which centres are tried: a Morton (Z-order) walk, cache
-   * friendly and independent of the input order's quirks; deterministic. */
+   * friendly and independent of the input order's quirks; deterministic. \a copies is
+   * set to the number of points that are copies of another. */
   Indices
-  spatialWalkOrder (const Indices& valid) const;
+  spatialWalkOrder (const Indices& valid, std::size_t& copies) const;
 
   /** \brief What the walk over the centres (fan_mesh::walkFans) is told, for a walk of
    * \a points points. */

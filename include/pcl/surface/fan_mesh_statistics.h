@@ -11,8 +11,13 @@
 namespace pcl {
 /** \brief What one FanMeshReconstruction run did, step by step. */
 struct FanMeshStatistics {
-  /// points taking part: the finite ones (of the indices, when given)
+  /// points given: the cloud's, or its indices when set
+  std::size_t input_points = 0;
+  /// points taking part: the finite ones of those given (copies included)
   std::size_t points = 0;
+  /// of them, copies of another (the same position as a point of a smaller index): they
+  /// make no fan of their own and no triangle uses them
+  std::size_t copies = 0;
   std::size_t centers = 0;       ///< points used as a fan centre (§3.2)
   std::size_t fans_dropped = 0;  ///< fans that dropped a neighbour (§4.2)
   std::size_t fans_inserted = 0; ///< fans that inserted a further neighbour (§4.3)
@@ -90,7 +95,8 @@ operator<< (std::ostream& os, const FanMeshStatistics& s)
                 ? 0.0
                 : 100.0 * static_cast<double> (part) / static_cast<double> (whole));
   };
-  os << "points               " << s.points << '\n'
+  os << "points               " << s.points << " finite of " << s.input_points
+     << " given, " << s.copies << " of them copies of another\n"
      << "centers              " << s.centers << " (" << pct (s.centers, s.points)
      << " %)\n"
      << "fans dropped         " << s.fans_dropped << '\n'

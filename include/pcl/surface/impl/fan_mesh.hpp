@@ -127,6 +127,7 @@ pcl::FanMeshReconstruction<PointInT>::meshCloud (TriangleOutput& triangles,
     convertCloud();
     return;
   }
+  statistics_.input_points = indices_->size();
   statistics_.points = valid.size();
 
   // With smoothing, the steps below see the smoothed cloud as input_; the user's cloud
@@ -154,7 +155,7 @@ pcl::FanMeshReconstruction<PointInT>::meshCloud (TriangleOutput& triangles,
     if (step == 0)
       search->setInputCloud (input_, pcl::make_shared<const Indices> (valid));
     else if (step == 1)
-      walk = spatialWalkOrder (valid);
+      walk = spatialWalkOrder (valid, statistics_.copies);
     else
       convertCloud();
   };
@@ -324,9 +325,10 @@ pcl::FanMeshReconstruction<PointInT>::collectValidPoints (Indices& valid) const
 
 template <typename PointInT>
 pcl::Indices
-pcl::FanMeshReconstruction<PointInT>::spatialWalkOrder (const Indices& valid) const
+pcl::FanMeshReconstruction<PointInT>::spatialWalkOrder (const Indices& valid,
+                                                        std::size_t& copies) const
 {
-  return (fan_mesh::mortonOrder (fan_mesh::PointPositions (*input_), valid));
+  return (fan_mesh::mortonOrder (fan_mesh::PointPositions (*input_), valid, &copies));
 }
 
 template <typename PointInT>

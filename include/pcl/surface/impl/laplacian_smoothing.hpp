@@ -8,6 +8,7 @@
 
 #include <pcl/common/point_tests.h>
 #include <pcl/console/print.h>
+#include <pcl/fan_mesh/nearest_ties.h>
 #include <pcl/fan_mesh/thread_count.h>
 #include <pcl/search/uniform_grid.h>
 #include <pcl/surface/fan_mesh/fan_walk.h>
@@ -16,6 +17,7 @@
 
 #include <pcl/surface/impl/processing.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 
@@ -127,20 +129,46 @@ pcl::LaplacianSmoothing<PointT>::collectNeighborhoods (const Indices& members,
     search.reset (new pcl::search::UniformGrid<PointT> (false));
   search->setInputCloud (input_, pcl::make_shared<const Indices> (members));
   // Up to k_ neighbours per point in fixed slots (filled in parallel), then packed.
+  // They are the same for every exact search: distances recomputed, ties ordered by
+  // index and the query widened across a tie at the k-th (nearest_ties.h), up to 8
+  // times as many.
   const std::size_t k = static_cast<std::size_t> (k_);
   std::vector<std::uint32_t> slots (members.size() * k), counts (members.size(), 0);
 #pragma omp parallel num_threads(fan_mesh::threadCount(threads_))
   {
     Indices found;
     std::vector<float> sqr_distances;
+    struct Near {
+      index_t index;
+      float sqr_distance;
+    };
+    std::vector<Near> near;
 #ifdef _OPENMP
 #pragma omp for schedule(dynamic, 1024)
 #endif
     for (long long m = 0; m < static_cast<long long> (members.size()); ++m) {
-      search->nearestKSearch ((*input_)[members[m]], k_ + 1, found, sqr_distances);
-      for (const index_t neighbor : found)
-        if (neighbor != members[m] && counts[m] < k)
-          slots[m * k + counts[m]++] = member_of[neighbor];
+      const index_t self = members[m];
+      const Eigen::Vector3f at = (*input_)[self].getVector3fMap();
+      for (int wanted = k_ + 1;; wanted = std::min (8 * (k_ + 1), 2 * wanted)) {
+        search->nearestKSearch ((*input_)[self], wanted, found, sqr_distances);
+        near.clear();
+        float farthest = 0.0f;
+        for (const index_t neighbor : found)
+          if (neighbor != self) {
+            near.push_back (
+                {neighbor, ((*input_)[neighbor].getVector3fMap() - at).squaredNorm()});
+            farthest = std::max (farthest, near.back().sqr_distance);
+          }
+        std::sort (near.begin(), near.end(), fan_mesh::nearerOrLowerIndex<Near>);
+        if (near.size() < k || wanted >= 8 * (k_ + 1) ||
+            !fan_mesh::tieAtCut (found.size(),
+                                 static_cast<std::size_t> (wanted),
+                                 farthest,
+                                 near[k - 1].sqr_distance))
+          break;
+      }
+      for (std::size_t i = 0; i < near.size() && counts[m] < k; ++i)
+        slots[m * k + counts[m]++] = member_of[near[i].index];
     }
   }
   std::vector<std::uint32_t> offsets (1, 0), neighbors;
