@@ -5,8 +5,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_dependencies.sh
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DPCL_FAN_MESH_BUILD_TESTS=OFF
-cmake --build build -j2
+bash scripts/build_tools.sh build
 mkdir -p build/demo
 build/apps/pcl_fan_mesh_scan torus build/demo/torus_scan.pcd -points 200000 -views 6
 build/apps/pcl_fan_mesh build/demo/torus_scan.pcd build/demo/torus_mesh.ply

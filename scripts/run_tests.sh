@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Builds everything with the tests and runs them (the data tests skip without ../shared/data).
+# Builds everything with the tests and runs them (the data tests skip without ../shared/data), then
+# checks that the quick start's build step leaves a complete, installable build.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_dependencies.sh
@@ -7,3 +8,4 @@ bash scripts/check_format.sh
 cmake -S . -B build-test -DCMAKE_BUILD_TYPE=Release -DPCL_FAN_MESH_BUILD_TESTS=ON
 cmake --build build-test -j2
 ctest --test-dir build-test --output-on-failure -j2
+bash scripts/check_quick_start.sh
