@@ -283,8 +283,12 @@ run (int argc, char** argv)
   fan_mesh.reconstruct (mesh);
   stages.end (std::to_string (mesh.polygons.size()) + " polygons");
   if (mesh.polygons.empty()) {
-    stages.fail ("no triangle could be built from '" + input +
-                 "' (too few, collinear or non-finite points)");
+    const pcl::FanMeshStatistics& s = fan_mesh.getStatistics();
+    stages.fail (
+        "no triangle could be built from '" + input +
+        "' (too few, collinear or non-finite points: " + std::to_string (s.points) +
+        " finite of " + std::to_string (s.input_points) + ", at " +
+        std::to_string (s.points - s.copies) + " distinct positions)");
     return (EXIT_FAILURE);
   }
   // The triangles index the points of the input in its order, so the input's own fields

@@ -12,7 +12,6 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
-#include <iterator>
 #include <limits>
 #include <utility>
 #include <vector>
@@ -60,9 +59,10 @@ mortonOrder (const PointPositions& positions,
   radixSort<8> (keyed, buffer, 64, [] (const std::pair<std::uint64_t, index_t>& k) {
     return (k.first);
   });
-  // Copies of a position share its code: they are counted in each run of equal codes,
-  // from its positions sorted.
-  std::vector<std::array<float, 3>> run;
+  // Copies of a position share its code: in each run of equal codes, the points are
+  // sorted by (position, index), and those after the first of a position are copies.
+  constexpr index_t copy = -1;
+  std::vector<std::pair<std::array<float, 3>, std::size_t>> run;
   if (copies)
     *copies = 0;
   for (std::size_t i = 0, j; i < keyed.size(); i = j) {
@@ -76,18 +76,20 @@ mortonOrder (const PointPositions& positions,
     run.clear();
     for (std::size_t r = i; r < j; ++r) {
       const auto p = positions[keyed[r].second];
-      run.push_back ({p.x(), p.y(), p.z()});
+      run.push_back ({{p.x(), p.y(), p.z()}, r}); // r: in index order within the run
     }
     std::sort (run.begin(), run.end());
-    *copies +=
-        static_cast<std::size_t> (run.end() - std::unique (run.begin(), run.end()));
+    for (std::size_t r = 1; r < run.size(); ++r)
+      if (run[r].first == run[r - 1].first) {
+        keyed[run[r].second].second = copy;
+        ++*copies;
+      }
   }
   Indices order;
-  reserveOnHugePages (order, keyed.size());
-  std::transform (keyed.begin(),
-                  keyed.end(),
-                  std::back_inserter (order),
-                  [] (const auto& k) { return (k.second); });
+  reserveOnHugePages (order, keyed.size() - (copies ? *copies : 0));
+  for (const auto& k : keyed)
+    if (k.second != copy)
+      order.push_back (k.second);
   return (order);
 }
 } // namespace fan_mesh

@@ -417,8 +417,9 @@ private:
   collectValidPoints (Indices& valid) const;
 
   /** \brief The order in which centres are tried: a Morton (Z-order) walk, cache
-   * friendly and independent of the input order's quirks; deterministic. \a copies is
-   * set to the number of points that are copies of another. */
+   * friendly and independent of the input order's quirks; deterministic. The copies of
+   * a point (the same position as a point of a smaller index) are left out, and counted
+   * in \a copies. */
   Indices
   spatialWalkOrder (const Indices& valid, std::size_t& copies) const;
 

@@ -147,9 +147,9 @@ walkFans (const FanWalkParameters& parameters,
 /** \brief \a indices (finite points of \a positions) in Morton (Z-order) of their
  * positions in their bounding box, equal codes (coincident points only) by index: a
  * spatial order, cache friendly for work that visits each point's neighbours, and
- * independent of the input order's quirks. O(n) (radix sort). With \a copies, it is
- * set to the number of points that are copies of another (the same position as a point
- * of a smaller index). */
+ * independent of the input order's quirks. O(n) (radix sort). With \a copies, the
+ * points that are copies of another (the same position as a point of a smaller index)
+ * are left out of the order, and \a copies is set to their number. */
 PCL_FAN_MESH_EXPORTS Indices
 mortonOrder (const PointPositions& positions,
              const Indices& indices,

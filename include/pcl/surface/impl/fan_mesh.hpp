@@ -137,25 +137,33 @@ pcl::FanMeshReconstruction<PointInT>::meshCloud (TriangleOutput& triangles,
     const typename PointCloudIn::ConstPtr original;
     ~InputRestorer() { input = original; }
   } restorer{input_, input_};
-  if (smoothing_)
-    input_ = smoothed_ = smoothPoints (valid);
+  // The copies of a point (the same position in the user's cloud as a point of a
+  // smaller index) take no part below: the walk leaves them out, and the smoothing and
+  // the search are given the walk's points, so that no search returns a copy and no
+  // query widens over copies.
+  Indices walk;
+  if (smoothing_) {
+    const Indices distinct = spatialWalkOrder (valid, statistics_.copies);
+    input_ = smoothed_ = smoothPoints (distinct);
+    walk = fan_mesh::mortonOrder (fan_mesh::PointPositions (*input_), distinct);
+  }
 
-  // The user's search is given the points taking part; without one, a local uniform
-  // grid serves (tree_ is the user's parameter and is not replaced).
+  // Without one set by the user, a local uniform grid serves (tree_ is the user's
+  // parameter and is not replaced).
   SearchPtr search = tree_;
   if (!search)
     search.reset (new pcl::search::UniformGrid<PointInT> (false));
-  // The search's build, the walk's order and the output cloud (the smoothed one with
-  // smoothing) are independent steps: with threads, two take them in turn (the first
-  // free thread the next one), and the first out of steps makes room for the output
-  // (prepareRoom) until the last step is done.
-  Indices walk;
-  constexpr int steps = 3;
+  // The walk's order then the search's build, and the output cloud (the smoothed one
+  // with smoothing), are independent steps: with threads, two take them in turn (the
+  // first free thread the next one), and the first out of steps makes room for the
+  // output (prepareRoom) until the last step is done.
+  constexpr int steps = 2;
   const auto runStep = [&] (int step) {
-    if (step == 0)
-      search->setInputCloud (input_, pcl::make_shared<const Indices> (valid));
-    else if (step == 1)
-      walk = spatialWalkOrder (valid, statistics_.copies);
+    if (step == 0) {
+      if (!smoothing_)
+        walk = spatialWalkOrder (valid, statistics_.copies);
+      search->setInputCloud (input_, pcl::make_shared<const Indices> (walk));
+    }
     else
       convertCloud();
   };
