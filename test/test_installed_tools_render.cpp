@@ -9,65 +9,25 @@
 // xvfb-run is absent.
 #include <gtest/gtest.h>
 
-#include <vtkImageData.h>
-#include <vtkNew.h>
-#include <vtkPNGReader.h>
+#include "render_test_support.h"
 
 #include <cstdlib>
 #include <filesystem>
-#include <set>
 #include <string>
 
 namespace {
 
+using render_test::PngFacts;
+using render_test::readPng;
+
 const std::string kBin = FAN_MESH_INSTALLED_BIN_DIR;
-
-struct PngFacts {
-  int width = 0, height = 0;
-  std::size_t colours = 0;
-  double non_white_share = 0.0;
-};
-
-bool
-hasXvfbRun ()
-{
-  return std::system ("command -v xvfb-run > /dev/null 2>&1") == 0;
-}
-
-PngFacts
-readPng (const std::string& path)
-{
-  PngFacts facts;
-  vtkNew<vtkPNGReader> reader;
-  if (!reader->CanReadFile (path.c_str()))
-    return facts;
-  reader->SetFileName (path.c_str());
-  reader->Update();
-  vtkImageData* image = reader->GetOutput();
-  int dims[3];
-  image->GetDimensions (dims);
-  facts.width = dims[0];
-  facts.height = dims[1];
-  const int components = image->GetNumberOfScalarComponents();
-  std::set<unsigned> colours;
-  std::size_t non_white = 0;
-  const auto* pixel = static_cast<const unsigned char*> (image->GetScalarPointer());
-  const std::size_t n = static_cast<std::size_t> (dims[0]) * dims[1];
-  for (std::size_t i = 0; i < n && components >= 3; ++i, pixel += components) {
-    colours.insert ((pixel[0] << 16) | (pixel[1] << 8) | pixel[2]);
-    non_white += (pixel[0] < 250 || pixel[1] < 250 || pixel[2] < 250) ? 1 : 0;
-  }
-  facts.colours = colours.size();
-  facts.non_white_share = n > 0 ? static_cast<double> (non_white) / n : 0.0;
-  return facts;
-}
 
 class InstalledToolsRender : public ::testing::Test {
 protected:
   void
   SetUp () override
   {
-    if (!hasXvfbRun())
+    if (!render_test::hasProgram ("xvfb-run"))
       GTEST_SKIP() << "xvfb-run is not installed (apt-get install xvfb): no display to "
                       "render with";
     // A folder per test: ctest runs the tests side by side (-j), and each SetUp clears
