@@ -43,8 +43,9 @@ foreach(source ${FAN_MESH_TEST_SOURCES})
   if(name STREQUAL "test_mesh_io")
     target_link_libraries(${name} PRIVATE VTK::IOLegacy VTK::CommonDataModel)
   endif()
-  if(name STREQUAL "test_installed_tools_render")
-    # Runs the installed tools: after InstallIntoScratchPrefix.
+  if(name MATCHES "^test_installed_tools_")
+    # Runs the installed tools (render: their PNGs; pcl_viewer: pcl_viewer on their meshes,
+    # test/pcl_viewer/): after InstallIntoScratchPrefix.
     target_link_libraries(${name} PRIVATE VTK::IOImage VTK::CommonDataModel)
     target_compile_definitions(${name} PRIVATE FAN_MESH_INSTALLED_BIN_DIR="${FAN_MESH_INSTALL_PREFIX}/bin")
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED installed_tree)
