@@ -5,8 +5,11 @@ set -euo pipefail
 # gnuplot-nox: bench_scale -plot. libcgal-dev: pcl_fan_mesh_compare's advancing front peer and its intersecting
 # triangle pairs (built only where CMake finds CGAL; the library never uses it). python3-open3d: the tests
 # that check the metrics against ../shared/tools/eval_mesh.py with /usr/bin/python3 (they skip without it).
+# pcl-tools, imagemagick, xdotool: the tests that open our meshes in pcl_viewer under xvfb-run, find its
+# window (xdotool), screenshot it (import) and count what shows (test_installed_tools_pcl_viewer; they skip
+# without them); pcl-tools also gives pcl_viewer and pcl_ply2vtk to the users doc/cli.md points at them.
 packages=(cmake g++ make clang-format libpcl-dev libgtest-dev libeigen3-dev libflann-dev libnanoflann-dev libboost-dev libvtk9-dev libx11-dev xvfb gnuplot-nox
-          libcgal-dev python3-open3d)
+          libcgal-dev python3-open3d pcl-tools imagemagick xdotool)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
