@@ -76,6 +76,17 @@ fan_mesh_tools::CommandLine::text (const std::string& name, std::string& value)
 }
 
 fan_mesh_tools::CommandLine&
+fan_mesh_tools::CommandLine::anyText (const std::string& name, std::string& value)
+{
+  return (valued (name, [name, &value] (const std::string& text) {
+    if (text.empty())
+      return (refuse (name + " needs a value (see -h)"));
+    value = text;
+    return (true);
+  }));
+}
+
+fan_mesh_tools::CommandLine&
 fan_mesh_tools::CommandLine::flag (const std::string& name, bool& value)
 {
   return (add ({name, nullptr, &value}));

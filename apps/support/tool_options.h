@@ -143,6 +143,11 @@ public:
   CommandLine&
   text (const std::string& name, std::string& value);
 
+  /** \brief Option \a name with a text that may start with a dash (numbers, as -cam's
+   * "-1,0,0/..."), not empty, into \a value. */
+  CommandLine&
+  anyText (const std::string& name, std::string& value);
+
   /** \brief Option \a name alone: \a value becomes true when it is given. */
   CommandLine&
   flag (const std::string& name, bool& value);
