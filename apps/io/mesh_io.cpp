@@ -53,11 +53,15 @@ fan_mesh_tools::loadCloud (const std::string& path,
     return (false);
   int result = -1;
   const QuietPcl quiet;
+  // The sensor's pose: a PCD's VIEWPOINT, a PLY's camera element (PCL's readers leave
+  // the identity when there is none).
+  Eigen::Vector4f sensor_origin = Eigen::Vector4f::Zero();
+  Eigen::Quaternionf sensor_orientation = Eigen::Quaternionf::Identity();
   try {
     if (ext == "pcd")
-      result = pcl::io::loadPCDFile (path, blob);
+      result = pcl::io::loadPCDFile (path, blob, sensor_origin, sensor_orientation);
     else if (ext == "ply")
-      result = pcl::io::loadPLYFile (path, blob);
+      result = pcl::io::loadPLYFile (path, blob, sensor_origin, sensor_orientation);
     else if (ext == "obj") {
       result = pcl::io::loadOBJFile (path, blob);
       if (result >= 0)
@@ -122,6 +126,13 @@ fan_mesh_tools::loadCloud (const std::string& path,
       std::all_of (cloud.begin(), cloud.end(), [] (const pcl::PointXYZ& p) {
         return (pcl::isFinite (p));
       });
+  cloud.sensor_orientation_ = sensor_orientation;
+  cloud.sensor_origin_ = sensor_origin;
+  if (origin) // in the coordinates of the cloud, relative to the origin
+    for (int a = 0; a < 3; ++a)
+      cloud.sensor_origin_[a] =
+          static_cast<float> (static_cast<double> (sensor_origin[a]) - (*origin)[a]);
+  cloud.sensor_origin_[3] = 0.0f;
   return (true);
 }
 

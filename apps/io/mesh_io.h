@@ -30,7 +30,9 @@ namespace fan_mesh_tools {
  * the other). \a error tells what failed. With \a origin, an axis stored as double (UTM
  * coordinates ...) is given in \a cloud relative to *origin (the first finite point's,
  * in whole units; 0 for float axes), subtracted in double, so that the float cloud
- * keeps the file's precision; \a blob keeps the file's values. */
+ * keeps the file's precision; \a blob keeps the file's values. \a cloud's
+ * sensor_origin_ (relative to *origin) and sensor_orientation_ are a PCD's VIEWPOINT or
+ * a PLY's camera element, the identity for other files. */
 bool
 loadCloud (const std::string& path,
            pcl::PCLPointCloud2& blob,
