@@ -116,7 +116,7 @@ enum Stage : std::size_t {
 /** What the tool writes and shows besides the mesh statistics. */
 struct Outputs {
   std::string mesh, png;
-  int png_width = 1280, png_height = 960;
+  fan_mesh_tools::RenderSettings render; ///< its sensor is set after loading
   bool ascii = false, view = false;
 };
 
@@ -138,7 +138,7 @@ parseOutputs (const Options& o, const std::string& mesh, Outputs& out)
   }
   std::string error;
   if (!fan_mesh_tools::checkPngOptions (
-          out.png, o.png_size, out.png_width, out.png_height, error) ||
+          {out.png, o.png_size, o.edges, o.cam}, out.render, error) ||
       !fan_mesh_tools::checkCanShow (out.png, out.view, error)) {
     print_error ("error: %s\n", error.c_str());
     return (false);
@@ -181,14 +181,22 @@ writeOutputs (const Outputs& out, const pcl::PolygonMesh& mesh, Stages& stages)
   if (out.png.empty())
     return (true);
   stages.begin ("Rendering " + out.png, render_stage);
+  fan_mesh_tools::RenderReport report;
   if (!fan_mesh_tools::renderToPng (
-          {{&mesh, ""}}, out.png_width, out.png_height, out.png, error)) {
+          {{&mesh, ""}}, out.render, out.png, error, &report)) {
     std::remove (
         out.mesh.c_str()); // all or nothing: the mesh of a failed run does not stay
     stages.fail (error);
     return (false);
   }
-  stages.end (std::to_string (out.png_width) + "x" + std::to_string (out.png_height));
+  char edges[80];
+  std::snprintf (edges,
+                 sizeof (edges),
+                 ", edges %s (median edge %.1f px)",
+                 report.edges ? "on" : "off",
+                 report.median_edge_pixels);
+  stages.end (std::to_string (out.render.width) + "x" +
+              std::to_string (out.render.height) + edges);
   return (true);
 }
 
@@ -234,6 +242,10 @@ run (int argc, char** argv)
     return (EXIT_FAILURE);
   }
   stages.end (std::to_string (cloud->size()) + " points");
+  // The picture looks from the sensor in the file's coordinates, which the mesh keeps.
+  out.render.sensor.origin = cloud->sensor_origin_.head<3>().cast<double>() + origin;
+  out.render.sensor.orientation = cloud->sensor_orientation_;
+  out.render.sensor.organized = fields.height > 1;
   if (!fan_mesh_tools::checkMeshFields (out.mesh, fields, out.ascii, error)) {
     print_error ("error: %s\n", error.c_str());
     return (EXIT_FAILURE);
@@ -264,6 +276,8 @@ run (int argc, char** argv)
     pcl::PointCloud<pcl::PointXYZ>::Ptr smoothed (new pcl::PointCloud<pcl::PointXYZ>);
     smoothing.setInputCloud (cloud);
     smoothing.process (*smoothed);
+    smoothed->sensor_origin_ = cloud->sensor_origin_;
+    smoothed->sensor_orientation_ = cloud->sensor_orientation_;
     if (!fan_mesh_tools::movePositions (fields, *cloud, *smoothed)) {
       stages.fail ("the smoothed positions do not fit the x, y, z fields of '" + input +
                    "'");

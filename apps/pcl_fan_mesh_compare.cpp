@@ -53,8 +53,9 @@ using pcl_fan_mesh_compare::kWithCgal;
 using pcl_fan_mesh_compare::Method;
 
 struct Options {
-  int runs = 3, k = 8, png_width = 1920, png_height = 960;
-  std::string gt_path, out_dir, png, png_size = "1920x960";
+  int runs = 3, k = 8;
+  std::string gt_path, out_dir, png, png_size = "1920x960", edges = "auto", cam;
+  fan_mesh_tools::RenderSettings render; ///< its sensor is set after loading
 };
 
 /** -runs: 1 to 1000. */
@@ -81,10 +82,22 @@ printHelp (const char* name)
       "fan_mesh_fans_flann.ply,\n"
       "                    fan_mesh_fans_sorted_axis.ply, gp3.ply%s into DIR "
       "(default none)\n"
-      "    -png FILE.png   render FM manifold and GP3 side by side (needs an X "
-      "display)\n"
-      "                    (default none)\n"
+      "    -png FILE.png   render FM manifold and GP3 side by side, in the cloud's rgb "
+      "colours when it has\n"
+      "                    them (needs an X display; default none)\n"
       "    -png_size WxH   size of the -png image (default %s)\n"
+      "    -edges E        -png: draw the triangles' edges on | off | auto: when the "
+      "median triangle edge\n"
+      "                    on screen is at least %g pixels (default auto)\n"
+      "    -cam C          -png's camera, pcl_viewer's syntax: "
+      "fx,fy,fz/px,py,pz/ux,uy,uz (focal point,\n"
+      "                    position, up), or pcl_viewer's camera line "
+      "near,far/focal/pos/up/fovy/w,h/x,y\n"
+      "                    (fovy in radians), or a .cam file holding it (default: from "
+      "the cloud's sensor,\n"
+      "                    PCD VIEWPOINT, when it has one or is organized; else a "
+      "fixed "
+      "view)\n"
       "    -h, --help      this help\n",
       name,
       kWithCgal ? " and CGAL's advancing front (AFSR)" : "",
@@ -93,7 +106,8 @@ printHelp (const char* name)
       fan_mesh_tools::rangeText (pcl::fan_mesh::k_range).c_str(),
       d.k,
       kWithCgal ? ", afsr.ply" : "",
-      d.png_size.c_str());
+      d.png_size.c_str(),
+      fan_mesh_tools::kEdgeMinimumPixels);
 }
 
 /** FanMeshReconstruction as the table runs it: its manifold output, and its fans with
@@ -217,7 +231,9 @@ parseOptions (int argc, char** argv, Options& o)
       .number ("-k", o.k)
       .text ("-out", o.out_dir)
       .text ("-png", o.png)
-      .text ("-png_size", o.png_size);
+      .text ("-png_size", o.png_size)
+      .text ("-edges", o.edges)
+      .anyText ("-cam", o.cam);
   if (const std::optional<int> exit_code = line.read())
     return (exit_code);
   std::string error;
@@ -225,7 +241,7 @@ parseOptions (int argc, char** argv, Options& o)
       !fan_mesh_tools::checkRange ("-k", o.k, pcl::fan_mesh::k_range))
     return (1);
   if (!fan_mesh_tools::checkPngOptions (
-          o.png, o.png_size, o.png_width, o.png_height, error)) {
+          {o.png, o.png_size, o.edges, o.cam}, o.render, error)) {
     std::fprintf (stderr, "error: %s\n", error.c_str());
     return (1);
   }
@@ -277,7 +293,8 @@ positionsOnly (const pcl::PCLPointCloud2& cloud)
 bool
 writeOutputs (const Options& o,
               std::vector<Method>& methods,
-              pcl::PCLPointCloud2* file_points)
+              pcl::PCLPointCloud2* file_points,
+              const pcl::PCLPointCloud2& fields)
 {
   std::string error;
   // All or nothing: when one output fails, the ones this run wrote are removed.
@@ -304,13 +321,13 @@ writeOutputs (const Options& o,
       return (fail());
     written.push_back (path);
   }
-  if (!o.png.empty() &&
-      !fan_mesh_tools::renderToPng ({{&methods.front().mesh, methods.front().name},
-                                     {&methods[kGp3Row].mesh, methods[kGp3Row].name}},
-                                    o.png_width,
-                                    o.png_height,
-                                    o.png,
-                                    error))
+  // The meshes index the input's points, so that the file's fields colour them.
+  if (!o.png.empty() && !fan_mesh_tools::renderToPng (
+                            {{&methods.front().mesh, methods.front().name, &fields},
+                             {&methods[kGp3Row].mesh, methods[kGp3Row].name, &fields}},
+                            o.render,
+                            o.png,
+                            error))
     return (fail());
   return (true);
 }
@@ -334,6 +351,16 @@ run (int argc, char** argv)
   if (!fan_mesh_tools::loadCloud (argv[1], fields, *cloud, error, &origin)) {
     std::fprintf (stderr, "error: %s\n", error.c_str());
     return (EXIT_FAILURE);
+  }
+  // The picture shows the meshed positions, relative to the origin: so are the sensor
+  // and the -cam camera (given in the file's coordinates).
+  o.render.sensor.origin = cloud->sensor_origin_.head<3>().cast<double>();
+  o.render.sensor.frame_origin = -origin;
+  o.render.sensor.orientation = cloud->sensor_orientation_;
+  o.render.sensor.organized = fields.height > 1;
+  if (o.render.camera) {
+    o.render.camera->focal -= origin;
+    o.render.camera->position -= origin;
   }
   fan_mesh_tools::TriangleSoup gt;
   pcl::PolygonMesh gt_mesh;
@@ -442,7 +469,7 @@ run (int argc, char** argv)
 
   pcl::PCLPointCloud2 file_points =
       origin.isZero() ? pcl::PCLPointCloud2() : positionsOnly (fields);
-  return (writeOutputs (o, methods, origin.isZero() ? nullptr : &file_points)
+  return (writeOutputs (o, methods, origin.isZero() ? nullptr : &file_points, fields)
               ? EXIT_SUCCESS
               : EXIT_FAILURE);
 }

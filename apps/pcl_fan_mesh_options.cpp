@@ -8,6 +8,7 @@
 #include <pcl/console/print.h>
 #include <pcl/surface/fan_mesh_parameters.h>
 
+#include "support/mesh_render.h"
 #include "support/tool_options.h"
 
 #include <algorithm>
@@ -83,10 +84,23 @@ printHelp (const char* name)
       "16 batches of at\n"
       "                         least 4096 points (default auto)\n"
       "    -ascii               write PLY/VTK as text (default binary)\n"
-      "    -png FILE.png        also render the mesh off screen into FILE.png (needs "
-      "an X display,\n"
-      "                         e.g. xvfb-run -a; default none)\n"
+      "    -png FILE.png        also render the mesh off screen into FILE.png, in the "
+      "cloud's rgb colours when\n"
+      "                         it has them (needs an X display, e.g. xvfb-run -a; "
+      "default none)\n"
       "    -png_size WxH        size of the -png image in pixels (default 1280x960)\n"
+      "    -edges E             -png: draw the triangles' edges on | off | auto: when "
+      "the median triangle\n"
+      "                         edge on screen is at least %g pixels (default auto)\n"
+      "    -cam C               -png's camera, pcl_viewer's syntax: "
+      "fx,fy,fz/px,py,pz/ux,uy,uz (focal point,\n"
+      "                         position, up), or pcl_viewer's camera line "
+      "near,far/focal/pos/up/fovy/w,h/x,y\n"
+      "                         (fovy in radians), or a .cam file holding it (default: "
+      "from the cloud's\n"
+      "                         sensor, PCD VIEWPOINT, when it has one or is "
+      "organized; "
+      "else a fixed view)\n"
       "    -view                show the mesh in PCLVisualizer when done (default "
       "off)\n"
       "    -q                   print errors only, no progress bar (default: stage "
@@ -121,7 +135,8 @@ printHelp (const char* name)
       rangeText (ranges::normal_sigma_range, true).c_str(),
       d.smooth_normal_sigma,
       rangeText (thread_range).c_str(),
-      Reconstruction::largest_batch);
+      Reconstruction::largest_batch,
+      fan_mesh_tools::kEdgeMinimumPixels);
 }
 
 /** Whether \a name is one of \a choices; else false with the error line "-option must
@@ -195,6 +210,8 @@ readOptions (int argc, char** argv, Options& o)
       .flag ("-ascii", o.ascii)
       .text ("-png", o.png)
       .text ("-png_size", o.png_size)
+      .text ("-edges", o.edges)
+      .anyText ("-cam", o.cam)
       .flag ("-view", o.view)
       .flag ("-q", o.quiet);
   return (line.read());

@@ -13,10 +13,13 @@
 #include <vtkActor.h>
 #include <vtkCamera.h>
 #include <vtkCellArray.h>
+#include <vtkFloatArray.h>
 #include <vtkIdTypeArray.h>
 #include <vtkLight.h>
+#include <vtkMatrix4x4.h>
 #include <vtkNew.h>
 #include <vtkPNGWriter.h>
+#include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
@@ -25,23 +28,65 @@
 #include <vtkRenderWindow.h>
 #include <vtkTextActor.h>
 #include <vtkTextProperty.h>
+#include <vtkUnsignedCharArray.h>
 #include <vtkWindowToImageFilter.h>
 
 #include "io/mesh_io.h"
 #include <X11/Xlib.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 
 namespace {
-/** The triangles of \a mesh as VTK poly data built directly (no per-point conversion
- * through PCL point types); \a box grows by the vertices the triangles use. Non-finite
- * points, which no triangle uses, are moved onto a used one so that VTK's bounds stay
- * finite. */
-vtkSmartPointer<vtkPolyData>
-polyDataOf (const pcl::PolygonMesh& mesh, Eigen::AlignedBox3f& box)
+using Rgb = std::array<unsigned char, 3>;
+
+/** The colours of the points of \a cloud from its rgb or rgba field (PCL's packed
+ * 0x00RRGGBB in 4 bytes); empty when it has none, or when every point is black (a
+ * field left unset). */
+std::vector<Rgb>
+coloursOf (const pcl::PCLPointCloud2& cloud)
 {
+  const pcl::PCLPointField* field = nullptr;
+  for (const pcl::PCLPointField& f : cloud.fields)
+    if ((f.name == "rgb" || f.name == "rgba") &&
+        (f.datatype == pcl::PCLPointField::FLOAT32 ||
+         f.datatype == pcl::PCLPointField::UINT32 ||
+         f.datatype == pcl::PCLPointField::INT32) &&
+        f.offset + 4 <= cloud.point_step)
+      field = &f;
+  const std::size_t n = static_cast<std::size_t> (cloud.width) * cloud.height;
+  if (!field || cloud.data.size() < n * cloud.point_step)
+    return {};
+  std::vector<Rgb> colours (n);
+  bool any = false;
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t packed = 0;
+    std::memcpy (&packed, cloud.data.data() + i * cloud.point_step + field->offset, 4);
+    colours[i] = {static_cast<unsigned char> ((packed >> 16) & 0xff),
+                  static_cast<unsigned char> ((packed >> 8) & 0xff),
+                  static_cast<unsigned char> (packed & 0xff)};
+    any = any || (packed & 0xffffff) != 0;
+  }
+  return (any ? colours : std::vector<Rgb>());
+}
+
+/** The triangles of \a view's mesh as VTK poly data built directly (no per-point
+ * conversion through PCL point types), with the points' colours as scalars when its
+ * colour cloud has them; \a box grows by the vertices the triangles use, and \a used
+ * gets those vertices. Non-finite points, which no triangle uses, are moved onto a used
+ * one so that VTK's bounds stay finite. */
+vtkSmartPointer<vtkPolyData>
+polyDataOf (const fan_mesh_tools::MeshView& view,
+            Eigen::AlignedBox3f& box,
+            std::vector<Eigen::Vector3f>& used)
+{
+  const pcl::PolygonMesh& mesh = *view.mesh;
   std::vector<Eigen::Vector3f> positions = pcl::fan_mesh::positionsOf (mesh.cloud);
+  std::vector<bool> is_used (positions.size(), false);
   vtkNew<vtkIdTypeArray> offsets, connectivity;
   offsets->SetNumberOfValues (static_cast<vtkIdType> (mesh.polygons.size()) + 1);
   connectivity->SetNumberOfValues (static_cast<vtkIdType> (3 * mesh.polygons.size()));
@@ -59,6 +104,7 @@ polyDataOf (const pcl::PolygonMesh& mesh, Eigen::AlignedBox3f& box)
     for (const auto v : polygon.vertices) {
       connectivity->SetValue (corners++, static_cast<vtkIdType> (v));
       box.extend (positions[v]);
+      is_used[v] = true;
     }
     offsets->SetValue (++cells, corners);
   }
@@ -73,37 +119,153 @@ polyDataOf (const pcl::PolygonMesh& mesh, Eigen::AlignedBox3f& box)
   for (std::size_t i = 0; i < positions.size(); ++i) {
     const Eigen::Vector3f& p = positions[i].allFinite() ? positions[i] : anywhere;
     points->SetPoint (static_cast<vtkIdType> (i), p.x(), p.y(), p.z());
+    if (is_used[i])
+      used.push_back (p);
   }
   vtkNew<vtkCellArray> triangles;
   triangles->SetData (offsets, connectivity);
   auto poly_data = vtkSmartPointer<vtkPolyData>::New();
   poly_data->SetPoints (points);
   poly_data->SetPolys (triangles);
+  const std::vector<Rgb> colours =
+      coloursOf (view.colours ? *view.colours : mesh.cloud);
+  if (!colours.empty() && colours.size() == positions.size()) {
+    vtkNew<vtkUnsignedCharArray> scalars;
+    scalars->SetName ("rgb");
+    scalars->SetNumberOfComponents (3);
+    scalars->SetNumberOfTuples (static_cast<vtkIdType> (colours.size()));
+    for (std::size_t i = 0; i < colours.size(); ++i)
+      for (int c = 0; c < 3; ++c)
+        scalars->SetValue (static_cast<vtkIdType> (3 * i + c), colours[i][c]);
+    poly_data->GetPointData()->SetScalars (scalars);
+  }
   return (poly_data);
 }
 
-/** One viewport: the mesh shaded flat in light grey-blue with dark edges, its title,
- * the shared camera and a light fixed to the camera (above and to the right of the
- * eye). */
+/** Point normals for smooth shading of \a poly_data: at each vertex the sum of its
+ * triangles' area-weighted normals, each turned towards \a eye first, so that they do
+ * not cancel where neighbouring triangles are oriented apart (the overlapping fan set,
+ * components of a manifold mesh facing apart). The triangles turned are wound the other
+ * way too: OpenGL turns the normals of a triangle seen from behind away again. */
+void
+addNormalsFacing (vtkPolyData& poly_data, const Eigen::Vector3d& eye)
+{
+  const vtkIdType n = poly_data.GetNumberOfPoints();
+  std::vector<Eigen::Vector3d> sums (static_cast<std::size_t> (n),
+                                     Eigen::Vector3d::Zero());
+  vtkDataArray* corners = poly_data.GetPolys()->GetConnectivityArray();
+  const vtkIdType triangles = corners->GetNumberOfTuples() / 3;
+  for (vtkIdType t = 0; t < triangles; ++t) {
+    vtkIdType id[3];
+    Eigen::Vector3d p[3];
+    for (int k = 0; k < 3; ++k) {
+      id[k] = static_cast<vtkIdType> (corners->GetTuple1 (3 * t + k));
+      poly_data.GetPoint (id[k], p[k].data());
+    }
+    Eigen::Vector3d normal = (p[1] - p[0]).cross (p[2] - p[0]);
+    if (normal.dot (eye - p[0]) < 0.0) {
+      normal = -normal;
+      corners->SetTuple1 (3 * t + 1, static_cast<double> (id[2]));
+      corners->SetTuple1 (3 * t + 2, static_cast<double> (id[1]));
+    }
+    for (const vtkIdType v : id)
+      sums[static_cast<std::size_t> (v)] += normal;
+  }
+  vtkNew<vtkFloatArray> normals;
+  normals->SetName ("Normals");
+  normals->SetNumberOfComponents (3);
+  normals->SetNumberOfTuples (n);
+  for (vtkIdType i = 0; i < n; ++i) {
+    const Eigen::Vector3d& sum = sums[static_cast<std::size_t> (i)];
+    const Eigen::Vector3d unit = sum.norm() > 0.0 ? Eigen::Vector3d (sum.normalized())
+                                                  : Eigen::Vector3d::UnitZ();
+    normals->SetTuple3 (i, unit.x(), unit.y(), unit.z());
+  }
+  poly_data.GetPointData()->SetNormals (normals);
+}
+
+/** The median over the triangles in view (a sample of at most 100000 per mesh) of the
+ * mean on-screen length in pixels of a triangle's edges, seen by \a camera in
+ * viewports of \a width x \a height pixels; 0 when no triangle is in view. */
+double
+medianEdgePixels (const std::vector<vtkSmartPointer<vtkPolyData>>& meshes,
+                  vtkCamera& camera,
+                  int width,
+                  int height)
+{
+  vtkMatrix4x4* projection = camera.GetCompositeProjectionTransformMatrix (
+      static_cast<double> (width) / height, -1.0, 1.0);
+  Eigen::Matrix4d to_screen;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c)
+      to_screen (r, c) = projection->GetElement (r, c);
+  std::vector<double> lengths;
+  for (const auto& mesh : meshes) {
+    vtkDataArray* corners = mesh->GetPolys()->GetConnectivityArray();
+    const vtkIdType triangles = corners->GetNumberOfTuples() / 3;
+    const vtkIdType stride = std::max<vtkIdType> (1, triangles / 100000);
+    for (vtkIdType t = 0; t < triangles; t += stride) {
+      Eigen::Vector2d pixel[3];
+      bool in_front = true;
+      for (int k = 0; k < 3 && in_front; ++k) {
+        double p[3];
+        mesh->GetPoint (static_cast<vtkIdType> (corners->GetTuple1 (3 * t + k)), p);
+        const Eigen::Vector4d q = to_screen * Eigen::Vector4d (p[0], p[1], p[2], 1.0);
+        in_front = q.w() > 0.0;
+        pixel[k] = Eigen::Vector2d ((q.x() / q.w() + 1.0) * 0.5 * width,
+                                    (q.y() / q.w() + 1.0) * 0.5 * height);
+      }
+      const Eigen::Vector2d centre = (pixel[0] + pixel[1] + pixel[2]) / 3.0;
+      if (!in_front || !(centre.x() >= 0.0 && centre.x() <= width &&
+                         centre.y() >= 0.0 && centre.y() <= height))
+        continue;
+      lengths.push_back (((pixel[1] - pixel[0]).norm() + (pixel[2] - pixel[1]).norm() +
+                          (pixel[0] - pixel[2]).norm()) /
+                         3.0);
+    }
+  }
+  if (lengths.empty())
+    return (0.0);
+  std::nth_element (
+      lengths.begin(), lengths.begin() + lengths.size() / 2, lengths.end());
+  return (lengths[lengths.size() / 2]);
+}
+
+/** One viewport: the mesh in its points' colours, shaded smoothly (with the normals of
+ * addNormalsFacing) and with more ambient light, so that the colours keep their
+ * brightness, when it has them, else shaded flat in light grey-blue; dark edges
+ * when \a edges, its title, the shared camera and a light fixed to the camera (above
+ * and to the right of the eye). */
 void
 addViewport (vtkRenderWindow& window,
              vtkPolyData& poly_data,
              const std::string& title,
              vtkCamera& camera,
+             bool edges,
              double left,
              double right)
 {
+  const bool coloured = poly_data.GetPointData()->GetScalars() != nullptr;
   vtkNew<vtkPolyDataMapper> mapper;
   mapper->SetInputData (&poly_data);
-  mapper->ScalarVisibilityOff();
+  if (coloured) {
+    mapper->ScalarVisibilityOn();
+    mapper->SetColorModeToDirectScalars();
+    mapper->SetScalarModeToUsePointData();
+  }
+  else
+    mapper->ScalarVisibilityOff();
   vtkNew<vtkActor> actor;
   actor->SetMapper (mapper);
   vtkProperty* property = actor->GetProperty();
   property->SetColor (0.86, 0.89, 0.95);
-  property->SetInterpolationToFlat();
-  property->SetAmbient (0.15);
-  property->SetDiffuse (0.85);
-  property->EdgeVisibilityOn();
+  if (coloured)
+    property->SetInterpolationToGouraud();
+  else
+    property->SetInterpolationToFlat();
+  property->SetAmbient (coloured ? 0.35 : 0.15);
+  property->SetDiffuse (coloured ? 0.65 : 0.85);
+  property->SetEdgeVisibility (edges);
   property->SetEdgeColor (0.32, 0.35, 0.42);
   property->SetLineWidth (1.0);
   vtkNew<vtkRenderer> renderer;
@@ -130,26 +292,16 @@ addViewport (vtkRenderWindow& window,
   window.AddRenderer (renderer);
 }
 
-/** Looks at the centre of \a box from the fixed direction (front, right, above for y
- * up), from the distance at which the box's bounding sphere fills the view angle. */
+/** Sets \a camera to \a setting. */
 void
-placeCamera (vtkCamera& camera, const Eigen::AlignedBox3f& box, double aspect)
+placeCamera (vtkCamera& camera, const fan_mesh_tools::CameraSetting& setting)
 {
-  const Eigen::Vector3d center = box.center().cast<double>();
-  const double radius = std::max (0.5 * box.diagonal().cast<double>().norm(), 1e-9);
-  const double view_angle = 30.0;
-  const double half = 0.5 * view_angle * M_PI / 180.0;
-  const double fit =
-      std::min (std::tan (half), std::tan (half) * aspect); // the narrower direction
-  const double distance = 0.85 * radius / std::sin (std::atan (fit));
-  const Eigen::Vector3d direction = Eigen::Vector3d (0.45, 0.35, 1.0).normalized();
-  const Eigen::Vector3d eye = center + distance * direction;
-  camera.SetViewAngle (view_angle);
-  camera.SetFocalPoint (center.x(), center.y(), center.z());
-  camera.SetPosition (eye.x(), eye.y(), eye.z());
-  camera.SetViewUp (0.0, 1.0, 0.0);
-  camera.SetClippingRange (std::max (distance - 2.0 * radius, 1e-3 * distance),
-                           distance + 2.0 * radius);
+  camera.SetViewAngle (setting.view_angle);
+  camera.SetFocalPoint (setting.focal.x(), setting.focal.y(), setting.focal.z());
+  camera.SetPosition (setting.position.x(), setting.position.y(), setting.position.z());
+  camera.SetViewUp (setting.up.x(), setting.up.y(), setting.up.z());
+  camera.OrthogonalizeViewUp();
+  camera.SetClippingRange (setting.near, setting.far);
 }
 } // namespace
 
@@ -199,19 +351,32 @@ fan_mesh_tools::parseImageSize (const std::string& text, int& width, int& height
 }
 
 bool
-fan_mesh_tools::checkPngOptions (const std::string& png,
-                                 const std::string& size,
-                                 int& width,
-                                 int& height,
+fan_mesh_tools::checkPngOptions (const PngOptions& given,
+                                 RenderSettings& settings,
                                  std::string& error)
 {
-  if (!parseImageSize (size, width, height)) {
-    error = "-png_size must be WxH with 16 to 8192 pixels each, not '" + size + "'";
+  if (!parseImageSize (given.size, settings.width, settings.height)) {
+    error =
+        "-png_size must be WxH with 16 to 8192 pixels each, not '" + given.size + "'";
     return (false);
   }
-  if (!png.empty() && extensionOf (png) != "png") {
-    error = "-png needs a file name ending in .png, not '" + png + "'";
+  if (!given.png.empty() && extensionOf (given.png) != "png") {
+    error = "-png needs a file name ending in .png, not '" + given.png + "'";
     return (false);
+  }
+  if (given.edges != "auto" && given.edges != "on" && given.edges != "off") {
+    error = "-edges must be on, off or auto, not '" + given.edges + "'";
+    return (false);
+  }
+  settings.edges = given.edges == "on"    ? EdgeMode::on
+                   : given.edges == "off" ? EdgeMode::off
+                                          : EdgeMode::automatic;
+  settings.camera.reset();
+  if (!given.cam.empty()) {
+    CameraSetting camera;
+    if (!parseCamera (given.cam, camera, error))
+      return (false);
+    settings.camera = camera;
   }
   return (true);
 }
@@ -225,10 +390,10 @@ fan_mesh_tools::checkCanShow (const std::string& png, bool view, std::string& er
 
 bool
 fan_mesh_tools::renderToPng (const std::vector<MeshView>& views,
-                             int width,
-                             int height,
+                             const RenderSettings& settings,
                              const std::string& path,
-                             std::string& error)
+                             std::string& error,
+                             RenderReport* report)
 {
   if (!checkWritableFolder (path, error)) // before the rendering, which takes a while
     return (false);
@@ -240,23 +405,49 @@ fan_mesh_tools::renderToPng (const std::vector<MeshView>& views,
     return (false);
 
   Eigen::AlignedBox3f box;
+  std::vector<Eigen::Vector3f> used;
   std::vector<vtkSmartPointer<vtkPolyData>> poly_data;
   for (const MeshView& view : views)
-    poly_data.push_back (polyDataOf (*view.mesh, box));
+    poly_data.push_back (polyDataOf (view, box, used));
   if (box.isEmpty()) {
     error = "nothing to render: the mesh holds no triangle";
     return (false);
   }
+  const int width = settings.width, height = settings.height;
+  const double share = 1.0 / static_cast<double> (views.size());
+  const int viewport_width = std::max (1, static_cast<int> (share * width));
+  const CameraSetting setting =
+      chooseCamera (settings.camera,
+                    settings.sensor,
+                    used,
+                    box,
+                    static_cast<double> (viewport_width) / height);
+  vtkNew<vtkCamera> camera;
+  placeCamera (*camera, setting);
+  RenderReport drawn;
+  drawn.median_edge_pixels =
+      medianEdgePixels (poly_data, *camera, viewport_width, height);
+  drawn.edges = settings.edges == EdgeMode::on ||
+                (settings.edges == EdgeMode::automatic &&
+                 drawn.median_edge_pixels >= kEdgeMinimumPixels);
+  if (report)
+    *report = drawn;
+
   vtkNew<vtkRenderWindow> window;
   window->SetOffScreenRendering (1);
   window->SetSize (width, height);
   window->SetMultiSamples (0);
-  vtkNew<vtkCamera> camera;
-  const double share = 1.0 / static_cast<double> (views.size());
-  placeCamera (*camera, box, share * width / height);
-  for (std::size_t i = 0; i < views.size(); ++i)
-    addViewport (
-        *window, *poly_data[i], views[i].title, *camera, share * i, share * (i + 1));
+  for (std::size_t i = 0; i < views.size(); ++i) {
+    if (poly_data[i]->GetPointData()->GetScalars())
+      addNormalsFacing (*poly_data[i], setting.position);
+    addViewport (*window,
+                 *poly_data[i],
+                 views[i].title,
+                 *camera,
+                 drawn.edges,
+                 share * i,
+                 share * (i + 1));
+  }
   window->Render();
 
   vtkNew<vtkWindowToImageFilter> image;
