@@ -169,6 +169,15 @@ expect_failure(png_wrong_extension ${TOOL} ${WORK_DIR}/box.pcd ${out} -png ${WOR
 expect_failure(png_bad_size ${TOOL} ${WORK_DIR}/box.pcd ${out} -png ${WORK_DIR}/out.png -png_size 10x -q)
 expect_failure(png_without_display ${no_display} ${TOOL} ${WORK_DIR}/box.pcd ${out} -png ${WORK_DIR}/out.png -q)
 expect_failure(view_without_display ${no_display} ${TOOL} ${WORK_DIR}/box.pcd ${out} -view -q)
+# -edges and -cam are checked with the other options, before the meshing (no display needed).
+expect_failure(edges_unknown ${TOOL} ${WORK_DIR}/box.pcd ${out} -png ${WORK_DIR}/out_e.png -edges maybe -q)
+expect_failure(cam_neither_form ${TOOL} ${WORK_DIR}/box.pcd ${out} -png ${WORK_DIR}/out_c.png -cam 1,2,3 -q)
+expect_failure(cam_not_a_number ${TOOL} ${WORK_DIR}/box.pcd ${out} -png ${WORK_DIR}/out_c.png -cam 0,0,0/0,0,5/0,1,y -q)
+expect_failure(cam_up_along_view ${TOOL} ${WORK_DIR}/box.pcd ${out} -png ${WORK_DIR}/out_c.png -cam -1,0,0/1,0,0/1,0,0 -q)
+expect_failure(cam_fovy_in_degrees ${TOOL} ${WORK_DIR}/box.pcd ${out} -png ${WORK_DIR}/out_c.png
+               -cam 0.1,100/0,0,0/0,0,5/0,1,0/30/640,480/0,0 -q)
+expect_failure(cam_missing_file ${TOOL} ${WORK_DIR}/box.pcd ${out} -png ${WORK_DIR}/out_c.png -cam ${WORK_DIR}/absent.cam -q)
+expect_failure(cam_without_value ${TOOL} ${WORK_DIR}/box.pcd ${out} -q -cam)
 expect_failure(scan_malformed_points ${SCAN} box ${WORK_DIR}/out_scan.pcd -points abc)
 expect_failure(scan_points_beyond_int ${SCAN} box ${WORK_DIR}/out_scan.pcd -points 99999999999)
 expect_failure(scan_noise_without_value ${SCAN} box ${WORK_DIR}/out_scan.pcd -noise)
@@ -210,6 +219,9 @@ expect_failure(compare_png_folder_missing ${COMPARE} ${WORK_DIR}/box.pcd -png ${
 expect_failure(compare_png_wrong_extension ${COMPARE} ${WORK_DIR}/box.pcd -png ${WORK_DIR}/out.bmp -runs 1)
 expect_failure(compare_png_bad_size ${COMPARE} ${WORK_DIR}/box.pcd -png ${WORK_DIR}/out.png -png_size 0x0)
 expect_failure(compare_png_without_display ${no_display} ${COMPARE} ${WORK_DIR}/box.pcd -png ${WORK_DIR}/out.png -runs 1)
+expect_failure(compare_edges_unknown ${COMPARE} ${WORK_DIR}/box.pcd -png ${WORK_DIR}/out_e.png -edges 1 -runs 1)
+expect_failure(compare_cam_position_on_focal ${COMPARE} ${WORK_DIR}/box.pcd -png ${WORK_DIR}/out_c.png
+               -cam 0,0,0/0,0,0/0,1,0 -runs 1)
 
 # UTM-like doubles: compare meshes them relative to an origin and writes the meshes with the file's values.
 file(MAKE_DIRECTORY ${WORK_DIR}/utm_out)
