@@ -44,6 +44,12 @@ class Stages {
 public:
   explicit Stages (bool quiet) : quiet_ (quiet) {}
 
+  bool
+  quiet () const
+  {
+    return (quiet_);
+  }
+
   void
   showProgress (fan_mesh_tools::ProgressDisplay* progress)
   {
@@ -115,7 +121,7 @@ enum Stage : std::size_t {
 
 /** What the tool writes and shows besides the mesh statistics. */
 struct Outputs {
-  std::string mesh, png;
+  std::string mesh, png, viewer_cam;
   fan_mesh_tools::RenderSettings render; ///< its sensor is set after loading
   bool ascii = false, view = false;
 };
@@ -127,6 +133,7 @@ parseOutputs (const Options& o, const std::string& mesh, Outputs& out)
 {
   out.mesh = mesh;
   out.png = o.png;
+  out.viewer_cam = o.viewer_cam;
   out.ascii = o.ascii;
   out.view = o.view;
   const std::string ext = fan_mesh_tools::extensionOf (out.mesh);
@@ -136,7 +143,20 @@ parseOutputs (const Options& o, const std::string& mesh, Outputs& out)
         ext.c_str());
     return (false);
   }
+  if (!out.viewer_cam.empty() &&
+      fan_mesh_tools::extensionOf (out.viewer_cam) != "cam") {
+    print_error (
+        "error: -viewer_cam '%s' must end in .cam (pcl_viewer's -cam reads such "
+        "a file)\n",
+        out.viewer_cam.c_str());
+    return (false);
+  }
   std::string error;
+  if (!out.viewer_cam.empty() &&
+      !fan_mesh_tools::checkWritableFolder (out.viewer_cam, error)) {
+    print_error ("error: %s\n", error.c_str());
+    return (false);
+  }
   if (!fan_mesh_tools::checkPngOptions (
           {out.png, o.png_size, o.edges, o.cam}, out.render, error) ||
       !fan_mesh_tools::checkCanShow (out.png, out.view, error)) {
@@ -178,6 +198,18 @@ writeOutputs (const Outputs& out, const pcl::PolygonMesh& mesh, Stages& stages)
     return (false);
   }
   stages.end();
+  if (!out.viewer_cam.empty()) {
+    if (!fan_mesh_tools::writeViewerCamera (
+            {{&mesh, ""}}, out.render, out.viewer_cam, error)) {
+      std::remove (out.mesh.c_str()); // all or nothing
+      stages.fail (error);
+      return (false);
+    }
+    if (!stages.quiet())
+      std::printf ("view it framed with: pcl_viewer %s -cam %s\n",
+                   out.mesh.c_str(),
+                   out.viewer_cam.c_str());
+  }
   if (out.png.empty())
     return (true);
   stages.begin ("Rendering " + out.png, render_stage);
@@ -186,6 +218,8 @@ writeOutputs (const Outputs& out, const pcl::PolygonMesh& mesh, Stages& stages)
           {{&mesh, ""}}, out.render, out.png, error, &report)) {
     std::remove (
         out.mesh.c_str()); // all or nothing: the mesh of a failed run does not stay
+    if (!out.viewer_cam.empty())
+      std::remove (out.viewer_cam.c_str());
     stages.fail (error);
     return (false);
   }

@@ -101,6 +101,11 @@ printHelp (const char* name)
       "                         sensor, PCD VIEWPOINT, when it has one or is "
       "organized; "
       "else a fixed view)\n"
+      "    -viewer_cam FILE.cam also write the camera of -png (the same rule, at "
+      "-png_size) for pcl_viewer,\n"
+      "                         which then opens the mesh framed: pcl_viewer out.vtk "
+      "-cam FILE.cam (needs no\n"
+      "                         display; default none)\n"
       "    -view                show the mesh in PCLVisualizer when done (default "
       "off)\n"
       "    -q                   print errors only, no progress bar (default: stage "
@@ -212,6 +217,7 @@ readOptions (int argc, char** argv, Options& o)
       .text ("-png_size", o.png_size)
       .text ("-edges", o.edges)
       .anyText ("-cam", o.cam)
+      .text ("-viewer_cam", o.viewer_cam)
       .flag ("-view", o.view)
       .flag ("-q", o.quiet);
   return (line.read());

@@ -30,7 +30,7 @@ struct Options {
   std::string output = "manifold", center_rule = "closed-umbrella",
               insertion_rule = "empty-circle", search = "uniform-grid",
               smooth_scheme = "taubin", smooth_weights = "uniform", png,
-              png_size = "1280x960", edges = "auto", cam;
+              png_size = "1280x960", edges = "auto", cam, viewer_cam;
   bool no_sharp_edge = false, no_tsr = false, skip_overlaps = false, ascii = false,
        view = false, quiet = false;
 };

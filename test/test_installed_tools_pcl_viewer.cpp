@@ -14,7 +14,8 @@
 // centred on the origin, shows a black window until 'r' resets the camera. The tests
 // show that the reset frames our file as it frames PCL's own file of the same mesh
 // (float and double points), and that opening the mesh with its cloud frames it at
-// once. pcl_viewer does not open PLY at all ("No .PCD or .VTK file given"): the last
+// once. The camera pcl_fan_mesh -viewer_cam writes frames it on open, with pcl_viewer's
+// -cam. pcl_viewer does not open PLY at all ("No .PCD or .VTK file given"): the last
 // test checks that, as doc/cli.md says it. Skips when pcl_viewer, xvfb-run, import or
 // xdotool is absent.
 #include <pcl/io/pcd_io.h>
@@ -159,6 +160,22 @@ writeDoubleCloud (const std::string& cloud,
 }
 
 } // namespace
+
+TEST_F (PclViewerShowsWrittenMesh, VtkWithTheCameraPclFanMeshWritesIsFramedOnOpen)
+{
+  // -viewer_cam writes the camera of -png for pcl_viewer's -cam: no key is pressed.
+  const std::string vtk = path ("torus.vtk"), cam = path ("torus.cam");
+  ASSERT_EQ (run (kBin + "/pcl_fan_mesh " + cloud_ + ' ' + vtk + " -viewer_cam " + cam +
+                  " -png_size 640x512 -q"),
+             0);
+  const render_test::PngFacts window =
+      screenshot ("with_camera.png", "none", {vtk, "-cam", cam});
+  expectFramed (window, "our .vtk opened with -cam of its -viewer_cam file");
+  const render_test::PngFacts alone = screenshot ("alone.png", "none", {vtk});
+  EXPECT_LT (alone.non_black_share, kShown)
+      << "without the camera, pcl_viewer looks from inside the torus: if this changes, "
+         "doc/cli.md's account of pcl_viewer's camera is out of date";
+}
 
 TEST_F (PclViewerShowsWrittenMesh, VtkFramedByCameraResetAsPclsOwnVtkOfTheMesh)
 {

@@ -468,6 +468,61 @@ fan_mesh_tools::renderToPng (const std::vector<MeshView>& views,
 }
 
 bool
+fan_mesh_tools::writeViewerCamera (const std::vector<MeshView>& views,
+                                   const RenderSettings& settings,
+                                   const std::string& path,
+                                   std::string& error)
+{
+  if (!checkWritableFolder (path, error))
+    return (false);
+  Eigen::AlignedBox3f box;
+  std::vector<Eigen::Vector3f> used;
+  for (const MeshView& view : views)
+    polyDataOf (view, box, used);
+  if (box.isEmpty()) {
+    error = "no camera for '" + path + "': the mesh holds no triangle";
+    return (false);
+  }
+  const CameraSetting c =
+      chooseCamera (settings.camera,
+                    settings.sensor,
+                    used,
+                    box,
+                    static_cast<double> (settings.width) / settings.height);
+  // pcl_viewer's camera line: near,far/focal/position/up/fovy (radians)/window size/
+  // window position.
+  char line[512];
+  std::snprintf (
+      line,
+      sizeof (line),
+      "%.9g,%.9g/%.9g,%.9g,%.9g/%.9g,%.9g,%.9g/%.9g,%.9g,%.9g/%.9g/%d,%d/0,0\n",
+      c.near,
+      c.far,
+      c.focal.x(),
+      c.focal.y(),
+      c.focal.z(),
+      c.position.x(),
+      c.position.y(),
+      c.position.z(),
+      c.up.x(),
+      c.up.y(),
+      c.up.z(),
+      c.view_angle * M_PI / 180.0,
+      settings.width,
+      settings.height);
+  return (writeAtomically (
+      path,
+      [&] (const std::string& temporary, std::string&) {
+        std::FILE* file = std::fopen (temporary.c_str(), "w");
+        if (!file)
+          return (false);
+        const bool written = std::fputs (line, file) >= 0;
+        return (std::fclose (file) == 0 && written);
+      },
+      error));
+}
+
+bool
 fan_mesh_tools::viewMeshes (const std::vector<MeshView>& views, std::string& error)
 {
   if (!displayAvailable (error))

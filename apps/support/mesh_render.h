@@ -68,6 +68,18 @@ renderToPng (const std::vector<MeshView>& views,
              std::string& error,
              RenderReport* report = nullptr);
 
+/** \brief Write into \a path (atomically) the camera renderToPng would use for
+ * \a views at \a settings' size, as pcl_viewer's camera line
+ * (near,far/focal/position/up/fovy/width,height/x,y): `pcl_viewer mesh.vtk -cam path`
+ * then opens the mesh framed (pcl_viewer aims its camera only at a .pcd). Needs no
+ * display; false with \a error set when the meshes hold no triangle or the file cannot
+ * be written. */
+bool
+writeViewerCamera (const std::vector<MeshView>& views,
+                   const RenderSettings& settings,
+                   const std::string& path,
+                   std::string& error);
+
 /** \brief Show \a views in a pcl::visualization::PCLVisualizer (one viewport each)
  * until it is closed. False with \a error set when there is no X display. */
 bool

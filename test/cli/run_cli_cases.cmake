@@ -178,6 +178,8 @@ expect_failure(cam_fovy_in_degrees ${TOOL} ${WORK_DIR}/box.pcd ${out} -png ${WOR
                -cam 0.1,100/0,0,0/0,0,5/0,1,0/30/640,480/0,0 -q)
 expect_failure(cam_missing_file ${TOOL} ${WORK_DIR}/box.pcd ${out} -png ${WORK_DIR}/out_c.png -cam ${WORK_DIR}/absent.cam -q)
 expect_failure(cam_without_value ${TOOL} ${WORK_DIR}/box.pcd ${out} -q -cam)
+expect_failure(viewer_cam_wrong_extension ${TOOL} ${WORK_DIR}/box.pcd ${out} -viewer_cam ${WORK_DIR}/out.txt -q)
+expect_failure(viewer_cam_unwritable_folder ${TOOL} ${WORK_DIR}/box.pcd ${out} -viewer_cam ${WORK_DIR}/absent/out.cam -q)
 expect_failure(scan_malformed_points ${SCAN} box ${WORK_DIR}/out_scan.pcd -points abc)
 expect_failure(scan_points_beyond_int ${SCAN} box ${WORK_DIR}/out_scan.pcd -points 99999999999)
 expect_failure(scan_noise_without_value ${SCAN} box ${WORK_DIR}/out_scan.pcd -noise)
