@@ -138,6 +138,19 @@ protected:
     ASSERT_EQ (pcl::io::savePCDFileBinary (path, frame), 0);
   }
 
+  /** The exit status of the installed pcl_fan_mesh meshing \a cloud into
+   * dir_/\a mesh.ply and rendering it into \a png under xvfb-run, with \a options. */
+  int
+  renderMesh (const std::string& cloud,
+              const std::string& mesh,
+              const std::string& png,
+              const std::string& options) const
+  {
+    return (run ("xvfb-run -a " + kBin + "/pcl_fan_mesh " + cloud + " " +
+                 (dir_ / (mesh + ".ply")).string() + " -q -png " + png + " " +
+                 options));
+  }
+
   std::filesystem::path dir_;
   std::string cloud_;
 };
@@ -147,10 +160,7 @@ protected:
 TEST_F (InstalledToolsRender, MeshToolWritesPngOfRequestedSizeShowingTheMesh)
 {
   const std::string png = (dir_ / "sphere.png").string();
-  ASSERT_EQ (run ("xvfb-run -a " + kBin + "/pcl_fan_mesh " + cloud_ + " " +
-                  (dir_ / "sphere.ply").string() + " -q -png " + png +
-                  " -png_size 320x240"),
-             0);
+  ASSERT_EQ (renderMesh (cloud_, "sphere", png, "-png_size 320x240"), 0);
   const PngFacts facts = readPng (png);
   EXPECT_EQ (facts.width, 320);
   EXPECT_EQ (facts.height, 240);
@@ -183,14 +193,8 @@ TEST_F (InstalledToolsRender, ColouredCloudIsDrawnInItsColours)
   colourScan (cloud_, coloured, 200, 60, 20);
   const std::string png = (dir_ / "orange.png").string(),
                     grey = (dir_ / "grey.png").string();
-  ASSERT_EQ (run ("xvfb-run -a " + kBin + "/pcl_fan_mesh " + coloured + " " +
-                  (dir_ / "orange.ply").string() + " -q -png " + png +
-                  " -png_size 320x240"),
-             0);
-  ASSERT_EQ (run ("xvfb-run -a " + kBin + "/pcl_fan_mesh " + cloud_ + " " +
-                  (dir_ / "grey.ply").string() + " -q -png " + grey +
-                  " -png_size 320x240"),
-             0);
+  ASSERT_EQ (renderMesh (coloured, "orange", png, "-png_size 320x240"), 0);
+  ASSERT_EQ (renderMesh (cloud_, "grey", grey, "-png_size 320x240"), 0);
   const Picture picture = readPicture (png);
   ASSERT_EQ (picture.width, 320);
   EXPECT_GT (picture.share (orange), 0.95)
@@ -230,10 +234,7 @@ TEST_F (InstalledToolsRender, SensorFrameIsSeenFromTheSensorRightSideUp)
     const std::string frame = (dir_ / (std::string (name) + ".pcd")).string(),
                       png = (dir_ / (std::string (name) + ".png")).string();
     writeSensorFrame (frame, orientation);
-    ASSERT_EQ (run ("xvfb-run -a " + kBin + "/pcl_fan_mesh " + frame + " " +
-                    (dir_ / (std::string (name) + ".ply")).string() + " -q -png " +
-                    png + " -png_size 320x240"),
-               0);
+    ASSERT_EQ (renderMesh (frame, name, png, "-png_size 320x240"), 0);
     const Picture picture = readPicture (png);
     ASSERT_EQ (picture.width, 320);
     const std::array<double, 3> r = picture.centroid (red),
@@ -330,12 +331,13 @@ TEST_F (InstalledToolsRender, EdgesAreDrawnOnlyWhereTrianglesAreLargeOnScreen)
   for (const std::string cloud : {"dense", "coarse"})
     for (const std::string edges : {"on", "off", "auto"}) {
       const std::string png = (dir_ / (cloud + "_" + edges + ".png")).string();
-      ASSERT_EQ (run ("xvfb-run -a " + kBin + "/pcl_fan_mesh " +
-                      (cloud == "dense" ? cloud_ : coarse) + " " +
-                      (dir_ / "out.ply").string() + " -q -png " + png +
-                      (cloud == "dense" ? " -png_size 320x240" : " -png_size 640x480") +
-                      " -edges " + edges),
-                 0);
+      ASSERT_EQ (
+          renderMesh (cloud == "dense" ? cloud_ : coarse,
+                      "out",
+                      png,
+                      (cloud == "dense" ? "-png_size 320x240" : "-png_size 640x480") +
+                          std::string (" -edges ") + edges),
+          0);
       dark_share[cloud + " " + edges] = readPicture (png).share (dark);
     }
   EXPECT_GT (dark_share["dense on"], dark_share["dense off"] + 0.3)
