@@ -120,6 +120,17 @@ reconstruct (const Cloud::ConstPtr& cloud,
   return (mesh);
 }
 
+/** The triangles of \a polygons as vertex triples, in their order and orientation. */
+inline std::vector<std::array<pcl::index_t, 3>>
+orderedTriangles (const std::vector<pcl::Vertices>& polygons)
+{
+  std::vector<std::array<pcl::index_t, 3>> triangles;
+  triangles.reserve (polygons.size());
+  for (const pcl::Vertices& p : polygons)
+    triangles.push_back ({p.vertices[0], p.vertices[1], p.vertices[2]});
+  return (triangles);
+}
+
 /** The triangles of \a mesh as sorted vertex triples (a set: duplicates collapse). */
 inline std::set<std::array<pcl::index_t, 3>>
 triangleSet (const std::vector<pcl::Vertices>& polygons)

@@ -19,6 +19,7 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 #include <sstream>
 
 using namespace fan_mesh_test;
@@ -261,6 +262,42 @@ TEST (FanMeshReconstruction, StatisticsSayWhatThePointsCount)
       printed.str().find ("957 finite of 960 given, 60 of them copies of another"),
       std::string::npos)
       << printed.str();
+}
+
+TEST (FanMeshReconstruction, CopiesOfPointsChangeNoTriangle)
+{
+  // A sphere scan, then the same with 10 % of its points copied at random and 20,000
+  // copies of one point appended: the same triangles, in the same order, in both
+  // outputs, with smoothing too.
+  const auto sphere = fan_mesh_tools::makeSphere (Eigen::Vector3d::Zero(), 1.0);
+  const Cloud::Ptr cloud (new Cloud (fan_mesh_tools::scanToSize (
+      *sphere, fan_mesh_tools::viewsAround (*sphere, 6), 20000)));
+  const Cloud::Ptr copied (new Cloud (*cloud));
+  std::mt19937 rng (11);
+  std::uniform_int_distribution<std::size_t> any (0, cloud->size() - 1);
+  for (std::size_t i = 0; i < cloud->size() / 10; ++i)
+    copied->push_back ((*cloud)[any (rng)]);
+  for (int i = 0; i < 20000; ++i)
+    copied->push_back ((*cloud)[123]);
+  for (const bool fans : {false, true})
+    for (const bool smoothing : {false, true}) {
+      const auto configure = [&] (Reconstruction& r) {
+        if (fans)
+          r.setOutputMode (Reconstruction::OutputMode::fans);
+        if (smoothing)
+          r.setSmoothing (pcl::make_shared<Reconstruction::Smoothing>());
+      };
+      pcl::FanMeshStatistics statistics;
+      const pcl::PolygonMesh plain = reconstruct (cloud, configure);
+      const pcl::PolygonMesh with_copies = reconstruct (copied, configure, &statistics);
+      ASSERT_GT (plain.polygons.size(), cloud->size());
+      EXPECT_EQ (statistics.copies, copied->size() - cloud->size());
+      EXPECT_TRUE (orderedTriangles (plain.polygons) ==
+                   orderedTriangles (with_copies.polygons))
+          << plain.polygons.size() << " triangles against "
+          << with_copies.polygons.size() << ", fans " << fans << ", smoothing "
+          << smoothing;
+    }
 }
 
 TEST (FanMeshReconstruction, BothReconstructOverloadsAgreeAndAreDeterministic)

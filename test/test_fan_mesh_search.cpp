@@ -89,9 +89,7 @@ TEST (FanMeshSearch, EveryExactSearchGivesTheSameTrianglesOnAQuantizedCloud)
         }
       });
       ASSERT_GT (mesh.polygons.size(), cloud->size()) << name;
-      std::vector<std::array<pcl::index_t, 3>> triangles;
-      for (const pcl::Vertices& p : mesh.polygons)
-        triangles.push_back ({p.vertices[0], p.vertices[1], p.vertices[2]});
+      const auto triangles = orderedTriangles (mesh.polygons);
       if (first.empty())
         first = triangles;
       else
@@ -117,9 +115,7 @@ TEST (FanMeshSearch, EveryExactSearchGivesTheSameTrianglesOnARealKinectFrame)
       continue; // slow on 200k points, and compared above
     const pcl::PolygonMesh mesh =
         reconstruct (cloud, [&] (Reconstruction& r) { r.setSearchMethod (search); });
-    std::vector<std::array<pcl::index_t, 3>> triangles;
-    for (const pcl::Vertices& p : mesh.polygons)
-      triangles.push_back ({p.vertices[0], p.vertices[1], p.vertices[2]});
+    const auto triangles = orderedTriangles (mesh.polygons);
     ASSERT_GT (triangles.size(), 100000u) << name;
     if (first.empty())
       first = triangles;
