@@ -336,7 +336,8 @@ run (int argc, char** argv)
         "no triangle could be built from '" + input +
         "' (too few, collinear or non-finite points: " + std::to_string (s.points) +
         " finite of " + std::to_string (s.input_points) + ", at " +
-        std::to_string (s.points - s.copies) + " distinct positions)");
+        std::to_string (s.points - s.copies) +
+        (s.points - s.copies == 1 ? " distinct position)" : " distinct positions)"));
     return (EXIT_FAILURE);
   }
   // The triangles index the points of the input in its order, so the input's own fields
