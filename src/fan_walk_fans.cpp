@@ -108,11 +108,11 @@ FanWalk::searchNeighbors (index_t center, int count, FanWorkspace& workspace) co
   const auto same = [&] (index_t index, const Eigen::Vector3f& position) {
     return (positions_[index] == position);
   };
-  // Wider while copies left out leave fewer than count, or while the farthest point
-  // found is tied with the count-th (nearest_ties.h), up to 8 times as many as asked
-  // for.
-  const int limit = 8 * (count + 1);
-  for (int wanted = count + 1;;) {
+  // The centre, count neighbours and one beyond, which tells whether the count-th is
+  // tied with a point the search left out; wider while the farthest point found is tied
+  // with the count-th (nearest_ties.h), up to 8 times as many.
+  const int limit = 8 * (count + 2);
+  for (int wanted = count + 2;;) {
     search_.nearestKSearch (
         center, wanted, workspace.search_indices, workspace.search_sqr_distances);
     neighbors.clear();

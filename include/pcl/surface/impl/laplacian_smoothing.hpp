@@ -149,7 +149,9 @@ pcl::LaplacianSmoothing<PointT>::collectNeighborhoods (const Indices& members,
     for (long long m = 0; m < static_cast<long long> (members.size()); ++m) {
       const index_t self = members[m];
       const Eigen::Vector3f at = (*input_)[self].getVector3fMap();
-      for (int wanted = k_ + 1;; wanted = std::min (8 * (k_ + 1), 2 * wanted)) {
+      // The point itself, k_ neighbours and one beyond (which tells whether the k_-th
+      // is tied with a point the search left out).
+      for (int wanted = k_ + 2;; wanted = std::min (8 * (k_ + 2), 2 * wanted)) {
         search->nearestKSearch ((*input_)[self], wanted, found, sqr_distances);
         near.clear();
         float farthest = 0.0f;
@@ -160,7 +162,7 @@ pcl::LaplacianSmoothing<PointT>::collectNeighborhoods (const Indices& members,
             farthest = std::max (farthest, near.back().sqr_distance);
           }
         std::sort (near.begin(), near.end(), fan_mesh::nearerOrLowerIndex<Near>);
-        if (near.size() < k || wanted >= 8 * (k_ + 1) ||
+        if (near.size() < k || wanted >= 8 * (k_ + 2) ||
             !fan_mesh::tieAtCut (found.size(),
                                  static_cast<std::size_t> (wanted),
                                  farthest,
