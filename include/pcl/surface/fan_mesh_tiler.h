@@ -273,9 +273,9 @@ namespace fan_mesh {
 /** \brief The points appended to a piece so that it is meshed in the frame of the whole
  * cloud: FanMeshReconstruction orders its walk over the centres by a Morton code in the
  * bounds of its input, so a piece holding the cloud's corners \a lower and \a upper is
- * walked in the order of the untiled walk. Each corner is k + 1 coincident points,
- * which never make a fan (their K nearest neighbours coincide) and, far from the
- * surface, are nobody's neighbour; triangles touching them are dropped. */
+ * walked in the order of the untiled walk. Each corner is k + 1 coincident points, of
+ * which the copies take no part; far from the surface, a corner is nobody's neighbour,
+ * and triangles touching it are dropped. */
 PCL_FAN_MESH_EXPORTS std::vector<Eigen::Vector3f>
 frameAnchors (const Eigen::Vector3f& lower, const Eigen::Vector3f& upper, int k);
 } // namespace fan_mesh
