@@ -198,7 +198,7 @@ TEST (MeshIo, TextValuesThatAreNoNumbersAreRefused)
 TEST (MeshIo, DoubleAxesLoadRelativeToAnOrigin)
 {
   // UTM-like doubles: as float, 5000000.25 and 5000000.5 are one value; relative to the
-  // origin, exact.
+  // origin (the whole units of each double axis' median: the upper of two), exact.
   pcl::PCLPointCloud2 blob;
   pcl::PointCloud<pcl::PointXYZ> cloud;
   Eigen::Vector3d origin;
@@ -211,10 +211,11 @@ TEST (MeshIo, DoubleAxesLoadRelativeToAnOrigin)
       cloud,
       &origin));
   EXPECT_EQ (origin,
-             Eigen::Vector3d (5000000.0, 4000000.0, 0.0)); // z is float: no origin
+             Eigen::Vector3d (5000000.0, 4000001.0, 0.0)); // z is float: no origin
   EXPECT_EQ (cloud[0].x, 0.25f);
   EXPECT_EQ (cloud[1].x, 0.5f);
-  EXPECT_EQ (cloud[1].y, 1.75f);
+  EXPECT_EQ (cloud[0].y, -0.875f);
+  EXPECT_EQ (cloud[1].y, 0.75f);
   EXPECT_EQ (cloud[1].z, 11.0f);
   std::string error;
   ASSERT_TRUE (
@@ -223,8 +224,31 @@ TEST (MeshIo, DoubleAxesLoadRelativeToAnOrigin)
   EXPECT_EQ (cloud[0].x, 5000000.25f);
 }
 
+TEST (MeshIo, StrayFirstPointDoesNotSetTheOrigin)
+{
+  // A double UTM cloud whose first point is (0, 0, 0): the origin is the data's centre
+  // (each axis' median), not the first point's, so the float positions keep the file's
+  // quarter units.
+  std::string text = "ply\nformat ascii 1.0\nelement vertex 5\nproperty double x\n"
+                     "property double y\nproperty double z\nend_header\n0 0 0\n";
+  for (int i = 0; i < 4; ++i)
+    text += std::to_string (5000000.25 + 0.25 * i) + " 4000000.5 " +
+            std::to_string (300.25 + i) + "\n";
+  pcl::PCLPointCloud2 blob;
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  Eigen::Vector3d origin;
+  ASSERT_TRUE (loadsText ("utm_stray_first.ply", text, blob, cloud, &origin));
+  EXPECT_EQ (origin, Eigen::Vector3d (5000000.0, 4000000.0, 301.0));
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ (cloud[i + 1].x, 0.25f + 0.25f * static_cast<float> (i));
+    EXPECT_EQ (cloud[i + 1].y, 0.5f);
+  }
+  EXPECT_EQ (cloud[0].x, -5000000.0f); // the stray point, as far as it is
+}
+
 /** \a far (the points (5000000.25, 4000000.125, 10.5), (5000000.5, 4000001.75, 11),
- * (5000003, 4000000, 12.25)) loads with double x, y, z, relative to its origin, keeping
+ * (5000003, 4000000, 12.25)) loads with double x, y, z, relative to its origin (the
+ * whole units of each axis' median: (5000000, 4000000, 11)), keeping
  * the file's values for the output; \a near (the same less (5000000, 4000000, 0)) loads
  * with float x, y, z and no origin. */
 void
@@ -242,11 +266,11 @@ expectFarStaysDouble (const std::string& far, const std::string& near)
   ASSERT_EQ (cloud.size(), 3u);
   for (const char* axis : {"x", "y", "z"})
     EXPECT_EQ (typeOf (axis), pcl::PCLPointField::FLOAT64) << axis;
-  EXPECT_EQ (origin, Eigen::Vector3d (5000000.0, 4000000.0, 10.0));
+  EXPECT_EQ (origin, Eigen::Vector3d (5000000.0, 4000000.0, 11.0));
   EXPECT_EQ (cloud[0].x, 0.25f);
   EXPECT_EQ (cloud[1].x, 0.5f);
   EXPECT_EQ (cloud[1].y, 1.75f);
-  EXPECT_EQ (cloud[2].z, 2.25f);
+  EXPECT_EQ (cloud[2].z, 1.25f);
   double x1 = 0.0;
   std::memcpy (&x1,
                blob.data.data() + blob.point_step +

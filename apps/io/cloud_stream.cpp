@@ -74,18 +74,28 @@ fan_mesh_tools::CloudStream::open (const std::string& path, std::string& error)
 bool
 fan_mesh_tools::CloudStream::findOrigin (std::string& error)
 {
+  // The median of a strided sample of each double axis' finite values: the data's
+  // centre, which a stray first point or a few far returns do not move.
   origin_.setZero();
-  bool pending[3] = {is_double_[0], is_double_[1], is_double_[2]};
+  if (!is_double_[0] && !is_double_[1] && !is_double_[2])
+    return (true);
+  constexpr std::size_t samples = 65536;
+  const std::size_t stride = std::max<std::size_t> (1, points_ / samples);
+  std::vector<double> values[3];
   std::vector<Eigen::Vector3f> block;
   std::vector<Eigen::Vector3d> exact;
-  while ((pending[0] || pending[1] || pending[2]) &&
-         read (block, 65536, error, &exact) && !block.empty())
+  for (std::size_t seen = 0; read (block, 65536, error, &exact) && !block.empty();)
     for (const Eigen::Vector3d& p : exact)
-      for (int a = 0; a < 3; ++a)
-        if (pending[a] && std::isfinite (p[a])) {
-          origin_[a] = std::floor (p[a]);
-          pending[a] = false;
-        }
+      if (seen++ % stride == 0)
+        for (int a = 0; a < 3; ++a)
+          if (is_double_[a] && std::isfinite (p[a]))
+            values[a].push_back (p[a]);
+  for (int a = 0; a < 3; ++a)
+    if (!values[a].empty()) {
+      auto middle = values[a].begin() + values[a].size() / 2;
+      std::nth_element (values[a].begin(), middle, values[a].end());
+      origin_[a] = std::floor (*middle);
+    }
   return (error.empty() && rewind (error));
 }
 

@@ -24,7 +24,8 @@ namespace fan_mesh_tools {
  * PLY "binary_little_endian" whose first element is "vertex" (further elements, e.g.
  * faces, are not read). x, y, z may be float or double; other fields are skipped. A
  * double axis (UTM coordinates
- * ...) is read relative to origin (), the first finite value's whole units, subtracted
+ * ...) is read relative to origin (), the whole units of the median of a strided sample
+ * of its finite values, subtracted
  * in double, so that the float positions keep the file's precision; read () can also
  * give the file's values. */
 class CloudStream {
@@ -79,8 +80,9 @@ private:
   bool
   layOutPly (const PlyHeader& header, std::string& error);
 
-  /** \brief origin_ from the first finite value of each double axis (then back to the
-   * first point). */
+  /** \brief origin_ from the median of a strided sample (up to 65536 points) of each
+   * double axis' finite values, in a pass over the file (then back to the first
+   * point). */
   bool
   findOrigin (std::string& error);
 

@@ -105,19 +105,25 @@ fan_mesh_tools::loadCloud (const std::string& path,
   cloud.reserve (size);
   for (const Eigen::Vector3f& p : positions)
     cloud.push_back (pcl::PointXYZ (p.x(), p.y(), p.z()));
-  // Double axes relative to the first finite point (whole units), subtracted in double.
+  // Double axes relative to the median of their finite points' values (whole units),
+  // subtracted in double: the data's centre, which a stray first point or a few far
+  // returns do not move.
   const pcl::PCLPointField* xyz[3] = {
       realField (blob, "x"), realField (blob, "y"), realField (blob, "z")};
-  const auto finite =
-      std::find_if (cloud.begin(), cloud.end(), [] (const pcl::PointXYZ& p) {
-        return (pcl::isFinite (p));
-      });
-  if (origin && finite != cloud.end() && blob.data.size() >= size * blob.point_step)
+  std::vector<double> values;
+  if (origin && blob.data.size() >= size * blob.point_step)
     for (int a = 0; a < 3; ++a) {
       if (!xyz[a] || xyz[a]->datatype != pcl::PCLPointField::FLOAT64)
         continue;
-      const double start = std::floor (
-          realAt (blob, *xyz[a], static_cast<std::size_t> (finite - cloud.begin())));
+      values.clear();
+      for (std::size_t i = 0; i < size; ++i)
+        if (pcl::isFinite (cloud[i]))
+          values.push_back (realAt (blob, *xyz[a], i));
+      if (values.empty())
+        break;
+      std::nth_element (
+          values.begin(), values.begin() + values.size() / 2, values.end());
+      const double start = std::floor (values[values.size() / 2]);
       (*origin)[a] = start;
       for (std::size_t i = 0; i < size; ++i)
         cloud[i].data[a] = static_cast<float> (realAt (blob, *xyz[a], i) - start);

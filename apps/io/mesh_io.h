@@ -28,9 +28,9 @@ namespace fan_mesh_tools {
  * (colour, intensity, normals ...), \a cloud the x, y, z of every point of \a blob in
  * the same order (non-finite points kept, so that an index into one is an index into
  * the other). \a error tells what failed. With \a origin, an axis stored as double (UTM
- * coordinates ...) is given in \a cloud relative to *origin (the first finite point's,
- * in whole units; 0 for float axes), subtracted in double, so that the float cloud
- * keeps the file's precision; \a blob keeps the file's values. \a cloud's
+ * coordinates ...) is given in \a cloud relative to *origin (the median of the finite
+ * points' values, in whole units; 0 for float axes), subtracted in double, so that the
+ * float cloud keeps the file's precision; \a blob keeps the file's values. \a cloud's
  * sensor_origin_ (relative to *origin) and sensor_orientation_ are a PCD's VIEWPOINT or
  * a PLY's camera element, the identity for other files. */
 bool
