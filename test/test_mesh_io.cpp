@@ -24,11 +24,13 @@
 
 #include "io/mesh_io.h"
 #include "mesh_io_test_support.h"
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cmath>
 #include <csignal>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -348,21 +350,80 @@ TEST (MeshIo, TemporaryFileIsRemovedUnlessCommittedAndOnASignal)
     write ((left / "piece").string(), "points");
   }
   EXPECT_FALSE (std::filesystem::exists (left));
-  // A signal that ends the program while it writes removes the registered temporary.
+  // Each signal that ends the program while it writes (SIGQUIT, SIGPIPE ... too)
+  // removes the registered temporary, and the program still ends by that signal.
+  for (const int signal : fan_mesh_tools::stopSignals()) {
+    const pid_t child = fork();
+    if (child == 0) {
+      const struct rlimit no_core {
+        0, 0
+      };
+      setrlimit (RLIMIT_CORE, &no_core); // SIGQUIT's default action dumps core
+      fan_mesh_tools::removeTemporaryOnSignal();
+      const fan_mesh_tools::TemporaryFile temporary (target, ".tmp", ".ply", true);
+      write (temporary.path().string(), "partial");
+      std::raise (signal);
+      _exit (0);
+    }
+    int status = 0;
+    ASSERT_EQ (waitpid (child, &status, 0), child);
+    EXPECT_TRUE (WIFSIGNALED (status) && WTERMSIG (status) == signal)
+        << strsignal (signal);
+    const std::string leftover =
+        "." + std::string ("atomic") + ".tmp" + std::to_string (child) + ".ply";
+    EXPECT_FALSE (std::filesystem::exists (
+        std::filesystem::path (target).parent_path() / leftover))
+        << leftover << " after " << strsignal (signal);
+  }
+  // Temporaries of the same name left by a process that no longer exists (a run killed
+  // by SIGKILL) go when the next one starts; a live process' and other names stay.
+  {
+    const pid_t gone = fork();
+    if (gone == 0)
+      _exit (0);
+    int reaped = 0;
+    ASSERT_EQ (waitpid (gone, &reaped, 0), gone);
+    const std::filesystem::path folder = std::filesystem::path (target).parent_path();
+    const std::string dead = ".atomic.tmp" + std::to_string (gone) + ".ply",
+                      dead_folder = ".atomic.tiles" + std::to_string (gone),
+                      live = ".atomic.tmp1.ply",
+                      other = ".other.tmp" + std::to_string (gone) + ".ply";
+    for (const std::string& name : {dead, live, other})
+      write ((folder / name).string(), "left");
+    std::filesystem::create_directory (folder / dead_folder);
+    write ((folder / dead_folder / "piece").string(), "left");
+    {
+      const fan_mesh_tools::TemporaryFile next (target, ".tmp", ".ply", false);
+      const fan_mesh_tools::TemporaryFile next_folder (target, ".tiles", "", false);
+    }
+    EXPECT_FALSE (std::filesystem::exists (folder / dead)) << "a dead run's temporary";
+    EXPECT_FALSE (std::filesystem::exists (folder / dead_folder))
+        << "a dead run's folder";
+    EXPECT_TRUE (std::filesystem::exists (folder / live)) << "process 1 lives";
+    EXPECT_TRUE (std::filesystem::exists (folder / other)) << "another target's";
+    std::filesystem::remove (folder / live);
+    std::filesystem::remove (folder / other);
+  }
+  // Beyond `ulimit -f`, a write fails with EFBIG (SIGXFSZ is ignored) and says so.
   const pid_t child = fork();
   if (child == 0) {
+    const struct rlimit small {
+      4096, 4096
+    };
+    setrlimit (RLIMIT_FSIZE, &small);
     fan_mesh_tools::removeTemporaryOnSignal();
-    const fan_mesh_tools::TemporaryFile temporary (target, ".tmp", ".ply", true);
-    write (temporary.path().string(), "partial");
-    std::raise (SIGTERM);
-    _exit (0);
+    std::FILE* file = std::fopen ((target + ".big").c_str(), "w");
+    const std::string block (65536, 'x');
+    const bool failed =
+        std::fwrite (block.data(), 1, block.size(), file) < block.size() ||
+        std::fflush (file) != 0;
+    const std::string why = fan_mesh_tools::writeFailure();
+    std::fclose (file);
+    std::remove ((target + ".big").c_str());
+    _exit (failed && why.find ("too large") != std::string::npos ? 0 : 2);
   }
   int status = 0;
   ASSERT_EQ (waitpid (child, &status, 0), child);
-  EXPECT_TRUE (WIFSIGNALED (status) && WTERMSIG (status) == SIGTERM);
-  const std::string leftover =
-      "." + std::string ("atomic") + ".tmp" + std::to_string (child) + ".ply";
-  EXPECT_FALSE (
-      std::filesystem::exists (std::filesystem::path (target).parent_path() / leftover))
-      << leftover;
+  EXPECT_TRUE (WIFEXITED (status) && WEXITSTATUS (status) == 0)
+      << "a write beyond the file size limit ends the program or says nothing";
 }

@@ -6,12 +6,16 @@
 #include "io/atomic_file.h"
 
 #include "io/file_names.h"
+#include <signal.h>
+#include <sys/types.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
 #include <csignal>
 #include <cstring>
 #include <exception>
+#include <string>
 #include <system_error>
 
 namespace {
@@ -57,13 +61,68 @@ folderOf (const std::filesystem::path& target)
   return (target.has_parent_path() ? target.parent_path()
                                    : std::filesystem::path ("."));
 }
+
+/** Remove the entries of \a folder named \a prefix, a process id, then \a suffix
+ * (what a TemporaryFile of the same target and tag is called) whose process no longer
+ * exists: what a run killed by SIGKILL, or by a power cut, left behind. */
+void
+removeStaleTemporaries (const std::filesystem::path& folder,
+                        const std::string& prefix,
+                        const std::string& suffix)
+{
+  std::error_code ec;
+  for (std::filesystem::directory_iterator entry (folder, ec), end; !ec && entry != end;
+       entry.increment (ec)) {
+    const std::string name = entry->path().filename().string();
+    if (name.size() <= prefix.size() + suffix.size() ||
+        name.compare (0, prefix.size(), prefix) != 0 ||
+        name.compare (name.size() - suffix.size(), suffix.size(), suffix) != 0)
+      continue;
+    const std::string digits =
+        name.substr (prefix.size(), name.size() - prefix.size() - suffix.size());
+    if (digits.empty() || digits.size() > 9 ||
+        digits.find_first_not_of ("0123456789") != std::string::npos)
+      continue;
+    const pid_t pid = static_cast<pid_t> (std::stol (digits));
+    if (pid > 0 && pid != getpid() && kill (pid, 0) != 0 && errno == ESRCH) {
+      std::error_code ignored;
+      std::filesystem::remove_all (entry->path(), ignored);
+    }
+  }
+}
 } // namespace
+
+const std::vector<int>&
+fan_mesh_tools::stopSignals()
+{
+  static const std::vector<int> signals = {SIGHUP,
+                                           SIGINT,
+                                           SIGQUIT,
+                                           SIGTERM,
+                                           SIGPIPE,
+                                           SIGALRM,
+                                           SIGUSR1,
+                                           SIGUSR2,
+                                           SIGXCPU,
+                                           SIGVTALRM,
+                                           SIGPROF};
+  return (signals);
+}
 
 void
 fan_mesh_tools::removeTemporaryOnSignal()
 {
-  for (const int signal : {SIGINT, SIGTERM, SIGHUP})
+  std::signal (SIGXFSZ, SIG_IGN);
+  for (const int signal : stopSignals())
     std::signal (signal, removeTemporariesAndStop);
+}
+
+std::string
+fan_mesh_tools::writeFailure()
+{
+  const int code = errno;
+  return (code != 0 ? std::string ("the write failed: ") + std::strerror (code)
+                    : std::string ("the write failed (disk full?)"));
 }
 
 bool
@@ -103,8 +162,9 @@ fan_mesh_tools::TemporaryFile::TemporaryFile (const std::string& target,
 : target_ (target)
 {
   const std::filesystem::path path (target);
-  path_ = folderOf (path) / ("." + path.stem().string().substr (0, 64) + tag +
-                             std::to_string (getpid()) + suffix);
+  const std::string prefix = "." + path.stem().string().substr (0, 64) + tag;
+  removeStaleTemporaries (folderOf (path), prefix, suffix);
+  path_ = folderOf (path) / (prefix + std::to_string (getpid()) + suffix);
   if (on_signal)
     slot_ = registerForSignals (path_.string());
 }

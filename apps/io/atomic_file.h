@@ -12,13 +12,27 @@
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <vector>
 
 namespace fan_mesh_tools {
-/** \brief On SIGINT, SIGTERM or SIGHUP, the temporary files registered by TemporaryFile
+/** \brief The signals that end a program by default and that it can catch (stopSignals
+ * has them all): on each, the tools remove what they were writing before they end. */
+const std::vector<int>&
+stopSignals ();
+
+/** \brief On each of stopSignals (), the temporary files registered by TemporaryFile
  * (the one writeAtomically is writing ...) are removed before the signal ends the
- * program. */
+ * program. SIGXFSZ (a file grown beyond `ulimit -f`) is ignored: the write that
+ * reaches the limit fails with EFBIG instead, and the writer reports it as an error and
+ * removes its temporary, as for a full disk. */
 void
 removeTemporaryOnSignal ();
+
+/** \brief What made a write fail, from errno just after it: "the write failed: File too
+ * large" (beyond `ulimit -f`), "...: No space left on device", or "the write failed
+ * (disk full?)" when errno says nothing. */
+std::string
+writeFailure ();
 
 /** \brief Whether the folder of \a path exists and is writable; \a error says why not.
  */
@@ -40,7 +54,9 @@ public:
   /** \brief The hidden name "." + \a target's stem (its first 64 bytes) + \a tag + the
    * process id + \a suffix, in \a target's folder: short enough for any target name the
    * folder takes. With \a on_signal, the path is registered for removeTemporaryOnSignal
-   * (a file only: the handler can unlink, not empty a folder). */
+   * (a file only: the handler can unlink, not empty a folder). Entries of the same name
+   * but for the process id, whose process no longer exists (left by a run that was
+   * killed), are removed first. */
   TemporaryFile (const std::string& target,
                  const std::string& tag,
                  const std::string& suffix,

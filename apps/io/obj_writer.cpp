@@ -5,6 +5,7 @@
 
 #include "io/obj_writer.h"
 
+#include "io/atomic_file.h"
 #include "io/point_fields.h"
 
 #include <fstream>
@@ -39,6 +40,6 @@ fan_mesh_tools::writeObjMesh (const std::string& path,
   }
   out.close();
   if (!out)
-    error = "the write failed (disk full?)";
+    error = writeFailure();
   return (static_cast<bool> (out));
 }

@@ -8,6 +8,7 @@
 #include <pcl/common/io.h>
 #include <pcl/PCLPointField.h>
 
+#include "io/atomic_file.h"
 #include "io/field_values.h"
 
 #include <cstdint>
@@ -184,7 +185,7 @@ fan_mesh_tools::writePlyMesh (const std::string& path,
   flush (true);
   file.close();
   if (!file) {
-    error = "the write failed (disk full?)";
+    error = writeFailure();
     return (false);
   }
   return (true);

@@ -10,6 +10,7 @@
 
 #include <vtkObject.h>
 
+#include "io/atomic_file.h"
 #include "io/point_fields.h"
 
 #include <algorithm>
@@ -100,6 +101,6 @@ fan_mesh_tools::writeStlMesh (const std::string& path,
           ? pcl::io::savePolygonFile (path, withFloatPositions (mesh), !ascii)
           : pcl::io::savePolygonFile (path, mesh, !ascii);
   if (!saved)
-    error = "the write failed (disk full?)";
+    error = writeFailure();
   return (saved);
 }

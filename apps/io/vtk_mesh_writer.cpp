@@ -8,6 +8,7 @@
 #include <pcl/common/io.h>
 #include <pcl/PCLPointField.h>
 
+#include "io/atomic_file.h"
 #include "io/field_values.h"
 #include "io/point_fields.h"
 
@@ -338,7 +339,7 @@ fan_mesh_tools::writeVtkMesh (const std::string& path,
   out.flush();
   file.close();
   if (!file) {
-    error = "the write failed (disk full?)";
+    error = writeFailure();
     return (false);
   }
   return (true);

@@ -246,7 +246,7 @@ distribute (fan_mesh_tools::CloudStream& stream,
   }
   written = pieces.close() && written;
   if (!written)
-    error = "cannot write the piece files";
+    error = "cannot write the piece files: " + fan_mesh_tools::writeFailure();
   return (written && output && error.empty());
 }
 
@@ -334,7 +334,8 @@ meshPieces (const fan_mesh_tools::OutOfCoreSettings& settings,
       std::lock_guard<std::mutex> lock (writing);
       if (!out.pieceDone (position, std::move (triangles), report)) {
         std::lock_guard<std::mutex> failing (mutex);
-        error = "cannot write '" + settings.output + "'";
+        error =
+            "cannot write '" + settings.output + "': " + fan_mesh_tools::writeFailure();
         failed = true;
         return;
       }
@@ -435,7 +436,8 @@ fan_mesh_tools::meshOutOfCore (const OutOfCoreSettings& settings,
   {
     StreamedMeshWriter out;
     if (!out.open (partial.path(), stream.size(), stream.hasDoubleAxes())) {
-      error = "cannot write '" + settings.output + "'";
+      error =
+          "cannot write '" + settings.output + "': " + fan_mesh_tools::writeFailure();
       return (false);
     }
     // A quarter of the budget, or less when the cloud's records (about one and a bit
@@ -451,7 +453,8 @@ fan_mesh_tools::meshOutOfCore (const OutOfCoreSettings& settings,
                                   const std::vector<Eigen::Vector3d>& exact) {
       if (out.writePoints (block, exact))
         return (true);
-      error = "cannot write '" + settings.output + "'";
+      error =
+          "cannot write '" + settings.output + "': " + fan_mesh_tools::writeFailure();
       return (false);
     };
     stage.reset();
@@ -475,7 +478,8 @@ fan_mesh_tools::meshOutOfCore (const OutOfCoreSettings& settings,
     done = out.close();
     report.write_seconds = stage.getTimeSeconds();
     if (!done) {
-      error = "cannot write '" + settings.output + "'";
+      error =
+          "cannot write '" + settings.output + "': " + fan_mesh_tools::writeFailure();
       return (false);
     }
   }

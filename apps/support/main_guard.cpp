@@ -36,6 +36,6 @@ fan_mesh_tools::onStopSignals (void (*handler) (int signal))
   struct sigaction stop {};
   stop.sa_handler = handler;
   sigemptyset (&stop.sa_mask);
-  for (const int signal : {SIGINT, SIGTERM, SIGHUP})
+  for (const int signal : stopSignals())
     sigaction (signal, &stop, nullptr);
 }

@@ -16,7 +16,7 @@ namespace fan_mesh_tools {
 int
 guardedMain (int argc, char** argv, int (*body) (int argc, char** argv));
 
-/** \brief Calls \a handler on SIGINT, SIGTERM and SIGHUP (in place of the handlers
+/** \brief Calls \a handler on each of io's stopSignals () (in place of the handlers
  * guardedMain set): for a tool that stops its work itself and then removes its files.
  */
 void

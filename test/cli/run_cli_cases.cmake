@@ -178,6 +178,12 @@ expect_failure(cam_fovy_in_degrees ${TOOL} ${WORK_DIR}/box.pcd ${out} -png ${WOR
                -cam 0.1,100/0,0,0/0,0,5/0,1,0/30/640,480/0,0 -q)
 expect_failure(cam_missing_file ${TOOL} ${WORK_DIR}/box.pcd ${out} -png ${WORK_DIR}/out_c.png -cam ${WORK_DIR}/absent.cam -q)
 expect_failure(cam_without_value ${TOOL} ${WORK_DIR}/box.pcd ${out} -q -cam)
+# Beyond `ulimit -f` (here 8 blocks of 512 bytes), a write fails with EFBIG and the tool says so, instead of
+# dying by SIGXFSZ and leaving its temporary.
+foreach(ext ply vtk obj stl)
+  expect_failure(file_size_limit_${ext} sh -c "ulimit -f 8 && exec '${TOOL}' '${WORK_DIR}/box.pcd' '${WORK_DIR}/out_limit.${ext}' -q")
+endforeach()
+expect_failure(tiles_file_size_limit sh -c "ulimit -f 8 && exec '${TILES}' '${WORK_DIR}/box.pcd' '${WORK_DIR}/out_limit.ply' -memory_mb 16 -q")
 expect_failure(viewer_cam_wrong_extension ${TOOL} ${WORK_DIR}/box.pcd ${out} -viewer_cam ${WORK_DIR}/out.txt -q)
 expect_failure(viewer_cam_unwritable_folder ${TOOL} ${WORK_DIR}/box.pcd ${out} -viewer_cam ${WORK_DIR}/absent/out.cam -q)
 expect_failure(scan_malformed_points ${SCAN} box ${WORK_DIR}/out_scan.pcd -points abc)
