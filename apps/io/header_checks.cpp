@@ -230,11 +230,11 @@ fan_mesh_tools::checkCloudFile (const std::string& path, std::string& error)
       if (!usable)
         problem = "cannot parse '" + path + "' as " + ext + ": " + problem;
     }
-    catch (const std::exception&
-               e) // PCL's header reader throws on some (a negative count)
+    catch (const std::exception&) // PCL's header reader throws on some (a negative
+                                  // count, a DATA line without its format)
     {
       problem = "cannot parse '" + path + "' as " + ext +
-                ": its header is inconsistent (" + e.what() + ")";
+                ": its header is inconsistent (a line PCL's reader cannot take)";
     }
   }
   if (problem.empty())

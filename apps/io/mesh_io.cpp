@@ -96,6 +96,15 @@ fan_mesh_tools::loadCloud (const std::string& path,
     error = "'" + path + "' has x, y, z fields of an unknown type";
     return (false);
   }
+  for (const char* axis : {"x", "y", "z"}) {
+    const int at = pcl::getFieldIndex (blob, axis);
+    if (at >= 0 && blob.fields[at].count != 1) {
+      error = "'" + path + "' has a field " + axis + " of " +
+              std::to_string (blob.fields[at].count) +
+              " values a point (COUNT): x, y and z must hold one each";
+      return (false);
+    }
+  }
   if (!has_xyz || positions.size() != size) {
     error = "'" + path + "' has no x, y, z fields" +
             (has_xyz ? " for each of its points" : "");

@@ -178,6 +178,11 @@ expect_failure(cam_fovy_in_degrees ${TOOL} ${WORK_DIR}/box.pcd ${out} -png ${WOR
                -cam 0.1,100/0,0,0/0,0,5/0,1,0/30/640,480/0,0 -q)
 expect_failure(cam_missing_file ${TOOL} ${WORK_DIR}/box.pcd ${out} -png ${WORK_DIR}/out_c.png -cam ${WORK_DIR}/absent.cam -q)
 expect_failure(cam_without_value ${TOOL} ${WORK_DIR}/box.pcd ${out} -q -cam)
+# Read but wrong: x given three values a point (COUNT 3 1 1), a DATA line without its format.
+file(WRITE ${WORK_DIR}/count_3.pcd "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 3 1 1\nWIDTH 3\nHEIGHT 1\nPOINTS 3\nDATA ascii\n0 0 0 0 0\n1 0 0 0 0\n0 1 0 0 0\n")
+expect_failure(x_of_three_values ${TOOL} ${WORK_DIR}/count_3.pcd ${WORK_DIR}/out_count.ply -q)
+file(WRITE ${WORK_DIR}/data_without_format.pcd "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 3\nHEIGHT 1\nPOINTS 3\nDATA\n")
+expect_failure(data_without_format ${TOOL} ${WORK_DIR}/data_without_format.pcd ${WORK_DIR}/out_data.ply -q)
 # Beyond `ulimit -f` (here 8 blocks of 512 bytes), a write fails with EFBIG and the tool says so, instead of
 # dying by SIGXFSZ and leaving its temporary.
 foreach(ext ply vtk obj stl)
