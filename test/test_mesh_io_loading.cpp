@@ -7,6 +7,7 @@
  */
 
 #include <pcl/common/io.h>
+#include <pcl/common/point_tests.h>
 
 #include <gtest/gtest.h>
 
@@ -71,6 +72,31 @@ TEST (MeshIo, LoadsXyzTextAndRejectsMalformedLines)
   EXPECT_EQ (cloud.size(), 2u);
   EXPECT_FALSE (fan_mesh_tools::loadCloud (bad, cloud, error));
   EXPECT_NE (error.find ("line 2"), std::string::npos) << error;
+}
+
+TEST (MeshIo, XyzTextTakesNanAndKeepsValuesBeyondFloat)
+{
+  // As PCD, PLY and OBJ text: "nan" and "inf" are numbers (the point is kept, unused);
+  // a value beyond float's range keeps the file in double, so that the output keeps it;
+  // "0.5x" is no number.
+  pcl::PCLPointCloud2 blob;
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  Eigen::Vector3d origin;
+  ASSERT_TRUE (loadsText ("nan.xyz", "nan 0 0\n0 1 0\ninf 1 0\n1 0 0\n", blob, cloud));
+  ASSERT_EQ (cloud.size(), 4u);
+  EXPECT_FALSE (pcl::isFinite (cloud[0]));
+  EXPECT_FALSE (pcl::isFinite (cloud[2]));
+  EXPECT_EQ (cloud[3].x, 1.0f);
+  ASSERT_TRUE (loadsText ("big.xyz", "1e39 0 0\n0 1 0\n1 1 0\n", blob, cloud, &origin));
+  const int x = pcl::getFieldIndex (blob, "x");
+  ASSERT_GE (x, 0);
+  EXPECT_EQ (blob.fields[x].datatype, pcl::PCLPointField::FLOAT64);
+  double first = 0.0;
+  std::memcpy (&first, blob.data.data() + blob.fields[x].offset, sizeof (first));
+  EXPECT_EQ (first, 1e39);
+  EXPECT_FALSE (pcl::isFinite (cloud[0])) << "beyond float: no position to mesh";
+  EXPECT_EQ (cloud[1].y + origin.y(), 1.0) << "the other points, relative to the origin";
+  EXPECT_FALSE (loadsText ("suffix.xyz", "0.5x 0 0\n0 1 0\n1 1 0\n", blob, cloud));
 }
 
 TEST (MeshIo, MissingCorruptAndUnsupportedFilesAreErrors)

@@ -11,6 +11,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <limits>
@@ -19,8 +20,8 @@
 
 namespace {
 /** Whether float would round \a points by more than a millionth of their extent (a
- * cloud far from its origin: UTM coordinates ...); such values are kept as double.
- * Non-finite points do not count. */
+ * cloud far from its origin: UTM coordinates ...), or cannot hold one of them (beyond
+ * 3.4e38); such values are kept as double. Non-finite points do not count. */
 bool
 needsDouble (const std::vector<Eigen::Vector3d>& points)
 {
@@ -35,7 +36,9 @@ needsDouble (const std::vector<Eigen::Vector3d>& points)
       largest = std::max (largest, p.cwiseAbs().maxCoeff());
     }
   const double extent = upper.x() >= lower.x() ? (upper - lower).maxCoeff() : 0.0;
-  return (extent > 0.0 && largest * std::ldexp (1.0, -24) > 1e-6 * extent);
+  // Beyond float's range (1e39), or far from the origin for the cloud's extent.
+  return (largest > std::numeric_limits<float>::max() ||
+          (extent > 0.0 && largest * std::ldexp (1.0, -24) > 1e-6 * extent));
 }
 
 /** A cloud of \a points with x, y, z (double or float) in front, followed by the fields
@@ -121,9 +124,20 @@ readTextPoints (const std::string& path,
                   std::isspace (static_cast<unsigned char> (text[keyword.size()]));
     if (!wanted)
       continue;
+    // Each of the first three fields is a whole number as strtod reads it ("nan" and
+    // "inf" too, as PCD, PLY and OBJ text take them; "0.5x" is none).
     std::istringstream fields (text.substr (keyword.size()));
     Eigen::Vector3d p;
-    if (!(fields >> p.x() >> p.y() >> p.z())) {
+    bool numbers = true;
+    std::string field;
+    for (int a = 0; a < 3 && numbers; ++a) {
+      char* end = nullptr;
+      numbers = static_cast<bool> (fields >> field);
+      if (numbers)
+        p[a] = std::strtod (field.c_str(), &end);
+      numbers = numbers && end == field.c_str() + field.size();
+    }
+    if (!numbers) {
       error = "line " + std::to_string (line_number) + " does not " +
               (keyword.empty() ? "start" : "go on") + " with three numbers";
       return (false);
