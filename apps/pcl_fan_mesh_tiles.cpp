@@ -10,6 +10,7 @@
 #include <pcl/surface/fan_mesh_parameters.h>
 
 #include "io/mesh_io.h"
+#include "io/printable_text.h"
 #include "out_of_core/out_of_core_mesher.h"
 #include "support/main_guard.h"
 #include "support/tool_options.h"
@@ -86,7 +87,7 @@ run (int argc, char** argv)
   if (!fan_mesh_tools::meshOutOfCore (settings, report, error)) {
     if (!quiet)
       std::printf ("\n");
-    std::fprintf (stderr, "error: %s\n", error.c_str());
+    std::fprintf (stderr, "error: %s\n", fan_mesh_tools::printableText (error).c_str());
     return (1);
   }
   if (!quiet) {

@@ -13,6 +13,7 @@
 
 #include "io/cloud_headers.h"
 #include "io/mesh_io.h"
+#include "io/printable_text.h"
 #include "mesh_io_test_support.h"
 
 #include <cmath>
@@ -95,8 +96,31 @@ TEST (MeshIo, XyzTextTakesNanAndKeepsValuesBeyondFloat)
   std::memcpy (&first, blob.data.data() + blob.fields[x].offset, sizeof (first));
   EXPECT_EQ (first, 1e39);
   EXPECT_FALSE (pcl::isFinite (cloud[0])) << "beyond float: no position to mesh";
-  EXPECT_EQ (cloud[1].y + origin.y(), 1.0) << "the other points, relative to the origin";
+  EXPECT_EQ (cloud[1].y + origin.y(), 1.0)
+      << "the other points, relative to the origin";
   EXPECT_FALSE (loadsText ("suffix.xyz", "0.5x 0 0\n0 1 0\n1 1 0\n", blob, cloud));
+}
+
+TEST (MeshIo, ErrorsEchoTheFileOnlyAsPrintableTextAndCut)
+{
+  // A header's escape sequence is written as \x1b, and an element name of 3 MB is cut:
+  // an error line cannot drive the terminal or flood it.
+  pcl::PCLPointCloud2 blob;
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  for (const std::string& name :
+       {std::string ("vert\x1b[31mex"), std::string (3000000, 'v')}) {
+    write (scratch ("echo.ply"),
+           "ply\nformat ascii 1.0\nelement " + name +
+               " 99999999999999\nproperty float x\nend_header\n0\n");
+    std::string error;
+    ASSERT_FALSE (fan_mesh_tools::loadCloud (scratch ("echo.ply"), blob, cloud, error));
+    EXPECT_EQ (error.find ('\x1b'), std::string::npos) << error;
+    EXPECT_LT (error.size(), 500u);
+    EXPECT_EQ (error.find ('\n'), std::string::npos);
+  }
+  EXPECT_EQ (fan_mesh_tools::printableText ("a\x1b[0m\xc3\xa9\xff"),
+             "a\\x1b[0m\xc3\xa9\\xff")
+      << "UTF-8 stays, other bytes are escaped";
 }
 
 TEST (MeshIo, MissingCorruptAndUnsupportedFilesAreErrors)

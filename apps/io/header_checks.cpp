@@ -9,6 +9,7 @@
 
 #include "io/cloud_headers.h"
 #include "io/file_names.h"
+#include "io/printable_text.h"
 #include "io/quiet_pcl.h"
 
 #include <algorithm>
@@ -239,6 +240,6 @@ fan_mesh_tools::checkCloudFile (const std::string& path, std::string& error)
   }
   if (problem.empty())
     return (true);
-  error = problem;
+  error = printableText (problem);
   return (false);
 }
