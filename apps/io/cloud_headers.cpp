@@ -159,16 +159,34 @@ fan_mesh_tools::readPcdHeader (std::istream& in, PcdHeader& header, std::string&
     error = lines.endMissing ("not a PCD file (no DATA line)");
     return (false);
   }
+  if (header.data != "ascii" && header.data != "binary" &&
+      header.data != "binary_compressed") {
+    error = "DATA '" + header.data +
+            "' is no format: use ascii, binary or binary_compressed";
+    return (false);
+  }
   if (counts.empty())
     counts.assign (sizes.size(), "1");
   for (std::size_t f = 0; f < sizes.size() && f < counts.size(); ++f) {
     PcdHeader::Field field;
     field.name = f < names.size() ? names[f] : std::string();
     field.type = f < types.size() ? types[f] : std::string();
+    const std::string of =
+        field.name.empty() ? std::string() : " of field '" + field.name + "'";
     if (!wholeNumber (sizes[f], field.size) || !wholeNumber (counts[f], field.count) ||
         field.size == 0 || field.size > 8 || field.count == 0 || field.count > 65536) {
-      error = "unusable SIZE or COUNT" +
-              (field.name.empty() ? std::string() : " of field '" + field.name + "'");
+      error = "unusable SIZE or COUNT" + of;
+      return (false);
+    }
+    // The types the PCD format has (PCL's reader also takes "f", "FF" ... as F).
+    const bool sized =
+        field.type == "F" ? field.size == 4 || field.size == 8
+        : field.type == "I" || field.type == "U"
+            ? field.size == 1 || field.size == 2 || field.size == 4 || field.size == 8
+            : false;
+    if (f < types.size() && !sized) {
+      error = "unusable TYPE '" + field.type + "' of SIZE " + sizes[f] + of +
+              " (F of 4 or 8 bytes, I or U of 1, 2, 4 or 8)";
       return (false);
     }
     field.offset = header.point_step;

@@ -13,7 +13,9 @@ namespace {
 std::size_t
 utf8Length (const std::string& text, std::size_t at)
 {
-  const auto byte = [&] (std::size_t i) { return (static_cast<unsigned char> (text[i])); };
+  const auto byte = [&] (std::size_t i) {
+    return (static_cast<unsigned char> (text[i]));
+  };
   const unsigned char first = byte (at);
   const std::size_t length = first >= 0xf0 && first <= 0xf4   ? 4
                              : first >= 0xe0                  ? 3

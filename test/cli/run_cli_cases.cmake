@@ -183,6 +183,11 @@ file(WRITE ${WORK_DIR}/count_3.pcd "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F
 expect_failure(x_of_three_values ${TOOL} ${WORK_DIR}/count_3.pcd ${WORK_DIR}/out_count.ply -q)
 file(WRITE ${WORK_DIR}/data_without_format.pcd "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 3\nHEIGHT 1\nPOINTS 3\nDATA\n")
 expect_failure(data_without_format ${TOOL} ${WORK_DIR}/data_without_format.pcd ${WORK_DIR}/out_data.ply -q)
+# TYPE as the PCD format has it: F, I or U (PCL's reader takes "f" and "FF" as F).
+foreach(type f FF)
+  file(WRITE ${WORK_DIR}/type_${type}.pcd "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE ${type} F F\nCOUNT 1 1 1\nWIDTH 3\nHEIGHT 1\nPOINTS 3\nDATA ascii\n0 0 0\n1 0 0\n0 1 0\n")
+  expect_failure(pcd_type_${type} ${TOOL} ${WORK_DIR}/type_${type}.pcd ${WORK_DIR}/out_type.ply -q)
+endforeach()
 # Beyond `ulimit -f` (here 8 blocks of 512 bytes), a write fails with EFBIG and the tool says so, instead of
 # dying by SIGXFSZ and leaving its temporary.
 foreach(ext ply vtk obj stl)
