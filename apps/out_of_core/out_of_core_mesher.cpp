@@ -183,17 +183,24 @@ layTiles (const fan_mesh_tools::OutOfCoreSettings& settings,
     // falls in many pieces, and counting them takes longer than the rest of the search.
     low = tooLarge (high) ? narrow (low, high, tooLarge).first : high;
     if (tooLarge (low)) {
+      char text[64];
+      std::snprintf (text, sizeof (text), "%g", halo);
       error = "the memory budget is too small: pieces of " +
-              std::to_string (max_piece) +
-              " points cannot hold a tile with its halo of " + std::to_string (halo);
+              std::to_string (max_piece) + " points cannot hold a tile" +
+              (halo > 0.0 ? " with its halo of " + std::string (text)
+                          : " (the points have no spacing to cut tiles by: they are "
+                            "copies of a few positions)");
       return (false);
     }
     side = std::exp (low);
   }
   if (settings.tile_size > 0.0 && settings.tile_size < halo) {
+    char tile[64], halo_text[64];
+    std::snprintf (tile, sizeof (tile), "%g", settings.tile_size);
+    std::snprintf (halo_text, sizeof (halo_text), "%g", halo);
     error =
-        "-tile " + std::to_string (settings.tile_size) + " is smaller than the halo " +
-        std::to_string (halo) +
+        "-tile " + std::string (tile) + " is smaller than the halo " +
+        std::string (halo_text) +
         ": every piece would be mostly halo (give a larger -tile or a smaller -halo)";
     return (false);
   }
