@@ -324,7 +324,11 @@ TEST (MeshIo, SavesAtomicallyAndRefusesBadTargets)
 
 TEST (MeshIo, TemporaryFileIsRemovedUnlessCommittedAndOnASignal)
 {
-  const std::string target = scratch ("atomic.ply");
+  // A folder of its own: the temporaries it makes are no other test's leftovers (ctest
+  // runs the tests side by side).
+  const std::filesystem::path own (scratch ("temporaries"));
+  std::filesystem::create_directories (own);
+  const std::string target = (own / "atomic.ply").string();
   std::filesystem::remove (target);
   std::string error;
   std::filesystem::path left;
