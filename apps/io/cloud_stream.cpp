@@ -7,6 +7,7 @@
 
 #include "io/cloud_headers.h"
 #include "io/file_names.h"
+#include "io/point_fields.h"
 
 #include <cmath>
 #include <cstring>
@@ -74,8 +75,7 @@ fan_mesh_tools::CloudStream::open (const std::string& path, std::string& error)
 bool
 fan_mesh_tools::CloudStream::findOrigin (std::string& error)
 {
-  // The median of a strided sample of each double axis' finite values: the data's
-  // centre, which a stray first point or a few far returns do not move.
+  // axisOrigin of a strided sample of each double axis' finite values.
   origin_.setZero();
   if (!is_double_[0] && !is_double_[1] && !is_double_[2])
     return (true);
@@ -91,11 +91,7 @@ fan_mesh_tools::CloudStream::findOrigin (std::string& error)
           if (is_double_[a] && std::isfinite (p[a]))
             values[a].push_back (p[a]);
   for (int a = 0; a < 3; ++a)
-    if (!values[a].empty()) {
-      auto middle = values[a].begin() + values[a].size() / 2;
-      std::nth_element (values[a].begin(), middle, values[a].end());
-      origin_[a] = std::floor (*middle);
-    }
+    origin_[a] = axisOrigin (values[a]);
   return (error.empty() && rewind (error));
 }
 

@@ -114,9 +114,8 @@ fan_mesh_tools::loadCloud (const std::string& path,
   cloud.reserve (size);
   for (const Eigen::Vector3f& p : positions)
     cloud.push_back (pcl::PointXYZ (p.x(), p.y(), p.z()));
-  // Double axes relative to the median of their finite points' values (whole units),
-  // subtracted in double: the data's centre, which a stray first point or a few far
-  // returns do not move.
+  // Double axes relative to axisOrigin of their finite points' values, subtracted in
+  // double.
   const pcl::PCLPointField* xyz[3] = {
       realField (blob, "x"), realField (blob, "y"), realField (blob, "z")};
   std::vector<double> values;
@@ -130,9 +129,7 @@ fan_mesh_tools::loadCloud (const std::string& path,
           values.push_back (realAt (blob, *xyz[a], i));
       if (values.empty())
         break;
-      std::nth_element (
-          values.begin(), values.begin() + values.size() / 2, values.end());
-      const double start = std::floor (values[values.size() / 2]);
+      const double start = axisOrigin (values);
       (*origin)[a] = start;
       for (std::size_t i = 0; i < size; ++i)
         cloud[i].data[a] = static_cast<float> (realAt (blob, *xyz[a], i) - start);

@@ -7,6 +7,7 @@
 
 #include <pcl/surface/fan_mesh/cloud_positions.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -28,6 +29,16 @@ fan_mesh_tools::realAt (const pcl::PCLPointCloud2& blob,
 {
   return (
       pcl::fan_mesh::fieldValue (blob.data.data() + point * blob.point_step, field));
+}
+
+double
+fan_mesh_tools::axisOrigin (std::vector<double>& values)
+{
+  if (values.empty())
+    return (0.0);
+  const auto middle = values.begin() + values.size() / 2;
+  std::nth_element (values.begin(), middle, values.end());
+  return (std::floor (*middle));
 }
 
 bool

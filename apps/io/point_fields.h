@@ -3,8 +3,8 @@
  * SPDX-License-Identifier: BSD-3-Clause
  *
  * The real-valued fields of a pcl::PCLPointCloud2 (x, y, z as float or double ...):
- * finding them, reading a value (through pcl::fan_mesh::fieldValue), and moving the
- * points in their own precision.
+ * finding them, reading a value (through pcl::fan_mesh::fieldValue), the origin a
+ * double axis is meshed relative to, and moving the points in their own precision.
  */
 
 #pragma once
@@ -15,6 +15,7 @@
 
 #include <cstddef>
 #include <string>
+#include <vector>
 
 namespace fan_mesh_tools {
 /** \brief The FLOAT32 or FLOAT64 field \a name of \a blob, or nullptr. */
@@ -27,6 +28,13 @@ double
 realAt (const pcl::PCLPointCloud2& blob,
         const pcl::PCLPointField& field,
         std::size_t point);
+
+/** \brief The origin a double axis (UTM coordinates ...) is meshed relative to, from
+ * \a values (its finite values, or a sample of them; reordered): the whole units of
+ * their median, the data's centre, which a stray first point or a few far returns do
+ * not move. 0 when \a values is empty. */
+double
+axisOrigin (std::vector<double>& values);
 
 /** \brief Move the points of \a blob by \a to - \a from (clouds of its size, e.g.
  * positions before and after smoothing), in the numeric type of its x, y, z fields
