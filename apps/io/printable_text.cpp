@@ -31,6 +31,14 @@ utf8Length (const std::string& text, std::size_t at)
 } // namespace
 
 std::string
+fan_mesh_tools::numberText (double value)
+{
+  char text[32];
+  std::snprintf (text, sizeof (text), "%g", value);
+  return (text);
+}
+
+std::string
 fan_mesh_tools::printableText (const std::string& text, std::size_t longest)
 {
   std::string out;

@@ -12,6 +12,7 @@
 #include "io/atomic_file.h"
 #include "io/cloud_stream.h"
 #include "io/file_names.h"
+#include "io/printable_text.h"
 #include "out_of_core/piece_files.h"
 #include "out_of_core/streamed_mesh_writer.h"
 #include <unistd.h>
@@ -19,7 +20,6 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <limits>
 #include <mutex>
@@ -47,6 +47,13 @@ struct FirstPass {
 /** Set by stopOutOfCore (from a signal handler): the passes end at their next block or
  * piece. */
 std::atomic<bool> stop_requested{false};
+
+/** The error of a write to the output that failed, and why (errno, just after it). */
+std::string
+outputFailure (const fan_mesh_tools::OutOfCoreSettings& settings)
+{
+  return ("cannot write '" + settings.output + "': " + fan_mesh_tools::writeFailure());
+}
 
 bool
 stopped (std::string& error)
@@ -183,11 +190,9 @@ layTiles (const fan_mesh_tools::OutOfCoreSettings& settings,
     // falls in many pieces, and counting them takes longer than the rest of the search.
     low = tooLarge (high) ? narrow (low, high, tooLarge).first : high;
     if (tooLarge (low)) {
-      char text[64];
-      std::snprintf (text, sizeof (text), "%g", halo);
       error = "the memory budget is too small: pieces of " +
               std::to_string (max_piece) + " points cannot hold a tile" +
-              (halo > 0.0 ? " with its halo of " + std::string (text)
+              (halo > 0.0 ? " with its halo of " + fan_mesh_tools::numberText (halo)
                           : " (the points have no spacing to cut tiles by: they are "
                             "copies of a few positions)");
       return (false);
@@ -195,12 +200,9 @@ layTiles (const fan_mesh_tools::OutOfCoreSettings& settings,
     side = std::exp (low);
   }
   if (settings.tile_size > 0.0 && settings.tile_size < halo) {
-    char tile[64], halo_text[64];
-    std::snprintf (tile, sizeof (tile), "%g", settings.tile_size);
-    std::snprintf (halo_text, sizeof (halo_text), "%g", halo);
     error =
-        "-tile " + std::string (tile) + " is smaller than the halo " +
-        std::string (halo_text) +
+        "-tile " + fan_mesh_tools::numberText (settings.tile_size) +
+        " is smaller than the halo " + fan_mesh_tools::numberText (halo) +
         ": every piece would be mostly halo (give a larger -tile or a smaller -halo)";
     return (false);
   }
@@ -341,8 +343,7 @@ meshPieces (const fan_mesh_tools::OutOfCoreSettings& settings,
       std::lock_guard<std::mutex> lock (writing);
       if (!out.pieceDone (position, std::move (triangles), report)) {
         std::lock_guard<std::mutex> failing (mutex);
-        error =
-            "cannot write '" + settings.output + "': " + fan_mesh_tools::writeFailure();
+        error = outputFailure (settings);
         failed = true;
         return;
       }
@@ -443,8 +444,7 @@ fan_mesh_tools::meshOutOfCore (const OutOfCoreSettings& settings,
   {
     StreamedMeshWriter out;
     if (!out.open (partial.path(), stream.size(), stream.hasDoubleAxes())) {
-      error =
-          "cannot write '" + settings.output + "': " + fan_mesh_tools::writeFailure();
+      error = outputFailure (settings);
       return (false);
     }
     // A quarter of the budget, or less when the cloud's records (about one and a bit
@@ -460,8 +460,7 @@ fan_mesh_tools::meshOutOfCore (const OutOfCoreSettings& settings,
                                   const std::vector<Eigen::Vector3d>& exact) {
       if (out.writePoints (block, exact))
         return (true);
-      error =
-          "cannot write '" + settings.output + "': " + fan_mesh_tools::writeFailure();
+      error = outputFailure (settings);
       return (false);
     };
     stage.reset();
@@ -485,8 +484,7 @@ fan_mesh_tools::meshOutOfCore (const OutOfCoreSettings& settings,
     done = out.close();
     report.write_seconds = stage.getTimeSeconds();
     if (!done) {
-      error =
-          "cannot write '" + settings.output + "': " + fan_mesh_tools::writeFailure();
+      error = outputFailure (settings);
       return (false);
     }
   }

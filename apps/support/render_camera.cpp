@@ -7,6 +7,7 @@
 
 #include <Eigen/Geometry>
 
+#include "io/printable_text.h"
 #include "support/tool_options.h"
 
 #include <algorithm>
@@ -17,15 +18,6 @@
 #include <vector>
 
 namespace {
-/** \a value as the errors give it. */
-std::string
-numberText (double value)
-{
-  char text[32];
-  std::snprintf (text, sizeof (text), "%g", value);
-  return (text);
-}
-
 /** \a text cut at each \a separator (empty pieces kept). */
 std::vector<std::string>
 split (const std::string& text, char separator)
@@ -106,12 +98,13 @@ checkCamera (const fan_mesh_tools::CameraSetting& camera, std::string& error)
   }
   if (!(camera.view_angle > 0.0 && camera.view_angle < 180.0)) {
     error = "-cam: fovy must lie between 0 and pi radians (pcl_viewer's unit), not " +
-            numberText (camera.view_angle * M_PI / 180.0);
+            fan_mesh_tools::numberText (camera.view_angle * M_PI / 180.0);
     return (false);
   }
   if (camera.clipping_given && !(camera.near > 0.0 && camera.near < camera.far)) {
     error = "-cam: the clipping range must be near,far with 0 < near < far, not " +
-            numberText (camera.near) + "," + numberText (camera.far);
+            fan_mesh_tools::numberText (camera.near) + "," +
+            fan_mesh_tools::numberText (camera.far);
     return (false);
   }
   return (true);

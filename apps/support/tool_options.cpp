@@ -5,6 +5,8 @@
 
 #include "support/tool_options.h"
 
+#include "io/printable_text.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -177,18 +179,13 @@ fan_mesh_tools::CommandLine::read()
 std::string
 fan_mesh_tools::rangeText (const pcl::fan_mesh::ParameterRange& range, bool degrees)
 {
-  char lowest[32], highest[32];
-  std::snprintf (lowest,
-                 sizeof (lowest),
-                 "%g",
-                 degrees ? range.lowest * 180.0 / M_PI : range.lowest);
-  std::snprintf (highest,
-                 sizeof (highest),
-                 "%g",
-                 degrees ? range.highest * 180.0 / M_PI : range.highest);
+  const std::string lowest = numberText (degrees ? range.lowest * 180.0 / M_PI
+                                                 : range.lowest),
+                    highest = numberText (degrees ? range.highest * 180.0 / M_PI
+                                                  : range.highest);
   if (!range.lowest_excluded && !range.highest_excluded)
-    return (std::string (lowest) + " to " + highest);
-  return ((range.lowest_excluded ? "(" : "[") + std::string (lowest) + ", " + highest +
+    return (lowest + " to " + highest);
+  return ((range.lowest_excluded ? "(" : "[") + lowest + ", " + highest +
           (range.highest_excluded ? ")" : "]"));
 }
 
