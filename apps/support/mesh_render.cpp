@@ -292,6 +292,39 @@ addViewport (vtkRenderWindow& window,
   window.AddRenderer (renderer);
 }
 
+/** The width of each of \a views viewports side by side in a picture \a width wide. */
+int
+viewportWidth (int width, std::size_t views)
+{
+  return (std::max (1, static_cast<int> (width / static_cast<double> (views))));
+}
+
+/** The meshes of \a views as VTK poly data (polyDataOf) into \a poly_data, and the
+ * camera of their picture at \a settings (chooseCamera, for a viewport of
+ * viewportWidth) into \a camera; false when they hold no triangle. */
+bool
+sceneOf (const std::vector<fan_mesh_tools::MeshView>& views,
+         const fan_mesh_tools::RenderSettings& settings,
+         std::vector<vtkSmartPointer<vtkPolyData>>& poly_data,
+         fan_mesh_tools::CameraSetting& camera)
+{
+  Eigen::AlignedBox3f box;
+  std::vector<Eigen::Vector3f> used;
+  poly_data.clear();
+  for (const fan_mesh_tools::MeshView& view : views)
+    poly_data.push_back (polyDataOf (view, box, used));
+  if (box.isEmpty())
+    return (false);
+  camera = fan_mesh_tools::chooseCamera (
+      settings.camera,
+      settings.sensor,
+      used,
+      box,
+      static_cast<double> (viewportWidth (settings.width, views.size())) /
+          settings.height);
+  return (true);
+}
+
 /** Sets \a camera to \a setting. */
 void
 placeCamera (vtkCamera& camera, const fan_mesh_tools::CameraSetting& setting)
@@ -404,24 +437,15 @@ fan_mesh_tools::renderToPng (const std::vector<MeshView>& views,
   if (!displayAvailable (error))
     return (false);
 
-  Eigen::AlignedBox3f box;
-  std::vector<Eigen::Vector3f> used;
   std::vector<vtkSmartPointer<vtkPolyData>> poly_data;
-  for (const MeshView& view : views)
-    poly_data.push_back (polyDataOf (view, box, used));
-  if (box.isEmpty()) {
+  CameraSetting setting;
+  if (!sceneOf (views, settings, poly_data, setting)) {
     error = "nothing to render: the mesh holds no triangle";
     return (false);
   }
   const int width = settings.width, height = settings.height;
   const double share = 1.0 / static_cast<double> (views.size());
-  const int viewport_width = std::max (1, static_cast<int> (share * width));
-  const CameraSetting setting =
-      chooseCamera (settings.camera,
-                    settings.sensor,
-                    used,
-                    box,
-                    static_cast<double> (viewport_width) / height);
+  const int viewport_width = viewportWidth (width, views.size());
   vtkNew<vtkCamera> camera;
   placeCamera (*camera, setting);
   RenderReport drawn;
@@ -475,20 +499,12 @@ fan_mesh_tools::writeViewerCamera (const std::vector<MeshView>& views,
 {
   if (!checkWritableFolder (path, error))
     return (false);
-  Eigen::AlignedBox3f box;
-  std::vector<Eigen::Vector3f> used;
-  for (const MeshView& view : views)
-    polyDataOf (view, box, used);
-  if (box.isEmpty()) {
+  std::vector<vtkSmartPointer<vtkPolyData>> poly_data;
+  CameraSetting c;
+  if (!sceneOf (views, settings, poly_data, c)) {
     error = "no camera for '" + path + "': the mesh holds no triangle";
     return (false);
   }
-  const CameraSetting c =
-      chooseCamera (settings.camera,
-                    settings.sensor,
-                    used,
-                    box,
-                    static_cast<double> (settings.width) / settings.height);
   // pcl_viewer's camera line: near,far/focal/position/up/fovy (radians)/window size/
   // window position.
   char line[512];
