@@ -151,6 +151,15 @@ protected:
                  options));
   }
 
+  /** The exit status of the installed pcl_fan_mesh_compare rendering \a cloud's FM
+   * manifold and GP3 meshes side by side into the 640x240 \a png under xvfb-run. */
+  int
+  renderCompare (const std::string& cloud, const std::string& png) const
+  {
+    return (run ("xvfb-run -a " + kBin + "/pcl_fan_mesh_compare " + cloud +
+                 " -runs 1 -png " + png + " -png_size 640x240 > /dev/null"));
+  }
+
   std::filesystem::path dir_;
   std::string cloud_;
 };
@@ -176,9 +185,7 @@ TEST_F (InstalledToolsRender, MeshToolWritesPngOfRequestedSizeShowingTheMesh)
 TEST_F (InstalledToolsRender, CompareToolRendersTwoMeshesSideBySide)
 {
   const std::string png = (dir_ / "compare.png").string();
-  ASSERT_EQ (run ("xvfb-run -a " + kBin + "/pcl_fan_mesh_compare " + cloud_ +
-                  " -runs 1 -png " + png + " -png_size 640x240 > /dev/null"),
-             0);
+  ASSERT_EQ (renderCompare (cloud_, png), 0);
   const PngFacts facts = readPng (png);
   EXPECT_EQ (facts.width, 640);
   EXPECT_EQ (facts.height, 240);
@@ -205,9 +212,7 @@ TEST_F (InstalledToolsRender, ColouredCloudIsDrawnInItsColours)
 
   // The compare tool colours both of its meshes from the file.
   const std::string compare = (dir_ / "compare.png").string();
-  ASSERT_EQ (run ("xvfb-run -a " + kBin + "/pcl_fan_mesh_compare " + coloured +
-                  " -runs 1 -png " + compare + " -png_size 640x240 > /dev/null"),
-             0);
+  ASSERT_EQ (renderCompare (coloured, compare), 0);
   const Picture sides = readPicture (compare);
   ASSERT_EQ (sides.width, 640);
   EXPECT_GT (sides.share (orange, 0, 320), 0.9) << "FM manifold";
