@@ -75,6 +75,12 @@ constexpr ParameterRange center_use_limit_range{0.0, 1024.0};
 /** \brief The maximum hole size of the manifold output, in boundary edges. */
 constexpr ParameterRange max_hole_size_range{0.0, 1000.0};
 
+/** \brief The maximum edge ratio of the spike rule, besides 0 (off). */
+constexpr ParameterRange max_edge_ratio_range{1.0, 100.0};
+
+/** \brief The maximum view angle of the veil rule, radians (0: off). */
+constexpr ParameterRange max_view_angle_range{0.0, M_PI / 2.0};
+
 // LaplacianSmoothing
 
 /** \brief K of the smoothing, the neighbours of a point. */

@@ -35,6 +35,12 @@ struct FanMeshStatistics {
   std::size_t seam_duplicates_removed = 0;
   /// batches of the walk meshed independently (setPointsPerBatch)
   std::size_t batches = 0;
+  /// refused by the triangle screen: a longest edge far beyond the local spacing
+  /// (setMaximumEdgeRatio)
+  std::size_t spikes_removed = 0;
+  /// refused by the triangle screen: seen edge-on from the sensor, and long
+  /// (setMaximumViewAngle)
+  std::size_t veils_removed = 0;
   // The manifold output (setOutputMode), made of the fans' triangles:
   std::size_t candidates = 0; ///< the fans' triangles the mesh was made of
   /// refused: an edge would have been in a third triangle
@@ -111,6 +117,8 @@ operator<< (std::ostream& os, const FanMeshStatistics& s)
      << "overlaps skipped     " << s.overlaps_skipped << '\n'
      << "batches              " << s.batches << " (seam duplicates removed "
      << s.seam_duplicates_removed << ")\n"
+     << "spikes, veils        " << s.spikes_removed << ", " << s.veils_removed
+     << " removed\n"
      << "triangles            " << s.triangles << '\n';
   if (s.candidates > 0)
     os << "manifold: candidates " << s.candidates << ", refused " << s.refused_edge

@@ -12,6 +12,7 @@
 #include <pcl/fan_mesh/exports.h>
 #include <pcl/surface/fan_mesh/fan_walk.h>
 #include <pcl/surface/fan_mesh/triangle_merge.h>
+#include <pcl/surface/fan_mesh/triangle_screen.h>
 #include <pcl/surface/fan_mesh_statistics.h>
 #include <pcl/types.h>
 #include <pcl/Vertices.h>
@@ -41,6 +42,9 @@ struct ManifoldParameters {
   /// taken in parallel; a candidate with vertices in two parts is taken after the
   /// parts. Null: one part. The mesh depends on the parts, never on the thread count.
   const std::vector<std::uint32_t>* part_of = nullptr;
+  /// when set, a hole is closed only with triangles the screen admits (no veil or
+  /// spike closes a depth jump)
+  const TriangleScreen* screen = nullptr;
 };
 
 /** \brief The mesh made of \a candidates (triangles of the fans, no two with the same

@@ -1,0 +1,113 @@
+/*
+ * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
+ * The triangle screen: the fans' triangles that are no surface. A spike to an outlier
+ * has an edge far longer than the spacing of the points it leaves; a veil across a
+ * depth jump is seen edge-on from the sensor and is long for the spacing there.
+ */
+
+#pragma once
+
+#include <pcl/fan_mesh/exports.h>
+#include <pcl/surface/fan_mesh/fan_walk.h>
+#include <pcl/surface/fan_mesh/triangle_merge.h>
+#include <pcl/point_cloud.h>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <array>
+#include <cstddef>
+#include <vector>
+
+namespace pcl {
+namespace fan_mesh {
+/** \brief Whether \a cloud knows its sensor: it is organized (a range image, seen
+ * from its sensor_origin_), or it sets sensor_origin_ or sensor_orientation_ (a PCD's
+ * VIEWPOINT) away from PCL's defaults. */
+template <typename PointT>
+inline bool
+hasSensor (const pcl::PointCloud<PointT>& cloud)
+{
+  return (cloud.isOrganized() || !cloud.sensor_origin_.template head<3>().isZero() ||
+          !(cloud.sensor_orientation_.coeffs().array() ==
+            Eigen::Quaternionf::Identity().coeffs().array())
+               .all());
+}
+
+struct ScreenParameters {
+  /// a triangle whose longest edge is over this many times the local spacing of one of
+  /// its points is refused (a spike); 0: none is
+  float max_edge_ratio = 0.0f;
+  /// with a sensor: a triangle seen at more than this angle from the sensor's ray (its
+  /// normal against the ray to its centre, either side), whose longest edge is over
+  /// veil_edge_ratio times the local spacing, is refused (a veil); 0: none is
+  float max_view_angle = 0.0f;
+  float veil_edge_ratio = 3.0f;
+  bool has_sensor = false;
+  Eigen::Vector3f sensor_origin = Eigen::Vector3f::Zero();
+  unsigned int threads = 0; ///< 0: all cores
+};
+
+/** \brief Tells which triangles are spikes or veils, by the local spacing of their
+ * points: the median length of a point's edges in the triangles it was built with (the
+ * fans' neighbours: robust to one outlier among them, and to a pair of close points).
+ */
+class PCL_FAN_MESH_EXPORTS TriangleScreen {
+public:
+  /** \brief The spacing of each point of \a triangles (0 for a point in none). */
+  TriangleScreen (const ScreenParameters& parameters,
+                  const PointPositions& positions,
+                  const TriangleList& triangles);
+
+  /** \brief Whether the screen refuses nothing (both rules off). */
+  inline bool
+  passesAll () const
+  {
+    return (!(parameters_.max_edge_ratio > 0.0f) && !veilRuleOn());
+  }
+
+  /** \brief Whether triangle \a t is a surface: neither a spike nor a veil. */
+  bool
+  admits (const std::array<index_t, 3>& t) const;
+
+  /** \brief Whether \a t is a spike: a longest edge over max_edge_ratio spacings. */
+  bool
+  isSpike (const std::array<index_t, 3>& t) const;
+
+  /** \brief Whether \a t is a veil: seen edge-on and long (max_view_angle). */
+  bool
+  isVeil (const std::array<index_t, 3>& t) const;
+
+  /** \brief Remove the triangles admits () refuses from \a triangles, in order;
+   * returns how many were spikes and how many veils (a triangle counted once, as a
+   * spike first). */
+  std::array<std::size_t, 2>
+  removeRefused (TriangleList& triangles) const;
+
+  /** \brief The local spacing of \a point (0 when no triangle has it). */
+  inline float
+  spacing (index_t point) const
+  {
+    return (spacing_[static_cast<std::size_t> (point)]);
+  }
+
+private:
+  inline bool
+  veilRuleOn () const
+  {
+    return (parameters_.has_sensor && parameters_.max_view_angle > 0.0f);
+  }
+
+  /** The smallest spacing of the corners of \a t, and its longest edge. */
+  std::array<float, 2>
+  spacingAndLongestEdge (const std::array<index_t, 3>& t) const;
+
+  ScreenParameters parameters_;
+  const PointPositions& positions_;
+  std::vector<float> spacing_;
+  float min_view_cosine_ = 0.0f;
+};
+} // namespace fan_mesh
+} // namespace pcl

@@ -1,0 +1,122 @@
+/*
+ * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
+ * The triangle screen: local spacings from the fans' edges, the spike and veil rules.
+ */
+
+#include <pcl/fan_mesh/thread_count.h>
+#include <pcl/surface/fan_mesh/triangle_screen.h>
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+pcl::fan_mesh::TriangleScreen::TriangleScreen (const ScreenParameters& parameters,
+                                               const PointPositions& positions,
+                                               const TriangleList& triangles)
+: parameters_ (parameters)
+, positions_ (positions)
+, spacing_ (positions.size(), 0.0f)
+, min_view_cosine_ (std::cos (parameters.max_view_angle))
+{
+  if (passesAll())
+    return;
+  // Each corner's two edges, grouped by point (a counting sort), then each point's
+  // median.
+  const std::size_t n = positions.size();
+  std::vector<std::uint32_t> first (n + 1, 0);
+  for (const auto& t : triangles)
+    for (const index_t v : t)
+      first[static_cast<std::size_t> (v) + 1] += 2;
+  for (std::size_t i = 0; i < n; ++i)
+    first[i + 1] += first[i];
+  std::vector<float> lengths (first[n]);
+  std::vector<std::uint32_t> next (first.begin(), first.end() - 1);
+  for (const auto& t : triangles) {
+    const std::array<float, 3> edges{(positions[t[1]] - positions[t[0]]).norm(),
+                                     (positions[t[2]] - positions[t[1]]).norm(),
+                                     (positions[t[0]] - positions[t[2]]).norm()};
+    for (int c = 0; c < 3; ++c) {
+      const auto v = static_cast<std::size_t> (t[c]);
+      lengths[next[v]++] = edges[c];           // the edge from the corner
+      lengths[next[v]++] = edges[(c + 2) % 3]; // the edge into it
+    }
+  }
+  const int threads = threadCount (parameters.threads);
+#pragma omp parallel for schedule(static, 4096) num_threads(threads)
+  for (long long v = 0; v < static_cast<long long> (n); ++v) {
+    float* begin = lengths.data() + first[v];
+    float* end = lengths.data() + first[v + 1];
+    if (begin == end)
+      continue;
+    float* middle = begin + (end - begin) / 2;
+    std::nth_element (begin, middle, end);
+    spacing_[v] = *middle;
+  }
+}
+
+std::array<float, 2>
+pcl::fan_mesh::TriangleScreen::spacingAndLongestEdge (
+    const std::array<index_t, 3>& t) const
+{
+  const Eigen::Vector3f a = positions_[t[0]], b = positions_[t[1]],
+                        c = positions_[t[2]];
+  const float longest = std::sqrt (std::max (
+      {(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()}));
+  const float smallest = std::min ({spacing (t[0]), spacing (t[1]), spacing (t[2])});
+  return {smallest, longest};
+}
+
+bool
+pcl::fan_mesh::TriangleScreen::isSpike (const std::array<index_t, 3>& t) const
+{
+  if (!(parameters_.max_edge_ratio > 0.0f))
+    return (false);
+  const std::array<float, 2> s = spacingAndLongestEdge (t);
+  return (s[1] > parameters_.max_edge_ratio * s[0]);
+}
+
+bool
+pcl::fan_mesh::TriangleScreen::isVeil (const std::array<index_t, 3>& t) const
+{
+  if (!veilRuleOn())
+    return (false);
+  const std::array<float, 2> s = spacingAndLongestEdge (t);
+  if (!(s[1] > parameters_.veil_edge_ratio * s[0]))
+    return (false);
+  const Eigen::Vector3f a = positions_[t[0]], b = positions_[t[1]],
+                        c = positions_[t[2]];
+  const Eigen::Vector3f normal = (b - a).cross (c - a);
+  const Eigen::Vector3f ray = (a + b + c) / 3.0f - parameters_.sensor_origin;
+  // Seen at more than the angle: |cos| of normal and ray below the angle's cosine.
+  return (std::abs (normal.dot (ray)) < min_view_cosine_ * normal.norm() * ray.norm());
+}
+
+bool
+pcl::fan_mesh::TriangleScreen::admits (const std::array<index_t, 3>& t) const
+{
+  return (!isSpike (t) && !isVeil (t));
+}
+
+std::array<std::size_t, 2>
+pcl::fan_mesh::TriangleScreen::removeRefused (TriangleList& triangles) const
+{
+  std::array<std::size_t, 2> refused{0, 0};
+  if (passesAll())
+    return (refused);
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < triangles.size(); ++i) {
+    const auto& t = triangles[i];
+    if (isSpike (t))
+      ++refused[0];
+    else if (isVeil (t))
+      ++refused[1];
+    else
+      triangles[kept++] = t;
+  }
+  triangles.resize (kept);
+  return (refused);
+}
