@@ -8,6 +8,8 @@
 #include <pcl/fan_mesh/exports.h>
 #include <pcl/surface/fan_mesh/fan_walk.h>
 #include <pcl/surface/fan_mesh/manifold_mesh.h>
+#include <pcl/surface/fan_mesh/pixel_windows.h>
+#include <pcl/surface/fan_mesh/triangle_screen.h>
 #include <pcl/surface/fan_mesh_statistics.h>
 #include <pcl/surface/laplacian_smoothing.h>
 #include <pcl/surface/reconstruction.h>
@@ -279,6 +281,53 @@ public:
     return (max_hole_edges_);
   }
 
+  /** \brief Spikes: a triangle whose longest edge is over this many times the local
+   * spacing of one of its points (the median length of the point's edges in the fans)
+   * is refused, in both output modes; as GP3's mu, for merged scans with no sensor.
+   * 0 refuses none; 1 to 100 otherwise. Default 12 (doc/sensor_scans.md). */
+  inline void
+  setMaximumEdgeRatio (double ratio)
+  {
+    max_edge_ratio_ = static_cast<float> (ratio);
+  }
+  inline double
+  getMaximumEdgeRatio () const
+  {
+    return (max_edge_ratio_);
+  }
+
+  /** \brief Veils across depth jumps, for a cloud with a sensor (organized, or with a
+   * sensor_origin_ or sensor_orientation_ set, a PCD's VIEWPOINT): a triangle seen at
+   * more than this angle (radians) from the sensor's ray to it, whose longest edge is
+   * over three times the local spacing of one of its points, is refused. 0 refuses
+   * none; up to pi/2. Default 80 degrees (doc/sensor_scans.md). */
+  inline void
+  setMaximumViewAngle (double angle)
+  {
+    max_view_angle_ = static_cast<float> (angle);
+  }
+  inline double
+  getMaximumViewAngle () const
+  {
+    return (max_view_angle_);
+  }
+
+  /** \brief Whether an organized cloud (a range image, isOrganized ()) finds each
+   * point's neighbours in the pixel windows around it, with no k-NN structure and none
+   * across a depth jump (an edge within pi/2 less the maximum view angle of the
+   * sensor's ray), instead of a search. A search set with setSearchMethod is used
+   * all the same. Default true. */
+  inline void
+  setUsePixelWindows (bool enabled)
+  {
+    use_pixel_windows_ = enabled;
+  }
+  inline bool
+  getUsePixelWindows () const
+  {
+    return (use_pixel_windows_);
+  }
+
   /** \brief Threads that build the batches' fans (OpenMP); 0 means all cores. Default
    * 0. The triangles are the same for any number of threads. */
   void
@@ -423,6 +472,17 @@ private:
   Indices
   spatialWalkOrder (const Indices& valid, std::size_t& copies) const;
 
+  /** \brief What the triangle screen is told for \a cloud (the user's: its sensor). */
+  fan_mesh::ScreenParameters
+  screenParameters (const PointCloudIn& cloud) const;
+
+  /** \brief Remove the spikes and veils of \a triangles (counted in the statistics);
+   * returns the screen, which knows the points' spacing. */
+  fan_mesh::TriangleScreen
+  screenTriangles (const fan_mesh::ScreenParameters& screening,
+                   const fan_mesh::PointPositions& positions,
+                   TriangleList& triangles);
+
   /** \brief What the walk over the centres (fan_mesh::walkFans) is told, for a walk of
    * \a points points. */
   fan_mesh::FanWalkParameters
@@ -439,6 +499,9 @@ private:
   bool skip_overlaps_{false};
   OutputMode output_mode_{OutputMode::manifold};
   int max_hole_edges_{40};
+  float max_edge_ratio_{12.0f};
+  bool use_pixel_windows_{true};
+  float max_view_angle_{static_cast<float> (80.0 * M_PI / 180.0)};
   fan_mesh::FanParameters parameters_;
   SmoothingPtr smoothing_;
   ProgressCallback progress_;

@@ -150,8 +150,10 @@ pcl::FanMeshReconstruction<PointInT>::meshCloud (TriangleOutput& triangles,
 
   // Without one set by the user, a local uniform grid serves (tree_ is the user's
   // parameter and is not replaced).
+  // An organized cloud (a range image) is searched by its pixel windows instead.
+  const bool pixel_windows = use_pixel_windows_ && !tree_ && input_->isOrganized();
   SearchPtr search = tree_;
-  if (!search)
+  if (!search && !pixel_windows)
     search.reset (new pcl::search::UniformGrid<PointInT> (false));
   // The walk's order then the search's build, and the output cloud (the smoothed one
   // with smoothing), are independent steps: with threads, two take them in turn (the
@@ -162,7 +164,8 @@ pcl::FanMeshReconstruction<PointInT>::meshCloud (TriangleOutput& triangles,
     if (step == 0) {
       if (!smoothing_)
         walk = spatialWalkOrder (valid, statistics_.copies);
-      search->setInputCloud (input_, pcl::make_shared<const Indices> (walk));
+      if (search)
+        search->setInputCloud (input_, pcl::make_shared<const Indices> (walk));
     }
     else
       convertCloud();
@@ -187,21 +190,45 @@ pcl::FanMeshReconstruction<PointInT>::meshCloud (TriangleOutput& triangles,
   else
     for (int step = 0; step < steps; ++step)
       runStep (step);
-  const fan_mesh::CloudSearch<PointInT> neighbors (*search, *input_);
   const fan_mesh::PointPositions positions (*input_);
-  if (output_mode_ == OutputMode::fans)
+  std::unique_ptr<const fan_mesh::NeighborSearch> neighbor_search;
+  if (pixel_windows)
+    neighbor_search.reset (new fan_mesh::PixelWindows (
+        positions,
+        input_->width,
+        input_->height,
+        walk,
+        restorer.original->sensor_origin_.template head<3>(),
+        max_view_angle_ > 0.0f ? static_cast<float> (M_PI / 2.0) - max_view_angle_
+                               : 0.0f));
+  else
+    neighbor_search.reset (new fan_mesh::CloudSearch<PointInT> (*search, *input_));
+  const fan_mesh::NeighborSearch& neighbors = *neighbor_search;
+  const fan_mesh::ScreenParameters screening = screenParameters (*restorer.original);
+  const bool screens =
+      screening.max_edge_ratio > 0.0f || screening.max_view_angle > 0.0f;
+  if (output_mode_ == OutputMode::fans && !screens)
     fan_mesh::walkFans (walkParameters (walk.size()),
                         positions,
                         neighbors,
                         walk,
                         triangles,
                         statistics_);
+  else if (output_mode_ == OutputMode::fans) {
+    std::vector<TriangleList> fans (1);
+    fan_mesh::walkFans (
+        walkParameters (walk.size()), positions, neighbors, walk, fans[0], statistics_);
+    screenTriangles (screening, positions, fans[0]);
+    fan_mesh::concatenate (fans, triangles, fan_mesh::threadCount (threads_));
+  }
   else {
     TriangleList candidates, duplicates;
     fan_mesh::FanWalkParameters walk_parameters = walkParameters (walk.size());
     walk_parameters.duplicates = &duplicates;
     fan_mesh::walkFans (
         walk_parameters, positions, neighbors, walk, candidates, statistics_);
+    const fan_mesh::TriangleScreen screen =
+        screenTriangles (screening, positions, candidates);
     // The walk's batches are the mesh's parts. The walk and our own search are done
     // with: their memory goes to the mesh (a search set by the user stays as it is).
     std::vector<std::uint32_t> part_of (input_->size(), ~0u);
@@ -209,12 +236,14 @@ pcl::FanMeshReconstruction<PointInT>::meshCloud (TriangleOutput& triangles,
       part_of[walk[w]] =
           static_cast<std::uint32_t> (w / walk_parameters.points_per_batch);
     search.reset();
+    neighbor_search.reset();
     Indices().swap (walk);
     fan_mesh::ManifoldParameters manifold;
     manifold.part_of = &part_of;
     manifold.max_hole_edges = max_hole_edges_;
     manifold.viewpoint = restorer.original->sensor_origin_.template head<3>();
     manifold.threads = threads_;
+    manifold.screen = &screen;
     std::vector<TriangleList> mesh (1);
     fan_mesh::buildManifoldMesh (
         manifold, positions, candidates, duplicates, mesh[0], statistics_);
@@ -250,6 +279,9 @@ pcl::FanMeshReconstruction<PointInT>::checkParameters() const
       fan_mesh::max_elevation_range.lowest,
       static_cast<float> (fan_mesh::max_elevation_range.highest)};
   const fan_mesh::ParameterRange limits = fan_mesh::insertionLimitRange (k_);
+  const fan_mesh::ParameterRange view_angles{
+      fan_mesh::max_view_angle_range.lowest,
+      static_cast<float> (fan_mesh::max_view_angle_range.highest)};
   const fan_mesh::ParameterRange& closures = fan_mesh::umbrella_closure_range;
   const fan_mesh::ParameterRange& uses = fan_mesh::center_use_limit_range;
   const double min_angle = parameters_.min_angle, max_angle = parameters_.max_angle;
@@ -287,6 +319,17 @@ pcl::FanMeshReconstruction<PointInT>::checkParameters() const
                max_hole_edges_,
                fan_mesh::max_hole_size_range.lowest,
                fan_mesh::max_hole_size_range.highest);
+  else if (!(max_edge_ratio_ == 0.0f ||
+             fan_mesh::max_edge_ratio_range.contains (max_edge_ratio_)))
+    PCL_ERROR ("%smaximum edge ratio %g is out of range: use 0 (none) or %g to %g.\n",
+               prefix.c_str(),
+               static_cast<double> (max_edge_ratio_),
+               fan_mesh::max_edge_ratio_range.lowest,
+               fan_mesh::max_edge_ratio_range.highest);
+  else if (!view_angles.contains (max_view_angle_))
+    PCL_ERROR ("%smaximum view angle %g rad is out of range: use 0 (none) to pi/2.\n",
+               prefix.c_str(),
+               static_cast<double> (max_view_angle_));
   else if (!uses.contains (center_use_limit_))
     PCL_ERROR ("%scenter use limit %d is out of range: use %g (K-2) to %g.\n",
                prefix.c_str(),
@@ -359,6 +402,33 @@ pcl::FanMeshReconstruction<PointInT>::walkParameters (std::size_t points) const
                                                   : std::max<std::size_t> (points, 1);
   walk.progress = progress_;
   return (walk);
+}
+
+template <typename PointInT>
+pcl::fan_mesh::ScreenParameters
+pcl::FanMeshReconstruction<PointInT>::screenParameters (const PointCloudIn& cloud) const
+{
+  fan_mesh::ScreenParameters screening;
+  screening.max_edge_ratio = max_edge_ratio_;
+  screening.max_view_angle = max_view_angle_;
+  screening.has_sensor = fan_mesh::hasSensor (cloud);
+  screening.sensor_origin = cloud.sensor_origin_.template head<3>();
+  screening.threads = threads_;
+  return (screening);
+}
+
+template <typename PointInT>
+pcl::fan_mesh::TriangleScreen
+pcl::FanMeshReconstruction<PointInT>::screenTriangles (
+    const fan_mesh::ScreenParameters& screening,
+    const fan_mesh::PointPositions& positions,
+    TriangleList& triangles)
+{
+  fan_mesh::TriangleScreen screen (screening, positions, triangles);
+  const std::array<std::size_t, 2> refused = screen.removeRefused (triangles);
+  statistics_.spikes_removed += refused[0];
+  statistics_.veils_removed += refused[1];
+  return (screen);
 }
 
 template <typename PointInT>
