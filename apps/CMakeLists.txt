@@ -9,7 +9,7 @@
 #   support     the tools' options, main guard, progress and rendering (the only one with VTK
 #               rendering and X11)
 #   out_of_core the out-of-core mesher of pcl_fan_mesh_tiles
-find_package(PCL 1.13 REQUIRED COMPONENTS io features visualization)
+find_package(PCL 1.13 REQUIRED COMPONENTS io features filters visualization)
 
 function(pcl_fan_mesh_layer name)
   cmake_parse_arguments(LAYER "" "" "PUBLIC;PRIVATE" ${ARGN})
@@ -89,6 +89,8 @@ pcl_fan_mesh_programs(
   "pcl_fan_mesh_scan:eval support"
   "pcl_fan_mesh_tiles:out_of_core support"
   "pcl_fan_mesh_compare:${compare_layers}:pcl_fan_mesh_compare_table.cpp")
+# -remove_outliers: PCL's StatisticalOutlierRemoval.
+target_link_libraries(pcl_fan_mesh_tool PRIVATE pcl_filters)
 # Installed tools find the installed library beside them, wherever the prefix is.
 set_target_properties(${PCL_FAN_MESH_PROGRAMS} PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 install(TARGETS ${PCL_FAN_MESH_PROGRAMS} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -11,6 +11,7 @@
 #include <pcl/common/time.h>
 #include <pcl/console/print.h>
 #include <pcl/console/time.h>
+#include <pcl/filters/statistical_outlier_removal.h>
 #include <pcl/search/kdtree.h>
 #include <pcl/search/sorted_axis.h>
 #include <pcl/search/uniform_grid.h>
@@ -170,6 +171,8 @@ parseOutputs (const Options& o, const std::string& mesh, Outputs& out)
 void
 useSearch (Reconstruction& fan_mesh, const std::string& search)
 {
+  if (search == "auto")
+    return; // the class's own: pixel windows for an organized cloud, else a grid
   if (search == "flann") {
     fan_mesh.setSearchMethod (pcl::search::KdTree<pcl::PointXYZ>::Ptr (
         new pcl::search::KdTree<pcl::PointXYZ> (false)));
@@ -185,6 +188,21 @@ useSearch (Reconstruction& fan_mesh, const std::string& search)
   if (search == "sorted-axis-paper")
     sorted_axis->setMode (pcl::search::SortedAxis<pcl::PointXYZ>::Mode::paper);
   fan_mesh.setSearchMethod (sorted_axis);
+}
+
+/** The finite points of \a cloud that PCL's StatisticalOutlierRemoval keeps
+ * (-remove_outliers): the mean distance to their outlier_neighbors nearest within
+ * outlier_deviations standard deviations of all points' mean. */
+pcl::IndicesPtr
+inliersOf (const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud)
+{
+  pcl::StatisticalOutlierRemoval<pcl::PointXYZ> filter;
+  filter.setInputCloud (cloud);
+  filter.setMeanK (outlier_neighbors);
+  filter.setStddevMulThresh (outlier_deviations);
+  pcl::IndicesPtr inliers (new pcl::Indices);
+  filter.filter (*inliers);
+  return (inliers);
 }
 
 /** Writes the mesh, then the picture; false (with a message) on failure. */
@@ -322,6 +340,14 @@ run (int argc, char** argv)
   }
   useSearch (fan_mesh, search);
   fan_mesh.setInputCloud (cloud);
+  if (o.remove_outliers) {
+    stages.begin ("Removing outliers (StatisticalOutlierRemoval, K = " +
+                      std::to_string (outlier_neighbors) + ")",
+                  mesh_stage);
+    fan_mesh.setIndices (inliersOf (cloud));
+    stages.end (std::to_string (cloud->size() - fan_mesh.getIndices()->size()) +
+                " of the points left out");
+  }
   fan_mesh.setProgressCallback (
       [&progress] (float fraction) { progress.update (fraction); });
   pcl::PolygonMesh mesh;

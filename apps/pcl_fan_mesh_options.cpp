@@ -56,8 +56,22 @@ printHelp (const char* name)
       "(default %.2g)\n"
       "    -insertion_rule R    empty-circle | regular-split (the paper's) (default "
       "empty-circle)\n"
-      "    -search S            uniform-grid | flann | sorted-axis | sorted-axis-paper "
-      "(default uniform-grid)\n"
+      "    -search S            auto (pixel windows for an organized cloud, else "
+      "uniform-grid) | uniform-grid |\n"
+      "                         flann | sorted-axis | sorted-axis-paper (default "
+      "auto)\n"
+      "    -max_edge_ratio R    refuse a triangle whose longest edge is over R local "
+      "spacings (a spike),\n"
+      "                         0 = off or %s (default %g)\n"
+      "    -max_view_angle DEG  with a sensor (organized cloud or PCD VIEWPOINT): "
+      "refuse "
+      "a long triangle seen\n"
+      "                         edge-on, beyond DEG from the sensor's ray (a veil); "
+      "%s, 0 = off (default %.0f)\n"
+      "    -remove_outliers     first remove statistical outliers (PCL's "
+      "StatisticalOutlierRemoval, %d\n"
+      "                         neighbours, %g standard deviations); they stay in the "
+      "output, unused (default off)\n"
       "    -no_sharp_edge       do not retry fans on the largest-eigenvalue plane "
       "(default off)\n"
       "    -no_tsr              keep duplicate triangles (no Triangle Selection "
@@ -130,6 +144,12 @@ printHelp (const char* name)
       d.center_use_limit,
       rangeText (ranges::umbrella_closure_range).c_str(),
       d.umbrella_closure,
+      rangeText (ranges::max_edge_ratio_range).c_str(),
+      d.max_edge_ratio,
+      rangeText (ranges::max_view_angle_range, true).c_str(),
+      d.max_view_angle,
+      outlier_neighbors,
+      outlier_deviations,
       rangeText (ranges::smoothing_iterations_range).c_str(),
       rangeText (ranges::smoothing_k_range).c_str(),
       d.smooth_k,
@@ -174,6 +194,8 @@ Options::Options()
   max_angle = r.getMaximumAngle() * 180.0 / M_PI;
   max_elevation = r.getMaximumInsertionElevation() * 180.0 / M_PI;
   umbrella_closure = r.getUmbrellaClosure();
+  max_edge_ratio = r.getMaximumEdgeRatio();
+  max_view_angle = r.getMaximumViewAngle() * 180.0 / M_PI;
   smooth_k = s.getKSearch();
   smooth_lambda = s.getLambda();
   smooth_mu = s.getMu();
@@ -199,6 +221,9 @@ readOptions (int argc, char** argv, Options& o)
       .number ("-umbrella_closure", o.umbrella_closure)
       .text ("-insertion_rule", o.insertion_rule)
       .text ("-search", o.search)
+      .number ("-max_edge_ratio", o.max_edge_ratio)
+      .number ("-max_view_angle", o.max_view_angle)
+      .flag ("-remove_outliers", o.remove_outliers)
       .flag ("-no_sharp_edge", o.no_sharp_edge)
       .flag ("-no_tsr", o.no_tsr)
       .flag ("-skip_overlaps", o.skip_overlaps)
@@ -242,6 +267,11 @@ configure (const Options& o, Reconstruction& r)
           "-max_elevation", o.max_elevation, ranges::max_elevation_range, true) ||
       !checkRange (
           "-umbrella_closure", o.umbrella_closure, ranges::umbrella_closure_range) ||
+      !checkRange (
+          "-max_view_angle", o.max_view_angle, ranges::max_view_angle_range, true) ||
+      (o.max_edge_ratio != 0.0 && !checkRange ("-max_edge_ratio",
+                                               o.max_edge_ratio,
+                                               ranges::max_edge_ratio_range)) ||
       !checkRange ("-threads", o.threads, thread_range))
     return (false);
   if (!(o.min_angle < o.max_angle)) {
@@ -256,7 +286,7 @@ configure (const Options& o, Reconstruction& r)
           "-insertion_rule", o.insertion_rule, {"empty-circle", "regular-split"}) ||
       !isOneOf ("-search",
                 o.search,
-                {"uniform-grid", "flann", "sorted-axis", "sorted-axis-paper"}))
+                {"auto", "uniform-grid", "flann", "sorted-axis", "sorted-axis-paper"}))
     return (false);
   r.setOutputMode (o.output == "fans" ? Reconstruction::OutputMode::fans
                                       : Reconstruction::OutputMode::manifold);
@@ -273,6 +303,8 @@ configure (const Options& o, Reconstruction& r)
   r.setSharpEdgeRebuild (!o.no_sharp_edge);
   r.setUseTriangleSelectionRecord (!o.no_tsr);
   r.setSkipOverlaps (o.skip_overlaps);
+  r.setMaximumEdgeRatio (o.max_edge_ratio);
+  r.setMaximumViewAngle (o.max_view_angle * M_PI / 180.0);
   r.setCenterRule (o.center_rule == "edge-count"
                        ? Reconstruction::CenterRule::edge_count
                        : Reconstruction::CenterRule::closed_umbrella);

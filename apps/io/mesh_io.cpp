@@ -134,6 +134,9 @@ fan_mesh_tools::loadCloud (const std::string& path,
       for (std::size_t i = 0; i < size; ++i)
         cloud[i].data[a] = static_cast<float> (realAt (blob, *xyz[a], i) - start);
     }
+  // An organized cloud (a range image) keeps its layout.
+  cloud.width = blob.width;
+  cloud.height = blob.height;
   cloud.is_dense =
       std::all_of (cloud.begin(), cloud.end(), [] (const pcl::PointXYZ& p) {
         return (pcl::isFinite (p));
