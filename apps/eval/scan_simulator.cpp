@@ -315,20 +315,20 @@ scanRow (const ScanTarget& target,
   const Frame f = makeFrame (view);
   const Eigen::Vector3d vertical = elevations.sin[row] * f.up;
   const double ce = elevations.cos[row];
-  const double sigma = settings.range_noise_sigma;
   for (int col = 0; col < settings.cols; ++col) {
     const Eigen::Vector3d d =
         (ce * (azimuths.cos[col] * f.forward + azimuths.sin[col] * f.right) + vertical)
             .normalized();
-    double t;
-    if (!target.first_hit (view.position, d, t))
-      continue;
-    if (sigma > 0.0)
-      t += sigma * rayGaussian (settings.seed, view_index, row, col);
-    const Eigen::Vector3d p = view.position + t * d;
-    out.emplace_back (static_cast<float> (p.x()),
-                      static_cast<float> (p.y()),
-                      static_cast<float> (p.z()));
+    Eigen::Vector3d p;
+    if (measureRay (target,
+                    view.position,
+                    d,
+                    settings.range_noise_sigma,
+                    {settings.seed, view_index, row, col},
+                    p))
+      out.emplace_back (static_cast<float> (p.x()),
+                        static_cast<float> (p.y()),
+                        static_cast<float> (p.z()));
   }
 }
 
@@ -396,6 +396,23 @@ targetOf (const Shape& shape)
               const Eigen::Vector3d& o, const Eigen::Vector3d& d, double& t) {
             return traceRay (shape, box, params, o, d, t);
           }};
+}
+
+bool
+measureRay (const ScanTarget& target,
+            const Eigen::Vector3d& origin,
+            const Eigen::Vector3d& direction,
+            double range_noise_sigma,
+            const RayKey& key,
+            Eigen::Vector3d& point)
+{
+  double t;
+  if (!target.first_hit (origin, direction, t))
+    return false;
+  if (range_noise_sigma > 0.0)
+    t += range_noise_sigma * rayGaussian (key.seed, key.view, key.row, key.col);
+  point = origin + t * direction;
+  return true;
 }
 
 pcl::PointCloud<pcl::PointXYZ>

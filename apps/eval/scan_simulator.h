@@ -109,6 +109,27 @@ viewsAround (const Shape& shape, int count, double distance_factor = 2.0);
 std::vector<ScanView>
 viewsAround (const Eigen::AlignedBox3d& box, int count, double distance_factor = 2.0);
 
+/** \brief Which ray of a scan: the noise of a ray depends on these alone. */
+struct RayKey {
+  std::uint32_t seed = 1;
+  std::size_t view = 0;
+  int row = 0;
+  int col = 0;
+};
+
+/** \brief What a range scanner reads along the ray origin + t direction (|direction| =
+ * 1): the target's first hit, moved along the ray by Gaussian range noise of
+ * range_noise_sigma (none when it is 0) that depends only on \a key. Shared by scan ()
+ * and the organized range images of range_camera.h.
+ * \return false (\a point unchanged) when the ray misses */
+bool
+measureRay (const ScanTarget& target,
+            const Eigen::Vector3d& origin,
+            const Eigen::Vector3d& direction,
+            double range_noise_sigma,
+            const RayKey& key,
+            Eigen::Vector3d& point);
+
 /** \brief Casts rows x cols rays per view and keeps the first hit of each ray (occluded
  * parts are not seen), then moves it along the ray by the range noise. Points are
  * ordered by view, row, column. The noise of a ray depends only on (seed, view, row,
