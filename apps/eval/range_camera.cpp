@@ -6,8 +6,8 @@
 #include "eval/range_camera.h"
 
 #include <cmath>
-#include <cstdio>
 #include <limits>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -17,14 +17,6 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr int kMaxSide = 16384;
 constexpr long long kMaxPixels = 1LL << 26;
-
-std::string
-numberText (double value)
-{
-  char text[32];
-  std::snprintf (text, sizeof (text), "%g", value);
-  return text;
-}
 
 void
 refuse (const std::string& message)
@@ -45,9 +37,12 @@ checkRangeCamera (const RangeCamera& camera)
     refuse ("width x height must be at most " + std::to_string (kMaxPixels) +
             " pixels, not " + std::to_string (camera.width) + "x" +
             std::to_string (camera.height));
-  if (!(camera.horizontal_fov_deg > 0.0 && camera.horizontal_fov_deg < 180.0))
+  if (!(camera.horizontal_fov_deg > 0.0 && camera.horizontal_fov_deg < 180.0)) {
+    std::ostringstream fov;
+    fov << camera.horizontal_fov_deg;
     refuse ("the horizontal field of view must be in (0, 180) degrees, not " +
-            numberText (camera.horizontal_fov_deg));
+            fov.str());
+  }
   if (!camera.position.allFinite() || !camera.look_at.allFinite() ||
       !camera.up.allFinite())
     refuse ("the position, look-at point and up vector must be finite");
