@@ -203,6 +203,32 @@ expect_failure(k_beyond_int ${TOOL} ${WORK_DIR}/box.pcd ${out} -k 99999999999 -q
 expect_failure(string_option_without_value ${TOOL} ${WORK_DIR}/box.pcd ${out} -q -search)
 expect_failure(scan_unknown_option ${SCAN} box ${WORK_DIR}/out_scan.pcd -pionts 1000)
 expect_failure(scan_negative_seed ${SCAN} box ${WORK_DIR}/out_scan.pcd -seed -1)
+# -organized WxH: a size beyond 16 to 8192, a malformed one, -fov beyond 10 to 170 and -points or -views
+# beside it are refused; a good one writes an organized PCD (WIDTH x HEIGHT, the camera's VIEWPOINT).
+foreach(size 0x0 8193x16 16x8193 15x16 64 64x -64x48 64x48x2 abc)
+  expect_failure(scan_organized_${size} ${SCAN} box_wall ${WORK_DIR}/out_scan.pcd -organized ${size})
+endforeach()
+execute_process(COMMAND ${SCAN} box_wall ${WORK_DIR}/out_scan.pcd -organized 0x0 ERROR_VARIABLE err OUTPUT_QUIET)
+if(NOT err STREQUAL "error: -organized must be WxH with 16 to 8192 pixels each, not '0x0'\n")
+  message(FATAL_ERROR "scan_organized_0x0: stderr '${err}'")
+endif()
+expect_failure(scan_organized_without_value ${SCAN} box_wall ${WORK_DIR}/out_scan.pcd -organized)
+expect_failure(scan_organized_with_points ${SCAN} box_wall ${WORK_DIR}/out_scan.pcd -organized 64x48 -points 1000)
+expect_failure(scan_organized_with_views ${SCAN} box_wall ${WORK_DIR}/out_scan.pcd -organized 64x48 -views 2)
+foreach(fov 0 9.9 170.1 180 nan)
+  expect_failure(scan_fov_${fov} ${SCAN} box_wall ${WORK_DIR}/out_scan.pcd -organized 64x48 -fov ${fov})
+endforeach()
+expect_failure(scan_unknown_scene ${SCAN} box_wal ${WORK_DIR}/out_scan.pcd -organized 64x48)
+execute_process(COMMAND ${SCAN} box_wall ${WORK_DIR}/organized.pcd -organized 64x48 -noise 0.001
+                RESULT_VARIABLE result ERROR_VARIABLE err OUTPUT_QUIET)
+file(STRINGS ${WORK_DIR}/organized.pcd header LIMIT_COUNT 11)
+foreach(line "WIDTH 64" "HEIGHT 48" "VIEWPOINT 0 0 0 1 0 0 0" "POINTS 3072" "DATA binary")
+  list(FIND header "${line}" found)
+  if(result OR found EQUAL -1)
+    message(FATAL_ERROR "scan_organized: exit ${result}, stderr '${err}', no '${line}' in the header: ${header}")
+  endif()
+endforeach()
+message(STATUS "scan_organized: 64 x 48, the camera's VIEWPOINT")
 # A size past 2^31 is refused as a size (it used to wrap round to a small one).
 execute_process(COMMAND ${TOOL} ${WORK_DIR}/box.pcd ${out} -png ${WORK_DIR}/out.png -png_size 4294967312x960 -q
                 RESULT_VARIABLE result ERROR_VARIABLE err OUTPUT_QUIET)
