@@ -32,22 +32,6 @@ triangleArea (const std::vector<Eigen::Vector3f>& v, const Triangle& t)
   return 0.5 * (vertex (v, t[1]) - a).cross (vertex (v, t[2]) - a).norm();
 }
 
-/** numpy.percentile (linear interpolation) of values, which it reorders. */
-double
-percentile (std::vector<double>& values, double q)
-{
-  if (values.empty())
-    return kInf;
-  const double pos = q / 100.0 * static_cast<double> (values.size() - 1);
-  const std::size_t lo = static_cast<std::size_t> (std::floor (pos));
-  std::nth_element (values.begin(), values.begin() + lo, values.end());
-  const double v_lo = values[lo];
-  if (lo + 1 >= values.size())
-    return v_lo;
-  const double v_hi = *std::min_element (values.begin() + lo + 1, values.end());
-  return v_lo + (v_hi - v_lo) * (pos - static_cast<double> (lo));
-}
-
 double
 sequentialMean (const std::vector<double>& values)
 {
@@ -245,6 +229,21 @@ distancesInH (const TriangleDistance& surface,
 } // namespace
 
 double
+percentile (std::vector<double>& values, double q)
+{
+  if (values.empty())
+    return kInf;
+  const double pos = q / 100.0 * static_cast<double> (values.size() - 1);
+  const std::size_t lo = static_cast<std::size_t> (std::floor (pos));
+  std::nth_element (values.begin(), values.begin() + lo, values.end());
+  const double v_lo = values[lo];
+  if (lo + 1 >= values.size())
+    return v_lo;
+  const double v_hi = *std::min_element (values.begin() + lo + 1, values.end());
+  return v_lo + (v_hi - v_lo) * (pos - static_cast<double> (lo));
+}
+
+double
 meanSpacing (const pcl::PointCloud<pcl::PointXYZ>& cloud)
 {
   std::vector<Eigen::Vector3f> positions;
@@ -255,11 +254,11 @@ meanSpacing (const pcl::PointCloud<pcl::PointXYZ>& cloud)
   return meanSpacing (positions);
 }
 
-double
-meanSpacing (const std::vector<Eigen::Vector3f>& points)
+std::vector<double>
+nearestDistances (const std::vector<Eigen::Vector3f>& points)
 {
   if (points.size() < 2)
-    return 0.0;
+    return std::vector<double> (points.size(), kInf);
   const CellItemIndex g = spacingCells (points);
   std::vector<Eigen::Vector3f> sorted (
       points.size()); // in cell order: cells are contiguous
@@ -286,7 +285,13 @@ meanSpacing (const std::vector<Eigen::Vector3f>& points)
     std::call_once (tree_once, [&] { tree = std::make_unique<const CellTree> (g); });
     nn[g.items[k]] = farSearch (g, *tree, p, best_squared, visit);
   }
-  return sequentialMean (nn);
+  return nn;
+}
+
+double
+meanSpacing (const std::vector<Eigen::Vector3f>& points)
+{
+  return points.size() < 2 ? 0.0 : sequentialMean (nearestDistances (points));
 }
 
 std::vector<Eigen::Vector3f>

@@ -26,10 +26,15 @@
 
 namespace fan_mesh_tools {
 
-/** \brief h: mean distance of each point to its nearest other point (0 for exact
- * duplicates), as Open3D's compute_nearest_neighbor_distance; exact, through a grid of
- * the points. 0 for fewer than two points. The one spacing estimate of the tools,
- * benchmarks and tests (GP3's parameters, greedyProjectionParametersFor, take it).
+/** \brief The distance of each point of \a points to its nearest other point (0 for
+ * exact duplicates), in their order, as Open3D's compute_nearest_neighbor_distance;
+ * exact, through a grid of the points. +inf for a point alone. */
+std::vector<double>
+nearestDistances (const std::vector<Eigen::Vector3f>& points);
+
+/** \brief h: the mean of nearestDistances (\a points). 0 for fewer than two points. The
+ * one spacing estimate of the tools, benchmarks and tests (GP3's parameters,
+ * greedyProjectionParametersFor, take it).
  */
 double
 meanSpacing (const std::vector<Eigen::Vector3f>& points);
@@ -37,6 +42,11 @@ meanSpacing (const std::vector<Eigen::Vector3f>& points);
 /** \brief meanSpacing () of the cloud's finite points. */
 double
 meanSpacing (const pcl::PointCloud<pcl::PointXYZ>& cloud);
+
+/** \brief numpy.percentile (linear interpolation) \a q (0 to 100) of \a values, which
+ * it reorders; +inf when empty. */
+double
+percentile (std::vector<double>& values, double q);
 
 /** \brief n points uniformly by area on the triangles (sqrt(r1) barycentrics, as
  * eval_mesh.py). */
