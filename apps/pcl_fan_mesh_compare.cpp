@@ -4,11 +4,13 @@
  *
  * pcl_fan_mesh_compare: meshes one cloud with FanMeshReconstruction (its manifold
  * output, and its fan set with the UniformGrid, FLANN and SortedAxis searches), PCL's
- * GreedyProjectionTriangulation (normals estimated, radius and mu from the spacing)
- * and, where built with CGAL, CGAL's advancing front, in one process, and prints one
- * Markdown table of time, triangles and the project's mesh metrics (with a ground
- * truth: coverage, accuracy and area ratio; with CGAL: intersecting triangle pairs).
- * Optionally writes the meshes and a side-by-side picture.
+ * GreedyProjectionTriangulation (normals estimated, radius and mu from the spacing),
+ * where built with CGAL, CGAL's advancing front, and on an organized cloud PCL's
+ * OrganizedFastMesh, in one process, and prints one Markdown table of time, triangles
+ * and the project's mesh metrics (area, veil share where the cloud has a sensor,
+ * spike ratios; with a ground truth: coverage, accuracy and area ratio; with CGAL:
+ * intersecting triangle pairs). Optionally writes the meshes and a side-by-side
+ * picture.
  */
 
 #include <pcl/common/io.h>
@@ -24,7 +26,10 @@
 
 #include "eval/greedy_projection.h"
 #include "eval/mesh_metrics.h"
+#include "eval/organized_fast_mesh.h"
+#include "eval/point_spacing.h"
 #include "eval/run_timing.h"
+#include "eval/scan_artifacts.h"
 #ifdef PCL_FAN_MESH_WITH_CGAL
 #include "eval_cgal/advancing_front.h"
 #endif
@@ -69,8 +74,9 @@ printHelp (const char* name)
       "Syntax is: %s cloud.{pcd,ply,obj,xyz} [options]\n"
       "Meshes the cloud with FanMeshReconstruction (FM: its manifold output, "
       "and its fans with the UniformGrid,\n"
-      "FLANN and SortedAxis searches), PCL GP3%s, and prints one Markdown "
-      "table.\n"
+      "FLANN and SortedAxis searches), PCL GP3%s and, when the cloud is "
+      "organized, PCL OrganizedFastMesh\n"
+      "(OFM), and prints one Markdown table.\n"
       "  where options are:\n"
       "    -gt MESH.ply    ground-truth mesh: adds coverage at 0.05/0.1/0.25 "
       "h, accuracy mean/p99 and area ratio\n"
@@ -80,8 +86,8 @@ printHelp (const char* name)
       "    -k K            neighbours per fan, %s (default %d)\n"
       "    -out DIR        write fan_mesh_manifold.ply, fan_mesh_fans.ply, "
       "fan_mesh_fans_flann.ply,\n"
-      "                    fan_mesh_fans_sorted_axis.ply, gp3.ply%s into DIR "
-      "(default none)\n"
+      "                    fan_mesh_fans_sorted_axis.ply, gp3.ply%s (and ofm.ply) "
+      "into DIR (default none)\n"
       "    -png FILE.png   render FM manifold and GP3 side by side, in the cloud's rgb "
       "colours when it has\n"
       "                    them (needs an X display; default none)\n"
@@ -147,12 +153,14 @@ setUpFanMeshRuns (FanMeshRuns& fm, const Cloud::Ptr& cloud, int k)
   }
 }
 
-/** The table's methods, in its order: the runs of \a fm, GP3 with \a gp3 and, with
- * CGAL, the advancing front with its defaults. */
+/** The table's methods, in its order: the runs of \a fm, GP3 with \a gp3, with CGAL
+ * the advancing front with its defaults and, given \a organized (the cloud as its
+ * image of pixels), OrganizedFastMesh on it. */
 std::vector<Method>
 makeMethods (FanMeshRuns& fm,
              const Cloud::Ptr& cloud,
-             const fan_mesh_tools::GreedyProjectionParameters& gp3)
+             const fan_mesh_tools::GreedyProjectionParameters& gp3,
+             const Cloud::ConstPtr& organized)
 {
   std::vector<Method> methods = {
       {"FM manifold",
@@ -176,18 +184,25 @@ makeMethods (FanMeshRuns& fm,
         cloud, fan_mesh_tools::AdvancingFrontParameters(), m);
   });
 #endif
+  if (organized)
+    methods.emplace_back ("OFM", "ofm.ply", [organized] (pcl::PolygonMesh& m) {
+      fan_mesh_tools::organizedFastMesh (
+          organized, fan_mesh_tools::OrganizedFastMeshParameters(), m);
+    });
   return (methods);
 }
 
-/** The lines above the table: the cloud, the runs, each method's parameters and, with
- * a ground truth and CGAL, its own intersecting pairs. */
+/** The lines above the table: the cloud, the runs, each method's parameters (OFM's
+ * when \a organized), the sensor of the veil share and, with a ground truth and
+ * CGAL, its own intersecting pairs. */
 void
 printPreamble (const char* path,
                const Cloud& cloud,
                double h,
                const Options& o,
                const Eigen::Vector3d& origin,
-               const fan_mesh_tools::TriangleSoup& gt)
+               const pcl_fan_mesh_compare::Reference& reference,
+               bool organized)
 {
   std::printf ("cloud %s: %zu points, h = %.6g; median of %d run%s each, one process, "
                "one thread, file I/O excluded%s\n",
@@ -209,12 +224,26 @@ printPreamble (const char* path,
 #ifdef PCL_FAN_MESH_WITH_CGAL
   std::printf ("AFSR: CGAL advancing_front_surface_reconstruction, %s\n",
                fan_mesh_tools::AdvancingFrontParameters().describe().c_str());
-  if (!gt.triangles.empty())
+  if (reference.gt)
     std::printf ("ground truth: %zu vertex-disjoint triangle pairs intersect\n",
-                 pcl_fan_mesh_compare::intersectingPairs (gt));
-#else
-  (void)gt;
+                 pcl_fan_mesh_compare::intersectingPairs (*reference.gt));
 #endif
+  if (organized)
+    std::printf ("OFM: PCL OrganizedFastMesh on the %u x %u pixels, %s\n",
+                 cloud.width,
+                 cloud.height,
+                 fan_mesh_tools::OrganizedFastMeshParameters().describe().c_str());
+  if (reference.sensor)
+    std::printf (
+        "veil: share of the area seen at more than %.0f deg from the sensor at "
+        "(%g, %g, %g)\n",
+        fan_mesh_tools::kVeilAngleDeg,
+        reference.sensor->x(),
+        reference.sensor->y(),
+        reference.sensor->z());
+  else
+    std::printf ("veil: none, the cloud has no sensor (not organized, no VIEWPOINT or "
+                 "PLY camera)\n");
   std::printf ("\n");
 }
 
@@ -383,14 +412,9 @@ run (int argc, char** argv)
       positions.push_back (p.getVector3fMap());
   // The spacing of the distinct points: a scan merged with a copy of itself has the
   // same surface.
-  std::vector<Eigen::Vector3f> distinct = positions;
-  const auto less = [] (const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
-    return (
-        std::lexicographical_compare (a.data(), a.data() + 3, b.data(), b.data() + 3));
-  };
-  std::sort (distinct.begin(), distinct.end(), less);
-  distinct.erase (std::unique (distinct.begin(), distinct.end()), distinct.end());
-  const double h = fan_mesh_tools::meanSpacing (distinct);
+  const fan_mesh_tools::PointSpacing spacing (positions);
+  const std::vector<Eigen::Vector3f>& distinct = spacing.distinctPoints();
+  const double h = spacing.meanSpacing();
   if (distinct.size() < 3 || !(h > 0.0)) {
     std::fprintf (
         stderr, "error: '%s' holds fewer than three distinct finite points\n", argv[1]);
@@ -424,10 +448,19 @@ run (int argc, char** argv)
     }
   }
 
+  // OrganizedFastMesh meshes the image of pixels: the cloud with the file's width and
+  // height (loadCloud keeps every point in the file's order, NaN ones included).
+  Cloud::Ptr organized;
+  if (fields.height > 1 &&
+      static_cast<std::size_t> (fields.width) * fields.height == cloud->size()) {
+    organized.reset (new Cloud (*cloud));
+    organized->width = fields.width;
+    organized->height = fields.height;
+  }
   FanMeshRuns fan_mesh;
   setUpFanMeshRuns (fan_mesh, cloud, o.k);
-  std::vector<Method> methods =
-      makeMethods (fan_mesh, cloud, fan_mesh_tools::greedyProjectionParametersFor (h));
+  std::vector<Method> methods = makeMethods (
+      fan_mesh, cloud, fan_mesh_tools::greedyProjectionParametersFor (h), organized);
   for (const Method& method : methods) // no output may replace an input
   {
     const std::string target =
@@ -462,9 +495,20 @@ run (int argc, char** argv)
                    100.0 * fan_mesh_runs[i]->getStatistics().centerFraction());
     methods[i].centers = centers;
   }
-  printPreamble (argv[1], *cloud, h, o, origin, gt);
-  pcl_fan_mesh_compare::printTable (
-      methods, kGp3Row, cloud->size(), o.gt_path.empty() ? nullptr : &gt);
+  pcl_fan_mesh_compare::Reference reference;
+  reference.points = cloud->size();
+  reference.spacing = &spacing;
+  if (o.render.sensor.looksFromSensor())
+    reference.sensor = o.render.sensor.origin;
+  reference.gt = o.gt_path.empty() ? nullptr : &gt;
+  printPreamble (argv[1],
+                 organized ? *organized : *cloud,
+                 h,
+                 o,
+                 origin,
+                 reference,
+                 organized != nullptr);
+  pcl_fan_mesh_compare::printTable (methods, kGp3Row, reference);
   std::fflush (stdout);
 
   pcl::PCLPointCloud2 file_points =

@@ -7,14 +7,19 @@
 
 #include "eval/mesh_metrics.h"
 #include "eval/run_timing.h"
+#include "eval/scan_artifacts.h"
 #ifdef PCL_FAN_MESH_WITH_CGAL
 #include "eval_cgal/intersecting_triangle_pairs.h"
 #endif
 
+#include <cmath>
 #include <cstdio>
+#include <limits>
 
 namespace pcl_fan_mesh_compare {
 namespace {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
 /** The table's columns after the method's: always, with a ground truth (\a with_gt),
  * with CGAL. */
 std::vector<std::string>
@@ -32,7 +37,11 @@ columnTitles (bool with_gt)
                                      "non-manifold vertex %",
                                      "inconsistent edge %",
                                      "components",
-                                     "boundary loops"};
+                                     "boundary loops",
+                                     "area",
+                                     "veil %",
+                                     "spike p99",
+                                     "spike max"};
   if (with_gt)
     titles.insert (titles.end(),
                    {"cov@0.05h %",
@@ -70,14 +79,24 @@ appendCell (std::string& row, const char* format, Value value)
   row += " |";
 }
 
-/** One table row: time, speed-up, counts and the metrics of fan_mesh_tools (with \a gt,
- * against it; with CGAL, the intersecting pairs). */
+/** " value |" appended to \a row, \a value printed by \a format, or kNoFigure when it
+ * is not finite. */
 void
-printRow (const Method& method,
-          double gp3_seconds,
-          std::size_t points,
-          const fan_mesh_tools::TriangleSoup* gt)
+appendFigure (std::string& row, const char* format, double value)
 {
+  if (std::isfinite (value))
+    appendCell (row, format, value);
+  else
+    appendCell (row, "%s", kNoFigure);
+}
+
+/** One table row: time, speed-up, counts and the metrics of fan_mesh_tools against
+ * \a reference (with its ground truth, against it; with CGAL, the intersecting pairs).
+ */
+void
+printRow (const Method& method, double gp3_seconds, const Reference& reference)
+{
+  const fan_mesh_tools::TriangleSoup* gt = reference.gt;
   const double seconds = fan_mesh_tools::median (method.times);
   const fan_mesh_tools::TriangleSoup soup =
       fan_mesh_tools::toTriangleSoup (method.mesh);
@@ -88,7 +107,7 @@ printRow (const Method& method,
   appendCell (row, "%.3f", seconds);
   appendCell (row, "%.2fx", gp3_seconds / seconds);
   appendCell (row, "%zu", q.triangles);
-  appendCell (row, "%.2f", static_cast<double> (q.triangles) / points);
+  appendCell (row, "%.2f", static_cast<double> (q.triangles) / reference.points);
   appendCell (row, "%s", method.centers.c_str());
   appendCell (row, "%.1f", q.regular_pct);
   appendCell (row, "%zu", q.duplicate_triangles);
@@ -98,6 +117,17 @@ printRow (const Method& method,
   appendCell (row, "%.3f", t.inconsistent_edge_pct);
   appendCell (row, "%zu", t.components);
   appendCell (row, "%zu", t.boundary_loops);
+  appendCell (row, "%.4g", t.area);
+  appendFigure (row,
+                "%.2f",
+                reference.sensor
+                    ? 100.0 * fan_mesh_tools::veilShare (soup, *reference.sensor)
+                    : kNaN);
+  const fan_mesh_tools::SpikeRatios spikes =
+      reference.spacing ? fan_mesh_tools::spikeRatios (soup, *reference.spacing)
+                        : fan_mesh_tools::SpikeRatios{kNaN, kNaN, 0};
+  appendFigure (row, "%.2f", spikes.p99);
+  appendFigure (row, "%.2f", spikes.max);
   if (gt) {
     appendCell (row, "%.2f", q.coverage_005h_pct);
     appendCell (row, "%.2f", q.coverage_01h_pct);
@@ -126,12 +156,11 @@ intersectingPairs ([[maybe_unused]] const fan_mesh_tools::TriangleSoup& soup)
 void
 printTable (const std::vector<Method>& methods,
             std::size_t gp3_row,
-            std::size_t points,
-            const fan_mesh_tools::TriangleSoup* gt)
+            const Reference& reference)
 {
-  printHeader (gt != nullptr);
+  printHeader (reference.gt != nullptr);
   const double gp3_seconds = fan_mesh_tools::median (methods[gp3_row].times);
   for (const Method& method : methods)
-    printRow (method, gp3_seconds, points, gt);
+    printRow (method, gp3_seconds, reference);
 }
 } // namespace pcl_fan_mesh_compare
