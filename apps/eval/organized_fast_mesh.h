@@ -24,7 +24,7 @@ struct OrganizedFastMeshParameters {
   using Type = pcl::OrganizedFastMesh<pcl::PointXYZ>::TriangulationType;
   /// The adaptive cut (of a full quad of pixels, the diagonal of the smaller depth
   /// difference), chosen by measuring the three triangulations with
-  /// pcl_fan_mesh_compare -runs 1 (2026-12-24). On kinect_frame.pcd, adaptive / right
+  /// pcl_fan_mesh_compare -runs 1 (2026-12-23). On kinect_frame.pcd, adaptive / right
   /// / left cut: regular 73.1 / 67.9 / 64.3 %, spike ratio p99 3.93 / 4.26 / 4.36 and
   /// max 6.34 / 6.70 / 6.50, boundary loops 720 / 791 / 856, veil 0.13 / 0.04 /
   /// 0.08 %, 532551 / 531669 / 531854 triangles; on kinect_objects.pcd regular 75.4 /
