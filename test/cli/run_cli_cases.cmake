@@ -327,6 +327,10 @@ foreach(file ${compare_files})
     message(FATAL_ERROR "compare: -out did not write ${file}")
   endif()
 endforeach()
+# The box is no image and has no VIEWPOINT: no OFM row, and – for the veil share.
+if(out MATCHES "\\| OFM \\|" OR NOT out MATCHES "\n\\| FM manifold \\|[^\n]* \\| – \\| [0-9.]+ \\| [0-9.]+ \\|")
+  message(FATAL_ERROR "compare on the box: expected no OFM row and – for the veil share, got:\n${out}")
+endif()
 message(STATUS "compare: one table of ${compare_rows} methods, ${compare_rows} meshes written")
 
 # Smoothing: a copy of the grid with z = +-0.05 comes out flatter, every vertex keeping its colour and
@@ -369,3 +373,35 @@ foreach(i RANGE 1599)
   endif()
 endforeach()
 message(STATUS "smoothing: 1600 vertices, colour and intensity kept, |z| from 0.05 to below 0.025")
+
+# An organized cloud (a 20 x 20 depth image at depth 1 with a 2 x 2 hole of NaN pixels): the table
+# gains the OFM row, 2 triangles per full quad of pixels (722 - 18 + 4), and -out its mesh; the
+# sensor's veil share is a figure (a plane head on: 0).
+set(image "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n")
+string(APPEND image "WIDTH 20\nHEIGHT 20\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 400\nDATA ascii\n")
+foreach(v RANGE 19)
+  foreach(u RANGE 19)
+    if((u EQUAL 8 OR u EQUAL 9) AND (v EQUAL 8 OR v EQUAL 9))
+      string(APPEND image "nan nan nan\n")
+    else()
+      math(EXPR x "${u} - 10")
+      math(EXPR y "${v} - 10")
+      string(APPEND image "${x}e-2 ${y}e-2 1\n")
+    endif()
+  endforeach()
+endforeach()
+file(WRITE ${WORK_DIR}/image.pcd "${image}")
+file(MAKE_DIRECTORY ${WORK_DIR}/image_out)
+execute_process(COMMAND ${COMPARE} ${WORK_DIR}/image.pcd -runs 1 -out ${WORK_DIR}/image_out
+                RESULT_VARIABLE result OUTPUT_VARIABLE image_table ERROR_VARIABLE err)
+string(REGEX MATCHALL "\n\\| [A-Za-z]+[^\n]*" rows "${image_table}")
+list(LENGTH rows count)
+math(EXPR expected_lines "${compare_rows} + 2")
+if(result OR NOT err STREQUAL "" OR NOT count EQUAL expected_lines
+   OR NOT image_table MATCHES "\\| area \\| veil % \\| spike p99 \\| spike max \\|"
+   OR NOT image_table MATCHES "\n\\| OFM \\| [^|]+ \\| [^|]+ \\| 708 \\|[^\n]* \\| 0\\.00 \\| 1\\.41 \\| 1\\.41 \\|"
+   OR NOT EXISTS ${WORK_DIR}/image_out/ofm.ply)
+  message(FATAL_ERROR "compare on an organized cloud: exit ${result}, stderr '${err}', expected an OFM row "
+                      "of 708 triangles, no veil and spikes of sqrt 2, and ofm.ply; got:\n${image_table}")
+endif()
+message(STATUS "compare on an organized cloud: the OFM row, 708 triangles, ofm.ply written")
