@@ -64,8 +64,8 @@ pcl::fan_mesh::TriangleScreen::spacingAndLongestEdge (
 {
   const Eigen::Vector3f a = positions_[t[0]], b = positions_[t[1]],
                         c = positions_[t[2]];
-  const float longest = std::sqrt (std::max (
-      {(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()}));
+  const float longest = std::sqrt (
+      std::max ({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()}));
   const float smallest = std::min ({spacing (t[0]), spacing (t[1]), spacing (t[2])});
   return {smallest, longest};
 }

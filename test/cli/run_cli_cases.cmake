@@ -158,6 +158,9 @@ expect_failure(output_is_a_folder ${TOOL} ${WORK_DIR}/box.pcd ${WORK_DIR}/out_di
 expect_failure(malformed_value ${TOOL} ${WORK_DIR}/box.pcd ${out} -k abc -q)
 expect_failure(value_out_of_range ${TOOL} ${WORK_DIR}/box.pcd ${out} -k 2 -q)
 expect_failure(unknown_rule ${TOOL} ${WORK_DIR}/box.pcd ${out} -center_rule other -q)
+expect_failure(edge_ratio_out_of_range ${TOOL} ${WORK_DIR}/box.pcd ${out} -max_edge_ratio 0.5 -q)
+expect_failure(view_angle_out_of_range ${TOOL} ${WORK_DIR}/box.pcd ${out} -max_view_angle 91 -q)
+expect_failure(unknown_search ${TOOL} ${WORK_DIR}/box.pcd ${out} -search octree -q)
 expect_failure(smooth_malformed ${TOOL} ${WORK_DIR}/box.pcd ${out} -smooth ten -q)
 expect_failure(smooth_negative ${TOOL} ${WORK_DIR}/box.pcd ${out} -smooth -3 -q)
 expect_failure(smooth_k_out_of_range ${TOOL} ${WORK_DIR}/box.pcd ${out} -smooth 5 -smooth_k 1 -q)
@@ -293,6 +296,22 @@ if(NOT printed OR NOT printed EQUAL written)
   message(FATAL_ERROR "good input: the PLY has ${written} faces, the tool printed ${printed} triangles")
 endif()
 message(STATUS "good input: ${printed} triangles printed and read back from the PLY header")
+
+# -remove_outliers: a point far off the box is left out, said in the stage line, and kept unused in the output.
+execute_process(COMMAND ${TOOL} ${WORK_DIR}/box.pcd ${WORK_DIR}/good_sor.ply -remove_outliers RESULT_VARIABLE result
+                OUTPUT_VARIABLE out)
+if(result OR NOT EXISTS ${WORK_DIR}/good_sor.ply OR NOT out MATCHES "Removing outliers[^\n]*of the points left out")
+  message(FATAL_ERROR "-remove_outliers: exit ${result}, stdout:\n${out}")
+endif()
+file(READ ${WORK_DIR}/good.ply header LIMIT 400)
+string(REGEX MATCH "element vertex ([0-9]+)" vertices "${header}")
+set(given "${CMAKE_MATCH_1}")
+file(READ ${WORK_DIR}/good_sor.ply header LIMIT 400)
+string(REGEX MATCH "element vertex ([0-9]+)" vertices "${header}")
+if(NOT given OR NOT CMAKE_MATCH_1 EQUAL given)
+  message(FATAL_ERROR "-remove_outliers: ${CMAKE_MATCH_1} vertices written, not the ${given} given")
+endif()
+message(STATUS "-remove_outliers: meshed, every point kept in the output")
 
 # Extra fields: the grid's 1600 points come back with their colour and intensity, values unchanged.
 execute_process(COMMAND ${TOOL} ${WORK_DIR}/grid.ply ${WORK_DIR}/grid_mesh.ply -ascii -q RESULT_VARIABLE result)
