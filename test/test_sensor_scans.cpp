@@ -3,8 +3,8 @@
  * SPDX-License-Identifier: BSD-3-Clause
  *
  * Scans as sensors take them: outliers make no spikes (the triangle screen's edge
- * ratio), a range image is meshed by its pixel windows with no triangle across a depth
- * jump, and the screen's parameters are checked.
+ * ratio), a range image is meshed by its image grid with no triangle across a depth
+ * jump, the same for any thread count, and the screen's parameters are checked.
  */
 
 #include <gtest/gtest.h>
@@ -140,14 +140,14 @@ TEST (SensorScans, BoxBeforeWallGetsNoTriangleBetweenThem)
 {
   const Cloud::Ptr frame = boxBeforeWall (320, 240, 0.001);
   ASSERT_TRUE (frame->isOrganized());
-  // The pixel windows (default for a range image), and a grid search: neither bridges
-  // box and wall, and both give a manifold mesh facing the sensor.
-  for (const bool pixel_windows : {true, false}) {
-    SCOPED_TRACE (pixel_windows ? "pixel windows" : "uniform grid");
+  // The image grid (default for a range image), and the walk with a grid search:
+  // neither bridges box and wall, and both give a manifold mesh facing the sensor.
+  for (const bool image_grid : {true, false}) {
+    SCOPED_TRACE (image_grid ? "image grid" : "uniform grid");
     pcl::FanMeshStatistics statistics;
     const pcl::PolygonMesh mesh = reconstruct (
         frame,
-        [&] (Reconstruction& r) { r.setUsePixelWindows (pixel_windows); },
+        [&] (Reconstruction& r) { r.setUseImageGrid (image_grid); },
         &statistics);
     ASSERT_GT (mesh.polygons.size(), 10000u);
     EXPECT_EQ (trianglesAcrossTheJump (mesh, *frame), 0u);
@@ -168,10 +168,10 @@ TEST (SensorScans, BoxBeforeWallGetsNoTriangleBetweenThem)
   }
 }
 
-TEST (SensorScans, PixelWindowsMeshEveryPixelOfAPlane)
+TEST (SensorScans, ImageGridMeshesEveryPixelOfAPlane)
 {
   // A 64 x 48 range image of a plane seen head on: every pixel in the mesh, one
-  // component, as with a k-NN search.
+  // component, one border loop.
   Cloud::Ptr frame (new Cloud (64, 48));
   for (int r = 0; r < 48; ++r)
     for (int c = 0; c < 64; ++c)
@@ -179,13 +179,32 @@ TEST (SensorScans, PixelWindowsMeshEveryPixelOfAPlane)
                                        static_cast<float> (r - 24) / 500.0f,
                                        1.0f);
   ASSERT_TRUE (frame->isOrganized());
-  const pcl::PolygonMesh mesh = reconstruct (frame);
+  pcl::FanMeshStatistics statistics;
+  const pcl::PolygonMesh mesh = reconstruct (frame, {}, &statistics);
   const auto topology =
       fan_mesh_tools::measureTopology (fan_mesh_tools::toTriangleSoup (mesh));
   EXPECT_EQ (topology.used_vertices, frame->size());
   EXPECT_EQ (topology.components, 1u);
   EXPECT_EQ (topology.boundary_loops, 1u);
   EXPECT_EQ (topology.nonmanifold_vertex_pct, 0.0);
+  // The fans of the even pixels tile the image: two triangles a square, none refused.
+  EXPECT_EQ (mesh.polygons.size(), 2u * 63u * 47u);
+  EXPECT_EQ (statistics.centers, 32u * 24u);
+  EXPECT_EQ (statistics.refused_overlap + statistics.refused_edge, 0u);
+}
+
+TEST (SensorScans, ImageGridGivesTheSameTrianglesForAnyThreadCount)
+{
+  const Cloud::Ptr frame = boxBeforeWall (200, 150, 0.002);
+  std::vector<std::vector<pcl::Vertices>> meshes;
+  for (const unsigned int threads : {1u, 2u, 3u}) {
+    const pcl::PolygonMesh mesh = reconstruct (
+        frame, [&] (Reconstruction& r) { r.setNumberOfThreads (threads); });
+    meshes.push_back (mesh.polygons);
+  }
+  ASSERT_GT (meshes[0].size(), 1000u);
+  for (std::size_t i = 1; i < meshes.size(); ++i)
+    EXPECT_EQ (orderedTriangles (meshes[i]), orderedTriangles (meshes[0]));
 }
 
 TEST (SensorScans, ScreenParametersOutOfRangeAreRefused)

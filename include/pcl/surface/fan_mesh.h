@@ -7,8 +7,8 @@
 
 #include <pcl/fan_mesh/exports.h>
 #include <pcl/surface/fan_mesh/fan_walk.h>
+#include <pcl/surface/fan_mesh/image_pixels.h>
 #include <pcl/surface/fan_mesh/manifold_mesh.h>
-#include <pcl/surface/fan_mesh/pixel_windows.h>
 #include <pcl/surface/fan_mesh/triangle_screen.h>
 #include <pcl/surface/fan_mesh_statistics.h>
 #include <pcl/surface/laplacian_smoothing.h>
@@ -312,20 +312,23 @@ public:
     return (max_view_angle_);
   }
 
-  /** \brief Whether an organized cloud (a range image, isOrganized ()) finds each
-   * point's neighbours in the pixel windows around it, with no k-NN structure and none
-   * across a depth jump (an edge within pi/2 less the maximum view angle of the
-   * sensor's ray), instead of a search. A search set with setSearchMethod is used
-   * all the same. Default true. */
+  /** \brief Whether an organized cloud (a range image, isOrganized ()) is meshed by
+   * its image grid (fan_mesh::imageGridFans): centres on a lattice of pixels, each fan
+   * the ring of pixels around it, with no search, and no edge across a depth jump (an
+   * edge within pi/2 less the maximum view angle of the sensor's ray) nor a triangle
+   * seen beyond the maximum view angle. In manifold mode its corners are measured in
+   * the image plane, its diagonals are not flipped and its holes closed only as its own
+   * triangles may be. A search set with setSearchMethod makes it a cloud like any
+   * other. Default true. */
   inline void
-  setUsePixelWindows (bool enabled)
+  setUseImageGrid (bool enabled)
   {
-    use_pixel_windows_ = enabled;
+    use_image_grid_ = enabled;
   }
   inline bool
-  getUsePixelWindows () const
+  getUseImageGrid () const
   {
-    return (use_pixel_windows_);
+    return (use_image_grid_);
   }
 
   /** \brief Threads that build the batches' fans (OpenMP); 0 means all cores. Default
@@ -500,7 +503,7 @@ private:
   OutputMode output_mode_{OutputMode::manifold};
   int max_hole_edges_{40};
   float max_edge_ratio_{12.0f};
-  bool use_pixel_windows_{true};
+  bool use_image_grid_{true};
   float max_view_angle_{static_cast<float> (80.0 * M_PI / 180.0)};
   fan_mesh::FanParameters parameters_;
   SmoothingPtr smoothing_;

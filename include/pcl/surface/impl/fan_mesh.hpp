@@ -11,6 +11,7 @@
 #include <pcl/fan_mesh/thread_count.h>
 #include <pcl/search/uniform_grid.h>
 #include <pcl/surface/fan_mesh.h>
+#include <pcl/surface/fan_mesh/image_grid_fans.h>
 #include <pcl/surface/fan_mesh_parameters.h>
 #include <pcl/conversions.h>
 
@@ -150,10 +151,10 @@ pcl::FanMeshReconstruction<PointInT>::meshCloud (TriangleOutput& triangles,
 
   // Without one set by the user, a local uniform grid serves (tree_ is the user's
   // parameter and is not replaced).
-  // An organized cloud (a range image) is searched by its pixel windows instead.
-  const bool pixel_windows = use_pixel_windows_ && !tree_ && input_->isOrganized();
+  // An organized cloud (a range image) needs none: its fans come from its image grid.
+  const bool image_grid = use_image_grid_ && !tree_ && input_->isOrganized();
   SearchPtr search = tree_;
-  if (!search && !pixel_windows)
+  if (!search && !image_grid)
     search.reset (new pcl::search::UniformGrid<PointInT> (false));
   // The walk's order then the search's build, and the output cloud (the smoothed one
   // with smoothing), are independent steps: with threads, two take them in turn (the
@@ -191,9 +192,10 @@ pcl::FanMeshReconstruction<PointInT>::meshCloud (TriangleOutput& triangles,
     for (int step = 0; step < steps; ++step)
       runStep (step);
   const fan_mesh::PointPositions positions (*input_);
-  std::unique_ptr<const fan_mesh::NeighborSearch> neighbor_search;
-  if (pixel_windows)
-    neighbor_search.reset (new fan_mesh::PixelWindows (
+  std::unique_ptr<const fan_mesh::ImagePixels> image;
+  std::unique_ptr<const fan_mesh::NeighborSearch> neighbors;
+  if (image_grid)
+    image.reset (new fan_mesh::ImagePixels (
         positions,
         input_->width,
         input_->height,
@@ -202,41 +204,51 @@ pcl::FanMeshReconstruction<PointInT>::meshCloud (TriangleOutput& triangles,
         max_view_angle_ > 0.0f ? static_cast<float> (M_PI / 2.0) - max_view_angle_
                                : 0.0f));
   else
-    neighbor_search.reset (new fan_mesh::CloudSearch<PointInT> (*search, *input_));
-  const fan_mesh::NeighborSearch& neighbors = *neighbor_search;
-  const fan_mesh::ScreenParameters screening = screenParameters (*restorer.original);
+    neighbors.reset (new fan_mesh::CloudSearch<PointInT> (*search, *input_));
+  // A range image's own rules (ImagePixels::spans) stand for the screen's.
+  const fan_mesh::ScreenParameters screening =
+      image ? fan_mesh::ScreenParameters() : screenParameters (*restorer.original);
   const bool screens =
       screening.max_edge_ratio > 0.0f || screening.max_view_angle > 0.0f;
-  if (output_mode_ == OutputMode::fans && !screens)
-    fan_mesh::walkFans (walkParameters (walk.size()),
-                        positions,
-                        neighbors,
-                        walk,
-                        triangles,
-                        statistics_);
+  // The fans: of a range image its grid's, else the walk's over the centres.
+  fan_mesh::FanWalkParameters walk_parameters = walkParameters (walk.size());
+  const auto makeFans = [&] (TriangleList& fans, TriangleList* duplicates) {
+    if (image)
+      fan_mesh::imageGridFans (*image, threads_, fans, statistics_);
+    else {
+      walk_parameters.duplicates = duplicates;
+      fan_mesh::walkFans (
+          walk_parameters, positions, *neighbors, walk, fans, statistics_);
+    }
+  };
+  if (output_mode_ == OutputMode::fans && !screens && !image)
+    fan_mesh::walkFans (
+        walk_parameters, positions, *neighbors, walk, triangles, statistics_);
   else if (output_mode_ == OutputMode::fans) {
     std::vector<TriangleList> fans (1);
-    fan_mesh::walkFans (
-        walkParameters (walk.size()), positions, neighbors, walk, fans[0], statistics_);
+    makeFans (fans[0], nullptr);
     screenTriangles (screening, positions, fans[0]);
     fan_mesh::concatenate (fans, triangles, fan_mesh::threadCount (threads_));
   }
   else {
     TriangleList candidates, duplicates;
-    fan_mesh::FanWalkParameters walk_parameters = walkParameters (walk.size());
-    walk_parameters.duplicates = &duplicates;
-    fan_mesh::walkFans (
-        walk_parameters, positions, neighbors, walk, candidates, statistics_);
+    makeFans (candidates, &duplicates);
     const fan_mesh::TriangleScreen screen =
         screenTriangles (screening, positions, candidates);
-    // The walk's batches are the mesh's parts. The walk and our own search are done
-    // with: their memory goes to the mesh (a search set by the user stays as it is).
+    // The walk's batches are the mesh's parts (of a range image, bands of as many
+    // rows). The walk and our own search are done with: their memory goes to the mesh
+    // (a search set by the user stays as it is).
     std::vector<std::uint32_t> part_of (input_->size(), ~0u);
+    const std::size_t band =
+        image ? std::max<std::size_t> (
+                    walk_parameters.points_per_batch / std::max (input_->width, 1u), 1)
+              : 0;
     for (std::size_t w = 0; w < walk.size(); ++w)
-      part_of[walk[w]] =
-          static_cast<std::uint32_t> (w / walk_parameters.points_per_batch);
+      part_of[walk[w]] = static_cast<std::uint32_t> (
+          image ? static_cast<std::size_t> (walk[w]) / input_->width / band
+                : w / walk_parameters.points_per_batch);
     search.reset();
-    neighbor_search.reset();
+    neighbors.reset();
     Indices().swap (walk);
     fan_mesh::ManifoldParameters manifold;
     manifold.part_of = &part_of;
@@ -244,6 +256,10 @@ pcl::FanMeshReconstruction<PointInT>::meshCloud (TriangleOutput& triangles,
     manifold.viewpoint = restorer.original->sensor_origin_.template head<3>();
     manifold.threads = threads_;
     manifold.screen = &screen;
+    manifold.pixels = image.get();
+    manifold.image_plane_corners = image != nullptr;
+    manifold.flip_edges = !image;
+    manifold.hole_widenings = image ? 0 : manifold.hole_widenings;
     std::vector<TriangleList> mesh (1);
     fan_mesh::buildManifoldMesh (
         manifold, positions, candidates, duplicates, mesh[0], statistics_);
