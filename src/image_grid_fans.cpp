@@ -95,8 +95,8 @@ private:
   {
     // Corners in the ring's turning order: top left, top right, bottom right, bottom
     // left.
-    const std::array<index_t, 4> q{at (r, c), at (r, c + 1), at (r + 1, c + 1),
-                                   at (r + 1, c)};
+    const std::array<index_t, 4> q{
+        at (r, c), at (r, c + 1), at (r + 1, c + 1), at (r + 1, c)};
     const auto makes = [&] (index_t x, index_t y, index_t z) {
       return (pixels_.spans (x, y, z));
     };
@@ -137,7 +137,7 @@ pcl::fan_mesh::imageGridFans (const ImagePixels& pixels,
   const long centre_rows = (height + 1) / 2;
   std::vector<TriangleList> rows (static_cast<std::size_t> (centre_rows));
   std::vector<std::size_t> centres (rows.size(), 0);
-#pragma omp parallel for schedule(dynamic, 8) num_threads(threadCount (threads))
+#pragma omp parallel for schedule(dynamic, 8) num_threads(threadCount(threads))
   for (long i = 0; i < centre_rows; ++i)
     centres[i] = grid.meshCentreRow (2 * i, rows[i]);
   std::size_t total = 0;

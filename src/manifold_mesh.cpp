@@ -216,6 +216,30 @@ public:
     return (freed);
   }
 
+  /** Of the vertices of the candidates of \a tried that are taken, those with more
+   * than one fan, ascending: as removeExtraFans (vertices) would find them, when only
+   * those were taken since it ran. */
+  std::vector<index_t>
+  extraFanVerticesOf (const std::vector<std::uint32_t>& tried) const
+  {
+    std::vector<index_t> vertices;
+    for (const std::uint32_t t : tried)
+      if (fans_.taken (t))
+        vertices.insert (
+            vertices.end(), fans_.candidate (t).begin(), fans_.candidate (t).end());
+    std::sort (vertices.begin(), vertices.end());
+    vertices.erase (std::unique (vertices.begin(), vertices.end()), vertices.end());
+    std::vector<std::uint32_t> around, fan_of;
+    std::size_t kept = 0;
+    for (const index_t v : vertices) {
+      fans_.takenAt (v, around);
+      if (around.size() > 1 && fansAround (v, around, fan_of) > 1)
+        vertices[kept++] = v;
+    }
+    vertices.resize (kept);
+    return (vertices);
+  }
+
   /** Remove the smaller fans at each vertex that has more than one, until none has: of
    * a vertex's fans, the one whose corners span the widest angle (the first of equal
    * ones) stays. */
@@ -610,8 +634,10 @@ pcl::fan_mesh::buildManifoldMesh (const ManifoldParameters& parameters,
     builder.takeInOrder (across, &refused);
   }
   builder.removeExtraFans (positions.size());
-  builder.takeInOrder (builder.freedOf (refused), nullptr);
-  builder.removeExtraFans (positions.size());
+  // Taking more can split fans only at the vertices of what it took.
+  const std::vector<std::uint32_t> retried = builder.freedOf (refused);
+  builder.takeInOrder (retried, nullptr);
+  builder.removeExtraFans (builder.extraFanVerticesOf (retried));
   builder.settleOrientation();
 
   // Each loop short enough is closed; a loop that cannot be is widened by a ring of
