@@ -172,7 +172,7 @@ void
 useSearch (Reconstruction& fan_mesh, const std::string& search)
 {
   if (search == "auto")
-    return; // the class's own: pixel windows for an organized cloud, else a grid
+    return; // the class's own: the image grid for an organized cloud, else a grid
   if (search == "flann") {
     fan_mesh.setSearchMethod (pcl::search::KdTree<pcl::PointXYZ>::Ptr (
         new pcl::search::KdTree<pcl::PointXYZ> (false)));

@@ -117,7 +117,7 @@ printHelp (const char* name)
 }
 
 /** FanMeshReconstruction as the table runs it: its manifold output, and its fans with
- * each exact search (UniformGrid, the default; FLANN; SortedAxis). */
+ * each exact search (UniformGrid; FLANN; SortedAxis). */
 struct FanMeshRuns {
   Reconstruction manifold, fans, fans_flann, fans_sorted_axis;
 
@@ -139,9 +139,10 @@ setUpFanMeshRuns (FanMeshRuns& fm, const Cloud::Ptr& cloud, int k)
   fm.manifold.setOutputMode (pcl::fan_mesh::OutputMode::manifold);
   for (Reconstruction* r : {&fm.fans, &fm.fans_flann, &fm.fans_sorted_axis})
     r->setOutputMode (pcl::fan_mesh::OutputMode::fans);
-  for (Reconstruction* r : {&fm.manifold, &fm.fans})
-    r->setSearchMethod (pcl::search::UniformGrid<pcl::PointXYZ>::Ptr (
-        new pcl::search::UniformGrid<pcl::PointXYZ> (false)));
+  // The manifold output as a user gets it (an organized cloud meshed by its image
+  // grid, any other with the UniformGrid); the fans with each search, by the walk.
+  fm.fans.setSearchMethod (pcl::search::UniformGrid<pcl::PointXYZ>::Ptr (
+      new pcl::search::UniformGrid<pcl::PointXYZ> (false)));
   fm.fans_flann.setSearchMethod (pcl::search::KdTree<pcl::PointXYZ>::Ptr (
       new pcl::search::KdTree<pcl::PointXYZ> (false)));
   fm.fans_sorted_axis.setSearchMethod (pcl::search::SortedAxis<pcl::PointXYZ>::Ptr (
@@ -217,8 +218,9 @@ printPreamble (const char* path,
                       std::to_string (origin.y()) + ", " + std::to_string (origin.z()) +
                       ")")
                          .c_str());
-  std::printf ("FM: FanMeshReconstruction, K = %d, defaults, UniformGrid search unless "
-               "named; GP3: PCL GreedyProjectionTriangulation, %s\n",
+  std::printf ("FM: FanMeshReconstruction, K = %d, defaults (manifold: the image grid "
+               "on an organized cloud), UniformGrid search unless named; GP3: PCL "
+               "GreedyProjectionTriangulation, %s\n",
                o.k,
                fan_mesh_tools::greedyProjectionParametersFor (h).describe (h).c_str());
 #ifdef PCL_FAN_MESH_WITH_CGAL

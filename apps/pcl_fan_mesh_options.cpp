@@ -56,7 +56,7 @@ printHelp (const char* name)
       "(default %.2g)\n"
       "    -insertion_rule R    empty-circle | regular-split (the paper's) (default "
       "empty-circle)\n"
-      "    -search S            auto (pixel windows for an organized cloud, else "
+      "    -search S            auto (the image grid for an organized cloud, else "
       "uniform-grid) | uniform-grid |\n"
       "                         flann | sorted-axis | sorted-axis-paper (default "
       "auto)\n"
