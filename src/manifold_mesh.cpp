@@ -80,24 +80,13 @@ voteOrder (const PointPositions& positions,
   return (order);
 }
 
-/** Whether a triangle that closes a hole is admitted: by the screen, and in a range
- * image as its own triangles are (ImagePixels::spans). */
-bool
-admitted (const ManifoldParameters& parameters, const std::array<index_t, 3>& t)
-{
-  if (parameters.screen && !parameters.screen->admits (t))
-    return (false);
-  return (!parameters.pixels || parameters.pixels->spans (t[0], t[1], t[2]));
-}
-
 /** The candidates taken into a manifold mesh, with their orientation. */
 class ManifoldBuilder {
 public:
   ManifoldBuilder (const PointPositions& positions,
                    const TriangleList& candidates,
-                   int threads,
-                   const Eigen::Vector3f* viewpoint)
-  : fans_ (positions, candidates, threads, viewpoint)
+                   int threads)
+  : fans_ (positions, candidates, threads)
   , forest_ (candidates.size())
   , state_ (candidates.size(), State::untried)
   , freed_ (positions.size(), 0)
@@ -593,11 +582,7 @@ pcl::fan_mesh::buildManifoldMesh (const ManifoldParameters& parameters,
   using namespace manifold;
   const int threads = threadCount (parameters.threads);
   statistics.candidates += candidates.size();
-  ManifoldBuilder builder (positions,
-                           candidates,
-                           threads,
-                           parameters.image_plane_corners ? &parameters.viewpoint
-                                                          : nullptr);
+  ManifoldBuilder builder (positions, candidates, threads);
   // Best first, each part's own candidates in parallel (they touch only the part's
   // vertices, and the components of its triangles), then those across parts; what the
   // removal of extra fans frees may take refused ones after all.
@@ -648,7 +633,7 @@ pcl::fan_mesh::buildManifoldMesh (const ManifoldParameters& parameters,
   std::vector<index_t> open_starts;
   TriangleList closing;
   std::size_t closed = 0;
-  const int widenings = std::max (parameters.hole_widenings, 0);
+  constexpr int widenings = 2;
   for (int round = 0;; ++round) {
     builder.removeSlivers (4, 50);
     traceBoundaryLoops (
@@ -665,13 +650,13 @@ pcl::fan_mesh::buildManifoldMesh (const ManifoldParameters& parameters,
     for (long long i = 0; i < static_cast<long long> (loops.size()); ++i) {
       holes[i] = builder.frameByTaken (loops[i], positions) &&
                  builder.lengthInEdges (loops[i], positions) <= double (max_edges);
-      closes[i] = holes[i] &&
-                  closeLoop (builder.fans(), positions, loops[i], closings[i]) &&
-                  std::all_of (closings[i].begin(),
-                               closings[i].end(),
-                               [&] (const std::array<index_t, 3>& t) {
-                                 return (admitted (parameters, t));
-                               });
+      closes[i] =
+          holes[i] && closeLoop (builder.fans(), positions, loops[i], closings[i]) &&
+          (!parameters.screen || std::all_of (closings[i].begin(),
+                                              closings[i].end(),
+                                              [&] (const std::array<index_t, 3>& t) {
+                                                return (parameters.screen->admits (t));
+                                              }));
     }
     for (std::size_t i = 0; i < loops.size(); ++i) {
       if (closes[i]) {
@@ -693,8 +678,7 @@ pcl::fan_mesh::buildManifoldMesh (const ManifoldParameters& parameters,
   builder.orientedTriangles (triangles);
   statistics.hole_triangles += closing.size();
   triangles.insert (triangles.end(), closing.begin(), closing.end());
-  if (parameters.flip_edges)
-    statistics.edges_flipped += flipTowardsDelaunay (positions, triangles, 8);
+  statistics.edges_flipped += flipTowardsDelaunay (positions, triangles, 8);
   statistics.boundary_loops += open_starts.size();
   orientComponents (
       positions, parameters.viewpoint, open_starts, triangles, statistics);

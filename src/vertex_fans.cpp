@@ -42,8 +42,7 @@ perpendicularTo (const Eigen::Vector3f& n)
 
 VertexFans::VertexFans (const PointPositions& positions,
                         const TriangleList& candidates,
-                        int threads,
-                        const Eigen::Vector3f* viewpoint)
+                        int threads)
 : positions_ (positions), candidates_ (candidates)
 {
   const std::size_t n = positions.size();
@@ -69,14 +68,6 @@ VertexFans::VertexFans (const PointPositions& positions,
   frames_.resize (n);
 #pragma omp parallel for schedule(dynamic, 4096) num_threads(threads)
   for (long long v = 0; v < static_cast<long long> (n); ++v) {
-    if (viewpoint) {
-      const Eigen::Vector3f ray = Eigen::Vector3f (positions[v]) - *viewpoint;
-      const float length = ray.norm();
-      if (length > 0.0f && std::isfinite (length)) {
-        setNormal (static_cast<index_t> (v), ray / length);
-        continue;
-      }
-    }
     Eigen::Vector3f normal = Eigen::Vector3f::Zero(), reference = normal;
     for (std::size_t e = first_[v]; e < first_[v + 1]; ++e) {
       const Triangle& t = candidates[entries_[e].triangle];

@@ -59,13 +59,10 @@ public:
   using Triangle = std::array<index_t, 3>;
 
   /** \brief Index \a candidates (cloud indices into \a positions) by vertex; \a threads
-   * threads (OpenMP) work out the normals and corners. With \a viewpoint (a range
-   * image's sensor), a vertex's normal is the ray from it instead: its corners are seen
-   * as the image sees them. */
+   * threads (OpenMP) work out the normals and corners. */
   VertexFans (const PointPositions& positions,
               const TriangleList& candidates,
-              int threads,
-              const Eigen::Vector3f* viewpoint = nullptr);
+              int threads);
 
   /** \brief Whether candidate \a t could be taken now: each edge in at most one taken
    * triangle, and its corners overlapping no taken triangle's at each vertex. */

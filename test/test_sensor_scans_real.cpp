@@ -77,8 +77,7 @@ TEST_P (RealKinectFrame, ManifoldFacingTheSensorAndAsFullAsOrganizedFastMesh)
     const Eigen::Vector3f a = (*frame)[t.vertices[0]].getVector3fMap();
     const Eigen::Vector3f b = (*frame)[t.vertices[1]].getVector3fMap();
     const Eigen::Vector3f c = (*frame)[t.vertices[2]].getVector3fMap();
-    facing +=
-        (b - a).cross (c - a).dot (frame->sensor_origin_.head<3>() - a) > 0.0f;
+    facing += (b - a).cross (c - a).dot (frame->sensor_origin_.head<3>() - a) > 0.0f;
   }
   EXPECT_GT (static_cast<double> (facing), 0.99 * ours.polygons.size());
 }

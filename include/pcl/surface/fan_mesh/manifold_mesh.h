@@ -11,7 +11,6 @@
 
 #include <pcl/fan_mesh/exports.h>
 #include <pcl/surface/fan_mesh/fan_walk.h>
-#include <pcl/surface/fan_mesh/image_pixels.h>
 #include <pcl/surface/fan_mesh/triangle_merge.h>
 #include <pcl/surface/fan_mesh/triangle_screen.h>
 #include <pcl/surface/fan_mesh_statistics.h>
@@ -46,17 +45,6 @@ struct ManifoldParameters {
   /// when set, a hole is closed only with triangles the screen admits (no veil or
   /// spike closes a depth jump)
   const TriangleScreen* screen = nullptr;
-  /// a range image's pixels: the triangles that close a hole keep its depth rule
-  const ImagePixels* pixels = nullptr;
-  /// a range image's candidates: a vertex's corners are seen in the image plane (its
-  /// normal the ray from the viewpoint), where the grid's triangles never overlap
-  bool image_plane_corners = false;
-  /// edges flipped towards the Delaunay triangulation of the points (the fans' own
-  /// diagonals are not; a range image's grid chose its own)
-  bool flip_edges = true;
-  /// times a loop that does not close is widened by a ring of triangles and tried
-  /// again (a range image's holes are where the sensor saw nothing: none)
-  int hole_widenings = 2;
 };
 
 /** \brief The mesh made of \a candidates (triangles of the fans, no two with the same

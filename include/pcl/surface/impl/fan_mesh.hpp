@@ -12,6 +12,7 @@
 #include <pcl/search/uniform_grid.h>
 #include <pcl/surface/fan_mesh.h>
 #include <pcl/surface/fan_mesh/image_grid_fans.h>
+#include <pcl/surface/fan_mesh/image_grid_mesh.h>
 #include <pcl/surface/fan_mesh_parameters.h>
 #include <pcl/conversions.h>
 
@@ -230,23 +231,27 @@ pcl::FanMeshReconstruction<PointInT>::meshCloud (TriangleOutput& triangles,
     screenTriangles (screening, positions, fans[0]);
     fan_mesh::concatenate (fans, triangles, fan_mesh::threadCount (threads_));
   }
+  else if (image) {
+    // A range image's fans are nearly a mesh already (fan_mesh::imageGridMesh).
+    std::vector<TriangleList> mesh (1);
+    fan_mesh::imageGridFans (*image, threads_, mesh[0], statistics_);
+    fan_mesh::imageGridMesh (*image,
+                             restorer.original->sensor_origin_.template head<3>(),
+                             mesh[0],
+                             statistics_);
+    fan_mesh::concatenate (mesh, triangles, fan_mesh::threadCount (threads_));
+  }
   else {
     TriangleList candidates, duplicates;
     makeFans (candidates, &duplicates);
     const fan_mesh::TriangleScreen screen =
         screenTriangles (screening, positions, candidates);
-    // The walk's batches are the mesh's parts (of a range image, bands of as many
-    // rows). The walk and our own search are done with: their memory goes to the mesh
-    // (a search set by the user stays as it is).
+    // The walk's batches are the mesh's parts. The walk and our own search are done
+    // with: their memory goes to the mesh (a search set by the user stays as it is).
     std::vector<std::uint32_t> part_of (input_->size(), ~0u);
-    const std::size_t band =
-        image ? std::max<std::size_t> (
-                    walk_parameters.points_per_batch / std::max (input_->width, 1u), 1)
-              : 0;
     for (std::size_t w = 0; w < walk.size(); ++w)
-      part_of[walk[w]] = static_cast<std::uint32_t> (
-          image ? static_cast<std::size_t> (walk[w]) / input_->width / band
-                : w / walk_parameters.points_per_batch);
+      part_of[walk[w]] =
+          static_cast<std::uint32_t> (w / walk_parameters.points_per_batch);
     search.reset();
     neighbors.reset();
     Indices().swap (walk);
@@ -256,10 +261,6 @@ pcl::FanMeshReconstruction<PointInT>::meshCloud (TriangleOutput& triangles,
     manifold.viewpoint = restorer.original->sensor_origin_.template head<3>();
     manifold.threads = threads_;
     manifold.screen = &screen;
-    manifold.pixels = image.get();
-    manifold.image_plane_corners = image != nullptr;
-    manifold.flip_edges = !image;
-    manifold.hole_widenings = image ? 0 : manifold.hole_widenings;
     std::vector<TriangleList> mesh (1);
     fan_mesh::buildManifoldMesh (
         manifold, positions, candidates, duplicates, mesh[0], statistics_);

@@ -1,0 +1,258 @@
+/*
+ * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
+ * The range image's manifold mesh: pinches resolved pixel by pixel over the squares
+ * around each pixel, one orientation, the figures.
+ */
+
+#include <pcl/surface/fan_mesh/image_grid_mesh.h>
+
+#include "hole_filling.h"
+#include "vertex_components.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <deque>
+#include <limits>
+#include <vector>
+
+namespace pcl {
+namespace fan_mesh {
+namespace {
+constexpr std::uint32_t no_triangle = std::numeric_limits<std::uint32_t>::max();
+
+/** The triangles of each square of pixels (at most two: the grid's), found from the
+ * pixels around each pixel. */
+class SquareTriangles {
+public:
+  SquareTriangles (const ImagePixels& pixels, const TriangleList& triangles)
+  : width_ (static_cast<long> (pixels.width()))
+  , height_ (static_cast<long> (pixels.height()))
+  , triangles_ (triangles)
+  , alive_ (triangles.size(), 1)
+  , of_square_ (static_cast<std::size_t> (std::max<long> (width_ - 1, 0) *
+                                          std::max<long> (height_ - 1, 0)),
+                {no_triangle, no_triangle})
+  {
+    for (std::uint32_t t = 0; t < triangles.size(); ++t) {
+      long row = height_, col = width_;
+      for (const index_t v : triangles[t]) {
+        row = std::min (row, static_cast<long> (v) / width_);
+        col = std::min (col, static_cast<long> (v) % width_);
+      }
+      auto& slots = of_square_[static_cast<std::size_t> (row * (width_ - 1) + col)];
+      slots[slots[0] == no_triangle ? 0 : 1] = t;
+    }
+  }
+
+  /** The live triangles with pixel \a v, in triangle order. */
+  void
+  around (index_t v, std::vector<std::uint32_t>& out) const
+  {
+    out.clear();
+    const long row = static_cast<long> (v) / width_, col = static_cast<long> (v) % width_;
+    for (long r = row - 1; r <= row; ++r)
+      for (long c = col - 1; c <= col; ++c) {
+        if (r < 0 || c < 0 || r + 1 >= height_ || c + 1 >= width_)
+          continue;
+        for (const std::uint32_t t :
+             of_square_[static_cast<std::size_t> (r * (width_ - 1) + c)])
+          if (t != no_triangle && alive_[t] && has (t, v))
+            out.push_back (t);
+      }
+    std::sort (out.begin(), out.end());
+  }
+
+  /** The fans of \a around (the live triangles at \a v, at most eight): fan_of[i]
+   * for around[i], numbered in order of their first triangle; returns their number.
+   * Two triangles are of one fan when they share an edge from \a v: another vertex. */
+  std::size_t
+  fans (index_t v,
+        const std::vector<std::uint32_t>& around,
+        std::vector<std::uint32_t>& fan_of) const
+  {
+    const std::size_t n = around.size();
+    std::array<std::array<index_t, 2>, 8> others;
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto& w = triangles_[around[i]];
+      const int at = w[0] == v ? 0 : w[1] == v ? 1 : 2;
+      others[i] = {w[(at + 1) % 3], w[(at + 2) % 3]};
+    }
+    // Union-find over the (at most eight) triangles, joined through a shared vertex.
+    std::array<std::uint32_t, 8> parent;
+    for (std::size_t i = 0; i < n; ++i)
+      parent[i] = static_cast<std::uint32_t> (i);
+    const auto root = [&] (std::uint32_t i) {
+      while (parent[i] != i)
+        i = parent[i];
+      return (i);
+    };
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = i + 1; j < n; ++j)
+        if (others[i][0] == others[j][0] || others[i][0] == others[j][1] ||
+            others[i][1] == others[j][0] || others[i][1] == others[j][1]) {
+          const std::uint32_t a = root (static_cast<std::uint32_t> (i));
+          const std::uint32_t b = root (static_cast<std::uint32_t> (j));
+          parent[std::max (a, b)] = std::min (a, b);
+        }
+    fan_of.assign (n, no_triangle);
+    std::array<std::uint32_t, 8> number;
+    std::size_t count = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::uint32_t r = root (static_cast<std::uint32_t> (i));
+      if (r == i)
+        number[i] = static_cast<std::uint32_t> (count++);
+      fan_of[i] = number[r];
+    }
+    return (count);
+  }
+
+  inline void
+  remove (std::uint32_t t)
+  {
+    alive_[t] = 0;
+  }
+
+  inline bool
+  alive (std::uint32_t t) const
+  {
+    return (alive_[t] != 0);
+  }
+
+  /** The vertex the border edge leaving \a v runs to (-1 for none): an edge v -> u of
+   * a triangle at \a v whose reverse no triangle at v has. */
+  index_t
+  borderFrom (index_t v, const std::vector<std::uint32_t>& around) const
+  {
+    for (const std::uint32_t t : around) {
+      const auto& w = triangles_[t];
+      const int i = w[0] == v ? 0 : w[1] == v ? 1 : 2;
+      const index_t u = w[(i + 1) % 3];
+      bool reversed = false;
+      for (const std::uint32_t s : around) {
+        const auto& x = triangles_[s];
+        for (int j = 0; j < 3 && !reversed; ++j)
+          reversed = x[j] == u && x[(j + 1) % 3] == v;
+      }
+      if (!reversed)
+        return (u);
+    }
+    return (-1);
+  }
+
+private:
+  inline bool
+  has (std::uint32_t t, index_t v) const
+  {
+    const auto& w = triangles_[t];
+    return (w[0] == v || w[1] == v || w[2] == v);
+  }
+
+  long width_, height_;
+  const TriangleList& triangles_;
+  std::vector<std::uint8_t> alive_;
+  std::vector<std::array<std::uint32_t, 2>> of_square_;
+};
+} // namespace
+} // namespace fan_mesh
+} // namespace pcl
+
+void
+pcl::fan_mesh::imageGridMesh (const ImagePixels& pixels,
+                              const Eigen::Vector3f& sensor,
+                              TriangleList& triangles,
+                              FanMeshStatistics& statistics)
+{
+  statistics.candidates += triangles.size();
+  const std::size_t n = pixels.width() * pixels.height();
+  SquareTriangles squares (pixels, triangles);
+  // The pinches, in pixel order, then the pixels a removal touched.
+  std::vector<std::uint32_t> around, fan_of;
+  std::vector<std::uint8_t> queued (n, 0);
+  std::deque<index_t> work;
+  std::vector<std::uint8_t> used (n, 0);
+  for (const auto& t : triangles)
+    for (const index_t v : t)
+      used[static_cast<std::size_t> (v)] = 1;
+  for (std::size_t v = 0; v < n; ++v) {
+    if (!used[v])
+      continue;
+    squares.around (static_cast<index_t> (v), around);
+    if (around.size() > 1 && squares.fans (static_cast<index_t> (v), around, fan_of) > 1) {
+      queued[v] = 1;
+      work.push_back (static_cast<index_t> (v));
+    }
+  }
+  std::size_t removed = 0;
+  while (!work.empty()) {
+    const index_t v = work.front();
+    work.pop_front();
+    queued[static_cast<std::size_t> (v)] = 0;
+    squares.around (v, around);
+    const std::size_t count = squares.fans (v, around, fan_of);
+    if (count < 2)
+      continue;
+    std::vector<std::size_t> size (count, 0);
+    for (const std::uint32_t f : fan_of)
+      ++size[f];
+    const std::uint32_t kept = static_cast<std::uint32_t> (
+        std::max_element (size.begin(), size.end()) - size.begin());
+    for (std::size_t i = 0; i < around.size(); ++i) {
+      if (fan_of[i] == kept)
+        continue;
+      squares.remove (around[i]);
+      ++removed;
+      for (const index_t u : triangles[around[i]])
+        if (u != v && !queued[static_cast<std::size_t> (u)]) {
+          queued[static_cast<std::size_t> (u)] = 1;
+          work.push_back (u);
+        }
+    }
+  }
+  statistics.removed_extra_fans += removed;
+
+  // The mesh, in the fans' order; its orientation by the area facing the sensor.
+  std::size_t kept = 0;
+  double facing = 0.0;
+  for (std::uint32_t t = 0; t < triangles.size(); ++t) {
+    if (!squares.alive (t))
+      continue;
+    const auto& w = triangles[t];
+    const Eigen::Vector3f a = pixels.positions()[w[0]];
+    const Eigen::Vector3f normal = (Eigen::Vector3f (pixels.positions()[w[1]]) - a)
+                                       .cross (Eigen::Vector3f (pixels.positions()[w[2]]) - a);
+    const float toward = normal.dot ((sensor - a).normalized()); // 2 area cos
+    if (std::isfinite (toward))
+      facing += static_cast<double> (toward);
+    triangles[kept++] = w;
+  }
+  triangles.resize (kept);
+  if (facing < 0.0)
+    for (auto& t : triangles)
+      std::swap (t[1], t[2]);
+
+  // The figures: components, and the loops of border edges.
+  manifold::VertexComponents components (n);
+  for (const auto& t : triangles)
+    components.join (t);
+  std::vector<index_t> next (n, -1);
+  SquareTriangles mesh (pixels, triangles);
+  std::size_t count = 0;
+  for (std::size_t v = 0; v < n; ++v) {
+    if (!used[v])
+      continue;
+    mesh.around (static_cast<index_t> (v), around);
+    if (around.empty())
+      continue;
+    count += components.root (static_cast<index_t> (v)) == static_cast<index_t> (v);
+    next[v] = mesh.borderFrom (static_cast<index_t> (v), around);
+  }
+  statistics.components += count;
+  std::vector<std::vector<index_t>> loops;
+  std::vector<index_t> open_starts;
+  manifold::traceBoundaryLoops (next, 0, loops, open_starts);
+  statistics.boundary_loops += loops.size() + open_starts.size();
+}
