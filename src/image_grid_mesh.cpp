@@ -53,7 +53,8 @@ public:
   around (index_t v, std::vector<std::uint32_t>& out) const
   {
     out.clear();
-    const long row = static_cast<long> (v) / width_, col = static_cast<long> (v) % width_;
+    const long row = static_cast<long> (v) / width_,
+               col = static_cast<long> (v) % width_;
     for (long r = row - 1; r <= row; ++r)
       for (long c = col - 1; c <= col; ++c) {
         if (r < 0 || c < 0 || r + 1 >= height_ || c + 1 >= width_)
@@ -181,7 +182,8 @@ pcl::fan_mesh::imageGridMesh (const ImagePixels& pixels,
     if (!used[v])
       continue;
     squares.around (static_cast<index_t> (v), around);
-    if (around.size() > 1 && squares.fans (static_cast<index_t> (v), around, fan_of) > 1) {
+    if (around.size() > 1 &&
+        squares.fans (static_cast<index_t> (v), around, fan_of) > 1) {
       queued[v] = 1;
       work.push_back (static_cast<index_t> (v));
     }
@@ -222,8 +224,9 @@ pcl::fan_mesh::imageGridMesh (const ImagePixels& pixels,
       continue;
     const auto& w = triangles[t];
     const Eigen::Vector3f a = pixels.positions()[w[0]];
-    const Eigen::Vector3f normal = (Eigen::Vector3f (pixels.positions()[w[1]]) - a)
-                                       .cross (Eigen::Vector3f (pixels.positions()[w[2]]) - a);
+    const Eigen::Vector3f normal =
+        (Eigen::Vector3f (pixels.positions()[w[1]]) - a)
+            .cross (Eigen::Vector3f (pixels.positions()[w[2]]) - a);
     const float toward = normal.dot ((sensor - a).normalized()); // 2 area cos
     if (std::isfinite (toward))
       facing += static_cast<double> (toward);
