@@ -316,10 +316,10 @@ public:
    * its image grid (fan_mesh::imageGridFans): centres on a lattice of pixels, each fan
    * the ring of pixels around it, with no search, and no edge across a depth jump (an
    * edge within pi/2 less the maximum view angle of the sensor's ray) nor a triangle
-   * seen beyond the maximum view angle. In manifold mode its corners are measured in
-   * the image plane, its diagonals are not flipped and its holes closed only as its own
-   * triangles may be. A search set with setSearchMethod makes it a cloud like any
-   * other. Default true. */
+   * seen beyond the maximum view angle. In manifold mode fan_mesh::imageGridMesh makes
+   * them the mesh: a pixel where two fans meet keeps its larger one, all face the
+   * sensor, and the holes, where the sensor saw nothing, stay open. A search set with
+   * setSearchMethod makes it a cloud like any other. Default true. */
   inline void
   setUseImageGrid (bool enabled)
   {
