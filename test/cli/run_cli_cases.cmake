@@ -313,6 +313,27 @@ if(NOT given OR NOT CMAKE_MATCH_1 EQUAL given)
 endif()
 message(STATUS "-remove_outliers: meshed, every point kept in the output")
 
+# Extreme scales: a bumpy 30 x 30 grid written at 1, 1e-30 and 1e30 gives the same number of triangles.
+foreach(exponent 0 -30 30)
+  set(xyz "")
+  foreach(j RANGE 10 39)
+    foreach(i RANGE 10 39)
+      math(EXPR bump "(${i} * 7 + ${j} * 13) % 10")
+      string(APPEND xyz "${i}.${j}e${exponent} ${j}.${i}e${exponent} 0.${bump}e${exponent}\n")
+    endforeach()
+  endforeach()
+  file(WRITE ${WORK_DIR}/scaled_${exponent}.xyz "${xyz}")
+  execute_process(COMMAND ${TOOL} ${WORK_DIR}/scaled_${exponent}.xyz ${WORK_DIR}/scaled_${exponent}.ply -q
+                  RESULT_VARIABLE result ERROR_VARIABLE err)
+  file(READ ${WORK_DIR}/scaled_${exponent}.ply header LIMIT 400)
+  string(REGEX MATCH "element face ([0-9]+)" faces "${header}")
+  set(faces_${exponent} "${CMAKE_MATCH_1}")
+  if(result OR NOT faces_${exponent} OR NOT faces_${exponent} EQUAL faces_0)
+    message(FATAL_ERROR "scale 1e${exponent}: exit ${result}, ${faces_${exponent}} triangles against ${faces_0} at 1 (${err})")
+  endif()
+endforeach()
+message(STATUS "extreme scales: ${faces_0} triangles at 1, 1e-30 and 1e30")
+
 # Extra fields: the grid's 1600 points come back with their colour and intensity, values unchanged.
 execute_process(COMMAND ${TOOL} ${WORK_DIR}/grid.ply ${WORK_DIR}/grid_mesh.ply -ascii -q RESULT_VARIABLE result)
 if(result)

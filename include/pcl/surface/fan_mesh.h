@@ -458,6 +458,11 @@ private:
   typename PointCloudIn::ConstPtr
   smoothPoints (const Indices& valid) const;
 
+  /** \brief A copy of \a cloud with its positions and sensor origin times \a scale (a
+   * power of two: exact). */
+  typename PointCloudIn::ConstPtr
+  scaledCopy (const PointCloudIn& cloud, float scale) const;
+
   /** \brief Reject parameters out of range with a PCL_ERROR; true when all are usable.
    */
   bool

@@ -13,6 +13,7 @@
 #include <pcl/surface/fan_mesh.h>
 #include <pcl/surface/fan_mesh/image_grid_fans.h>
 #include <pcl/surface/fan_mesh/image_grid_mesh.h>
+#include <pcl/surface/fan_mesh/meshing_scale.h>
 #include <pcl/surface/fan_mesh_parameters.h>
 #include <pcl/conversions.h>
 
@@ -116,13 +117,16 @@ pcl::FanMeshReconstruction<PointInT>::meshCloud (TriangleOutput& triangles,
   triangles.clear();
   statistics_ = FanMeshStatistics();
   smoothed_.reset();
+  // The output's cloud: the user's, or the smoothed one (in the user's scale).
+  typename PointCloudIn::ConstPtr output_cloud = input_;
   const auto convertCloud = [&] {
     if (!cloud)
       return;
     cloud->data.clear(); // room mapped at once (toPCLPointCloud2 resizes, keeping the
                          // capacity)
-    fan_mesh::reserveOnHugePages (cloud->data, input_->size() * sizeof (PointInT));
-    pcl::toPCLPointCloud2 (*input_, *cloud);
+    fan_mesh::reserveOnHugePages (cloud->data,
+                                  output_cloud->size() * sizeof (PointInT));
+    pcl::toPCLPointCloud2 (*output_cloud, *cloud);
   };
   Indices valid;
   if (!checkParameters() || !collectValidPoints (valid)) {
@@ -143,10 +147,18 @@ pcl::FanMeshReconstruction<PointInT>::meshCloud (TriangleOutput& triangles,
   // smaller index) take no part below: the walk leaves them out, and the smoothing and
   // the search are given the walk's points, so that no search returns a copy and no
   // query widens over copies.
+  // A cloud far from unit scale (1e-30, 1e30) is meshed as its copy at a power of two
+  // of it, exactly scaled: the triangles are those at unit scale.
+  const float scale = fan_mesh::meshingScale (
+      fan_mesh::spanOf (fan_mesh::PointPositions (*input_), valid));
+  if (scale != 1.0f)
+    input_ = scaledCopy (*input_, scale);
   Indices walk;
   if (smoothing_) {
     const Indices distinct = spatialWalkOrder (valid, statistics_.copies);
-    input_ = smoothed_ = smoothPoints (distinct);
+    input_ = smoothPoints (distinct);
+    output_cloud = smoothed_ =
+        scale != 1.0f ? scaledCopy (*input_, 1.0f / scale) : input_;
     walk = fan_mesh::mortonOrder (fan_mesh::PointPositions (*input_), distinct);
   }
 
@@ -284,6 +296,18 @@ pcl::FanMeshReconstruction<PointInT>::smoothPoints (const Indices& valid) const
 }
 
 template <typename PointInT>
+typename pcl::PointCloud<PointInT>::ConstPtr
+pcl::FanMeshReconstruction<PointInT>::scaledCopy (const PointCloudIn& cloud,
+                                                  float scale) const
+{
+  typename PointCloudIn::Ptr scaled (new PointCloudIn (cloud));
+  for (PointInT& p : *scaled)
+    p.getArray3fMap() *= scale;
+  scaled->sensor_origin_.template head<3>() *= scale;
+  return (scaled);
+}
+
+template <typename PointInT>
 bool
 pcl::FanMeshReconstruction<PointInT>::checkParameters() const
 {
@@ -386,6 +410,14 @@ pcl::FanMeshReconstruction<PointInT>::collectValidPoints (Indices& valid) const
                "given).\n",
                name.c_str(),
                indices_->size());
+    return (false);
+  }
+  const double span = fan_mesh::spanOf (fan_mesh::PointPositions (*input_), valid);
+  if (!(span <= static_cast<double> (std::numeric_limits<float>::max()))) {
+    PCL_ERROR ("[pcl::%s::performReconstruction] the points span more than float's "
+               "range (over %g).\n",
+               name.c_str(),
+               static_cast<double> (std::numeric_limits<float>::max()));
     return (false);
   }
   return (true);

@@ -1,0 +1,98 @@
+/*
+ * pcl_fan_mesh — Fan-Meshes surface reconstruction for PCL.
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
+ * Clouds far from unit scale: a power of two changes no triangle, the output keeps the
+ * user's coordinates, and a span beyond float's range is refused, not mis-meshed.
+ */
+
+#include <pcl/conversions.h>
+
+#include <gtest/gtest.h>
+
+#include "fan_mesh_test_support.h"
+
+#include <algorithm>
+#include <cmath>
+
+using namespace fan_mesh_test;
+
+namespace {
+/** \a cloud times \a scale. */
+Cloud::Ptr
+scaled (const Cloud& cloud, double scale)
+{
+  Cloud::Ptr out (new Cloud (cloud));
+  for (pcl::PointXYZ& p : *out)
+    p.getArray3fMap() *= static_cast<float> (scale);
+  return (out);
+}
+
+/** A jittered, bumpy 40 x 40 grid of spacing 1. */
+Cloud::Ptr
+bumpyGrid ()
+{
+  Cloud::Ptr cloud = makeGrid (40, 40, 1.0, {}, 0.25);
+  for (pcl::PointXYZ& p : *cloud)
+    p.z = 0.3f * std::sin (0.4f * p.x) * std::cos (0.3f * p.y);
+  return (cloud);
+}
+} // namespace
+
+TEST (ExtremeScales, AnyPowerOfTwoChangesNoTriangle)
+{
+  // Spans from 40 * 2^-100 = 3e-29 to 40 * 2^100 = 5e31: beyond 2^-20 and 2^40 the
+  // cloud is meshed at a power of two of its scale, exactly.
+  const Cloud::Ptr cloud = bumpyGrid();
+  const auto reference = orderedTriangles (reconstruct (cloud).polygons);
+  ASSERT_GT (reference.size(), 2000u);
+  for (const int exponent : {-100, -60, -20, 20, 60, 100}) {
+    SCOPED_TRACE (exponent);
+    EXPECT_EQ (orderedTriangles (
+                   reconstruct (scaled (*cloud, std::ldexp (1.0, exponent))).polygons),
+               reference);
+  }
+}
+
+TEST (ExtremeScales, SmoothedAndMeshedAtAnyScaleInTheUsersCoordinates)
+{
+  // Smoothed and meshed at 2^-100 as at 1: the same triangles, and the smoothed cloud
+  // and the mesh's cloud in the user's scale.
+  const Cloud::Ptr cloud = bumpyGrid();
+  const double scale = std::ldexp (1.0, -100);
+  const auto smoothAndMesh = [] (const Cloud::Ptr& input,
+                                 pcl::PolygonMesh& mesh) {
+    Reconstruction fan_mesh;
+    fan_mesh.setSmoothing (pcl::make_shared<pcl::LaplacianSmoothing<pcl::PointXYZ>>());
+    fan_mesh.getSmoothing()->setIterations (2);
+    fan_mesh.setInputCloud (input);
+    fan_mesh.reconstruct (mesh);
+    return (fan_mesh.getSmoothedCloud());
+  };
+  pcl::PolygonMesh unit, tiny;
+  const auto unit_smoothed = smoothAndMesh (cloud, unit);
+  const auto tiny_smoothed = smoothAndMesh (scaled (*cloud, scale), tiny);
+  ASSERT_FALSE (unit.polygons.empty());
+  EXPECT_EQ (orderedTriangles (tiny.polygons), orderedTriangles (unit.polygons));
+  ASSERT_TRUE (unit_smoothed && tiny_smoothed);
+  ASSERT_EQ (tiny_smoothed->size(), unit_smoothed->size());
+  Cloud written;
+  pcl::fromPCLPointCloud2 (tiny.cloud, written);
+  ASSERT_EQ (written.size(), cloud->size());
+  for (std::size_t i = 0; i < cloud->size(); ++i) {
+    const Eigen::Array3f expected =
+        (*unit_smoothed)[i].getArray3fMap() * static_cast<float> (scale);
+    EXPECT_TRUE (((*tiny_smoothed)[i].getArray3fMap() == expected).all()) << i;
+    EXPECT_TRUE ((written[i].getArray3fMap() == expected).all()) << i;
+  }
+}
+
+TEST (ExtremeScales, SpansBeyondFloatAreRefused)
+{
+  Cloud::Ptr cloud = bumpyGrid();
+  (*cloud)[0].x = -3e38f;
+  (*cloud)[1].x = 3e38f;
+  pcl::FanMeshStatistics statistics;
+  EXPECT_TRUE (reconstruct (cloud, {}, &statistics).polygons.empty());
+  EXPECT_EQ (statistics.points, 0u);
+}
