@@ -60,8 +60,7 @@ TEST (ExtremeScales, SmoothedAndMeshedAtAnyScaleInTheUsersCoordinates)
   // and the mesh's cloud in the user's scale.
   const Cloud::Ptr cloud = bumpyGrid();
   const double scale = std::ldexp (1.0, -100);
-  const auto smoothAndMesh = [] (const Cloud::Ptr& input,
-                                 pcl::PolygonMesh& mesh) {
+  const auto smoothAndMesh = [] (const Cloud::Ptr& input, pcl::PolygonMesh& mesh) {
     Reconstruction fan_mesh;
     fan_mesh.setSmoothing (pcl::make_shared<pcl::LaplacianSmoothing<pcl::PointXYZ>>());
     fan_mesh.getSmoothing()->setIterations (2);

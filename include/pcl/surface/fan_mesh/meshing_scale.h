@@ -36,9 +36,8 @@ spanOf (const PointPositions& positions, const Indices& indices)
     lower = lower.min (p);
     upper = upper.max (p);
   }
-  return (indices.empty()
-              ? 0.0
-              : (upper.cast<double>() - lower.cast<double>()).maxCoeff());
+  return (indices.empty() ? 0.0
+                          : (upper.cast<double>() - lower.cast<double>()).maxCoeff());
 }
 
 /** \brief The power of two a cloud of span \a span is meshed at: 1 within the exact
