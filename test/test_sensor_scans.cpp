@@ -193,6 +193,20 @@ TEST (SensorScans, ImageGridMeshesEveryPixelOfAPlane)
   EXPECT_EQ (statistics.refused_overlap + statistics.refused_edge, 0u);
 }
 
+TEST (SensorScans, ACloudWhoseLayoutDoesNotFitItsSizeIsMeshedByTheWalk)
+{
+  // height > 1 but width x height != size (a cloud resized by hand): no image grid, and
+  // no read beyond the points.
+  Cloud::Ptr frame = boxBeforeWall (64, 48);
+  frame->resize (64 * 40); // keeps width 64 and height 1: a flat cloud again
+  frame->height = 48;      // claims 48 rows of 64
+  pcl::FanMeshStatistics statistics;
+  const pcl::PolygonMesh mesh = reconstruct (frame, {}, &statistics);
+  EXPECT_FALSE (mesh.polygons.empty());
+  EXPECT_GT (statistics.fans_boundary + statistics.fans_dropped,
+             0u); // the walk's figures
+}
+
 TEST (SensorScans, ImageGridGivesTheSameTrianglesForAnyThreadCount)
 {
   const Cloud::Ptr frame = boxBeforeWall (200, 150, 0.002);

@@ -164,8 +164,11 @@ pcl::FanMeshReconstruction<PointInT>::meshCloud (TriangleOutput& triangles,
 
   // Without one set by the user, a local uniform grid serves (tree_ is the user's
   // parameter and is not replaced).
-  // An organized cloud (a range image) needs none: its fans come from its image grid.
-  const bool image_grid = use_image_grid_ && !tree_ && input_->isOrganized();
+  // An organized cloud (a range image: width x height points) needs none: its fans
+  // come from its image grid.
+  const bool image_grid =
+      use_image_grid_ && !tree_ && input_->isOrganized() &&
+      static_cast<std::size_t> (input_->width) * input_->height == input_->size();
   SearchPtr search = tree_;
   if (!search && !image_grid)
     search.reset (new pcl::search::UniformGrid<PointInT> (false));
