@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include "eval/range_camera.h"
+#include "eval/scan_scenes.h"
 #include "fan_mesh_test_support.h"
 
 #include <algorithm>
@@ -25,6 +27,7 @@ scaled (const Cloud& cloud, double scale)
   Cloud::Ptr out (new Cloud (cloud));
   for (pcl::PointXYZ& p : *out)
     p.getArray3fMap() *= static_cast<float> (scale);
+  out->sensor_origin_.head<3>() *= static_cast<float> (scale);
   return (out);
 }
 
@@ -83,6 +86,38 @@ TEST (ExtremeScales, SmoothedAndMeshedAtAnyScaleInTheUsersCoordinates)
         (*unit_smoothed)[i].getArray3fMap() * static_cast<float> (scale);
     EXPECT_TRUE (((*tiny_smoothed)[i].getArray3fMap() == expected).all()) << i;
     EXPECT_TRUE ((written[i].getArray3fMap() == expected).all()) << i;
+  }
+}
+
+TEST (ExtremeScales, ARangeImageSeenFromAwayFromTheOriginAtAnyScale)
+{
+  // The sensor's rules (the image grid's depth rule, facing the sensor) see the sensor
+  // where the points are meshed: the box before a wall, moved away from the origin
+  // with its sensor, gives the same triangles at 2^-60 and 2^60 as at 1.
+  const fan_mesh_tools::Shape::ConstPtr scene = fan_mesh_tools::makeBoxBeforeWall();
+  Cloud::Ptr frame (new Cloud (
+      fan_mesh_tools::scanRangeImage (fan_mesh_tools::targetOf (*scene),
+                                      fan_mesh_tools::boxBeforeWallCamera (80, 60))));
+  const Eigen::Vector3f offset (3.0f, -2.0f, 5.0f);
+  for (pcl::PointXYZ& p : *frame)
+    p.getVector3fMap() += offset;
+  frame->sensor_origin_.head<3>() += offset;
+  ASSERT_TRUE (frame->isOrganized());
+  for (const bool fans : {false, true}) {
+    SCOPED_TRACE (fans ? "fans" : "manifold");
+    const auto mode = [&] (Reconstruction& r) {
+      if (fans)
+        r.setOutputMode (Reconstruction::OutputMode::fans);
+    };
+    const auto reference = orderedTriangles (reconstruct (frame, mode).polygons);
+    ASSERT_GT (reference.size(), 1000u);
+    for (const int exponent : {-60, 60}) {
+      SCOPED_TRACE (exponent);
+      EXPECT_EQ (
+          orderedTriangles (
+              reconstruct (scaled (*frame, std::ldexp (1.0, exponent)), mode).polygons),
+          reference);
+    }
   }
 }
 

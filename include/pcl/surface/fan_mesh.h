@@ -480,9 +480,11 @@ private:
   Indices
   spatialWalkOrder (const Indices& valid, std::size_t& copies) const;
 
-  /** \brief What the triangle screen is told for \a cloud (the user's: its sensor). */
+  /** \brief What the triangle screen is told for \a cloud (the user's: whether it has
+   * a sensor), whose sensor is at \a sensor_origin where the points are meshed. */
   fan_mesh::ScreenParameters
-  screenParameters (const PointCloudIn& cloud) const;
+  screenParameters (const PointCloudIn& cloud,
+                    const Eigen::Vector3f& sensor_origin) const;
 
   /** \brief Remove the spikes and veils of \a triangles (counted in the statistics);
    * returns the screen, which knows the points' spacing. */

@@ -153,6 +153,9 @@ pcl::FanMeshReconstruction<PointInT>::meshCloud (TriangleOutput& triangles,
       fan_mesh::spanOf (fan_mesh::PointPositions (*input_), valid));
   if (scale != 1.0f)
     input_ = scaledCopy (*input_, scale);
+  // The user's sensor, where the points are meshed.
+  const Eigen::Vector3f sensor =
+      restorer.original->sensor_origin_.template head<3>() * scale;
   Indices walk;
   if (smoothing_) {
     const Indices distinct = spatialWalkOrder (valid, statistics_.copies);
@@ -216,14 +219,15 @@ pcl::FanMeshReconstruction<PointInT>::meshCloud (TriangleOutput& triangles,
         input_->width,
         input_->height,
         walk,
-        restorer.original->sensor_origin_.template head<3>(),
+        sensor,
         max_view_angle_ > 0.0f ? static_cast<float> (M_PI / 2.0) - max_view_angle_
                                : 0.0f));
   else
     neighbors.reset (new fan_mesh::CloudSearch<PointInT> (*search, *input_));
   // A range image's own rules (ImagePixels::spans) stand for the screen's.
   const fan_mesh::ScreenParameters screening =
-      image ? fan_mesh::ScreenParameters() : screenParameters (*restorer.original);
+      image ? fan_mesh::ScreenParameters()
+            : screenParameters (*restorer.original, sensor);
   const bool screens =
       screening.max_edge_ratio > 0.0f || screening.max_view_angle > 0.0f;
   // The fans: of a range image its grid's, else the walk's over the centres.
@@ -249,11 +253,8 @@ pcl::FanMeshReconstruction<PointInT>::meshCloud (TriangleOutput& triangles,
   else if (image) {
     // A range image's fans are nearly a mesh already (fan_mesh::imageGridMesh).
     std::vector<TriangleList> mesh (1);
-    fan_mesh::imageGridFans (*image, threads_, mesh[0], statistics_);
-    fan_mesh::imageGridMesh (*image,
-                             restorer.original->sensor_origin_.template head<3>(),
-                             mesh[0],
-                             statistics_);
+    makeFans (mesh[0], nullptr);
+    fan_mesh::imageGridMesh (*image, sensor, mesh[0], statistics_);
     fan_mesh::concatenate (mesh, triangles, fan_mesh::threadCount (threads_));
   }
   else {
@@ -273,7 +274,7 @@ pcl::FanMeshReconstruction<PointInT>::meshCloud (TriangleOutput& triangles,
     fan_mesh::ManifoldParameters manifold;
     manifold.part_of = &part_of;
     manifold.max_hole_edges = max_hole_edges_;
-    manifold.viewpoint = restorer.original->sensor_origin_.template head<3>();
+    manifold.viewpoint = sensor;
     manifold.threads = threads_;
     manifold.screen = &screen;
     std::vector<TriangleList> mesh (1);
@@ -458,13 +459,14 @@ pcl::FanMeshReconstruction<PointInT>::walkParameters (std::size_t points) const
 
 template <typename PointInT>
 pcl::fan_mesh::ScreenParameters
-pcl::FanMeshReconstruction<PointInT>::screenParameters (const PointCloudIn& cloud) const
+pcl::FanMeshReconstruction<PointInT>::screenParameters (
+    const PointCloudIn& cloud, const Eigen::Vector3f& sensor_origin) const
 {
   fan_mesh::ScreenParameters screening;
   screening.max_edge_ratio = max_edge_ratio_;
   screening.max_view_angle = max_view_angle_;
   screening.has_sensor = fan_mesh::hasSensor (cloud);
-  screening.sensor_origin = cloud.sensor_origin_.template head<3>();
+  screening.sensor_origin = sensor_origin;
   screening.threads = threads_;
   return (screening);
 }
