@@ -97,9 +97,6 @@ private:
     // left.
     const std::array<index_t, 4> q{
         at (r, c), at (r, c + 1), at (r + 1, c + 1), at (r + 1, c)};
-    const auto makes = [&] (index_t x, index_t y, index_t z) {
-      return (pixels_.spans (x, y, z));
-    };
     const PointPositions& p = pixels_.positions();
     const bool first_shorter =
         (p[q[2]] - p[q[0]]).squaredNorm() <= (p[q[3]] - p[q[1]]).squaredNorm();
@@ -107,7 +104,7 @@ private:
       // Diagonal q[d] - q[d + 2]: triangles (q[d], q[d+1], q[d+2]), (q[d+2], q[d+3],
       // q[d]).
       const index_t a = q[d], b = q[d + 1], c2 = q[d + 2], e = q[(d + 3) % 4];
-      const bool one = makes (a, b, c2), two = makes (c2, e, a);
+      const bool one = pixels_.spans (a, b, c2), two = pixels_.spans (c2, e, a);
       if (one || two) {
         if (one)
           triangles.push_back ({a, b, c2});

@@ -216,6 +216,29 @@ pcl::fan_mesh::imageGridMesh (const ImagePixels& pixels,
   }
   statistics.removed_extra_fans += removed;
 
+  // The figures, of the triangles left (an orientation changes none of them):
+  // components, and the loops of border edges.
+  manifold::VertexComponents components (n);
+  for (std::uint32_t t = 0; t < triangles.size(); ++t)
+    if (squares.alive (t))
+      components.join (triangles[t]);
+  std::vector<index_t> next (n, -1);
+  std::size_t count = 0;
+  for (std::size_t v = 0; v < n; ++v) {
+    if (!used[v])
+      continue;
+    squares.around (static_cast<index_t> (v), around);
+    if (around.empty())
+      continue;
+    count += components.root (static_cast<index_t> (v)) == static_cast<index_t> (v);
+    next[v] = squares.borderFrom (static_cast<index_t> (v), around);
+  }
+  statistics.components += count;
+  std::vector<std::vector<index_t>> loops;
+  std::vector<index_t> open_starts;
+  manifold::traceBoundaryLoops (next, 0, loops, open_starts);
+  statistics.boundary_loops += loops.size() + open_starts.size();
+
   // The mesh, in the fans' order; its orientation by the area facing the sensor.
   std::size_t kept = 0;
   double facing = 0.0;
@@ -236,26 +259,4 @@ pcl::fan_mesh::imageGridMesh (const ImagePixels& pixels,
   if (facing < 0.0)
     for (auto& t : triangles)
       std::swap (t[1], t[2]);
-
-  // The figures: components, and the loops of border edges.
-  manifold::VertexComponents components (n);
-  for (const auto& t : triangles)
-    components.join (t);
-  std::vector<index_t> next (n, -1);
-  SquareTriangles mesh (pixels, triangles);
-  std::size_t count = 0;
-  for (std::size_t v = 0; v < n; ++v) {
-    if (!used[v])
-      continue;
-    mesh.around (static_cast<index_t> (v), around);
-    if (around.empty())
-      continue;
-    count += components.root (static_cast<index_t> (v)) == static_cast<index_t> (v);
-    next[v] = mesh.borderFrom (static_cast<index_t> (v), around);
-  }
-  statistics.components += count;
-  std::vector<std::vector<index_t>> loops;
-  std::vector<index_t> open_starts;
-  manifold::traceBoundaryLoops (next, 0, loops, open_starts);
-  statistics.boundary_loops += loops.size() + open_starts.size();
 }
