@@ -443,3 +443,28 @@ TEST (FanMeshTilesTool, SmallHaloLaysTheLargestTilesThatFit)
   ASSERT_EQ (pcl::io::loadPLYFile ((folder / "mesh.ply").string(), mesh), 0);
   EXPECT_GT (mesh.polygons.size(), 2 * cloud->size());
 }
+
+TEST (FanMeshTilesTool, AStrayPointChangesNeitherTheLayoutNorATriangle)
+{
+  // One point at 1e9 beside a torus: the tiles still cover the torus (the point falls
+  // in an outer tile and is meshed apart), within the same budget.
+  const fs::path folder = workFolder ("stray_point");
+  const Cloud::Ptr cloud = torusScan (60000);
+  Cloud::Ptr stray (new Cloud (*cloud));
+  stray->push_back (pcl::PointXYZ (1e9f, 1e9f, 1e9f));
+  ASSERT_EQ (pcl::io::savePCDFileBinary ((folder / "torus.pcd").string(), *cloud), 0);
+  ASSERT_EQ (pcl::io::savePCDFileBinary ((folder / "stray.pcd").string(), *stray), 0);
+  double tiles[2], halos[2];
+  fan_mesh_tools::TriangleSoup meshes[2];
+  const char* inputs[2] = {"torus.pcd", "stray.pcd"};
+  for (int i = 0; i < 2; ++i) {
+    const ToolRun run = meshIn (folder, inputs[i], "mesh.ply", {"-memory_mb", "16"});
+    ASSERT_EQ (run.exit_code, 0) << run.err;
+    readLayout (run.out, tiles[i], halos[i]);
+    ASSERT_TRUE (readPlyMesh ((folder / "mesh.ply").string(), meshes[i]));
+  }
+  EXPECT_EQ (tiles[1], tiles[0]);
+  EXPECT_EQ (halos[1], halos[0]);
+  ASSERT_GT (meshes[0].triangles.size(), cloud->size());
+  EXPECT_EQ (meshes[1].triangles, meshes[0].triangles);
+}

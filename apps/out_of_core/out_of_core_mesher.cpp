@@ -6,6 +6,7 @@
 #include "out_of_core/out_of_core_mesher.h"
 
 #include <pcl/common/time.h>
+#include <pcl/surface/fan_mesh/far_points.h>
 #include <pcl/surface/fan_mesh/tile_grid.h>
 #include <pcl/surface/fan_mesh_tiler.h>
 
@@ -64,6 +65,35 @@ stopped (std::string& error)
   return (true);
 }
 
+/** Narrow the first pass' bounds to the bulk of the cloud (pcl::fan_mesh::FarPointRule:
+ * the tiles cover it, and a far point falls in an outer tile), in one more pass when
+ * the bounds reach far enough out of the sample's robust box to hold a far point. */
+bool
+findBulk (fan_mesh_tools::CloudStream& stream, FirstPass& pass, std::string& error)
+{
+  std::vector<Eigen::Vector3f> sample;
+  for (const pcl::PointXYZ& p : *pass.sample)
+    sample.push_back (p.getVector3fMap());
+  Eigen::Vector3d lower, upper;
+  pcl::fan_mesh::robustBox (sample, lower, upper);
+  pcl::fan_mesh::FarPointRule rule (lower, upper);
+  if (!rule.canSeparate (pass.lower, pass.upper))
+    return (true);
+  std::vector<Eigen::Vector3f> block;
+  while (!stopped (error) && stream.read (block, block_points, error) && !block.empty())
+    for (const Eigen::Vector3f& p : block)
+      if (p.allFinite())
+        rule.add (p);
+  if (!error.empty())
+    return (false);
+  rule.finish();
+  if (rule.separates()) {
+    pass.lower = rule.bulkLower();
+    pass.upper = rule.bulkUpper();
+  }
+  return (stream.rewind (error));
+}
+
 bool
 scanCloud (fan_mesh_tools::CloudStream& stream,
            std::size_t max_sample,
@@ -85,7 +115,7 @@ scanCloud (fan_mesh_tools::CloudStream& stream,
     return (false);
   if (pass.finite == 0)
     error = "no finite point in the cloud";
-  return (pass.finite > 0 && stream.rewind (error));
+  return (pass.finite > 0 && stream.rewind (error) && findBulk (stream, pass, error));
 }
 
 /** The largest piece (core + halo) with tiles of \a side, estimated from the sample;

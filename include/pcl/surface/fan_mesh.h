@@ -455,13 +455,27 @@ private:
   meshCloud (TriangleOutput& triangles, pcl::PCLPointCloud2* cloud);
 
   /** \brief §4.1: the input with the valid points smoothed by a copy of smoothing_. */
-  typename PointCloudIn::ConstPtr
+  typename PointCloudIn::Ptr
   smoothPoints (const Indices& valid) const;
 
   /** \brief A copy of \a cloud with its positions and sensor origin times \a scale (a
    * power of two: exact). */
-  typename PointCloudIn::ConstPtr
+  typename PointCloudIn::Ptr
   scaledCopy (const PointCloudIn& cloud, float scale) const;
+
+  /** \brief Whether \a cloud is meshed on its image grid (setUseImageGrid). */
+  bool
+  usesImageGrid (const PointCloudIn& cloud) const;
+
+  /** \brief The triangles of the points \a far (far out from the bulk:
+   * fan_mesh::FarPointRule), meshed apart by a copy of this object (which separates
+   * their own far points in turn): \a statistics gets that run's, and with smoothing \a
+   * smoothed its smoothed cloud (the far points' positions in a cloud like the input).
+   */
+  TriangleList
+  meshApart (const Indices& far,
+             typename PointCloudIn::ConstPtr& smoothed,
+             FanMeshStatistics& statistics) const;
 
   /** \brief Reject parameters out of range with a PCL_ERROR; true when all are usable.
    */

@@ -18,6 +18,9 @@ struct FanMeshStatistics {
   /// of them, copies of another (the same position as a point of a smaller index): they
   /// make no fan of their own and no triangle uses them
   std::size_t copies = 0;
+  /// of them, far out from the bulk of the cloud (fan_mesh::FarPointRule): meshed apart
+  /// from it, and counted in the figures below
+  std::size_t far_points = 0;
   std::size_t centers = 0;       ///< points used as a fan centre (§3.2)
   std::size_t fans_dropped = 0;  ///< fans that dropped a neighbour (§4.2)
   std::size_t fans_inserted = 0; ///< fans that inserted a further neighbour (§4.3)
@@ -83,6 +86,33 @@ struct FanMeshStatistics {
     return (*this);
   }
 
+  /** \brief Add the figures of points meshed apart (far points, with their own
+   * statistics); every count but the points given and taking part. */
+  inline FanMeshStatistics&
+  addMeshedApart (const FanMeshStatistics& part)
+  {
+    *this += part;
+    copies += part.copies;
+    far_points += part.far_points;
+    seam_duplicates_removed += part.seam_duplicates_removed;
+    batches += part.batches;
+    spikes_removed += part.spikes_removed;
+    veils_removed += part.veils_removed;
+    candidates += part.candidates;
+    refused_edge += part.refused_edge;
+    refused_overlap += part.refused_overlap;
+    refused_orientation += part.refused_orientation;
+    removed_extra_fans += part.removed_extra_fans;
+    removed_slivers += part.removed_slivers;
+    holes_filled += part.holes_filled;
+    hole_triangles += part.hole_triangles;
+    boundary_loops += part.boundary_loops;
+    edges_flipped += part.edges_flipped;
+    components += part.components;
+    closed_components += part.closed_components;
+    return (*this);
+  }
+
   /** \brief Share of the points used as centres (the paper: below 70 %). */
   inline double
   centerFraction () const
@@ -102,7 +132,10 @@ operator<< (std::ostream& os, const FanMeshStatistics& s)
                 : 100.0 * static_cast<double> (part) / static_cast<double> (whole));
   };
   os << "points               " << s.points << " finite of " << s.input_points
-     << " given, " << s.copies << " of them copies of another\n"
+     << " given, " << s.copies << " of them copies of another";
+  if (s.far_points > 0)
+    os << ", " << s.far_points << " far out (meshed apart)";
+  os << '\n'
      << "centers              " << s.centers << " (" << pct (s.centers, s.points)
      << " %)\n"
      << "fans dropped         " << s.fans_dropped << '\n'

@@ -11,6 +11,7 @@
 #include <pcl/fan_mesh/thread_count.h>
 #include <pcl/search/uniform_grid.h>
 #include <pcl/surface/fan_mesh.h>
+#include <pcl/surface/fan_mesh/far_points.h>
 #include <pcl/surface/fan_mesh/image_grid_fans.h>
 #include <pcl/surface/fan_mesh/image_grid_mesh.h>
 #include <pcl/surface/fan_mesh/meshing_scale.h>
@@ -135,6 +136,18 @@ pcl::FanMeshReconstruction<PointInT>::meshCloud (TriangleOutput& triangles,
   }
   statistics_.input_points = indices_->size();
   statistics_.points = valid.size();
+  // Points far out from the bulk (a stray return) are meshed apart, first: they would
+  // size the bulk's search grid and its walk's frame. A range image needs neither.
+  Indices far;
+  if (!usesImageGrid (*input_))
+    far = fan_mesh::separateFarPoints (fan_mesh::PointPositions (*input_), valid);
+  typename PointCloudIn::ConstPtr far_smoothed;
+  FanMeshStatistics far_statistics;
+  TriangleList far_triangles;
+  if (!far.empty()) {
+    far_triangles = meshApart (far, far_smoothed, far_statistics);
+    statistics_.far_points = far.size();
+  }
 
   // With smoothing, the steps below see the smoothed cloud as input_; the user's cloud
   // is restored on the way out, whatever happens.
@@ -159,9 +172,19 @@ pcl::FanMeshReconstruction<PointInT>::meshCloud (TriangleOutput& triangles,
   Indices walk;
   if (smoothing_) {
     const Indices distinct = spatialWalkOrder (valid, statistics_.copies);
-    input_ = smoothPoints (distinct);
-    output_cloud = smoothed_ =
-        scale != 1.0f ? scaledCopy (*input_, 1.0f / scale) : input_;
+    const typename PointCloudIn::Ptr smoothed = smoothPoints (distinct);
+    input_ = smoothed;
+    const typename PointCloudIn::Ptr user =
+        scale != 1.0f ? scaledCopy (*smoothed, 1.0f / scale) : smoothed;
+    // The far points' own smoothing, or their positions (which the bulk's scale may
+    // not hold).
+    for (const index_t i : far) {
+      const PointInT& p = far_smoothed ? (*far_smoothed)[i] : (*restorer.original)[i];
+      (*user)[i].x = p.x;
+      (*user)[i].y = p.y;
+      (*user)[i].z = p.z;
+    }
+    output_cloud = smoothed_ = user;
     walk = fan_mesh::mortonOrder (fan_mesh::PointPositions (*input_), distinct);
   }
 
@@ -169,9 +192,7 @@ pcl::FanMeshReconstruction<PointInT>::meshCloud (TriangleOutput& triangles,
   // parameter and is not replaced).
   // An organized cloud (a range image: width x height points) needs none: its fans
   // come from its image grid.
-  const bool image_grid =
-      use_image_grid_ && !tree_ && input_->isOrganized() &&
-      static_cast<std::size_t> (input_->width) * input_->height == input_->size();
+  const bool image_grid = usesImageGrid (*input_);
   SearchPtr search = tree_;
   if (!search && !image_grid)
     search.reset (new pcl::search::UniformGrid<PointInT> (false));
@@ -284,11 +305,45 @@ pcl::FanMeshReconstruction<PointInT>::meshCloud (TriangleOutput& triangles,
     TriangleList().swap (duplicates);
     fan_mesh::concatenate (mesh, triangles, fan_mesh::threadCount (threads_));
   }
+  if (!far.empty()) {
+    const std::size_t at = triangles.size();
+    triangles.resize (at + far_triangles.size());
+    for (std::size_t t = 0; t < far_triangles.size(); ++t)
+      fan_mesh::store (triangles[at + t], far_triangles[t]);
+    statistics_.addMeshedApart (far_statistics);
+  }
   statistics_.triangles = triangles.size();
 }
 
 template <typename PointInT>
-typename pcl::PointCloud<PointInT>::ConstPtr
+bool
+pcl::FanMeshReconstruction<PointInT>::usesImageGrid (const PointCloudIn& cloud) const
+{
+  return (use_image_grid_ && !tree_ && cloud.isOrganized() &&
+          static_cast<std::size_t> (cloud.width) * cloud.height == cloud.size());
+}
+
+template <typename PointInT>
+pcl::fan_mesh::TriangleList
+pcl::FanMeshReconstruction<PointInT>::meshApart (
+    const Indices& far,
+    typename PointCloudIn::ConstPtr& smoothed,
+    FanMeshStatistics& statistics) const
+{
+  TriangleList triangles;
+  if (far.size() < 3) // no triangle
+    return (triangles);
+  FanMeshReconstruction apart (*this);
+  apart.setProgressCallback ({});
+  apart.setIndices (pcl::make_shared<Indices> (far));
+  apart.reconstruct (triangles);
+  statistics = apart.getStatistics();
+  smoothed = apart.getSmoothedCloud();
+  return (triangles);
+}
+
+template <typename PointInT>
+typename pcl::PointCloud<PointInT>::Ptr
 pcl::FanMeshReconstruction<PointInT>::smoothPoints (const Indices& valid) const
 {
   Smoothing smoothing (*smoothing_); // the caller's object keeps its own input
@@ -300,7 +355,7 @@ pcl::FanMeshReconstruction<PointInT>::smoothPoints (const Indices& valid) const
 }
 
 template <typename PointInT>
-typename pcl::PointCloud<PointInT>::ConstPtr
+typename pcl::PointCloud<PointInT>::Ptr
 pcl::FanMeshReconstruction<PointInT>::scaledCopy (const PointCloudIn& cloud,
                                                   float scale) const
 {

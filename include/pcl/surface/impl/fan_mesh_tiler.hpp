@@ -10,6 +10,7 @@
 #include <pcl/console/print.h>
 #include <pcl/fan_mesh/thread_count.h>
 #include <pcl/search/uniform_grid.h>
+#include <pcl/surface/fan_mesh/far_points.h>
 #include <pcl/surface/fan_mesh_tiler.h>
 #include <pcl/conversions.h>
 
@@ -179,12 +180,21 @@ pcl::FanMeshTiler<PointInT>::layTiles (Indices& valid,
                indices_->size());
     return (false);
   }
+  // The tiles cover the bulk of the cloud; far points (a stray return) fall in the
+  // outer tiles, which reach to infinity, and are meshed apart there.
+  const fan_mesh::PointPositions positions (*input_);
+  const fan_mesh::FarPointRule far = fan_mesh::farPointRule (positions, valid);
+  if (far.separates()) {
+    lower = far.bulkLower();
+    upper = far.bulkUpper();
+  }
   double tile_size = tile_size_;
   if (tile_size == 0.0) {
     const std::size_t stride = std::max<std::size_t> (1, valid.size() / 50000);
     std::vector<Eigen::Vector3f> sample;
     for (std::size_t i = 0; i < valid.size(); i += stride)
-      sample.push_back ((*input_)[valid[i]].getVector3fMap());
+      if (!far.isFar (positions[valid[i]]))
+        sample.push_back (positions[valid[i]]);
     const double sampled_per_tile =
         static_cast<double> (points_per_tile_) * sample.size() / valid.size();
     tile_size = fan_mesh::TileGrid::tileSizeFor (sample, sampled_per_tile);
