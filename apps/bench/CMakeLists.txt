@@ -6,6 +6,7 @@ find_path(NANOFLANN_INCLUDE_DIR nanoflann.hpp)
 pcl_fan_mesh_programs(
   "bench_evaluation:eval support"
   "bench_fresh_memory:eval support"
+  "bench_hostile:eval support"
   "bench_scale:eval out_of_core support:bench_scale_measurement.cpp"
   "bench_search:eval support"
   "bench_smoothing:eval support"
