@@ -94,16 +94,19 @@ pcl::search::detail::UniformGridIndex::build (const SearchPoints& points,
   assignCells (points, cell_size);
   if (!automatic)
     return;
-  // The surface estimate is rough (3-D clouds, curved or hidden surfaces): one
-  // correction towards the target occupancy, assuming occupancy grows as the square of
-  // the cell side.
-  const double occupancy = meanOccupancy();
-  if (occupancy < target_occupancy / 2.5 || occupancy > target_occupancy * 2.5) {
+  // The surface estimate is rough (3-D clouds, curved or hidden surfaces, lines):
+  // corrections towards the target occupancy, assuming occupancy grows as the square of
+  // the cell side (a line's grows as the side: it takes more than one).
+  for (int correction = 0; correction < max_corrections; ++correction) {
+    const double occupancy = meanOccupancy();
+    if (occupancy >= target_occupancy / 2.5 && occupancy <= target_occupancy * 2.5)
+      break;
     const double factor =
         std::clamp (std::sqrt (target_occupancy / occupancy), 0.25, 4.0);
-    const double corrected = std::max (smallest, cell_size * factor);
-    if (corrected != cell_size)
-      assignCells (points, corrected);
+    const double corrected = std::max (smallest, cell_size_ * factor);
+    if (corrected == cell_size_)
+      break;
+    assignCells (points, corrected);
   }
 }
 

@@ -40,6 +40,11 @@ constexpr std::int64_t max_ring = 6;
  * of two spacings (6 points). */
 constexpr double target_occupancy = 36.0;
 
+/** \brief Corrections of the automatic cell size at most, each a new assignment of the
+ * cells: a surface needs none or one, points on lines (whose occupancy grows as the
+ * cell side, not its square) a few. */
+constexpr int max_corrections = 4;
+
 /** \brief Lower bounds are shrunk by this relative amount: float distance sums may
  * round a point's squared distance below its exact value by a few ulps. */
 constexpr double shrink = 1.0 - 1e-5;

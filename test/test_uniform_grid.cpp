@@ -242,3 +242,19 @@ TEST (UniformGrid, FanMeshGivesTheSameTrianglesAsWithFlann)
   EXPECT_EQ (fan_mesh_test::triangleSet (grid.polygons),
              fan_mesh_test::triangleSet (flann.polygons));
 }
+
+TEST (UniformGrid, AutomaticCellsOfParallelLinesHoldAboutTheTargetOccupancy)
+{
+  // 10 lines 1 apart, of 20,000 points each over a length of 1: the box's surface
+  // estimate gives cells of hundreds of points of a line; the corrections bring them to
+  // a few dozen (a cell side near 36 spacings along a line).
+  pcl::PointCloud<Point>::Ptr cloud (new pcl::PointCloud<Point>);
+  for (int line = 0; line < 10; ++line)
+    for (int i = 0; i < 20000; ++i)
+      cloud->push_back (Point (i / 20000.0f, static_cast<float> (line), 0.0f));
+  UniformGrid grid;
+  grid.setInputCloud (cloud);
+  const double spacing = 1.0 / 20000.0;
+  EXPECT_GT (grid.getEffectiveCellSize(), 36.0 * spacing / 2.5);
+  EXPECT_LT (grid.getEffectiveCellSize(), 36.0 * spacing * 2.5);
+}
