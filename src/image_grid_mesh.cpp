@@ -23,12 +23,13 @@ namespace pcl {
 namespace fan_mesh {
 namespace {
 constexpr std::uint32_t no_triangle = std::numeric_limits<std::uint32_t>::max();
+using Triangle = std::array<index_t, 3>;
 
 /** The triangles of each square of pixels (at most two: the grid's), found from the
  * pixels around each pixel. */
 class SquareTriangles {
 public:
-  SquareTriangles (const ImagePixels& pixels, const TriangleList& triangles)
+  SquareTriangles (const ImagePixels& pixels, TriangleList& triangles)
   : width_ (static_cast<long> (pixels.width()))
   , height_ (static_cast<long> (pixels.height()))
   , triangles_ (triangles)
@@ -37,15 +38,40 @@ public:
                                           std::max<long> (height_ - 1, 0)),
                 {no_triangle, no_triangle})
   {
-    for (std::uint32_t t = 0; t < triangles.size(); ++t) {
-      long row = height_, col = width_;
-      for (const index_t v : triangles[t]) {
-        row = std::min (row, static_cast<long> (v) / width_);
-        col = std::min (col, static_cast<long> (v) % width_);
-      }
-      auto& slots = of_square_[static_cast<std::size_t> (row * (width_ - 1) + col)];
-      slots[slots[0] == no_triangle ? 0 : 1] = t;
-    }
+    for (std::uint32_t t = 0; t < triangles.size(); ++t)
+      place (t);
+  }
+
+  /** Add \a triangle, of one square's pixels, to the triangles and its square (which
+   * has room). */
+  void
+  add (const Triangle& triangle)
+  {
+    triangles_.push_back (triangle);
+    alive_.push_back (1);
+    place (static_cast<std::uint32_t> (triangles_.size() - 1));
+  }
+
+  /** Undo the last add (). */
+  void
+  undoAdd ()
+  {
+    const auto t = static_cast<std::uint32_t> (triangles_.size() - 1);
+    auto& slots = of_square_[squareOf (triangles_[t])];
+    (slots[1] == t ? slots[1] : slots[0]) = no_triangle;
+    triangles_.pop_back();
+    alive_.pop_back();
+  }
+
+  /** The live triangles of the square of top-left pixel (\a row, \a col). */
+  void
+  inSquare (long row, long col, std::vector<std::uint32_t>& out) const
+  {
+    out.clear();
+    for (const std::uint32_t t :
+         of_square_[static_cast<std::size_t> (row * (width_ - 1) + col)])
+      if (t != no_triangle && alive_[t])
+        out.push_back (t);
   }
 
   /** The live triangles with pixel \a v, in triangle order. */
@@ -117,10 +143,28 @@ public:
     alive_[t] = 0;
   }
 
+  inline void
+  restore (std::uint32_t t)
+  {
+    alive_[t] = 1;
+  }
+
   inline bool
   alive (std::uint32_t t) const
   {
     return (alive_[t] != 0);
+  }
+
+  inline const Triangle&
+  triangle (std::uint32_t t) const
+  {
+    return (triangles_[t]);
+  }
+
+  inline const TriangleList&
+  triangles () const
+  {
+    return (triangles_);
   }
 
   /** The vertex the border edge leaving \a v runs to (-1 for none): an edge v -> u of
@@ -145,6 +189,25 @@ public:
   }
 
 private:
+  inline std::size_t
+  squareOf (const Triangle& triangle) const
+  {
+    long row = height_, col = width_;
+    for (const index_t v : triangle) {
+      row = std::min (row, static_cast<long> (v) / width_);
+      col = std::min (col, static_cast<long> (v) % width_);
+    }
+    return (static_cast<std::size_t> (row * (width_ - 1) + col));
+  }
+
+  /** Triangle \a t into its square's free slot. */
+  inline void
+  place (std::uint32_t t)
+  {
+    auto& slots = of_square_[squareOf (triangles_[t])];
+    (slots[0] == no_triangle ? slots[0] : slots[1]) = t;
+  }
+
   inline bool
   has (std::uint32_t t, index_t v) const
   {
@@ -153,10 +216,137 @@ private:
   }
 
   long width_, height_;
-  const TriangleList& triangles_;
+  TriangleList& triangles_;
   std::vector<std::uint8_t> alive_;
   std::vector<std::array<std::uint32_t, 2>> of_square_;
 };
+
+/** Whether \a squares' last triangle, just added, leaves one fan at each of its
+ * vertices. */
+bool
+joinsAsOneFan (const SquareTriangles& squares, const Triangle& added)
+{
+  std::vector<std::uint32_t> around, fan_of;
+  for (const index_t v : added) {
+    squares.around (v, around);
+    if (squares.fans (v, around, fan_of) > 1)
+      return (false);
+  }
+  return (true);
+}
+
+/** Whether each pixel of \a removed, no longer live, is still in a live triangle and
+ * in one fan. */
+bool
+keepsItsPixels (const SquareTriangles& squares, const Triangle& removed)
+{
+  std::vector<std::uint32_t> around, fan_of;
+  for (const index_t v : removed) {
+    squares.around (v, around);
+    if (around.empty() || squares.fans (v, around, fan_of) > 1)
+      return (false);
+  }
+  return (true);
+}
+
+/** Whether no live triangle of \a squares runs along an edge of \a triangle the same
+ * way, and none has an edge of it in two triangles already. */
+bool
+edgesHaveRoom (const SquareTriangles& squares,
+               const TriangleList& triangles,
+               const Triangle& triangle)
+{
+  std::vector<std::uint32_t> around;
+  for (int i = 0; i < 3; ++i) {
+    const index_t a = triangle[i], b = triangle[(i + 1) % 3];
+    squares.around (a, around);
+    int along = 0;
+    for (const std::uint32_t t : around) {
+      const Triangle& w = triangles[t];
+      for (int j = 0; j < 3; ++j) {
+        if (w[j] == a && w[(j + 1) % 3] == b)
+          return (false); // the same way
+        along += w[j] == b && w[(j + 1) % 3] == a;
+      }
+    }
+    if (along > 1)
+      return (false);
+  }
+  return (true);
+}
+
+/** The member pixels in no triangle (left so by the pinches' removals, or by the fans'
+ * rules) get one where a square of theirs has room for a triangle of
+ * OrganizedFastMesh's rule (ImagePixels::links), joined to the mesh with no pinch, no
+ * edge in a third triangle and the mesh's turning order: an ear on its border. The
+ * square's triangles are those that leave out one corner. A square with one triangle
+ * takes its complement, or one in its place when the mesh stays a mesh and keeps its
+ * pixels. */
+void
+coverLeftPixels (const ImagePixels& pixels, SquareTriangles& squares)
+{
+  const long width = static_cast<long> (pixels.width()),
+             height = static_cast<long> (pixels.height());
+  std::vector<std::uint32_t> around, in_square;
+  const auto at = [width] (long r, long c) {
+    return (static_cast<index_t> (r * width + c));
+  };
+  const auto cover = [&] (index_t u) {
+    const long row = u / width, col = u % width;
+    for (long r = row - 1; r <= row; ++r)
+      for (long c = col - 1; c <= col; ++c) {
+        if (r < 0 || c < 0 || r + 1 >= height || c + 1 >= width)
+          continue;
+        squares.inSquare (r, c, in_square);
+        if (in_square.size() > 1)
+          continue;
+        // Corners in turning order: top left, top right, bottom right, bottom left.
+        const std::array<index_t, 4> q{
+            at (r, c), at (r, c + 1), at (r + 1, c + 1), at (r + 1, c)};
+        int taken_out = -1; // the corner the square's one triangle leaves out
+        if (!in_square.empty())
+          for (int k = 0; k < 4; ++k)
+            if (std::find (squares.triangle (in_square[0]).begin(),
+                           squares.triangle (in_square[0]).end(),
+                           q[k]) == squares.triangle (in_square[0]).end())
+              taken_out = k;
+        for (int skip = 0; skip < 4; ++skip) {
+          if (q[skip] == u)
+            continue;
+          // A triangle that overlaps the square's one takes its place, when the mesh
+          // stays a mesh without it and none of its pixels is left in no triangle.
+          const bool replaces = taken_out >= 0 && skip != (taken_out + 2) % 4;
+          const Triangle t{q[(skip + 1) % 4], q[(skip + 2) % 4], q[(skip + 3) % 4]};
+          if (!pixels.links (t[0], t[1], t[2]))
+            continue;
+          if (replaces)
+            squares.remove (in_square[0]);
+          if (edgesHaveRoom (squares, squares.triangles(), t)) {
+            squares.add (t);
+            if (joinsAsOneFan (squares, t) &&
+                (!replaces ||
+                 keepsItsPixels (squares, squares.triangle (in_square[0]))))
+              return;
+            squares.undoAdd();
+          }
+          if (replaces)
+            squares.restore (in_square[0]);
+        }
+      }
+  };
+  std::vector<std::uint8_t> covered (pixels.width() * pixels.height(), 0);
+  const TriangleList& triangles = squares.triangles();
+  for (std::uint32_t t = 0; t < triangles.size(); ++t)
+    if (squares.alive (t))
+      for (const index_t v : triangles[t])
+        covered[static_cast<std::size_t> (v)] = 1;
+  for (std::size_t v = 0; v < covered.size(); ++v)
+    if (!covered[v] && pixels.isMember (static_cast<index_t> (v))) {
+      squares.around (static_cast<index_t> (v), around); // a cover may have come
+      if (around.empty())
+        cover (static_cast<index_t> (v));
+    }
+}
 } // namespace
 } // namespace fan_mesh
 } // namespace pcl
@@ -215,6 +405,7 @@ pcl::fan_mesh::imageGridMesh (const ImagePixels& pixels,
     }
   }
   statistics.removed_extra_fans += removed;
+  coverLeftPixels (pixels, squares);
 
   // The figures, of the triangles left (an orientation changes none of them):
   // components, and the loops of border edges.
@@ -225,7 +416,7 @@ pcl::fan_mesh::imageGridMesh (const ImagePixels& pixels,
   std::vector<index_t> next (n, -1);
   std::size_t count = 0;
   for (std::size_t v = 0; v < n; ++v) {
-    if (!used[v])
+    if (!pixels.isMember (static_cast<index_t> (v)))
       continue;
     squares.around (static_cast<index_t> (v), around);
     if (around.empty())

@@ -44,12 +44,18 @@ pcl::fan_mesh::ImagePixels::joins (index_t point, index_t neighbor) const
 }
 
 bool
-pcl::fan_mesh::ImagePixels::spans (index_t a, index_t b, index_t c) const
+pcl::fan_mesh::ImagePixels::links (index_t a, index_t b, index_t c) const
 {
   const auto joined = [this] (index_t x, index_t y) {
     return (joins (x, y) && joins (y, x));
   };
-  if (!isMember (a) || !joined (a, b) || !joined (b, c) || !joined (c, a))
+  return (isMember (a) && joined (a, b) && joined (b, c) && joined (c, a));
+}
+
+bool
+pcl::fan_mesh::ImagePixels::spans (index_t a, index_t b, index_t c) const
+{
+  if (!links (a, b, c))
     return (false);
   if (!(min_sine_ > 0.0f))
     return (true);

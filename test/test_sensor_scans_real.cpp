@@ -64,13 +64,14 @@ TEST_P (RealKinectFrame, ManifoldFacingTheSensorAndAsFullAsOrganizedFastMesh)
   const double peer_area = fan_mesh_tools::surfaceArea (peer);
   EXPECT_NEAR (area / peer_area, 1.0, 0.05);
 
-  // The pixels OFM covers: all but the few a pinch vertex of its mesh holds (a manifold
-  // mesh keeps one fan there), at most 0.05 %.
+  // The pixels OFM covers: at most 1 in 100,000 left in no triangle (2 of 271,394 on
+  // kinect_frame, where no triangle of their squares joins the mesh as a manifold; none
+  // on kinect_objects).
   const std::set<pcl::index_t> used = usedPixels (ours), peer_used = usedPixels (ofm);
   std::size_t missed = 0;
   for (const pcl::index_t v : peer_used)
     missed += used.count (v) == 0;
-  EXPECT_LE (static_cast<double> (missed), 0.0005 * peer_used.size());
+  EXPECT_LE (static_cast<double> (missed), 1e-5 * peer_used.size());
 
   std::size_t facing = 0;
   for (const pcl::Vertices& t : ours.polygons) {

@@ -41,6 +41,11 @@ public:
   bool
   joins (index_t point, index_t neighbor) const;
 
+  /** \brief Whether the pixels \a a, \a b, \a c are members, with no edge between
+   * them across a depth jump either way (joins): OrganizedFastMesh's rule. */
+  bool
+  links (index_t a, index_t b, index_t c) const;
+
   /** \brief Whether the triangle \a a, \a b, \a c may be made of these pixels:
    * members, no edge across a depth jump either way (joins), and seen from the sensor
    * at no more than pi/2 less the depth jump angle (its normal against the ray to its
