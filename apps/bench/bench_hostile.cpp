@@ -451,7 +451,7 @@ main (int argc, char** argv)
     std::printf (
         "\none point at (1e9, 1e9, 1e9) beside a %zu-point sphere scan: time "
         "%.3f s against %.3f s (%.2fx), memory %.1f MB against %.1f MB (%.2fx), "
-        "%s triangles\n",
+        "%zu triangles against %zu, %s\n",
         p.points,
         h.seconds,
         p.seconds,
@@ -459,7 +459,9 @@ main (int argc, char** argv)
         h.megabytes,
         p.megabytes,
         memory_ratio,
-        same ? "the same" : "DIFFERENT");
+        h.triangles,
+        p.triangles,
+        same ? "the same in order" : "DIFFERENT");
     all_hold = all_hold && same && time_ratio <= 1.1 && memory_ratio <= 1.1;
   }
   std::printf ("\n%s\n",
