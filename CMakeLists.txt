@@ -11,10 +11,22 @@ endif()
 option(PCL_FAN_MESH_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PCL_FAN_MESH_BUILD_APPS "Build the command-line tools and benchmarks" ON)
 option(PCL_FAN_MESH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(PCL_FAN_MESH_SANITIZE_THREAD "Build with ThreadSanitizer" OFF)
 
+# Sanitizers (doc/sanitizers.md, scripts/run_sanitizers.sh): everything of the project is built with
+# them; PCL, VTK, FLANN and the OpenMP runtime are the system's, not instrumented. A UBSan report
+# aborts the program (-fno-sanitize-recover), so it fails its test instead of scrolling by.
+if(PCL_FAN_MESH_SANITIZE AND PCL_FAN_MESH_SANITIZE_THREAD)
+  message(FATAL_ERROR "PCL_FAN_MESH_SANITIZE and PCL_FAN_MESH_SANITIZE_THREAD exclude each other")
+endif()
 if(PCL_FAN_MESH_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address,undefined)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined)
+endif()
+if(PCL_FAN_MESH_SANITIZE_THREAD)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
 endif()
 
 find_package(OpenMP)
