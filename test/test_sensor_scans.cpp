@@ -205,6 +205,12 @@ TEST (SensorScans, ACloudWhoseLayoutDoesNotFitItsSizeIsMeshedByTheWalk)
   EXPECT_FALSE (mesh.polygons.empty());
   EXPECT_GT (statistics.fans_boundary + statistics.fans_dropped,
              0u); // the walk's figures
+  // The mesh's cloud holds what it claims: flat, every point (PCL's conversion kept the
+  // 64 x 48 layout over 64 x 40 points' data, and asserts in a Debug build).
+  EXPECT_EQ (mesh.cloud.width, 64u * 40u);
+  EXPECT_EQ (mesh.cloud.height, 1u);
+  EXPECT_EQ (mesh.cloud.data.size(),
+             std::size_t{mesh.cloud.width} * mesh.cloud.height * mesh.cloud.point_step);
 }
 
 TEST (SensorScans, ImageGridGivesTheSameTrianglesForAnyThreadCount)

@@ -14,6 +14,7 @@
 #include <pcl/surface/fan_mesh/far_points.h>
 #include <pcl/surface/fan_mesh/image_grid_fans.h>
 #include <pcl/surface/fan_mesh/image_grid_mesh.h>
+#include <pcl/surface/fan_mesh/mesh_cloud.h>
 #include <pcl/surface/fan_mesh/meshing_scale.h>
 #include <pcl/surface/fan_mesh_parameters.h>
 #include <pcl/conversions.h>
@@ -127,7 +128,7 @@ pcl::FanMeshReconstruction<PointInT>::meshCloud (TriangleOutput& triangles,
                          // capacity)
     fan_mesh::reserveOnHugePages (cloud->data,
                                   output_cloud->size() * sizeof (PointInT));
-    pcl::toPCLPointCloud2 (*output_cloud, *cloud);
+    fan_mesh::toMeshCloud (*output_cloud, *cloud);
   };
   Indices valid;
   if (!checkParameters() || !collectValidPoints (valid)) {

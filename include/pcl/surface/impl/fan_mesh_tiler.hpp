@@ -11,6 +11,7 @@
 #include <pcl/fan_mesh/thread_count.h>
 #include <pcl/search/uniform_grid.h>
 #include <pcl/surface/fan_mesh/far_points.h>
+#include <pcl/surface/fan_mesh/mesh_cloud.h>
 #include <pcl/surface/fan_mesh_tiler.h>
 #include <pcl/conversions.h>
 
@@ -49,7 +50,7 @@ pcl::FanMeshTiler<PointInT>::performReconstruction (pcl::PolygonMesh& output)
   }
   PointCloudIn smoothed (*input_);
   runTiles (output.polygons, &smoothed);
-  pcl::toPCLPointCloud2 (smoothed, output.cloud);
+  fan_mesh::toMeshCloud (smoothed, output.cloud);
 }
 
 template <typename PointInT>
