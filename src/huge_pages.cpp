@@ -66,7 +66,12 @@ pcl::fan_mesh::populatePages (void* data, std::size_t bytes, int threads)
   constexpr std::uintptr_t page = 4096;
   if (!data || bytes < 16 * page)
     return;
-  const auto [begin, end] = wholePages (data, bytes, page);
+  // Plain variables, not a structured binding: the parallel loop uses them, and a
+  // binding cannot be captured in C++17 (clang refuses it; the ThreadSanitizer build
+  // uses clang).
+  const std::pair<std::uintptr_t, std::uintptr_t> pages =
+      wholePages (data, bytes, page);
+  const std::uintptr_t begin = pages.first, end = pages.second;
   if (end <= begin)
     return;
   // Parts end on 2 MiB boundaries, so that no huge page is split between two threads.
