@@ -6,10 +6,22 @@
 #include "out_of_core/streamed_mesh_writer.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <string>
 #include <utility>
+
+namespace {
+/** \brief Writes \a count items of \a size bytes from \a data; none is success without
+ * a call, as fwrite's pointer must not be null even for none (an empty vector's data()
+ * is). */
+bool
+writeItems (const void* data, std::size_t size, std::size_t count, std::FILE* file)
+{
+  return (count == 0 || std::fwrite (data, size, count, file) == count);
+}
+} // namespace
 
 void
 fan_mesh_tools::PieceTriangles::assign (const pcl::fan_mesh::TriangleList& kept,
@@ -58,13 +70,11 @@ fan_mesh_tools::StreamedMeshWriter::writePoints (
     const std::vector<Eigen::Vector3d>& exact)
 {
   if (double_positions_)
-    return (exact.size() == block.size() && std::fwrite (exact.data(),
-                                                         sizeof (Eigen::Vector3d),
-                                                         exact.size(),
-                                                         file_.get()) == exact.size());
+    return (
+        exact.size() == block.size() &&
+        writeItems (exact.data(), sizeof (Eigen::Vector3d), exact.size(), file_.get()));
   return (
-      std::fwrite (block.data(), sizeof (Eigen::Vector3f), block.size(), file_.get()) ==
-      block.size());
+      writeItems (block.data(), sizeof (Eigen::Vector3f), block.size(), file_.get()));
 }
 
 bool
@@ -117,8 +127,7 @@ fan_mesh_tools::StreamedMeshWriter::writeTriangles (const PieceTriangles& triang
                                                     OutOfCoreReport& report)
 {
   bool good =
-      std::fwrite (triangles.inner.data(), 1, triangles.inner.size(), file_.get()) ==
-      triangles.inner.size();
+      writeItems (triangles.inner.data(), 1, triangles.inner.size(), file_.get());
   faces_ += triangles.inner.size() / ply_face_bytes;
   bytes_.clear();
   for (const std::array<std::int32_t, 3>& triangle : triangles.seam) {
@@ -135,6 +144,5 @@ fan_mesh_tools::StreamedMeshWriter::writeTriangles (const PieceTriangles& triang
     bytes_.insert (bytes_.end(), bytes, bytes + sizeof (triangle));
     ++faces_;
   }
-  return (std::fwrite (bytes_.data(), 1, bytes_.size(), file_.get()) == bytes_.size() &&
-          good);
+  return (writeItems (bytes_.data(), 1, bytes_.size(), file_.get()) && good);
 }
