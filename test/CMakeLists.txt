@@ -31,6 +31,9 @@ foreach(source ${FAN_MESH_TEST_SOURCES})
   if(name MATCHES "^test_cgal_")
     target_link_libraries(${name} PRIVATE pcl_fan_mesh_eval_cgal)
   endif()
+  if(name MATCHES "^test_streamed_")
+    target_link_libraries(${name} PRIVATE pcl_fan_mesh_out_of_core)
+  endif()
   target_compile_definitions(${name} PRIVATE
     FAN_MESH_SHARED_DATA_DIR="${FAN_MESH_SHARED_DATA_DIR}"
     FAN_MESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
