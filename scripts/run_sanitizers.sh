@@ -49,6 +49,15 @@ export LSAN_OPTIONS="suppressions=$suppressions/lsan.supp:print_suppressions=0"
 # not seen (not instrumented, as Archer asks); their calls into our code and our accesses are.
 export TSAN_OPTIONS="suppressions=$suppressions/tsan.supp:ignore_noninstrumented_modules=1:halt_on_error=0:second_deadlock_stack=1"
 
+# Left out of both runs: the tests of the installed tree, and of programs not built here (ctest
+# lists those as *_NOT_BUILT).
+installed="_NOT_BUILT|InstallIntoScratchPrefix|InstalledTools|PclViewer|CommandLine|Downstream|ReadmeSnippet"
+installed+="|CompareTopology|MetricsAgainstEvalMesh"
+# Left out of both runs, as properties of the uninstrumented program: the sanitizer's shadow
+# memory puts the tool over its memory budget, and its slower start lets the test's SIGTERM come
+# before the tool has set its handler.
+instrumented="FanMeshTilesTool\\.(MeshesWithinTheBudget|TerminatedRunLeavesNothing)"
+
 # build FOLDER PROGRAM... -- CMAKE_OPTION...: configures FOLDER and builds only the programs named,
 # their log in FOLDER.log (its end shown on failure).
 build() {
@@ -82,13 +91,8 @@ run_address() {
   slow+="|FanMeshReconstruction\\.(SameTrianglesForAnyThreadCountAndRun|AutomaticBatches|BatchesChangeOnly"
   slow+="|TriangleListHolds|SharpEdgeRuleRuns|CopiesOfPoints)|ManifoldMesh\\.TiledMeshIsManifold"
   slow+="|FanMeshTilesTool\\.SameFileForAnyThreadCount"
-  # Properties of the uninstrumented program: ASan's shadow memory is over the tool's memory
-  # budget, and its slower start lets the signal come before the tool's handler is set.
-  local instrumented="FanMeshTilesTool\\.(MeshesWithinTheBudget|TerminatedRunLeavesNothing)"
-  local installed="InstallIntoScratchPrefix|InstalledTools|PclViewer|CommandLine|Downstream|ReadmeSnippet|CompareTopology|MetricsAgainstEvalMesh"
   build build-asan "${programs[@]}" -- -DPCL_FAN_MESH_SANITIZE=ON
-  # Tests of programs not built here are listed as *_NOT_BUILT by ctest: not ours to run.
-  ctest --test-dir build-asan --output-on-failure -j"$jobs" -E "_NOT_BUILT|$installed|$slow|$instrumented"
+  ctest --test-dir build-asan --output-on-failure -j"$jobs" -E "$installed|$slow|$instrumented"
 }
 
 run_thread() {
@@ -103,7 +107,7 @@ run_thread() {
                   test_fan_mesh_tiles_tool)
   build build-tsan "${programs[@]}" -- -DPCL_FAN_MESH_SANITIZE_THREAD=ON \
     -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++
-  ctest --test-dir build-tsan --output-on-failure -j"$jobs" -E "_NOT_BUILT|InstallIntoScratchPrefix"
+  ctest --test-dir build-tsan --output-on-failure -j"$jobs" -E "$installed|$instrumented"
 }
 
 case "$mode" in
