@@ -22,7 +22,8 @@ foreach(source ${FAN_MESH_TEST_SOURCES})
     continue()
   endif()
   add_executable(${name} ${source})
-  # The library's tests link the evaluation layer alone; the tests of the file layer link io too.
+  # The library's tests link the evaluation layer alone; the tests of the file layer link io too,
+  # those of the out-of-core writer (test_streamed_*) its layer.
   target_link_libraries(${name} PRIVATE pcl_fan_mesh_eval pcl_io GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)  # the library's private headers
   if(name MATCHES "^test_mesh_(io|metrics)")
