@@ -8,9 +8,11 @@
 #            out-of-core tool (its own std::thread). clang, because the library's threads are
 #            OpenMP's: LLVM's runtime tells TSan of its barriers (its tool Archer, loaded by
 #            itself), while gcc's libgomp is not instrumented and a parallel loop after the
-#            first then shows as a race. Not in CI: it takes longer than CI's budget.
+#            first then shows as a race. Not in CI: some 9 minutes more on 2 cores, which CI's
+#            40 cannot spare beside the rest.
 #   all      both.
-# Only the test programs a run needs are built; a build folder is reused if present. The address
+# Only the test programs a run needs are built (the tools are configured, not built: the tiles
+# tool's test runs pcl_fan_mesh_tiles, which is built for it); a build folder is reused if present. The address
 # run leaves out (doc/sanitizers.md has the measured times):
 #   - the tests of the installed tree (InstallIntoScratchPrefix, test_installed_tools_*, the CLI
 #     cases, DownstreamFindPackage, ReadmeSnippetBuildsAndRuns, CompareTopologyAgreesWithEvalMesh):
@@ -20,8 +22,9 @@
 #   - the tests over 20 s under ASan (20 to 200 s each, 17 min of the 23 the programs take one
 #     after the other): the big tiled tori, the 240k-point and batch tests of the threads, the
 #     Kinect frame and the quantized cloud through every search, the tiled manifold, the sharp
-#     edge rule and copied points. Every line they run is run by a smaller test here, and the
-#     threaded ones run under TSan.
+#     edge rule and copied points, the tiles tool at every thread count. Their steps run in the
+#     smaller tests here, and the threaded ones under TSan;
+#   - the tiles tool's memory budget and early SIGTERM tests (both runs; see below).
 # usage: scripts/run_sanitizers.sh [address|thread|all]   (environment: JOBS, default 2)
 set -euo pipefail
 cd "$(dirname "$0")/.."
