@@ -62,7 +62,7 @@ installed+="|CompareTopology|MetricsAgainstEvalMesh"
 instrumented="FanMeshTilesTool\\.(MeshesWithinTheBudget|TerminatedRunLeavesNothing)"
 
 # build FOLDER PROGRAM... -- CMAKE_OPTION...: configures FOLDER and builds only the programs named,
-# their log in FOLDER.log (its end shown on failure).
+# their log in FOLDER/sanitizer_build.log (its end shown on failure).
 build() {
   local folder="$1" programs=() options=()
   shift
@@ -72,11 +72,13 @@ build() {
   done
   [ "$#" -gt 0 ] && shift
   options=("$@")
-  echo "sanitizers: building ${#programs[@]} test programs in $folder (log: $folder.log)"
+  local log="$folder/sanitizer_build.log"
+  mkdir -p "$folder"
+  echo "sanitizers: building ${#programs[@]} test programs in $folder (log: $log)"
   { cmake -S . -B "$folder" "${build_flags[@]}" "${options[@]}" &&
-    cmake --build "$folder" -j"$jobs" --target "${programs[@]}"; } > "$folder.log" 2>&1 || {
-    tail -30 "$folder.log"
-    echo "sanitizers: the build in $folder failed (log: $folder.log)" >&2
+    cmake --build "$folder" -j"$jobs" --target "${programs[@]}"; } > "$log" 2>&1 || {
+    tail -30 "$log"
+    echo "sanitizers: the build in $folder failed (log: $log)" >&2
     exit 1
   }
 }
@@ -84,7 +86,7 @@ build() {
 run_address() {
   local programs=(test_extreme_scales test_fan_mesh test_fan_mesh_bad_input test_fan_mesh_horse
                   test_fan_mesh_search test_fan_mesh_threads test_fan_mesh_tiler test_fan_mesh_tiles_tool
-                  test_huge_pages test_laplacian_smoothing test_manifold_mesh test_manifold_mesh_horse
+                  test_far_points test_huge_pages test_laplacian_smoothing test_manifold_mesh test_manifold_mesh_horse
                   test_mesh_io test_mesh_io_loading test_mesh_metrics test_mesh_topology
                   test_organized_fast_mesh test_range_camera test_scan_artifacts test_scan_scenes
                   test_scan_simulator test_sensor_scans test_sensor_scans_real test_sorted_axis
