@@ -11,10 +11,25 @@ endif()
 option(PCL_FAN_MESH_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PCL_FAN_MESH_BUILD_APPS "Build the command-line tools and benchmarks" ON)
 option(PCL_FAN_MESH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(PCL_FAN_MESH_BUILD_FUZZERS "Build the libFuzzer targets of fuzz/ (clang only, doc/fuzzing.md)" OFF)
 
 if(PCL_FAN_MESH_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+endif()
+
+# The fuzzers: the library and the layers they link are built with the fuzzer's coverage
+# instrumentation and ASan+UBSan as well; the fuzz targets themselves add libFuzzer's main.
+set(PCL_FAN_MESH_FUZZERS OFF)
+if(PCL_FAN_MESH_BUILD_FUZZERS)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    set(PCL_FAN_MESH_FUZZERS ON)
+    add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+    add_link_options(-fsanitize=address,undefined)
+  else()
+    message(STATUS "PCL_FAN_MESH_BUILD_FUZZERS needs clang (CMAKE_CXX_COMPILER=clang++), "
+                   "not ${CMAKE_CXX_COMPILER_ID}: the fuzzers are not built")
+  endif()
 endif()
 
 find_package(OpenMP)
@@ -69,10 +84,15 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/pcl_fan_meshConfig.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/pcl_fan_meshConfigVersion.cmake
   DESTINATION ${PCL_FAN_MESH_CMAKE_DIR})
 
-if(PCL_FAN_MESH_BUILD_APPS OR PCL_FAN_MESH_BUILD_TESTS)
+# The fuzzers need the io layer, which lives in apps/ (with PCL_FAN_MESH_BUILD_APPS off, only
+# the layers are defined, and a build of the fuzz targets builds only what they link).
+if(PCL_FAN_MESH_BUILD_APPS OR PCL_FAN_MESH_BUILD_TESTS OR PCL_FAN_MESH_FUZZERS)
   add_subdirectory(apps)
 endif()
 if(PCL_FAN_MESH_BUILD_TESTS)
   enable_testing()
   add_subdirectory(test)
+endif()
+if(PCL_FAN_MESH_FUZZERS)
+  add_subdirectory(fuzz)
 endif()

@@ -8,8 +8,10 @@ set -euo pipefail
 # pcl-tools, imagemagick, xdotool: the tests that open our meshes in pcl_viewer under xvfb-run, find its
 # window (xdotool), screenshot it (import) and count what shows (test_installed_tools_pcl_viewer; they skip
 # without them); pcl-tools also gives pcl_viewer and pcl_ply2vtk to the users doc/cli.md points at them.
+# clang, libfuzzer-14-dev: the fuzz targets of fuzz/ (libFuzzer with ASan and UBSan), built and run by
+# scripts/run_fuzzers.sh (doc/fuzzing.md).
 packages=(cmake g++ make clang-format libpcl-dev libgtest-dev libeigen3-dev libflann-dev libnanoflann-dev libboost-dev libvtk9-dev libx11-dev xvfb gnuplot-nox
-          libcgal-dev python3-open3d pcl-tools imagemagick xdotool)
+          libcgal-dev python3-open3d pcl-tools imagemagick xdotool clang libfuzzer-14-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -8,4 +8,5 @@ bash scripts/check_format.sh
 cmake -S . -B build-test -DCMAKE_BUILD_TYPE=Release -DPCL_FAN_MESH_BUILD_TESTS=ON
 cmake --build build-test -j2
 ctest --test-dir build-test --output-on-failure -j2
+bash scripts/run_fuzzers.sh 10
 bash scripts/check_quick_start.sh

@@ -66,7 +66,11 @@ pcl::fan_mesh::populatePages (void* data, std::size_t bytes, int threads)
   constexpr std::uintptr_t page = 4096;
   if (!data || bytes < 16 * page)
     return;
-  const auto [begin, end] = wholePages (data, bytes, page);
+  // Named copies, not a structured binding: the OpenMP loop below uses them, and clang
+  // before C++20 cannot capture a binding.
+  const std::pair<std::uintptr_t, std::uintptr_t> pages =
+      wholePages (data, bytes, page);
+  const std::uintptr_t begin = pages.first, end = pages.second;
   if (end <= begin)
     return;
   // Parts end on 2 MiB boundaries, so that no huge page is split between two threads.
