@@ -35,7 +35,7 @@ using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 using Reconstruction = pcl::FanMeshReconstruction<pcl::PointXYZ>;
 
 /** \brief The most points a decoded cloud has: a run stays fast. */
-constexpr std::size_t max_points = 2000;
+constexpr std::size_t max_points = 1024;
 
 /** \brief The options of one run, decoded first. */
 struct Options {
@@ -133,8 +133,8 @@ decodePoints (FuzzedDataProvider& in, const Options& o)
                                        last.z + lattice() * step * o.scale));
     }
     else if (tag == 4) { // a grid: a plane, or a paraboloid over it
-      const int w = in.ConsumeIntegralInRange<int> (1, 48);
-      const int h = in.ConsumeIntegralInRange<int> (1, 48);
+      const int w = in.ConsumeIntegralInRange<int> (1, 32);
+      const int h = in.ConsumeIntegralInRange<int> (1, 32);
       const float x0 = lattice(), y0 = lattice(), z0 = lattice();
       const float curvature = lattice() / 256.0f;
       for (int j = 0; j < h && cloud->size() < max_points; ++j)

@@ -187,6 +187,11 @@ TEST (MeshIo, HeadersThatCrashPclsReadersAreRefused)
        "float x\nproperty float y\n"
        "property float z\nend_header\n" +
            std::string (200, '\0')},
+      // Found by fuzz_load_ply: a list of the vertices longer than the first one's.
+      {"vertex_list.ply",
+       "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float "
+       "y\nproperty float z\nproperty list uchar int vertex_indices\nend_header\n"
+       "0 0 0 1 7\n1 0 0 3 1 2 3\n"},
   };
   pcl::PointCloud<pcl::PointXYZ> cloud;
   for (const auto& file : files) {

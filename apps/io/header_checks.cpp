@@ -151,6 +151,15 @@ checkPlyCounts (const fan_mesh_tools::PlyHeader& ply,
               std::to_string (element.count) + "'";
       return (false);
     }
+  // PCL 1.13 sizes a list property of the vertices by the first vertex's list and
+  // asserts (aborts) when a later list is longer: such files are refused.
+  for (const fan_mesh_tools::PlyHeader::Element& element : ply.elements)
+    for (const fan_mesh_tools::PlyHeader::Property& property : element.properties)
+      if (element.name == "vertex" && property.list) {
+        error = "the vertex property '" + property.name +
+                "' is a list (PCL's reader aborts on lists of unequal lengths)";
+        return (false);
+      }
   if (ply.format.empty() || ply.format[0] != "ascii" || ply.elements.empty())
     return (true);
   const fan_mesh_tools::PlyHeader::Element& first = ply.elements[0];
