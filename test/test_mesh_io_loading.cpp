@@ -192,6 +192,9 @@ TEST (MeshIo, HeadersThatCrashPclsReadersAreRefused)
        "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float "
        "y\nproperty float z\nproperty list uchar int vertex_indices\nend_header\n"
        "0 0 0 1 7\n1 0 0 3 1 2 3\n"},
+      // Found by fuzz_load_obj: a line of blanks before the first vertex.
+      {"blank_line.obj", " \nv 1 2 3\nv 2 3 4\nv 3 4 6\n"},
+      {"carriage_return.obj", "\r\nv 1 2 3\nv 2 3 4\nv 3 4 6\n"},
   };
   pcl::PointCloud<pcl::PointXYZ> cloud;
   for (const auto& file : files) {

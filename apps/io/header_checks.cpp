@@ -185,9 +185,16 @@ checkObjLines (std::istream& in, std::string& error)
 {
   std::string line;
   std::size_t line_number = 0;
+  bool vertex_seen = false;
   while (std::getline (in, line)) {
     ++line_number;
     const std::size_t first = line.find_first_not_of (" \t\r\n\v\f");
+    if (first == std::string::npos && !line.empty() && !vertex_seen) {
+      // Found by fuzz_load_obj: PCL 1.13's reader crashes (a null string) on it.
+      error = "line " + std::to_string (line_number) +
+              ": a line of blanks before the first vertex (PCL's OBJ reader crashes)";
+      return (false);
+    }
     if (first == std::string::npos)
       continue;
     const std::size_t last = line.find_last_not_of (" \t\r\n\v\f");
@@ -195,6 +202,7 @@ checkObjLines (std::istream& in, std::string& error)
     const std::string keyword = trimmed.substr (0, trimmed.find_first_of ("\t\r "));
     if (keyword != "v" && keyword != "vn")
       continue;
+    vertex_seen = vertex_seen || keyword == "v";
     std::size_t values = 0;
     for (std::size_t at = keyword.size();
          (at = trimmed.find_first_not_of ("\t\r ", at)) != std::string::npos;
