@@ -16,6 +16,7 @@
 #include "io/printable_text.h"
 #include "mesh_io_test_support.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -192,9 +193,32 @@ TEST (MeshIo, HeadersThatCrashPclsReadersAreRefused)
        "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float "
        "y\nproperty float z\nproperty list uchar int vertex_indices\nend_header\n"
        "0 0 0 1 7\n1 0 0 3 1 2 3\n"},
+      // Found by fuzz_load_ply: a uchar blue without a red before it (PCL packs the
+      // colours into an rgb field a red makes, and writes past the points), and the
+      // like: a blue before its red, two blues to one red.
+      {"blue_without_red.ply",
+       "ply\nformat binary_little_endian 1.0\nelement vertex 2\nproperty uchar "
+       "green\nproperty uchar blue\nend_header\n" +
+           std::string (4, '\x10')},
+      {"blue_before_x.ply",
+       "ply\nformat ascii 1.0\nelement vertex 2\nproperty uchar blue\nproperty float "
+       "x\nproperty float y\nproperty float z\nend_header\n1 0 0 0\n2 1 1 1\n"},
+      {"blue_green_red.ply", // the second vertex's blue is written where the first's
+                             // red is
+       "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float "
+       "y\nproperty float z\nproperty uchar blue\nproperty uchar green\nproperty uchar "
+       "red\nend_header\n0 0 0 1 2 3\n1 1 1 1 2 3\n"},
+      {"two_blues.ply",
+       "ply\nformat ascii 1.0\nelement vertex 1\nproperty uchar red\nproperty uchar "
+       "blue\nproperty uchar diffuse_blue\nproperty float x\nproperty float "
+       "y\nproperty float z\nend_header\n1 2 3 0 0 0\n"},
       // Found by fuzz_load_obj: a line of blanks before the first vertex.
       {"blank_line.obj", " \nv 1 2 3\nv 2 3 4\nv 3 4 6\n"},
       {"carriage_return.obj", "\r\nv 1 2 3\nv 2 3 4\nv 3 4 6\n"},
+      // Found by fuzz_load_obj: a material library that is a folder (PCL reads it
+      // forever), named or cut to it by a NUL byte.
+      {"material_folder.obj", "mtllib .\nv 1 2 3\nv 2 3 4\nv 3 4 6\n"},
+      {"material_nul.obj", std::string ("mtllib# \0\"x\nv 1 2 3\nv 2 3 4\n", 28)},
   };
   pcl::PointCloud<pcl::PointXYZ> cloud;
   for (const auto& file : files) {
@@ -204,6 +228,71 @@ TEST (MeshIo, HeadersThatCrashPclsReadersAreRefused)
     EXPECT_FALSE (fan_mesh_tools::loadCloud (path, cloud, error)) << file.first;
     EXPECT_NE (error.find ("cannot parse"), std::string::npos)
         << file.first << ": " << error;
+  }
+}
+
+TEST (MeshIo, PlyColoursPclReadsAreNotRefused)
+{
+  // The colour layouts PCL 1.13 reads, besides the refused ones above: its points keep
+  // their coordinates.
+  const std::string xyz = "property float x\nproperty float y\nproperty float z\n";
+  const std::vector<std::pair<std::string, std::string>> layouts = {
+      {"rgb.ply",
+       xyz + "property uchar red\nproperty uchar green\nproperty uchar blue\n"},
+      {"rgba.ply",
+       xyz + "property uchar red\nproperty uchar green\nproperty uchar blue\nproperty "
+             "uchar alpha\n"},
+      {"diffuse_first.ply",
+       "property uchar diffuse_red\nproperty uchar diffuse_green\nproperty uchar "
+       "diffuse_blue\n" +
+           xyz},
+      {"green_only.ply", xyz + "property uchar green\n"},
+      {"float_colours.ply",
+       "property float blue\nproperty float alpha\n" + xyz + "property int rgb\n"},
+  };
+  for (const auto& layout : layouts) {
+    const std::string file =
+        "ply\nformat ascii 1.0\nelement vertex 2\n" + layout.second;
+    const std::size_t values = std::count (file.begin(), file.end(), '\n') - 3;
+    std::string rows;
+    for (int row = 1; row <= 2; ++row) {
+      std::vector<std::string> words (values, std::to_string (row));
+      const std::size_t x = layout.first == "diffuse_first.ply"   ? 3
+                            : layout.first == "float_colours.ply" ? 2
+                                                                  : 0;
+      for (std::size_t axis = 0; axis < 3; ++axis)
+        words[x + axis] = std::to_string (10 * row + static_cast<int> (axis));
+      for (const std::string& word : words)
+        rows += word + " ";
+      rows += "\n";
+    }
+    pcl::PCLPointCloud2 blob;
+    pcl::PointCloud<pcl::PointXYZ> cloud;
+    ASSERT_TRUE (loadsText (layout.first, file + "end_header\n" + rows, blob, cloud))
+        << layout.first;
+    ASSERT_EQ (cloud.size(), 2u) << layout.first;
+    for (int row = 1; row <= 2; ++row)
+      EXPECT_EQ (cloud[row - 1].getVector3fMap(),
+                 Eigen::Vector3f (10.0f * row, 10.0f * row + 1, 10.0f * row + 2))
+          << layout.first << " row " << row;
+  }
+}
+
+TEST (MeshIo, ObjMaterialLibrariesThatAreFilesOrMissingAreRead)
+{
+  // PCL reads a material library that is a file and warns about a missing one: neither
+  // is refused, and the vertices load.
+  write (scratch ("points.mtl"), "newmtl a\nKd 1 0.5 0\n");
+  for (const std::string library : {"points.mtl", "missing.mtl"}) {
+    pcl::PCLPointCloud2 blob;
+    pcl::PointCloud<pcl::PointXYZ> cloud;
+    ASSERT_TRUE (loadsText ("with_" + library + ".obj",
+                            "mtllib " + library + "\nv 1 2 3\nv 2 3 4\nv 3 4 6\n",
+                            blob,
+                            cloud))
+        << library;
+    ASSERT_EQ (cloud.size(), 3u) << library;
+    EXPECT_EQ (cloud[2].getVector3fMap(), Eigen::Vector3f (3, 4, 6)) << library;
   }
 }
 

@@ -18,6 +18,8 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -135,6 +137,104 @@ checkPcdHeader (const std::string& path, std::uintmax_t file_size, std::string& 
   return (true);
 }
 
+/** The bytes a value of the PLY type \a type takes (0 for a type PCL does not know). */
+std::size_t
+plyTypeSize (const std::string& type)
+{
+  static const std::vector<std::pair<std::string, std::size_t>> sizes = {
+      {"char", 1},
+      {"int8", 1},
+      {"uchar", 1},
+      {"uint8", 1},
+      {"short", 2},
+      {"int16", 2},
+      {"ushort", 2},
+      {"uint16", 2},
+      {"int", 4},
+      {"int32", 4},
+      {"uint", 4},
+      {"uint32", 4},
+      {"float", 4},
+      {"float32", 4},
+      {"double", 8},
+      {"float64", 8}};
+  for (const auto& size : sizes)
+    if (size.first == type)
+      return (size.second);
+  return (0);
+}
+
+/** Where PCL 1.13's reader writes the scalar properties of one vertex: the bytes it
+ * gives a point (\a room), the end of its furthest write (\a end) and where its rgb
+ * field is after the vertex (\a rgb, where it was before it on entry). */
+struct PlyVertexWrites {
+  std::size_t room = 0, end = 0, rgb = 0;
+};
+
+/** Follows PCL 1.13's bookkeeping over the scalar properties of \a vertex, one
+ * vertex. Its uchar colours are packed into one 4-byte rgb field: a 'red' (or
+ * 'diffuse_red') makes the field and marks where it is read, a 'blue' writes the field
+ * there and moves on by 4 bytes, 'green' takes no room; an 'alpha' writes it there too
+ * when there is a field named 'rgb' to rename 'rgba' (and is skipped when there is
+ * none). */
+void
+followPlyVertex (const fan_mesh_tools::PlyHeader::Element& vertex,
+                 PlyVertexWrites& writes)
+{
+  std::size_t at = 0, rgb_fields = 0;
+  for (const fan_mesh_tools::PlyHeader::Property& property : vertex.properties) {
+    std::istringstream words (property.line);
+    std::string keyword, type, name; // as PCL's parser reads them: the third word
+    words >> keyword >> type >> name;
+    const std::size_t size = plyTypeSize (type);
+    if (property.list || size == 0 || name.empty())
+      return; // PCL's parser stops at it (lists are refused before)
+    const bool uchar = type == "uchar" || type == "uint8";
+    if (uchar && (name == "red" || name == "diffuse_red")) {
+      writes.room += 4;
+      writes.rgb = at;
+      ++rgb_fields;
+    }
+    else if (uchar && (name == "blue" || name == "diffuse_blue")) {
+      writes.end = std::max (writes.end, writes.rgb + 4);
+      at += 4;
+    }
+    else if (uchar && name == "alpha") {
+      if (rgb_fields > 0)
+        writes.end = std::max (writes.end, writes.rgb + 4);
+      rgb_fields -= rgb_fields > 0 ? 1 : 0;
+    }
+    else if (!(uchar && (name == "green" || name == "diffuse_green"))) {
+      const std::size_t taken = uchar && name == "intensity" ? 4 : size;
+      rgb_fields += name == "rgb" ? 1 : 0;
+      writes.room += taken;
+      at += taken;
+      writes.end = std::max (writes.end, at);
+    }
+  }
+}
+
+/** Whether PCL 1.13's reader reads the vertices of \a vertex without writing past its
+ * points (it asserts, aborting, when it does): a uchar 'blue' with no 'red' before it
+ * of its own (found by fuzz_load_ply) writes an rgb field the points do not have. The
+ * first vertex finds the rgb field at 0, the others where the previous one left it. */
+bool
+checkPlyVertexLayout (const fan_mesh_tools::PlyHeader::Element& vertex,
+                      std::string& error)
+{
+  PlyVertexWrites first, last;
+  followPlyVertex (vertex, first);
+  last.rgb = first.rgb;
+  followPlyVertex (vertex, last);
+  if (vertex.count > 0 && (first.end > first.room * vertex.count ||
+                           (vertex.count > 1 && last.end > last.room))) {
+    error = "a vertex colour 'blue' has no 'red' of its own before it (PCL's reader "
+            "writes past the points and aborts)";
+    return (false);
+  }
+  return (true);
+}
+
 /** Whether the element counts of \a ply, the header read from \a in, are ones PCL's
  * reader can take (PCL 1.13 allocates whatever count the header states, and asserts on
  * some): none larger than the file. The first element of a text file (the rest of \a
@@ -160,6 +260,9 @@ checkPlyCounts (const fan_mesh_tools::PlyHeader& ply,
                 "' is a list (PCL's reader aborts on lists of unequal lengths)";
         return (false);
       }
+  for (const fan_mesh_tools::PlyHeader::Element& element : ply.elements)
+    if (element.name == "vertex" && !checkPlyVertexLayout (element, error))
+      return (false);
   if (ply.format.empty() || ply.format[0] != "ascii" || ply.elements.empty())
     return (true);
   const fan_mesh_tools::PlyHeader::Element& first = ply.elements[0];
@@ -175,13 +278,43 @@ checkPlyCounts (const fan_mesh_tools::PlyHeader& ply,
                             error));
 }
 
+/** Whether the material library an 'mtllib' line of the OBJ file \a path names (its
+ * \a line, trimmed) is one PCL 1.13's reader can read: it opens the second word as a
+ * path next to the file (the name cut at a NUL byte) and reads it until its end, which
+ * a directory or a device never reaches (found by fuzz_load_obj: the reader hangs). A
+ * library that is not there is only warned about. */
+bool
+checkObjMaterialLibrary (const std::string& path,
+                         const std::string& line,
+                         std::size_t line_number,
+                         std::string& error)
+{
+  const std::size_t first =
+      line.find_first_not_of ("\t\r ", line.find_first_of ("\t\r "));
+  if (line.find_first_of ("\t\r ") == std::string::npos || first == std::string::npos)
+    return (true); // PCL's reader throws (std::out_of_range) before it reads any
+  std::string name = line.substr (first, line.find_first_of ("\t\r ", first) - first);
+  name = name.substr (0, name.find ('\0'));
+  const std::string folder = std::filesystem::path (path).parent_path().string();
+  const std::string library = folder.empty()                    ? name
+                              : !name.empty() && name[0] == '/' ? folder + name
+                                                                : folder + "/" + name;
+  std::error_code ec;
+  const std::filesystem::file_status status = std::filesystem::status (library, ec);
+  if (!std::filesystem::exists (status) || std::filesystem::is_regular_file (status))
+    return (true);
+  error = "line " + std::to_string (line_number) + ": the material library '" +
+          name.substr (0, 40) + "' is not a file (PCL's OBJ reader reads it forever)";
+  return (false);
+}
+
 /** Whether an OBJ file's vertex and normal lines are ones PCL's reader can take:
  * PCL 1.13 counts only the 'v' lines with a space after the v, then writes every 'v'
  * line (a tab after it too) into that many points, and reads three values of a 'v' or
  * 'vn' line with fewer. The lines are cut as PCL cuts them: trimmed, then split at
  * tabs, carriage returns and spaces. */
 bool
-checkObjLines (std::istream& in, std::string& error)
+checkObjLines (std::istream& in, const std::string& path, std::string& error)
 {
   std::string line;
   std::size_t line_number = 0;
@@ -199,6 +332,9 @@ checkObjLines (std::istream& in, std::string& error)
       continue;
     const std::size_t last = line.find_last_not_of (" \t\r\n\v\f");
     const std::string trimmed = line.substr (first, last - first + 1);
+    if (trimmed.compare (0, 6, "mtllib") == 0 &&
+        !checkObjMaterialLibrary (path, trimmed, line_number, error))
+      return (false);
     const std::string keyword = trimmed.substr (0, trimmed.find_first_of ("\t\r "));
     if (keyword != "v" && keyword != "vn")
       continue;
@@ -243,7 +379,7 @@ fan_mesh_tools::checkCloudFile (const std::string& path, std::string& error)
                                              checkPcdHeader (path, size, problem)
                           : ext == "ply" ? readPlyHeader (in, ply, problem) &&
                                                checkPlyCounts (ply, in, size, problem)
-                          : ext == "obj" ? checkObjLines (in, problem)
+                          : ext == "obj" ? checkObjLines (in, path, problem)
                                          : true;
       if (!usable)
         problem = "cannot parse '" + path + "' as " + ext + ": " + problem;
