@@ -3,6 +3,7 @@
  * SPDX-License-Identifier: BSD-3-Clause
  */
 
+#include <pcl/common/io.h>
 #include <pcl/surface/fan_mesh/cloud_positions.h>
 
 #include <cstdint>
@@ -47,13 +48,22 @@ pcl::fan_mesh::positionsOf (const pcl::PCLPointCloud2& cloud,
                             const Eigen::Vector3d& origin)
 {
   const pcl::PCLPointField* xyz[3] = {nullptr, nullptr, nullptr};
+  // A field counts only when its type is known and its value lies within the point:
+  // a header may give a type with no SIZE, or a SIZE that is not its type's (found by
+  // fuzz_load_pcd: a float of SIZE 1 read 3 bytes past the last point).
   for (const auto& f : cloud.fields)
     for (int a = 0; a < 3; ++a)
-      if (f.name == std::string (1, static_cast<char> ('x' + a)) && f.count >= 1)
-        xyz[a] = &f;
+      if (f.name == std::string (1, static_cast<char> ('x' + a)) && f.count >= 1) {
+        const std::size_t size = pcl::getFieldSize (f.datatype);
+        xyz[a] =
+            size > 0 && static_cast<std::size_t> (f.offset) + size <= cloud.point_step
+                ? &f
+                : nullptr;
+      }
   std::vector<Eigen::Vector3f> positions;
   if (!xyz[0] || !xyz[1] || !xyz[2] ||
-      cloud.data.size() < static_cast<std::size_t> (cloud.row_step) * cloud.height)
+      cloud.data.size() < static_cast<std::size_t> (cloud.row_step) * cloud.height ||
+      static_cast<std::size_t> (cloud.point_step) * cloud.width > cloud.row_step)
     return (positions);
   positions.reserve (static_cast<std::size_t> (cloud.width) * cloud.height);
   for (std::size_t row = 0; row < cloud.height; ++row)

@@ -8,6 +8,7 @@
 
 #include <pcl/common/io.h>
 #include <pcl/common/point_tests.h>
+#include <pcl/surface/fan_mesh/cloud_positions.h>
 
 #include <gtest/gtest.h>
 
@@ -294,6 +295,47 @@ TEST (MeshIo, ObjMaterialLibrariesThatAreFilesOrMissingAreRead)
     ASSERT_EQ (cloud.size(), 3u) << library;
     EXPECT_EQ (cloud[2].getVector3fMap(), Eigen::Vector3f (3, 4, 6)) << library;
   }
+}
+
+TEST (MeshIo, CoordinatesOfNoKnownTypeOrOutsideAPointAreNotRead)
+{
+  // Found by fuzz_load_pcd: no TYPE line and SIZE 1 for y and z; the positions read a
+  // float past the last point. Such a file is refused, and positionsOf reads nothing.
+  const std::string path = scratch ("size_one.pcd");
+  write (
+      path,
+      "VERSION 0.7\nFIELDS x y z rgb\nSIZE 4 1 1 1\nWIDTH 4\nHEIGHT 1\nVIEWPOINT 1 2 3 "
+      "1 0 0 0\nPOINTS 4\nDATA ascii\n0 0 0 255\n1 0 0 65280\nnan nan nan 0\n0 1 0 "
+      "16711680\n");
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  std::string error;
+  EXPECT_FALSE (fan_mesh_tools::loadCloud (path, cloud, error));
+  EXPECT_NE (error.find ("x, y, z fields"), std::string::npos) << error;
+
+  pcl::PCLPointCloud2 blob;
+  blob.width = 2;
+  blob.height = 1;
+  blob.point_step = 12;
+  blob.row_step = 24;
+  blob.data.assign (24, 0);
+  for (std::uint32_t a = 0; a < 3; ++a) {
+    blob.fields.emplace_back();
+    blob.fields.back().name = std::string (1, static_cast<char> ('x' + a));
+    blob.fields.back().offset = 4 * a;
+    blob.fields.back().datatype = pcl::PCLPointField::FLOAT32;
+    blob.fields.back().count = 1;
+  }
+  EXPECT_EQ (pcl::fan_mesh::positionsOf (blob).size(), 2u);
+  pcl::PCLPointCloud2 beyond = blob; // z's float ends past the point
+  beyond.fields[2].offset = 9;
+  EXPECT_TRUE (pcl::fan_mesh::positionsOf (beyond).empty());
+  pcl::PCLPointCloud2 unknown = blob; // no known type
+  unknown.fields[2].datatype = 0;
+  EXPECT_TRUE (pcl::fan_mesh::positionsOf (unknown).empty());
+  pcl::PCLPointCloud2 short_rows = blob; // rows shorter than their points
+  short_rows.row_step = 20;
+  short_rows.data.assign (20, 0);
+  EXPECT_TRUE (pcl::fan_mesh::positionsOf (short_rows).empty());
 }
 
 TEST (MeshIo, TextValuesThatAreNoNumbersAreRefused)

@@ -18,7 +18,8 @@ namespace fan_mesh {
 /** \brief The x, y, z of every point of \a cloud, whatever their numeric type: meshes
  * and clouds written by other tools often hold doubles, which pcl::fromPCLPointCloud2
  * cannot map to the float fields of the PCL point types. Empty when a coordinate field
- * is missing or the data is shorter than the cloud's size says. The positions are
+ * is missing, of no known type or not within a point (point_step), or the data is
+ * shorter than the cloud's size and layout say. The positions are
  * relative to \a origin, subtracted in double, so that a cloud of doubles far from zero
  * (UTM coordinates) keeps its precision. */
 PCL_FAN_MESH_EXPORTS std::vector<Eigen::Vector3f>
