@@ -16,6 +16,7 @@
 #include "fan_mesh_test_support.h"
 
 #include <cmath>
+#include <limits>
 
 using namespace fan_mesh_test;
 
@@ -180,4 +181,41 @@ TEST (FarPoints, TheTilerCutsAndMeshesTheBulkAsWithout)
   EXPECT_EQ (tiled (withPoints (*sphere, stray_point), with_stray), reference);
   EXPECT_LE (with_stray.pieces, alone.pieces + 1); // the stray point's own tile
   EXPECT_EQ (with_stray.tile_size, alone.tile_size);
+}
+
+TEST (FarPoints, TheLowestFloatIsMeshedApartFromAParaboloid)
+{
+  // Found by fuzz_fan_mesh_reconstruction: a 24 x 24 paraboloid, a point beside it and
+  // one at float's lowest. Before the far-point rule that point set the meshing scale,
+  // under which the paraboloid's squared distances underflow to ties, and the run took
+  // 20 to 35 s with the sanitizers in searchNeighbors (its removal of copies among tied
+  // distances, each search widened to its limit). Now it is meshed apart: the
+  // paraboloid gets the triangles and fans it gets alone.
+  const Cloud::Ptr bulk (new Cloud);
+  for (int j = 0; j < 24; ++j)
+    for (int i = 0; i < 24; ++i) {
+      const float u = i - 12.0f, v = j - 12.0f;
+      bulk->push_back (pcl::PointXYZ (
+          256.0f + i, 30.0f + j, -124.0f - 105.0f / 256.0f * (u * u + v * v)));
+    }
+  bulk->push_back (pcl::PointXYZ (256.0f, -70.0f, 0.0f));
+  Cloud lowest;
+  lowest.push_back (pcl::PointXYZ (std::numeric_limits<float>::lowest(),
+                                   std::numeric_limits<float>::lowest(),
+                                   std::numeric_limits<float>::lowest()));
+  const auto configure = [] (Reconstruction& fan_mesh) {
+    fan_mesh.setK (16);
+    fan_mesh.setMaximumHoleSize (100);
+  };
+  pcl::FanMeshStatistics alone, with_lowest;
+  const auto reference =
+      orderedTriangles (reconstruct (bulk, configure, &alone).polygons);
+  ASSERT_GT (reference.size(), 800u);
+  EXPECT_EQ (
+      orderedTriangles (
+          reconstruct (withPoints (*bulk, lowest), configure, &with_lowest).polygons),
+      reference);
+  EXPECT_EQ (with_lowest.far_points, 1u);
+  EXPECT_EQ (with_lowest.centers, alone.centers);
+  EXPECT_EQ (with_lowest.fans_searched_far, alone.fans_searched_far);
 }
