@@ -179,6 +179,16 @@ TEST (MeshIo, HeadersThatCrashPclsReadersAreRefused)
       {"many_ascii_points.pcd",
        binary_header +
            "WIDTH 100000000\nHEIGHT 1\nPOINTS 100000000\nDATA ascii\n0 0 0\n"},
+      // Found by fuzz_load_pcd: PCL reads its header on into binary data that begin
+      // with a header line (after empty lines, blanks, comments; a keyword as a
+      // prefix).
+      {"columns_in_data.pcd",
+       binary_header + "WIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA binary\nCOLUMNS a b c d\n" +
+           std::string (40, '\0')},
+      {"width_in_data.pcd",
+       binary_header +
+           "WIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA binary\n\n# a\n\v WIDTHx 3\n" +
+           std::string (40, '\0')},
       {"negative.ply",
        "ply\nformat binary_little_endian 1.0\nelement vertex -5\nproperty float "
        "x\nproperty float y\n"
@@ -356,6 +366,27 @@ TEST (MeshIo, ObjLineOfBlanksAfterAnotherLineThanAVertexIsRead)
     ASSERT_EQ (cloud.size(), 3u);
     EXPECT_EQ (cloud[2].getVector3fMap(), Eigen::Vector3f (3, 4, 6));
   }
+}
+
+TEST (MeshIo, BinaryPcdDataThatBeginLikeACommentAreRead)
+{
+  // PCL skips a first data line that looks like a comment and stops at the next: the
+  // points are read from DATA on, as they are.
+  pcl::PCLPointCloud2 blob;
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  const float values[6] = {0.0f, 1.0f, 2.0f, 3.0f, 4.0f, 5.0f};
+  std::string data (reinterpret_cast<const char*> (values), sizeof (values));
+  data[0] = '#'; // x of the first point: 0x23 in its lowest byte, a tiny float
+  ASSERT_TRUE (
+      loadsText ("hash_data.pcd",
+                 "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 "
+                 "1\nWIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA binary\n" +
+                     data,
+                 blob,
+                 cloud));
+  ASSERT_EQ (cloud.size(), 2u);
+  EXPECT_EQ (cloud[1].getVector3fMap(), Eigen::Vector3f (3, 4, 5));
+  EXPECT_FLOAT_EQ (cloud[0].y, 1.0f);
 }
 
 TEST (MeshIo, TextValuesThatAreNoNumbersAreRefused)

@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -72,6 +73,51 @@ checkTextNumbers (std::istream& in,
   return (true);
 }
 
+/** Whether the data after a PCD's DATA line (the rest of \a in, left where it was) do
+ * not begin with a header line: PCL 1.13's header reader does not stop at DATA but
+ * reads on while the lines are empty, comments or begin with a header keyword (a
+ * prefix: "WIDTHx 3" is a WIDTH). Binary data whose first line is "COLUMNS ..." gave a
+ * cloud of other fields than its SIZE and TYPE lines have, and PCL's binary reader read
+ * out of its mapping (found by fuzz_load_pcd). */
+bool
+checkPcdDataStart (std::istream& in, std::string& error)
+{
+  const std::streampos start = in.tellg();
+  std::string line, found;
+  while (std::getline (in, line)) {
+    if (line.empty())
+      continue;
+    const std::size_t first = line.find_first_not_of (" \t\r\n\v\f");
+    const std::string word =
+        first == std::string::npos
+            ? std::string()
+            : line.substr (first, line.find_first_of ("\t\r ", first) - first);
+    if (!word.empty() && word[0] == '#')
+      continue;
+    for (const char* keyword : {"VERSION",
+                                "FIELDS",
+                                "COLUMNS",
+                                "SIZE",
+                                "TYPE",
+                                "COUNT",
+                                "WIDTH",
+                                "HEIGHT",
+                                "VIEWPOINT",
+                                "POINTS",
+                                "DATA"})
+      if (word.compare (0, std::strlen (keyword), keyword) == 0)
+        found = keyword;
+    break;
+  }
+  in.clear();
+  in.seekg (start);
+  if (found.empty())
+    return (true);
+  error = "its data begin with a header line " + found +
+          " (PCL's reader reads its header on into the data)";
+  return (false);
+}
+
 /** Whether the counts of \a pcd, the header read from \a in, fit the file: PCL's header
  * reader allocates for the points it is told of. Text data (the rest of \a in) are
  * checked value by value too. */
@@ -91,8 +137,9 @@ checkPcdCounts (const fan_mesh_tools::PcdHeader& pcd,
     error = "the file is shorter than its " + std::to_string (points) + " points";
     return (false);
   }
-  return (pcd.data != "ascii" ||
-          checkTextNumbers (in, points, pcd.values, pcd.lines, "points", error));
+  return (checkPcdDataStart (in, error) &&
+          (pcd.data != "ascii" ||
+           checkTextNumbers (in, points, pcd.values, pcd.lines, "points", error)));
 }
 
 /** Whether a PCD file's header, as PCL's reader sees it, is one it can take without
