@@ -226,10 +226,13 @@ TEST (MeshIo, HeadersThatCrashPclsReadersAreRefused)
       // Found by fuzz_load_obj: a line of blanks before the first vertex.
       {"blank_line.obj", " \nv 1 2 3\nv 2 3 4\nv 3 4 6\n"},
       {"carriage_return.obj", "\r\nv 1 2 3\nv 2 3 4\nv 3 4 6\n"},
-      // Found by fuzz_load_obj (valgrind): after a vertex PCL writes it once more, past
-      // the points, also across empty lines.
+      // Found by fuzz_load_obj: a line of blanks anywhere; PCL reads words of it that
+      // it has not (after a vertex it writes past the points, after a long word it
+      // reads freed memory).
       {"blank_after_vertex.obj", "v 1 2 3\nv 2 3 4\nv 3 4 6\n \n"},
       {"tab_after_empty_line.obj", "v 1 2 3\nv 2 3 4\n\n\t\nv 3 4 6\n"},
+      {"blank_after_long_word.obj",
+       "v 1 2 3\nv 2 3 4\nv 3 4 6\nusemtl a_long_material_name\n \n"},
       // Found by fuzz_load_obj: a material library that is a folder (PCL reads it
       // forever), named or cut to it by a NUL byte.
       {"material_folder.obj", "mtllib .\nv 1 2 3\nv 2 3 4\nv 3 4 6\n"},
@@ -350,22 +353,6 @@ TEST (MeshIo, CoordinatesOfNoKnownTypeOrOutsideAPointAreNotRead)
   short_rows.row_step = 20;
   short_rows.data.assign (20, 0);
   EXPECT_TRUE (pcl::fan_mesh::positionsOf (short_rows).empty());
-}
-
-TEST (MeshIo, ObjLineOfBlanksAfterAnotherLineThanAVertexIsRead)
-{
-  // PCL takes a line of blanks as the last line that was not empty again: after a
-  // comment or a face it is harmless, and the file loads.
-  for (const std::string between : {"# a comment\n \n", "f 1 2 3\n\t\n"}) {
-    pcl::PCLPointCloud2 blob;
-    pcl::PointCloud<pcl::PointXYZ> cloud;
-    ASSERT_TRUE (loadsText ("blank_after_other.obj",
-                            "v 1 2 3\nv 2 3 4\n" + between + "v 3 4 6\n",
-                            blob,
-                            cloud));
-    ASSERT_EQ (cloud.size(), 3u);
-    EXPECT_EQ (cloud[2].getVector3fMap(), Eigen::Vector3f (3, 4, 6));
-  }
 }
 
 TEST (MeshIo, BinaryPcdDataThatBeginLikeACommentAreRead)

@@ -366,20 +366,17 @@ checkObjLines (std::istream& in, const std::string& path, std::string& error)
   std::string line;
   std::size_t line_number = 0;
   bool vertex_seen = false;
-  std::string previous; // the first word of the last line that was not blank
   while (std::getline (in, line)) {
     ++line_number;
     const std::size_t first = line.find_first_not_of (" \t\r\n\v\f");
-    // PCL 1.13's reader takes a line of blanks as the words of the last line that was
-    // not empty (found by fuzz_load_obj): before the first vertex it reads words there
-    // are none of (it crashes); after a vertex it writes that vertex once more, past
-    // the points it counted (valgrind: an invalid write in OBJReader::read, which ASan
-    // saw later as heap corruption).
-    if (first == std::string::npos && !line.empty() &&
-        (!vertex_seen || previous == "v")) {
-      error = "line " + std::to_string (line_number) + ": a line of blanks " +
-              (vertex_seen ? "after a vertex (PCL's OBJ reader writes past its points)"
-                           : "before the first vertex (PCL's OBJ reader crashes)");
+    // A line of blanks (not an empty one, which PCL 1.13's reader skips) is trimmed to
+    // nothing and split into no words, and the reader reads its first words all the
+    // same (found by fuzz_load_obj): before any line it crashes; after a vertex it
+    // writes that vertex once more, past the points it counted (valgrind); after a long
+    // word it reads freed memory (ASan). Every such line is refused.
+    if (first == std::string::npos && !line.empty()) {
+      error = "line " + std::to_string (line_number) +
+              ": a line of blanks (PCL's OBJ reader reads words it does not have)";
       return (false);
     }
     if (first == std::string::npos)
@@ -390,7 +387,6 @@ checkObjLines (std::istream& in, const std::string& path, std::string& error)
         !checkObjMaterialLibrary (path, trimmed, line_number, error))
       return (false);
     const std::string keyword = trimmed.substr (0, trimmed.find_first_of ("\t\r "));
-    previous = keyword;
     if (keyword != "v" && keyword != "vn")
       continue;
     vertex_seen = vertex_seen || keyword == "v";
