@@ -8,6 +8,7 @@
 
 #include <pcl/common/io.h>
 #include <pcl/common/point_tests.h>
+#include <pcl/surface/fan_mesh/cloud_positions.h>
 
 #include <gtest/gtest.h>
 
@@ -16,6 +17,7 @@
 #include "io/printable_text.h"
 #include "mesh_io_test_support.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -177,6 +179,16 @@ TEST (MeshIo, HeadersThatCrashPclsReadersAreRefused)
       {"many_ascii_points.pcd",
        binary_header +
            "WIDTH 100000000\nHEIGHT 1\nPOINTS 100000000\nDATA ascii\n0 0 0\n"},
+      // Found by fuzz_load_pcd: PCL reads its header on into binary data that begin
+      // with a header line (after empty lines, blanks, comments; a keyword as a
+      // prefix).
+      {"columns_in_data.pcd",
+       binary_header + "WIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA binary\nCOLUMNS a b c d\n" +
+           std::string (40, '\0')},
+      {"width_in_data.pcd",
+       binary_header +
+           "WIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA binary\n\n# a\n\v WIDTHx 3\n" +
+           std::string (40, '\0')},
       {"negative.ply",
        "ply\nformat binary_little_endian 1.0\nelement vertex -5\nproperty float "
        "x\nproperty float y\n"
@@ -187,6 +199,44 @@ TEST (MeshIo, HeadersThatCrashPclsReadersAreRefused)
        "float x\nproperty float y\n"
        "property float z\nend_header\n" +
            std::string (200, '\0')},
+      // Found by fuzz_load_ply: a list of the vertices longer than the first one's.
+      {"vertex_list.ply",
+       "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float "
+       "y\nproperty float z\nproperty list uchar int vertex_indices\nend_header\n"
+       "0 0 0 1 7\n1 0 0 3 1 2 3\n"},
+      // Found by fuzz_load_ply: a uchar blue without a red before it (PCL packs the
+      // colours into an rgb field a red makes, and writes past the points), and the
+      // like: a blue before its red, two blues to one red.
+      {"blue_without_red.ply",
+       "ply\nformat binary_little_endian 1.0\nelement vertex 2\nproperty uchar "
+       "green\nproperty uchar blue\nend_header\n" +
+           std::string (4, '\x10')},
+      {"blue_before_x.ply",
+       "ply\nformat ascii 1.0\nelement vertex 2\nproperty uchar blue\nproperty float "
+       "x\nproperty float y\nproperty float z\nend_header\n1 0 0 0\n2 1 1 1\n"},
+      {"blue_green_red.ply", // the second vertex's blue is written where the first's
+                             // red is
+       "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float "
+       "y\nproperty float z\nproperty uchar blue\nproperty uchar green\nproperty uchar "
+       "red\nend_header\n0 0 0 1 2 3\n1 1 1 1 2 3\n"},
+      {"two_blues.ply",
+       "ply\nformat ascii 1.0\nelement vertex 1\nproperty uchar red\nproperty uchar "
+       "blue\nproperty uchar diffuse_blue\nproperty float x\nproperty float "
+       "y\nproperty float z\nend_header\n1 2 3 0 0 0\n"},
+      // Found by fuzz_load_obj: a line of blanks before the first vertex.
+      {"blank_line.obj", " \nv 1 2 3\nv 2 3 4\nv 3 4 6\n"},
+      {"carriage_return.obj", "\r\nv 1 2 3\nv 2 3 4\nv 3 4 6\n"},
+      // Found by fuzz_load_obj: a line of blanks anywhere; PCL reads words of it that
+      // it has not (after a vertex it writes past the points, after a long word it
+      // reads freed memory).
+      {"blank_after_vertex.obj", "v 1 2 3\nv 2 3 4\nv 3 4 6\n \n"},
+      {"tab_after_empty_line.obj", "v 1 2 3\nv 2 3 4\n\n\t\nv 3 4 6\n"},
+      {"blank_after_long_word.obj",
+       "v 1 2 3\nv 2 3 4\nv 3 4 6\nusemtl a_long_material_name\n \n"},
+      // Found by fuzz_load_obj: a material library that is a folder (PCL reads it
+      // forever), named or cut to it by a NUL byte.
+      {"material_folder.obj", "mtllib .\nv 1 2 3\nv 2 3 4\nv 3 4 6\n"},
+      {"material_nul.obj", std::string ("mtllib# \0\"x\nv 1 2 3\nv 2 3 4\n", 28)},
   };
   pcl::PointCloud<pcl::PointXYZ> cloud;
   for (const auto& file : files) {
@@ -197,6 +247,133 @@ TEST (MeshIo, HeadersThatCrashPclsReadersAreRefused)
     EXPECT_NE (error.find ("cannot parse"), std::string::npos)
         << file.first << ": " << error;
   }
+}
+
+TEST (MeshIo, PlyColoursPclReadsAreNotRefused)
+{
+  // The colour layouts PCL 1.13 reads, besides the refused ones above: its points keep
+  // their coordinates.
+  const std::string xyz = "property float x\nproperty float y\nproperty float z\n";
+  const std::vector<std::pair<std::string, std::string>> layouts = {
+      {"rgb.ply",
+       xyz + "property uchar red\nproperty uchar green\nproperty uchar blue\n"},
+      {"rgba.ply",
+       xyz + "property uchar red\nproperty uchar green\nproperty uchar blue\nproperty "
+             "uchar alpha\n"},
+      {"diffuse_first.ply",
+       "property uchar diffuse_red\nproperty uchar diffuse_green\nproperty uchar "
+       "diffuse_blue\n" +
+           xyz},
+      {"green_only.ply", xyz + "property uchar green\n"},
+      {"float_colours.ply",
+       "property float blue\nproperty float alpha\n" + xyz + "property int rgb\n"},
+  };
+  for (const auto& layout : layouts) {
+    const std::string file =
+        "ply\nformat ascii 1.0\nelement vertex 2\n" + layout.second;
+    const std::size_t values = std::count (file.begin(), file.end(), '\n') - 3;
+    std::string rows;
+    for (int row = 1; row <= 2; ++row) {
+      std::vector<std::string> words (values, std::to_string (row));
+      const std::size_t x = layout.first == "diffuse_first.ply"   ? 3
+                            : layout.first == "float_colours.ply" ? 2
+                                                                  : 0;
+      for (std::size_t axis = 0; axis < 3; ++axis)
+        words[x + axis] = std::to_string (10 * row + static_cast<int> (axis));
+      for (const std::string& word : words)
+        rows += word + " ";
+      rows += "\n";
+    }
+    pcl::PCLPointCloud2 blob;
+    pcl::PointCloud<pcl::PointXYZ> cloud;
+    ASSERT_TRUE (loadsText (layout.first, file + "end_header\n" + rows, blob, cloud))
+        << layout.first;
+    ASSERT_EQ (cloud.size(), 2u) << layout.first;
+    for (int row = 1; row <= 2; ++row)
+      EXPECT_EQ (cloud[row - 1].getVector3fMap(),
+                 Eigen::Vector3f (10.0f * row, 10.0f * row + 1, 10.0f * row + 2))
+          << layout.first << " row " << row;
+  }
+}
+
+TEST (MeshIo, ObjMaterialLibrariesThatAreFilesOrMissingAreRead)
+{
+  // PCL reads a material library that is a file and warns about a missing one: neither
+  // is refused, and the vertices load.
+  write (scratch ("points.mtl"), "newmtl a\nKd 1 0.5 0\n");
+  for (const std::string library : {"points.mtl", "missing.mtl"}) {
+    pcl::PCLPointCloud2 blob;
+    pcl::PointCloud<pcl::PointXYZ> cloud;
+    ASSERT_TRUE (loadsText ("with_" + library + ".obj",
+                            "mtllib " + library + "\nv 1 2 3\nv 2 3 4\nv 3 4 6\n",
+                            blob,
+                            cloud))
+        << library;
+    ASSERT_EQ (cloud.size(), 3u) << library;
+    EXPECT_EQ (cloud[2].getVector3fMap(), Eigen::Vector3f (3, 4, 6)) << library;
+  }
+}
+
+TEST (MeshIo, CoordinatesOfNoKnownTypeOrOutsideAPointAreNotRead)
+{
+  // Found by fuzz_load_pcd: no TYPE line and SIZE 1 for y and z; the positions read a
+  // float past the last point. Such a file is refused, and positionsOf reads nothing.
+  const std::string path = scratch ("size_one.pcd");
+  write (
+      path,
+      "VERSION 0.7\nFIELDS x y z rgb\nSIZE 4 1 1 1\nWIDTH 4\nHEIGHT 1\nVIEWPOINT 1 2 3 "
+      "1 0 0 0\nPOINTS 4\nDATA ascii\n0 0 0 255\n1 0 0 65280\nnan nan nan 0\n0 1 0 "
+      "16711680\n");
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  std::string error;
+  EXPECT_FALSE (fan_mesh_tools::loadCloud (path, cloud, error));
+  EXPECT_NE (error.find ("x, y, z fields"), std::string::npos) << error;
+
+  pcl::PCLPointCloud2 blob;
+  blob.width = 2;
+  blob.height = 1;
+  blob.point_step = 12;
+  blob.row_step = 24;
+  blob.data.assign (24, 0);
+  for (std::uint32_t a = 0; a < 3; ++a) {
+    blob.fields.emplace_back();
+    blob.fields.back().name = std::string (1, static_cast<char> ('x' + a));
+    blob.fields.back().offset = 4 * a;
+    blob.fields.back().datatype = pcl::PCLPointField::FLOAT32;
+    blob.fields.back().count = 1;
+  }
+  EXPECT_EQ (pcl::fan_mesh::positionsOf (blob).size(), 2u);
+  pcl::PCLPointCloud2 beyond = blob; // z's float ends past the point
+  beyond.fields[2].offset = 9;
+  EXPECT_TRUE (pcl::fan_mesh::positionsOf (beyond).empty());
+  pcl::PCLPointCloud2 unknown = blob; // no known type
+  unknown.fields[2].datatype = 0;
+  EXPECT_TRUE (pcl::fan_mesh::positionsOf (unknown).empty());
+  pcl::PCLPointCloud2 short_rows = blob; // rows shorter than their points
+  short_rows.row_step = 20;
+  short_rows.data.assign (20, 0);
+  EXPECT_TRUE (pcl::fan_mesh::positionsOf (short_rows).empty());
+}
+
+TEST (MeshIo, BinaryPcdDataThatBeginLikeACommentAreRead)
+{
+  // PCL skips a first data line that looks like a comment and stops at the next: the
+  // points are read from DATA on, as they are.
+  pcl::PCLPointCloud2 blob;
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  const float values[6] = {0.0f, 1.0f, 2.0f, 3.0f, 4.0f, 5.0f};
+  std::string data (reinterpret_cast<const char*> (values), sizeof (values));
+  data[0] = '#'; // x of the first point: 0x23 in its lowest byte, a tiny float
+  ASSERT_TRUE (
+      loadsText ("hash_data.pcd",
+                 "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 "
+                 "1\nWIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA binary\n" +
+                     data,
+                 blob,
+                 cloud));
+  ASSERT_EQ (cloud.size(), 2u);
+  EXPECT_EQ (cloud[1].getVector3fMap(), Eigen::Vector3f (3, 4, 5));
+  EXPECT_FLOAT_EQ (cloud[0].y, 1.0f);
 }
 
 TEST (MeshIo, TextValuesThatAreNoNumbersAreRefused)
