@@ -189,6 +189,12 @@ TEST (MeshIo, HeadersThatCrashPclsReadersAreRefused)
        binary_header +
            "WIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA binary\n\n# a\n\v WIDTHx 3\n" +
            std::string (40, '\0')},
+      // PCL ends the header at a line it does not know, and reads on by the header
+      // so far (found by fuzz_load_pcd: its ASCII reader wrote past a point).
+      {"unknown_line.pcd",
+       "VERSION 0.7\nFIELDS x y z w\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1\n"
+       "SIZES 4 4 4\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\n"
+       "HEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n"},
       {"negative.ply",
        "ply\nformat binary_little_endian 1.0\nelement vertex -5\nproperty float "
        "x\nproperty float y\n"

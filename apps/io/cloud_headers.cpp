@@ -130,7 +130,7 @@ fan_mesh_tools::readPcdHeader (std::istream& in, PcdHeader& header, std::string&
       continue;
     const std::string& key = words[0];
     const std::vector<std::string> values (words.begin() + 1, words.end());
-    if (key == "FIELDS")
+    if (key == "FIELDS" || key == "COLUMNS")
       names = values;
     else if (key == "SIZE")
       sizes = values;
@@ -151,6 +151,12 @@ fan_mesh_tools::readPcdHeader (std::istream& in, PcdHeader& header, std::string&
         return (false);
       }
       header.has_points = header.has_points || key == "POINTS";
+    }
+    else if (key != "VERSION" && key != "VIEWPOINT" && key[0] != '#') {
+      // PCL's reader ends the header at such a line, and would read the rest as data
+      // by a header other than this one.
+      error = "the header has a line PCL does not read before DATA: '" + line + "'";
+      return (false);
     }
   }
   header.lines = lines.count();
