@@ -331,6 +331,18 @@ outcomeOf (const Figures& f)
   return (std::to_string (f.run.triangles) + " triangles");
 }
 
+/** A case's time and memory over the plain scan's. */
+struct Ratios {
+  double time = 0.0, memory = 0.0;
+};
+
+Ratios
+ratiosOf (const Run& hostile, const Run& plain)
+{
+  return {hostile.seconds / plain.seconds,
+          hostile.megabytes / std::max (plain.megabytes, 1e-3)};
+}
+
 /** Growth of \a later's time over \a earlier's, at sizes \a n1 and \a n0, against n
  * log n's. */
 double
@@ -386,10 +398,11 @@ main (int argc, char** argv)
   const std::vector<Case> cases = hostileCases();
   const Case& plain = cases.front();
   measure (plain, sizes.front(), 1); // a first run warms the machine up
-  std::printf (
+  const char* const table_head =
       "| case | size | points | time s | plain's s | x plain | MB | plain's MB | "
       "x plain | outcome | plain's triangles | growth / n log n (plain's) |\n"
-      "|---|---:|---:|---:|---:|---:|---:|---:|---:|---|---|---:|\n");
+      "|---|---:|---:|---:|---:|---:|---:|---:|---:|---|---|---:|\n";
+  std::printf ("%s", table_head);
   bool all_hold = true;
   // The plain scan is measured again beside each case, just before it.
   const auto measurePair =
@@ -397,72 +410,65 @@ main (int argc, char** argv)
         reference = measure (plain, n, runs);
         hostile = measure (c, n, runs);
       };
+  // One row of the table; whether the case holds its time bound and its outcome.
+  const auto printRow = [] (const Case& c,
+                            std::size_t n,
+                            const Figures& hostile,
+                            const Figures& reference,
+                            double time_bound,
+                            const char* growth) {
+    const Run &h = hostile.run, &p = reference.run;
+    const Ratios ratios = ratiosOf (h, p);
+    const char* same = !c.same_as_plain           ? "-"
+                       : h.checksum == p.checksum ? "same"
+                                                  : "DIFFERENT";
+    std::printf (
+        "| %s | %zu | %zu | %.3f | %.3f | %.2f | %.1f | %.1f | %.2f | %s | %s | "
+        "%s |\n",
+        c.name.c_str(),
+        n,
+        h.points,
+        h.seconds,
+        p.seconds,
+        ratios.time,
+        h.megabytes,
+        p.megabytes,
+        ratios.memory,
+        outcomeOf (hostile).c_str(),
+        same,
+        growth);
+    std::fflush (stdout);
+    return (hostile.ok && reference.ok && ratios.time <= time_bound &&
+            (h.triangles > 0) == c.has_surface && std::strcmp (same, "DIFFERENT") != 0);
+  };
   for (const Case& c : cases) {
     std::vector<Figures> hostile (sizes.size()), reference (sizes.size());
     for (std::size_t s = 0; s < sizes.size(); ++s) {
       measurePair (c, sizes[s], hostile[s], reference[s]);
-      const Run &h = hostile[s].run, &p = reference[s].run;
-      const double time_ratio = h.seconds / p.seconds,
-                   memory_ratio = h.megabytes / std::max (p.megabytes, 1e-3);
-      const char* same = !c.same_as_plain           ? "-"
-                         : h.checksum == p.checksum ? "same"
-                                                    : "DIFFERENT";
       char growth[64] = "";
       if (s + 1 == sizes.size() && sizes.size() > 1) {
         const double n0 = static_cast<double> (sizes.front()),
                      n1 = static_cast<double> (sizes.back());
-        const double hostile_growth =
-                         growthOverNLogN (hostile[0].run.seconds, h.seconds, n0, n1),
-                     plain_growth =
-                         growthOverNLogN (reference[0].run.seconds, p.seconds, n0, n1);
+        const double hostile_growth = growthOverNLogN (
+                         hostile[0].run.seconds, hostile[s].run.seconds, n0, n1),
+                     plain_growth = growthOverNLogN (
+                         reference[0].run.seconds, reference[s].run.seconds, n0, n1);
         std::snprintf (
             growth, sizeof (growth), "%.2f (%.2f)", hostile_growth, plain_growth);
         // The machine's own growth (caches) is the plain scan's.
         all_hold = all_hold && hostile_growth <= std::max (1.0, plain_growth) * 1.1;
       }
-      all_hold = all_hold && hostile[s].ok && reference[s].ok && time_ratio <= 2.0 &&
-                 (h.triangles > 0) == c.has_surface &&
-                 std::strcmp (same, "DIFFERENT") != 0;
-      std::printf (
-          "| %s | %zu | %zu | %.3f | %.3f | %.2f | %.1f | %.1f | %.2f | %s | %s | "
-          "%s |\n",
-          c.name.c_str(),
-          sizes[s],
-          h.points,
-          h.seconds,
-          p.seconds,
-          time_ratio,
-          h.megabytes,
-          p.megabytes,
-          memory_ratio,
-          outcomeOf (hostile[s]).c_str(),
-          same,
-          growth);
-      std::fflush (stdout);
+      all_hold =
+          printRow (c, sizes[s], hostile[s], reference[s], 2.0, growth) && all_hold;
     }
   }
   if (stray_points > 0) {
+    // One far point beside a larger scan: within 1.1x the time and the memory.
     Figures hostile, reference;
     measurePair (cases[3], stray_points, hostile, reference);
-    const Run &h = hostile.run, &p = reference.run;
-    const double time_ratio = h.seconds / p.seconds,
-                 memory_ratio = h.megabytes / std::max (p.megabytes, 1e-3);
-    const bool same = hostile.ok && reference.ok && h.checksum == p.checksum;
-    std::printf (
-        "\none point at (1e9, 1e9, 1e9) beside a %zu-point sphere scan: time "
-        "%.3f s against %.3f s (%.2fx), memory %.1f MB against %.1f MB (%.2fx), "
-        "%zu triangles against %zu, %s\n",
-        p.points,
-        h.seconds,
-        p.seconds,
-        time_ratio,
-        h.megabytes,
-        p.megabytes,
-        memory_ratio,
-        h.triangles,
-        p.triangles,
-        same ? "the same in order" : "DIFFERENT");
-    all_hold = all_hold && same && time_ratio <= 1.1 && memory_ratio <= 1.1;
+    std::printf ("\n%s", table_head);
+    all_hold = printRow (cases[3], stray_points, hostile, reference, 1.1, "") &&
+               ratiosOf (hostile.run, reference.run).memory <= 1.1 && all_hold;
   }
   std::printf ("\n%s\n",
                all_hold
