@@ -4,7 +4,9 @@
 # given seconds (default 10: about a minute for the six, as CI runs it). Fails on any crash,
 # leak, timeout, out-of-memory or sanitizer report; the input that caused it is kept in
 # build-fuzz/artifacts/<target>/. The committed corpus is never written. doc/fuzzing.md.
-# FUZZ_BUILD_JOBS sets the build's parallel jobs (default 2).
+# FUZZ_BUILD_JOBS sets the build's parallel jobs (default 2). FUZZ_SEED fixes libFuzzer's seed
+# (default 0: a new one each run): CI fixes it, so that a run tries the inputs of the runs before
+# it in the same order, and one at least as long that passed vouches for it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${1:-10}"
@@ -35,7 +37,7 @@ for target in "${targets[@]}"; do
   cp fuzz/corpus/"$target"/* "$work/corpus/"
   status=0
   TMPDIR="$PWD/$work/tmp" "$build/fuzz/$target" "$work/corpus" \
-    -max_total_time="$seconds" -timeout=30 -rss_limit_mb=2048 -print_final_stats=1 \
+    -max_total_time="$seconds" -seed="${FUZZ_SEED:-0}" -timeout=30 -rss_limit_mb=2048 -print_final_stats=1 \
     -artifact_prefix="$build/artifacts/$target/" > "$work/log" 2>&1 || status=$?
   # Belt and braces: a sanitizer report that did not stop the run fails it too.
   if [ "$status" -ne 0 ] || grep -qE "runtime error:|ERROR: (Address|Leak|Undefined)Sanitizer" "$work/log"; then

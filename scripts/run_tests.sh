@@ -9,5 +9,5 @@ cmake -S . -B build-test -DCMAKE_BUILD_TYPE=Release -DPCL_FAN_MESH_BUILD_TESTS=O
 cmake --build build-test -j2
 ctest --test-dir build-test --output-on-failure -j2
 bash scripts/run_sanitizers.sh address # the fast tests under ASan + UBSan (doc/sanitizers.md)
-bash scripts/run_fuzzers.sh 10 # each fuzz target 10 s, ASan + UBSan (doc/fuzzing.md)
+FUZZ_SEED=1 bash scripts/run_fuzzers.sh 10 # each fuzz target 10 s, ASan + UBSan (doc/fuzzing.md)
 bash scripts/check_quick_start.sh

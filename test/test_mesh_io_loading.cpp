@@ -195,6 +195,15 @@ TEST (MeshIo, HeadersThatCrashPclsReadersAreRefused)
        "VERSION 0.7\nFIELDS x y z w\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1\n"
        "SIZES 4 4 4\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\n"
        "HEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n"},
+      // PCL lays out the fields by SIZE, then widens them by COUNT: a COUNT before SIZE
+      // leaves a field of 2 values room for 1 (its ASCII reader wrote past a point).
+      {"count_before_size.pcd",
+       "VERSION 0.7\nFIELDS x y z w\nCOUNT 1 1 1 2\nSIZE 4 4 4 4\nTYPE F F F F\nWIDTH "
+       "1\n"
+       "HEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3 4 5\n"},
+      {"two_size_lines.pcd",
+       "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nSIZE 4 4 4\nWIDTH 1\n"
+       "HEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n"},
       {"negative.ply",
        "ply\nformat binary_little_endian 1.0\nelement vertex -5\nproperty float "
        "x\nproperty float y\n"

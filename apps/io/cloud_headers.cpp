@@ -124,12 +124,28 @@ fan_mesh_tools::readPcdHeader (std::istream& in, PcdHeader& header, std::string&
   HeaderLines lines (in);
   std::vector<std::string> names, sizes, types, counts;
   bool data_seen = false;
+  int layout_line = -1; // FIELDS, SIZE, TYPE, COUNT: the last of them read
   for (std::string line; !data_seen && lines.next (line);) {
     const std::vector<std::string> words = wordsOf (line);
     if (words.empty())
       continue;
     const std::string& key = words[0];
     const std::vector<std::string> values (words.begin() + 1, words.end());
+    // PCL's reader lays the fields out line by line (SIZE sets the offsets, COUNT
+    // widens them by SIZE's values): in another order, or twice, it lays out fewer
+    // bytes than it writes.
+    const int layout = key == "FIELDS" || key == "COLUMNS" ? 0
+                       : key == "SIZE"                     ? 1
+                       : key == "TYPE"                     ? 2
+                       : key == "COUNT"                    ? 3
+                                                           : -1;
+    if (layout >= 0 && layout <= layout_line) {
+      error = "the header's FIELDS, SIZE, TYPE and COUNT lines must come once each, in "
+              "that order: '" +
+              line + "'";
+      return (false);
+    }
+    layout_line = std::max (layout_line, layout);
     if (key == "FIELDS" || key == "COLUMNS")
       names = values;
     else if (key == "SIZE")
