@@ -332,7 +332,9 @@ TEST (MeshIo, ObjMaterialLibrariesThatAreFilesOrMissingAreRead)
 TEST (MeshIo, CoordinatesOfNoKnownTypeOrOutsideAPointAreNotRead)
 {
   // Found by fuzz_load_pcd: no TYPE line and SIZE 1 for y and z; the positions read a
-  // float past the last point. Such a file is refused, and positionsOf reads nothing.
+  // float past the last point, and PCL's ASCII reader, which takes each field for a
+  // float, wrote past it (found under valgrind). Such a file is refused before PCL
+  // reads it, and positionsOf reads nothing of such a layout.
   const std::string path = scratch ("size_one.pcd");
   write (
       path,
@@ -342,7 +344,14 @@ TEST (MeshIo, CoordinatesOfNoKnownTypeOrOutsideAPointAreNotRead)
   pcl::PointCloud<pcl::PointXYZ> cloud;
   std::string error;
   EXPECT_FALSE (fan_mesh_tools::loadCloud (path, cloud, error));
-  EXPECT_NE (error.find ("x, y, z fields"), std::string::npos) << error;
+  EXPECT_NE (error.find ("no TYPE line"), std::string::npos) << error;
+  EXPECT_NE (error.find ("SIZE is 1 of field 'y'"), std::string::npos) << error;
+  const std::string floats = scratch ("no_type.pcd"); // all fields of SIZE 4: read
+  write (floats,
+         "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA "
+         "ascii\n1 2 3\n");
+  ASSERT_TRUE (fan_mesh_tools::loadCloud (floats, cloud, error)) << error;
+  EXPECT_EQ (cloud[0].getVector3fMap(), Eigen::Vector3f (1, 2, 3));
 
   pcl::PCLPointCloud2 blob;
   blob.width = 2;

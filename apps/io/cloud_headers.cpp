@@ -206,6 +206,13 @@ fan_mesh_tools::readPcdHeader (std::istream& in, PcdHeader& header, std::string&
         : field.type == "I" || field.type == "U"
             ? field.size == 1 || field.size == 2 || field.size == 4 || field.size == 8
             : false;
+    // With no TYPE line PCL's reader takes every field for a 4-byte float, and its
+    // ASCII reader writes 4 bytes into a field of SIZE 1 or 2, past the last point.
+    if (types.empty() && field.size != 4) {
+      error = "no TYPE line, so PCL reads every field as a 4-byte float, but SIZE is " +
+              sizes[f] + of;
+      return (false);
+    }
     if (f < types.size() && !sized) {
       error = "unusable TYPE '" + field.type + "' of SIZE " + sizes[f] + of +
               " (F of 4 or 8 bytes, I or U of 1, 2, 4 or 8)";
