@@ -201,6 +201,16 @@ TEST (MeshIo, HeadersThatCrashPclsReadersAreRefused)
        "VERSION 0.7\nFIELDS x y z w\nCOUNT 1 1 1 2\nSIZE 4 4 4 4\nTYPE F F F F\nWIDTH "
        "1\n"
        "HEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3 4 5\n"},
+      // PCL sizes the data at POINTS by the layout so far: the COUNT after it left a
+      // point of 7 doubles room for 4 (found under valgrind; the tool aborted).
+      {"points_before_size.pcd",
+       "VERSION 0.7\nFIELDS x y z w\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nSIZE 8 8 8 8\nTYPE F "
+       "F F "
+       "F\nCOUNT 1 1 1 4\nDATA ascii\n1 2 3 4 5 6 7\n"},
+      // PCL counts the values split at blanks, then reads them as a stream.
+      {"vertical_tab.pcd",
+       "VERSION 0.7\nFIELDS x y z\nSIZE 8\v4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH "
+       "1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n"},
       {"two_size_lines.pcd",
        "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nSIZE 4 4 4\nWIDTH 1\n"
        "HEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n"},
@@ -652,7 +662,12 @@ TEST (MeshIo, HeaderParsersGiveTheLayoutAndWhereTheDataBegin)
       {{"WIDTH -5\nDATA binary\n", "WIDTH is not a whole number"},
        {"SIZE 4 4\nCOUNT 1\nDATA binary\n", "no usable SIZE and COUNT"},
        {"SIZE 4 16\nDATA binary\n", "unusable SIZE or COUNT"},
-       {"FIELDS x y z\n", "no DATA line"}});
+       {"FIELDS x y z\n", "no DATA line"},
+       {"FIELDS x y z\nSIZE 4 4 4\nWIDTH 2\nPOINTS 1\nDATA ascii\n",
+        "is not POINTS (1)"},
+       {"FIELDS x y\nSIZE 4 2\nDATA binary\n", "no TYPE line"},
+       {"FIELDS x\nPOINTS 1\nSIZE 4\nDATA ascii\n", "before WIDTH and POINTS"},
+       {"FIELDS x\fy\nSIZE 4 4\nDATA ascii\n", "a form feed"}});
   expectHeadersRefused (
       fan_mesh_tools::readPlyHeader,
       {{"ply\nelement vertex -5\nend_header\n", "unusable count '-5'"},

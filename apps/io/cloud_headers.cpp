@@ -125,12 +125,19 @@ fan_mesh_tools::readPcdHeader (std::istream& in, PcdHeader& header, std::string&
   std::vector<std::string> names, sizes, types, counts;
   bool data_seen = false;
   int layout_line = -1; // FIELDS, SIZE, TYPE, COUNT: the last of them read
+  bool width_seen = false;
   for (std::string line; !data_seen && lines.next (line);) {
     const std::vector<std::string> words = wordsOf (line);
     if (words.empty())
       continue;
     const std::string& key = words[0];
     const std::vector<std::string> values (words.begin() + 1, words.end());
+    // PCL's reader counts a line's values split at blanks, tabs and carriage returns,
+    // but reads them as a stream, which splits at vertical tabs and form feeds too.
+    if (key[0] != '#' && line.find_first_of ("\v\f") != std::string::npos) {
+      error = "the header line has a vertical tab or a form feed: '" + line + "'";
+      return (false);
+    }
     // PCL's reader lays the fields out line by line (SIZE sets the offsets, COUNT
     // widens them by SIZE's values): in another order, or twice, it lays out fewer
     // bytes than it writes.
@@ -142,6 +149,13 @@ fan_mesh_tools::readPcdHeader (std::istream& in, PcdHeader& header, std::string&
     if (layout >= 0 && layout <= layout_line) {
       error = "the header's FIELDS, SIZE, TYPE and COUNT lines must come once each, in "
               "that order: '" +
+              line + "'";
+      return (false);
+    }
+    // It sizes the data at POINTS, and the rows at WIDTH, by the layout so far.
+    if (layout >= 0 && (width_seen || header.has_points)) {
+      error = "the header's FIELDS, SIZE, TYPE and COUNT lines must come before WIDTH "
+              "and POINTS: '" +
               line + "'";
       return (false);
     }
@@ -167,6 +181,7 @@ fan_mesh_tools::readPcdHeader (std::istream& in, PcdHeader& header, std::string&
         return (false);
       }
       header.has_points = header.has_points || key == "POINTS";
+      width_seen = width_seen || key == "WIDTH";
     }
     else if (key != "VERSION" && key != "VIEWPOINT" && key[0] != '#') {
       // PCL's reader ends the header at such a line, and would read the rest as data
@@ -179,6 +194,14 @@ fan_mesh_tools::readPcdHeader (std::istream& in, PcdHeader& header, std::string&
   header.data_offset = lines.offset();
   if (!data_seen) {
     error = lines.endMissing ("not a PCD file (no DATA line)");
+    return (false);
+  }
+  // PCL's reader takes WIDTH for POINTS when neither WIDTH nor HEIGHT is given.
+  if (header.has_points && width_seen &&
+      header.width * header.height != header.points) {
+    error = "WIDTH x HEIGHT (" + std::to_string (header.width) + " x " +
+            std::to_string (header.height) + ") is not POINTS (" +
+            std::to_string (header.points) + ")";
     return (false);
   }
   if (header.data != "ascii" && header.data != "binary" &&
