@@ -176,6 +176,12 @@ TEST (MeshIo, HeadersThatCrashPclsReadersAreRefused)
       {"many_points.pcd",
        binary_header +
            "WIDTH 100000000\nHEIGHT 1\nPOINTS 100000000\nDATA binary\n0123456789ab"},
+      // Found by fuzz_load_pcd: PCL allocates at each POINTS line, the first here of
+      // 40,000,000,093 points of 24 bytes.
+      {"two_points_lines.pcd",
+       "VERSION 0.7\nFIELDS x y z\nSIZE 8 8 8\nTYPE F F F\nWIDTH 1\nPOINTS "
+       "040000000093\nPOINTS 1\nDATA binary\n" +
+           std::string (24, '\0')},
       {"many_ascii_points.pcd",
        binary_header +
            "WIDTH 100000000\nHEIGHT 1\nPOINTS 100000000\nDATA ascii\n0 0 0\n"},
@@ -667,7 +673,11 @@ TEST (MeshIo, HeaderParsersGiveTheLayoutAndWhereTheDataBegin)
         "is not POINTS (1)"},
        {"FIELDS x y\nSIZE 4 2\nDATA binary\n", "no TYPE line"},
        {"FIELDS x\nPOINTS 1\nSIZE 4\nDATA ascii\n", "before WIDTH and POINTS"},
-       {"FIELDS x\fy\nSIZE 4 4\nDATA ascii\n", "a form feed"}});
+       {"FIELDS x\fy\nSIZE 4 4\nDATA ascii\n", "a form feed"},
+       {"FIELDS x\nSIZE 4\nPOINTS 40000000093\nPOINTS 1\nDATA ascii\n",
+        "gives POINTS twice"},
+       {"FIELDS x\nSIZE 4\nWIDTH 1\nHEIGHT 1\nHEIGHT 1\nDATA ascii\n",
+        "gives HEIGHT twice"}});
   expectHeadersRefused (
       fan_mesh_tools::readPlyHeader,
       {{"ply\nelement vertex -5\nend_header\n", "unusable count '-5'"},

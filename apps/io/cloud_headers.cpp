@@ -125,7 +125,7 @@ fan_mesh_tools::readPcdHeader (std::istream& in, PcdHeader& header, std::string&
   std::vector<std::string> names, sizes, types, counts;
   bool data_seen = false;
   int layout_line = -1; // FIELDS, SIZE, TYPE, COUNT: the last of them read
-  bool width_seen = false;
+  bool width_seen = false, height_seen = false;
   for (std::string line; !data_seen && lines.next (line);) {
     const std::vector<std::string> words = wordsOf (line);
     if (words.empty())
@@ -180,6 +180,15 @@ fan_mesh_tools::readPcdHeader (std::istream& in, PcdHeader& header, std::string&
         error = key + " is not a whole number: '" + line + "'";
         return (false);
       }
+      // PCL's reader allocates the data at each POINTS line.
+      const bool repeated = key == "WIDTH"    ? width_seen
+                            : key == "HEIGHT" ? height_seen
+                                              : header.has_points;
+      if (repeated) {
+        error = "the header gives " + key + " twice: '" + line + "'";
+        return (false);
+      }
+      height_seen = height_seen || key == "HEIGHT";
       header.has_points = header.has_points || key == "POINTS";
       width_seen = width_seen || key == "WIDTH";
     }
