@@ -89,6 +89,10 @@ printHelp (const char* name)
       "    -smooth_mu M         Taubin's mu, [%g, -lambda) (default %.4g)\n"
       "    -smooth_normal_sigma DEG  geometric weights: normal deviation sigma, %s "
       "(default %.0f)\n"
+      "    -smooth_rays         move the points only along their rays from the "
+      "sensor (PCD VIEWPOINT, PLY\n"
+      "                         camera; the origin when the file has none), where "
+      "range noise lies (default off)\n"
       "    -threads N           threads of smoothing and meshing, %s, 0 = all cores; "
       "the mesh is the same for\n"
       "                         any N (default 0)\n"
@@ -234,6 +238,7 @@ readOptions (int argc, char** argv, Options& o)
       .number ("-smooth_lambda", o.smooth_lambda)
       .number ("-smooth_mu", o.smooth_mu)
       .number ("-smooth_normal_sigma", o.smooth_normal_sigma)
+      .flag ("-smooth_rays", o.smooth_rays)
       .number ("-threads", o.threads)
       .numberOr (
           "-batch_points", o.batch_points, "auto", Reconstruction::automatic_batches)
@@ -344,6 +349,7 @@ configureSmoothing (const Options& o, Smoothing& smoothing)
   smoothing.setWeighting (o.smooth_weights == "geometric"
                               ? Smoothing::Weighting::geometric
                               : Smoothing::Weighting::uniform);
+  smoothing.setAlongViewingRays (o.smooth_rays);
   return (true);
 }
 } // namespace pcl_fan_mesh_tool

@@ -36,7 +36,7 @@ struct Options {
               smooth_scheme = "taubin", smooth_weights = "uniform", png,
               png_size = "1280x960", edges = "auto", cam, viewer_cam;
   bool no_sharp_edge = false, no_tsr = false, skip_overlaps = false, ascii = false,
-       view = false, quiet = false, remove_outliers = false;
+       view = false, quiet = false, remove_outliers = false, smooth_rays = false;
 };
 
 /** Reads the command line into \a o. \return nothing when the tool goes on, else its

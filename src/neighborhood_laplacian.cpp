@@ -35,6 +35,12 @@ pcl::fan_mesh::NeighborhoodLaplacian::setGeometricSigmas (double distance_sigma,
 }
 
 void
+pcl::fan_mesh::NeighborhoodLaplacian::setMoveDirections (Positions directions)
+{
+  directions_ = std::move (directions);
+}
+
+void
 pcl::fan_mesh::NeighborhoodLaplacian::computeDistanceWeights()
 {
   // The distance weights come from the original positions, as a mesh's weights from its
@@ -71,6 +77,15 @@ pcl::fan_mesh::NeighborhoodLaplacian::laplacianOf (std::size_t i,
   if (!(weights > 0.0))
     return (Eigen::Vector3d::Zero());
   const Eigen::Vector3d mean = sum / weights;
+  if (!directions_.empty()) {
+    // Along the ray to the neighbours' plane: the normal part of the mean over the
+    // ray's cosine to the normal. The mean's part along the surface, which irregular
+    // sampling gives it, would move a point seen at an angle off the surface.
+    const Eigen::Vector3d& ray = directions_[i];
+    const double cosine = ray.dot (normals_[i]);
+    return (normals_[i].dot (mean) /
+            std::copysign (std::max (std::abs (cosine), min_ray_cosine), cosine) * ray);
+  }
   if (uniform)
     return (mean);
   return (normals_[i].dot (mean) * normals_[i]);
@@ -79,7 +94,7 @@ pcl::fan_mesh::NeighborhoodLaplacian::laplacianOf (std::size_t i,
 void
 pcl::fan_mesh::NeighborhoodLaplacian::step (double factor, LaplacianWeighting weighting)
 {
-  if (weighting == LaplacianWeighting::geometric &&
+  if ((weighting == LaplacianWeighting::geometric || !directions_.empty()) &&
       normals_.size() != positions_.size())
     estimateNormals();
 #pragma omp parallel for num_threads(pcl::fan_mesh::threadCount(threads_))

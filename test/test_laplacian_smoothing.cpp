@@ -4,12 +4,13 @@
  *
  * LaplacianSmoothing: noise goes down on planes and spheres, Taubin does not shrink
  * where the plain Laplacian does, geometric weights keep a cube's edges sharp where
- * uniform ones round them, other fields and NaN points are untouched, and bad input is
- * refused.
+ * uniform ones round them, moves along the viewing rays stay on them, other fields and
+ * NaN points are untouched, and bad input is refused.
  */
 
 #include <pcl/common/centroid.h>
 #include <pcl/common/eigen.h>
+#include <pcl/common/io.h>
 #include <pcl/common/point_tests.h>
 #include <pcl/surface/laplacian_smoothing.h>
 #include <pcl/conversions.h>
@@ -19,9 +20,13 @@
 #include "eval/scan_simulator.h"
 #include "fan_mesh_test_support.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <random>
+#include <string>
+#include <vector>
 
 namespace {
 using Cloud = pcl::PointCloud<pcl::PointXYZ>;
@@ -156,6 +161,99 @@ TEST (LaplacianSmoothing, NoisySphereScanComesAtLeastTwiceCloser)
     const double after =
         meanDistance (*sphere, smooth (cloud, Scheme::taubin, weighting, 10));
     EXPECT_LT (after, 0.5 * before) << "weighting " << int (weighting);
+  }
+}
+
+/** The largest distance of a point's new position from its viewing ray (from \a
+ * viewpoint_of (i) through its old position): 0, but for rounding, when every point
+ * moved along its ray. */
+template <typename PointT, typename ViewpointOf>
+double
+largestMoveAcrossRays (const pcl::PointCloud<PointT>& before,
+                       const pcl::PointCloud<PointT>& after,
+                       const ViewpointOf& viewpoint_of)
+{
+  double largest = 0.0;
+  for (std::size_t i = 0; i < before.size(); ++i) {
+    const Eigen::Vector3d p = before[i].getVector3fMap().template cast<double>();
+    const Eigen::Vector3d move = after[i].getVector3fMap().template cast<double>() - p;
+    const Eigen::Vector3d ray = (p - viewpoint_of (i)).normalized();
+    largest = std::max (largest, ray.cross (move).norm());
+  }
+  return (largest);
+}
+
+TEST (LaplacianSmoothing, AlongViewingRaysMovesEachPointOnItsOwnRay)
+{
+  // A sphere scanned from 8 views: each point carries its view's position.
+  const auto sphere = fan_mesh_tools::makeSphere (Eigen::Vector3d::Zero(), 1.0);
+  const auto views = fan_mesh_tools::viewsAround (*sphere, 8);
+  std::vector<std::uint32_t> view_of;
+  const Cloud scan =
+      fan_mesh_tools::scanToSize (*sphere, views, 40000, 0.01, 11, &view_of);
+  ASSERT_EQ (view_of.size(), scan.size());
+  pcl::PointCloud<pcl::PointWithViewpoint>::Ptr cloud (
+      new pcl::PointCloud<pcl::PointWithViewpoint>);
+  for (std::size_t i = 0; i < scan.size(); ++i) {
+    const Eigen::Vector3f vp = views[view_of[i]].position.cast<float>();
+    cloud->push_back (pcl::PointWithViewpoint (
+        scan[i].x, scan[i].y, scan[i].z, vp.x(), vp.y(), vp.z()));
+  }
+  const auto viewpoint = [&] (std::size_t i) { return (views[view_of[i]].position); };
+  pcl::LaplacianSmoothing<pcl::PointWithViewpoint> smoothing;
+  smoothing.setInputCloud (cloud);
+  smoothing.setIterations (10);
+  EXPECT_FALSE (smoothing.getAlongViewingRays());
+  pcl::PointCloud<pcl::PointWithViewpoint> free, along;
+  smoothing.process (free);
+  smoothing.setAlongViewingRays (true);
+  smoothing.process (along);
+  // Free moves slide across the rays; moves along them stay on them.
+  const double free_across = largestMoveAcrossRays (*cloud, free, viewpoint);
+  const double along_across = largestMoveAcrossRays (*cloud, along, viewpoint);
+  // (The sphere's spacing is about 0.018; floats near 1 round at 6e-8.)
+  EXPECT_GT (free_across, 1e-3);
+  EXPECT_LT (along_across, 1e-6);
+  // The noise goes as it does with free moves: at least halved.
+  Cloud along_xyz, before_xyz;
+  pcl::copyPointCloud (along, along_xyz);
+  pcl::copyPointCloud (*cloud, before_xyz);
+  EXPECT_LT (meanDistance (*sphere, along_xyz),
+             0.5 * meanDistance (*sphere, before_xyz));
+  RecordProperty ("along_largest_across", std::to_string (along_across));
+  RecordProperty ("free_largest_across", std::to_string (free_across));
+}
+
+TEST (LaplacianSmoothing, AlongViewingRaysOfAPointCloudStartAtItsSensorOrigin)
+{
+  // One view of a sphere, the view's position as the cloud's sensor origin, and a point
+  // at that origin (no ray: it stays).
+  const auto sphere = fan_mesh_tools::makeSphere (Eigen::Vector3d::Zero(), 1.0);
+  const auto views = fan_mesh_tools::viewsAround (*sphere, 1);
+  Cloud::Ptr cloud (
+      new Cloud (fan_mesh_tools::scanToSize (*sphere, views, 20000, 0.01, 5)));
+  const Eigen::Vector3f origin = views[0].position.cast<float>();
+  cloud->sensor_origin_ = Eigen::Vector4f (origin.x(), origin.y(), origin.z(), 0.0f);
+  cloud->push_back (pcl::PointXYZ (origin.x(), origin.y(), origin.z()));
+  Smoothing smoothing;
+  smoothing.setInputCloud (cloud);
+  smoothing.setIterations (10);
+  smoothing.setAlongViewingRays (true);
+  for (const Weighting weighting : {Weighting::uniform, Weighting::geometric}) {
+    smoothing.setWeighting (weighting);
+    Cloud out;
+    smoothing.process (out);
+    ASSERT_EQ (out.size(), cloud->size());
+    EXPECT_EQ (out.back().getVector3fMap(), origin) << int (weighting);
+    Cloud before = *cloud, after = out;
+    before.resize (before.size() - 1);
+    after.resize (after.size() - 1);
+    EXPECT_LT (largestMoveAcrossRays (
+                   before, after, [&] (std::size_t) { return (views[0].position); }),
+               1e-6)
+        << int (weighting);
+    EXPECT_LT (meanDistance (*sphere, after), 0.5 * meanDistance (*sphere, before))
+        << int (weighting);
   }
 }
 

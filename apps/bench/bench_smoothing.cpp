@@ -6,15 +6,22 @@
  * noise, then meshes the noisy cloud with FanMeshReconstruction unsmoothed, after
  * LaplacianSmoothing (the paper's plain Laplacian, Taubin, geometric weights) and after
  * PCL's MovingLeastSquares, and prints the times and the accuracy against the mesh in
- * one table. One thread; medians of the runs.
+ * one table. With -frames, it also smooths real sensor frames and prints how flat their
+ * largest plane comes out. One thread; medians of the runs.
  */
 
+#include <pcl/common/io.h>
+#include <pcl/common/point_tests.h>
 #include <pcl/console/print.h>
+#include <pcl/sample_consensus/ransac.h>
+#include <pcl/sample_consensus/sac_model_plane.h>
 #include <pcl/search/kdtree.h>
 #include <pcl/surface/fan_mesh.h>
 #include <pcl/surface/fan_mesh_parameters.h>
 #include <pcl/surface/laplacian_smoothing.h>
 #include <pcl/surface/mls.h>
+
+#include <Eigen/Eigenvalues>
 
 #include "eval/mesh_metrics.h"
 #include "eval/mesh_ray_caster.h"
@@ -26,9 +33,11 @@
 #include <algorithm>
 #include <cstdio>
 #include <functional>
+#include <map>
 #include <optional>
 #include <sstream>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace {
@@ -57,25 +66,157 @@ meanEdgeLength (const fan_mesh_tools::TriangleSoup& mesh)
                            std::max<std::size_t> (mesh.triangles.size(), 1))));
 }
 
+/** \a cloud's points with their viewpoints: each point's view in \a views by \a
+ * view_of. */
+pcl::PointCloud<pcl::PointWithViewpoint>
+withViewpoints (const Cloud& cloud,
+                const std::vector<fan_mesh_tools::ScanView>& views,
+                const std::vector<std::uint32_t>& view_of)
+{
+  pcl::PointCloud<pcl::PointWithViewpoint> out;
+  out.resize (cloud.size());
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const Eigen::Vector3f vp = views[view_of[i]].position.cast<float>();
+    out[i] = pcl::PointWithViewpoint (
+        cloud[i].x, cloud[i].y, cloud[i].z, vp.x(), vp.y(), vp.z());
+  }
+  return (out);
+}
+
+/** RMS distance of \a points of \a cloud to their least-squares plane. */
+double
+planeRms (const Cloud& cloud, const pcl::Indices& points)
+{
+  // Two passes in double: a one-pass float covariance of 200,000 points loses the
+  // millimetres.
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const pcl::index_t i : points)
+    centroid += cloud[i].getVector3fMap().cast<double>();
+  centroid /= static_cast<double> (points.size());
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  for (const pcl::index_t i : points) {
+    const Eigen::Vector3d d = cloud[i].getVector3fMap().cast<double>() - centroid;
+    covariance += d * d.transpose();
+  }
+  covariance /= static_cast<double> (points.size());
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver (covariance);
+  return (std::sqrt (std::max (0.0, solver.eigenvalues()[0])));
+}
+
+/** RMS distance of \a points of the organized \a cloud to the planes fitted to them
+ * tile by tile (\a tile x \a tile pixels; tiles with fewer than half their pixels among
+ * the points are left out): the plane's roughness, without its large-scale bends. */
+double
+tilePlaneRms (const Cloud& cloud, const pcl::Indices& points, int tile)
+{
+  std::map<std::pair<int, int>, pcl::Indices> tiles;
+  const int width = static_cast<int> (cloud.width);
+  for (const pcl::index_t i : points)
+    tiles[{i / width / tile, i % width / tile}].push_back (i);
+  double squares = 0.0;
+  std::size_t count = 0;
+  for (const auto& [key, members] : tiles)
+    if (2 * static_cast<int> (members.size()) >= tile * tile) {
+      const double rms = planeRms (cloud, members);
+      squares += rms * rms * static_cast<double> (members.size());
+      count += members.size();
+    }
+  return (count > 0 ? std::sqrt (squares / static_cast<double> (count)) : 0.0);
+}
+
 /** One way of smoothing the noisy cloud (none: the cloud as it is). */
 struct Method {
   std::string name;
   std::function<void (const Cloud::ConstPtr&, Cloud&)> smooth;
 };
 
+/** For each frame of the comma-separated \a frames: the RMS distance of its largest
+ * plane's points to their plane, as read, after Taubin smoothing (set up by \a
+ * configure) and after the same along the viewing rays from the frame's VIEWPOINT.
+ * False with a message when a frame cannot be read. */
+bool
+printFrameFlatness (const std::string& frames,
+                    int runs,
+                    const std::function<void (Smoothing&)>& configure)
+{
+  std::printf (
+      "\n| frame | plane points | smoothing | smoothing s | plane RMS mm | RMS to "
+      "16 x 16 pixel tiles' planes mm |\n"
+      "|---|---|---|---|---|---|\n");
+  std::stringstream list (frames);
+  for (std::string path; std::getline (list, path, ',');) {
+    Cloud::Ptr frame (new Cloud);
+    std::string error;
+    if (!fan_mesh_tools::loadCloud (path, *frame, error)) {
+      std::fprintf (stderr, "error: %s\n", error.c_str());
+      return (false);
+    }
+    pcl::Indices finite;
+    for (std::size_t i = 0; i < frame->size(); ++i)
+      if (pcl::isXYZFinite ((*frame)[i]))
+        finite.push_back (static_cast<pcl::index_t> (i));
+    // The largest plane of the frame as read; its points are then measured after each
+    // smoothing.
+    pcl::SampleConsensusModelPlane<pcl::PointXYZ>::Ptr model (
+        new pcl::SampleConsensusModelPlane<pcl::PointXYZ> (frame, finite));
+    pcl::RandomSampleConsensus<pcl::PointXYZ> ransac (model, 0.02);
+    ransac.setMaxIterations (2000);
+    pcl::Indices plane;
+    if (!ransac.computeModel() || (ransac.getInliers (plane), plane.size() < 100)) {
+      std::fprintf (stderr, "error: no plane found in '%s'\n", path.c_str());
+      return (false);
+    }
+    const auto row = [&] (const char* name, double seconds, const Cloud& cloud) {
+      char tiled[32] = "–";
+      if (cloud.isOrganized())
+        std::snprintf (
+            tiled, sizeof (tiled), "%.3f", 1000.0 * tilePlaneRms (cloud, plane, 16));
+      std::printf ("| %s | %zu | %s | %.3f | %.2f | %s |\n",
+                   path.substr (path.find_last_of ('/') + 1).c_str(),
+                   plane.size(),
+                   name,
+                   seconds,
+                   1000.0 * planeRms (cloud, plane),
+                   tiled);
+    };
+    row ("none", 0.0, *frame);
+    for (const bool along : {false, true}) {
+      Smoothing smoothing;
+      smoothing.setInputCloud (frame);
+      configure (smoothing);
+      smoothing.setAlongViewingRays (along);
+      Cloud smoothed;
+      const double seconds =
+          medianSeconds (runs, [&] { smoothing.process (smoothed); });
+      row (along ? "Taubin along the rays from VIEWPOINT" : "Taubin (the default)",
+           seconds,
+           smoothed);
+    }
+    std::fflush (stdout);
+  }
+  return (true);
+}
+
 void
 printHelp (const char* name)
 {
-  std::printf ("usage: %s mesh.ply [-points N (200000)] [-views V (10)] [-noise F "
-               "(0.3: sigma in mean edge\n"
-               "       lengths of the mesh)] [-runs R (3)] [-k K (8: the fans)] "
-               "[-smoothing_k K (12)]\n"
-               "       [-iterations N (20)] [-mls_radius list of radii in h (2,4,6,8)] "
-               "[-seed S (11)]\n"
-               "       [-normal_sigma rad (0.35)] [-out dir] [-h, --help]\n"
-               "Scans the mesh with range noise and compares smoothing before "
-               "FanMeshReconstruction.\n",
-               name);
+  std::printf (
+      "usage: %s mesh.ply [-points N (200000)] [-views V (10)] [-noise F "
+      "(0.3: sigma in mean edge\n"
+      "       lengths of the mesh)] [-runs R (3)] [-k K (8: the fans)] "
+      "[-smoothing_k K (12)]\n"
+      "       [-iterations N (20)] [-mls_radius list of radii in h (2,4,6,8)] "
+      "[-seed S (11)]\n"
+      "       [-normal_sigma rad (0.35)] [-out dir] [-frames a.pcd,b.pcd] "
+      "[-h, --help]\n"
+      "Scans the mesh with range noise and compares smoothing before "
+      "FanMeshReconstruction.\n"
+      "-frames: also smooths each sensor frame (its VIEWPOINT the sensor) and "
+      "prints the RMS distance\n"
+      "of its largest plane's points (RANSAC on the frame as read, within "
+      "2 cm) to their fitted plane,\n"
+      "and to the planes of 16 x 16 pixel tiles of them (an organized frame).\n",
+      name);
 }
 } // namespace
 
@@ -86,7 +227,7 @@ main (int argc, char** argv)
       seed = 11;
   double noise = 0.3, normal_sigma = 0.35;
   std::vector<double> mls_radii{2.0, 4.0, 6.0, 8.0};
-  std::string out_dir;
+  std::string out_dir, frames;
   fan_mesh_tools::CommandLine line (argc, argv, printHelp);
   line.positionals (1, 1, "need a mesh.ply")
       .number ("-points", points)
@@ -99,7 +240,8 @@ main (int argc, char** argv)
       .list ("-mls_radius", mls_radii)
       .number ("-seed", seed)
       .number ("-normal_sigma", normal_sigma)
-      .text ("-out", out_dir);
+      .text ("-out", out_dir)
+      .text ("-frames", frames);
   if (const std::optional<int> exit_code = line.read())
     return (*exit_code);
   if (points < 1000 || views < 1 || runs < 1 || noise < 0.0) {
@@ -131,12 +273,14 @@ main (int argc, char** argv)
   const double edge = meanEdgeLength (truth), sigma = noise * edge;
   const Cloud::Ptr clean (new Cloud (fan_mesh_tools::scanToSize (
       target, scan_views, static_cast<std::size_t> (points))));
+  std::vector<std::uint32_t> view_of;
   const Cloud::Ptr noisy (
       new Cloud (fan_mesh_tools::scanToSize (target,
                                              scan_views,
                                              static_cast<std::size_t> (points),
                                              sigma,
-                                             static_cast<std::uint32_t> (seed))));
+                                             static_cast<std::uint32_t> (seed),
+                                             &view_of)));
   // h of the cloud the methods are given, as eval_mesh.py --h-from recon on the
   // unsmoothed mesh.
   const double h = fan_mesh_tools::meanSpacing (*noisy);
@@ -162,21 +306,42 @@ main (int argc, char** argv)
                iterations,
                runs);
 
+  const auto configured = [&] (auto& smoothing,
+                               Smoothing::Scheme scheme,
+                               Smoothing::Weighting weighting,
+                               double lambda) {
+    smoothing.setKSearch (smoothing_k);
+    smoothing.setIterations (iterations);
+    // Scheme is one enumeration per point type.
+    smoothing.setScheme (
+        static_cast<typename std::decay_t<decltype (smoothing)>::Scheme> (scheme));
+    smoothing.setWeighting (weighting);
+    smoothing.setLambda (lambda);
+    smoothing.setNormalSigma (normal_sigma);
+    smoothing.setNumberOfThreads (1); // as MLS below
+  };
   const auto laplacian =
       [&] (Smoothing::Scheme scheme, Smoothing::Weighting weighting, double lambda) {
         return [=] (const Cloud::ConstPtr& in, Cloud& out) {
           Smoothing smoothing;
           smoothing.setInputCloud (in);
-          smoothing.setKSearch (smoothing_k);
-          smoothing.setIterations (iterations);
-          smoothing.setScheme (scheme);
-          smoothing.setWeighting (weighting);
-          smoothing.setLambda (lambda);
-          smoothing.setNormalSigma (normal_sigma);
-          smoothing.setNumberOfThreads (1); // as MLS below
+          configured (smoothing, scheme, weighting, lambda);
           smoothing.process (out);
         };
       };
+  // Along the rays from each point's own view: the scan's points with their viewpoints.
+  const auto along_rays = [&] (const Cloud::ConstPtr& in, Cloud& out) {
+    pcl::LaplacianSmoothing<pcl::PointWithViewpoint> smoothing;
+    smoothing.setInputCloud (
+        pcl::make_shared<pcl::PointCloud<pcl::PointWithViewpoint>> (
+            withViewpoints (*in, scan_views, view_of)));
+    configured (
+        smoothing, Smoothing::Scheme::taubin, Smoothing::Weighting::uniform, 0.6307);
+    smoothing.setAlongViewingRays (true);
+    pcl::PointCloud<pcl::PointWithViewpoint> smoothed;
+    smoothing.process (smoothed);
+    pcl::copyPointCloud (smoothed, out);
+  };
   std::vector<Method> methods{
       {"noise-free scan (reference: what the views see)", nullptr},
       {"unsmoothed", nullptr},
@@ -185,7 +350,8 @@ main (int argc, char** argv)
       {"Taubin (uniform: the default)",
        laplacian (Smoothing::Scheme::taubin, Smoothing::Weighting::uniform, 0.6307)},
       {"Taubin, geometric weights",
-       laplacian (Smoothing::Scheme::taubin, Smoothing::Weighting::geometric, 0.6307)}};
+       laplacian (Smoothing::Scheme::taubin, Smoothing::Weighting::geometric, 0.6307)},
+      {"Taubin along the viewing rays (each point's view)", along_rays}};
   for (const double radius : mls_radii) {
     if (radius <= 0.0)
       continue;
@@ -253,6 +419,13 @@ main (int argc, char** argv)
       }
     }
   }
+  if (!frames.empty() && !printFrameFlatness (frames, runs, [&] (Smoothing& smoothing) {
+        configured (smoothing,
+                    Smoothing::Scheme::taubin,
+                    Smoothing::Weighting::uniform,
+                    0.6307);
+      }))
+    return (1);
   // The yardstick: the reconstruction itself at the smoothing's K, on the same
   // cloud.
   pcl::FanMeshReconstruction<pcl::PointXYZ> same_k;

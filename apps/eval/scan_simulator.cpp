@@ -418,7 +418,8 @@ measureRay (const ScanTarget& target,
 pcl::PointCloud<pcl::PointXYZ>
 scan (const ScanTarget& target,
       const std::vector<ScanView>& views,
-      const ScanSettings& settings)
+      const ScanSettings& settings,
+      std::vector<std::uint32_t>* view_of)
 {
   if (settings.rows <= 0 || settings.cols <= 0)
     throw std::invalid_argument ("scan: rows and cols must be positive");
@@ -443,8 +444,15 @@ scan (const ScanTarget& target,
   for (const auto& l : per_line)
     total += l.size();
   cloud.reserve (total);
-  for (const auto& l : per_line)
-    cloud.insert (cloud.end(), l.begin(), l.end());
+  if (view_of)
+    view_of->clear();
+  for (std::size_t line = 0; line < per_line.size(); ++line) {
+    cloud.insert (cloud.end(), per_line[line].begin(), per_line[line].end());
+    if (view_of)
+      view_of->insert (view_of->end(),
+                       per_line[line].size(),
+                       static_cast<std::uint32_t> (line / settings.rows));
+  }
   cloud.width = static_cast<std::uint32_t> (cloud.size());
   cloud.height = 1;
   cloud.is_dense = true;
@@ -456,7 +464,8 @@ scanToSize (const ScanTarget& target,
             const std::vector<ScanView>& views,
             std::size_t target_points,
             double range_noise_sigma,
-            std::uint32_t seed)
+            std::uint32_t seed,
+            std::vector<std::uint32_t>* view_of)
 {
   ScanSettings settings;
   settings.rows = settings.cols = 128;
@@ -471,14 +480,14 @@ scanToSize (const ScanTarget& target,
   settings.rows = settings.cols =
       std::max (1, static_cast<int> (std::lround (std::sqrt (per_view))));
   settings.range_noise_sigma = range_noise_sigma;
-  pcl::PointCloud<pcl::PointXYZ> cloud = scan (target, views, settings);
+  pcl::PointCloud<pcl::PointXYZ> cloud = scan (target, views, settings, view_of);
   const double ratio =
       static_cast<double> (target_points) / std::max<std::size_t> (cloud.size(), 1);
   if (std::abs (ratio - 1.0) >
       0.03) { // pilot estimate too coarse (tiny targets): one correction
     const double n = settings.rows * std::sqrt (ratio);
     settings.rows = settings.cols = std::max (1, static_cast<int> (std::lround (n)));
-    cloud = scan (target, views, settings);
+    cloud = scan (target, views, settings, view_of);
   }
   return cloud;
 }

@@ -133,12 +133,14 @@ measureRay (const ScanTarget& target,
 /** \brief Casts rows x cols rays per view and keeps the first hit of each ray (occluded
  * parts are not seen), then moves it along the ray by the range noise. Points are
  * ordered by view, row, column. The noise of a ray depends only on (seed, view, row,
- * column), so the cloud is the same for any thread count.
+ * column), so the cloud is the same for any thread count. \a view_of, when given,
+ * receives the index in \a views of each point's view.
  */
 pcl::PointCloud<pcl::PointXYZ>
 scan (const ScanTarget& target,
       const std::vector<ScanView>& views,
-      const ScanSettings& settings);
+      const ScanSettings& settings,
+      std::vector<std::uint32_t>* view_of = nullptr);
 
 /** \brief scan () with rows = cols chosen (from a coarse pilot scan) so that the whole
  * scan has about target_points points over the views.
@@ -148,6 +150,7 @@ scanToSize (const ScanTarget& target,
             const std::vector<ScanView>& views,
             std::size_t target_points,
             double range_noise_sigma = 0.0,
-            std::uint32_t seed = 1);
+            std::uint32_t seed = 1,
+            std::vector<std::uint32_t>* view_of = nullptr);
 
 } // namespace fan_mesh_tools

@@ -440,6 +440,34 @@ foreach(i RANGE 1599)
 endforeach()
 message(STATUS "smoothing: 1600 vertices, colour and intensity kept, |z| from 0.05 to below 0.025")
 
+# -smooth_rays: the same noisy grid as a PCD seen from a VIEWPOINT high above its middle. Moves along
+# the nearly vertical rays flatten it as well and leave x and y within 0.002 of the grid's.
+set(rays_pcd "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n")
+string(APPEND rays_pcd "WIDTH 1600\nHEIGHT 1\nVIEWPOINT 19.5 19.5 1000 1 0 0 0\nPOINTS 1600\nDATA ascii\n")
+string(REPLACE "\n" ";" noisy_lines "${noisy}")
+foreach(line IN LISTS noisy_lines)
+  if(line MATCHES "^([0-9]+ [0-9]+ -?0\\.05) ")
+    string(APPEND rays_pcd "${CMAKE_MATCH_1}\n")
+  endif()
+endforeach()
+file(WRITE ${WORK_DIR}/noisy_grid_rays.pcd "${rays_pcd}")
+execute_process(COMMAND ${TOOL} ${WORK_DIR}/noisy_grid_rays.pcd ${WORK_DIR}/smoothed_rays.ply -ascii
+                        -smooth 20 -smooth_rays RESULT_VARIABLE result OUTPUT_VARIABLE out)
+if(result OR NOT out MATCHES "Smoothing \\(K = 12, 20 iterations\\)")
+  message(FATAL_ERROR "smoothing along the rays: exit ${result}, output:\n${out}")
+endif()
+file(STRINGS ${WORK_DIR}/smoothed_rays.ply lines)
+list(FIND lines "end_header" end)
+set(near_grid "-?[0-9]+(\\.(00[01]|99[89])[0-9]*)?(e-[0-9]+)?")
+foreach(i RANGE 1599)
+  math(EXPR at "${end} + 1 + ${i}")
+  list(GET lines ${at} vertex)
+  if(NOT vertex MATCHES "^${near_grid} ${near_grid} -?(0|0\\.0[01][0-9]*|0\\.02[0-4][0-9]*|[0-9.]+e-[0-9]+)$")
+    message(FATAL_ERROR "smoothing along the rays: vertex ${i} '${vertex}' left its ray or kept half the noise")
+  endif()
+endforeach()
+message(STATUS "smoothing along the rays: 1600 vertices, x and y within 0.002 of the grid's, |z| below 0.025")
+
 # An organized cloud (a 20 x 20 depth image at depth 1 with a 2 x 2 hole of NaN pixels): the table
 # gains the OFM row, 2 triangles per full quad of pixels (722 - 18 + 4), and -out its mesh; the
 # sensor's veil share is a figure (a plane head on: 0).

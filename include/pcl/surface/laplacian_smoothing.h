@@ -136,6 +136,24 @@ public:
     return (weighting_);
   }
 
+  /** \brief Move each point only along its viewing ray, where range noise lies: from
+   * the point's own viewpoint when PointT has one (vp_x, vp_y, vp_z, as
+   * pcl::PointWithViewpoint: a scan merged from several views), else from the input
+   * cloud's sensor_origin_ (a PCD's VIEWPOINT). The points do not slide along the
+   * surface, so the scan's sampling stays as it was. A point at its viewpoint, or whose
+   * viewpoint is not finite, stays in place. Default false: free moves (uniform
+   * weights) or along the normal (geometric ones). */
+  inline void
+  setAlongViewingRays (bool along)
+  {
+    along_rays_ = along;
+  }
+  inline bool
+  getAlongViewingRays () const
+  {
+    return (along_rays_);
+  }
+
   /** \brief Step factor lambda, in (0, 1]; 1 moves a point to its neighbours'
    * (weighted) mean. Default 0.6307 (Taubin's pass-band pair with mu). */
   inline void
@@ -213,6 +231,11 @@ private:
   fan_mesh::NeighborhoodLaplacian
   collectNeighborhoods (const Indices& members, Eigen::Vector3d& origin) const;
 
+  /** \brief The unit direction of the viewing ray of each of \a members, by
+   * setAlongViewingRays (). */
+  fan_mesh::NeighborhoodLaplacian::Positions
+  viewingRays (const Indices& members) const;
+
   /** \brief The iterations of the chosen scheme. */
   void
   smooth (fan_mesh::NeighborhoodLaplacian& laplacian) const;
@@ -227,6 +250,7 @@ private:
   double mu_{-0.6732};
   double distance_sigma_{1.0};
   double normal_sigma_{0.35};
+  bool along_rays_{false};
 };
 } // namespace pcl
 

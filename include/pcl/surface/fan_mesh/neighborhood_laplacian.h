@@ -59,6 +59,17 @@ public:
     threads_ = threads;
   }
 
+  /** \brief Moves each point only along its own unit direction (one per point, as the
+   * positions; a zero direction holds its point in place), for either weighting: as
+   * far along it as L(p) moves the point towards its neighbours' plane (the normal of
+   * the last estimateNormals ()), that is the normal part of L(p) over the direction's
+   * cosine to the normal (at least min_ray_cosine). Range noise lies along the viewing
+   * rays, so that smoothing along them removes it without sliding points along the
+   * surface. Empty (the default): uniform weights move freely, geometric ones along
+   * the normal. */
+  void
+  setMoveDirections (Positions directions);
+
   /** \brief One step: p += factor * L(p), for all points at once. Geometric weights use
    * the normals of the last estimateNormals (). */
   void
@@ -74,6 +85,11 @@ public:
   {
     return (positions_);
   }
+
+  /** \brief The smallest cosine between a move direction and the normal that a move
+   * along the direction divides by: rays at up to 75 degrees from the normal reach the
+   * plane, grazing ones go at most 4 times the normal part. */
+  static constexpr double min_ray_cosine = 0.25;
 
 private:
   /** \brief Best-fit plane of a point's neighbourhood (the point with its neighbours).
@@ -106,6 +122,7 @@ private:
 
   Positions positions_, next_, original_;
   Positions normals_;
+  Positions directions_; ///< per point, or empty: see setMoveDirections ()
   std::vector<LocalPlane, Eigen::aligned_allocator<LocalPlane>> planes_;
   std::vector<std::uint32_t> offsets_, neighbors_;
   std::vector<float>

@@ -14,6 +14,7 @@
 #include <pcl/surface/fan_mesh/fan_walk.h>
 #include <pcl/surface/fan_mesh_parameters.h>
 #include <pcl/surface/laplacian_smoothing.h>
+#include <pcl/point_types.h> // pcl::fields::vp_x ... and pcl::traits::has_all_fields
 
 #include <pcl/surface/impl/processing.hpp>
 
@@ -43,6 +44,8 @@ pcl::LaplacianSmoothing<PointT>::performProcessing (PointCloud& output)
 
   Eigen::Vector3d origin;
   fan_mesh::NeighborhoodLaplacian laplacian = collectNeighborhoods (members, origin);
+  if (along_rays_)
+    laplacian.setMoveDirections (viewingRays (members));
   smooth (laplacian);
   const auto& positions = laplacian.positions();
   for (std::size_t m = 0; m < members.size(); ++m)
@@ -188,6 +191,29 @@ pcl::LaplacianSmoothing<PointT>::collectNeighborhoods (const Indices& members,
 }
 
 template <typename PointT>
+pcl::fan_mesh::NeighborhoodLaplacian::Positions
+pcl::LaplacianSmoothing<PointT>::viewingRays (const Indices& members) const
+{
+  using ViewpointFields =
+      boost::mpl::vector<pcl::fields::vp_x, pcl::fields::vp_y, pcl::fields::vp_z>;
+  const Eigen::Vector3d sensor =
+      input_->sensor_origin_.template head<3>().template cast<double>();
+  fan_mesh::NeighborhoodLaplacian::Positions rays (members.size());
+  for (std::size_t m = 0; m < members.size(); ++m) {
+    const PointT& point = (*input_)[members[m]];
+    Eigen::Vector3d viewpoint = sensor;
+    if constexpr (pcl::traits::has_all_fields<PointT, ViewpointFields>::value)
+      viewpoint = Eigen::Vector3d (point.vp_x, point.vp_y, point.vp_z);
+    const Eigen::Vector3d ray =
+        point.getVector3fMap().template cast<double>() - viewpoint;
+    const double length = ray.norm();
+    rays[m] = length > 0.0 && std::isfinite (length) ? Eigen::Vector3d (ray / length)
+                                                     : Eigen::Vector3d::Zero();
+  }
+  return (rays);
+}
+
+template <typename PointT>
 void
 pcl::LaplacianSmoothing<PointT>::smooth (
     fan_mesh::NeighborhoodLaplacian& laplacian) const
@@ -195,7 +221,8 @@ pcl::LaplacianSmoothing<PointT>::smooth (
   for (int iteration = 0; iteration < iterations_; ++iteration) {
     // Normals settle as the noise goes: they are estimated before iterations 1, 2, 3,
     // 5, 9, 17, ...
-    if (weighting_ == Weighting::geometric && (iteration & (iteration - 1)) == 0)
+    if ((weighting_ == Weighting::geometric || along_rays_) &&
+        (iteration & (iteration - 1)) == 0)
       laplacian.estimateNormals();
     laplacian.step (lambda_, weighting_);
     if (scheme_ == Scheme::taubin)
