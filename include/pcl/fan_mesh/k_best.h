@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <utility>
 #include <vector>
 
@@ -24,7 +25,7 @@
 namespace pcl {
 namespace search {
 namespace detail {
-/** \brief Largest k kept in a SortedBest; larger k use a HeapBest. */
+/** \brief Largest k kept in a SortedBest; larger k use a BufferedBest. */
 constexpr int sorted_best_capacity = 32;
 
 /** \brief The k (≤ sorted_best_capacity) closest candidates so far, insertion-sorted in
@@ -87,20 +88,37 @@ private:
   float worst_;
 };
 
-/** \brief As SortedBest for any k: a max-heap of (squared distance, id); in
- * src/k_best.cpp. */
-class PCL_FAN_MESH_EXPORTS HeapBest {
+/** \brief As SortedBest for any k: candidates are appended to a buffer, which is cut to
+ * its k best (by squared distance, then id) with a selection each time it holds 2k, so
+ * that an insertion costs O(1) amortized where a heap's costs O(log k) (a far search
+ * keeps hundreds). worst () is the farthest of the first k, then tightens at each cut,
+ * so more candidates are taken than a heap would take, but the k kept are the nearest
+ * of them all the same; in src/k_best.cpp. */
+class PCL_FAN_MESH_EXPORTS BufferedBest {
 public:
-  HeapBest (int k, float sqr_bound) : k_ (k), bound_ (sqr_bound) { heap_.reserve (k); }
+  BufferedBest (int k, float sqr_bound)
+  : k_ (static_cast<std::size_t> (k)), worst_ (sqr_bound)
+  {
+    kept_.reserve (std::min<std::size_t> (2 * k_, 4096));
+  }
 
   inline float
   worst () const
   {
-    return (static_cast<int> (heap_.size()) == k_ ? heap_.front().first : bound_);
+    return (worst_);
   }
 
-  float
-  insert (float sqr_distance, index_t id);
+  /** \pre sqr_distance < worst () */
+  inline float
+  insert (float sqr_distance, index_t id)
+  {
+    kept_.push_back (keyOf (sqr_distance, id));
+    if (kept_.size() == k_) // the first k (a cut leaves k, then one more comes)
+      worst_ = distanceOf (*std::max_element (kept_.cbegin(), kept_.cend()));
+    else if (kept_.size() >= 2 * k_)
+      cut();
+    return (worst_);
+  }
 
   void
   insertUnique (float sqr_distance, index_t id);
@@ -111,15 +129,44 @@ public:
          std::vector<float>& k_sqr_distances);
 
 private:
-  std::vector<std::pair<float, index_t>> heap_;
-  int k_;
-  float bound_;
+  /** \brief A candidate as one integer that orders as (squared distance, id): the bits
+   * of a float of at least +0 order as its value, and ids are at least 0. */
+  static inline std::uint64_t
+  keyOf (float sqr_distance, index_t id)
+  {
+    static_assert (sizeof (index_t) <= sizeof (std::uint32_t),
+                   "a key holds a 32-bit id (PCL's default index_t)");
+    std::uint32_t bits;
+    std::memcpy (&bits, &sqr_distance, sizeof (bits));
+    return ((std::uint64_t (bits) << 32) | static_cast<std::uint32_t> (id));
+  }
+  static inline float
+  distanceOf (std::uint64_t key)
+  {
+    const auto bits = static_cast<std::uint32_t> (key >> 32);
+    float sqr_distance;
+    std::memcpy (&sqr_distance, &bits, sizeof (bits));
+    return (sqr_distance);
+  }
+  static inline index_t
+  idOf (std::uint64_t key)
+  {
+    return (static_cast<index_t> (static_cast<std::uint32_t> (key)));
+  }
+
+  /** \brief Keeps the k best of the buffer; worst () becomes the k-th's distance. */
+  void
+  cut ();
+
+  std::vector<std::uint64_t> kept_;
+  std::size_t k_;
+  float worst_;
 };
 
 /** \brief scan (best) with the k-best container for \a k, accepting squared distances
- * below \a sqr_bound: a SortedBest up to sorted_best_capacity, a HeapBest beyond. The
- * container is local to this call, so that where scan is inlined a SortedBest's state
- * stays in registers. \return what scan returns */
+ * below \a sqr_bound: a SortedBest up to sorted_best_capacity, a BufferedBest beyond.
+ * The container is local to this call, so that where scan is inlined a SortedBest's
+ * state stays in registers. \return what scan returns */
 template <typename ScanT>
 inline int
 withKBest (int k, float sqr_bound, const ScanT& scan)
@@ -128,7 +175,7 @@ withKBest (int k, float sqr_bound, const ScanT& scan)
     SortedBest best (k, sqr_bound);
     return (scan (best));
   }
-  HeapBest best (k, sqr_bound);
+  BufferedBest best (k, sqr_bound);
   return (scan (best));
 }
 

@@ -187,8 +187,8 @@ private:
   int
   chooseAxis (const float query[3], float half_width) const;
 
-  /** \brief Run scan (best) on a k-best container (detail::SortedBest or HeapBest by k)
-   * accepting squared distances below sqr_bound; write its ids, mapped through
+  /** \brief Run scan (best) on a k-best container (detail::SortedBest or BufferedBest
+   * by k) accepting squared distances below sqr_bound; write its ids, mapped through
    * id_to_index unless null, to the outputs. \return the number of neighbours */
   template <typename ScanT>
   int
