@@ -19,6 +19,7 @@
 #include <pcl/surface/laplacian_smoothing.h>
 
 #include "io/mesh_io.h"
+#include "io/point_fields.h"
 #include "pcl_fan_mesh_options.h"
 #include "support/main_guard.h"
 #include "support/mesh_render.h"
@@ -30,6 +31,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -307,6 +309,30 @@ run (int argc, char** argv)
       })) {
     print_error ("error: '%s' holds no finite point\n", input.c_str());
     return (EXIT_FAILURE);
+  }
+  // Double coordinates are meshed as floats relative to one origin: far out, float
+  // holds less than the file. The tiles tool meshes each piece relative to its own
+  // centre.
+  for (int a = 0; a < 3; ++a) {
+    const pcl::PCLPointField* field =
+        fan_mesh_tools::realField (fields, std::string (1, "xyz"[a]));
+    float reach = 0.0f;
+    for (const pcl::PointXYZ& p : *cloud)
+      if (pcl::isXYZFinite (p))
+        reach = std::max (reach, std::abs (p.data[a]));
+    if (field && field->datatype == pcl::PCLPointField::FLOAT64 &&
+        reach > fan_mesh_tools::float_exact_reach) {
+      print_warn (
+          "warning: '%s' reaches %.6g from its origin along %c, where float rounds "
+          "its double values to %.3g: for a finer spacing, mesh it with "
+          "pcl_fan_mesh_tiles, which meshes each piece relative to its own "
+          "centre\n",
+          input.c_str(),
+          reach,
+          "xyz"[a],
+          std::nextafter (reach, std::numeric_limits<float>::infinity()) - reach);
+      break;
+    }
   }
   std::vector<std::string> stage_names = {"load",
                                           smoothing_iterations > 0 ? "smooth"

@@ -96,7 +96,7 @@ run (int argc, char** argv)
                               report.triangles - report.seam_duplicates_removed);
     std::printf ("points %zu, pieces %zu, largest piece %zu points, seam duplicates "
                  "removed %zu\n"
-                 "layout: tile %.17g halo %.17g\n"
+                 "layout: tile %.17g halo %.17g%s\n"
                  "stages: scan %.2f s, distribute %.2f s, mesh %.2f s, write %.2f s\n",
                  report.points,
                  report.pieces,
@@ -104,6 +104,7 @@ run (int argc, char** argv)
                  report.seam_duplicates_removed,
                  report.tile_size,
                  report.halo,
+                 report.own_origins ? ", each piece at its own tile's centre" : "",
                  report.scan_seconds,
                  report.distribute_seconds,
                  report.mesh_seconds,

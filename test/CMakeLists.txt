@@ -40,9 +40,11 @@ foreach(source ${FAN_MESH_TEST_SOURCES})
     FAN_MESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     FAN_MESH_BINARY_DIR="${PROJECT_BINARY_DIR}")
   if(name STREQUAL "test_fan_mesh_tiles_tool")
-    # Runs the tool from the build tree.
-    add_dependencies(${name} pcl_fan_mesh_tiles)
-    target_compile_definitions(${name} PRIVATE FAN_MESH_TILES_TOOL="$<TARGET_FILE:pcl_fan_mesh_tiles>")
+    # Runs the tool from the build tree, and pcl_fan_mesh beside it.
+    add_dependencies(${name} pcl_fan_mesh_tiles pcl_fan_mesh_tool)
+    target_compile_definitions(${name} PRIVATE
+      FAN_MESH_TILES_TOOL="$<TARGET_FILE:pcl_fan_mesh_tiles>"
+      FAN_MESH_TOOL="$<TARGET_FILE:pcl_fan_mesh_tool>")
   endif()
   if(name STREQUAL "test_mesh_io")
     target_link_libraries(${name} PRIVATE VTK::IOLegacy VTK::CommonDataModel)

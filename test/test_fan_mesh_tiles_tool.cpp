@@ -21,12 +21,15 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <csignal>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 namespace {
 namespace fs = std::filesystem;
@@ -47,15 +50,17 @@ contentsOf (const fs::path& path)
   return (text.str());
 }
 
-/** Runs the tool with \a args, its stdout and stderr caught, its peak RSS measured;
- * with \a terminate_after > 0, sent SIGTERM after that many seconds. */
+/** Runs the tool (\a program: the tiles tool unless told) with \a args, its stdout and
+ * stderr caught, its peak RSS measured; with \a terminate_after > 0, sent SIGTERM after
+ * that many seconds. */
 ToolRun
 runTool (const std::vector<std::string>& args,
          const fs::path& folder,
-         double terminate_after = 0.0)
+         double terminate_after = 0.0,
+         const std::string& program = FAN_MESH_TILES_TOOL)
 {
   const fs::path out = folder / "tool.stdout", err = folder / "tool.stderr";
-  std::vector<std::string> words{FAN_MESH_TILES_TOOL};
+  std::vector<std::string> words{program};
   words.insert (words.end(), args.begin(), args.end());
   std::vector<char*> argv;
   for (std::string& word : words)
@@ -123,6 +128,53 @@ readLayout (const std::string& out, double& tile, double& halo)
   ASSERT_NE (at, std::string::npos) << out;
   ASSERT_EQ (std::sscanf (out.c_str() + at, "layout: tile %lf halo %lf", &tile, &halo),
              2);
+}
+
+/** \a cloud written to \a path as a binary PCD of double x, y, z, point i moved by
+ * offset (i). \return the values written, in order. */
+template <typename OffsetOf>
+std::vector<double>
+writeDoublePcd (const fs::path& path, const Cloud& cloud, const OffsetOf& offset)
+{
+  pcl::PCLPointCloud2 blob;
+  blob.width = static_cast<pcl::uindex_t> (cloud.size());
+  blob.height = 1;
+  for (int a = 0; a < 3; ++a) {
+    pcl::PCLPointField field;
+    field.name = std::string (1, "xyz"[a]);
+    field.offset = static_cast<pcl::uindex_t> (8 * a);
+    field.datatype = pcl::PCLPointField::FLOAT64;
+    field.count = 1;
+    blob.fields.push_back (field);
+  }
+  blob.point_step = 24;
+  blob.row_step = blob.point_step * blob.width;
+  std::vector<double> values;
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const Eigen::Vector3d at = offset (i);
+    for (int a = 0; a < 3; ++a)
+      values.push_back (static_cast<double> (cloud[i].data[a]) + at[a]);
+  }
+  blob.data.resize (values.size() * sizeof (double));
+  std::memcpy (blob.data.data(), values.data(), blob.data.size());
+  EXPECT_EQ (pcl::PCDWriter().writeBinary (path.string(), blob), 0);
+  return (values);
+}
+
+/** Whether the binary PLY \a written's vertices are \a values, as double x, y, z. */
+void
+expectDoubleVertices (const std::string& written, const std::vector<double>& values)
+{
+  const std::size_t end = written.find ("end_header\n");
+  ASSERT_NE (end, std::string::npos);
+  EXPECT_NE (written.find ("property double x\nproperty double y\nproperty double z\n"),
+             std::string::npos);
+  ASSERT_GE (written.size(), end + 11 + values.size() * sizeof (double));
+  EXPECT_EQ (std::memcmp (written.data() + end + 11,
+                          values.data(),
+                          values.size() * sizeof (double)),
+             0)
+      << "the output's vertices are the input's values";
 }
 
 /** A fresh folder for one test. */
@@ -341,26 +393,8 @@ TEST (FanMeshTilesTool, UtmDoubleInputMeshesAsAtTheOriginAndKeepsItsValues)
   const fs::path folder = workFolder ("utm");
   const Cloud::Ptr cloud = torusScan (30000);
   const Eigen::Vector3d offset (500000.0, 5000000.0, 100.0);
-  pcl::PCLPointCloud2 blob;
-  blob.width = static_cast<pcl::uindex_t> (cloud->size());
-  blob.height = 1;
-  for (int a = 0; a < 3; ++a) {
-    pcl::PCLPointField field;
-    field.name = std::string (1, "xyz"[a]);
-    field.offset = static_cast<pcl::uindex_t> (8 * a);
-    field.datatype = pcl::PCLPointField::FLOAT64;
-    field.count = 1;
-    blob.fields.push_back (field);
-  }
-  blob.point_step = 24;
-  blob.row_step = blob.point_step * blob.width;
-  std::vector<double> values;
-  for (const pcl::PointXYZ& p : *cloud)
-    for (int a = 0; a < 3; ++a)
-      values.push_back (static_cast<double> (p.data[a]) + offset[a]);
-  blob.data.resize (values.size() * sizeof (double));
-  std::memcpy (blob.data.data(), values.data(), blob.data.size());
-  ASSERT_EQ (pcl::PCDWriter().writeBinary ((folder / "utm.pcd").string(), blob), 0);
+  const std::vector<double> values = writeDoublePcd (
+      folder / "utm.pcd", *cloud, [&] (std::size_t) { return (offset); });
   ASSERT_EQ (pcl::io::savePCDFileBinary ((folder / "near.pcd").string(), *cloud), 0);
   std::size_t triangles[2] = {0, 0};
   const std::string inputs[2] = {"near.pcd", "utm.pcd"};
@@ -375,17 +409,60 @@ TEST (FanMeshTilesTool, UtmDoubleInputMeshesAsAtTheOriginAndKeepsItsValues)
   EXPECT_NEAR (static_cast<double> (triangles[1]),
                static_cast<double> (triangles[0]),
                0.01 * static_cast<double> (triangles[0]));
-  const std::string written = contentsOf (folder / "mesh.ply");
-  const std::size_t end = written.find ("end_header\n");
-  ASSERT_NE (end, std::string::npos);
-  EXPECT_NE (written.find ("property double x\nproperty double y\nproperty double z\n"),
-             std::string::npos);
-  ASSERT_GE (written.size(), end + 11 + values.size() * sizeof (double));
-  EXPECT_EQ (std::memcmp (written.data() + end + 11,
-                          values.data(),
-                          values.size() * sizeof (double)),
-             0)
-      << "the output's vertices are the input's values";
+  expectDoubleVertices (contentsOf (folder / "mesh.ply"), values);
+}
+
+TEST (FanMeshTilesTool, CloudsReachingFarFromTheirOriginMeshEachPieceAtItsTileCentre)
+{
+  // Two torus scans 4,000 km apart in double coordinates: relative to one origin, float
+  // would round the far one's points to 0.5, far beyond their spacing. Each piece is
+  // meshed relative to its own tile's centre, so each scan meshes as it does alone near
+  // the origin, and the output keeps the file's values.
+  const fs::path folder = workFolder ("far_reach");
+  const Cloud::Ptr scan = torusScan (20000);
+  Cloud both = *scan;
+  both += *scan;
+  const Eigen::Vector3d first (500000.0, 5000000.0, 100.0),
+      second (4500000.0, 5000000.0, 100.0);
+  const std::vector<double> values =
+      writeDoublePcd (folder / "far.pcd", both, [&] (std::size_t i) {
+        return (i < scan->size() ? first : second);
+      });
+  ASSERT_EQ (pcl::io::savePCDFileBinary ((folder / "near.pcd").string(), *scan), 0);
+  fan_mesh_tools::TriangleSoup alone;
+  ASSERT_NO_FATAL_FAILURE (meshQuietly (folder, "near.pcd", alone));
+  // (Tiles are at least a millionth of the cloud's extent, 4 here: a piece holds a
+  // scan.)
+  const ToolRun run = meshIn (folder, "far.pcd", "mesh.ply", {"-memory_mb", "64"});
+  ASSERT_EQ (run.exit_code, 0) << run.err;
+  EXPECT_NE (run.out.find ("each piece at its own tile's centre"), std::string::npos)
+      << run.out;
+  fan_mesh_tools::TriangleSoup mesh;
+  ASSERT_TRUE (readPlyMesh ((folder / "mesh.ply").string(), mesh));
+  const double expected = static_cast<double> (alone.triangles.size());
+  std::size_t of_second = 0; // triangles of the second scan
+  for (const auto& t : mesh.triangles)
+    of_second += *std::min_element (t.begin(), t.end()) >= scan->size();
+  EXPECT_NEAR (
+      static_cast<double> (mesh.triangles.size()), 2.0 * expected, 0.02 * expected);
+  EXPECT_NEAR (static_cast<double> (of_second), expected, 0.01 * expected);
+  expectDoubleVertices (contentsOf (folder / "mesh.ply"), values);
+  // pcl_fan_mesh meshes the whole cloud relative to one origin, and says so.
+  const ToolRun one =
+      runTool ({(folder / "far.pcd").string(), (folder / "one.ply").string()},
+               folder,
+               0.0,
+               FAN_MESH_TOOL);
+  EXPECT_EQ (one.exit_code, 0) << one.err;
+  EXPECT_NE (
+      one.err.find ("warning: '" + (folder / "far.pcd").string() +
+                    "' reaches 4e+06 from its origin along x, where float rounds"),
+      std::string::npos)
+      << one.err;
+  EXPECT_NE (one.err.find ("pcl_fan_mesh_tiles"), std::string::npos) << one.err;
+  RecordProperty ("triangles", std::to_string (mesh.triangles.size()));
+  RecordProperty ("second_scan_triangles", std::to_string (of_second));
+  RecordProperty ("alone", std::to_string (alone.triangles.size()));
 }
 
 TEST (FanMeshTilesTool, SameFileForAnyThreadCount)

@@ -18,6 +18,12 @@
 #include <vector>
 
 namespace fan_mesh_tools {
+/** \brief Coordinates (relative to their origin) beyond which float no longer holds a
+ * file's double values finely: 2^16 units out it rounds them to 2^-8 (4 mm in metres).
+ * The tiles tool meshes the pieces of a cloud reaching further relative to their own
+ * centres, and pcl_fan_mesh warns of it. */
+constexpr float float_exact_reach = 65536.0f;
+
 /** \brief The FLOAT32 or FLOAT64 field \a name of \a blob, or nullptr. */
 const pcl::PCLPointField*
 realField (const pcl::PCLPointCloud2& blob, const std::string& name);

@@ -13,6 +13,7 @@
 #include "io/atomic_file.h"
 #include "io/cloud_stream.h"
 #include "io/file_names.h"
+#include "io/point_fields.h"
 #include "io/printable_text.h"
 #include "out_of_core/piece_files.h"
 #include "out_of_core/streamed_mesh_writer.h"
@@ -43,6 +44,65 @@ struct FirstPass {
   Eigen::Vector3f upper{Eigen::Vector3f::Constant (-std::numeric_limits<float>::max())};
   std::size_t finite = 0, stride = 1;
   pcl::PointCloud<pcl::PointXYZ>::Ptr sample{new pcl::PointCloud<pcl::PointXYZ>};
+};
+
+/** Where a piece's points are meshed. Float coordinates relative to one origin for the
+ * whole cloud hold its file's precision near the origin only (float_exact_reach). A
+ * cloud with double axes that reaches further (a city, a country) has each piece meshed
+ * relative to its own tile's centre, from the file's values, and tiles at most
+ * float_exact_reach wide, so that every piece keeps the precision it has near the
+ * origin; the output keeps the file's values either way. Other clouds are meshed
+ * relative to the stream's origin, as read. */
+class PieceFrames {
+public:
+  /** Frames for the tiles of \a grid over \a pass's bounds, relative to \a stream's
+   * origin. */
+  PieceFrames (const fan_mesh_tools::CloudStream& stream,
+               const FirstPass& pass,
+               const pcl::fan_mesh::TileGrid& grid)
+  : grid_ (grid), origin_ (stream.origin()), own_ (needed (stream, pass))
+  {}
+
+  /** Whether the pieces of \a stream, of \a pass's bounds, get origins of their own. */
+  static bool
+  needed (const fan_mesh_tools::CloudStream& stream, const FirstPass& pass)
+  {
+    return (stream.hasDoubleAxes() && std::max (pass.lower.cwiseAbs().maxCoeff(),
+                                                pass.upper.cwiseAbs().maxCoeff()) >
+                                          fan_mesh_tools::float_exact_reach);
+  }
+
+  /** Whether pieces are meshed relative to their own tiles' centres. */
+  inline bool
+  ownOrigins () const
+  {
+    return (own_);
+  }
+
+  /** The position in \a tile's piece of a point at \a p relative to the stream's
+   * origin, of file values \a exact (read when ownOrigins ()). */
+  inline Eigen::Vector3f
+  position (std::uint32_t tile,
+            const Eigen::Vector3f& p,
+            const Eigen::Vector3d* exact) const
+  {
+    if (!own_ || !exact)
+      return (p);
+    return ((*exact - origin_ - grid_.tileCenter (tile)).cast<float>());
+  }
+
+  /** \a bound (relative to the stream's origin) in \a tile's piece. */
+  inline Eigen::Vector3f
+  bound (std::uint32_t tile, const Eigen::Vector3f& bound) const
+  {
+    return (own_ ? (bound.cast<double>() - grid_.tileCenter (tile)).cast<float>()
+                 : bound);
+  }
+
+private:
+  const pcl::fan_mesh::TileGrid& grid_;
+  Eigen::Vector3d origin_;
+  bool own_;
 };
 
 /** Set by stopOutOfCore (from a signal handler): the passes end at their next block or
@@ -185,6 +245,7 @@ bool
 layTiles (const fan_mesh_tools::OutOfCoreSettings& settings,
           const FirstPass& pass,
           std::size_t max_piece,
+          double max_side,
           pcl::fan_mesh::TileGrid& grid,
           std::string& error)
 {
@@ -205,7 +266,7 @@ layTiles (const fan_mesh_tools::OutOfCoreSettings& settings,
     const double extent =
         std::max (static_cast<double> ((pass.upper - pass.lower).maxCoeff()), 1e-30);
     double low = std::log (std::max (halo / 2.0, extent * 1e-6)),
-           high = std::log (extent * 1.01);
+           high = std::log (std::min (extent * 1.01, max_side));
     const auto tooLarge = [&] (double log_side) {
       return (largestPiece (pass, std::exp (log_side), halo) >
               static_cast<double> (max_piece));
@@ -228,6 +289,13 @@ layTiles (const fan_mesh_tools::OutOfCoreSettings& settings,
       return (false);
     }
     side = std::exp (low);
+  }
+  if (settings.tile_size > max_side) {
+    error = "-tile " + fan_mesh_tools::numberText (settings.tile_size) +
+            " is wider than the " + fan_mesh_tools::numberText (max_side) +
+            " a piece of this cloud may be: its double coordinates reach so far that "
+            "each piece is meshed relative to its own centre";
+    return (false);
   }
   if (settings.tile_size > 0.0 && settings.tile_size < halo) {
     error =
@@ -262,6 +330,7 @@ template <typename WritePoints>
 bool
 distribute (fan_mesh_tools::CloudStream& stream,
             const pcl::fan_mesh::TileGrid& grid,
+            const PieceFrames& frames,
             fan_mesh_tools::PieceWriter& pieces,
             const WritePoints& write_points,
             std::string& error)
@@ -274,10 +343,13 @@ distribute (fan_mesh_tools::CloudStream& stream,
   bool written = true, output = true;
   while (written && output && !stopped (error) &&
          stream.read (block, block_points, error, file_values) && !block.empty()) {
-    for (const Eigen::Vector3f& p : block) {
+    for (std::size_t i = 0; i < block.size(); ++i) {
+      const Eigen::Vector3f& p = block[i];
+      const Eigen::Vector3d* values = file_values ? &exact[i] : nullptr;
       if (p.allFinite())
         grid.forEachPiece (p, [&] (std::uint32_t tile, bool core) {
-          written = pieces.add (tile, index, p, core) && written;
+          written = pieces.add (tile, index, frames.position (tile, p, values), core) &&
+                    written;
         });
       ++index;
     }
@@ -303,6 +375,7 @@ bool
 meshPieces (const fan_mesh_tools::OutOfCoreSettings& settings,
             const fs::path& folder,
             const FirstPass& pass,
+            const PieceFrames& frames,
             const fan_mesh_tools::PieceWriter& pieces,
             int threads,
             fan_mesh_tools::StreamedMeshWriter& out,
@@ -349,8 +422,8 @@ meshPieces (const fan_mesh_tools::OutOfCoreSettings& settings,
         Tiler::meshPiece (reconstruction,
                           piece.cloud,
                           piece.core,
-                          pass.lower,
-                          pass.upper,
+                          frames.bound (tile, pass.lower),
+                          frames.bound (tile, pass.upper),
                           Tiler::SeamRule::core_center,
                           kept);
         triangles.assign (kept, piece);
@@ -454,6 +527,9 @@ fan_mesh_tools::meshOutOfCore (const OutOfCoreSettings& settings,
                      pass,
                      static_cast<std::size_t> (0.6 * budget / mesh_bytes_per_point /
                                                pieces_in_memory),
+                     PieceFrames::needed (stream, pass)
+                         ? static_cast<double> (fan_mesh_tools::float_exact_reach)
+                         : std::numeric_limits<double>::infinity(),
                      grid,
                      error);
   report.scan_seconds = stage.getTimeSeconds();
@@ -494,14 +570,16 @@ fan_mesh_tools::meshOutOfCore (const OutOfCoreSettings& settings,
       return (false);
     };
     stage.reset();
-    done = distribute (stream, grid, pieces, writePoints, error);
+    const PieceFrames frames (stream, pass, grid);
+    report.own_origins = frames.ownOrigins();
+    done = distribute (stream, grid, frames, pieces, writePoints, error);
     report.distribute_seconds = stage.getTimeSeconds();
     if (!done)
       return (false);
     pass.sample.reset (new pcl::PointCloud<pcl::PointXYZ>);
     stage.reset();
     done = meshPieces (
-        settings, scratch.path(), pass, pieces, threads, out, report, error);
+        settings, scratch.path(), pass, frames, pieces, threads, out, report, error);
     report.mesh_seconds = stage.getTimeSeconds();
     if (!done)
       return (false);

@@ -34,6 +34,9 @@ struct OutOfCoreReport {
   std::size_t points = 0, pieces = 0, max_piece_points = 0, triangles = 0,
               seam_triangles = 0, seam_duplicates_removed = 0;
   double tile_size = 0.0, halo = 0.0;
+  /// whether each piece was meshed relative to its own tile's centre (a cloud with
+  /// double axes reaching beyond 2^16 units from its origin)
+  bool own_origins = false;
   /** Wall seconds of the stages: the first pass over the input (bounds, sample) and the
    * tile layout, the distribution into piece files (and of the points into the output),
    * the meshing of the pieces (and the writing of their triangles), the output's

@@ -63,6 +63,21 @@ public:
     return (halo_);
   }
 
+  /** \brief The centre of \a tile's cell, in the coordinates of the bounds. */
+  inline Eigen::Vector3d
+  tileCenter (std::uint32_t tile) const
+  {
+    const std::array<std::size_t, 3> cell = {
+        tile % static_cast<std::size_t> (counts_[0]),
+        tile / static_cast<std::size_t> (counts_[0]) %
+            static_cast<std::size_t> (counts_[1]),
+        tile / (static_cast<std::size_t> (counts_[0]) * counts_[1])};
+    return (lower_ + tile_size_ * (Eigen::Vector3d (static_cast<double> (cell[0]),
+                                                    static_cast<double> (cell[1]),
+                                                    static_cast<double> (cell[2])) +
+                                   Eigen::Vector3d::Constant (0.5)));
+  }
+
   /** \brief The tile whose core holds \a p. */
   std::uint32_t
   coreTile (const Eigen::Vector3f& p) const;
