@@ -6,6 +6,8 @@
  * user's coordinates, and a span beyond float's range is refused, not mis-meshed.
  */
 
+#include <pcl/surface/fan_mesh.h>
+#include <pcl/surface/laplacian_smoothing.h>
 #include <pcl/conversions.h>
 
 #include <gtest/gtest.h>
@@ -87,6 +89,52 @@ TEST (ExtremeScales, SmoothedAndMeshedAtAnyScaleInTheUsersCoordinates)
     EXPECT_TRUE (((*tiny_smoothed)[i].getArray3fMap() == expected).all()) << i;
     EXPECT_TRUE ((written[i].getArray3fMap() == expected).all()) << i;
   }
+}
+
+TEST (ExtremeScales, SmoothedAlongEachPointsOwnRayAtAnyScale)
+{
+  // Points with their own viewpoints (two views, above either side of the grid),
+  // smoothed along their rays inside the reconstruction: at 2^-100 the viewpoints are
+  // scaled with the points, so the smoothed cloud is the one at 1, scaled.
+  using ViewCloud = pcl::PointCloud<pcl::PointWithViewpoint>;
+  const Cloud::Ptr grid = bumpyGrid();
+  const auto withViews = [&] (double scale) {
+    ViewCloud::Ptr cloud (new ViewCloud);
+    for (std::size_t i = 0; i < grid->size(); ++i) {
+      const Eigen::Vector3f p = (*grid)[i].getVector3fMap(),
+                            view (i % 2 ? -20.0f : 60.0f, 20.0f, 30.0f);
+      const auto s = static_cast<float> (scale);
+      cloud->push_back (pcl::PointWithViewpoint (
+          s * p.x(), s * p.y(), s * p.z(), s * view.x(), s * view.y(), s * view.z()));
+    }
+    return (cloud);
+  };
+  const auto smoothed = [] (const ViewCloud::Ptr& input) {
+    pcl::FanMeshReconstruction<pcl::PointWithViewpoint> fan_mesh;
+    fan_mesh.setSmoothing (
+        pcl::make_shared<pcl::LaplacianSmoothing<pcl::PointWithViewpoint>>());
+    fan_mesh.getSmoothing()->setIterations (2);
+    fan_mesh.getSmoothing()->setAlongViewingRays (true);
+    fan_mesh.setInputCloud (input);
+    pcl::PolygonMesh mesh;
+    fan_mesh.reconstruct (mesh);
+    EXPECT_FALSE (mesh.polygons.empty());
+    return (fan_mesh.getSmoothedCloud());
+  };
+  const double scale = std::ldexp (1.0, -100);
+  const ViewCloud::Ptr unit_input = withViews (1.0);
+  const auto unit = smoothed (unit_input);
+  const auto tiny = smoothed (withViews (scale));
+  ASSERT_TRUE (unit && tiny);
+  ASSERT_EQ (tiny->size(), unit->size());
+  std::size_t moved = 0;
+  for (std::size_t i = 0; i < unit->size(); ++i) {
+    const Eigen::Array3f expected =
+        (*unit)[i].getArray3fMap() * static_cast<float> (scale);
+    EXPECT_TRUE (((*tiny)[i].getArray3fMap() == expected).all()) << i;
+    moved += (*unit)[i].getVector3fMap() != (*unit_input)[i].getVector3fMap();
+  }
+  EXPECT_GT (moved, unit->size() / 2);
 }
 
 TEST (ExtremeScales, ARangeImageSeenFromAwayFromTheOriginAtAnyScale)

@@ -9,6 +9,7 @@
 #include <pcl/common/point_tests.h>
 #include <pcl/console/print.h>
 #include <pcl/fan_mesh/thread_count.h>
+#include <pcl/fan_mesh/viewpoint.h>
 #include <pcl/search/uniform_grid.h>
 #include <pcl/surface/fan_mesh.h>
 #include <pcl/surface/fan_mesh/far_points.h>
@@ -361,8 +362,15 @@ pcl::FanMeshReconstruction<PointInT>::scaledCopy (const PointCloudIn& cloud,
                                                   float scale) const
 {
   typename PointCloudIn::Ptr scaled (new PointCloudIn (cloud));
-  for (PointInT& p : *scaled)
+  for (PointInT& p : *scaled) {
     p.getArray3fMap() *= scale;
+    // Its own viewpoint (pcl::PointWithViewpoint), which smoothing along the rays uses.
+    if constexpr (fan_mesh::has_viewpoint<PointInT>) {
+      p.vp_x *= scale;
+      p.vp_y *= scale;
+      p.vp_z *= scale;
+    }
+  }
   scaled->sensor_origin_.template head<3>() *= scale;
   return (scaled);
 }

@@ -10,11 +10,11 @@
 #include <pcl/console/print.h>
 #include <pcl/fan_mesh/nearest_ties.h>
 #include <pcl/fan_mesh/thread_count.h>
+#include <pcl/fan_mesh/viewpoint.h>
 #include <pcl/search/uniform_grid.h>
 #include <pcl/surface/fan_mesh/fan_walk.h>
 #include <pcl/surface/fan_mesh_parameters.h>
 #include <pcl/surface/laplacian_smoothing.h>
-#include <pcl/point_types.h> // pcl::fields::vp_x ... and pcl::traits::has_all_fields
 
 #include <pcl/surface/impl/processing.hpp>
 
@@ -194,15 +194,13 @@ template <typename PointT>
 pcl::fan_mesh::NeighborhoodLaplacian::Positions
 pcl::LaplacianSmoothing<PointT>::viewingRays (const Indices& members) const
 {
-  using ViewpointFields =
-      boost::mpl::vector<pcl::fields::vp_x, pcl::fields::vp_y, pcl::fields::vp_z>;
   const Eigen::Vector3d sensor =
       input_->sensor_origin_.template head<3>().template cast<double>();
   fan_mesh::NeighborhoodLaplacian::Positions rays (members.size());
   for (std::size_t m = 0; m < members.size(); ++m) {
     const PointT& point = (*input_)[members[m]];
     Eigen::Vector3d viewpoint = sensor;
-    if constexpr (pcl::traits::has_all_fields<PointT, ViewpointFields>::value)
+    if constexpr (fan_mesh::has_viewpoint<PointT>)
       viewpoint = Eigen::Vector3d (point.vp_x, point.vp_y, point.vp_z);
     const Eigen::Vector3d ray =
         point.getVector3fMap().template cast<double>() - viewpoint;
