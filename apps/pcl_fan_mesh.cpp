@@ -316,12 +316,13 @@ run (int argc, char** argv)
   for (int a = 0; a < 3; ++a) {
     const pcl::PCLPointField* field =
         fan_mesh_tools::realField (fields, std::string (1, "xyz"[a]));
+    if (!field || field->datatype != pcl::PCLPointField::FLOAT64)
+      continue; // a float axis holds what the file holds
     float reach = 0.0f;
     for (const pcl::PointXYZ& p : *cloud)
       if (pcl::isXYZFinite (p))
         reach = std::max (reach, std::abs (p.data[a]));
-    if (field && field->datatype == pcl::PCLPointField::FLOAT64 &&
-        reach > fan_mesh_tools::float_exact_reach) {
+    if (reach > fan_mesh_tools::float_exact_reach) {
       print_warn (
           "warning: '%s' reaches %.6g from its origin along %c, where float rounds "
           "its double values to %.3g: for a finer spacing, mesh it with "

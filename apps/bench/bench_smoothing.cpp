@@ -10,6 +10,7 @@
  * largest plane comes out. One thread; medians of the runs.
  */
 
+#include <pcl/common/centroid.h>
 #include <pcl/common/io.h>
 #include <pcl/common/point_tests.h>
 #include <pcl/console/print.h>
@@ -87,18 +88,12 @@ withViewpoints (const Cloud& cloud,
 double
 planeRms (const Cloud& cloud, const pcl::Indices& points)
 {
-  // Two passes in double: a one-pass float covariance of 200,000 points loses the
+  // In double, centroid first: a one-pass float covariance of 200,000 points loses the
   // millimetres.
-  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  for (const pcl::index_t i : points)
-    centroid += cloud[i].getVector3fMap().cast<double>();
-  centroid /= static_cast<double> (points.size());
+  Eigen::Vector4d centroid = Eigen::Vector4d::Zero();
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
-  for (const pcl::index_t i : points) {
-    const Eigen::Vector3d d = cloud[i].getVector3fMap().cast<double>() - centroid;
-    covariance += d * d.transpose();
-  }
-  covariance /= static_cast<double> (points.size());
+  pcl::compute3DCentroid (cloud, points, centroid);
+  pcl::computeCovarianceMatrixNormalized (cloud, points, centroid, covariance);
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver (covariance);
   return (std::sqrt (std::max (0.0, solver.eigenvalues()[0])));
 }
