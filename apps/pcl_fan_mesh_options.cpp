@@ -168,22 +168,6 @@ printHelp (const char* name)
       fan_mesh_tools::kEdgeMinimumPixels);
 }
 
-/** Whether \a name is one of \a choices; else false with the error line "-option must
- * be a, b or c, not 'name'". */
-bool
-isOneOf (const std::string& option,
-         const std::string& name,
-         const std::vector<std::string>& choices)
-{
-  if (std::find (choices.begin(), choices.end(), name) != choices.end())
-    return (true);
-  std::string listed;
-  for (std::size_t i = 0; i < choices.size(); ++i)
-    listed += (i == 0 ? "" : i + 1 == choices.size() ? " or " : ", ") + choices[i];
-  print_error (
-      "error: %s must be %s, not '%s'\n", option.c_str(), listed.c_str(), name.c_str());
-  return (false);
-}
 } // namespace
 
 Options::Options()
@@ -285,13 +269,15 @@ configure (const Options& o, Reconstruction& r)
                  o.max_angle);
     return (false);
   }
-  if (!isOneOf ("-output", o.output, {"manifold", "fans"}) ||
-      !isOneOf ("-center_rule", o.center_rule, {"closed-umbrella", "edge-count"}) ||
-      !isOneOf (
+  if (!fan_mesh_tools::checkChoice ("-output", o.output, {"manifold", "fans"}) ||
+      !fan_mesh_tools::checkChoice (
+          "-center_rule", o.center_rule, {"closed-umbrella", "edge-count"}) ||
+      !fan_mesh_tools::checkChoice (
           "-insertion_rule", o.insertion_rule, {"empty-circle", "regular-split"}) ||
-      !isOneOf ("-search",
-                o.search,
-                {"auto", "uniform-grid", "flann", "sorted-axis", "sorted-axis-paper"}))
+      !fan_mesh_tools::checkChoice (
+          "-search",
+          o.search,
+          {"auto", "uniform-grid", "flann", "sorted-axis", "sorted-axis-paper"}))
     return (false);
   r.setOutputMode (o.output == "fans" ? Reconstruction::OutputMode::fans
                                       : Reconstruction::OutputMode::manifold);
@@ -326,8 +312,10 @@ configureSmoothing (const Options& o, Smoothing& smoothing)
 {
   namespace ranges = pcl::fan_mesh;
   using fan_mesh_tools::checkRange;
-  if (!isOneOf ("-smooth_scheme", o.smooth_scheme, {"taubin", "laplacian"}) ||
-      !isOneOf ("-smooth_weights", o.smooth_weights, {"uniform", "geometric"}) ||
+  if (!fan_mesh_tools::checkChoice (
+          "-smooth_scheme", o.smooth_scheme, {"taubin", "laplacian"}) ||
+      !fan_mesh_tools::checkChoice (
+          "-smooth_weights", o.smooth_weights, {"uniform", "geometric"}) ||
       !checkRange ("-smooth", o.smooth, ranges::smoothing_iterations_range) ||
       !checkRange ("-smooth_k", o.smooth_k, ranges::smoothing_k_range) ||
       !checkRange ("-smooth_lambda", o.smooth_lambda, ranges::lambda_range) ||

@@ -33,20 +33,23 @@ printHelp (const char* name)
       "  -memory_mb M   memory for the data, in MB (default %g; the program itself "
       "needs ~%s more)\n"
       "  -k K           neighbours of a fan, %s (default %d)\n"
-      "  -halo_scale S  halo in K-th neighbour distances (default %g)\n"
+      "  -halo_scale S  halo in K-th neighbour distances (default 8 for a manifold "
+      "mesh, 16 for the fans)\n"
       "  -tile T        tile side (default: the largest whose pieces fit the budget)\n"
       "  -halo H        halo width (default: from -halo_scale)\n"
       "  -threads N     threads of the two pieces meshed side by side, each in half "
       "the budget\n"
       "                 (default 0: all cores); the file is the same for any N\n"
+      "  -output O      manifold (default: a mesh across the pieces, oriented as "
+      "pcl_fan_mesh's)\n"
+      "                 or fans (the fans' triangles, the seams deduplicated)\n"
       "  -q             print nothing but errors\n"
       "  -h, --help     this help\n",
       name,
       d.memory_mb,
       "30 MB",
       fan_mesh_tools::rangeText (pcl::fan_mesh::k_range).c_str(),
-      d.k,
-      d.halo_scale);
+      d.k);
 }
 
 int
@@ -54,6 +57,7 @@ run (int argc, char** argv)
 {
   fan_mesh_tools::OutOfCoreSettings settings;
   bool quiet = false;
+  std::string output = "manifold";
   fan_mesh_tools::CommandLine line (argc, argv, printHelp);
   line.positionals (2, 2, "need an input cloud and an output mesh")
       .number ("-memory_mb", settings.memory_mb)
@@ -62,11 +66,14 @@ run (int argc, char** argv)
       .number ("-tile", settings.tile_size)
       .number ("-halo", settings.halo)
       .number ("-threads", settings.threads)
+      .text ("-output", output)
       .flag ("-q", quiet);
   if (const std::optional<int> exit_code = line.read())
     return (*exit_code);
-  if (!fan_mesh_tools::checkRange ("-k", settings.k, pcl::fan_mesh::k_range))
+  if (!fan_mesh_tools::checkRange ("-k", settings.k, pcl::fan_mesh::k_range) ||
+      !fan_mesh_tools::checkChoice ("-output", output, {"manifold", "fans"}))
     return (1);
+  settings.manifold = output == "manifold";
   settings.input = argv[1];
   settings.output = argv[2];
   // Ctrl-C or a kill: the run stops at its next block or piece and removes its
@@ -94,6 +101,13 @@ run (int argc, char** argv)
     pcl::console::print_info ("[done, %.0f ms : %zu polygons]\n",
                               timer.toc(),
                               report.triangles - report.seam_duplicates_removed);
+    if (settings.manifold)
+      std::printf ("manifold: %zu triangles given across seams, %zu parts, %zu turned, "
+                   "%zu orientation conflicts\n",
+                   report.given_triangles,
+                   report.parts,
+                   report.parts_turned,
+                   report.orientation_conflicts);
     std::printf ("points %zu, pieces %zu, largest piece %zu points, seam duplicates "
                  "removed %zu\n"
                  "layout: tile %.17g halo %.17g%s\n"

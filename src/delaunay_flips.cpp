@@ -119,7 +119,8 @@ normalOf (const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vecto
 std::size_t
 flipTowardsDelaunay (const PointPositions& positions,
                      TriangleList& triangles,
-                     int passes)
+                     int passes,
+                     std::size_t fixed)
 {
   VertexTriangles around (positions.size(), triangles);
   std::size_t flips = 0;
@@ -127,6 +128,7 @@ flipTowardsDelaunay (const PointPositions& positions,
   // A pass looks at the edges of the triangles the pass before changed (the first at
   // all): only there can a flip have made an edge flippable.
   std::vector<std::uint8_t> changed (triangles.size(), 1), next (triangles.size(), 0);
+  std::fill_n (changed.begin(), std::min (fixed, triangles.size()), 0);
   for (int pass = 0; pass < passes; ++pass) {
     std::size_t flipped = 0;
     for (std::uint32_t t = 0; t < triangles.size(); ++t)
@@ -134,8 +136,8 @@ flipTowardsDelaunay (const PointPositions& positions,
         const Triangle& first = triangles[t];
         const index_t a = first[i], b = first[(i + 1) % 3], c = first[(i + 2) % 3];
         const std::uint32_t u = around.across (triangles, t, a, b);
-        if (u == VertexTriangles::none || (u < t && changed[u]))
-          continue; // a border, or the pair seen from u
+        if (u == VertexTriangles::none || u < fixed || (u < t && changed[u]))
+          continue; // a border, a fixed triangle, or the pair seen from u
         const Triangle& second = triangles[u];
         index_t d = -1;
         for (const index_t x : second)

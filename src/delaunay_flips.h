@@ -21,11 +21,13 @@ namespace manifold {
  * edge is not in the mesh yet) and folds it by less than the edge did; until none is
  * left, or \a passes passes over the edges. A flip makes both triangles more regular
  * and, on a sampled smooth surface, brings the mesh closer to it. Orientation and
- * manifoldness are kept. Returns the number of flips. */
+ * manifoldness are kept. The first \a fixed triangles are never flipped. Returns the
+ * number of flips. */
 std::size_t
 flipTowardsDelaunay (const PointPositions& positions,
                      TriangleList& triangles,
-                     int passes);
+                     int passes,
+                     std::size_t fixed = 0);
 } // namespace manifold
 } // namespace fan_mesh
 } // namespace pcl

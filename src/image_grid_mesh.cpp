@@ -6,10 +6,10 @@
  * around each pixel, one orientation, the figures.
  */
 
+#include <pcl/fan_mesh/vertex_components.h>
 #include <pcl/surface/fan_mesh/image_grid_mesh.h>
 
 #include "hole_filling.h"
-#include "vertex_components.h"
 
 #include <algorithm>
 #include <array>

@@ -6,22 +6,24 @@
  * removed, the small holes closed, each component oriented.
  */
 
+#include <pcl/fan_mesh/fans_around.h>
+#include <pcl/fan_mesh/orientation_forest.h>
 #include <pcl/fan_mesh/radix_sort.h>
 #include <pcl/fan_mesh/thread_count.h>
+#include <pcl/fan_mesh/vertex_components.h>
 #include <pcl/surface/fan_mesh/manifold_mesh.h>
 
 #include <Eigen/Geometry>
 
 #include "delaunay_flips.h"
 #include "hole_filling.h"
-#include "orientation_forest.h"
-#include "vertex_components.h"
 #include "vertex_fans.h"
 
 #include <algorithm>
 #include <cmath>
 #include <deque>
 #include <numeric>
+#include <unordered_map>
 
 namespace pcl {
 namespace fan_mesh {
@@ -83,16 +85,67 @@ voteOrder (const PointPositions& positions,
 /** The candidates taken into a manifold mesh, with their orientation. */
 class ManifoldBuilder {
 public:
+  /** The first \a fixed of \a candidates are fixed (ManifoldParameters::fixed). */
   ManifoldBuilder (const PointPositions& positions,
                    const TriangleList& candidates,
+                   std::size_t fixed,
                    int threads)
   : fans_ (positions, candidates, threads)
   , forest_ (candidates.size())
   , state_ (candidates.size(), State::untried)
   , freed_ (positions.size(), 0)
   , queued_ (positions.size(), 0)
+  , fixed_ (static_cast<std::uint32_t> (fixed))
   , threads_ (threads)
   {}
+
+  /** Take the fixed candidates, each running as given, those of one of \a component
+   * (unless empty) one component whose way round each runs against when \a reversed
+   * (unless empty). */
+  void
+  takeFixed (const std::vector<std::uint32_t>& component,
+             const std::vector<std::uint8_t>& reversed)
+  {
+    std::unordered_map<std::uint32_t, std::uint32_t> first_of;
+    for (std::uint32_t t = 0; t < fixed_; ++t) {
+      fans_.take (t);
+      state_[t] = State::taken;
+      if (component.empty())
+        continue;
+      const auto [first, added] = first_of.emplace (component[t], t);
+      if (added)
+        continue;
+      const auto [root, first_flipped] = forest_.find (first->second);
+      const bool against = !reversed.empty() && reversed[t] != reversed[first->second];
+      forest_.setFlip (t, first_flipped != against);
+      forest_.join (root, t);
+    }
+    // Fixed candidates that meet run opposite ways along their edges: one component.
+    for (std::uint32_t t = 0; t < fixed_; ++t) {
+      const Triangle& v = fans_.candidate (t);
+      for (int i = 0; i < 3; ++i) {
+        std::uint32_t on_edge[2];
+        const int count = fans_.takenOnEdge (v[i], v[(i + 1) % 3], on_edge);
+        for (int e = 0; e < count; ++e) {
+          const auto [root, flipped] = forest_.find (on_edge[e]);
+          const auto [own_root, own_flipped] = forest_.find (t);
+          if (on_edge[e] >= fixed_ || root == own_root)
+            continue;
+          if ((flipped != own_flipped) !=
+              sameDirection (on_edge[e], v[i], v[(i + 1) % 3]))
+            forest_.turn (root);
+          forest_.join (own_root, root);
+        }
+      }
+    }
+  }
+
+  /** Whether candidate \a t is fixed. */
+  inline bool
+  isFixed (std::uint32_t t) const
+  {
+    return (t < fixed_);
+  }
 
   /** Take each candidate of \a order that fits; the refused ones into \a refused (in
    * order), when given. */
@@ -146,6 +199,8 @@ public:
     for (const index_t v : loop) {
       fans_.takenAt (v, around);
       for (const std::uint32_t t : around) {
+        if (isFixed (t))
+          continue;
         fans_.drop (t);
         state_[t] = State::removed;
         for (const index_t u : fans_.candidate (t)) {
@@ -184,7 +239,8 @@ public:
       if (!fans_.taken (t))
         continue;
       const index_t r = components.root (fans_.candidate (t)[0]);
-      if (size[r] < fewest || (leftover[r] && size[r] < leftover_size)) {
+      if (!isFixed (t) &&
+          (size[r] < fewest || (leftover[r] && size[r] < leftover_size))) {
         fans_.drop (t);
         state_[t] = State::removed_sliver;
       }
@@ -277,13 +333,15 @@ public:
       const std::size_t fans = fansAround (v, around, fan_of);
       if (fans < 2)
         continue;
-      std::vector<std::uint32_t> width (fans, 0);
+      // A fan with a fixed triangle outweighs any without.
+      std::vector<std::uint64_t> width (fans, 0);
       for (std::size_t i = 0; i < around.size(); ++i)
-        width[fan_of[i]] += fans_.cornerOf (around[i], v).width;
+        width[fan_of[i]] += fans_.cornerOf (around[i], v).width +
+                            (isFixed (around[i]) ? std::uint64_t (1) << 32 : 0);
       const std::size_t kept = static_cast<std::size_t> (
           std::max_element (width.begin(), width.end()) - width.begin());
       for (std::size_t i = 0; i < around.size(); ++i) {
-        if (fan_of[i] == kept)
+        if (fan_of[i] == kept || width[fan_of[i]] >> 32)
           continue;
         fans_.drop (around[i]);
         state_[around[i]] = State::removed;
@@ -471,39 +529,13 @@ private:
               const std::vector<std::uint32_t>& around,
               std::vector<std::uint32_t>& fan_of) const
   {
-    const std::size_t n = around.size();
-    fan_of.resize (n);
-    std::iota (fan_of.begin(), fan_of.end(), 0u);
-    const auto root = [&] (std::uint32_t i) {
-      while (fan_of[i] != i)
-        i = fan_of[i] = fan_of[fan_of[i]];
-      return (i);
-    };
-    for (std::size_t i = 0; i < n; ++i)
-      for (std::size_t j = i + 1; j < n; ++j) {
-        const Triangle& a = fans_.candidate (around[i]);
-        const Triangle& b = fans_.candidate (around[j]);
-        bool shared = false; // a vertex other than v
-        for (const index_t x : a)
-          shared |= x != v && (b[0] == x || b[1] == x || b[2] == x);
-        if (shared) {
-          const std::uint32_t ri = root (static_cast<std::uint32_t> (i));
-          const std::uint32_t rj = root (static_cast<std::uint32_t> (j));
-          fan_of[std::max (ri, rj)] = std::min (ri, rj);
-        }
-      }
-    std::vector<std::uint32_t> number (n, ~0u);
-    std::size_t fans = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::uint32_t r = root (static_cast<std::uint32_t> (i));
-      if (number[r] == ~0u)
-        number[r] = static_cast<std::uint32_t> (fans++);
-    }
-    for (std::size_t i = 0; i < n; ++i) // roots first: numbering them changes no root
-      fan_of[i] = root (static_cast<std::uint32_t> (i));
-    for (std::size_t i = 0; i < n; ++i)
-      fan_of[i] = number[fan_of[i]];
-    return (fans);
+    return (fan_mesh::fansAround (
+        v,
+        around.size(),
+        [&] (std::size_t i) -> const Triangle& {
+          return (fans_.candidate (around[i]));
+        },
+        fan_of));
   }
 
   VertexFans fans_;
@@ -512,6 +544,7 @@ private:
   std::vector<std::uint8_t> freed_;   ///< per vertex: a triangle of it was removed
   std::vector<std::uint8_t> queued_;  ///< removeExtraFans' work list, per vertex
   std::vector<std::uint8_t> flipped_; ///< per candidate, settleOrientation's flip
+  std::uint32_t fixed_;               ///< the leading candidates that are fixed
   int threads_;
 };
 
@@ -582,14 +615,39 @@ pcl::fan_mesh::buildManifoldMesh (const ManifoldParameters& parameters,
   using namespace manifold;
   const int threads = threadCount (parameters.threads);
   statistics.candidates += candidates.size();
-  ManifoldBuilder builder (positions, candidates, threads);
+  // The fixed triangles lead the candidates, less those over the vertices of one.
+  TriangleList with_fixed;
+  const FixedTriangles none;
+  const FixedTriangles& fixed = parameters.fixed ? *parameters.fixed : none;
+  if (!fixed.triangles.empty()) {
+    const auto vertexSet = [] (std::array<index_t, 3> t) {
+      std::sort (t.begin(), t.end());
+      return (t);
+    };
+    std::vector<std::array<index_t, 3>> sets;
+    for (const auto& t : fixed.triangles)
+      sets.push_back (vertexSet (t));
+    std::sort (sets.begin(), sets.end());
+    with_fixed = fixed.triangles;
+    for (const auto& t : candidates)
+      if (!std::binary_search (sets.begin(), sets.end(), vertexSet (t)))
+        with_fixed.push_back (t);
+  }
+  const TriangleList& all = fixed.triangles.empty() ? candidates : with_fixed;
+  ManifoldBuilder builder (positions, all, fixed.triangles.size(), threads);
+  builder.takeFixed (fixed.components, fixed.reversed);
   // Best first, each part's own candidates in parallel (they touch only the part's
   // vertices, and the components of its triangles), then those across parts; what the
   // removal of extra fans frees may take refused ones after all.
   std::vector<std::uint32_t> refused;
   {
-    const std::vector<std::uint32_t> order =
-        voteOrder (positions, candidates, duplicates, builder.fans(), threads);
+    std::vector<std::uint32_t> order =
+        voteOrder (positions, all, duplicates, builder.fans(), threads);
+    order.erase (
+        std::remove_if (order.begin(),
+                        order.end(),
+                        [&] (std::uint32_t t) { return (builder.isFixed (t)); }),
+        order.end());
     std::vector<std::vector<std::uint32_t>> parts (1), refused_in (1);
     std::vector<std::uint32_t> across;
     if (parameters.part_of) {
@@ -601,7 +659,7 @@ pcl::fan_mesh::buildManifoldMesh (const ManifoldParameters& parameters,
       parts.resize (count);
       refused_in.resize (count);
       for (const std::uint32_t t : order) {
-        const auto& v = candidates[t];
+        const auto& v = all[t];
         const std::uint32_t part = part_of[v[0]];
         if (part != ~0u && part_of[v[1]] == part && part_of[v[2]] == part)
           parts[part].push_back (t);
@@ -678,7 +736,8 @@ pcl::fan_mesh::buildManifoldMesh (const ManifoldParameters& parameters,
   builder.orientedTriangles (triangles);
   statistics.hole_triangles += closing.size();
   triangles.insert (triangles.end(), closing.begin(), closing.end());
-  statistics.edges_flipped += flipTowardsDelaunay (positions, triangles, 8);
+  statistics.edges_flipped +=
+      flipTowardsDelaunay (positions, triangles, 8, fixed.triangles.size());
   statistics.boundary_loops += open_starts.size();
   orientComponents (
       positions, parameters.viewpoint, open_starts, triangles, statistics);

@@ -12,7 +12,10 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
+#include <gtest/gtest.h>
+
 #include "eval/mesh_metrics.h"
+#include "eval/mesh_topology.h"
 #include "eval/triangle_distance.h"
 #include "eval/triangle_soup.h"
 
@@ -182,5 +185,14 @@ sharedDataFile (const std::string& name)
   const std::string path = std::string (FAN_MESH_SHARED_DATA_DIR) + "/" + name;
   std::ifstream probe (path);
   return (probe.good() ? path : std::string());
+}
+/** \brief No edge of more than two triangles, no vertex with more than one fan, no edge
+ * run the same way by its two triangles. */
+inline void
+expectManifold (const fan_mesh_tools::MeshTopology& topology)
+{
+  EXPECT_EQ (topology.nonmanifold_edge_pct, 0.0);
+  EXPECT_EQ (topology.nonmanifold_vertex_pct, 0.0);
+  EXPECT_EQ (topology.inconsistent_edge_pct, 0.0);
 }
 } // namespace fan_mesh_test

@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "eval/mesh_metrics.h"
+#include "eval/mesh_topology.h"
 #include "eval/scan_simulator.h"
 #include "fan_mesh_test_support.h"
 #include <fcntl.h>
@@ -22,6 +23,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <csignal>
 #include <cstring>
 #include <filesystem>
@@ -204,28 +206,50 @@ filesIn (const fs::path& folder)
   std::sort (names.begin(), names.end());
   return (names);
 }
-} // namespace
 
-TEST (FanMeshTilesTool, MeshesWithinTheBudgetAsTheInMemoryTiler)
+/** A 300k-point torus scan in \a folder meshed within 24 MB, with \a options, into
+ * torus.ply there (\a run), its peak RSS checked against the budget on top of the
+ * process's own footprint (the tool on a 2k-point scan, with the same options). */
+void
+meshWithinBudget (const fs::path& folder,
+                  const std::vector<std::string>& options,
+                  Cloud::Ptr& cloud,
+                  ToolRun& run)
 {
-  const fs::path folder = workFolder ("budget");
-  const Cloud::Ptr tiny = torusScan (2000), cloud = torusScan (300000);
+  const Cloud::Ptr tiny = torusScan (2000);
+  cloud = torusScan (300000);
   ASSERT_EQ (pcl::io::savePCDFileBinary ((folder / "tiny.pcd").string(), *tiny), 0);
   ASSERT_EQ (pcl::io::savePCDFileBinary ((folder / "torus.pcd").string(), *cloud), 0);
-
-  // The process's own footprint (code, libraries, small buffers): the tool on a tiny
-  // cloud.
-  const ToolRun baseline =
-      meshIn (folder, "tiny.pcd", "tiny.ply", {"-memory_mb", "24"});
+  std::vector<std::string> with_budget{"-memory_mb", "24"};
+  with_budget.insert (with_budget.end(), options.begin(), options.end());
+  const ToolRun baseline = meshIn (folder, "tiny.pcd", "tiny.ply", with_budget);
   ASSERT_EQ (baseline.exit_code, 0) << baseline.err;
-  const double budget_mb = 24.0;
-  const ToolRun run = meshIn (folder, "torus.pcd", "torus.ply", {"-memory_mb", "24"});
+  run = meshIn (folder, "torus.pcd", "torus.ply", with_budget);
   ASSERT_EQ (run.exit_code, 0) << run.err;
   std::cout << run.out << "peak RSS: tiny cloud " << baseline.peak_rss_kb / 1024.0
             << " MB, " << cloud->size() << " points " << run.peak_rss_kb / 1024.0
-            << " MB (budget " << budget_mb << " MB)\n";
-  EXPECT_LE (run.peak_rss_kb,
-             baseline.peak_rss_kb + static_cast<long> (budget_mb * 1024.0));
+            << " MB (budget 24 MB)\n";
+  EXPECT_LE (run.peak_rss_kb, baseline.peak_rss_kb + 24 * 1024);
+}
+
+/** The number of pieces of the line "points N, pieces P, ..." the tool printed. */
+std::size_t
+piecesOf (const std::string& out)
+{
+  std::size_t pieces = 0;
+  const std::size_t at = out.find (", pieces ");
+  if (at != std::string::npos)
+    std::sscanf (out.c_str() + at + 2, "pieces %zu", &pieces);
+  return (pieces);
+}
+} // namespace
+
+TEST (FanMeshTilesTool, FansWithinTheBudgetAsTheInMemoryTiler)
+{
+  const fs::path folder = workFolder ("budget");
+  Cloud::Ptr cloud;
+  ToolRun run;
+  ASSERT_NO_FATAL_FAILURE (meshWithinBudget (folder, {"-output", "fans"}, cloud, run));
 
   // The same layout in memory gives the same triangles.
   double tile = 0.0, halo = 0.0;
@@ -254,6 +278,100 @@ TEST (FanMeshTilesTool, MeshesWithinTheBudgetAsTheInMemoryTiler)
   EXPECT_EQ (
       filesIn (folder),
       (std::vector<std::string>{"tiny.pcd", "tiny.ply", "torus.pcd", "torus.ply"}));
+}
+
+/** The signed volume of \a mesh's triangles (positive when a closed mesh faces out). */
+double
+signedVolume (const fan_mesh_tools::TriangleSoup& mesh)
+{
+  double volume = 0.0;
+  for (const auto& t : mesh.triangles) {
+    const Eigen::Vector3d a = mesh.vertices[t[0]].cast<double>();
+    const Eigen::Vector3d b = mesh.vertices[t[1]].cast<double>();
+    const Eigen::Vector3d c = mesh.vertices[t[2]].cast<double>();
+    volume += a.dot (b.cross (c)) / 6.0;
+  }
+  return (volume);
+}
+
+TEST (FanMeshTilesTool, ManifoldAcrossPiecesWithinTheBudget)
+{
+  // The default output: one manifold mesh across a hundred pieces, facing out as the
+  // in-memory mesh does, with as many boundary loops.
+  const fs::path folder = workFolder ("manifold");
+  Cloud::Ptr cloud;
+  ToolRun run;
+  ASSERT_NO_FATAL_FAILURE (meshWithinBudget (folder, {}, cloud, run));
+  EXPECT_GE (piecesOf (run.out), 50u) << run.out;
+  EXPECT_NE (run.out.find (" 0 orientation conflicts"), std::string::npos) << run.out;
+
+  fan_mesh_tools::TriangleSoup tiled;
+  ASSERT_TRUE (readPlyMesh ((folder / "torus.ply").string(), tiled));
+  const fan_mesh_tools::MeshTopology topology = fan_mesh_tools::measureTopology (tiled);
+  expectManifold (topology);
+  EXPECT_EQ (topology.components, 1u);
+  EXPECT_GT (signedVolume (tiled), 0.0) << "a closed surface faces out";
+  EXPECT_EQ (triangleSet (tiled).size(), tiled.triangles.size());
+
+  // Against the whole cloud meshed in memory: as many triangles and loops, the same
+  // area.
+  pcl::FanMeshReconstruction<pcl::PointXYZ> whole;
+  whole.setInputCloud (cloud);
+  pcl::PolygonMesh in_memory;
+  whole.reconstruct (in_memory);
+  const fan_mesh_tools::MeshTopology reference =
+      fan_mesh_tools::measureTopology (fan_mesh_tools::toTriangleSoup (in_memory));
+  EXPECT_NEAR (static_cast<double> (tiled.triangles.size()),
+               static_cast<double> (in_memory.polygons.size()),
+               0.002 * static_cast<double> (in_memory.polygons.size()));
+  EXPECT_NEAR (topology.area, reference.area, 0.002 * reference.area);
+  EXPECT_LE (topology.boundary_loops, reference.boundary_loops + 2);
+  std::cout << "tiled: " << tiled.triangles.size() << " triangles, "
+            << topology.boundary_loops << " loops; in memory "
+            << in_memory.polygons.size() << ", " << reference.boundary_loops << "\n";
+  RecordProperty ("triangles", std::to_string (tiled.triangles.size()));
+  RecordProperty ("boundary_loops", std::to_string (topology.boundary_loops));
+  RecordProperty ("in_memory_boundary_loops",
+                  std::to_string (reference.boundary_loops));
+}
+
+TEST (FanMeshTilesTool, OpenSurfaceFacesTheOriginAcrossEverySeam)
+{
+  // A wavy sheet 1 above the origin, cut into dozens of pieces: one component, every
+  // triangle facing down to the origin (the file's origin is the viewpoint), whatever
+  // piece gave it.
+  const fs::path folder = workFolder ("open_sheet");
+  Cloud::Ptr sheet (new Cloud);
+  std::uint32_t state = 12345;
+  const auto jitter = [&] {
+    state = state * 1664525u + 1013904223u;
+    return (static_cast<float> (state >> 8) / 16777216.0f - 0.5f);
+  };
+  const int side = 400;
+  for (int i = 0; i < side; ++i)
+    for (int j = 0; j < side; ++j) {
+      const float x = (static_cast<float> (i) + 0.4f * jitter()) / side,
+                  y = (static_cast<float> (j) + 0.4f * jitter()) / side;
+      sheet->push_back (pcl::PointXYZ (
+          x, y, 1.0f + 0.05f * std::sin (6.0f * x) * std::cos (5.0f * y)));
+    }
+  ASSERT_EQ (pcl::io::savePCDFileBinary ((folder / "sheet.pcd").string(), *sheet), 0);
+  const ToolRun run = meshIn (folder, "sheet.pcd", "sheet.ply", {"-memory_mb", "16"});
+  ASSERT_EQ (run.exit_code, 0) << run.err;
+  EXPECT_GE (piecesOf (run.out), 16u) << run.out;
+  fan_mesh_tools::TriangleSoup mesh;
+  ASSERT_TRUE (readPlyMesh ((folder / "sheet.ply").string(), mesh));
+  const fan_mesh_tools::MeshTopology topology = fan_mesh_tools::measureTopology (mesh);
+  expectManifold (topology);
+  EXPECT_EQ (topology.components, 1u);
+  EXPECT_EQ (topology.boundary_loops, 1u) << "the sheet's border, no hole at a seam";
+  std::size_t facing_up = 0;
+  for (const auto& t : mesh.triangles) {
+    const Eigen::Vector3f a = mesh.vertices[t[0]];
+    facing_up += (mesh.vertices[t[1]] - a).cross (mesh.vertices[t[2]] - a).z() > 0.0f;
+  }
+  EXPECT_EQ (facing_up, 0u) << "of " << mesh.triangles.size() << " triangles";
+  EXPECT_GT (mesh.triangles.size(), 1.95 * sheet->size());
 }
 
 TEST (FanMeshTilesTool, BadInputFailsWithOneLineAndLeavesNothing)
@@ -381,7 +499,7 @@ TEST (FanMeshTilesTool, BinaryPlyInputMeshesAsPcd)
     ASSERT_NO_FATAL_FAILURE (meshQuietly (folder, inputs[i], mesh));
     sets[i] = triangleSet (mesh);
   }
-  EXPECT_GT (sets[0].size(), 2 * cloud->size());
+  EXPECT_GT (sets[0].size(), 1.95 * cloud->size());
   EXPECT_EQ (sets[0], sets[1]);
 }
 
@@ -403,7 +521,7 @@ TEST (FanMeshTilesTool, UtmDoubleInputMeshesAsAtTheOriginAndKeepsItsValues)
     ASSERT_NO_FATAL_FAILURE (meshQuietly (folder, inputs[i], mesh));
     triangles[i] = mesh.triangles.size();
   }
-  EXPECT_GT (triangles[0], 2 * cloud->size());
+  EXPECT_GT (triangles[0], 1.95 * cloud->size());
   // The same scan, shifted by whole units: float rounds its relative positions a little
   // differently.
   EXPECT_NEAR (static_cast<double> (triangles[1]),
@@ -484,12 +602,7 @@ TEST (FanMeshTilesTool, SameFileForAnyThreadCount)
     const std::size_t at = run.out.find ("layout:");
     ASSERT_NE (at, std::string::npos) << run.out;
     layouts[i] = run.out.substr (at, run.out.find ('\n', at) - at);
-    std::size_t pieces = 0;
-    ASSERT_EQ (std::sscanf (run.out.c_str() + run.out.find (", pieces") + 2,
-                            "pieces %zu",
-                            &pieces),
-               1);
-    EXPECT_GE (pieces, 4u) << "the test needs several pieces";
+    EXPECT_GE (piecesOf (run.out), 4u) << "the test needs several pieces";
     contents[i] = contentsOf (folder / out);
   }
   EXPECT_GT (contents[0].size(), 13 * 2 * cloud->size());
@@ -518,7 +631,7 @@ TEST (FanMeshTilesTool, SmallHaloLaysTheLargestTilesThatFit)
       << "the tiles are as large as the budget allows, not as small as the halo";
   pcl::PolygonMesh mesh;
   ASSERT_EQ (pcl::io::loadPLYFile ((folder / "mesh.ply").string(), mesh), 0);
-  EXPECT_GT (mesh.polygons.size(), 2 * cloud->size());
+  EXPECT_GT (mesh.polygons.size(), 1.9 * cloud->size());
 }
 
 TEST (FanMeshTilesTool, AStrayPointChangesNeitherTheLayoutNorATriangle)

@@ -37,16 +37,6 @@ signedVolume (const pcl::PolygonMesh& mesh, const Cloud& cloud)
   return (volume);
 }
 
-/** No edge of more than two triangles, no vertex with more than one fan, no edge run
- * the same way by its two triangles. */
-void
-expectManifold (const fan_mesh_tools::MeshTopology& topology)
-{
-  EXPECT_EQ (topology.nonmanifold_edge_pct, 0.0);
-  EXPECT_EQ (topology.nonmanifold_vertex_pct, 0.0);
-  EXPECT_EQ (topology.inconsistent_edge_pct, 0.0);
-}
-
 /** A scan of \a shape from the six axis views, meshed with holes up to \a max_hole
  * edges closed. */
 struct ClosedShape {

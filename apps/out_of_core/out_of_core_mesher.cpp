@@ -16,12 +16,15 @@
 #include "io/point_fields.h"
 #include "io/printable_text.h"
 #include "out_of_core/piece_files.h"
+#include "out_of_core/piece_manifold.h"
 #include "out_of_core/streamed_mesh_writer.h"
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
+#include <condition_variable>
 #include <filesystem>
 #include <limits>
 #include <mutex>
@@ -89,6 +92,13 @@ public:
     if (!own_ || !exact)
       return (p);
     return ((*exact - origin_ - grid_.tileCenter (tile)).cast<float>());
+  }
+
+  /** What \a tile's piece positions are off the stream's frame by. */
+  inline Eigen::Vector3d
+  offset (std::uint32_t tile) const
+  {
+    return (own_ ? grid_.tileCenter (tile) : Eigen::Vector3d::Zero());
   }
 
   /** \a bound (relative to the stream's origin) in \a tile's piece. */
@@ -238,7 +248,7 @@ narrow (double low, double high, const Predicate& larger)
 
 /** Halo from the sample's K-th neighbour distance (a surface: distances scale as 1 /
  * sqrt (density)), tile side the largest whose pieces fit \a max_piece points, at least
- * half the halo (smaller tiles would spend the budget on halos) and no smaller than the
+ * min_side below and no smaller than the
  * grid can hold (a small halo on a large cloud would otherwise start the search at more
  * tiles than TileGrid::maxTiles ()). */
 bool
@@ -258,15 +268,20 @@ layTiles (const fan_mesh_tools::OutOfCoreSettings& settings,
   const double halo =
       settings.halo > 0.0
           ? settings.halo
-          : settings.halo_scale *
+          : (settings.halo_scale > 0.0 ? settings.halo_scale
+             : settings.manifold       ? 8.0
+                                       : 16.0) *
                 Tiler::estimateNeighborDistance (pass.sample, all, settings.k) /
                 std::sqrt (static_cast<double> (pass.stride));
+  // Tiles of a manifold mesh are wider than two halos (phaseOf), others at least half
+  // the halo (smaller tiles would spend the budget on halos).
+  const double min_side = settings.manifold ? 2.5 * halo : halo / 2.0;
   double side = settings.tile_size;
   if (!(side > 0.0)) {
     const double extent =
         std::max (static_cast<double> ((pass.upper - pass.lower).maxCoeff()), 1e-30);
-    double low = std::log (std::max (halo / 2.0, extent * 1e-6)),
-           high = std::log (std::min (extent * 1.01, max_side));
+    double high = std::log (std::min (extent * 1.01, max_side)),
+           low = std::min (high, std::log (std::max (min_side, extent * 1e-6)));
     const auto tooLarge = [&] (double log_side) {
       return (largestPiece (pass, std::exp (log_side), halo) >
               static_cast<double> (max_piece));
@@ -302,6 +317,13 @@ layTiles (const fan_mesh_tools::OutOfCoreSettings& settings,
         "-tile " + fan_mesh_tools::numberText (settings.tile_size) +
         " is smaller than the halo " + fan_mesh_tools::numberText (halo) +
         ": every piece would be mostly halo (give a larger -tile or a smaller -halo)";
+    return (false);
+  }
+  if (settings.tile_size > 0.0 && settings.tile_size < min_side) {
+    error = "-tile " + fan_mesh_tools::numberText (settings.tile_size) +
+            " is under 2.5 halos (" + fan_mesh_tools::numberText (min_side) +
+            "): the pieces of a manifold mesh meshed side by side would share points "
+            "(give a larger -tile, a smaller -halo, or -output fans)";
     return (false);
   }
   if (!grid.setup (pass.lower, pass.upper, side, halo)) {
@@ -367,14 +389,41 @@ distribute (fan_mesh_tools::CloudStream& stream,
  * its search's serial build) overlap the other's meshing. */
 constexpr int pieces_in_memory = 2;
 
+/** The phase of \a tile in a manifold mesh: pieces whose tiles differ by one along
+ * no axis (their tiles' cells of the same parity along each) are meshed side by side,
+ * each around the triangles of the earlier phases; with tiles wider than two halos, no
+ * point is in two pieces of one phase. */
+int
+phaseOf (const pcl::fan_mesh::TileGrid& grid, std::uint32_t tile)
+{
+  const std::array<int, 3> cell = grid.cellOf (tile);
+  return ((cell[0] & 1) | (cell[1] & 1) << 1 | (cell[2] & 1) << 2);
+}
+
+/** What the pieces of a manifold mesh share, in the order they are written: the
+ * triangles given to later pieces, and the parts with their links. */
+struct SharedSeams {
+  std::unordered_map<std::uint32_t, std::vector<fan_mesh_tools::GivenTriangle>> given;
+  fan_mesh_tools::PartOrientation parts;
+  /// the links of the pieces written in the current phase, made when it is complete
+  std::vector<fan_mesh_tools::PieceManifold::Link> pending;
+  std::vector<std::pair<std::size_t, std::size_t>> faces; ///< per part: first, count
+  /// per schedule position, what a piece done but not yet written gives
+  std::unordered_map<std::size_t, fan_mesh_tools::PieceManifold> done;
+  std::size_t written = 0; ///< pieces written
+};
+
 /** Mesh the pieces, up to pieces_in_memory at a time (each by a worker of its own, with
- * a piece file of its own; the workers share \a threads), the largest pieces first;
- * each piece's kept triangles go to \a out in that order, whatever order the pieces
- * finish in, so that the output depends on the layout only. */
+ * a piece file of its own; the workers share \a threads), the largest pieces first
+ * (in manifold mode, phase after phase); each piece's kept triangles go to \a out in
+ * that order, whatever order the pieces finish in, so that the output depends on the
+ * layout only. */
 bool
 meshPieces (const fan_mesh_tools::OutOfCoreSettings& settings,
             const fs::path& folder,
             const FirstPass& pass,
+            const fan_mesh_tools::CloudStream& stream,
+            const pcl::fan_mesh::TileGrid& grid,
             const PieceFrames& frames,
             const fan_mesh_tools::PieceWriter& pieces,
             int threads,
@@ -385,13 +434,62 @@ meshPieces (const fan_mesh_tools::OutOfCoreSettings& settings,
   const std::vector<std::pair<std::uint32_t, std::pair<std::size_t, std::size_t>>>
       jobs (pieces.counts().begin(), pieces.counts().end());
   std::mutex mutex, writing;
+  std::condition_variable phase_done;
+  const bool manifold = settings.manifold;
+  const auto phase = [&] (std::size_t job) {
+    return (manifold ? phaseOf (grid, jobs[job].first) : 0);
+  };
   // Largest pieces first (the workers finish together); ties in tile order.
   std::vector<std::size_t> schedule (jobs.size());
   std::iota (schedule.begin(), schedule.end(), std::size_t (0));
   std::stable_sort (
       schedule.begin(), schedule.end(), [&] (std::size_t a, std::size_t b) {
-        return (jobs[a].second.first > jobs[b].second.first);
+        return (std::make_pair (phase (a), jobs[b].second.first) <
+                std::make_pair (phase (b), jobs[a].second.first));
       });
+  // Per schedule position, the position its phase starts at.
+  std::vector<std::size_t> phase_start (schedule.size(), 0);
+  std::unordered_map<std::uint32_t, int> tile_phase;
+  for (std::size_t i = 0; i < schedule.size(); ++i) {
+    phase_start[i] = i > 0 && phase (schedule[i]) == phase (schedule[i - 1])
+                         ? phase_start[i - 1]
+                         : i;
+    tile_phase.emplace (jobs[schedule[i]].first, phase (schedule[i]));
+  }
+  SharedSeams shared;
+  const Eigen::Vector3d viewpoint = -stream.origin(); // the file's origin
+  if (manifold)
+    out.setWrittenCallback ([&] (std::size_t position,
+                                 const fan_mesh_tools::PieceTriangles&,
+                                 std::size_t first_face) {
+      std::lock_guard<std::mutex> lock (mutex);
+      const auto found = shared.done.find (position);
+      const fan_mesh_tools::PieceManifold& piece = found->second;
+      std::vector<std::uint32_t> part_of (piece.triangles.size());
+      std::size_t at = 0;
+      std::vector<std::uint32_t> ids;
+      for (std::size_t p = 0; p < piece.part_sizes.size(); ++p) {
+        ids.push_back (shared.parts.add (piece.part_figures[p]));
+        shared.faces.emplace_back (first_face + at, piece.part_sizes[p]);
+        std::fill_n (part_of.begin() + at, piece.part_sizes[p], ids.back());
+        at += piece.part_sizes[p];
+      }
+      for (const auto& link : piece.links)
+        shared.pending.push_back ({ids[link.part], link.given_part, link.against});
+      for (const auto& route : piece.routes)
+        shared.given[route.tile].push_back (
+            {piece.triangles[route.triangle], part_of[route.triangle]});
+      shared.done.erase (found);
+      ++shared.written;
+      if (shared.written == schedule.size() ||
+          phase_start[shared.written] == shared.written) {
+        for (const auto& link : shared.pending)
+          report.orientation_conflicts +=
+              !shared.parts.link (link.part, link.given_part, link.against);
+        shared.pending.clear();
+        phase_done.notify_all();
+      }
+    });
   std::size_t next_job = 0;
   bool failed = false;
   const auto work = [&] (int worker_threads) {
@@ -400,15 +498,34 @@ meshPieces (const fan_mesh_tools::OutOfCoreSettings& settings,
     reconstruction.setNumberOfThreads (static_cast<unsigned int> (worker_threads));
     fan_mesh_tools::LoadedPiece piece;
     Tiler::TriangleList kept;
+    fan_mesh_tools::PieceManifold meshed;
+    std::vector<fan_mesh_tools::GivenTriangle> given;
+    std::vector<std::pair<std::uint32_t, bool>> given_components;
     for (;;) {
       std::size_t position;
       {
-        std::lock_guard<std::mutex> lock (mutex);
-        if (!failed && stopped (error))
+        std::unique_lock<std::mutex> lock (mutex);
+        if (!failed && stopped (error)) {
           failed = true;
+          phase_done.notify_all();
+        }
         if (failed || next_job == jobs.size())
           return;
         position = next_job++;
+        // A phase starts once the pieces of the earlier ones are written.
+        phase_done.wait (
+            lock, [&] { return (failed || shared.written >= phase_start[position]); });
+        if (failed)
+          return;
+        given.clear();
+        given_components.clear();
+        const auto found = shared.given.find (jobs[schedule[position]].first);
+        if (found != shared.given.end()) {
+          given.swap (found->second);
+          shared.given.erase (found);
+          for (const auto& t : given)
+            given_components.push_back (shared.parts.find (t.part));
+        }
       }
       const auto& [tile, count] = jobs[schedule[position]];
       const std::string path =
@@ -417,23 +534,54 @@ meshPieces (const fan_mesh_tools::OutOfCoreSettings& settings,
           count.second == 0 || fan_mesh_tools::loadPiece (path, count.first, piece);
       std::remove (path.c_str());
       fan_mesh_tools::PieceTriangles triangles;
-      if (loaded && count.second > 0) // a file of halo points only is no piece
-      {
-        Tiler::meshPiece (reconstruction,
-                          piece.cloud,
-                          piece.core,
-                          frames.bound (tile, pass.lower),
-                          frames.bound (tile, pass.upper),
-                          Tiler::SeamRule::core_center,
-                          kept);
-        triangles.assign (kept, piece);
+      meshed = fan_mesh_tools::PieceManifold();
+      bool meshed_piece = true;
+      if (loaded && count.second > 0) { // a file of halo points only is no piece
+        if (manifold) {
+          fan_mesh_tools::PieceSeams seams;
+          seams.grid = &grid;
+          seams.tile = tile;
+          seams.offset = frames.offset (tile);
+          seams.viewpoint = viewpoint;
+          const int own_phase = tile_phase.at (tile);
+          seams.meshed_before = [&] (std::uint32_t t) {
+            const auto found = tile_phase.find (t);
+            return (found != tile_phase.end() && found->second < own_phase);
+          };
+          seams.meshed_after = [&] (std::uint32_t t) {
+            const auto found = tile_phase.find (t);
+            return (found != tile_phase.end() && found->second > own_phase);
+          };
+          meshed_piece =
+              fan_mesh_tools::meshPieceManifold (reconstruction,
+                                                 piece,
+                                                 frames.bound (tile, pass.lower),
+                                                 frames.bound (tile, pass.upper),
+                                                 given,
+                                                 given_components,
+                                                 seams,
+                                                 meshed);
+          triangles.assignInner (meshed.triangles);
+        }
+        else {
+          Tiler::meshPiece (reconstruction,
+                            piece.cloud,
+                            piece.core,
+                            frames.bound (tile, pass.lower),
+                            frames.bound (tile, pass.upper),
+                            Tiler::SeamRule::core_center,
+                            kept);
+          triangles.assign (kept, piece);
+        }
       }
       {
         std::lock_guard<std::mutex> lock (mutex);
-        if (!loaded || failed) {
+        if (!loaded || !meshed_piece || failed) {
           if (!failed)
-            error = "cannot read the piece file '" + path + "'";
+            error = loaded ? "cannot mesh the piece of tile " + std::to_string (tile)
+                           : "cannot read the piece file '" + path + "'";
           failed = true;
+          phase_done.notify_all();
           return;
         }
         if (count.second > 0) {
@@ -442,12 +590,16 @@ meshPieces (const fan_mesh_tools::OutOfCoreSettings& settings,
         }
         report.triangles += triangles.size();
         report.seam_triangles += triangles.seam.size();
+        report.given_triangles += meshed.given_used;
+        if (manifold)
+          shared.done.emplace (position, std::move (meshed));
       }
       std::lock_guard<std::mutex> lock (writing);
       if (!out.pieceDone (position, std::move (triangles), report)) {
         std::lock_guard<std::mutex> failing (mutex);
         error = outputFailure (settings);
         failed = true;
+        phase_done.notify_all();
         return;
       }
     }
@@ -459,7 +611,20 @@ meshPieces (const fan_mesh_tools::OutOfCoreSettings& settings,
   work (threads / workers + threads % workers);
   for (std::thread& other : others)
     other.join();
-  return (!failed);
+  if (failed || !manifold)
+    return (!failed);
+  // Each component turned as the rule says, part by part.
+  const std::vector<std::uint8_t> turns = shared.parts.turns();
+  report.parts = turns.size();
+  for (std::size_t p = 0; p < turns.size(); ++p)
+    if (turns[p]) {
+      ++report.parts_turned;
+      if (!out.turnFaces (shared.faces[p].first, shared.faces[p].second)) {
+        error = outputFailure (settings);
+        return (false);
+      }
+    }
+  return (true);
 }
 } // namespace
 
@@ -477,9 +642,10 @@ fan_mesh_tools::meshOutOfCore (const OutOfCoreSettings& settings,
   report = OutOfCoreReport();
   error.clear();
   if (!(settings.memory_mb >= 4.0 && settings.memory_mb <= 1e7) || settings.k < 3 ||
-      settings.k > 64 || !(settings.halo_scale > 0.0) || !(settings.tile_size >= 0.0) ||
-      !(settings.halo >= 0.0) || settings.threads < 0 || settings.threads > 1024) {
-    error = "-memory_mb must be 4 to 1e7, -k 3 to 64, -halo_scale above 0, -tile and "
+      settings.k > 64 || !(settings.halo_scale >= 0.0) ||
+      !(settings.tile_size >= 0.0) || !(settings.halo >= 0.0) || settings.threads < 0 ||
+      settings.threads > 1024) {
+    error = "-memory_mb must be 4 to 1e7, -k 3 to 64, -halo_scale 0 or more, -tile and "
             "-halo 0 or more, -threads 0 to 1024";
     return (false);
   }
@@ -523,15 +689,18 @@ fan_mesh_tools::meshOutOfCore (const OutOfCoreSettings& settings,
           error))
     error = "'" + settings.input + "': " + error;
   else
-    laid = layTiles (settings,
-                     pass,
-                     static_cast<std::size_t> (0.6 * budget / mesh_bytes_per_point /
-                                               pieces_in_memory),
-                     PieceFrames::needed (stream, pass)
-                         ? static_cast<double> (fan_mesh_tools::float_exact_reach)
-                         : std::numeric_limits<double>::infinity(),
-                     grid,
-                     error);
+    laid = layTiles (
+        settings,
+        pass,
+        static_cast<std::size_t> (
+            0.6 * budget /
+            (settings.manifold ? manifold_bytes_per_point : mesh_bytes_per_point) /
+            pieces_in_memory),
+        PieceFrames::needed (stream, pass)
+            ? static_cast<double> (fan_mesh_tools::float_exact_reach)
+            : std::numeric_limits<double>::infinity(),
+        grid,
+        error);
   report.scan_seconds = stage.getTimeSeconds();
   if (!laid)
     return (false);
@@ -578,8 +747,17 @@ fan_mesh_tools::meshOutOfCore (const OutOfCoreSettings& settings,
       return (false);
     pass.sample.reset (new pcl::PointCloud<pcl::PointXYZ>);
     stage.reset();
-    done = meshPieces (
-        settings, scratch.path(), pass, frames, pieces, threads, out, report, error);
+    done = meshPieces (settings,
+                       scratch.path(),
+                       pass,
+                       stream,
+                       grid,
+                       frames,
+                       pieces,
+                       threads,
+                       out,
+                       report,
+                       error);
     report.mesh_seconds = stage.getTimeSeconds();
     if (!done)
       return (false);

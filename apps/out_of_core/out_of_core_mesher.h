@@ -21,18 +21,27 @@ struct OutOfCoreSettings {
   std::string output; ///< PLY, written through a temporary file in its folder
   /// budget of the data (the process's own code and libraries come on top)
   double memory_mb = 512.0;
-  int k = 8;                ///< K of FanMeshReconstruction
-  double halo_scale = 16.0; ///< halo in K-th neighbour distances (as
-                            ///< FanMeshTiler::setHaloScale; its default is 32)
-  double tile_size = 0.0;   ///< tile side; 0 derives it from the budget
-  double halo = 0.0;        ///< halo; 0 derives it from halo_scale
+  int k = 8; ///< K of FanMeshReconstruction
+  /// halo in K-th neighbour distances (as FanMeshTiler::setHaloScale, whose default is
+  /// 32); 0: 8 for a manifold mesh, 16 for the fans
+  double halo_scale = 0.0;
+  double tile_size = 0.0; ///< tile side; 0 derives it from the budget
+  double halo = 0.0;      ///< halo; 0 derives it from halo_scale
   int threads = 0; ///< threads of the two pieces meshed side by side; 0 = all cores
                    ///< (the output is the same for any)
+  /// a manifold mesh across the pieces (the default), or the fans' triangles
+  bool manifold = true;
 };
 
 struct OutOfCoreReport {
   std::size_t points = 0, pieces = 0, max_piece_points = 0, triangles = 0,
               seam_triangles = 0, seam_duplicates_removed = 0;
+  /// manifold: the triangles earlier pieces gave that later ones built around, the
+  /// parts (a piece's components), those turned at the end, and the links between
+  /// parts that met the other way round (0 but for a component that winds back on
+  /// itself across pieces)
+  std::size_t given_triangles = 0, parts = 0, parts_turned = 0,
+              orientation_conflicts = 0;
   double tile_size = 0.0, halo = 0.0;
   /// whether each piece was meshed relative to its own tile's centre (a cloud with
   /// double axes reaching beyond 2^16 units from its origin)
@@ -49,6 +58,10 @@ struct OutOfCoreReport {
  * records, the search, the fans' triangles, the piece itself), measured with some
  * margin. */
 constexpr std::size_t mesh_bytes_per_point = 400;
+
+/** \brief Bytes a point of a piece takes while its manifold mesh is built (the fans,
+ * then the candidates' index and the mesh), measured with some margin. */
+constexpr std::size_t manifold_bytes_per_point = 700;
 
 /** \brief Mesh \a settings.input into \a settings.output within about \a
  * settings.memory_mb of data. \return false with \a error set (one line) on bad input

@@ -21,6 +21,15 @@ writeItems (const void* data, std::size_t size, std::size_t count, std::FILE* fi
 {
   return (count == 0 || std::fwrite (data, size, count, file) == count);
 }
+
+/** \brief The face record of \a v at \a face; returns the next record's place. */
+unsigned char*
+writeFace (unsigned char* face, const std::array<std::int32_t, 3>& v)
+{
+  face[0] = 3;
+  std::memcpy (face + 1, v.data(), sizeof (v));
+  return (face + fan_mesh_tools::ply_face_bytes);
+}
 } // namespace
 
 void
@@ -42,12 +51,20 @@ fan_mesh_tools::PieceTriangles::assign (const pcl::fan_mesh::TriangleList& kept,
       v[c] = static_cast<std::int32_t> (piece.cloud_index[triangle[c]]);
     if (isSeam (triangle))
       seam.push_back (v);
-    else {
-      face[0] = 3;
-      std::memcpy (face + 1, v.data(), sizeof (v));
-      face += ply_face_bytes;
-    }
+    else
+      face = writeFace (face, v);
   }
+}
+
+void
+fan_mesh_tools::PieceTriangles::assignInner (
+    const std::vector<std::array<std::int32_t, 3>>& triangles)
+{
+  inner.resize (ply_face_bytes * triangles.size());
+  seam.clear();
+  unsigned char* face = inner.data();
+  for (const auto& v : triangles)
+    face = writeFace (face, v);
 }
 
 bool
@@ -55,7 +72,7 @@ fan_mesh_tools::StreamedMeshWriter::open (const std::filesystem::path& path,
                                           std::size_t points,
                                           bool double_positions)
 {
-  file_.reset (std::fopen (path.c_str(), "wb"));
+  file_.reset (std::fopen (path.c_str(), "w+b"));
   points_ = points;
   double_positions_ = double_positions;
   const std::string header = headerFor (std::numeric_limits<std::size_t>::max(), 0);
@@ -86,10 +103,38 @@ fan_mesh_tools::StreamedMeshWriter::pieceDone (std::size_t position,
   bool good = true;
   for (auto next = done_.find (next_); next != done_.end();
        next = done_.find (++next_)) {
+    if (written_)
+      written_ (next_, next->second, faces_);
     good = writeTriangles (next->second, report) && good;
     done_.erase (next);
   }
   return (good);
+}
+
+bool
+fan_mesh_tools::StreamedMeshWriter::turnFaces (std::size_t first, std::size_t count)
+{
+  const std::size_t point_bytes =
+      (double_positions_ ? 3 * sizeof (double) : 3 * sizeof (float)) * points_;
+  constexpr std::size_t block = 65536;
+  std::vector<unsigned char> faces;
+  for (std::size_t done = 0; done < count; done += block) {
+    const std::size_t n = std::min (block, count - done);
+    const long at = static_cast<long> (header_length_ + point_bytes +
+                                       (first + done) * ply_face_bytes);
+    faces.resize (n * ply_face_bytes);
+    if (std::fseek (file_.get(), at, SEEK_SET) != 0 ||
+        std::fread (faces.data(), ply_face_bytes, n, file_.get()) != n)
+      return (false);
+    for (std::size_t f = 0; f < n; ++f) // swap the second and third vertex
+      std::swap_ranges (&faces[f * ply_face_bytes + 5],
+                        &faces[f * ply_face_bytes + 9],
+                        &faces[f * ply_face_bytes + 9]);
+    if (std::fseek (file_.get(), at, SEEK_SET) != 0 ||
+        std::fwrite (faces.data(), ply_face_bytes, n, file_.get()) != n)
+      return (false);
+  }
+  return (std::fseek (file_.get(), 0, SEEK_END) == 0);
 }
 
 bool

@@ -22,6 +22,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <unordered_map>
@@ -43,6 +44,11 @@ struct PieceTriangles {
   /** \brief From \a kept, in indices of \a piece. */
   void
   assign (const pcl::fan_mesh::TriangleList& kept, const LoadedPiece& piece);
+
+  /** \brief \a triangles (cloud indices), all as inner ones: triangles no other piece
+   * gives. */
+  void
+  assignInner (const std::vector<std::array<std::int32_t, 3>>& triangles);
 
   inline std::size_t
   size () const
@@ -76,6 +82,21 @@ public:
   bool
   pieceDone (std::size_t position, PieceTriangles&& triangles, OutOfCoreReport& report);
 
+  /** \brief Called with each piece's schedule position, its triangles and the number
+   * of its first face, as it is written (in schedule order). */
+  using WrittenCallback =
+      std::function<void (std::size_t, const PieceTriangles&, std::size_t)>;
+  inline void
+  setWrittenCallback (WrittenCallback written)
+  {
+    written_ = std::move (written);
+  }
+
+  /** \brief Turn the \a count faces from face \a first on (written already): each
+   * runs the other way round. */
+  bool
+  turnFaces (std::size_t first, std::size_t count);
+
   /** \brief The header with the face count, then the file closed. */
   bool
   close ();
@@ -107,5 +128,6 @@ private:
   pcl::TriangleSelectionRecord seams_;
   std::unordered_map<std::int32_t, pcl::index_t> compact_;
   std::vector<unsigned char> bytes_;
+  WrittenCallback written_;
 };
 } // namespace fan_mesh_tools

@@ -204,3 +204,21 @@ fan_mesh_tools::checkRange (const std::string& name,
                 shortest (value).c_str());
   return (false);
 }
+
+bool
+fan_mesh_tools::checkChoice (const std::string& name,
+                             const std::string& value,
+                             const std::vector<std::string>& choices)
+{
+  if (std::find (choices.begin(), choices.end(), value) != choices.end())
+    return (true);
+  std::string listed;
+  for (std::size_t i = 0; i < choices.size(); ++i)
+    listed += (i == 0 ? "" : i + 1 == choices.size() ? " or " : ", ") + choices[i];
+  std::fprintf (stderr,
+                "error: %s must be %s, not '%s'\n",
+                name.c_str(),
+                listed.c_str(),
+                printableText (value).c_str());
+  return (false);
+}

@@ -68,6 +68,13 @@ checkRange (const std::string& name,
             const pcl::fan_mesh::ParameterRange& range,
             bool degrees = false);
 
+/** \brief Whether \a value of option \a name is one of \a choices; else false with
+ * the error line "-name must be a, b or c, not 'value'". */
+bool
+checkChoice (const std::string& name,
+             const std::string& value,
+             const std::vector<std::string>& choices);
+
 /** \brief A program's command line. Each option is declared with the variable its value
  * goes to, then read () checks the whole line and reads the values:
  *

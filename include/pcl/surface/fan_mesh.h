@@ -23,6 +23,7 @@
 #include <array>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -281,6 +282,25 @@ public:
     return (max_hole_edges_);
   }
 
+  /** \brief Triangles the manifold mesh is built around (fan_mesh::FixedTriangles, in
+   * input cloud indices): for a cloud meshed in pieces, the triangles the pieces meshed
+   * before gave at the seams. They lead the output, as they run there unless their
+   * whole component is turned, and the rest is built so that the whole stays a mesh.
+   * Manifold output of a cloud not meshed on its image grid; null (the default): none.
+   * A triangle with an index outside the cloud, a repeated or a non-finite vertex, or
+   * component and reversal lists of another size than the triangles' (when not empty)
+   * is refused with an error and no output. */
+  inline void
+  setFixedTriangles (const std::shared_ptr<const fan_mesh::FixedTriangles>& fixed)
+  {
+    fixed_ = fixed;
+  }
+  inline std::shared_ptr<const fan_mesh::FixedTriangles>
+  getFixedTriangles () const
+  {
+    return (fixed_);
+  }
+
   /** \brief Spikes: a triangle whose longest edge is over this many times the local
    * spacing of one of its points (the median length of the point's edges in the fans)
    * is refused, in both output modes; as GP3's mu, for merged scans with no sensor.
@@ -482,6 +502,11 @@ private:
   bool
   checkParameters () const;
 
+  /** \brief Whether the fixed triangles (setFixedTriangles) are usable; a PCL_ERROR
+   * starting with \a prefix when not. */
+  bool
+  checkFixedTriangles (const std::string& prefix) const;
+
   /** \brief Cloud indices of the points taking part: indices_ (or all) that are in
    * range and finite. */
   bool
@@ -523,6 +548,7 @@ private:
   bool skip_overlaps_{false};
   OutputMode output_mode_{OutputMode::manifold};
   int max_hole_edges_{40};
+  std::shared_ptr<const fan_mesh::FixedTriangles> fixed_;
   float max_edge_ratio_{12.0f};
   bool use_image_grid_{true};
   float max_view_angle_{static_cast<float> (80.0 * M_PI / 180.0)};

@@ -17,6 +17,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -211,6 +212,18 @@ public:
              TriangleList& kept,
              PointCloudIn* smoothed = nullptr);
 
+  /** \brief The manifold mesh of one piece (laid out as meshPiece lays it) built around
+   * \a fixed (FanMeshReconstruction::setFixedTriangles, in indices into \a piece; null:
+   * none), for a caller that makes one mesh of its pieces itself: every triangle of it
+   * into \a mesh, in indices into \a piece, the fixed ones first. */
+  static void
+  meshPieceAround (const Reconstruction& reconstruction,
+                   const PointCloudIn& piece,
+                   const Eigen::Vector3f& lower,
+                   const Eigen::Vector3f& upper,
+                   const std::shared_ptr<const fan_mesh::FixedTriangles>& fixed,
+                   TriangleList& mesh);
+
 protected:
   using MeshConstruction<PointInT>::input_;
   using MeshConstruction<PointInT>::indices_;
@@ -253,6 +266,20 @@ private:
              const Eigen::Vector3f& upper,
              TriangleList& triangles,
              PointCloudIn* smoothed) const;
+
+  /** \brief \a piece, meshed by a copy of \a reconstruction in \a mode into \a
+   * triangles (in indices into \a piece; none touches the frame anchors the copy's
+   * cloud holds after the piece's points, so that the piece is walked in the whole
+   * cloud's order); \a smoothed as meshPiece's. */
+  static void
+  meshInFrame (const Reconstruction& reconstruction,
+               const PointCloudIn& piece,
+               const Eigen::Vector3f& lower,
+               const Eigen::Vector3f& upper,
+               typename Reconstruction::OutputMode mode,
+               const std::shared_ptr<const fan_mesh::FixedTriangles>& fixed,
+               TriangleList& triangles,
+               PointCloudIn* smoothed);
 
   /** \brief Lay the tiles, mesh the pieces (in parallel), merge; \a smoothed (the
    * input's copy) gets the smoothed positions of the core points when not null. */

@@ -31,6 +31,20 @@ enum class OutputMode : std::uint8_t {
   fans      ///< the paper's fan set after the Triangle Selection Record
 };
 
+/** \brief Triangles a manifold mesh is built around: those the pieces of a cloud meshed
+ * before gave at their seams (cloud indices, each running as it does there). They are
+ * taken first, whatever they overlap, never removed nor flipped, and lead the result in
+ * their order, each turned only as its whole component is; a candidate over the
+ * vertices of one is left out. */
+struct FixedTriangles {
+  TriangleList triangles;
+  /// per triangle, the component it belongs to beyond these triangles (those of one
+  /// are one component here, whether or not they meet here); empty: each its own
+  std::vector<std::uint32_t> components;
+  /// per triangle, whether it runs against its component's way round; empty: none does
+  std::vector<std::uint8_t> reversed;
+};
+
 /** \brief What buildManifoldMesh is told. */
 struct ManifoldParameters {
   /// boundary loops of up to this many edges are closed (0: none)
@@ -45,6 +59,8 @@ struct ManifoldParameters {
   /// when set, a hole is closed only with triangles the screen admits (no veil or
   /// spike closes a depth jump)
   const TriangleScreen* screen = nullptr;
+  /// triangles the mesh is built around (null: none): see FixedTriangles
+  const FixedTriangles* fixed = nullptr;
 };
 
 /** \brief The mesh made of \a candidates (triangles of the fans, no two with the same

@@ -63,19 +63,34 @@ public:
     return (halo_);
   }
 
+  /** \brief The cell of \a tile: its index along each axis. */
+  inline std::array<int, 3>
+  cellOf (std::uint32_t tile) const
+  {
+    const std::size_t x = static_cast<std::size_t> (counts_[0]),
+                      y = static_cast<std::size_t> (counts_[1]);
+    return {static_cast<int> (tile % x),
+            static_cast<int> (tile / x % y),
+            static_cast<int> (tile / (x * y))};
+  }
+
   /** \brief The centre of \a tile's cell, in the coordinates of the bounds. */
   inline Eigen::Vector3d
   tileCenter (std::uint32_t tile) const
   {
-    const std::array<std::size_t, 3> cell = {
-        tile % static_cast<std::size_t> (counts_[0]),
-        tile / static_cast<std::size_t> (counts_[0]) %
-            static_cast<std::size_t> (counts_[1]),
-        tile / (static_cast<std::size_t> (counts_[0]) * counts_[1])};
+    const std::array<int, 3> cell = cellOf (tile);
     return (lower_ + tile_size_ * (Eigen::Vector3d (static_cast<double> (cell[0]),
                                                     static_cast<double> (cell[1]),
                                                     static_cast<double> (cell[2])) +
                                    Eigen::Vector3d::Constant (0.5)));
+  }
+
+  /** \brief Squared distance from \a p to \a tile's core (the outer tiles unbounded
+   * outwards). */
+  inline double
+  sqrDistanceToTile (const Eigen::Vector3f& p, std::uint32_t tile) const
+  {
+    return (sqrDistanceToCell (p, cellOf (tile)));
   }
 
   /** \brief The tile whose core holds \a p. */

@@ -300,6 +300,7 @@ pcl::FanMeshReconstruction<PointInT>::meshCloud (TriangleOutput& triangles,
     manifold.viewpoint = sensor;
     manifold.threads = threads_;
     manifold.screen = &screen;
+    manifold.fixed = fixed_.get();
     std::vector<TriangleList> mesh (1);
     fan_mesh::buildManifoldMesh (
         manifold, positions, candidates, duplicates, mesh[0], statistics_);
@@ -446,8 +447,47 @@ pcl::FanMeshReconstruction<PointInT>::checkParameters() const
                uses.lowest,
                uses.highest);
   else
-    return (true);
+    return (checkFixedTriangles (prefix));
   return (false);
+}
+
+template <typename PointInT>
+bool
+pcl::FanMeshReconstruction<PointInT>::checkFixedTriangles (
+    const std::string& prefix) const
+{
+  if (!fixed_)
+    return (true);
+  const std::size_t n = fixed_->triangles.size();
+  if ((!fixed_->components.empty() && fixed_->components.size() != n) ||
+      (!fixed_->reversed.empty() && fixed_->reversed.size() != n)) {
+    PCL_ERROR ("%s%zu fixed triangles come with %zu components and %zu reversals "
+               "(need as many, or none).\n",
+               prefix.c_str(),
+               n,
+               fixed_->components.size(),
+               fixed_->reversed.size());
+    return (false);
+  }
+  for (std::size_t t = 0; t < n; ++t) {
+    const auto& v = fixed_->triangles[t];
+    bool usable = v[0] != v[1] && v[1] != v[2] && v[0] != v[2];
+    for (const index_t i : v)
+      usable = usable && i >= 0 && static_cast<std::size_t> (i) < input_->size() &&
+               pcl::isXYZFinite ((*input_)[i]);
+    if (!usable) {
+      PCL_ERROR ("%sfixed triangle %zu (%d, %d, %d) is unusable: need three distinct "
+                 "finite points of the cloud of %zu.\n",
+                 prefix.c_str(),
+                 t,
+                 v[0],
+                 v[1],
+                 v[2],
+                 static_cast<std::size_t> (input_->size()));
+      return (false);
+    }
+  }
+  return (true);
 }
 
 template <typename PointInT>

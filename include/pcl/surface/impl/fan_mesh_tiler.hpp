@@ -274,22 +274,22 @@ pcl::FanMeshTiler<PointInT>::meshPiece (const Piece& piece,
 
 template <typename PointInT>
 void
-pcl::FanMeshTiler<PointInT>::meshPiece (const Reconstruction& reconstruction,
-                                        const PointCloudIn& piece,
-                                        const std::vector<std::uint8_t>& core,
-                                        const Eigen::Vector3f& lower,
-                                        const Eigen::Vector3f& upper,
-                                        SeamRule rule,
-                                        TriangleList& kept,
-                                        PointCloudIn* smoothed)
+pcl::FanMeshTiler<PointInT>::meshInFrame (
+    const Reconstruction& reconstruction,
+    const PointCloudIn& piece,
+    const Eigen::Vector3f& lower,
+    const Eigen::Vector3f& upper,
+    typename Reconstruction::OutputMode mode,
+    const std::shared_ptr<const fan_mesh::FixedTriangles>& fixed,
+    TriangleList& triangles,
+    PointCloudIn* smoothed)
 {
-  kept.clear();
+  triangles.clear();
   const std::size_t size = piece.size();
-  if (size == 0 || core.size() != size)
-    return;
   Reconstruction copy (reconstruction);
   copy.setProgressCallback ({});
-  copy.setOutputMode (Reconstruction::OutputMode::fans); // the merge's candidates
+  copy.setOutputMode (mode);
+  copy.setFixedTriangles (fixed);
   // The pieces are meshed side by side already: a piece is not cut into more walk
   // batches than its size needs (automatic_batches would cut small pieces for the
   // threads).
@@ -306,7 +306,7 @@ pcl::FanMeshTiler<PointInT>::meshPiece (const Reconstruction& reconstruction,
   }
   copy.setInputCloud (cloud);
   copy.setIndices (IndicesPtr());
-  copy.reconstruct (kept);
+  copy.reconstruct (triangles);
   if (smoothed) {
     // The smoothed positions, or the piece's own when the reconstruction stopped before
     // smoothing (it refused its parameters).
@@ -315,23 +315,73 @@ pcl::FanMeshTiler<PointInT>::meshPiece (const Reconstruction& reconstruction,
     std::copy_n ((positions ? *positions : piece).begin(), size, smoothed->begin());
   }
   cloud.reset();
-  kept.erase (
-      std::remove_if (kept.begin(),
-                      kept.end(),
-                      [&] (const typename Reconstruction::Triangle& v) {
-                        if (std::any_of (v.begin(), v.end(), [size] (index_t i) {
-                              return (static_cast<std::size_t> (i) >= size);
-                            }))
-                          return (true); // touches a frame anchor
-                        const bool keep =
-                            rule == SeamRule::core_center
-                                ? core[v[0]] != 0
-                                : std::any_of (v.begin(), v.end(), [&] (index_t i) {
-                                    return (core[i] != 0);
-                                  });
-                        return (!keep);
+  triangles.erase (
+      std::remove_if (triangles.begin(),
+                      triangles.end(),
+                      [size] (const typename Reconstruction::Triangle& v) {
+                        return (std::any_of (v.begin(), v.end(), [size] (index_t i) {
+                          return (static_cast<std::size_t> (i) >= size);
+                        }));
                       }),
-      kept.end());
+      triangles.end());
+}
+
+template <typename PointInT>
+void
+pcl::FanMeshTiler<PointInT>::meshPiece (const Reconstruction& reconstruction,
+                                        const PointCloudIn& piece,
+                                        const std::vector<std::uint8_t>& core,
+                                        const Eigen::Vector3f& lower,
+                                        const Eigen::Vector3f& upper,
+                                        SeamRule rule,
+                                        TriangleList& kept,
+                                        PointCloudIn* smoothed)
+{
+  kept.clear();
+  if (piece.empty() || core.size() != piece.size())
+    return;
+  // In fans mode: the merge's candidates.
+  meshInFrame (reconstruction,
+               piece,
+               lower,
+               upper,
+               Reconstruction::OutputMode::fans,
+               nullptr,
+               kept,
+               smoothed);
+  kept.erase (std::remove_if (kept.begin(),
+                              kept.end(),
+                              [&] (const typename Reconstruction::Triangle& v) {
+                                return (rule == SeamRule::core_center
+                                            ? core[v[0]] == 0
+                                            : std::none_of (
+                                                  v.begin(), v.end(), [&] (index_t i) {
+                                                    return (core[i] != 0);
+                                                  }));
+                              }),
+              kept.end());
+}
+
+template <typename PointInT>
+void
+pcl::FanMeshTiler<PointInT>::meshPieceAround (
+    const Reconstruction& reconstruction,
+    const PointCloudIn& piece,
+    const Eigen::Vector3f& lower,
+    const Eigen::Vector3f& upper,
+    const std::shared_ptr<const fan_mesh::FixedTriangles>& fixed,
+    TriangleList& mesh)
+{
+  mesh.clear();
+  if (!piece.empty())
+    meshInFrame (reconstruction,
+                 piece,
+                 lower,
+                 upper,
+                 Reconstruction::OutputMode::manifold,
+                 fixed,
+                 mesh,
+                 nullptr);
 }
 
 template <typename PointInT>

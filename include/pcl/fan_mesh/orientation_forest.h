@@ -8,6 +8,7 @@
 
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -77,6 +78,24 @@ public:
     flip_[b] ^= flip_[a];
     parent_[b] = a;
     size_[a] += size_[b];
+  }
+
+  /** \brief One more triangle, alone in its component and not flipped. \return its
+   * number. */
+  std::uint32_t
+  add ()
+  {
+    parent_.push_back (static_cast<std::uint32_t> (parent_.size()));
+    flip_.push_back (0);
+    size_.push_back (1);
+    return (parent_.back());
+  }
+
+  /** \brief The number of triangles. */
+  inline std::size_t
+  size () const
+  {
+    return (parent_.size());
   }
 
   /** \brief Set the flip of \a t, alone in its component. */
