@@ -18,6 +18,7 @@
 #include "fan_mesh_test_support.h"
 
 #include <map>
+#include <memory>
 #include <set>
 
 using namespace fan_mesh_test;
@@ -257,4 +258,62 @@ TEST (ManifoldMesh, StatisticsAddUp)
   EXPECT_EQ (manifold.candidates - not_taken + manifold.hole_triangles,
              manifold.triangles);
   EXPECT_GE (manifold.components, 1u);
+}
+
+TEST (ManifoldMesh, FixedTrianglesLeadTheMeshAsTheyRun)
+{
+  // Half of a sphere's mesh given as fixed triangles (as an earlier piece of a cloud
+  // meshed in pieces gives its seams): they lead the new mesh as they run, and the rest
+  // is built around them into one manifold mesh facing out. Given turned the other way,
+  // all of them are turned back with their component.
+  const auto sphere = fan_mesh_tools::makeSphere (Eigen::Vector3d::Zero(), 1.0);
+  const Cloud::Ptr cloud (new Cloud (fan_mesh_tools::scanToSize (
+      *sphere, fan_mesh_tools::viewsAround (*sphere, 6), 30000)));
+  const pcl::PolygonMesh whole = reconstruct (cloud);
+  auto fixed = std::make_shared<pcl::fan_mesh::FixedTriangles>();
+  for (const pcl::Vertices& t : whole.polygons)
+    if ((*cloud)[t.vertices[0]].x < 0.0f && (*cloud)[t.vertices[1]].x < 0.0f &&
+        (*cloud)[t.vertices[2]].x < 0.0f)
+      fixed->triangles.push_back ({static_cast<pcl::index_t> (t.vertices[0]),
+                                   static_cast<pcl::index_t> (t.vertices[1]),
+                                   static_cast<pcl::index_t> (t.vertices[2])});
+  ASSERT_GT (fixed->triangles.size(), whole.polygons.size() / 3);
+  auto turned = std::make_shared<pcl::fan_mesh::FixedTriangles> (*fixed);
+  for (auto& t : turned->triangles)
+    std::swap (t[1], t[2]);
+  for (const bool turn : {false, true}) {
+    SCOPED_TRACE (turn ? "given turned" : "given as they run");
+    const auto& given = turn ? turned : fixed;
+    const pcl::PolygonMesh mesh =
+        reconstruct (cloud, [&] (Reconstruction& r) { r.setFixedTriangles (given); });
+    ASSERT_GE (mesh.polygons.size(), fixed->triangles.size());
+    for (std::size_t t = 0; t < fixed->triangles.size(); ++t)
+      for (int c = 0; c < 3; ++c)
+        ASSERT_EQ (mesh.polygons[t].vertices[c],
+                   static_cast<std::uint32_t> (fixed->triangles[t][c]))
+            << "triangle " << t;
+    const auto topology =
+        fan_mesh_tools::measureTopology (fan_mesh_tools::toTriangleSoup (mesh));
+    expectManifold (topology);
+    EXPECT_EQ (topology.components, 1u);
+    EXPECT_GT (signedVolume (mesh, *cloud), 0.0);
+    EXPECT_NEAR (static_cast<double> (mesh.polygons.size()),
+                 static_cast<double> (whole.polygons.size()),
+                 0.01 * static_cast<double> (whole.polygons.size()));
+  }
+  // A fixed triangle that is no triangle of the cloud's points is refused.
+  auto bad = std::make_shared<pcl::fan_mesh::FixedTriangles> (*fixed);
+  bad->triangles.push_back ({0, 1, static_cast<pcl::index_t> (cloud->size())});
+  EXPECT_TRUE (reconstruct (cloud, [&] (Reconstruction& r) {
+                 r.setFixedTriangles (bad);
+               }).polygons.empty());
+  bad->triangles.back() = {0, 0, 1};
+  EXPECT_TRUE (reconstruct (cloud, [&] (Reconstruction& r) {
+                 r.setFixedTriangles (bad);
+               }).polygons.empty());
+  auto mismatched = std::make_shared<pcl::fan_mesh::FixedTriangles> (*fixed);
+  mismatched->components.assign (3, 0);
+  EXPECT_TRUE (reconstruct (cloud, [&] (Reconstruction& r) {
+                 r.setFixedTriangles (mismatched);
+               }).polygons.empty());
 }
