@@ -59,7 +59,7 @@ installed+="|CompareTopology|MetricsAgainstEvalMesh"
 # Left out of both runs, as properties of the uninstrumented program: the sanitizer's shadow
 # memory puts the tool over its memory budget, and its slower start lets the test's SIGTERM come
 # before the tool has set its handler.
-instrumented="FanMeshTilesTool\\.(MeshesWithinTheBudget|TerminatedRunLeavesNothing)"
+instrumented="FanMeshTilesTool\\.(.*WithinTheBudget|TerminatedRunLeavesNothing)"
 
 # build FOLDER PROGRAM... -- CMAKE_OPTION...: configures FOLDER and builds only the programs named,
 # their log in FOLDER/sanitizer_build.log (its end shown on failure).

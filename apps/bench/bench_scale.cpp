@@ -106,13 +106,12 @@ main (int argc, char** argv)
       .text ("-output", output);
   if (const std::optional<int> exit_code = line.read())
     return (*exit_code);
-  if (output != "manifold" && output != "fans") {
-    std::fprintf (
-        stderr, "error: -output must be manifold or fans, not '%s'\n", output.c_str());
+  if (!fan_mesh_tools::checkChoice ("-output", output, {"manifold", "fans"}))
     return (1);
-  }
-  // The child's method: FanMeshReconstruction in the output mode asked.
+  // The children's methods: FanMeshReconstruction and pcl_fan_mesh_tiles in the output
+  // mode asked.
   const std::string fm = output == "fans" ? "fm_fans" : "fm";
+  const std::string ooc = output == "fans" ? "ooc_fans" : "ooc";
   if (runs < 1 || memory_mb < 4 || sizes.empty()) {
     std::fprintf (stderr,
                   "error: -runs needs a whole number of at least 1, -memory_mb at "
@@ -234,7 +233,7 @@ main (int argc, char** argv)
     for (Row& row : rows) {
       const auto fanMesh = [&] (const std::string& threads, int core) {
         return (row.out_of_core
-                    ? measure (self, {"-child", "ooc", threads, budget, row.file}, core)
+                    ? measure (self, {"-child", ooc, threads, budget, row.file}, core)
                     : measure (self, {"-child", fm, threads, row.file}, core));
       };
       const auto computeLoop = [&] (const std::string& threads, int core) {

@@ -129,8 +129,9 @@ runChild (int argc, char** argv, int at)
     std::printf ("%.6f 0\n", computeLoopSeconds (std::atoi (argv[at + 2])));
     return (0);
   }
-  if (method == "ooc") {
+  if (method == "ooc" || method == "ooc_fans") {
     fan_mesh_tools::OutOfCoreSettings settings;
+    settings.manifold = method == "ooc";
     settings.input = file;
     settings.output = file + ".mesh.ply";
     settings.threads = std::atoi (argv[at + 2]);

@@ -45,9 +45,10 @@ acrossCores (const std::vector<std::vector<Measurement>>& by_core);
 
 /** -child loop THREADS -: time computeLoopSeconds.
  * -child fm|fm_fans THREADS FILE (manifold or fans output) | -child gp3 - FILE: load,
- * time the reconstruction; -child ooc THREADS MEMORY_MB FILE: time pcl_fan_mesh_tiles'
- * whole run (file to file). Prints "seconds triangles", and for fm the seconds of a
- * second reconstruction (a new object and mesh, the first mesh freed). */
+ * time the reconstruction; -child ooc|ooc_fans THREADS MEMORY_MB FILE: time
+ * pcl_fan_mesh_tiles' whole run (file to file, manifold or fans output). Prints
+ * "seconds triangles", and for fm the seconds of a second reconstruction (a new object
+ * and mesh, the first mesh freed). */
 int
 runChild (int argc, char** argv, int at);
 
