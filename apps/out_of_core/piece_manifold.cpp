@@ -177,7 +177,7 @@ fan_mesh_tools::meshPieceManifold (
   };
 
   // The new triangles the piece gives: those of its core, and those of earlier cores
-  // within half the halo of it.
+  // within 3/4 of the halo of it.
   const pcl::fan_mesh::TileGrid& grid = *seams.grid;
   const auto streamed = [&] (pcl::index_t v) {
     return (
@@ -231,18 +231,27 @@ fan_mesh_tools::meshPieceManifold (
                                      streamed (v[2]).cast<double>(),
                                      seams.viewpoint);
     }
-  // A given triangle the mesh turned runs against its part here.
+  // A given triangle the mesh turned runs against its part here; one link per part and
+  // given part.
   for (std::size_t t = 0; t < fixed_count; ++t) {
     const auto found = part_of.find (componentOf (t));
-    if (found == part_of.end())
-      continue;
-    const PieceManifold::Link link{
-        found->second, given[given_of[t]].part, mesh[t] != fixed->triangles[t]};
-    if (std::none_of (out.links.begin(), out.links.end(), [&] (const auto& l) {
-          return (l.part == link.part && l.given_part == link.given_part);
-        }))
-      out.links.push_back (link);
+    if (found != part_of.end())
+      out.links.push_back (
+          {found->second, given[given_of[t]].part, mesh[t] != fixed->triangles[t]});
   }
+  const auto pairOf = [] (const PieceManifold::Link& l) {
+    return (std::make_pair (l.part, l.given_part));
+  };
+  std::stable_sort (
+      out.links.begin(), out.links.end(), [&] (const auto& a, const auto& b) {
+        return (pairOf (a) < pairOf (b));
+      });
+  out.links.erase (std::unique (out.links.begin(),
+                                out.links.end(),
+                                [&] (const auto& a, const auto& b) {
+                                  return (pairOf (a) == pairOf (b));
+                                }),
+                   out.links.end());
   // The triangles, part after part, and the later pieces that hold each.
   std::vector<std::size_t> first (out.part_sizes.size() + 1, 0);
   for (std::size_t p = 0; p < out.part_sizes.size(); ++p)
