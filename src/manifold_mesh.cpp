@@ -438,6 +438,18 @@ public:
     return (spanned.dot (around_normal) < 0.0);
   }
 
+  /** Whether \a loop is a hole of three edges: whatever way the area it spans faces
+   * (a hole around a fold's tip faces sideways), no outer border is that short, but for
+   * a lone triangle's own. */
+  bool
+  isTriangularHole (const std::vector<index_t>& loop) const
+  {
+    if (loop.size() != 3)
+      return (false);
+    const std::uint32_t t = fans_.find (loop[0], loop[1], loop[2]);
+    return (t == VertexFans::none || !fans_.taken (t));
+  }
+
   /** Add the counts of what became of the candidates to \a statistics. */
   void
   count (FanMeshStatistics& statistics) const
@@ -650,7 +662,8 @@ pcl::fan_mesh::buildManifoldMesh (const ManifoldParameters& parameters,
         order.end());
     std::vector<std::vector<std::uint32_t>> parts (1), refused_in (1);
     std::vector<std::uint32_t> across;
-    if (parameters.part_of) {
+    // Fixed triangles make components across the parts: then one part takes all.
+    if (parameters.part_of && fixed.triangles.empty()) {
       const std::vector<std::uint32_t>& part_of = *parameters.part_of;
       std::uint32_t count = 0;
       for (const std::uint32_t part : part_of)
@@ -706,7 +719,8 @@ pcl::fan_mesh::buildManifoldMesh (const ManifoldParameters& parameters,
     std::vector<std::uint8_t> holes (loops.size(), 0), closes (loops.size(), 0);
 #pragma omp parallel for schedule(dynamic, 16) num_threads(threads)
     for (long long i = 0; i < static_cast<long long> (loops.size()); ++i) {
-      holes[i] = builder.frameByTaken (loops[i], positions) &&
+      holes[i] = (builder.frameByTaken (loops[i], positions) ||
+                  builder.isTriangularHole (loops[i])) &&
                  builder.lengthInEdges (loops[i], positions) <= double (max_edges);
       closes[i] =
           holes[i] && closeLoop (builder.fans(), positions, loops[i], closings[i]) &&

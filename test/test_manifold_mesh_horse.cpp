@@ -50,11 +50,9 @@ TEST (ManifoldHorse, OneOrientedManifoldComponentWithTheTrueArea)
             << ", area ratio " << topology.area_ratio << ", coverage@0.1h "
             << quality.coverage_01h_pct << " %, regular " << quality.regular_pct
             << " %, accuracy p99 " << quality.accuracy_p99_h << " h\n";
-  EXPECT_EQ (topology.nonmanifold_edge_pct, 0.0);
-  EXPECT_EQ (topology.nonmanifold_vertex_pct, 0.0);
-  EXPECT_EQ (topology.inconsistent_edge_pct, 0.0);
+  expectManifold (topology);
   EXPECT_EQ (topology.components, 1u);
-  EXPECT_LE (topology.boundary_loops, 4u);
+  EXPECT_LE (topology.boundary_loops, 3u) << "the issue's target";
   EXPECT_GE (topology.area_ratio, 0.98);
   EXPECT_LE (topology.area_ratio, 1.02);
   EXPECT_GE (quality.coverage_01h_pct, 98.5);

@@ -54,7 +54,8 @@ struct ManifoldParameters {
   unsigned int threads = 0; ///< 0: all cores
   /// per cloud index, the part of the cloud it belongs to (the walk's batch), parts
   /// taken in parallel; a candidate with vertices in two parts is taken after the
-  /// parts. Null: one part. The mesh depends on the parts, never on the thread count.
+  /// parts. Null, or with fixed triangles (whose components reach across parts): one
+  /// part. The mesh depends on the parts, never on the thread count.
   const std::vector<std::uint32_t>* part_of = nullptr;
   /// when set, a hole is closed only with triangles the screen admits (no veil or
   /// spike closes a depth jump)
