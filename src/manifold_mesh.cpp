@@ -7,6 +7,7 @@
  */
 
 #include <pcl/fan_mesh/fans_around.h>
+#include <pcl/fan_mesh/orientation_figures.h>
 #include <pcl/fan_mesh/orientation_forest.h>
 #include <pcl/fan_mesh/radix_sort.h>
 #include <pcl/fan_mesh/thread_count.h>
@@ -581,21 +582,16 @@ orientComponents (const PointPositions& positions,
     components.join (t);
   // Per component (by its root, the smallest vertex): signed volume about the root's
   // point, and the facing of the area-weighted normals towards the viewpoint.
-  std::vector<double> volume (n, 0.0), facing (n, 0.0), area (n, 0.0);
-  std::vector<Eigen::Vector3d> vector_area (n, Eigen::Vector3d::Zero());
+  std::vector<OrientationFigures> figures (n);
   std::vector<std::uint8_t> used (n, 0), open (n, 0);
   for (const auto& t : triangles) {
     const index_t r = root (t[0]);
     used[r] = 1;
     const Eigen::Vector3d o = positions[r].cast<double>();
-    const Eigen::Vector3d a = positions[t[0]].cast<double>() - o;
-    const Eigen::Vector3d b = positions[t[1]].cast<double>() - o;
-    const Eigen::Vector3d c = positions[t[2]].cast<double>() - o;
-    volume[r] += a.dot (b.cross (c));
-    const Eigen::Vector3d normal = (b - a).cross (c - a);
-    facing[r] += normal.dot (viewpoint.cast<double>() - o - (a + b + c) / 3.0);
-    area[r] += normal.norm();
-    vector_area[r] += normal;
+    figures[r].add (positions[t[0]].cast<double>() - o,
+                    positions[t[1]].cast<double>() - o,
+                    positions[t[2]].cast<double>() - o,
+                    viewpoint.cast<double>() - o);
   }
   for (const index_t v : open_starts)
     open[root (v)] = 1;
@@ -604,8 +600,7 @@ orientComponents (const PointPositions& positions,
     if (used[r]) {
       ++statistics.components;
       statistics.closed_components += !open[r];
-      const bool encloses = !open[r] || vector_area[r].norm() < 0.1 * area[r];
-      turn[r] = (encloses ? volume[r] : facing[r]) < 0.0;
+      turn[r] = figures[r].turns (!open[r]);
     }
   for (auto& t : triangles)
     if (turn[root (t[0])])

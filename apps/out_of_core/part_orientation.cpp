@@ -5,31 +5,6 @@
 
 #include "out_of_core/part_orientation.h"
 
-#include <Eigen/Geometry>
-
-void
-fan_mesh_tools::PartFigures::add (const Eigen::Vector3d& a,
-                                  const Eigen::Vector3d& b,
-                                  const Eigen::Vector3d& c,
-                                  const Eigen::Vector3d& viewpoint)
-{
-  volume += a.dot (b.cross (c));
-  const Eigen::Vector3d normal = (b - a).cross (c - a);
-  facing += normal.dot (viewpoint - (a + b + c) / 3.0);
-  area += normal.norm();
-  vector_area += normal;
-}
-
-void
-fan_mesh_tools::PartFigures::add (const PartFigures& other, bool turned)
-{
-  const double sign = turned ? -1.0 : 1.0;
-  volume += sign * other.volume;
-  facing += sign * other.facing;
-  area += other.area;
-  vector_area += sign * other.vector_area;
-}
-
 std::uint32_t
 fan_mesh_tools::PartOrientation::add (const PartFigures& figures)
 {
@@ -68,10 +43,8 @@ fan_mesh_tools::PartOrientation::turns()
   }
   std::vector<std::uint8_t> turn (n, 0);
   for (std::uint32_t p = 0; p < n; ++p) {
-    const PartFigures& whole = component[roots[p].first];
-    const bool encloses = whole.vector_area.norm() < 0.1 * whole.area;
-    const bool root_turns = (encloses ? whole.volume : whole.facing) < 0.0;
-    turn[p] = root_turns != roots[p].second;
+    // Whether a part's component is closed is not known here: its vector area tells.
+    turn[p] = component[roots[p].first].turns (false) != roots[p].second;
   }
   return (turn);
 }

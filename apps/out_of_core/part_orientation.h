@@ -11,9 +11,8 @@
 
 #pragma once
 
+#include <pcl/fan_mesh/orientation_figures.h>
 #include <pcl/fan_mesh/orientation_forest.h>
-
-#include <Eigen/Core>
 
 #include <array>
 #include <cstdint>
@@ -21,25 +20,8 @@
 #include <vector>
 
 namespace fan_mesh_tools {
-/** \brief What the orientation rule adds up over triangles as they run: the signed
- * volume about one origin (six times it), how far their normals face a viewpoint, their
- * area and their vector area (both twice). */
-struct PartFigures {
-  double volume = 0.0, facing = 0.0, area = 0.0;
-  Eigen::Vector3d vector_area{Eigen::Vector3d::Zero()};
-
-  /** \brief Add the triangle (\a a, \a b, \a c), as it runs, seen from \a viewpoint
-   * (all relative to the origin of the volume). */
-  void
-  add (const Eigen::Vector3d& a,
-       const Eigen::Vector3d& b,
-       const Eigen::Vector3d& c,
-       const Eigen::Vector3d& viewpoint);
-
-  /** \brief Add \a other's figures, turned when \a turned. */
-  void
-  add (const PartFigures& other, bool turned);
-};
+/** \brief A part's figures for the orientation rule. */
+using PartFigures = pcl::fan_mesh::manifold::OrientationFigures;
 
 /** \brief The parts, and the components the links make of them, each part knowing
  * whether it runs against its component (an orientation forest over the parts). */
