@@ -127,16 +127,9 @@ public:
       for (int i = 0; i < 3; ++i) {
         std::uint32_t on_edge[2];
         const int count = fans_.takenOnEdge (v[i], v[(i + 1) % 3], on_edge);
-        for (int e = 0; e < count; ++e) {
-          const auto [root, flipped] = forest_.find (on_edge[e]);
-          const auto [own_root, own_flipped] = forest_.find (t);
-          if (on_edge[e] >= fixed_ || root == own_root)
-            continue;
-          if ((flipped != own_flipped) !=
-              sameDirection (on_edge[e], v[i], v[(i + 1) % 3]))
-            forest_.turn (root);
-          forest_.join (own_root, root);
-        }
+        for (int e = 0; e < count; ++e)
+          if (on_edge[e] < fixed_)
+            joinAcross (t, on_edge[e], v[i], v[(i + 1) % 3]);
       }
     }
   }
@@ -493,6 +486,7 @@ private:
     struct Need {
       std::uint32_t neighbor, root;
       bool flip;
+      int edge;
     };
     Need needs[3];
     int count = 0;
@@ -503,7 +497,7 @@ private:
       const std::uint32_t u = on_edge[0];
       const auto [root, flipped] = forest_.find (u);
       // Shared edges run opposite ways: t runs v[i] to v[i + 1] unless flipped.
-      needs[count++] = {u, root, sameDirection (u, v[i], v[(i + 1) % 3]) != flipped};
+      needs[count++] = {u, root, sameDirection (u, v[i], v[(i + 1) % 3]) != flipped, i};
     }
     for (int a = 0; a < count; ++a)
       for (int b = a + 1; b < count; ++b)
@@ -513,15 +507,26 @@ private:
     // and needing the flip found.
     forest_.setFlip (t, count > 0 && needs[0].flip);
     for (int i = 0; i < count; ++i) {
-      const auto [own_root, t_flipped] = forest_.find (t);
-      if (forest_.find (needs[i].neighbor).first == own_root)
-        continue;
-      if (needs[i].flip != t_flipped)
-        forest_.turn (needs[i].root);
-      forest_.join (own_root, needs[i].root);
+      const int e = needs[i].edge;
+      joinAcross (t, needs[i].neighbor, v[e], v[(e + 1) % 3]);
     }
     fans_.take (t);
     return (State::taken);
+  }
+
+  /** Join the component of \a t, which runs its edge \a from to \a to unless flipped,
+   * with that of taken \a u across that edge, turning \a u's first where the two would
+   * run the edge the same way. */
+  void
+  joinAcross (std::uint32_t t, std::uint32_t u, index_t from, index_t to)
+  {
+    const auto [own_root, t_flipped] = forest_.find (t);
+    const auto [root, u_flipped] = forest_.find (u);
+    if (root == own_root)
+      return;
+    if ((sameDirection (u, from, to) != u_flipped) != t_flipped)
+      forest_.turn (root);
+    forest_.join (own_root, root);
   }
 
   /** Whether taken triangle \a u runs its stored order from \a from to \a to. */
