@@ -327,15 +327,17 @@ public:
       const std::size_t fans = fansAround (v, around, fan_of);
       if (fans < 2)
         continue;
-      // A fan with a fixed triangle outweighs any without.
-      std::vector<std::uint64_t> width (fans, 0);
-      for (std::size_t i = 0; i < around.size(); ++i)
-        width[fan_of[i]] += fans_.cornerOf (around[i], v).width +
-                            (isFixed (around[i]) ? std::uint64_t (1) << 32 : 0);
-      const std::size_t kept = static_cast<std::size_t> (
-          std::max_element (width.begin(), width.end()) - width.begin());
+      // A fan with a fixed triangle outweighs any without, and is never removed.
+      std::vector<std::pair<bool, std::uint64_t>> weight (fans,
+                                                          {false, 0}); // (fixed, width)
       for (std::size_t i = 0; i < around.size(); ++i) {
-        if (fan_of[i] == kept || width[fan_of[i]] >> 32)
+        weight[fan_of[i]].first |= isFixed (around[i]);
+        weight[fan_of[i]].second += fans_.cornerOf (around[i], v).width;
+      }
+      const std::size_t kept = static_cast<std::size_t> (
+          std::max_element (weight.begin(), weight.end()) - weight.begin());
+      for (std::size_t i = 0; i < around.size(); ++i) {
+        if (fan_of[i] == kept || weight[fan_of[i]].first)
           continue;
         fans_.drop (around[i]);
         state_[around[i]] = State::removed;
