@@ -13,6 +13,7 @@
 #include <pcl/fan_mesh/thread_count.h>
 #include <pcl/fan_mesh/vertex_components.h>
 #include <pcl/surface/fan_mesh/manifold_mesh.h>
+#include <pcl/surface/triangle_selection_record.h>
 
 #include <Eigen/Geometry>
 
@@ -634,17 +635,13 @@ pcl::fan_mesh::buildManifoldMesh (const ManifoldParameters& parameters,
   const FixedTriangles none;
   const FixedTriangles& fixed = parameters.fixed ? *parameters.fixed : none;
   if (!fixed.triangles.empty()) {
-    const auto vertexSet = [] (std::array<index_t, 3> t) {
-      std::sort (t.begin(), t.end());
-      return (t);
-    };
-    std::vector<std::array<index_t, 3>> sets;
+    TriangleSelectionRecord record;
+    record.reserve (positions.size(), fixed.triangles.size());
     for (const auto& t : fixed.triangles)
-      sets.push_back (vertexSet (t));
-    std::sort (sets.begin(), sets.end());
+      record.insert (t[0], t[1], t[2]);
     with_fixed = fixed.triangles;
     for (const auto& t : candidates)
-      if (!std::binary_search (sets.begin(), sets.end(), vertexSet (t)))
+      if (!record.contains (t[0], t[1], t[2]))
         with_fixed.push_back (t);
   }
   const TriangleList& all = fixed.triangles.empty() ? candidates : with_fixed;

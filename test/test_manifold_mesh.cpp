@@ -311,6 +311,12 @@ TEST (ManifoldMesh, FixedTrianglesLeadTheMeshAsTheyRun)
   EXPECT_TRUE (reconstruct (cloud, [&] (Reconstruction& r) {
                  r.setFixedTriangles (bad);
                }).polygons.empty());
+  // So is one over the vertices of another, in any order: it would be in it twice.
+  const auto& first = fixed->triangles.front();
+  bad->triangles.back() = {first[2], first[1], first[0]};
+  EXPECT_TRUE (reconstruct (cloud, [&] (Reconstruction& r) {
+                 r.setFixedTriangles (bad);
+               }).polygons.empty());
   auto mismatched = std::make_shared<pcl::fan_mesh::FixedTriangles> (*fixed);
   mismatched->components.assign (3, 0);
   EXPECT_TRUE (reconstruct (cloud, [&] (Reconstruction& r) {

@@ -18,6 +18,7 @@
 #include <pcl/surface/fan_mesh/mesh_cloud.h>
 #include <pcl/surface/fan_mesh/meshing_scale.h>
 #include <pcl/surface/fan_mesh_parameters.h>
+#include <pcl/surface/triangle_selection_record.h>
 #include <pcl/conversions.h>
 
 #include <algorithm>
@@ -484,6 +485,22 @@ pcl::FanMeshReconstruction<PointInT>::checkFixedTriangles (
                  v[1],
                  v[2],
                  static_cast<std::size_t> (input_->size()));
+      return (false);
+    }
+  }
+  // Two over one vertex set would put one triangle in the mesh twice.
+  TriangleSelectionRecord record;
+  record.reserve (input_->size(), n);
+  for (std::size_t t = 0; t < n; ++t) {
+    const auto& v = fixed_->triangles[t];
+    if (!record.insert (v[0], v[1], v[2])) {
+      PCL_ERROR ("%sfixed triangle %zu (%d, %d, %d) repeats the vertices of an earlier "
+                 "one.\n",
+                 prefix.c_str(),
+                 t,
+                 v[0],
+                 v[1],
+                 v[2]);
       return (false);
     }
   }
