@@ -159,10 +159,13 @@ fan_mesh_tools::loadPiece (const std::string& path,
     if (std::fread (block.data(), sizeof (PieceRecord), count, file.get()) != count)
       return (false);
     for (std::size_t i = 0; i < count; ++i) {
+      const std::uint32_t index = block[i].index_and_core & ~core_bit;
+      if (!piece.cloud_index.empty() && index <= piece.cloud_index.back())
+        return (false); // not in cloud order: not a piece file this tool wrote
       piece.cloud.push_back (
           pcl::PointXYZ (block[i].xyz[0], block[i].xyz[1], block[i].xyz[2]));
       piece.core.push_back ((block[i].index_and_core & core_bit) != 0);
-      piece.cloud_index.push_back (block[i].index_and_core & ~core_bit);
+      piece.cloud_index.push_back (index);
     }
     done += count;
   }

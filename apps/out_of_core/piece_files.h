@@ -107,7 +107,7 @@ private:
 };
 
 /** \brief Read the piece file \a path (\a points records). False when it cannot be
- * read. */
+ * read, or its points are not in cloud order. */
 bool
 loadPiece (const std::string& path, std::size_t points, LoadedPiece& piece);
 } // namespace fan_mesh_tools

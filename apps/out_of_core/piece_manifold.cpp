@@ -128,18 +128,13 @@ fan_mesh_tools::meshPieceManifold (
   out = PieceManifold();
   using Tiler = pcl::FanMeshTiler<pcl::PointXYZ>;
   // The given triangles in the piece's indices: the fixed ones.
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> local_of (piece.cloud.size());
-  for (std::uint32_t i = 0; i < local_of.size(); ++i)
-    local_of[i] = {piece.cloud_index[i], i};
-  std::sort (local_of.begin(), local_of.end());
+  // (The piece's points are in cloud order: their cloud indices ascend.)
   const auto localOf = [&] (std::int32_t cloud_index) -> pcl::index_t {
-    const auto found = std::lower_bound (
-        local_of.begin(),
-        local_of.end(),
-        std::make_pair (static_cast<std::uint32_t> (cloud_index), std::uint32_t (0)));
-    return (found != local_of.end() &&
-                    found->first == static_cast<std::uint32_t> (cloud_index)
-                ? static_cast<pcl::index_t> (found->second)
+    const auto index = static_cast<std::uint32_t> (cloud_index);
+    const auto found =
+        std::lower_bound (piece.cloud_index.begin(), piece.cloud_index.end(), index);
+    return (found != piece.cloud_index.end() && *found == index
+                ? static_cast<pcl::index_t> (found - piece.cloud_index.begin())
                 : -1);
   };
   const auto fixed = std::make_shared<pcl::fan_mesh::FixedTriangles>();
