@@ -247,10 +247,9 @@ narrow (double low, double high, const Predicate& larger)
 }
 
 /** Halo from the sample's K-th neighbour distance (a surface: distances scale as 1 /
- * sqrt (density)), tile side the largest whose pieces fit \a max_piece points, at least
- * min_side below and no smaller than the
- * grid can hold (a small halo on a large cloud would otherwise start the search at more
- * tiles than TileGrid::maxTiles ()). */
+ * sqrt (density)), tile side the largest whose pieces fit \a max_piece points, no
+ * smaller than min_side (below) and than the grid can hold (a small halo on a large
+ * cloud would otherwise start the search at more tiles than TileGrid::maxTiles ()). */
 bool
 layTiles (const fan_mesh_tools::OutOfCoreSettings& settings,
           const FirstPass& pass,
