@@ -318,6 +318,35 @@ TEST (FanMeshReconstruction, BothReconstructOverloadsAgreeAndAreDeterministic)
   EXPECT_EQ (triangleSet (again.polygons), triangleSet (mesh.polygons));
 }
 
+TEST (FanMeshReconstruction, AMeshReusedForTheNextCloudHoldsItsTrianglesAlone)
+{
+  // A mesh reconstructed into again (a sensor's frames, one after another) keeps its
+  // polygons' storage, and holds exactly what a fresh mesh would: after a larger cloud
+  // and after a smaller one, and none after a cloud with no point to mesh.
+  const auto torus = fan_mesh_tools::makeTorus (Eigen::Vector3d::Zero(), 1.0, 0.4);
+  const auto sphere = fan_mesh_tools::makeSphere (Eigen::Vector3d::Zero(), 1.0);
+  const Cloud::Ptr large (new Cloud (fan_mesh_tools::scanToSize (
+      *torus, fan_mesh_tools::viewsAround (*torus, 8), 20000)));
+  const Cloud::Ptr small (new Cloud (fan_mesh_tools::scanToSize (
+      *sphere, fan_mesh_tools::viewsAround (*sphere, 6), 3000)));
+  Reconstruction fan_mesh;
+  pcl::PolygonMesh reused;
+  for (const Cloud::Ptr& cloud : {large, small, large}) {
+    fan_mesh.setInputCloud (cloud);
+    fan_mesh.reconstruct (reused);
+    const pcl::PolygonMesh fresh = reconstruct (cloud);
+    ASSERT_EQ (reused.polygons.size(), fresh.polygons.size());
+    for (std::size_t i = 0; i < fresh.polygons.size(); ++i)
+      ASSERT_EQ (reused.polygons[i].vertices, fresh.polygons[i].vertices);
+    EXPECT_EQ (reused.cloud.width * reused.cloud.height, cloud->size());
+  }
+  const Cloud::Ptr nothing (new Cloud);
+  nothing->push_back (pcl::PointXYZ (std::numeric_limits<float>::quiet_NaN(), 0, 0));
+  fan_mesh.setInputCloud (nothing);
+  fan_mesh.reconstruct (reused);
+  EXPECT_TRUE (reused.polygons.empty());
+}
+
 TEST (FanMeshReconstruction, OtherPointTypesKeepTheirFields)
 {
   pcl::PointCloud<pcl::PointXYZRGB>::Ptr cloud (new pcl::PointCloud<pcl::PointXYZRGB>);

@@ -79,7 +79,9 @@ public:
   /** \brief Mesh the input cloud; the output cloud is the input converted, its polygons
    * the triangles. Without an input cloud: an error and an empty mesh (the base class
    * would dereference it). Otherwise as MeshConstruction::reconstruct, with the cloud
-   * converted while the search is built. */
+   * converted while the search is built. The polygons \a output holds are reused as
+   * the new ones' storage (each keeps its allocation): frames meshed one after another
+   * into one mesh, as a sensor streams them, allocate their triangles once. */
   void
   reconstruct (pcl::PolygonMesh& output) override;
 

@@ -118,7 +118,19 @@ void
 pcl::FanMeshReconstruction<PointInT>::meshCloud (TriangleOutput& triangles,
                                                  pcl::PCLPointCloud2* cloud)
 {
-  triangles.clear();
+  // The triangles an earlier run left in the output are its storage: each
+  // pcl::Vertices keeps its allocation, so that frames meshed one after another into
+  // one mesh (a sensor's stream) allocate once. They are overwritten, or cleared
+  // where no mesh is made (and when an exception leaves).
+  struct ClearUnlessMeshed {
+    TriangleOutput& triangles;
+    bool meshed = false;
+    ~ClearUnlessMeshed()
+    {
+      if (!meshed)
+        triangles.clear();
+    }
+  } output{triangles};
   statistics_ = FanMeshStatistics();
   smoothed_.reset();
   // The output's cloud: the user's, or the smoothed one (in the user's scale).
@@ -317,6 +329,7 @@ pcl::FanMeshReconstruction<PointInT>::meshCloud (TriangleOutput& triangles,
     statistics_.addMeshedApart (far_statistics);
   }
   statistics_.triangles = triangles.size();
+  output.meshed = true;
 }
 
 template <typename PointInT>
