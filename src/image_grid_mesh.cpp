@@ -167,6 +167,21 @@ public:
     return (triangles_);
   }
 
+  /** The top left pixel of the square of \a triangle (three of its corners). */
+  inline index_t
+  topLeftOf (const Triangle& triangle) const
+  {
+    const index_t lowest = std::min ({triangle[0], triangle[1], triangle[2]});
+    if (width_ <= 2) // one square a row: its top left starts the row
+      return (static_cast<index_t> ((static_cast<long> (lowest) / width_) * width_));
+    // Without the top left corner the lowest is the top right one, and the bottom left
+    // one lies a row less a pixel after it.
+    for (const index_t v : triangle)
+      if (v - lowest == width_ - 1)
+        return (lowest - 1);
+    return (lowest);
+  }
+
   /** The vertex the border edge leaving \a v runs to (-1 for none): an edge v -> u of
    * a triangle at \a v whose reverse no triangle at v has. */
   index_t
@@ -219,6 +234,113 @@ private:
   TriangleList& triangles_;
   std::vector<std::uint8_t> alive_;
   std::vector<std::array<std::uint32_t, 2>> of_square_;
+};
+
+/** Per pixel, the edges its live triangles run along, as bits of the eight directions
+ * around it (in the ring's turning order): out of it, into it, and the number of its
+ * triangles. All the grid's triangles run the same way round in the image and none
+ * overlaps another, so when no two of a pixel's triangles run out (or in) along one
+ * direction its fans are chains, joined where one runs out along the edge another runs
+ * in along: a pixel's fans are its unmatched outgoing edges, each a border edge, or
+ * one closed fan when there is none. */
+class RingEdges {
+public:
+  explicit RingEdges (std::size_t pixels)
+  : out_ (pixels, 0), in_ (pixels, 0), count_ (pixels, 0)
+  {}
+
+  /** Add the edges of the live triangles of \a squares (width \a width) to none before.
+   */
+  void
+  collect (const SquareTriangles& squares, long width)
+  {
+    std::fill (out_.begin(), out_.end(), 0);
+    std::fill (in_.begin(), in_.end(), 0);
+    std::fill (count_.begin(), count_.end(), 0);
+    const TriangleList& triangles = squares.triangles();
+    for (std::uint32_t t = 0; t < triangles.size(); ++t) {
+      if (!squares.alive (t))
+        continue;
+      const Triangle& w = triangles[t];
+      // Each vertex's corner of the triangle's square, (row, column) from its top left.
+      const index_t top_left = squares.topLeftOf (w);
+      std::array<std::array<int, 2>, 3> corner;
+      for (int i = 0; i < 3; ++i) {
+        const long offset = static_cast<long> (w[i] - top_left);
+        corner[i] = {offset >= width ? 1 : 0,
+                     static_cast<int> (offset >= width ? offset - width : offset)};
+      }
+      for (int i = 0; i < 3; ++i) {
+        const auto v = static_cast<std::size_t> (w[i]);
+        out_[v] |= bitOf (corner[i], corner[(i + 1) % 3]);
+        in_[v] |= bitOf (corner[i], corner[(i + 2) % 3]);
+        ++count_[v];
+      }
+    }
+  }
+
+  /** The number of triangles at \a v. */
+  inline std::uint8_t
+  count (index_t v) const
+  {
+    return (count_[static_cast<std::size_t> (v)]);
+  }
+
+  /** Whether no two triangles at \a v run out, or in, along one direction: then fans ()
+   * and borderDirection () tell. */
+  inline bool
+  chains (index_t v) const
+  {
+    const auto i = static_cast<std::size_t> (v);
+    return (popcount (out_[i]) == count_[i] && popcount (in_[i]) == count_[i]);
+  }
+
+  /** The fans at \a v (chains (v) holding). */
+  inline int
+  fans (index_t v) const
+  {
+    const auto i = static_cast<std::size_t> (v);
+    const int open = popcount (static_cast<std::uint8_t> (out_[i] & ~in_[i]));
+    return (open > 0 ? open : count_[i] > 0 ? 1 : 0);
+  }
+
+  /** The vertex the border edge leaving \a v runs to, -1 for none (chains (v) holding,
+   * and one fan at v). */
+  inline index_t
+  borderTo (index_t v, long width) const
+  {
+    const auto i = static_cast<std::size_t> (v);
+    const std::uint8_t open = static_cast<std::uint8_t> (out_[i] & ~in_[i]);
+    if (open == 0)
+      return (-1);
+    int bit = 0;
+    while (!(open & (1u << bit)))
+      ++bit;
+    return (
+        static_cast<index_t> (v + ring_offsets[bit][0] * width + ring_offsets[bit][1]));
+  }
+
+private:
+  /** The eight directions, (row, column) steps in the ring's turning order. */
+  static constexpr int ring_offsets[8][2] = {
+      {-1, -1}, {-1, 0}, {-1, 1}, {0, 1}, {1, 1}, {1, 0}, {1, -1}, {0, -1}};
+
+  static inline std::uint8_t
+  bitOf (const std::array<int, 2>& from, const std::array<int, 2>& to)
+  {
+    // (row step + 1) * 3 + column step + 1 to the ring's order; the middle is no step.
+    static constexpr std::uint8_t bit[9] = {0, 1, 2, 7, 0xff, 3, 6, 5, 4};
+    return (static_cast<std::uint8_t> (
+        1u << bit[(to[0] - from[0] + 1) * 3 + (to[1] - from[1] + 1)]));
+  }
+
+  static inline int
+  popcount (std::uint8_t bits)
+  {
+    return (__builtin_popcount (bits));
+  }
+
+  std::vector<std::uint8_t> out_, in_, count_;
 };
 
 /** Whether \a squares' last triangle, just added, leaves one fan at each of its
@@ -364,20 +486,21 @@ pcl::fan_mesh::imageGridMesh (const ImagePixels& pixels,
   std::vector<std::uint32_t> around, fan_of;
   std::vector<std::uint8_t> queued (n, 0);
   std::deque<index_t> work;
-  std::vector<std::uint8_t> used (n, 0);
-  for (const auto& t : triangles)
-    for (const index_t v : t)
-      used[static_cast<std::size_t> (v)] = 1;
-  for (std::size_t v = 0; v < n; ++v) {
-    if (!used[v])
-      continue;
-    squares.around (static_cast<index_t> (v), around);
-    if (around.size() > 1 &&
-        squares.fans (static_cast<index_t> (v), around, fan_of) > 1) {
+  const long width = static_cast<long> (pixels.width());
+  RingEdges edges (n);
+  edges.collect (squares, width);
+  const auto fansAt = [&] (index_t v) -> std::size_t {
+    if (edges.chains (v))
+      return (static_cast<std::size_t> (edges.fans (v)));
+    squares.around (v, around);
+    return (squares.fans (v, around, fan_of));
+  };
+  for (std::size_t v = 0; v < n; ++v)
+    if (edges.count (static_cast<index_t> (v)) > 1 &&
+        fansAt (static_cast<index_t> (v)) > 1) {
       queued[v] = 1;
       work.push_back (static_cast<index_t> (v));
     }
-  }
   std::size_t removed = 0;
   while (!work.empty()) {
     const index_t v = work.front();
@@ -415,14 +538,18 @@ pcl::fan_mesh::imageGridMesh (const ImagePixels& pixels,
       components.join (triangles[t]);
   std::vector<index_t> next (n, -1);
   std::size_t count = 0;
+  edges.collect (squares, width);
   for (std::size_t v = 0; v < n; ++v) {
-    if (!pixels.isMember (static_cast<index_t> (v)))
+    const auto pixel = static_cast<index_t> (v);
+    if (edges.count (pixel) == 0)
       continue;
-    squares.around (static_cast<index_t> (v), around);
-    if (around.empty())
-      continue;
-    count += components.root (static_cast<index_t> (v)) == static_cast<index_t> (v);
-    next[v] = squares.borderFrom (static_cast<index_t> (v), around);
+    count += components.root (pixel) == pixel;
+    if (edges.chains (pixel))
+      next[v] = edges.borderTo (pixel, width);
+    else {
+      squares.around (pixel, around);
+      next[v] = squares.borderFrom (pixel, around);
+    }
   }
   statistics.components += count;
   std::vector<std::vector<index_t>> loops;
