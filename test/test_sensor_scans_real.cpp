@@ -64,14 +64,14 @@ TEST_P (RealKinectFrame, ManifoldFacingTheSensorAndAsFullAsOrganizedFastMesh)
   const double peer_area = fan_mesh_tools::surfaceArea (peer);
   EXPECT_NEAR (area / peer_area, 1.0, 0.05);
 
-  // The pixels OFM covers: at most 1 in 100,000 left in no triangle (2 of 271,394 on
-  // kinect_frame, where no triangle of their squares joins the mesh as a manifold; none
-  // on kinect_objects).
+  // The pixels OFM covers: at most one left in no triangle (1 of 271,394 on
+  // kinect_frame, where only three triangles together would join the mesh as a
+  // manifold; none on kinect_objects).
   const std::set<pcl::index_t> used = usedPixels (ours), peer_used = usedPixels (ofm);
   std::size_t missed = 0;
   for (const pcl::index_t v : peer_used)
     missed += used.count (v) == 0;
-  EXPECT_LE (static_cast<double> (missed), 1e-5 * peer_used.size());
+  EXPECT_LE (missed, 1u);
 
   std::size_t facing = 0;
   for (const pcl::Vertices& t : ours.polygons) {
