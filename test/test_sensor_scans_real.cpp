@@ -65,7 +65,7 @@ TEST_P (RealKinectFrame, ManifoldFacingTheSensorAndAsFullAsOrganizedFastMesh)
   EXPECT_NEAR (area / peer_area, 1.0, 0.05);
 
   // The pixels OFM covers: at most one left in no triangle (1 of 271,394 on
-  // kinect_frame, where only three triangles together would join the mesh as a
+  // kinect_frame, where no triangle, alone or with a bridge, joins the mesh as a
   // manifold; none on kinect_objects).
   const std::set<pcl::index_t> used = usedPixels (ours), peer_used = usedPixels (ofm);
   std::size_t missed = 0;
