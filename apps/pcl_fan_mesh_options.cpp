@@ -63,6 +63,10 @@ printHelp (const char* name)
       "    -max_edge_ratio R    refuse a triangle whose longest edge is over R local "
       "spacings (a spike),\n"
       "                         0 = off or %s (default %g)\n"
+      "    -near_copy R         a point within R of a point of smaller index's "
+      "distance to its K-th neighbour\n"
+      "                         is a near copy and takes no part, 0 = off or %s "
+      "(default %g)\n"
       "    -max_view_angle DEG  with a sensor (organized cloud or PCD VIEWPOINT): "
       "refuse "
       "a long triangle seen\n"
@@ -150,6 +154,8 @@ printHelp (const char* name)
       d.umbrella_closure,
       rangeText (ranges::max_edge_ratio_range).c_str(),
       d.max_edge_ratio,
+      rangeText (ranges::near_copy_ratio_range).c_str(),
+      d.near_copy_ratio,
       rangeText (ranges::max_view_angle_range, true).c_str(),
       d.max_view_angle,
       outlier_neighbors,
@@ -183,6 +189,7 @@ Options::Options()
   max_elevation = r.getMaximumInsertionElevation() * 180.0 / M_PI;
   umbrella_closure = r.getUmbrellaClosure();
   max_edge_ratio = r.getMaximumEdgeRatio();
+  near_copy_ratio = r.getNearCopyRatio();
   max_view_angle = r.getMaximumViewAngle() * 180.0 / M_PI;
   smooth_k = s.getKSearch();
   smooth_lambda = s.getLambda();
@@ -210,6 +217,7 @@ readOptions (int argc, char** argv, Options& o)
       .text ("-insertion_rule", o.insertion_rule)
       .text ("-search", o.search)
       .number ("-max_edge_ratio", o.max_edge_ratio)
+      .number ("-near_copy", o.near_copy_ratio)
       .number ("-max_view_angle", o.max_view_angle)
       .flag ("-remove_outliers", o.remove_outliers)
       .flag ("-no_sharp_edge", o.no_sharp_edge)
@@ -261,6 +269,8 @@ configure (const Options& o, Reconstruction& r)
       (o.max_edge_ratio != 0.0 && !checkRange ("-max_edge_ratio",
                                                o.max_edge_ratio,
                                                ranges::max_edge_ratio_range)) ||
+      (o.near_copy_ratio != 0.0 &&
+       !checkRange ("-near_copy", o.near_copy_ratio, ranges::near_copy_ratio_range)) ||
       !checkRange ("-threads", o.threads, thread_range))
     return (false);
   if (!(o.min_angle < o.max_angle)) {
@@ -295,6 +305,7 @@ configure (const Options& o, Reconstruction& r)
   r.setUseTriangleSelectionRecord (!o.no_tsr);
   r.setSkipOverlaps (o.skip_overlaps);
   r.setMaximumEdgeRatio (o.max_edge_ratio);
+  r.setNearCopyRatio (o.near_copy_ratio);
   r.setMaximumViewAngle (o.max_view_angle * M_PI / 180.0);
   r.setCenterRule (o.center_rule == "edge-count"
                        ? Reconstruction::CenterRule::edge_count

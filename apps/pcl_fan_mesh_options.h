@@ -30,7 +30,7 @@ struct Options {
   int k, insertion_limit, center_use_limit, max_hole, threads = 0, smooth = 0, smooth_k;
   std::size_t batch_points = Reconstruction::automatic_batches;
   double min_angle, max_angle, max_elevation, umbrella_closure, smooth_lambda,
-      smooth_mu, smooth_normal_sigma, max_edge_ratio, max_view_angle;
+      smooth_mu, smooth_normal_sigma, max_edge_ratio, near_copy_ratio, max_view_angle;
   std::string output = "manifold", center_rule = "closed-umbrella",
               insertion_rule = "empty-circle", search = "auto",
               smooth_scheme = "taubin", smooth_weights = "uniform", png,

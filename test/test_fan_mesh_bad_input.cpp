@@ -196,6 +196,9 @@ TEST (FanMeshBadInput, OutOfRangeParametersGiveErrorAndEmptyMesh)
       [] (Reconstruction& r) { r.setMaximumInsertionElevation (2.0); }, // above pi/2
       [] (Reconstruction& r) { r.setCenterUseLimit (-1); },
       [] (Reconstruction& r) { r.setUmbrellaClosure (0.1); },
+      [] (Reconstruction& r) { r.setNearCopyRatio (-0.01); },
+      [] (Reconstruction& r) { r.setNearCopyRatio (0.6); },
+      [] (Reconstruction& r) { r.setNearCopyRatio (std::nan ("")); },
   };
   for (std::size_t i = 0; i < bad.size(); ++i) {
     const Outcome o = run (cloud, bad[i]);
@@ -221,6 +224,8 @@ TEST (FanMeshBadInput, BoundsOfTheAngleRangesAreAccepted)
       [] (Reconstruction& r) { r.setMaximumAngle (M_PI); },
       [] (Reconstruction& r) { r.setMaximumInsertionElevation (M_PI / 2.0); },
       [] (Reconstruction& r) { r.setMinimumAngle (0.0); },
+      [] (Reconstruction& r) { r.setNearCopyRatio (0.0); },
+      [] (Reconstruction& r) { r.setNearCopyRatio (0.5); },
   };
   for (std::size_t i = 0; i < edges.size(); ++i) {
     const Outcome o = run (cloud, edges[i]);

@@ -318,6 +318,23 @@ public:
     return (max_edge_ratio_);
   }
 
+  /** \brief Near copies: a point within this ratio of the distance from a point of a
+   * smaller index to its K-th neighbour is a near copy of it, and takes no part, as
+   * an exact copy takes none (a lidar's first and last returns off one spot; a
+   * position rounded twice). The output's cloud keeps it. 0 finds none; up to 0.5
+   * otherwise. Default 0.05 (doc/sensor_scans.md). Not for a range image meshed on its
+   * grid, whose pixels are rays of their own. */
+  inline void
+  setNearCopyRatio (double ratio)
+  {
+    near_copy_ratio_ = static_cast<float> (ratio);
+  }
+  inline double
+  getNearCopyRatio () const
+  {
+    return (near_copy_ratio_);
+  }
+
   /** \brief Veils across depth jumps, for a cloud with a sensor (organized, or with a
    * sensor_origin_ or sensor_orientation_ set, a PCD's VIEWPOINT): a triangle seen at
    * more than this angle (radians) from the sensor's ray to it, whose longest edge is
@@ -552,6 +569,7 @@ private:
   int max_hole_edges_{40};
   std::shared_ptr<const fan_mesh::FixedTriangles> fixed_;
   float max_edge_ratio_{12.0f};
+  float near_copy_ratio_{0.05f};
   bool use_image_grid_{true};
   float max_view_angle_{static_cast<float> (80.0 * M_PI / 180.0)};
   fan_mesh::FanParameters parameters_;

@@ -78,6 +78,9 @@ constexpr ParameterRange max_hole_size_range{0.0, 1000.0};
 /** \brief The maximum edge ratio of the spike rule, besides 0 (off). */
 constexpr ParameterRange max_edge_ratio_range{1.0, 100.0};
 
+/** \brief The near-copy ratio (fan_mesh::removeNearCopies), besides 0 (off). */
+constexpr ParameterRange near_copy_ratio_range{0.0, 0.5, true, false};
+
 /** \brief The maximum view angle of the veil rule, radians (0: off). */
 constexpr ParameterRange max_view_angle_range{0.0, M_PI / 2.0};
 

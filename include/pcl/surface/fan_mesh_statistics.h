@@ -18,6 +18,10 @@ struct FanMeshStatistics {
   /// of them, copies of another (the same position as a point of a smaller index): they
   /// make no fan of their own and no triangle uses them
   std::size_t copies = 0;
+  /// of them, near copies of another (fan_mesh::removeNearCopies: by default within
+  /// 0.05 of the distance from a point of a smaller index to its K-th neighbour): they
+  /// take no part either
+  std::size_t near_copies = 0;
   /// of them, far out from the bulk of the cloud (fan_mesh::FarPointRule): meshed apart
   /// from it, and counted in the figures below
   std::size_t far_points = 0;
@@ -93,6 +97,7 @@ struct FanMeshStatistics {
   {
     *this += part;
     copies += part.copies;
+    near_copies += part.near_copies;
     far_points += part.far_points;
     seam_duplicates_removed += part.seam_duplicates_removed;
     batches += part.batches;
@@ -133,6 +138,8 @@ operator<< (std::ostream& os, const FanMeshStatistics& s)
   };
   os << "points               " << s.points << " finite of " << s.input_points
      << " given, " << s.copies << " of them copies of another";
+  if (s.near_copies > 0)
+    os << ", " << s.near_copies << " near copies";
   if (s.far_points > 0)
     os << ", " << s.far_points << " far out (meshed apart)";
   os << '\n'

@@ -17,6 +17,7 @@
 #include <pcl/surface/fan_mesh/image_grid_mesh.h>
 #include <pcl/surface/fan_mesh/mesh_cloud.h>
 #include <pcl/surface/fan_mesh/meshing_scale.h>
+#include <pcl/surface/fan_mesh/near_copies.h>
 #include <pcl/surface/fan_mesh_parameters.h>
 #include <pcl/surface/triangle_selection_record.h>
 #include <pcl/conversions.h>
@@ -258,8 +259,14 @@ pcl::FanMeshReconstruction<PointInT>::meshCloud (TriangleOutput& triangles,
         sensor,
         max_view_angle_ > 0.0f ? static_cast<float> (M_PI / 2.0) - max_view_angle_
                                : 0.0f));
-  else
+  else {
     neighbors.reset (new fan_mesh::CloudSearch<PointInT> (*search, *input_));
+    // Near copies leave the walk, and the search is built again without them.
+    statistics_.near_copies = fan_mesh::removeNearCopies (
+        positions, *neighbors, near_copy_ratio_, k_, threads_, walk);
+    if (statistics_.near_copies > 0)
+      search->setInputCloud (input_, pcl::make_shared<const Indices> (walk));
+  }
   // A range image's own rules (ImagePixels::spans) stand for the screen's.
   const fan_mesh::ScreenParameters screening =
       image ? fan_mesh::ScreenParameters()
@@ -443,6 +450,14 @@ pcl::FanMeshReconstruction<PointInT>::checkParameters() const
                max_hole_edges_,
                fan_mesh::max_hole_size_range.lowest,
                fan_mesh::max_hole_size_range.highest);
+  else if (!(near_copy_ratio_ == 0.0f ||
+             fan_mesh::near_copy_ratio_range.contains (near_copy_ratio_)))
+    PCL_ERROR (
+        "%snear-copy ratio %g is out of range: use 0 (none), or over %g to %g.\n",
+        prefix.c_str(),
+        static_cast<double> (near_copy_ratio_),
+        fan_mesh::near_copy_ratio_range.lowest,
+        fan_mesh::near_copy_ratio_range.highest);
   else if (!(max_edge_ratio_ == 0.0f ||
              fan_mesh::max_edge_ratio_range.contains (max_edge_ratio_)))
     PCL_ERROR ("%smaximum edge ratio %g is out of range: use 0 (none) or %g to %g.\n",
