@@ -423,91 +423,90 @@ coverLeftPixels (const ImagePixels& pixels, SquareTriangles& squares)
   const auto without = [] (const std::array<index_t, 4>& q, int skip) {
     return (Triangle{q[(skip + 1) % 4], q[(skip + 2) % 4], q[(skip + 3) % 4]});
   };
-  const auto hasSquare = [&] (long r, long c) {
-    return (r >= 0 && c >= 0 && r + 1 < height && c + 1 < width);
+  // Whether \a visit (r, c) holds for a square of top left pixel (r, c) that has pixel
+  // u as a corner, in row order, stopping at the first.
+  const auto anySquareAt = [&] (index_t u, const auto& visit) {
+    const long row = u / width, col = u % width;
+    for (long r = row - 1; r <= row; ++r)
+      for (long c = col - 1; c <= col; ++c)
+        if (r >= 0 && c >= 0 && r + 1 < height && c + 1 < width && visit (r, c))
+          return (true);
+    return (false);
   };
   // With t just added (in place of \a replaced, when given): a triangle of an empty
   // square at one of their pixels that joins t to the fan there, or keeps a pixel of
   // the replaced one in a triangle (a bridge), kept when both are then one fan at each
   // of their pixels and \a keeps holds.
   std::vector<std::uint32_t> in_other;
-  const auto bridge =
-      [&] (const Triangle& t, const Triangle* replaced, const auto& keeps) {
-        std::array<index_t, 6> pixels_at{t[0], t[1], t[2], -1, -1, -1};
-        if (replaced)
-          std::copy (replaced->begin(), replaced->end(), pixels_at.begin() + 3);
-        for (const index_t x : pixels_at) {
-          if (x < 0)
-            continue;
-          const long row = x / width, col = x % width;
-          for (long r = row - 1; r <= row; ++r)
-            for (long c = col - 1; c <= col; ++c) {
-              if (!hasSquare (r, c))
+  const auto bridge = [&] (const Triangle& t,
+                           const Triangle* replaced,
+                           const auto& keeps) {
+    std::array<index_t, 6> pixels_at{t[0], t[1], t[2], -1, -1, -1};
+    if (replaced)
+      std::copy (replaced->begin(), replaced->end(), pixels_at.begin() + 3);
+    for (const index_t x : pixels_at)
+      if (x >= 0 && anySquareAt (x, [&] (long r, long c) {
+            squares.inSquare (r, c, in_other);
+            if (!in_other.empty())
+              return (false);
+            const std::array<index_t, 4> q = cornersOf (r, c);
+            for (int skip = 0; skip < 4; ++skip) {
+              const Triangle b = without (q, skip);
+              if (q[skip] == x || !pixels.links (b[0], b[1], b[2]) ||
+                  !edgesHaveRoom (squares, squares.triangles(), b))
                 continue;
-              squares.inSquare (r, c, in_other);
-              if (!in_other.empty())
-                continue;
-              const std::array<index_t, 4> q = cornersOf (r, c);
-              for (int skip = 0; skip < 4; ++skip) {
-                const Triangle b = without (q, skip);
-                if (q[skip] == x || !pixels.links (b[0], b[1], b[2]) ||
-                    !edgesHaveRoom (squares, squares.triangles(), b))
-                  continue;
-                squares.add (b);
-                if (joinsAsOneFan (squares, t) && joinsAsOneFan (squares, b) && keeps())
-                  return (true);
-                squares.undoAdd();
-              }
+              squares.add (b);
+              if (joinsAsOneFan (squares, t) && joinsAsOneFan (squares, b) && keeps())
+                return (true);
+              squares.undoAdd();
             }
-        }
-        return (false);
-      };
-  const auto cover = [&] (index_t u, bool with_bridges) {
-    const long row = u / width, col = u % width;
-    for (long r = row - 1; r <= row; ++r)
-      for (long c = col - 1; c <= col; ++c) {
-        if (!hasSquare (r, c))
-          continue;
-        squares.inSquare (r, c, in_square);
-        if (in_square.size() > 1)
-          continue;
-        const std::array<index_t, 4> q = cornersOf (r, c);
-        int taken_out = -1; // the corner the square's one triangle leaves out
-        if (!in_square.empty())
-          for (int k = 0; k < 4; ++k)
-            if (std::find (squares.triangle (in_square[0]).begin(),
-                           squares.triangle (in_square[0]).end(),
-                           q[k]) == squares.triangle (in_square[0]).end())
-              taken_out = k;
-        for (int skip = 0; skip < 4; ++skip) {
-          if (q[skip] == u)
-            continue;
-          // A triangle that overlaps the square's one takes its place, when the mesh
-          // stays a mesh without it and none of its pixels is left in no triangle.
-          const bool replaces = taken_out >= 0 && skip != (taken_out + 2) % 4;
-          const Triangle t = without (q, skip);
-          if (!pixels.links (t[0], t[1], t[2]))
-            continue;
-          if (replaces)
-            squares.remove (in_square[0]);
-          const auto keeps = [&] {
-            return (!replaces ||
-                    keepsItsPixels (squares, squares.triangle (in_square[0])));
-          };
-          if (edgesHaveRoom (squares, squares.triangles(), t)) {
-            squares.add (t);
-            const Triangle replaced =
-                replaces ? squares.triangle (in_square[0]) : Triangle{-1, -1, -1};
-            if (with_bridges ? bridge (t, replaces ? &replaced : nullptr, keeps)
-                             : joinsAsOneFan (squares, t) && keeps())
-              return (true);
-            squares.undoAdd();
-          }
-          if (replaces)
-            squares.restore (in_square[0]);
-        }
-      }
+            return (false);
+          }))
+        return (true);
     return (false);
+  };
+  const auto cover = [&] (index_t u, bool with_bridges) {
+    return (anySquareAt (u, [&] (long r, long c) {
+      squares.inSquare (r, c, in_square);
+      if (in_square.size() > 1)
+        return (false);
+      const std::array<index_t, 4> q = cornersOf (r, c);
+      int taken_out = -1; // the corner the square's one triangle leaves out
+      if (!in_square.empty())
+        for (int k = 0; k < 4; ++k)
+          if (std::find (squares.triangle (in_square[0]).begin(),
+                         squares.triangle (in_square[0]).end(),
+                         q[k]) == squares.triangle (in_square[0]).end())
+            taken_out = k;
+      for (int skip = 0; skip < 4; ++skip) {
+        if (q[skip] == u)
+          continue;
+        // A triangle that overlaps the square's one takes its place, when the mesh
+        // stays a mesh without it and none of its pixels is left in no triangle.
+        const bool replaces = taken_out >= 0 && skip != (taken_out + 2) % 4;
+        const Triangle t = without (q, skip);
+        if (!pixels.links (t[0], t[1], t[2]))
+          continue;
+        if (replaces)
+          squares.remove (in_square[0]);
+        const auto keeps = [&] {
+          return (!replaces ||
+                  keepsItsPixels (squares, squares.triangle (in_square[0])));
+        };
+        if (edgesHaveRoom (squares, squares.triangles(), t)) {
+          squares.add (t);
+          const Triangle replaced =
+              replaces ? squares.triangle (in_square[0]) : Triangle{-1, -1, -1};
+          if (with_bridges ? bridge (t, replaces ? &replaced : nullptr, keeps)
+                           : joinsAsOneFan (squares, t) && keeps())
+            return (true);
+          squares.undoAdd();
+        }
+        if (replaces)
+          squares.restore (in_square[0]);
+      }
+      return (false);
+    }));
   };
   std::vector<std::uint8_t> covered (pixels.width() * pixels.height(), 0);
   const TriangleList& triangles = squares.triangles();
