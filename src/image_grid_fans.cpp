@@ -8,6 +8,8 @@
 #include <pcl/fan_mesh/thread_count.h>
 #include <pcl/surface/fan_mesh/image_grid_fans.h>
 
+#include "image_ring.h"
+
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -15,9 +17,6 @@
 namespace pcl {
 namespace fan_mesh {
 namespace {
-/** The ring around a centre, (row, column) offsets in the image's turning order. */
-constexpr std::array<std::array<int, 2>, 8> ring{
-    {{-1, -1}, {-1, 0}, {-1, 1}, {0, 1}, {1, 1}, {1, 0}, {1, -1}, {0, -1}}};
 
 /** The triangles of the squares whose top row is \a top or \a top + 1 (the squares
  * around the centres of row top + 1, or of the first row). */
@@ -43,9 +42,9 @@ public:
       if (!pixels_.isMember (centre))
         continue;
       bool any = false;
-      for (std::size_t i = 0; i < ring.size(); ++i) {
-        const auto& u = ring[i];
-        const auto& v = ring[(i + 1) % ring.size()];
+      for (std::size_t i = 0; i < image_ring.size(); ++i) {
+        const auto& u = image_ring[i];
+        const auto& v = image_ring[(i + 1) % image_ring.size()];
         if (!inside (row + u[0], col + u[1]) || !inside (row + v[0], col + v[1]))
           continue;
         const index_t a = at (row + u[0], col + u[1]), b = at (row + v[0], col + v[1]);

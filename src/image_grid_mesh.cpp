@@ -10,6 +10,7 @@
 #include <pcl/surface/fan_mesh/image_grid_mesh.h>
 
 #include "hole_filling.h"
+#include "image_ring.h"
 
 #include <algorithm>
 #include <array>
@@ -287,7 +288,7 @@ public:
   }
 
   /** Whether no two triangles at \a v run out, or in, along one direction: then fans ()
-   * and borderDirection () tell. */
+   * and borderTo () tell. */
   inline bool
   chains (index_t v) const
   {
@@ -316,15 +317,10 @@ public:
     int bit = 0;
     while (!(open & (1u << bit)))
       ++bit;
-    return (
-        static_cast<index_t> (v + ring_offsets[bit][0] * width + ring_offsets[bit][1]));
+    return (static_cast<index_t> (v + image_ring[bit][0] * width + image_ring[bit][1]));
   }
 
 private:
-  /** The eight directions, (row, column) steps in the ring's turning order. */
-  static constexpr int ring_offsets[8][2] = {
-      {-1, -1}, {-1, 0}, {-1, 1}, {0, 1}, {1, 1}, {1, 0}, {1, -1}, {0, -1}};
-
   static inline std::uint8_t
   bitOf (const std::array<int, 2>& from, const std::array<int, 2>& to)
   {
@@ -414,12 +410,13 @@ coverLeftPixels (const ImagePixels& pixels, SquareTriangles& squares)
   const auto at = [width] (long r, long c) {
     return (static_cast<index_t> (r * width + c));
   };
-  // The triangle of the square of top left pixel (r, c) that leaves out corner skip
-  // (top left, top right, bottom right, bottom left: the turning order).
+  // The corners of the square of top left pixel (r, c), in the turning order: top
+  // left, top right, bottom right, bottom left.
   const auto cornersOf = [&] (long r, long c) {
     return (std::array<index_t, 4>{
         at (r, c), at (r, c + 1), at (r + 1, c + 1), at (r + 1, c)});
   };
+  // The square's triangle of corners q that leaves out corner skip.
   const auto without = [] (const std::array<index_t, 4>& q, int skip) {
     return (Triangle{q[(skip + 1) % 4], q[(skip + 2) % 4], q[(skip + 3) % 4]});
   };
