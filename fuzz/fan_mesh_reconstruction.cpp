@@ -49,7 +49,7 @@ struct Options {
   bool sensor = false;
   bool image_grid = true;
   bool tsr = true;
-  int max_hole_edges = 40;
+  int max_hole_edges = 80;
   bool subset = false;
   bool both_overloads = false;
   float scale = 1.0f;

@@ -33,6 +33,8 @@ bool
 closeLoop (const VertexFans& fans,
            const PointPositions& positions,
            const std::vector<index_t>& loop,
+           LoopFit fit,
+           const TriangleScreen* screen,
            TriangleList& triangles)
 {
   const std::size_t n = loop.size();
@@ -40,6 +42,7 @@ closeLoop (const VertexFans& fans,
     return (false);
   constexpr double none = std::numeric_limits<double>::infinity();
   const auto at = [n] (std::size_t i, std::size_t j) { return (i * n + j); };
+  const auto point = [&] (index_t v) { return (positions[v].cast<double>()); };
   // Which chords the mesh has already (a loop edge is in the mesh's triangle only).
   std::vector<std::uint8_t> taken_chord (n * n, 0);
   std::uint32_t on_edge[2];
@@ -55,15 +58,19 @@ closeLoop (const VertexFans& fans,
     const double a = std::fmod (to - from, turn);
     return (a < 0.0 ? a + turn : a);
   };
-  std::vector<double> direction (n * n, 0.0), gap (n, 0.0);
-  for (std::size_t k = 0; k < n; ++k) {
-    const auto& frame = fans.frame (loop[k]);
-    const Eigen::Vector3f p = positions[loop[k]];
-    for (std::size_t o = 0; o < n; ++o) {
-      const Eigen::Vector3f d = Eigen::Vector3f (positions[loop[o]]) - p;
-      direction[at (k, o)] = std::atan2 (d.dot (frame[1]), d.dot (frame[0]));
+  std::vector<double> direction, gap;
+  if (fit == LoopFit::in_gaps) {
+    direction.resize (n * n);
+    gap.resize (n);
+    for (std::size_t k = 0; k < n; ++k) {
+      const auto& frame = fans.frame (loop[k]);
+      const Eigen::Vector3f p = positions[loop[k]];
+      for (std::size_t o = 0; o < n; ++o) {
+        const Eigen::Vector3f d = Eigen::Vector3f (positions[loop[o]]) - p;
+        direction[at (k, o)] = std::atan2 (d.dot (frame[1]), d.dot (frame[0]));
+      }
+      gap[k] = ccw (direction[at (k, (k + n - 1) % n)], direction[at (k, (k + 1) % n)]);
     }
-    gap[k] = ccw (direction[at (k, (k + n - 1) % n)], direction[at (k, (k + 1) % n)]);
   }
   // Whether the corner at loop vertex x of a triangle running x, y, z
   // (counter-clockwise from y to z) lies in x's gap.
@@ -78,25 +85,69 @@ closeLoop (const VertexFans& fans,
   const auto fitsGaps = [&] (std::size_t i, std::size_t m, std::size_t j) {
     return (inGap (j, m, i) && inGap (m, i, j) && inGap (i, j, m));
   };
-  // cost[i][j]: the best triangulation of the polygon loop[i..j]; split[i][j] its apex.
-  std::vector<double> cost (n * n, 0.0);
+  const auto unitNormal = [&] (index_t a, index_t b, index_t c) {
+    return ((point (b) - point (a)).cross (point (c) - point (a)).normalized());
+  };
+  // For the folds: the unit normal of the mesh's triangle along each loop edge i (from
+  // loop[i] to the next), as it runs; zero where there is none.
+  std::vector<Eigen::Vector3d> edge_normal;
+  if (fit == LoopFit::least_folding) {
+    edge_normal.assign (n, Eigen::Vector3d::Zero());
+    for (std::size_t i = 0; i < n; ++i) {
+      const index_t a = loop[i], b = loop[(i + 1) % n];
+      if (fans.takenOnEdge (a, b, on_edge) == 1)
+        for (const index_t x : fans.candidate (on_edge[0]))
+          if (x != a && x != b)
+            edge_normal[i] = unitNormal (a, b, x);
+    }
+  }
+  // The best triangulation of the polygon loop[i..j]: fold[i][j], the largest fold
+  // (1 - the cosine between two normals) across one of its edges (0 when the fit is
+  // in_gaps), then cost[i][j], the sum of its irregularities, are the least there
+  // are; split[i][j] is its apex, and normal[i][j] the unit normal of its triangle on
+  // the chord (i, j).
+  std::vector<double> cost (n * n, 0.0), fold (n * n, 0.0);
   std::vector<std::uint32_t> split (n * n, 0);
+  std::vector<Eigen::Vector3d> normal (fit == LoopFit::least_folding ? n * n : 0);
+  const auto foldOn = [&] (const Eigen::Vector3d& own, std::size_t i, std::size_t j) {
+    const Eigen::Vector3d& other = j == i + 1 ? edge_normal[i] : normal[at (i, j)];
+    return (other.isZero() ? 0.0 : 1.0 - own.dot (other));
+  };
   for (std::size_t length = 2; length < n; ++length)
     for (std::size_t i = 0; i + length < n; ++i) {
       const std::size_t j = i + length;
-      double best = none;
+      double best = none, best_fold = none;
       if (!taken_chord[at (i, j)])
         for (std::size_t m = i + 1; m < j; ++m) {
           const double below = cost[at (i, m)] + cost[at (m, j)];
-          if (!(below < best))
+          double folds = 0.0;
+          Eigen::Vector3d own = Eigen::Vector3d::Zero();
+          if (fit == LoopFit::least_folding) {
+            own = unitNormal (loop[j], loop[m], loop[i]);
+            folds = std::max ({fold[at (i, m)],
+                               fold[at (m, j)],
+                               foldOn (own, i, m),
+                               foldOn (own, m, j),
+                               length == n - 1 && !edge_normal[j].isZero()
+                                   ? 1.0 - own.dot (edge_normal[j])
+                                   : 0.0});
+          }
+          if (folds > best_fold || (folds == best_fold && !(below < best)))
             continue;
-          const double own = irregularity (positions, loop[i], loop[m], loop[j]);
-          if (!(below + own < best) || !fitsGaps (i, m, j))
+          const double sum =
+              below + irregularity (positions, loop[i], loop[m], loop[j]);
+          if (!(sum < none) || (folds == best_fold && !(sum < best)) ||
+              (fit == LoopFit::in_gaps && !fitsGaps (i, m, j)) ||
+              (screen && !screen->admits ({loop[j], loop[m], loop[i]})))
             continue;
-          best = below + own;
+          best = sum;
+          best_fold = folds;
           split[at (i, j)] = static_cast<std::uint32_t> (m);
+          if (fit == LoopFit::least_folding)
+            normal[at (i, j)] = own;
         }
       cost[at (i, j)] = best;
+      fold[at (i, j)] = best_fold;
     }
   if (!(cost[at (0, n - 1)] < none))
     return (false);

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <pcl/surface/fan_mesh/triangle_merge.h>
+#include <pcl/surface/fan_mesh/triangle_screen.h>
 
 #include "vertex_fans.h"
 
@@ -17,18 +18,30 @@
 namespace pcl {
 namespace fan_mesh {
 namespace manifold {
+/** \brief How the triangles that close a loop must fit the mesh around it. */
+enum class LoopFit {
+  /** Their corners lie in the gaps around each vertex's normal (VertexFans::frame). */
+  in_gaps,
+  /** The largest fold between two of their normals, or one of theirs and a normal of
+   * the mesh's triangles along the loop, is the least there is. */
+  least_folding
+};
+
 /** \brief The triangles that close the boundary loop \a loop (its vertices in the order
  * its edges run in the mesh's triangles), appended to \a triangles running the other
- * way: the triangulation of the loop's polygon whose triangles are the most regular
- * (least sum of (l1² + l2² + l3²) / (4 √3 area), 1 for an equilateral one; Liepa's
- * dynamic programme over the polygon), among those that add no edge the mesh has and
- * whose corners lie, around each vertex's normal (VertexFans::frame, as the mesh
- * runs: see frameByTaken), in the gap its triangles leave between its two loop edges.
- * False, and nothing appended, when there is none. */
+ * way: Liepa's dynamic programme over the loop's polygon, among the triangulations
+ * that add no edge the mesh has, whose triangles \a screen (when set) admits and
+ * that fit the mesh as \a fit says, the one whose triangles are the most regular
+ * (least sum of (l1² + l2² + l3²) / (4 √3 area), 1 for an equilateral one), after,
+ * for least_folding, the least largest fold. False, and nothing appended, when there
+ * is none. For in_gaps, each vertex's normal is VertexFans::frame, as the mesh runs
+ * (see frameByTaken). */
 bool
 closeLoop (const VertexFans& fans,
            const PointPositions& positions,
            const std::vector<index_t>& loop,
+           LoopFit fit,
+           const TriangleScreen* screen,
            TriangleList& triangles);
 
 /** \brief The boundary loops along \a next (per vertex, the vertex its border edge runs

@@ -721,13 +721,18 @@ pcl::fan_mesh::buildManifoldMesh (const ManifoldParameters& parameters,
       holes[i] = (builder.frameByTaken (loops[i], positions) ||
                   builder.isTriangularHole (loops[i])) &&
                  builder.lengthInEdges (loops[i], positions) <= double (max_edges);
-      closes[i] =
-          holes[i] && closeLoop (builder.fans(), positions, loops[i], closings[i]) &&
-          (!parameters.screen || std::all_of (closings[i].begin(),
-                                              closings[i].end(),
-                                              [&] (const std::array<index_t, 3>& t) {
-                                                return (parameters.screen->admits (t));
-                                              }));
+      closes[i] = holes[i] && (closeLoop (builder.fans(),
+                                          positions,
+                                          loops[i],
+                                          LoopFit::in_gaps,
+                                          parameters.screen,
+                                          closings[i]) ||
+                               closeLoop (builder.fans(),
+                                          positions,
+                                          loops[i],
+                                          LoopFit::least_folding,
+                                          parameters.screen,
+                                          closings[i]));
     }
     for (std::size_t i = 0; i < loops.size(); ++i) {
       if (closes[i]) {

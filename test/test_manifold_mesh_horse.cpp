@@ -52,10 +52,10 @@ TEST (ManifoldHorse, OneOrientedManifoldComponentWithTheTrueArea)
             << " %, accuracy p99 " << quality.accuracy_p99_h << " h\n";
   expectManifold (topology);
   EXPECT_EQ (topology.components, 1u);
-  EXPECT_LE (topology.boundary_loops, 3u) << "the issue's target";
+  EXPECT_LE (topology.boundary_loops, 1u) << "the loop around an ear's crest";
   EXPECT_GE (topology.area_ratio, 0.98);
   EXPECT_LE (topology.area_ratio, 1.02);
-  EXPECT_GE (quality.coverage_01h_pct, 98.5);
+  EXPECT_GE (quality.coverage_01h_pct, 99.0);
   EXPECT_GE (quality.regular_pct, 91.5);
   EXPECT_LE (quality.accuracy_p99_h, 0.1);
   EXPECT_EQ (quality.duplicate_triangles, 0u);

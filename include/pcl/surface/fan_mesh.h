@@ -272,7 +272,7 @@ public:
 
   /** \brief In manifold mode, boundary loops of up to this many edges are closed with
    * triangles over their points (no point is added); longer loops, the true borders,
-   * stay open. 0 closes none; up to 1000. Default 40 (doc/manifold.md). */
+   * stay open. 0 closes none; up to 1000. Default 80 (doc/manifold.md). */
   inline void
   setMaximumHoleSize (int edges)
   {
@@ -566,7 +566,7 @@ private:
   bool use_tsr_{true};
   bool skip_overlaps_{false};
   OutputMode output_mode_{OutputMode::manifold};
-  int max_hole_edges_{40};
+  int max_hole_edges_{80};
   std::shared_ptr<const fan_mesh::FixedTriangles> fixed_;
   float max_edge_ratio_{12.0f};
   float near_copy_ratio_{0.05f};

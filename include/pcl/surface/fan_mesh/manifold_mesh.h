@@ -48,7 +48,7 @@ struct FixedTriangles {
 /** \brief What buildManifoldMesh is told. */
 struct ManifoldParameters {
   /// boundary loops of up to this many edges are closed (0: none)
-  int max_hole_edges = 40;
+  int max_hole_edges = 80;
   /// an open component faces this point (the cloud's sensor origin)
   Eigen::Vector3f viewpoint = Eigen::Vector3f::Zero();
   unsigned int threads = 0; ///< 0: all cores
