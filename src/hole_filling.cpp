@@ -7,6 +7,7 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -14,6 +15,8 @@ namespace pcl {
 namespace fan_mesh {
 namespace manifold {
 namespace {
+using Triangle = std::array<index_t, 3>;
+
 /** (l1² + l2² + l3²) / (4 √3 area): 1 for an equilateral triangle, growing as it thins;
  * infinite when degenerate. */
 double
@@ -26,6 +29,78 @@ irregularity (const PointPositions& positions, index_t a, index_t b, index_t c)
   const double squares = ab.squaredNorm() + ac.squaredNorm() + (ac - ab).squaredNorm();
   return (area > 0.0 ? squares / (4.0 * std::sqrt (3.0) * area)
                      : std::numeric_limits<double>::infinity());
+}
+
+/** Whether the segment from \a p to \a q crosses the triangle (\a a, \a b, \a c) inside
+ * both: away from the segment's ends and from the triangle's border. */
+bool
+segmentCrossesTriangle (const Eigen::Vector3d& p,
+                        const Eigen::Vector3d& q,
+                        const Eigen::Vector3d& a,
+                        const Eigen::Vector3d& b,
+                        const Eigen::Vector3d& c)
+{
+  constexpr double margin = 1e-6;
+  const Eigen::Vector3d d = q - p, e1 = b - a, e2 = c - a;
+  const Eigen::Vector3d h = d.cross (e2);
+  const double det = e1.dot (h);
+  if (!(std::abs (det) > 1e-12 * d.norm() * e1.norm() * e2.norm()))
+    return (false); // parallel, or degenerate
+  const Eigen::Vector3d s = p - a;
+  const double u = s.dot (h) / det;
+  if (u <= margin || u >= 1.0 - margin)
+    return (false);
+  const Eigen::Vector3d r = s.cross (e1);
+  const double v = d.dot (r) / det;
+  const double t = e2.dot (r) / det;
+  return (v > margin && u + v < 1.0 - margin && t > margin && t < 1.0 - margin);
+}
+
+/** Whether the triangles \a x and \a y cross: an edge of one through the other, away
+ * from what they share. */
+bool
+trianglesCross (const PointPositions& positions, const Triangle& x, const Triangle& y)
+{
+  const auto point = [&] (index_t v) { return (positions[v].cast<double>()); };
+  for (int i = 0; i < 3; ++i)
+    if (segmentCrossesTriangle (point (x[i]),
+                                point (x[(i + 1) % 3]),
+                                point (y[0]),
+                                point (y[1]),
+                                point (y[2])) ||
+        segmentCrossesTriangle (point (y[i]),
+                                point (y[(i + 1) % 3]),
+                                point (x[0]),
+                                point (x[1]),
+                                point (x[2])))
+      return (true);
+  return (false);
+}
+
+/** Whether a triangle of \a closing crosses another of it, or one the mesh has at a
+ * vertex of \a loop. */
+bool
+crossesItselfOrAround (const VertexFans& fans,
+                       const PointPositions& positions,
+                       const std::vector<index_t>& loop,
+                       const TriangleList& closing)
+{
+  for (std::size_t i = 0; i < closing.size(); ++i)
+    for (std::size_t j = i + 1; j < closing.size(); ++j)
+      if (trianglesCross (positions, closing[i], closing[j]))
+        return (true);
+  std::vector<std::uint32_t> around, taken;
+  for (const index_t v : loop) {
+    fans.takenAt (v, around);
+    taken.insert (taken.end(), around.begin(), around.end());
+  }
+  std::sort (taken.begin(), taken.end());
+  taken.erase (std::unique (taken.begin(), taken.end()), taken.end());
+  for (const std::uint32_t t : taken)
+    for (const Triangle& c : closing)
+      if (trianglesCross (positions, fans.candidate (t), c))
+        return (true);
+  return (false);
 }
 } // namespace
 
@@ -151,7 +226,18 @@ closeLoop (const VertexFans& fans,
     }
   if (!(cost[at (0, n - 1)] < none))
     return (false);
+  // A closing folds no more than the mesh's triangles along the loop differ already.
+  if (fit == LoopFit::least_folding) {
+    double spread = 0.0;
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = i + 1; j < n; ++j)
+        if (!edge_normal[i].isZero() && !edge_normal[j].isZero())
+          spread = std::max (spread, 1.0 - edge_normal[i].dot (edge_normal[j]));
+    if (fold[at (0, n - 1)] > spread)
+      return (false);
+  }
   // The loop runs along its edges as the mesh's triangles do: the new ones run back.
+  TriangleList closing;
   std::vector<std::pair<std::size_t, std::size_t>> pending{{0, n - 1}};
   while (!pending.empty()) {
     const auto [i, j] = pending.back();
@@ -159,10 +245,13 @@ closeLoop (const VertexFans& fans,
     if (j - i < 2)
       continue;
     const std::size_t m = split[at (i, j)];
-    triangles.push_back ({loop[j], loop[m], loop[i]});
+    closing.push_back ({loop[j], loop[m], loop[i]});
     pending.emplace_back (i, m);
     pending.emplace_back (m, j);
   }
+  if (crossesItselfOrAround (fans, positions, loop, closing))
+    return (false);
+  triangles.insert (triangles.end(), closing.begin(), closing.end());
   return (true);
 }
 

@@ -33,9 +33,12 @@ enum class LoopFit {
  * that add no edge the mesh has, whose triangles \a screen (when set) admits and
  * that fit the mesh as \a fit says, the one whose triangles are the most regular
  * (least sum of (l1² + l2² + l3²) / (4 √3 area), 1 for an equilateral one), after,
- * for least_folding, the least largest fold. False, and nothing appended, when there
- * is none. For in_gaps, each vertex's normal is VertexFans::frame, as the mesh runs
- * (see frameByTaken). */
+ * for least_folding, the least largest fold. For in_gaps, each vertex's normal is
+ * VertexFans::frame, as the mesh runs (see frameByTaken). A least_folding closing must
+ * fold no more than the normals of the mesh's triangles along the loop differ (1 - the
+ * least cosine between two of them): a hole across a crest is closed, a gap between
+ * two flat layers is not. False, and nothing appended, when there is none, or when one
+ * of its triangles would cross another or one the mesh has at a loop vertex. */
 bool
 closeLoop (const VertexFans& fans,
            const PointPositions& positions,
