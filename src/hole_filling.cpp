@@ -56,11 +56,31 @@ segmentCrossesTriangle (const Eigen::Vector3d& p,
   return (v > margin && u + v < 1.0 - margin && t > margin && t < 1.0 - margin);
 }
 
+/** Whether the corners of \a y that \a x does not have lie on one side of \a x's plane
+ * (or in it): then no edge of either crosses the other. */
+bool
+oneSideOf (const PointPositions& positions, const Triangle& x, const Triangle& y)
+{
+  const Eigen::Vector3d a = positions[x[0]].cast<double>();
+  const Eigen::Vector3d normal =
+      (positions[x[1]].cast<double>() - a).cross (positions[x[2]].cast<double>() - a);
+  bool above = false, below = false;
+  for (const index_t v : y)
+    if (v != x[0] && v != x[1] && v != x[2]) {
+      const double side = normal.dot (positions[v].cast<double>() - a);
+      above = above || side > 0.0;
+      below = below || side < 0.0;
+    }
+  return (!(above && below));
+}
+
 /** Whether the triangles \a x and \a y cross: an edge of one through the other, away
  * from what they share. */
 bool
 trianglesCross (const PointPositions& positions, const Triangle& x, const Triangle& y)
 {
+  if (oneSideOf (positions, x, y) || oneSideOf (positions, y, x))
+    return (false);
   const auto point = [&] (index_t v) { return (positions[v].cast<double>()); };
   for (int i = 0; i < 3; ++i)
     if (segmentCrossesTriangle (point (x[i]),
