@@ -24,6 +24,7 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <map>
 #include <numeric>
 #include <unordered_map>
 
@@ -704,6 +705,10 @@ pcl::fan_mesh::buildManifoldMesh (const ManifoldParameters& parameters,
   TriangleList closing;
   std::size_t closed = 0;
   constexpr int widenings = 2;
+  constexpr std::size_t unknown = ~std::size_t{0};
+  std::map<std::vector<index_t>, std::size_t> earlier;
+  std::vector<std::uint8_t> earlier_holes, earlier_closes;
+  std::vector<TriangleList> earlier_closings;
   for (int round = 0;; ++round) {
     builder.removeSlivers (4, 50);
     traceBoundaryLoops (
@@ -713,11 +718,25 @@ pcl::fan_mesh::buildManifoldMesh (const ManifoldParameters& parameters,
     closed = 0;
     // The loops share no vertex: each is framed and closed on its own, in parallel,
     // into its own list; then, in loop order, the closings are kept and the holes that
-    // did not close are widened.
+    // did not close are widened. A loop the round before had too, vertex for vertex,
+    // has the same triangles around it (a change would have changed its border): its
+    // closing is the one found then.
     std::vector<TriangleList> closings (loops.size());
     std::vector<std::uint8_t> holes (loops.size(), 0), closes (loops.size(), 0);
+    std::vector<std::size_t> known (loops.size(), unknown);
+    for (std::size_t i = 0; i < loops.size(); ++i) {
+      const auto seen = earlier.find (loops[i]);
+      if (seen != earlier.end()) {
+        known[i] = seen->second;
+        holes[i] = earlier_holes[known[i]];
+        closes[i] = earlier_closes[known[i]];
+        closings[i] = std::move (earlier_closings[known[i]]);
+      }
+    }
 #pragma omp parallel for schedule(dynamic, 16) num_threads(threads)
     for (long long i = 0; i < static_cast<long long> (loops.size()); ++i) {
+      if (known[i] != unknown)
+        continue;
       holes[i] = (builder.frameByTaken (loops[i], positions) ||
                   builder.isTriangularHole (loops[i])) &&
                  builder.lengthInEdges (loops[i], positions) <= double (max_edges);
@@ -748,6 +767,12 @@ pcl::fan_mesh::buildManifoldMesh (const ManifoldParameters& parameters,
     }
     if (!widened)
       break;
+    earlier.clear();
+    for (std::size_t i = 0; i < loops.size(); ++i)
+      earlier.emplace (loops[i], i);
+    earlier_holes.swap (holes);
+    earlier_closes.swap (closes);
+    earlier_closings.swap (closings);
   }
   statistics.holes_filled += closed;
   builder.count (statistics);
