@@ -60,14 +60,16 @@ pcl::fan_mesh::removeNearCopies (const PointPositions& positions,
   if (!(ratio > 0.0f) || walk.size() < 2 || k < 1)
     return (0);
   // The sample first: most clouds have no near copy, and pay 1,024 searches for it.
+  // Where fewer than 1 % of the sample have one (where a scan's views overlap), the
+  // search for them all would cost more than they cost the walk.
   {
     constexpr std::size_t samples = 1024;
     const std::size_t step = std::max<std::size_t> (walk.size() / samples, 1);
     NearNeighbors near (search, ratio, k);
-    bool any = false;
-    for (std::size_t w = 0; w < walk.size() && !any; w += step)
-      any = !near.of (walk[w]).empty();
-    if (!any)
+    std::size_t sampled = 0, near_ones = 0;
+    for (std::size_t w = 0; w < walk.size(); w += step, ++sampled)
+      near_ones += !near.of (walk[w]).empty();
+    if (near_ones * 100 < sampled)
       return (0);
   }
   // Each point's near copies after it (by index), in parallel over runs of the walk.

@@ -321,9 +321,11 @@ public:
   /** \brief Near copies: a point within this ratio of the distance from a point of a
    * smaller index to its K-th neighbour is a near copy of it, and takes no part, as
    * an exact copy takes none (a lidar's first and last returns off one spot; a
-   * position rounded twice). The output's cloud keeps it. 0 finds none; up to 0.5
-   * otherwise. Default 0.05 (doc/sensor_scans.md). Not for a range image meshed on its
-   * grid, whose pixels are rays of their own. */
+   * position rounded twice). The output's cloud keeps it. A cloud where fewer than 1 %
+   * of a 1,024-point sample have a near copy keeps its near copies in the mesh: finding
+   * them would cost more than they do. 0 finds none; up to 0.5 otherwise. Default 0.05
+   * (doc/sensor_scans.md). Not for a range image meshed on its grid, whose pixels are
+   * rays of their own. */
   inline void
   setNearCopyRatio (double ratio)
   {

@@ -22,7 +22,8 @@ namespace fan_mesh {
  * when it lies within \a ratio times the distance from i to i's \a k-th nearest
  * neighbour; in index order, each point that is no near copy makes those after it near
  * copies of it. A sample of the walk (1,024 points, evenly spread) is looked at first:
- * with no near copy there, there is none to remove. \a threads (OpenMP, 0: all cores)
+ * where fewer than 1 % of it have a near copy, none is removed (finding them all would
+ * cost more than they cost the walk). \a threads (OpenMP, 0: all cores)
  * find the neighbours; the result is the same for any count. Returns the number
  * removed. */
 PCL_FAN_MESH_EXPORTS std::size_t
