@@ -24,37 +24,40 @@ pcl::fan_mesh::TriangleScreen::TriangleScreen (const ScreenParameters& parameter
 {
   if (passesAll())
     return;
-  // Each corner's two edges, grouped by point (a counting sort), then each point's
-  // median.
+  // Each point's triangles (a counting sort), then, per point, the median of the edges
+  // its corners have: two a corner.
   const std::size_t n = positions.size();
   std::vector<std::uint32_t> first (n + 1, 0);
   for (const auto& t : triangles)
     for (const index_t v : t)
-      first[static_cast<std::size_t> (v) + 1] += 2;
+      ++first[static_cast<std::size_t> (v) + 1];
   for (std::size_t i = 0; i < n; ++i)
     first[i + 1] += first[i];
-  std::vector<float> lengths (first[n]);
-  std::vector<std::uint32_t> next (first.begin(), first.end() - 1);
-  for (const auto& t : triangles) {
-    const std::array<float, 3> edges{(positions[t[1]] - positions[t[0]]).norm(),
-                                     (positions[t[2]] - positions[t[1]]).norm(),
-                                     (positions[t[0]] - positions[t[2]]).norm()};
-    for (int c = 0; c < 3; ++c) {
-      const auto v = static_cast<std::size_t> (t[c]);
-      lengths[next[v]++] = edges[c];           // the edge from the corner
-      lengths[next[v]++] = edges[(c + 2) % 3]; // the edge into it
-    }
+  std::vector<std::uint32_t> around (first[n]);
+  {
+    std::vector<std::uint32_t> next (first.begin(), first.end() - 1);
+    for (std::size_t t = 0; t < triangles.size(); ++t)
+      for (const index_t v : triangles[t])
+        around[next[static_cast<std::size_t> (v)]++] = static_cast<std::uint32_t> (t);
   }
   const int threads = threadCount (parameters.threads);
-#pragma omp parallel for schedule(static, 4096) num_threads(threads)
-  for (long long v = 0; v < static_cast<long long> (n); ++v) {
-    float* begin = lengths.data() + first[v];
-    float* end = lengths.data() + first[v + 1];
-    if (begin == end)
-      continue;
-    float* middle = begin + (end - begin) / 2;
-    std::nth_element (begin, middle, end);
-    spacing_[v] = *middle;
+#pragma omp parallel num_threads(threads)
+  {
+    std::vector<float> lengths;
+#pragma omp for schedule(static, 4096)
+    for (long long v = 0; v < static_cast<long long> (n); ++v) {
+      if (first[v] == first[v + 1])
+        continue;
+      lengths.clear();
+      const Eigen::Vector3f p = positions[static_cast<index_t> (v)];
+      for (std::uint32_t s = first[v]; s < first[v + 1]; ++s)
+        for (const index_t u : triangles[around[s]])
+          if (u != static_cast<index_t> (v))
+            lengths.push_back ((Eigen::Vector3f (positions[u]) - p).norm());
+      const auto middle = lengths.begin() + lengths.size() / 2;
+      std::nth_element (lengths.begin(), middle, lengths.end());
+      spacing_[v] = *middle;
+    }
   }
 }
 
