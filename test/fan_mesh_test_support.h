@@ -186,6 +186,21 @@ sharedDataFile (const std::string& name)
   std::ifstream probe (path);
   return (probe.good() ? path : std::string());
 }
+/** The paper's horse's points, with its true mesh into \a ground_truth when set; null
+ * (and the test skips) when the shared data is absent. */
+inline Cloud::Ptr
+horseOrSkip (fan_mesh_tools::TriangleSoup* ground_truth)
+{
+  const std::string path = sharedDataFile ("horse.ply");
+  if (path.empty())
+    return (nullptr);
+  Cloud::Ptr cloud (new Cloud);
+  if (pcl::io::loadPLYFile (path, *cloud) != 0 ||
+      (ground_truth && !readPlyMesh (path, *ground_truth)))
+    return (nullptr);
+  return (cloud);
+}
+
 /** \brief No edge of more than two triangles, no vertex with more than one fan, no edge
  * run the same way by its two triangles. */
 inline void

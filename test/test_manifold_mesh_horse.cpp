@@ -18,22 +18,6 @@
 
 using namespace fan_mesh_test;
 
-namespace {
-/** The horse's points, or null (and the test skips) when the shared data is absent. */
-Cloud::Ptr
-horseOrSkip (fan_mesh_tools::TriangleSoup* ground_truth)
-{
-  const std::string path = sharedDataFile ("horse.ply");
-  if (path.empty())
-    return (nullptr);
-  Cloud::Ptr cloud (new Cloud);
-  if (pcl::io::loadPLYFile (path, *cloud) != 0 ||
-      (ground_truth && !readPlyMesh (path, *ground_truth)))
-    return (nullptr);
-  return (cloud);
-}
-} // namespace
-
 TEST (ManifoldHorse, OneOrientedManifoldComponentWithTheTrueArea)
 {
   fan_mesh_tools::TriangleSoup ground_truth;
