@@ -16,6 +16,7 @@
 
 #include "eval/mesh_metrics.h"
 #include "eval/mesh_topology.h"
+#include "eval/scan_simulator.h"
 #include "eval/triangle_distance.h"
 #include "eval/triangle_soup.h"
 
@@ -186,6 +187,53 @@ sharedDataFile (const std::string& name)
   std::ifstream probe (path);
   return (probe.good() ? path : std::string());
 }
+/** A closed shape the manifold tests scan, with its volume. */
+struct ClosedShapeCase {
+  const char* name;
+  fan_mesh_tools::Shape::ConstPtr shape;
+  double volume;
+};
+
+/** The unit sphere, the torus of radii 1 and 0.35, and the cube of side 2. */
+inline std::vector<ClosedShapeCase>
+closedShapes ()
+{
+  return {{"sphere",
+           fan_mesh_tools::makeSphere (Eigen::Vector3d::Zero(), 1.0),
+           4.0 / 3.0 * M_PI},
+          {"torus",
+           fan_mesh_tools::makeTorus (Eigen::Vector3d::Zero(), 1.0, 0.35),
+           2.0 * M_PI * M_PI * 1.0 * 0.35 * 0.35},
+          {"cube",
+           fan_mesh_tools::makeBox (Eigen::Vector3d::Zero(),
+                                    Eigen::Vector3d::Constant (1.0)),
+           8.0}};
+}
+
+/** A scan of \a shape from the six axis views, meshed with holes up to \a max_hole
+ * edges closed. */
+struct ClosedShape {
+  Cloud::Ptr cloud;
+  pcl::PolygonMesh mesh;
+  pcl::FanMeshStatistics statistics;
+  fan_mesh_tools::MeshTopology topology;
+};
+
+inline ClosedShape
+meshClosedShape (const fan_mesh_tools::Shape& shape, int max_hole)
+{
+  ClosedShape result;
+  result.cloud.reset (new Cloud (fan_mesh_tools::scanToSize (
+      shape, fan_mesh_tools::viewsAround (shape, 6), 50000)));
+  result.mesh = reconstruct (
+      result.cloud,
+      [max_hole] (Reconstruction& r) { r.setMaximumHoleSize (max_hole); },
+      &result.statistics);
+  result.topology =
+      fan_mesh_tools::measureTopology (fan_mesh_tools::toTriangleSoup (result.mesh));
+  return (result);
+}
+
 /** The paper's horse's points, with its true mesh into \a ground_truth when set; null
  * (and the test skips) when the shared data is absent. */
 inline Cloud::Ptr

@@ -11,7 +11,6 @@
 
 #include <gtest/gtest.h>
 
-#include "eval/scan_simulator.h"
 #include "eval_cgal/intersecting_triangle_pairs.h"
 #include "fan_mesh_test_support.h"
 
@@ -19,26 +18,13 @@ using namespace fan_mesh_test;
 
 TEST (ManifoldClosings, SixViewScansCloseWithNoTrianglesCrossing)
 {
-  const auto sphere = fan_mesh_tools::makeSphere (Eigen::Vector3d::Zero(), 1.0);
-  const auto torus = fan_mesh_tools::makeTorus (Eigen::Vector3d::Zero(), 1.0, 0.35);
-  const auto cube = fan_mesh_tools::makeBox (Eigen::Vector3d::Zero(),
-                                             Eigen::Vector3d::Constant (1.0));
-  const struct {
-    const char* name;
-    const fan_mesh_tools::Shape* shape;
-  } shapes[] = {{"sphere", sphere.get()}, {"torus", torus.get()}, {"cube", cube.get()}};
-  for (const auto& s : shapes) {
+  for (const ClosedShapeCase& s : closedShapes()) {
     SCOPED_TRACE (s.name);
-    const Cloud::Ptr cloud (new Cloud (fan_mesh_tools::scanToSize (
-        *s.shape, fan_mesh_tools::viewsAround (*s.shape, 6), 50000)));
-    pcl::FanMeshStatistics statistics;
-    const pcl::PolygonMesh mesh = reconstruct (
-        cloud, [] (Reconstruction& r) { r.setMaximumHoleSize (200); }, &statistics);
-    const fan_mesh_tools::TriangleSoup soup = fan_mesh_tools::toTriangleSoup (mesh);
-    const auto topology = fan_mesh_tools::measureTopology (soup);
-    expectManifold (topology);
-    EXPECT_EQ (topology.boundary_loops, 0u) << "watertight";
-    EXPECT_GT (statistics.holes_filled, 0u);
+    const ClosedShape r = meshClosedShape (*s.shape, 200);
+    expectManifold (r.topology);
+    EXPECT_EQ (r.topology.boundary_loops, 0u) << "watertight";
+    EXPECT_GT (r.statistics.holes_filled, 0u);
+    const fan_mesh_tools::TriangleSoup soup = fan_mesh_tools::toTriangleSoup (r.mesh);
     EXPECT_EQ (fan_mesh_tools::countIntersectingTrianglePairs (soup).pairs, 0u);
   }
 }

@@ -38,45 +38,11 @@ signedVolume (const pcl::PolygonMesh& mesh, const Cloud& cloud)
   return (volume);
 }
 
-/** A scan of \a shape from the six axis views, meshed with holes up to \a max_hole
- * edges closed. */
-struct ClosedShape {
-  Cloud::Ptr cloud;
-  pcl::PolygonMesh mesh;
-  pcl::FanMeshStatistics statistics;
-  fan_mesh_tools::MeshTopology topology;
-};
-
-ClosedShape
-meshClosedShape (const fan_mesh_tools::Shape& shape, int max_hole)
-{
-  ClosedShape result;
-  result.cloud.reset (new Cloud (fan_mesh_tools::scanToSize (
-      shape, fan_mesh_tools::viewsAround (shape, 6), 50000)));
-  result.mesh = reconstruct (
-      result.cloud,
-      [max_hole] (Reconstruction& r) { r.setMaximumHoleSize (max_hole); },
-      &result.statistics);
-  result.topology =
-      fan_mesh_tools::measureTopology (fan_mesh_tools::toTriangleSoup (result.mesh));
-  return (result);
-}
 } // namespace
 
 TEST (ManifoldMesh, ClosedShapesAreClosedOneComponentAndFaceOutward)
 {
-  const auto sphere = fan_mesh_tools::makeSphere (Eigen::Vector3d::Zero(), 1.0);
-  const auto torus = fan_mesh_tools::makeTorus (Eigen::Vector3d::Zero(), 1.0, 0.35);
-  const auto cube = fan_mesh_tools::makeBox (Eigen::Vector3d::Zero(),
-                                             Eigen::Vector3d::Constant (1.0));
-  const struct {
-    const char* name;
-    const fan_mesh_tools::Shape* shape;
-    double volume;
-  } shapes[] = {{"sphere", sphere.get(), 4.0 / 3.0 * M_PI},
-                {"torus", torus.get(), 2.0 * M_PI * M_PI * 1.0 * 0.35 * 0.35},
-                {"cube", cube.get(), 8.0}};
-  for (const auto& s : shapes) {
+  for (const ClosedShapeCase& s : closedShapes()) {
     const ClosedShape r = meshClosedShape (*s.shape, 200);
     SCOPED_TRACE (s.name);
     expectManifold (r.topology);
