@@ -96,7 +96,8 @@ private:
 };
 
 /** Whether the angles at \a c and \a d opposite the edge (\a a, \a b) sum to more
- * than pi: sin (alpha + beta) < 0, without trigonometry. */
+ * than pi: sin (alpha + beta) < 0, without trigonometry. Two angles of at most a right
+ * angle each (most edges) do not, which their cosines tell first. */
 bool
 opposedAnglesExceedPi (const Eigen::Vector3d& a,
                        const Eigen::Vector3d& b,
@@ -104,6 +105,8 @@ opposedAnglesExceedPi (const Eigen::Vector3d& a,
                        const Eigen::Vector3d& d)
 {
   const Eigen::Vector3d ca = a - c, cb = b - c, da = a - d, db = b - d;
+  if (ca.dot (cb) >= 0.0 && da.dot (db) >= 0.0)
+    return (false);
   const double sine =
       ca.cross (cb).norm() * da.dot (db) + ca.dot (cb) * da.cross (db).norm();
   return (sine < -1e-12 * ca.norm() * cb.norm() * da.norm() * db.norm());
@@ -143,12 +146,11 @@ flipTowardsDelaunay (const PointPositions& positions,
         for (const index_t x : second)
           if (x != a && x != b)
             d = x;
-        if (d < 0 || d == c || !around.hasRoom (c) || !around.hasRoom (d) ||
-            around.hasEdge (triangles, c, d))
+        if (d < 0 || d == c || !around.hasRoom (c) || !around.hasRoom (d))
           continue;
         const Eigen::Vector3d pa = point (a), pb = point (b), pc = point (c),
                               pd = point (d);
-        if (!opposedAnglesExceedPi (pa, pb, pc, pd))
+        if (!opposedAnglesExceedPi (pa, pb, pc, pd) || around.hasEdge (triangles, c, d))
           continue;
         // The flipped pair (a, d, c), (d, b, c) must fold no more than (a, b, c),
         // (b, a, d) did, and neither may turn over.

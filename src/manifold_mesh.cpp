@@ -384,22 +384,10 @@ public:
   bordersOut (std::size_t vertices) const
   {
     std::vector<index_t> next (vertices, -1);
-#pragma omp parallel num_threads(threads_)
-    {
-      std::vector<std::uint32_t> around;
-      std::uint32_t on_edge[2];
-#pragma omp for schedule(dynamic, 4096)
-      for (long long v = 0; v < static_cast<long long> (vertices); ++v) {
-        fans_.takenAt (static_cast<index_t> (v), around);
-        for (const std::uint32_t t : around) {
-          const Triangle& w = fans_.candidate (t);
-          const int at = w[0] == v ? 0 : w[1] == v ? 1 : 2;
-          const index_t to = w[(at + (flipped_[t] ? 2 : 1)) % 3];
-          if (fans_.takenOnEdge (static_cast<index_t> (v), to, on_edge) == 1)
-            next[v] = to;
-        }
-      }
-    }
+    const auto reversed = [&] (std::uint32_t t) { return (flipped_[t] != 0); };
+#pragma omp parallel for schedule(dynamic, 4096) num_threads(threads_)
+    for (long long v = 0; v < static_cast<long long> (vertices); ++v)
+      next[v] = fans_.borderOut (static_cast<index_t> (v), reversed);
     return (next);
   }
 
@@ -476,7 +464,8 @@ private:
   State
   tryToTake (std::uint32_t t)
   {
-    switch (fans_.fit (t)) {
+    std::uint32_t on_edges[3];
+    switch (fans_.fit (t, on_edges)) {
     case Fit::fits:
       break;
     case Fit::edge:
@@ -495,10 +484,9 @@ private:
     Need needs[3];
     int count = 0;
     for (int i = 0; i < 3; ++i) {
-      std::uint32_t on_edge[2];
-      if (fans_.takenOnEdge (v[i], v[(i + 1) % 3], on_edge) == 0)
+      const std::uint32_t u = on_edges[i];
+      if (u == VertexFans::none)
         continue;
-      const std::uint32_t u = on_edge[0];
       const auto [root, flipped] = forest_.find (u);
       // Shared edges run opposite ways: t runs v[i] to v[i + 1] unless flipped.
       needs[count++] = {u, root, sameDirection (u, v[i], v[(i + 1) % 3]) != flipped, i};

@@ -25,7 +25,8 @@ pcl::fan_mesh::TriangleScreen::TriangleScreen (const ScreenParameters& parameter
   if (passesAll())
     return;
   // Each point's triangles (a counting sort), then, per point, the median of the edges
-  // its corners have: two a corner.
+  // its corners have: two a corner. The median is taken of the squared lengths, which
+  // order the same, and its root is the spacing.
   const std::size_t n = positions.size();
   std::vector<std::uint32_t> first (n + 1, 0);
   for (const auto& t : triangles)
@@ -43,7 +44,7 @@ pcl::fan_mesh::TriangleScreen::TriangleScreen (const ScreenParameters& parameter
   const int threads = threadCount (parameters.threads);
 #pragma omp parallel num_threads(threads)
   {
-    std::vector<float> lengths;
+    std::vector<float> lengths; // squared
 #pragma omp for schedule(static, 4096)
     for (long long v = 0; v < static_cast<long long> (n); ++v) {
       if (first[v] == first[v + 1])
@@ -53,10 +54,10 @@ pcl::fan_mesh::TriangleScreen::TriangleScreen (const ScreenParameters& parameter
       for (std::uint32_t s = first[v]; s < first[v + 1]; ++s)
         for (const index_t u : triangles[around[s]])
           if (u != static_cast<index_t> (v))
-            lengths.push_back ((Eigen::Vector3f (positions[u]) - p).norm());
+            lengths.push_back ((Eigen::Vector3f (positions[u]) - p).squaredNorm());
       const auto middle = lengths.begin() + lengths.size() / 2;
       std::nth_element (lengths.begin(), middle, lengths.end());
-      spacing_[v] = *middle;
+      spacing_[v] = std::sqrt (*middle);
     }
   }
 }

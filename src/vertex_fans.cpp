@@ -7,6 +7,7 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
 
 namespace pcl {
@@ -25,8 +26,9 @@ directionOf (float x, float y)
     turn = x >= 0.0f ? r : 2.0f - r;
   else
     turn = x < 0.0f ? 2.0f + r : 4.0f - r;
-  return (static_cast<Direction> (
-      static_cast<std::uint32_t> (std::lround (turn * 16384.0f)) & 0xFFFFu));
+  // Rounded to nearest by truncation (turn is not negative): no call to lround.
+  return (static_cast<Direction> (static_cast<std::uint32_t> (turn * 16384.0f + 0.5f) &
+                                  0xFFFFu));
 }
 
 /** A unit vector perpendicular to the unit vector \a n. */
@@ -182,31 +184,41 @@ VertexFans::cornerOf (std::uint32_t t, index_t vertex) const
 }
 
 Fit
-VertexFans::fitAt (index_t vertex, const Corner& corner, index_t other) const
+VertexFans::fitAt (index_t vertex,
+                   const Corner& corner,
+                   index_t other,
+                   std::uint32_t& on_edge) const
 {
+  on_edge = none;
   if (corner.width == 0)
     return (Fit::degenerate);
-  int on_edge = 0;
+  int on_edges = 0;
   bool overlap = false;
   const std::size_t end = first_[vertex] + taken_at_[vertex];
   for (std::size_t e = first_[vertex]; e < end; ++e) {
     const Entry& entry = entries_[e];
-    on_edge += entry.others[0] == other || entry.others[1] == other;
+    if (entry.others[0] == other || entry.others[1] == other) {
+      if (on_edges++ == 0)
+        on_edge = entry.triangle;
+    }
     overlap |= entry.corner.overlaps (corner);
   }
-  return (on_edge >= 2 ? Fit::edge : overlap ? Fit::overlap : Fit::fits);
+  return (on_edges >= 2 ? Fit::edge : overlap ? Fit::overlap : Fit::fits);
 }
 
 Fit
-VertexFans::fit (std::uint32_t t) const
+VertexFans::fit (std::uint32_t t, std::uint32_t* on_edges) const
 {
   const Triangle& v = candidates_[t];
   Fit worst = Fit::fits;
+  std::uint32_t on_edge[3];
   for (int i = 0; i < 3 && worst != Fit::edge; ++i) {
-    const Fit at = fitAt (v[i], corners_[t][i], v[(i + 1) % 3]);
+    const Fit at = fitAt (v[i], corners_[t][i], v[(i + 1) % 3], on_edge[i]);
     if (at != Fit::fits && (worst == Fit::fits || at == Fit::edge))
       worst = at;
   }
+  if (worst == Fit::fits && on_edges)
+    std::copy (on_edge, on_edge + 3, on_edges);
   return (worst);
 }
 

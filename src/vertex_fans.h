@@ -65,9 +65,11 @@ public:
               int threads);
 
   /** \brief Whether candidate \a t could be taken now: each edge in at most one taken
-   * triangle, and its corners overlapping no taken triangle's at each vertex. */
+   * triangle, and its corners overlapping no taken triangle's at each vertex. When it
+   * fits, \a on_edges[i] (when given) is the taken triangle on its edge from vertex i
+   * to vertex i + 1, or none. */
   Fit
-  fit (std::uint32_t t) const;
+  fit (std::uint32_t t, std::uint32_t* on_edges = nullptr) const;
 
   /** \brief Take candidate \a t (not taken). */
   void
@@ -99,6 +101,26 @@ public:
   /** \brief The taken triangles on the edge (\a a, \a b): up to two. */
   int
   takenOnEdge (index_t a, index_t b, std::uint32_t* triangles) const;
+
+  /** \brief The vertex that the border edge from \a vertex runs to, as its taken
+   * triangles run (triangle t against its candidate order where \a reversed (t)), or
+   * -1 where no border edge leaves it. A vertex that is one fan has at most one. */
+  template <typename Reversed>
+  index_t
+  borderOut (index_t vertex, const Reversed& reversed) const
+  {
+    index_t out = -1;
+    const std::size_t begin = first_[vertex], end = begin + taken_at_[vertex];
+    for (std::size_t e = begin; e < end; ++e) {
+      const index_t to = entries_[e].others[reversed (entries_[e].triangle) ? 1 : 0];
+      int on_edge = 0;
+      for (std::size_t f = begin; f < end; ++f)
+        on_edge += entries_[f].others[0] == to || entries_[f].others[1] == to;
+      if (on_edge == 1)
+        out = to;
+    }
+    return (out);
+  }
 
   /** \brief The corner of taken triangle \a t at its vertex \a vertex. */
   Corner
@@ -137,9 +159,13 @@ private:
   locate (index_t vertex, std::uint32_t t) const;
 
   /** \brief Whether \a corner at \a vertex overlaps a taken triangle's, or the edge
-   * to \a other is in two taken triangles already. */
+   * to \a other is in two taken triangles already; \a on_edge gets the first taken
+   * triangle on that edge, or none. */
   Fit
-  fitAt (index_t vertex, const Corner& corner, index_t other) const;
+  fitAt (index_t vertex,
+         const Corner& corner,
+         index_t other,
+         std::uint32_t& on_edge) const;
 
   /** \brief The corner over the points \a a and \a b seen from \a vertex; width 0 when
    * degenerate. */

@@ -50,17 +50,13 @@ fansAround (index_t v,
         fan_of[std::max (ri, rj)] = std::min (ri, rj);
       }
     }
-  std::vector<std::uint32_t> number (n, ~0u);
-  std::size_t fans = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::uint32_t r = root (static_cast<std::uint32_t> (i));
-    if (number[r] == ~0u)
-      number[r] = static_cast<std::uint32_t> (fans++);
-  }
-  for (std::size_t i = 0; i < n; ++i) // roots first: numbering them changes no root
-    fan_of[i] = root (static_cast<std::uint32_t> (i));
+  // A root is its fan's first triangle (a join keeps the smaller): in index order, a
+  // root takes the next number and any other the number its root took before it.
   for (std::size_t i = 0; i < n; ++i)
-    fan_of[i] = number[fan_of[i]];
+    fan_of[i] = root (static_cast<std::uint32_t> (i));
+  std::uint32_t fans = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    fan_of[i] = fan_of[i] == i ? fans++ : fan_of[fan_of[i]];
   return (fans);
 }
 } // namespace fan_mesh
