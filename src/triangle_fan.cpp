@@ -56,16 +56,16 @@ pcl::fan_mesh::TriangleFan::setPlane (const Eigen::Vector3f& normal)
 
 bool
 pcl::fan_mesh::TriangleFan::projectedAngle (const Eigen::Vector3f& offset,
-                                            float max_elevation,
+                                            bool limit_elevation,
                                             float& angle) const
 {
   const Eigen::Vector2f on_plane = planar (offset);
   const float planar_sqr = on_plane.squaredNorm();
   if (!(planar_sqr > 1e-10f * offset.squaredNorm()))
     return (false);
-  if (max_elevation < static_cast<float> (M_PI / 2.0)) {
+  if (limit_elevation && elevation_limited_) {
     const float height = offset.dot (normal_);
-    const float limit = std::tan (max_elevation);
+    const float limit = max_elevation_tangent_;
     if (height * height > limit * limit * planar_sqr)
       return (false);
   }
@@ -121,11 +121,10 @@ pcl::fan_mesh::TriangleFan::organizeNeighbors (const std::vector<Neighbor>& neig
   pcl::eigen33 (covariance, smallest, normal);
   setPlane (normal);
 
-  const float no_elevation_limit = static_cast<float> (M_PI / 2.0);
   for (std::size_t i = 0; i < k; ++i) {
     float angle;
     if (neighbors[i].sqr_distance > coincident_sqr_distance_ &&
-        projectedAngle (neighbors[i].offset, no_elevation_limit, angle))
+        projectedAngle (neighbors[i].offset, false, angle))
       ring_.push_back ({neighbors[i].index, neighbors[i].offset, angle});
   }
   orderByAngle();
@@ -205,7 +204,7 @@ pcl::fan_mesh::TriangleFan::adjustNeighbors (const std::vector<Neighbor>& candid
       const Neighbor& candidate = candidates[j];
       float angle;
       if (candidate.sqr_distance > coincident_sqr_distance_ &&
-          projectedAngle (candidate.offset, parameters_.max_elevation, angle))
+          projectedAngle (candidate.offset, true, angle))
         projected_.push_back ({&candidate, planar (candidate.offset), angle});
     }
     for (std::size_t gap = 0; gap < ring_.size(); ++gap)
@@ -232,7 +231,7 @@ pcl::fan_mesh::TriangleFan::insertRegularSplits (
         std::any_of (ring_.begin(),
                      ring_.end(),
                      [&] (const Member& m) { return (m.index == candidate.index); }) ||
-        !projectedAngle (candidate.offset, parameters_.max_elevation, angle))
+        !projectedAngle (candidate.offset, true, angle))
       continue;
     const std::size_t gap = gapContaining (angle);
     const float width = gapAngle (gap);

@@ -38,6 +38,9 @@ class PCL_FAN_MESH_EXPORTS TriangleFan {
 public:
   explicit TriangleFan (const FanParameters& parameters = FanParameters())
   : parameters_ (parameters)
+  , elevation_limited_ (parameters.max_elevation < static_cast<float> (M_PI / 2.0))
+  , max_elevation_tangent_ (elevation_limited_ ? std::tan (parameters.max_elevation)
+                                               : 0.0f)
   {}
 
   /** \brief §3.4: fit the plane F of the centre and neighbours[0, k) (normal =
@@ -168,10 +171,11 @@ private:
   }
 
   /** \brief Angle of an offset in the plane; false when it projects (almost) onto the
-   * centre or rises more steeply than \a max_elevation. */
+   * centre or, where \a limit_elevation, rises more steeply than the parameters'
+   * max_elevation. */
   bool
   projectedAngle (const Eigen::Vector3f& offset,
-                  float max_elevation,
+                  bool limit_elevation,
                   float& angle) const;
 
   /** \brief Project every member onto the current plane and sort by angle. */
@@ -203,6 +207,8 @@ private:
   };
 
   FanParameters parameters_;
+  bool elevation_limited_;      ///< max_elevation is under a right angle
+  float max_elevation_tangent_; ///< its tangent, where it is
   Eigen::Matrix3f
       covariance_; ///< of the centre and the neighbours the plane was fitted to
   Eigen::Vector3f normal_{Eigen::Vector3f::UnitZ()};
