@@ -6,7 +6,6 @@
  * removed, the small holes closed, each component oriented.
  */
 
-#include <pcl/fan_mesh/fans_around.h>
 #include <pcl/fan_mesh/orientation_figures.h>
 #include <pcl/fan_mesh/orientation_forest.h>
 #include <pcl/fan_mesh/radix_sort.h>
@@ -270,13 +269,11 @@ public:
             vertices.end(), fans_.candidate (t).begin(), fans_.candidate (t).end());
     std::sort (vertices.begin(), vertices.end());
     vertices.erase (std::unique (vertices.begin(), vertices.end()), vertices.end());
-    std::vector<std::uint32_t> around, fan_of;
+    std::vector<std::uint32_t> fan_of;
     std::size_t kept = 0;
-    for (const index_t v : vertices) {
-      fans_.takenAt (v, around);
-      if (around.size() > 1 && fansAround (v, around, fan_of) > 1)
+    for (const index_t v : vertices)
+      if (fans_.takenCount (v) > 1 && fans_.takenFans (v, fan_of) > 1)
         vertices[kept++] = v;
-    }
     vertices.resize (kept);
     return (vertices);
   }
@@ -291,13 +288,11 @@ public:
     std::vector<std::uint8_t> extra (vertices, 0);
 #pragma omp parallel num_threads(threads_)
     {
-      std::vector<std::uint32_t> around, fan_of;
+      std::vector<std::uint32_t> fan_of;
 #pragma omp for schedule(dynamic, 4096)
-      for (long long v = 0; v < static_cast<long long> (vertices); ++v) {
-        fans_.takenAt (static_cast<index_t> (v), around);
-        extra[v] = around.size() > 1 &&
-                   fansAround (static_cast<index_t> (v), around, fan_of) > 1;
-      }
+      for (long long v = 0; v < static_cast<long long> (vertices); ++v)
+        extra[v] = fans_.takenCount (static_cast<index_t> (v)) > 1 &&
+                   fans_.takenFans (static_cast<index_t> (v), fan_of) > 1;
     }
     std::vector<index_t> start;
     for (std::size_t v = 0; v < vertices; ++v)
@@ -326,7 +321,7 @@ public:
       fans_.takenAt (v, around);
       if (around.size() < 2)
         continue;
-      const std::size_t fans = fansAround (v, around, fan_of);
+      const std::size_t fans = fans_.takenFans (v, fan_of);
       if (fans < 2)
         continue;
       // A fan with a fixed triangle outweighs any without, and is never removed.
@@ -530,22 +525,6 @@ private:
       if (w[i] == from)
         return (w[(i + 1) % 3] == to);
     return (false);
-  }
-
-  /** The fans at \a v of its taken triangles \a around: fan_of[i] for around[i], the
-   * fans numbered from 0 in order of their first triangle. Returns their number. */
-  std::size_t
-  fansAround (index_t v,
-              const std::vector<std::uint32_t>& around,
-              std::vector<std::uint32_t>& fan_of) const
-  {
-    return (fan_mesh::fansAround (
-        v,
-        around.size(),
-        [&] (std::size_t i) -> const Triangle& {
-          return (fans_.candidate (around[i]));
-        },
-        fan_of));
   }
 
   VertexFans fans_;

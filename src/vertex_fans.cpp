@@ -5,6 +5,8 @@
 
 #include "vertex_fans.h"
 
+#include <pcl/fan_mesh/fans_around.h>
+
 #include <Eigen/Geometry>
 
 #include <algorithm>
@@ -154,6 +156,21 @@ VertexFans::drop (std::uint32_t t)
   taken_[t] = 0;
   for (const index_t v : candidates_[t])
     std::swap (entries_[locate (v, t)], entries_[first_[v] + --taken_at_[v]]);
+}
+
+std::size_t
+VertexFans::takenFans (index_t vertex, std::vector<std::uint32_t>& fan_of) const
+{
+  // From the row's own copies of the other two vertices: no triangle is read.
+  const std::size_t first = first_[vertex];
+  return (fansAround (
+      vertex,
+      taken_at_[vertex],
+      [&] (std::size_t i) {
+        const auto& others = entries_[first + i].others;
+        return (Triangle{vertex, others[0], others[1]});
+      },
+      fan_of));
 }
 
 int

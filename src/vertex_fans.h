@@ -98,6 +98,18 @@ public:
   void
   takenAt (index_t vertex, std::vector<std::uint32_t>& triangles) const;
 
+  /** \brief The number of taken triangles around \a vertex. */
+  inline std::size_t
+  takenCount (index_t vertex) const
+  {
+    return (taken_at_[vertex]);
+  }
+
+  /** \brief The fans of the taken triangles around \a vertex (fansAround):
+   * \a fan_of[i] for the i-th of takenAt (vertex). \return their number. */
+  std::size_t
+  takenFans (index_t vertex, std::vector<std::uint32_t>& fan_of) const;
+
   /** \brief The taken triangles on the edge (\a a, \a b): up to two. */
   int
   takenOnEdge (index_t a, index_t b, std::uint32_t* triangles) const;
