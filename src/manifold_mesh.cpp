@@ -25,6 +25,7 @@
 #include <deque>
 #include <map>
 #include <numeric>
+#include <optional>
 #include <unordered_map>
 
 namespace pcl {
@@ -38,8 +39,9 @@ enum class State : std::uint8_t {
   refused_edge,
   refused_overlap,
   refused_orientation,
-  removed,       ///< taken, then removed as part of an extra fan or around a hole
-  removed_sliver ///< taken, then removed as a sliver component
+  refused_screen, ///< a spike or a veil (ManifoldParameters::screening)
+  removed,        ///< taken, then removed as part of an extra fan or around a hole
+  removed_sliver  ///< taken, then removed as a sliver component
 };
 
 /** The candidates in the order they are tried: those most fans proposed first (their
@@ -92,7 +94,7 @@ public:
                    const TriangleList& candidates,
                    std::size_t fixed,
                    int threads)
-  : fans_ (positions, candidates, threads)
+  : fans_ (positions, candidates)
   , forest_ (candidates.size())
   , state_ (candidates.size(), State::untried)
   , freed_ (positions.size(), 0)
@@ -100,6 +102,37 @@ public:
   , fixed_ (static_cast<std::uint32_t> (fixed))
   , threads_ (threads)
   {}
+
+  /** Leave out the candidates, but the fixed ones, that \a screen (unless null)
+   * refuses, counting them in \a statistics; then give the vertices their normals,
+   * from the candidates left. */
+  void
+  screenAndFrame (const TriangleScreen* screen, FanMeshStatistics& statistics)
+  {
+    std::vector<std::uint8_t> left_out;
+    if (screen) {
+      left_out.assign (state_.size(), 0);
+      for (std::uint32_t t = fixed_; t < state_.size(); ++t) {
+        const Triangle& v = fans_.candidate (t);
+        const bool spike = screen->isSpike (v);
+        const bool veil = !spike && screen->isVeil (v);
+        statistics.spikes_removed += spike;
+        statistics.veils_removed += veil;
+        if (spike || veil) {
+          left_out[t] = 1;
+          state_[t] = State::refused_screen;
+        }
+      }
+    }
+    fans_.frameVertices (left_out, threads_);
+  }
+
+  /** Whether candidate \a t is tried: neither fixed nor left out by the screen. */
+  inline bool
+  isTried (std::uint32_t t) const
+  {
+    return (t >= fixed_ && state_[t] != State::refused_screen);
+  }
 
   /** Take the fixed candidates, each running as given, those of one of \a component
    * (unless empty) one component whose way round each runs against when \a reversed
@@ -614,6 +647,13 @@ pcl::fan_mesh::buildManifoldMesh (const ManifoldParameters& parameters,
   }
   const TriangleList& all = fixed.triangles.empty() ? candidates : with_fixed;
   ManifoldBuilder builder (positions, all, fixed.triangles.size(), threads);
+  // The screen's spacing comes from the index of the candidates by vertex.
+  std::optional<TriangleScreen> screen;
+  if (parameters.screening && !TriangleScreen::passesAll (*parameters.screening))
+    screen.emplace (
+        *parameters.screening, positions, builder.fans().edgeSpacings (threads));
+  const TriangleScreen* screening = screen ? &screen.value() : nullptr;
+  builder.screenAndFrame (screening, statistics);
   builder.takeFixed (fixed.components, fixed.reversed);
   // Best first, each part's own candidates in parallel (they touch only the part's
   // vertices, and the components of its triangles), then those across parts; what the
@@ -625,7 +665,7 @@ pcl::fan_mesh::buildManifoldMesh (const ManifoldParameters& parameters,
     order.erase (
         std::remove_if (order.begin(),
                         order.end(),
-                        [&] (std::uint32_t t) { return (builder.isFixed (t)); }),
+                        [&] (std::uint32_t t) { return (!builder.isTried (t)); }),
         order.end());
     std::vector<std::vector<std::uint32_t>> parts (1), refused_in (1);
     std::vector<std::uint32_t> across;
@@ -711,13 +751,13 @@ pcl::fan_mesh::buildManifoldMesh (const ManifoldParameters& parameters,
                                           positions,
                                           loops[i],
                                           LoopFit::in_gaps,
-                                          parameters.screen,
+                                          screening,
                                           closings[i]) ||
                                closeLoop (builder.fans(),
                                           positions,
                                           loops[i],
                                           LoopFit::least_folding,
-                                          parameters.screen,
+                                          screening,
                                           closings[i]));
     }
     for (std::size_t i = 0; i < loops.size(); ++i) {

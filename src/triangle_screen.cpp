@@ -13,6 +13,40 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <utility>
+
+float
+pcl::fan_mesh::medianEdgeLength (std::vector<float>& squared)
+{
+  // The median of the squared lengths, which order as the lengths do: the one of rank
+  // n / 2 in (length, position) order. A point has a few dozen; counting each one's
+  // rank, without branches, costs less than a selection's mispredicted branches.
+  const std::size_t n = squared.size(), middle = n / 2;
+  constexpr std::size_t counted = 64;
+  if (n <= counted)
+    for (std::size_t i = 0; i < n; ++i) {
+      const float x = squared[i];
+      std::size_t rank = 0;
+      for (std::size_t j = 0; j < n; ++j)
+        rank += squared[j] < x;
+      for (std::size_t j = 0; j < i; ++j)
+        rank += squared[j] == x;
+      if (rank == middle)
+        return (std::sqrt (x));
+    }
+  // Many lengths, or ones that do not order (not finite).
+  std::nth_element (squared.begin(), squared.begin() + middle, squared.end());
+  return (std::sqrt (squared[middle]));
+}
+
+pcl::fan_mesh::TriangleScreen::TriangleScreen (const ScreenParameters& parameters,
+                                               const PointPositions& positions,
+                                               std::vector<float> spacing)
+: parameters_ (parameters)
+, positions_ (positions)
+, spacing_ (std::move (spacing))
+, min_view_cosine_ (std::cos (parameters.max_view_angle))
+{}
 
 pcl::fan_mesh::TriangleScreen::TriangleScreen (const ScreenParameters& parameters,
                                                const PointPositions& positions,
@@ -25,8 +59,7 @@ pcl::fan_mesh::TriangleScreen::TriangleScreen (const ScreenParameters& parameter
   if (passesAll())
     return;
   // Each point's triangles (a counting sort), then, per point, the median of the edges
-  // its corners have: two a corner. The median is taken of the squared lengths, which
-  // order the same, and its root is the spacing.
+  // its corners have: two a corner.
   const std::size_t n = positions.size();
   std::vector<std::uint32_t> first (n + 1, 0);
   for (const auto& t : triangles)
@@ -55,9 +88,7 @@ pcl::fan_mesh::TriangleScreen::TriangleScreen (const ScreenParameters& parameter
         for (const index_t u : triangles[around[s]])
           if (u != static_cast<index_t> (v))
             lengths.push_back ((Eigen::Vector3f (positions[u]) - p).squaredNorm());
-      const auto middle = lengths.begin() + lengths.size() / 2;
-      std::nth_element (lengths.begin(), middle, lengths.end());
-      spacing_[v] = std::sqrt (*middle);
+      spacing_[v] = medianEdgeLength (lengths);
     }
   }
 }

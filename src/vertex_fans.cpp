@@ -6,6 +6,7 @@
 #include "vertex_fans.h"
 
 #include <pcl/fan_mesh/fans_around.h>
+#include <pcl/surface/fan_mesh/triangle_screen.h>
 
 #include <Eigen/Geometry>
 
@@ -44,9 +45,7 @@ perpendicularTo (const Eigen::Vector3f& n)
 }
 } // namespace
 
-VertexFans::VertexFans (const PointPositions& positions,
-                        const TriangleList& candidates,
-                        int threads)
+VertexFans::VertexFans (const PointPositions& positions, const TriangleList& candidates)
 : positions_ (positions), candidates_ (candidates)
 {
   const std::size_t n = positions.size();
@@ -68,13 +67,22 @@ VertexFans::VertexFans (const PointPositions& positions,
   }
   taken_.assign (candidates.size(), 0);
   taken_at_.assign (n, 0);
-  corners_.resize (candidates.size());
+}
+
+void
+VertexFans::frameVertices (const std::vector<std::uint8_t>& left_out, int threads)
+{
+  const std::size_t n = positions_.size();
+  const PointPositions& positions = positions_;
+  corners_.resize (candidates_.size());
   frames_.resize (n);
 #pragma omp parallel for schedule(dynamic, 4096) num_threads(threads)
   for (long long v = 0; v < static_cast<long long> (n); ++v) {
     Eigen::Vector3f normal = Eigen::Vector3f::Zero(), reference = normal;
     for (std::size_t e = first_[v]; e < first_[v + 1]; ++e) {
-      const Triangle& t = candidates[entries_[e].triangle];
+      if (!left_out.empty() && left_out[entries_[e].triangle])
+        continue;
+      const Triangle& t = candidates_[entries_[e].triangle];
       const Eigen::Vector3f p0 = positions[t[0]];
       const Eigen::Vector3f cross =
           (Eigen::Vector3f (positions[t[1]]) - p0).cross (positions[t[2]] - p0);
@@ -88,6 +96,29 @@ VertexFans::VertexFans (const PointPositions& positions,
                    ? Eigen::Vector3f (normal / length)
                    : Eigen::Vector3f::UnitZ());
   }
+}
+
+std::vector<float>
+VertexFans::edgeSpacings (int threads) const
+{
+  const std::size_t n = positions_.size();
+  std::vector<float> spacing (n, 0.0f);
+#pragma omp parallel num_threads(threads)
+  {
+    std::vector<float> squared;
+#pragma omp for schedule(static, 4096)
+    for (long long v = 0; v < static_cast<long long> (n); ++v) {
+      if (first_[v] == first_[v + 1])
+        continue;
+      squared.clear();
+      const Eigen::Vector3f p = positions_[static_cast<index_t> (v)];
+      for (std::size_t e = first_[v]; e < first_[v + 1]; ++e)
+        for (const index_t u : entries_[e].others)
+          squared.push_back ((Eigen::Vector3f (positions_[u]) - p).squaredNorm());
+      spacing[v] = medianEdgeLength (squared);
+    }
+  }
+  return (spacing);
 }
 
 void

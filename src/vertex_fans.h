@@ -58,11 +58,21 @@ class PCL_FAN_MESH_EXPORTS VertexFans {
 public:
   using Triangle = std::array<index_t, 3>;
 
-  /** \brief Index \a candidates (cloud indices into \a positions) by vertex; \a threads
-   * threads (OpenMP) work out the normals and corners. */
-  VertexFans (const PointPositions& positions,
-              const TriangleList& candidates,
-              int threads);
+  /** \brief Index \a candidates (cloud indices into \a positions) by vertex. The
+   * normals and corners come with frameVertices. */
+  VertexFans (const PointPositions& positions, const TriangleList& candidates);
+
+  /** \brief Work out each vertex's normal and tangent plane, and its candidates'
+   * corners in it, with \a threads threads (OpenMP): the normal of the candidates
+   * other than those \a left_out marks (per candidate; empty: none). */
+  void
+  frameVertices (const std::vector<std::uint8_t>& left_out, int threads);
+
+  /** \brief Per vertex, the median length of its candidates' edges there (two a
+   * candidate; medianEdgeLength), 0 for a vertex in none: TriangleScreen's spacing of
+   * the candidates. */
+  std::vector<float>
+  edgeSpacings (int threads) const;
 
   /** \brief Whether candidate \a t could be taken now: each edge in at most one taken
    * triangle, and its corners overlapping no taken triangle's at each vertex. When it

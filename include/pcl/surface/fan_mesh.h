@@ -546,9 +546,8 @@ private:
   screenParameters (const PointCloudIn& cloud,
                     const Eigen::Vector3f& sensor_origin) const;
 
-  /** \brief Remove the spikes and veils of \a triangles (counted in the statistics);
-   * returns the screen, which knows the points' spacing. */
-  fan_mesh::TriangleScreen
+  /** \brief Remove the spikes and veils of \a triangles (counted in the statistics). */
+  void
   screenTriangles (const fan_mesh::ScreenParameters& screening,
                    const fan_mesh::PointPositions& positions,
                    TriangleList& triangles);

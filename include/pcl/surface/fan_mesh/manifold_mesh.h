@@ -57,9 +57,11 @@ struct ManifoldParameters {
   /// parts. Null, or with fixed triangles (whose components reach across parts): one
   /// part. The mesh depends on the parts, never on the thread count.
   const std::vector<std::uint32_t>* part_of = nullptr;
-  /// when set, a hole is closed only with triangles the screen admits (no veil or
-  /// spike closes a depth jump)
-  const TriangleScreen* screen = nullptr;
+  /// when set, the candidates a TriangleScreen with these parameters refuses (spikes
+  /// and veils, by the spacing of the candidates) are left out, counted in the
+  /// statistics, and a hole is closed only with triangles it admits (no veil or spike
+  /// closes a depth jump); the fixed triangles are not screened
+  const ScreenParameters* screening = nullptr;
   /// triangles the mesh is built around (null: none): see FixedTriangles
   const FixedTriangles* fixed = nullptr;
 };

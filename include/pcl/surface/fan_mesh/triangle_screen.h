@@ -50,6 +50,12 @@ struct ScreenParameters {
   unsigned int threads = 0; ///< 0: all cores
 };
 
+/** \brief The local spacing of a point from \a squared, the squared lengths of the
+ * edges its triangles' corners have there (two a corner; reordered): the median
+ * length. */
+PCL_FAN_MESH_EXPORTS float
+medianEdgeLength (std::vector<float>& squared);
+
 /** \brief Tells which triangles are spikes or veils, by the local spacing of their
  * points: the median length of a point's edges in the triangles it was built with (the
  * fans' neighbours: robust to one outlier among them, and to a pair of close points).
@@ -61,11 +67,24 @@ public:
                   const PointPositions& positions,
                   const TriangleList& triangles);
 
+  /** \brief The screen with the spacing \a spacing of each point (medianEdgeLength of
+   * its triangles' edges, 0 for a point in none), worked out already. */
+  TriangleScreen (const ScreenParameters& parameters,
+                  const PointPositions& positions,
+                  std::vector<float> spacing);
+
   /** \brief Whether the screen refuses nothing (both rules off). */
   inline bool
   passesAll () const
   {
-    return (!(parameters_.max_edge_ratio > 0.0f) && !veilRuleOn());
+    return (passesAll (parameters_));
+  }
+
+  /** \brief Whether a screen with \a parameters refuses nothing. */
+  static inline bool
+  passesAll (const ScreenParameters& parameters)
+  {
+    return (!(parameters.max_edge_ratio > 0.0f) && !veilRuleOn (parameters));
   }
 
   /** \brief Whether triangle \a t is a surface: neither a spike nor a veil. */
@@ -97,7 +116,13 @@ private:
   inline bool
   veilRuleOn () const
   {
-    return (parameters_.has_sensor && parameters_.max_view_angle > 0.0f);
+    return (veilRuleOn (parameters_));
+  }
+
+  static inline bool
+  veilRuleOn (const ScreenParameters& parameters)
+  {
+    return (parameters.has_sensor && parameters.max_view_angle > 0.0f);
   }
 
   /** The smallest spacing of the corners of \a t, and its longest edge. */

@@ -303,8 +303,6 @@ pcl::FanMeshReconstruction<PointInT>::meshCloud (TriangleOutput& triangles,
   else {
     TriangleList candidates, duplicates;
     makeFans (candidates, &duplicates);
-    const fan_mesh::TriangleScreen screen =
-        screenTriangles (screening, positions, candidates);
     // The walk's batches are the mesh's parts. The walk and our own search are done
     // with: their memory goes to the mesh (a search set by the user stays as it is).
     std::vector<std::uint32_t> part_of (input_->size(), ~0u);
@@ -319,7 +317,7 @@ pcl::FanMeshReconstruction<PointInT>::meshCloud (TriangleOutput& triangles,
     manifold.max_hole_edges = max_hole_edges_;
     manifold.viewpoint = sensor;
     manifold.threads = threads_;
-    manifold.screen = &screen;
+    manifold.screening = &screening; // screened there, by the manifold's own index
     manifold.fixed = fixed_.get();
     std::vector<TriangleList> mesh (1);
     fan_mesh::buildManifoldMesh (
@@ -621,7 +619,7 @@ pcl::FanMeshReconstruction<PointInT>::screenParameters (
 }
 
 template <typename PointInT>
-pcl::fan_mesh::TriangleScreen
+void
 pcl::FanMeshReconstruction<PointInT>::screenTriangles (
     const fan_mesh::ScreenParameters& screening,
     const fan_mesh::PointPositions& positions,
@@ -631,7 +629,6 @@ pcl::FanMeshReconstruction<PointInT>::screenTriangles (
   const std::array<std::size_t, 2> refused = screen.removeRefused (triangles);
   statistics_.spikes_removed += refused[0];
   statistics_.veils_removed += refused[1];
-  return (screen);
 }
 
 template <typename PointInT>
