@@ -74,23 +74,15 @@ pcl::fan_mesh::TriangleScreen::TriangleScreen (const ScreenParameters& parameter
       for (const index_t v : triangles[t])
         around[next[static_cast<std::size_t> (v)]++] = static_cast<std::uint32_t> (t);
   }
-  const int threads = threadCount (parameters.threads);
-#pragma omp parallel num_threads(threads)
-  {
-    std::vector<float> lengths; // squared
-#pragma omp for schedule(static, 4096)
-    for (long long v = 0; v < static_cast<long long> (n); ++v) {
-      if (first[v] == first[v + 1])
-        continue;
-      lengths.clear();
-      const Eigen::Vector3f p = positions[static_cast<index_t> (v)];
-      for (std::uint32_t s = first[v]; s < first[v + 1]; ++s)
-        for (const index_t u : triangles[around[s]])
-          if (u != static_cast<index_t> (v))
-            lengths.push_back ((Eigen::Vector3f (positions[u]) - p).squaredNorm());
-      spacing_[v] = medianEdgeLength (lengths);
-    }
-  }
+  spacing_ = medianEdgeLengths (
+      positions,
+      [&] (index_t v, const auto& add) {
+        for (std::uint32_t s = first[v]; s < first[v + 1]; ++s)
+          for (const index_t u : triangles[around[s]])
+            if (u != v)
+              add (u);
+      },
+      threadCount (parameters.threads));
 }
 
 std::array<float, 2>

@@ -101,24 +101,14 @@ VertexFans::frameVertices (const std::vector<std::uint8_t>& left_out, int thread
 std::vector<float>
 VertexFans::edgeSpacings (int threads) const
 {
-  const std::size_t n = positions_.size();
-  std::vector<float> spacing (n, 0.0f);
-#pragma omp parallel num_threads(threads)
-  {
-    std::vector<float> squared;
-#pragma omp for schedule(static, 4096)
-    for (long long v = 0; v < static_cast<long long> (n); ++v) {
-      if (first_[v] == first_[v + 1])
-        continue;
-      squared.clear();
-      const Eigen::Vector3f p = positions_[static_cast<index_t> (v)];
-      for (std::size_t e = first_[v]; e < first_[v + 1]; ++e)
-        for (const index_t u : entries_[e].others)
-          squared.push_back ((Eigen::Vector3f (positions_[u]) - p).squaredNorm());
-      spacing[v] = medianEdgeLength (squared);
-    }
-  }
-  return (spacing);
+  return (medianEdgeLengths (
+      positions_,
+      [&] (index_t v, const auto& add) {
+        for (std::size_t e = first_[v]; e < first_[v + 1]; ++e)
+          for (const index_t u : entries_[e].others)
+            add (u);
+      },
+      threads));
 }
 
 void

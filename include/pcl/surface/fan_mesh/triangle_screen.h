@@ -56,6 +56,33 @@ struct ScreenParameters {
 PCL_FAN_MESH_EXPORTS float
 medianEdgeLength (std::vector<float>& squared);
 
+/** \brief Per point of \a positions, the medianEdgeLength of its edges to the points
+ * that \a others_of (v, add) passes to add (u) for point v, once per corner each (0 for
+ * a point with none); \a threads threads (OpenMP). */
+template <typename OthersOf>
+std::vector<float>
+medianEdgeLengths (const PointPositions& positions,
+                   const OthersOf& others_of,
+                   int threads)
+{
+  std::vector<float> spacing (positions.size(), 0.0f);
+#pragma omp parallel num_threads(threads)
+  {
+    std::vector<float> squared;
+#pragma omp for schedule(static, 4096)
+    for (long long v = 0; v < static_cast<long long> (positions.size()); ++v) {
+      squared.clear();
+      const Eigen::Vector3f p = positions[static_cast<index_t> (v)];
+      others_of (static_cast<index_t> (v), [&] (index_t u) {
+        squared.push_back ((Eigen::Vector3f (positions[u]) - p).squaredNorm());
+      });
+      if (!squared.empty())
+        spacing[v] = medianEdgeLength (squared);
+    }
+  }
+  return (spacing);
+}
+
 /** \brief Tells which triangles are spikes or veils, by the local spacing of their
  * points: the median length of a point's edges in the triangles it was built with (the
  * fans' neighbours: robust to one outlier among them, and to a pair of close points).
