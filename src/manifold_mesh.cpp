@@ -631,161 +631,165 @@ pcl::fan_mesh::buildManifoldMesh (const ManifoldParameters& parameters,
   using namespace manifold;
   const int threads = threadCount (parameters.threads);
   statistics.candidates += candidates.size();
-  // The fixed triangles lead the candidates, less those over the vertices of one.
-  TriangleList with_fixed;
+  // The candidates taken and the holes closed; their index by vertex is freed before
+  // the flips.
+  std::vector<index_t> open_starts;
   const FixedTriangles none;
   const FixedTriangles& fixed = parameters.fixed ? *parameters.fixed : none;
-  if (!fixed.triangles.empty()) {
-    TriangleSelectionRecord record;
-    record.reserve (positions.size(), fixed.triangles.size());
-    for (const auto& t : fixed.triangles)
-      record.insert (t[0], t[1], t[2]);
-    with_fixed = fixed.triangles;
-    for (const auto& t : candidates)
-      if (!record.contains (t[0], t[1], t[2]))
-        with_fixed.push_back (t);
-  }
-  const TriangleList& all = fixed.triangles.empty() ? candidates : with_fixed;
-  ManifoldBuilder builder (positions, all, fixed.triangles.size(), threads);
-  // The screen's spacing comes from the index of the candidates by vertex.
-  std::optional<TriangleScreen> screen;
-  if (parameters.screening && !TriangleScreen::passesAll (*parameters.screening))
-    screen.emplace (
-        *parameters.screening, positions, builder.fans().edgeSpacings (threads));
-  const TriangleScreen* screening = screen ? &screen.value() : nullptr;
-  builder.screenAndFrame (screening, statistics);
-  builder.takeFixed (fixed.components, fixed.reversed);
-  // Best first, each part's own candidates in parallel (they touch only the part's
-  // vertices, and the components of its triangles), then those across parts; what the
-  // removal of extra fans frees may take refused ones after all.
-  std::vector<std::uint32_t> refused;
   {
-    std::vector<std::uint32_t> order =
-        voteOrder (positions, all, duplicates, builder.fans(), threads);
-    order.erase (
-        std::remove_if (order.begin(),
-                        order.end(),
-                        [&] (std::uint32_t t) { return (!builder.isTried (t)); }),
-        order.end());
-    std::vector<std::vector<std::uint32_t>> parts (1), refused_in (1);
-    std::vector<std::uint32_t> across;
-    // Fixed triangles make components across the parts: then one part takes all.
-    if (parameters.part_of && fixed.triangles.empty()) {
-      const std::vector<std::uint32_t>& part_of = *parameters.part_of;
-      std::uint32_t count = 0;
-      for (const std::uint32_t part : part_of)
-        if (part != ~0u)
-          count = std::max (count, part + 1);
-      parts.resize (count);
-      refused_in.resize (count);
-      for (const std::uint32_t t : order) {
-        const auto& v = all[t];
-        const std::uint32_t part = part_of[v[0]];
-        if (part != ~0u && part_of[v[1]] == part && part_of[v[2]] == part)
-          parts[part].push_back (t);
-        else
-          across.push_back (t);
-      }
+    // The fixed triangles lead the candidates, less those over the vertices of one.
+    TriangleList with_fixed;
+    if (!fixed.triangles.empty()) {
+      TriangleSelectionRecord record;
+      record.reserve (positions.size(), fixed.triangles.size());
+      for (const auto& t : fixed.triangles)
+        record.insert (t[0], t[1], t[2]);
+      with_fixed = fixed.triangles;
+      for (const auto& t : candidates)
+        if (!record.contains (t[0], t[1], t[2]))
+          with_fixed.push_back (t);
     }
-    else
-      parts[0] = order;
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-    for (long long p = 0; p < static_cast<long long> (parts.size()); ++p)
-      builder.takeInOrder (parts[p], &refused_in[p]);
-    for (const auto& r : refused_in)
-      refused.insert (refused.end(), r.begin(), r.end());
-    builder.takeInOrder (across, &refused);
-  }
-  builder.removeExtraFans (positions.size());
-  // Taking more can split fans only at the vertices of what it took.
-  const std::vector<std::uint32_t> retried = builder.freedOf (refused);
-  builder.takeInOrder (retried, nullptr);
-  builder.removeExtraFans (builder.extraFanVerticesOf (retried));
-  builder.settleOrientation();
-
-  // Each loop short enough is closed; a loop that cannot be is widened by a ring of
-  // triangles and tried again, a few times, before its neighbours' closing is kept.
-  const std::size_t max_edges =
-      static_cast<std::size_t> (std::max (parameters.max_hole_edges, 0));
-  std::vector<std::vector<index_t>> loops;
-  std::vector<index_t> open_starts;
-  TriangleList closing;
-  std::size_t closed = 0;
-  constexpr int widenings = 2;
-  constexpr std::size_t unknown = ~std::size_t{0};
-  std::map<std::vector<index_t>, std::size_t> earlier;
-  std::vector<std::uint8_t> earlier_holes, earlier_closes;
-  std::vector<TriangleList> earlier_closings;
-  for (int round = 0;; ++round) {
-    builder.removeSlivers (4, 50);
-    traceBoundaryLoops (
-        builder.bordersOut (positions.size()), max_edges, loops, open_starts);
-    closing.clear();
-    bool widened = false;
-    closed = 0;
-    // The loops share no vertex: each is framed and closed on its own, in parallel,
-    // into its own list; then, in loop order, the closings are kept and the holes that
-    // did not close are widened. A loop the round before had too, vertex for vertex,
-    // has the same triangles around it (a change would have changed its border): its
-    // closing is the one found then.
-    std::vector<TriangleList> closings (loops.size());
-    std::vector<std::uint8_t> holes (loops.size(), 0), closes (loops.size(), 0);
-    std::vector<std::size_t> known (loops.size(), unknown);
-    for (std::size_t i = 0; i < loops.size(); ++i) {
-      const auto seen = earlier.find (loops[i]);
-      if (seen != earlier.end()) {
-        known[i] = seen->second;
-        holes[i] = earlier_holes[known[i]];
-        closes[i] = earlier_closes[known[i]];
-        closings[i] = std::move (earlier_closings[known[i]]);
-      }
-    }
-#pragma omp parallel for schedule(dynamic, 16) num_threads(threads)
-    for (long long i = 0; i < static_cast<long long> (loops.size()); ++i) {
-      if (known[i] != unknown)
-        continue;
-      holes[i] = (builder.frameByTaken (loops[i], positions) ||
-                  builder.isTriangularHole (loops[i])) &&
-                 builder.lengthInEdges (loops[i], positions) <= double (max_edges);
-      closes[i] = holes[i] && (closeLoop (builder.fans(),
-                                          positions,
-                                          loops[i],
-                                          LoopFit::in_gaps,
-                                          screening,
-                                          closings[i]) ||
-                               closeLoop (builder.fans(),
-                                          positions,
-                                          loops[i],
-                                          LoopFit::least_folding,
-                                          screening,
-                                          closings[i]));
-    }
-    for (std::size_t i = 0; i < loops.size(); ++i) {
-      if (closes[i]) {
-        ++closed;
-        closing.insert (closing.end(), closings[i].begin(), closings[i].end());
-      }
-      else if (holes[i] && round < widenings) {
-        builder.widenHole (loops[i]);
-        widened = true;
+    const TriangleList& all = fixed.triangles.empty() ? candidates : with_fixed;
+    ManifoldBuilder builder (positions, all, fixed.triangles.size(), threads);
+    // The screen's spacing comes from the index of the candidates by vertex.
+    std::optional<TriangleScreen> screen;
+    if (parameters.screening && !TriangleScreen::passesAll (*parameters.screening))
+      screen.emplace (
+          *parameters.screening, positions, builder.fans().edgeSpacings (threads));
+    const TriangleScreen* screening = screen ? &screen.value() : nullptr;
+    builder.screenAndFrame (screening, statistics);
+    builder.takeFixed (fixed.components, fixed.reversed);
+    // Best first, each part's own candidates in parallel (they touch only the part's
+    // vertices, and the components of its triangles), then those across parts; what the
+    // removal of extra fans frees may take refused ones after all.
+    std::vector<std::uint32_t> refused;
+    {
+      std::vector<std::uint32_t> order =
+          voteOrder (positions, all, duplicates, builder.fans(), threads);
+      order.erase (
+          std::remove_if (order.begin(),
+                          order.end(),
+                          [&] (std::uint32_t t) { return (!builder.isTried (t)); }),
+          order.end());
+      std::vector<std::vector<std::uint32_t>> parts (1), refused_in (1);
+      std::vector<std::uint32_t> across;
+      // Fixed triangles make components across the parts: then one part takes all.
+      if (parameters.part_of && fixed.triangles.empty()) {
+        const std::vector<std::uint32_t>& part_of = *parameters.part_of;
+        std::uint32_t count = 0;
+        for (const std::uint32_t part : part_of)
+          if (part != ~0u)
+            count = std::max (count, part + 1);
+        parts.resize (count);
+        refused_in.resize (count);
+        for (const std::uint32_t t : order) {
+          const auto& v = all[t];
+          const std::uint32_t part = part_of[v[0]];
+          if (part != ~0u && part_of[v[1]] == part && part_of[v[2]] == part)
+            parts[part].push_back (t);
+          else
+            across.push_back (t);
+        }
       }
       else
-        open_starts.push_back (loops[i].front());
+        parts[0] = order;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+      for (long long p = 0; p < static_cast<long long> (parts.size()); ++p)
+        builder.takeInOrder (parts[p], &refused_in[p]);
+      for (const auto& r : refused_in)
+        refused.insert (refused.end(), r.begin(), r.end());
+      builder.takeInOrder (across, &refused);
     }
-    if (!widened)
-      break;
-    earlier.clear();
-    for (std::size_t i = 0; i < loops.size(); ++i)
-      earlier.emplace (loops[i], i);
-    earlier_holes.swap (holes);
-    earlier_closes.swap (closes);
-    earlier_closings.swap (closings);
+    builder.removeExtraFans (positions.size());
+    // Taking more can split fans only at the vertices of what it took.
+    const std::vector<std::uint32_t> retried = builder.freedOf (refused);
+    builder.takeInOrder (retried, nullptr);
+    builder.removeExtraFans (builder.extraFanVerticesOf (retried));
+    builder.settleOrientation();
+
+    // Each loop short enough is closed; a loop that cannot be is widened by a ring of
+    // triangles and tried again, a few times, before its neighbours' closing is kept.
+    const std::size_t max_edges =
+        static_cast<std::size_t> (std::max (parameters.max_hole_edges, 0));
+    std::vector<std::vector<index_t>> loops;
+    TriangleList closing;
+    std::size_t closed = 0;
+    constexpr int widenings = 2;
+    constexpr std::size_t unknown = ~std::size_t{0};
+    std::map<std::vector<index_t>, std::size_t> earlier;
+    std::vector<std::uint8_t> earlier_holes, earlier_closes;
+    std::vector<TriangleList> earlier_closings;
+    for (int round = 0;; ++round) {
+      builder.removeSlivers (4, 50);
+      traceBoundaryLoops (
+          builder.bordersOut (positions.size()), max_edges, loops, open_starts);
+      closing.clear();
+      bool widened = false;
+      closed = 0;
+      // The loops share no vertex: each is framed and closed on its own, in parallel,
+      // into its own list; then, in loop order, the closings are kept and the holes
+      // that did not close are widened. A loop the round before had too, vertex for
+      // vertex, has the same triangles around it (a change would have changed its
+      // border): its closing is the one found then.
+      std::vector<TriangleList> closings (loops.size());
+      std::vector<std::uint8_t> holes (loops.size(), 0), closes (loops.size(), 0);
+      std::vector<std::size_t> known (loops.size(), unknown);
+      for (std::size_t i = 0; i < loops.size(); ++i) {
+        const auto seen = earlier.find (loops[i]);
+        if (seen != earlier.end()) {
+          known[i] = seen->second;
+          holes[i] = earlier_holes[known[i]];
+          closes[i] = earlier_closes[known[i]];
+          closings[i] = std::move (earlier_closings[known[i]]);
+        }
+      }
+#pragma omp parallel for schedule(dynamic, 16) num_threads(threads)
+      for (long long i = 0; i < static_cast<long long> (loops.size()); ++i) {
+        if (known[i] != unknown)
+          continue;
+        holes[i] = (builder.frameByTaken (loops[i], positions) ||
+                    builder.isTriangularHole (loops[i])) &&
+                   builder.lengthInEdges (loops[i], positions) <= double (max_edges);
+        closes[i] = holes[i] && (closeLoop (builder.fans(),
+                                            positions,
+                                            loops[i],
+                                            LoopFit::in_gaps,
+                                            screening,
+                                            closings[i]) ||
+                                 closeLoop (builder.fans(),
+                                            positions,
+                                            loops[i],
+                                            LoopFit::least_folding,
+                                            screening,
+                                            closings[i]));
+      }
+      for (std::size_t i = 0; i < loops.size(); ++i) {
+        if (closes[i]) {
+          ++closed;
+          closing.insert (closing.end(), closings[i].begin(), closings[i].end());
+        }
+        else if (holes[i] && round < widenings) {
+          builder.widenHole (loops[i]);
+          widened = true;
+        }
+        else
+          open_starts.push_back (loops[i].front());
+      }
+      if (!widened)
+        break;
+      earlier.clear();
+      for (std::size_t i = 0; i < loops.size(); ++i)
+        earlier.emplace (loops[i], i);
+      earlier_holes.swap (holes);
+      earlier_closes.swap (closes);
+      earlier_closings.swap (closings);
+    }
+    statistics.holes_filled += closed;
+    builder.count (statistics);
+    builder.orientedTriangles (triangles);
+    statistics.hole_triangles += closing.size();
+    triangles.insert (triangles.end(), closing.begin(), closing.end());
   }
-  statistics.holes_filled += closed;
-  builder.count (statistics);
-  builder.orientedTriangles (triangles);
-  statistics.hole_triangles += closing.size();
-  triangles.insert (triangles.end(), closing.begin(), closing.end());
   statistics.edges_flipped +=
       flipTowardsDelaunay (positions, triangles, 8, fixed.triangles.size());
   statistics.boundary_loops += open_starts.size();
