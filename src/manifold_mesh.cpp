@@ -113,12 +113,10 @@ public:
     if (screen) {
       left_out.assign (state_.size(), 0);
       for (std::uint32_t t = fixed_; t < state_.size(); ++t) {
-        const Triangle& v = fans_.candidate (t);
-        const bool spike = screen->isSpike (v);
-        const bool veil = !spike && screen->isVeil (v);
-        statistics.spikes_removed += spike;
-        statistics.veils_removed += veil;
-        if (spike || veil) {
+        const TriangleScreen::Refusal why = screen->refusal (fans_.candidate (t));
+        statistics.spikes_removed += why == TriangleScreen::Refusal::spike;
+        statistics.veils_removed += why == TriangleScreen::Refusal::veil;
+        if (why != TriangleScreen::Refusal::none) {
           left_out[t] = 1;
           state_[t] = State::refused_screen;
         }

@@ -122,10 +122,10 @@ pcl::fan_mesh::TriangleScreen::isVeil (const std::array<index_t, 3>& t) const
   return (std::abs (normal.dot (ray)) < min_view_cosine_ * normal.norm() * ray.norm());
 }
 
-bool
-pcl::fan_mesh::TriangleScreen::admits (const std::array<index_t, 3>& t) const
+pcl::fan_mesh::TriangleScreen::Refusal
+pcl::fan_mesh::TriangleScreen::refusal (const std::array<index_t, 3>& t) const
 {
-  return (!isSpike (t) && !isVeil (t));
+  return (isSpike (t) ? Refusal::spike : isVeil (t) ? Refusal::veil : Refusal::none);
 }
 
 std::array<std::size_t, 2>
@@ -137,12 +137,16 @@ pcl::fan_mesh::TriangleScreen::removeRefused (TriangleList& triangles) const
   std::size_t kept = 0;
   for (std::size_t i = 0; i < triangles.size(); ++i) {
     const auto& t = triangles[i];
-    if (isSpike (t))
+    switch (refusal (t)) {
+    case Refusal::spike:
       ++refused[0];
-    else if (isVeil (t))
+      break;
+    case Refusal::veil:
       ++refused[1];
-    else
+      break;
+    case Refusal::none:
       triangles[kept++] = t;
+    }
   }
   triangles.resize (kept);
   return (refused);

@@ -19,6 +19,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace pcl {
@@ -114,9 +115,20 @@ public:
     return (!(parameters.max_edge_ratio > 0.0f) && !veilRuleOn (parameters));
   }
 
+  /** \brief Why a triangle is refused. */
+  enum class Refusal : std::uint8_t { none, spike, veil };
+
+  /** \brief Whether \a t is refused, and why: a triangle both a spike and a veil is
+   * a spike. */
+  Refusal
+  refusal (const std::array<index_t, 3>& t) const;
+
   /** \brief Whether triangle \a t is a surface: neither a spike nor a veil. */
-  bool
-  admits (const std::array<index_t, 3>& t) const;
+  inline bool
+  admits (const std::array<index_t, 3>& t) const
+  {
+    return (refusal (t) == Refusal::none);
+  }
 
   /** \brief Whether \a t is a spike: a longest edge over max_edge_ratio spacings. */
   bool
