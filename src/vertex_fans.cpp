@@ -200,7 +200,7 @@ VertexFans::takenOnEdge (index_t a, index_t b, std::uint32_t* triangles) const
   int found = 0;
   const std::size_t end = first_[a] + taken_at_[a];
   for (std::size_t e = first_[a]; e < end && found < 2; ++e)
-    if (entries_[e].others[0] == b || entries_[e].others[1] == b)
+    if (entries_[e].has (b))
       triangles[found++] = entries_[e].triangle;
   return (found);
 }
@@ -235,7 +235,7 @@ VertexFans::fitAt (index_t vertex,
   const std::size_t end = first_[vertex] + taken_at_[vertex];
   for (std::size_t e = first_[vertex]; e < end; ++e) {
     const Entry& entry = entries_[e];
-    if (entry.others[0] == other || entry.others[1] == other) {
+    if (entry.has (other)) {
       if (on_edges++ == 0)
         on_edge = entry.triangle;
     }

@@ -131,13 +131,14 @@ public:
   index_t
   borderOut (index_t vertex, const Reversed& reversed) const
   {
+    // takenOnEdge's count, inline: this runs over every vertex.
     index_t out = -1;
     const std::size_t begin = first_[vertex], end = begin + taken_at_[vertex];
     for (std::size_t e = begin; e < end; ++e) {
       const index_t to = entries_[e].others[reversed (entries_[e].triangle) ? 1 : 0];
       int on_edge = 0;
       for (std::size_t f = begin; f < end; ++f)
-        on_edge += entries_[f].others[0] == to || entries_[f].others[1] == to;
+        on_edge += entries_[f].has (to);
       if (on_edge == 1)
         out = to;
     }
@@ -174,6 +175,13 @@ private:
     std::uint32_t triangle;
     Corner corner;
     std::array<index_t, 2> others;
+
+    /** Whether the triangle has \a v besides the row's vertex: the edge to it. */
+    inline bool
+    has (index_t v) const
+    {
+      return (others[0] == v || others[1] == v);
+    }
   };
 
   /** \brief The entry of candidate \a t in \a vertex's row. */
