@@ -6,6 +6,7 @@
  * removed, the small holes closed, each component oriented.
  */
 
+#include <pcl/fan_mesh/huge_pages.h>
 #include <pcl/fan_mesh/orientation_figures.h>
 #include <pcl/fan_mesh/orientation_forest.h>
 #include <pcl/fan_mesh/radix_sort.h>
@@ -392,11 +393,17 @@ public:
         flipped_[t] = forest_.flipped (t);
   }
 
-  /** The taken triangles, each running its way round, in candidate order. */
+  /** The taken triangles, each running its way round, in candidate order, with room
+   * reserved for \a more after them (a list grown by doubling would hold its old and
+   * new buffers at once, beside the index by vertex: the run's peak). */
   void
-  orientedTriangles (TriangleList& oriented)
+  orientedTriangles (TriangleList& oriented, std::size_t more)
   {
+    std::size_t taken = 0;
+    for (std::uint32_t t = 0; t < fans_.size(); ++t)
+      taken += fans_.taken (t);
     oriented.clear();
+    reserveOnHugePages (oriented, taken + more);
     for (std::uint32_t t = 0; t < fans_.size(); ++t)
       if (fans_.taken (t)) {
         const auto& v = fans_.candidate (t);
@@ -784,7 +791,7 @@ pcl::fan_mesh::buildManifoldMesh (const ManifoldParameters& parameters,
     }
     statistics.holes_filled += closed;
     builder.count (statistics);
-    builder.orientedTriangles (triangles);
+    builder.orientedTriangles (triangles, closing.size());
     statistics.hole_triangles += closing.size();
     triangles.insert (triangles.end(), closing.begin(), closing.end());
   }
