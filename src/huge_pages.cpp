@@ -13,11 +13,17 @@
 #ifdef __linux__
 #include <sys/mman.h>
 #endif
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 namespace {
 constexpr std::uintptr_t huge_page = std::uintptr_t (1) << 21;
 
 /** \brief \a bytes rounded up to whole huge pages. */
+/// PopulationThreads' count on this thread (1: no guard)
+thread_local int population_threads = 1;
+
 inline std::size_t
 hugePagesOf (std::size_t bytes)
 {
@@ -146,4 +152,25 @@ pcl::fan_mesh::unmapHugePages (void* data, std::size_t bytes)
   (void)bytes;
   return (false);
 #endif
+}
+
+pcl::fan_mesh::PopulationThreads::PopulationThreads (int threads)
+: previous_ (population_threads)
+{
+  population_threads = std::max (threads, 1);
+}
+
+pcl::fan_mesh::PopulationThreads::~PopulationThreads()
+{
+  population_threads = previous_;
+}
+
+int
+pcl::fan_mesh::PopulationThreads::current()
+{
+#ifdef _OPENMP
+  if (omp_in_parallel())
+    return (1);
+#endif
+  return (population_threads);
 }

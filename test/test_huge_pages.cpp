@@ -5,7 +5,8 @@
  * pcl::fan_mesh::HugePageAllocator: buffers of every size class (std::allocator's
  * memory, a mapping of their own, std::allocator's again) keep their contents through
  * growth, copies and frees; the mappings are on 2 MiB boundaries; the mapping functions
- * refuse the sizes they do not map.
+ * refuse the sizes they do not map; PopulationThreads sets the count that populates a
+ * buffer on its own thread, outside parallel regions, and restores the one before.
  */
 
 #include <pcl/fan_mesh/huge_pages.h>
@@ -14,6 +15,7 @@
 
 #include <cstdint>
 #include <numeric>
+#include <thread>
 #include <vector>
 
 namespace {
@@ -85,6 +87,36 @@ TEST (HugePageAllocator, ImpossibleSizesThrow)
 {
   pcl::fan_mesh::HugePageAllocator<std::uint64_t> allocator;
   EXPECT_THROW (allocator.allocate (std::size_t (-1) / 4), std::bad_alloc);
+}
+
+TEST (PopulationThreads, SetsTheCountOnItsThreadOutsideParallelRegions)
+{
+  using pcl::fan_mesh::PopulationThreads;
+  EXPECT_EQ (PopulationThreads::current(), 1);
+  {
+    const PopulationThreads outer (4);
+    EXPECT_EQ (PopulationThreads::current(), 4);
+    {
+      const PopulationThreads inner (0); // below one: one
+      EXPECT_EQ (PopulationThreads::current(), 1);
+    }
+    EXPECT_EQ (PopulationThreads::current(), 4);
+    int elsewhere = 0;
+    std::thread ([&] { elsewhere = PopulationThreads::current(); }).join();
+    EXPECT_EQ (elsewhere, 1);
+#ifdef _OPENMP
+    int in_parallel = 0;
+#pragma omp parallel num_threads(2) reduction(max : in_parallel)
+    in_parallel = PopulationThreads::current();
+    EXPECT_EQ (in_parallel, 1);
+#endif
+    // A buffer allocated under the guard (populated by its 4 threads) holds what is
+    // written to it.
+    LargeVector<std::uint32_t> buffer (elementsOf (std::size_t (8) << 20));
+    std::iota (buffer.begin(), buffer.end(), 0u);
+    EXPECT_EQ (buffer.back(), buffer.size() - 1);
+  }
+  EXPECT_EQ (PopulationThreads::current(), 1);
 }
 
 } // namespace

@@ -61,9 +61,32 @@ constexpr std::size_t huge_mapping_bytes = std::size_t (1) << 19;
  */
 constexpr std::size_t largest_huge_mapping_bytes = std::size_t (1) << 22;
 
+/** \brief While it lives, HugePageAllocator populates the buffers that the thread
+ * which made it allocates outside a parallel region with \a threads threads
+ * (populatePages): a reconstruction's own count, so that a buffer allocated between
+ * its parallel steps is mapped by all of them. Elsewhere (other threads, parallel
+ * regions, no guard) one thread populates. Guards nest; each restores the count it
+ * found. */
+class PCL_FAN_MESH_EXPORTS PopulationThreads {
+public:
+  explicit PopulationThreads (int threads);
+  ~PopulationThreads();
+  PopulationThreads (const PopulationThreads&) = delete;
+  PopulationThreads&
+  operator= (const PopulationThreads&) = delete;
+
+  /** \brief The threads that populate a buffer allocated here and now. */
+  static int
+  current ();
+
+private:
+  int previous_;
+};
+
 /** \brief std::allocator that gives every allocation its huge pages, populated: in
  * mapHugePages' range a mapping of its own, otherwise std::allocator's memory
- * (adviseHugePages, populatePages). For buffers that are filled once allocated. */
+ * (adviseHugePages, populatePages with PopulationThreads::current ()). For buffers
+ * that are filled once allocated. */
 template <typename T>
 struct HugePageAllocator {
   using value_type = T;
@@ -82,7 +105,7 @@ struct HugePageAllocator {
       return (static_cast<T*> (mapped));
     T* data = std::allocator<T>().allocate (n);
     adviseHugePages (data, n * sizeof (T));
-    populatePages (data, n * sizeof (T));
+    populatePages (data, n * sizeof (T), PopulationThreads::current());
     return (data);
   }
 

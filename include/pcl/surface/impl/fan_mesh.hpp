@@ -8,6 +8,7 @@
 
 #include <pcl/common/point_tests.h>
 #include <pcl/console/print.h>
+#include <pcl/fan_mesh/huge_pages.h>
 #include <pcl/fan_mesh/thread_count.h>
 #include <pcl/fan_mesh/viewpoint.h>
 #include <pcl/search/uniform_grid.h>
@@ -134,6 +135,8 @@ pcl::FanMeshReconstruction<PointInT>::meshCloud (TriangleOutput& triangles,
   } output{triangles};
   statistics_ = FanMeshStatistics();
   smoothed_.reset();
+  // Buffers allocated between the parallel steps are mapped by all the threads.
+  const fan_mesh::PopulationThreads population (fan_mesh::threadCount (threads_));
   // The output's cloud: the user's, or the smoothed one (in the user's scale).
   typename PointCloudIn::ConstPtr output_cloud = input_;
   const auto convertCloud = [&] {
