@@ -113,15 +113,21 @@ public:
     std::vector<std::uint8_t> left_out;
     if (screen) {
       left_out.assign (state_.size(), 0);
-      for (std::uint32_t t = fixed_; t < state_.size(); ++t) {
-        const TriangleScreen::Refusal why = screen->refusal (fans_.candidate (t));
-        statistics.spikes_removed += why == TriangleScreen::Refusal::spike;
-        statistics.veils_removed += why == TriangleScreen::Refusal::veil;
+      std::size_t spikes = 0, veils = 0;
+#pragma omp parallel for schedule(static, 65536) reduction(+ : spikes, veils)         \
+    num_threads(threads_)
+      for (long long t = fixed_; t < static_cast<long long> (state_.size()); ++t) {
+        const TriangleScreen::Refusal why =
+            screen->refusal (fans_.candidate (static_cast<std::uint32_t> (t)));
+        spikes += why == TriangleScreen::Refusal::spike;
+        veils += why == TriangleScreen::Refusal::veil;
         if (why != TriangleScreen::Refusal::none) {
           left_out[t] = 1;
           state_[t] = State::refused_screen;
         }
       }
+      statistics.spikes_removed += spikes;
+      statistics.veils_removed += veils;
     }
     fans_.frameVertices (left_out, threads_);
   }
