@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <numeric>
 #include <vector>
 
 namespace pcl {
@@ -117,30 +118,36 @@ normalOf (const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vecto
 {
   return ((b - a).cross (c - a));
 }
-} // namespace
 
+/** The flips of flipTowardsDelaunay over the triangles \a order (ascending), \a passes
+ * passes, starting from those \a changed marks (per triangle; \a next all 0, as both
+ * are left for the triangles of \a order); with \a part_of, only the edges whose other
+ * triangle \a part_of marks as well (a part's own edges). Returns the number of flips.
+ * Runs beside calls for other parts: it changes only its own triangles, and the rows
+ * of their vertices. */
 std::size_t
-flipTowardsDelaunay (const PointPositions& positions,
-                     TriangleList& triangles,
-                     int passes,
-                     std::size_t fixed)
+flipPasses (const PointPositions& positions,
+            TriangleList& triangles,
+            VertexTriangles& around,
+            const std::vector<std::uint32_t>& order,
+            int passes,
+            std::size_t fixed,
+            const std::vector<std::uint32_t>* part_of,
+            std::vector<std::uint8_t>& changed,
+            std::vector<std::uint8_t>& next)
 {
-  VertexTriangles around (positions.size(), triangles);
   std::size_t flips = 0;
   const auto point = [&] (index_t v) { return (positions[v].cast<double>()); };
-  // A pass looks at the edges of the triangles the pass before changed (the first at
-  // all): only there can a flip have made an edge flippable.
-  std::vector<std::uint8_t> changed (triangles.size(), 1), next (triangles.size(), 0);
-  std::fill_n (changed.begin(), std::min (fixed, triangles.size()), 0);
   for (int pass = 0; pass < passes; ++pass) {
     std::size_t flipped = 0;
-    for (std::uint32_t t = 0; t < triangles.size(); ++t)
+    for (const std::uint32_t t : order)
       for (int i = 0; i < 3 && changed[t]; ++i) {
         const Triangle& first = triangles[t];
         const index_t a = first[i], b = first[(i + 1) % 3], c = first[(i + 2) % 3];
         const std::uint32_t u = around.across (triangles, t, a, b);
-        if (u == VertexTriangles::none || u < fixed || (u < t && changed[u]))
-          continue; // a border, a fixed triangle, or the pair seen from u
+        if (u == VertexTriangles::none || u < fixed || (u < t && changed[u]) ||
+            (part_of && (*part_of)[u] != (*part_of)[t]))
+          continue; // a border, a fixed triangle, the pair seen from u, another part's
         const Triangle& second = triangles[u];
         index_t d = -1;
         for (const index_t x : second)
@@ -173,11 +180,82 @@ flipTowardsDelaunay (const PointPositions& positions,
         ++flipped;
       }
     flips += flipped;
-    changed.swap (next);
-    std::fill (next.begin(), next.end(), 0);
+    for (const std::uint32_t t : order) {
+      changed[t] = next[t];
+      next[t] = 0;
+    }
     if (flipped == 0)
       break;
   }
+  for (const std::uint32_t t : order)
+    changed[t] = 0;
+  return (flips);
+}
+} // namespace
+
+std::size_t
+flipTowardsDelaunay (const PointPositions& positions,
+                     TriangleList& triangles,
+                     int passes,
+                     std::size_t fixed,
+                     const std::vector<std::uint32_t>* part_of,
+                     int threads)
+{
+  VertexTriangles around (positions.size(), triangles);
+  const std::uint32_t count = static_cast<std::uint32_t> (triangles.size());
+  const std::uint32_t first =
+      static_cast<std::uint32_t> (std::min<std::size_t> (fixed, count));
+  std::vector<std::uint8_t> changed (count, 0), next (count, 0);
+  std::size_t flips = 0;
+  std::vector<std::uint32_t> rest;
+  if (part_of) {
+    // Per triangle, its part: that of its points when they share one (none otherwise,
+    // and for the fixed ones); the triangles of each part, and the points at a
+    // border, those of a triangle in none.
+    constexpr std::uint32_t none = ~0u;
+    std::vector<std::uint32_t> part (count, none);
+    std::vector<std::uint8_t> border (positions.size(), 0);
+    std::uint32_t parts = 0;
+    for (std::uint32_t t = 0; t < count; ++t) {
+      const Triangle& v = triangles[t];
+      const std::uint32_t p = (*part_of)[v[0]];
+      if (t >= first && p != none && (*part_of)[v[1]] == p && (*part_of)[v[2]] == p) {
+        part[t] = p;
+        parts = std::max (parts, p + 1);
+      }
+      else
+        for (const index_t x : v)
+          border[x] = 1;
+    }
+    std::vector<std::vector<std::uint32_t>> of_part (parts);
+    for (std::uint32_t t = 0; t < count; ++t)
+      if (part[t] != none) {
+        of_part[part[t]].push_back (t);
+        changed[t] = 1;
+      }
+#pragma omp parallel for schedule(dynamic, 1) reduction(+ : flips) num_threads(threads)
+    for (long long p = 0; p < static_cast<long long> (parts); ++p)
+      flips += flipPasses (positions,
+                           triangles,
+                           around,
+                           of_part[p],
+                           passes,
+                           fixed,
+                           &part,
+                           changed,
+                           next);
+    // Then the triangles with a point at a border, and what their flips change.
+    for (std::uint32_t t = first; t < count; ++t) {
+      const Triangle& v = triangles[t];
+      changed[t] = border[v[0]] || border[v[1]] || border[v[2]];
+    }
+  }
+  else
+    std::fill (changed.begin() + first, changed.end(), 1);
+  rest.resize (count);
+  std::iota (rest.begin(), rest.end(), 0u);
+  flips += flipPasses (
+      positions, triangles, around, rest, passes, fixed, nullptr, changed, next);
   return (flips);
 }
 } // namespace manifold

@@ -801,8 +801,14 @@ pcl::fan_mesh::buildManifoldMesh (const ManifoldParameters& parameters,
     statistics.hole_triangles += closing.size();
     triangles.insert (triangles.end(), closing.begin(), closing.end());
   }
+  // The parts of the taking, unless fixed triangles made them one.
   statistics.edges_flipped +=
-      flipTowardsDelaunay (positions, triangles, 8, fixed.triangles.size());
+      flipTowardsDelaunay (positions,
+                           triangles,
+                           8,
+                           fixed.triangles.size(),
+                           fixed.triangles.empty() ? parameters.part_of : nullptr,
+                           threads);
   statistics.boundary_loops += open_starts.size();
   orientComponents (
       positions, parameters.viewpoint, open_starts, triangles, statistics);
