@@ -5,6 +5,7 @@
  * The triangle screen: local spacings from the fans' edges, the spike and veil rules.
  */
 
+#include <pcl/fan_mesh/huge_pages.h>
 #include <pcl/fan_mesh/thread_count.h>
 #include <pcl/surface/fan_mesh/triangle_screen.h>
 
@@ -14,6 +15,7 @@
 #include <cmath>
 #include <cstdint>
 #include <utility>
+#include <vector>
 
 float
 pcl::fan_mesh::medianEdgeLength (std::vector<float>& squared)
@@ -61,15 +63,15 @@ pcl::fan_mesh::TriangleScreen::TriangleScreen (const ScreenParameters& parameter
   // Each point's triangles (a counting sort), then, per point, the median of the edges
   // its corners have: two a corner.
   const std::size_t n = positions.size();
-  std::vector<std::uint32_t> first (n + 1, 0);
+  LargeVector<std::uint32_t> first (n + 1, 0);
   for (const auto& t : triangles)
     for (const index_t v : t)
       ++first[static_cast<std::size_t> (v) + 1];
   for (std::size_t i = 0; i < n; ++i)
     first[i + 1] += first[i];
-  std::vector<std::uint32_t> around (first[n]);
+  LargeVector<std::uint32_t> around (first[n]);
   {
-    std::vector<std::uint32_t> next (first.begin(), first.end() - 1);
+    LargeVector<std::uint32_t> next (first.begin(), first.end() - 1);
     for (std::size_t t = 0; t < triangles.size(); ++t)
       for (const index_t v : triangles[t])
         around[next[static_cast<std::size_t> (v)]++] = static_cast<std::uint32_t> (t);
@@ -134,19 +136,18 @@ pcl::fan_mesh::TriangleScreen::removeRefused (TriangleList& triangles) const
   std::array<std::size_t, 2> refused{0, 0};
   if (passesAll())
     return (refused);
+  // Why each is refused, in parallel; then the admitted ones move up, in order.
+  std::vector<Refusal> why (triangles.size());
+#pragma omp parallel for schedule(static, 65536)                                       \
+    num_threads(threadCount(parameters_.threads))
+  for (long long i = 0; i < static_cast<long long> (triangles.size()); ++i)
+    why[i] = refusal (triangles[i]);
   std::size_t kept = 0;
   for (std::size_t i = 0; i < triangles.size(); ++i) {
-    const auto& t = triangles[i];
-    switch (refusal (t)) {
-    case Refusal::spike:
-      ++refused[0];
-      break;
-    case Refusal::veil:
-      ++refused[1];
-      break;
-    case Refusal::none:
-      triangles[kept++] = t;
-    }
+    refused[0] += why[i] == Refusal::spike;
+    refused[1] += why[i] == Refusal::veil;
+    if (why[i] == Refusal::none)
+      triangles[kept++] = triangles[i];
   }
   triangles.resize (kept);
   return (refused);
