@@ -113,21 +113,18 @@ public:
     std::vector<std::uint8_t> left_out;
     if (screen) {
       left_out.assign (state_.size(), 0);
-      std::size_t spikes = 0, veils = 0;
-#pragma omp parallel for schedule(static, 65536) reduction(+ : spikes, veils)         \
-    num_threads(threads_)
-      for (long long t = fixed_; t < static_cast<long long> (state_.size()); ++t) {
-        const TriangleScreen::Refusal why =
-            screen->refusal (fans_.candidate (static_cast<std::uint32_t> (t)));
-        spikes += why == TriangleScreen::Refusal::spike;
-        veils += why == TriangleScreen::Refusal::veil;
-        if (why != TriangleScreen::Refusal::none) {
-          left_out[t] = 1;
-          state_[t] = State::refused_screen;
-        }
-      }
-      statistics.spikes_removed += spikes;
-      statistics.veils_removed += veils;
+      const std::array<std::size_t, 2> refused = screen->findRefused (
+          fixed_,
+          state_.size(),
+          [&] (std::size_t t) -> const Triangle& {
+            return (fans_.candidate (static_cast<std::uint32_t> (t)));
+          },
+          [&] (std::size_t t, TriangleScreen::Refusal) {
+            left_out[t] = 1;
+            state_[t] = State::refused_screen;
+          });
+      statistics.spikes_removed += refused[0];
+      statistics.veils_removed += refused[1];
     }
     fans_.frameVertices (left_out, threads_);
   }

@@ -6,7 +6,6 @@
  */
 
 #include <pcl/fan_mesh/huge_pages.h>
-#include <pcl/fan_mesh/thread_count.h>
 #include <pcl/surface/fan_mesh/triangle_screen.h>
 
 #include <Eigen/Geometry>
@@ -133,22 +132,19 @@ pcl::fan_mesh::TriangleScreen::refusal (const std::array<index_t, 3>& t) const
 std::array<std::size_t, 2>
 pcl::fan_mesh::TriangleScreen::removeRefused (TriangleList& triangles) const
 {
-  std::array<std::size_t, 2> refused{0, 0};
   if (passesAll())
-    return (refused);
-  // Why each is refused, in parallel; then the admitted ones move up, in order.
-  std::vector<Refusal> why (triangles.size());
-#pragma omp parallel for schedule(static, 65536)                                       \
-    num_threads(threadCount(parameters_.threads))
-  for (long long i = 0; i < static_cast<long long> (triangles.size()); ++i)
-    why[i] = refusal (triangles[i]);
+    return {0, 0};
+  // Which are refused, in parallel; then the admitted ones move up, in order.
+  std::vector<std::uint8_t> refused (triangles.size(), 0);
+  const std::array<std::size_t, 2> counts = findRefused (
+      0,
+      triangles.size(),
+      [&] (std::size_t i) -> const std::array<index_t, 3>& { return (triangles[i]); },
+      [&] (std::size_t i, Refusal) { refused[i] = 1; });
   std::size_t kept = 0;
-  for (std::size_t i = 0; i < triangles.size(); ++i) {
-    refused[0] += why[i] == Refusal::spike;
-    refused[1] += why[i] == Refusal::veil;
-    if (why[i] == Refusal::none)
+  for (std::size_t i = 0; i < triangles.size(); ++i)
+    if (!refused[i])
       triangles[kept++] = triangles[i];
-  }
   triangles.resize (kept);
-  return (refused);
+  return (counts);
 }

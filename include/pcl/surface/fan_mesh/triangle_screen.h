@@ -10,6 +10,7 @@
 #pragma once
 
 #include <pcl/fan_mesh/exports.h>
+#include <pcl/fan_mesh/thread_count.h>
 #include <pcl/surface/fan_mesh/fan_walk.h>
 #include <pcl/surface/fan_mesh/triangle_merge.h>
 #include <pcl/point_cloud.h>
@@ -137,6 +138,31 @@ public:
   /** \brief Whether \a t is a veil: seen edge-on and long (max_view_angle). */
   bool
   isVeil (const std::array<index_t, 3>& t) const;
+
+  /** \brief Find which of the triangles \a begin to \a end are refused, on the
+   * screen's threads: \a triangle_at (i) gives the i-th, and \a on_refused (i, why) is
+   * called for each refused one (from any thread, once for each i). Returns how many
+   * were spikes and how many veils (a triangle counted once, as a spike first). */
+  template <typename TriangleAt, typename OnRefused>
+  std::array<std::size_t, 2>
+  findRefused (std::size_t begin,
+               std::size_t end,
+               const TriangleAt& triangle_at,
+               const OnRefused& on_refused) const
+  {
+    std::size_t spikes = 0, veils = 0;
+#pragma omp parallel for schedule(static, 65536) reduction(+ : spikes, veils)         \
+    num_threads(threadCount(parameters_.threads))
+    for (long long i = static_cast<long long> (begin); i < static_cast<long long> (end);
+         ++i) {
+      const Refusal why = refusal (triangle_at (static_cast<std::size_t> (i)));
+      spikes += why == Refusal::spike;
+      veils += why == Refusal::veil;
+      if (why != Refusal::none)
+        on_refused (static_cast<std::size_t> (i), why);
+    }
+    return {spikes, veils};
+  }
 
   /** \brief Remove the triangles admits () refuses from \a triangles, in order;
    * returns how many were spikes and how many veils (a triangle counted once, as a
