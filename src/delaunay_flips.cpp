@@ -5,6 +5,8 @@
 
 #include "delaunay_flips.h"
 
+#include <pcl/fan_mesh/huge_pages.h>
+
 #include <Eigen/Geometry>
 
 #include <algorithm>
@@ -91,9 +93,9 @@ private:
     return (t[0] == v || t[1] == v || t[2] == v);
   }
 
-  std::vector<std::size_t> first_;
-  std::vector<std::uint32_t> count_;
-  std::vector<std::uint32_t> slots_;
+  LargeVector<std::size_t> first_;
+  LargeVector<std::uint32_t> count_;
+  LargeVector<std::uint32_t> slots_;
 };
 
 /** Whether the angles at \a c and \a d opposite the edge (\a a, \a b) sum to more
@@ -121,20 +123,20 @@ normalOf (const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vecto
 
 /** The flips of flipTowardsDelaunay over the triangles \a order (ascending), \a passes
  * passes, starting from those \a changed marks (per triangle; \a next all 0, as both
- * are left for the triangles of \a order); with \a part_of, only the edges whose other
- * triangle \a part_of marks as well (a part's own edges). Returns the number of flips.
- * Runs beside calls for other parts: it changes only its own triangles, and the rows
- * of their vertices. */
+ * are left for the triangles of \a order); with \a part (per triangle), only the edges
+ * whose two triangles are of one part (a part's own edges). Returns the number of
+ * flips. Runs beside calls for other parts: it changes only its own triangles, and the
+ * rows of their vertices. */
 std::size_t
 flipPasses (const PointPositions& positions,
             TriangleList& triangles,
             VertexTriangles& around,
-            const std::vector<std::uint32_t>& order,
+            const LargeVector<std::uint32_t>& order,
             int passes,
             std::size_t fixed,
-            const std::vector<std::uint32_t>* part_of,
-            std::vector<std::uint8_t>& changed,
-            std::vector<std::uint8_t>& next)
+            const LargeVector<std::uint32_t>* part,
+            LargeVector<std::uint8_t>& changed,
+            LargeVector<std::uint8_t>& next)
 {
   std::size_t flips = 0;
   const auto point = [&] (index_t v) { return (positions[v].cast<double>()); };
@@ -146,7 +148,7 @@ flipPasses (const PointPositions& positions,
         const index_t a = first[i], b = first[(i + 1) % 3], c = first[(i + 2) % 3];
         const std::uint32_t u = around.across (triangles, t, a, b);
         if (u == VertexTriangles::none || u < fixed || (u < t && changed[u]) ||
-            (part_of && (*part_of)[u] != (*part_of)[t]))
+            (part && (*part)[u] != (*part)[t]))
           continue; // a border, a fixed triangle, the pair seen from u, another part's
         const Triangle& second = triangles[u];
         index_t d = -1;
@@ -205,16 +207,16 @@ flipTowardsDelaunay (const PointPositions& positions,
   const std::uint32_t count = static_cast<std::uint32_t> (triangles.size());
   const std::uint32_t first =
       static_cast<std::uint32_t> (std::min<std::size_t> (fixed, count));
-  std::vector<std::uint8_t> changed (count, 0), next (count, 0);
+  LargeVector<std::uint8_t> changed (count, 0), next (count, 0);
   std::size_t flips = 0;
-  std::vector<std::uint32_t> rest;
+  LargeVector<std::uint32_t> rest;
   if (part_of) {
     // Per triangle, its part: that of its points when they share one (none otherwise,
     // and for the fixed ones); the triangles of each part, and the points at a
     // border, those of a triangle in none.
     constexpr std::uint32_t none = ~0u;
-    std::vector<std::uint32_t> part (count, none);
-    std::vector<std::uint8_t> border (positions.size(), 0);
+    LargeVector<std::uint32_t> part (count, none);
+    LargeVector<std::uint8_t> border (positions.size(), 0);
     std::uint32_t parts = 0;
     for (std::uint32_t t = 0; t < count; ++t) {
       const Triangle& v = triangles[t];
@@ -227,7 +229,7 @@ flipTowardsDelaunay (const PointPositions& positions,
         for (const index_t x : v)
           border[x] = 1;
     }
-    std::vector<std::vector<std::uint32_t>> of_part (parts);
+    std::vector<LargeVector<std::uint32_t>> of_part (parts);
     for (std::uint32_t t = 0; t < count; ++t)
       if (part[t] != none) {
         of_part[part[t]].push_back (t);
