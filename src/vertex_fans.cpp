@@ -74,7 +74,6 @@ VertexFans::frameVertices (const std::vector<std::uint8_t>& left_out, int thread
 {
   const std::size_t n = positions_.size();
   const PointPositions& positions = positions_;
-  corners_.resize (candidates_.size());
   frames_.resize (n);
 #pragma omp parallel for schedule(dynamic, 4096) num_threads(threads)
   for (long long v = 0; v < static_cast<long long> (n); ++v) {
@@ -119,8 +118,6 @@ VertexFans::setNormal (index_t v, const Eigen::Vector3f& normal)
   for (std::size_t e = first_[v]; e < first_[v + 1]; ++e) {
     Entry& entry = entries_[e];
     entry.corner = cornerAt (v, entry.others[0], entry.others[1]);
-    const Triangle& t = candidates_[entry.triangle];
-    corners_[entry.triangle][t[0] == v ? 0 : t[1] == v ? 1 : 2] = entry.corner;
   }
 }
 
@@ -217,8 +214,7 @@ VertexFans::takenAt (index_t vertex, std::vector<std::uint32_t>& triangles) cons
 Corner
 VertexFans::cornerOf (std::uint32_t t, index_t vertex) const
 {
-  const Triangle& v = candidates_[t];
-  return (corners_[t][v[0] == vertex ? 0 : v[1] == vertex ? 1 : 2]);
+  return (entries_[locate (vertex, t)].corner);
 }
 
 Fit
@@ -251,7 +247,8 @@ VertexFans::fit (std::uint32_t t, std::uint32_t* on_edges) const
   Fit worst = Fit::fits;
   std::uint32_t on_edge[3];
   for (int i = 0; i < 3 && worst != Fit::edge; ++i) {
-    const Fit at = fitAt (v[i], corners_[t][i], v[(i + 1) % 3], on_edge[i]);
+    const Fit at =
+        fitAt (v[i], entries_[locate (v[i], t)].corner, v[(i + 1) % 3], on_edge[i]);
     if (at != Fit::fits && (worst == Fit::fits || at == Fit::edge))
       worst = at;
   }

@@ -212,8 +212,6 @@ private:
   /// per vertex, a basis of its tangent plane (two unit vectors)
   LargeVector<std::array<Eigen::Vector3f, 2>> frames_;
   std::vector<std::uint8_t> taken_;
-  /// per candidate, its corners at its three vertices (as its entries hold them)
-  LargeVector<std::array<Corner, 3>> corners_;
 };
 } // namespace manifold
 } // namespace fan_mesh
