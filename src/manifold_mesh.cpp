@@ -9,7 +9,6 @@
 #include <pcl/fan_mesh/huge_pages.h>
 #include <pcl/fan_mesh/orientation_figures.h>
 #include <pcl/fan_mesh/orientation_forest.h>
-#include <pcl/fan_mesh/radix_sort.h>
 #include <pcl/fan_mesh/thread_count.h>
 #include <pcl/fan_mesh/vertex_components.h>
 #include <pcl/surface/fan_mesh/manifold_mesh.h>
@@ -22,10 +21,10 @@
 #include "vertex_fans.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <deque>
 #include <map>
-#include <numeric>
 #include <optional>
 #include <unordered_map>
 
@@ -59,13 +58,13 @@ voteOrder (const PointPositions& positions,
            const VertexFans& fans,
            int threads)
 {
-  std::vector<std::uint8_t> votes (candidates.size(), 1);
+  // Each candidate's class, 0 .. 47 (a byte): its votes, then its irregularity.
+  std::vector<std::uint8_t> keys (candidates.size(), 1);
   for (const auto& t : duplicates) {
     const std::uint32_t c = fans.find (t[0], t[1], t[2]);
-    if (c != VertexFans::none && votes[c] < 3)
-      ++votes[c];
+    if (c != VertexFans::none && keys[c] < 3)
+      ++keys[c];
   }
-  std::vector<std::uint32_t> keys (candidates.size());
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (long long t = 0; t < static_cast<long long> (candidates.size()); ++t) {
     const auto& v = candidates[t];
@@ -79,11 +78,18 @@ voteOrder (const PointPositions& positions,
             ? static_cast<std::uint32_t> (
                   std::lround ((1.0f - std::clamp (quality, 0.0f, 1.0f)) * 15.0f))
             : 15u;
-    keys[t] = (static_cast<std::uint32_t> (3 - votes[t]) << 4) | irregularity;
+    keys[t] = static_cast<std::uint8_t> (((3u - keys[t]) << 4) | irregularity);
   }
-  std::vector<std::uint32_t> order (candidates.size()), buffer;
-  std::iota (order.begin(), order.end(), 0u);
-  radixSort<6> (order, buffer, 6, [&] (std::uint32_t t) { return (keys[t]); });
+  // A counting sort: equal classes stay in candidate order.
+  constexpr std::size_t classes = 48;
+  std::array<std::size_t, classes + 1> first{};
+  for (const std::uint8_t key : keys)
+    ++first[key + 1u];
+  for (std::size_t c = 0; c < classes; ++c)
+    first[c + 1] += first[c];
+  std::vector<std::uint32_t> order (candidates.size());
+  for (std::size_t t = 0; t < keys.size(); ++t)
+    order[first[keys[t]]++] = static_cast<std::uint32_t> (t);
   return (order);
 }
 
@@ -396,6 +402,17 @@ public:
         flipped_[t] = forest_.flipped (t);
   }
 
+  /** Free all but what orientedTriangles reads: after this, only it may be called. */
+  void
+  releaseAllButTaken ()
+  {
+    fans_.releaseIndex();
+    forest_ = OrientationForest (0);
+    decltype (state_)().swap (state_);
+    decltype (freed_)().swap (freed_);
+    decltype (queued_)().swap (queued_);
+  }
+
   /** The taken triangles, each running its way round, in candidate order, with room
    * reserved for \a more after them (a list grown by doubling would hold its old and
    * new buffers at once, beside the index by vertex: the run's peak). */
@@ -700,7 +717,8 @@ pcl::fan_mesh::buildManifoldMesh (const ManifoldParameters& parameters,
         }
       }
       else
-        parts[0] = order;
+        parts[0].swap (order);
+      std::vector<std::uint32_t>().swap (order); // split up: freed before the taking
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
       for (long long p = 0; p < static_cast<long long> (parts.size()); ++p)
         builder.takeInOrder (parts[p], &refused_in[p]);
@@ -794,6 +812,9 @@ pcl::fan_mesh::buildManifoldMesh (const ManifoldParameters& parameters,
     }
     statistics.holes_filled += closed;
     builder.count (statistics);
+    // Only the taken triangles and their ways round are read from here on: the rest
+    // goes first, as the output list beside it would be the run's peak.
+    builder.releaseAllButTaken();
     builder.orientedTriangles (triangles, closing.size());
     statistics.hole_triangles += closing.size();
     triangles.insert (triangles.end(), closing.begin(), closing.end());

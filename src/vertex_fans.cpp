@@ -161,6 +161,15 @@ VertexFans::find (index_t a, index_t b, index_t c) const
 }
 
 void
+VertexFans::releaseIndex()
+{
+  decltype (first_)().swap (first_);
+  decltype (taken_at_)().swap (taken_at_);
+  decltype (entries_)().swap (entries_);
+  decltype (frames_)().swap (frames_);
+}
+
+void
 VertexFans::take (std::uint32_t t)
 {
   taken_[t] = 1;

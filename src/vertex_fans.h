@@ -81,6 +81,11 @@ public:
   Fit
   fit (std::uint32_t t, std::uint32_t* on_edges = nullptr) const;
 
+  /** \brief Free the index by vertex and the frames: from then on only taken (),
+   * candidate () and size () may be asked. */
+  void
+  releaseIndex ();
+
   /** \brief Take candidate \a t (not taken). */
   void
   take (std::uint32_t t);
