@@ -78,13 +78,13 @@ VertexFans::frameVertices (const std::vector<std::uint8_t>& left_out, int thread
 #pragma omp parallel for schedule(dynamic, 4096) num_threads(threads)
   for (long long v = 0; v < static_cast<long long> (n); ++v) {
     Eigen::Vector3f normal = Eigen::Vector3f::Zero(), reference = normal;
+    const Eigen::Vector3f p0 = positions[static_cast<index_t> (v)];
     for (std::size_t e = first_[v]; e < first_[v + 1]; ++e) {
       if (!left_out.empty() && left_out[entries_[e].triangle])
         continue;
-      const Triangle& t = candidates_[entries_[e].triangle];
-      const Eigen::Vector3f p0 = positions[t[0]];
-      const Eigen::Vector3f cross =
-          (Eigen::Vector3f (positions[t[1]]) - p0).cross (positions[t[2]] - p0);
+      const auto& others = entries_[e].others;
+      const Eigen::Vector3f cross = (Eigen::Vector3f (positions[others[0]]) - p0)
+                                        .cross (positions[others[1]] - p0);
       if (reference.isZero())
         reference = cross;
       normal += reference.dot (cross) < 0.0f ? -cross : cross;
