@@ -158,7 +158,7 @@ closeLoop (const VertexFans& fans,
     direction.resize (n * n);
     gap.resize (n);
     for (std::size_t k = 0; k < n; ++k) {
-      const auto& frame = fans.frame (loop[k]);
+      const std::array<Eigen::Vector3f, 2> frame = fans.frame (loop[k]);
       const Eigen::Vector3f p = positions[loop[k]];
       for (std::size_t o = 0; o < n; ++o) {
         const Eigen::Vector3f d = Eigen::Vector3f (positions[loop[o]]) - p;

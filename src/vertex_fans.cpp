@@ -74,7 +74,7 @@ VertexFans::frameVertices (const std::vector<std::uint8_t>& left_out, int thread
 {
   const std::size_t n = positions_.size();
   const PointPositions& positions = positions_;
-  frames_.resize (n);
+  normals_.resize (n);
 #pragma omp parallel for schedule(dynamic, 4096) num_threads(threads)
   for (long long v = 0; v < static_cast<long long> (n); ++v) {
     Eigen::Vector3f normal = Eigen::Vector3f::Zero(), reference = normal;
@@ -113,21 +113,30 @@ VertexFans::edgeSpacings (int threads) const
 void
 VertexFans::setNormal (index_t v, const Eigen::Vector3f& normal)
 {
-  frames_[v][0] = perpendicularTo (normal);
-  frames_[v][1] = normal.cross (frames_[v][0]);
+  normals_[v] = normal;
+  const std::array<Eigen::Vector3f, 2> frame = frameOf (normal);
   for (std::size_t e = first_[v]; e < first_[v + 1]; ++e) {
     Entry& entry = entries_[e];
-    entry.corner = cornerAt (v, entry.others[0], entry.others[1]);
+    entry.corner = cornerAt (v, frame, entry.others[0], entry.others[1]);
   }
 }
 
+std::array<Eigen::Vector3f, 2>
+VertexFans::frameOf (const Eigen::Vector3f& normal)
+{
+  const Eigen::Vector3f first = perpendicularTo (normal);
+  return {first, normal.cross (first)};
+}
+
 Corner
-VertexFans::cornerAt (index_t vertex, index_t a, index_t b) const
+VertexFans::cornerAt (index_t vertex,
+                      const std::array<Eigen::Vector3f, 2>& frame,
+                      index_t a,
+                      index_t b) const
 {
   const Eigen::Vector3f p = positions_[vertex];
   const Eigen::Vector3f to_a = Eigen::Vector3f (positions_[a]) - p;
   const Eigen::Vector3f to_b = Eigen::Vector3f (positions_[b]) - p;
-  const auto& frame = frames_[vertex];
   const float ax = to_a.dot (frame[0]), ay = to_a.dot (frame[1]);
   const float bx = to_b.dot (frame[0]), by = to_b.dot (frame[1]);
   const float cross = ax * by - ay * bx;
@@ -166,7 +175,7 @@ VertexFans::releaseIndex()
   decltype (first_)().swap (first_);
   decltype (taken_at_)().swap (taken_at_);
   decltype (entries_)().swap (entries_);
-  decltype (frames_)().swap (frames_);
+  decltype (normals_)().swap (normals_);
 }
 
 void

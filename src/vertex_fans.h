@@ -81,7 +81,7 @@ public:
   Fit
   fit (std::uint32_t t, std::uint32_t* on_edges = nullptr) const;
 
-  /** \brief Free the index by vertex and the frames: from then on only taken (),
+  /** \brief Free the index by vertex and the normals: from then on only taken (),
    * candidate () and size () may be asked. */
   void
   releaseIndex ();
@@ -156,11 +156,16 @@ public:
 
   /** \brief Two unit vectors spanning \a vertex's tangent plane; their cross product
    * is its normal. */
-  inline const std::array<Eigen::Vector3f, 2>&
+  inline std::array<Eigen::Vector3f, 2>
   frame (index_t vertex) const
   {
-    return (frames_[vertex]);
+    return (frameOf (normals_[vertex]));
   }
+
+  /** \brief The tangent plane of the unit normal \a normal: two unit vectors, the
+   * first perpendicular to it along the axis it leans on least. */
+  static std::array<Eigen::Vector3f, 2>
+  frameOf (const Eigen::Vector3f& normal);
 
   inline const Triangle&
   candidate (std::uint32_t t) const
@@ -202,10 +207,13 @@ private:
          index_t other,
          std::uint32_t& on_edge) const;
 
-  /** \brief The corner over the points \a a and \a b seen from \a vertex; width 0 when
-   * degenerate. */
+  /** \brief The corner over the points \a a and \a b seen from \a vertex, in the
+   * tangent plane \a frame; width 0 when degenerate. */
   Corner
-  cornerAt (index_t vertex, index_t a, index_t b) const;
+  cornerAt (index_t vertex,
+            const std::array<Eigen::Vector3f, 2>& frame,
+            index_t a,
+            index_t b) const;
 
   const PointPositions& positions_;
   const TriangleList& candidates_;
@@ -214,8 +222,8 @@ private:
   std::vector<std::size_t> first_;
   std::vector<std::uint16_t> taken_at_; ///< per vertex, its taken triangles
   LargeVector<Entry> entries_;
-  /// per vertex, a basis of its tangent plane (two unit vectors)
-  LargeVector<std::array<Eigen::Vector3f, 2>> frames_;
+  /// per vertex, the unit normal of its tangent plane (frameOf)
+  LargeVector<Eigen::Vector3f> normals_;
   std::vector<std::uint8_t> taken_;
 };
 } // namespace manifold
