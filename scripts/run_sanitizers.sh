@@ -87,7 +87,7 @@ run_address() {
   local programs=(test_extreme_scales test_fan_mesh test_fan_mesh_bad_input test_fan_mesh_horse
                   test_fan_mesh_search test_fan_mesh_threads test_fan_mesh_tiler test_fan_mesh_tiles_tool
                   test_far_points test_huge_pages test_laplacian_smoothing test_manifold_mesh test_manifold_mesh_horse
-                  test_mesh_io test_mesh_io_loading test_mesh_metrics test_mesh_topology test_near_copies
+                  test_mesh_io test_mesh_io_loading test_mesh_metrics test_mesh_topology test_near_copies test_orientation_forest
                   test_organized_fast_mesh test_range_camera test_scan_artifacts test_scan_scenes
                   test_scan_simulator test_sensor_scans test_sensor_scans_real test_sorted_axis
                   test_streamed_mesh_writer test_triangle_selection_record test_uniform_grid)

@@ -10,6 +10,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <stdexcept>
 #include <utility>
 #include <vector>
 
@@ -22,11 +23,13 @@ namespace manifold {
  * components that meet the wrong way round are reconciled at once. */
 class OrientationForest {
 public:
+  /** \brief \a triangles triangles, each alone and not flipped; at most 2^31 - 1. */
   explicit OrientationForest (std::size_t triangles)
-  : parent_ (triangles), flip_ (triangles, 0), size_ (triangles, 1)
   {
-    for (std::size_t t = 0; t < triangles; ++t)
-      parent_[t] = static_cast<std::uint32_t> (t);
+    if (triangles > size_mask)
+      throw std::length_error ("OrientationForest: more than 2^31 - 1 triangles");
+    link_.assign (triangles, root_bit | 1u);
+    flip_.assign (triangles, 0);
   }
 
   /** \brief The root of \a t's component, and whether \a t is flipped. */
@@ -36,15 +39,15 @@ public:
     // Two passes: the flip up to the root, then path compression keeping it.
     std::uint32_t root = t;
     bool to_root = false; // the flips below the root
-    while (parent_[root] != root) {
+    while (!isRoot (root)) {
       to_root ^= flip_[root] != 0;
-      root = parent_[root];
+      root = link_[root];
     }
     bool below = to_root;
-    for (std::uint32_t node = t; parent_[node] != root;) {
-      const std::uint32_t up = parent_[node];
+    for (std::uint32_t node = t; node != root && link_[node] != root;) {
+      const std::uint32_t up = link_[node];
       const bool own = flip_[node] != 0;
-      parent_[node] = root;
+      link_[node] = root;
       flip_[node] = below;
       below ^= own;
       node = up;
@@ -67,17 +70,17 @@ public:
   }
 
   /** \brief Join the components of roots \a a and \a b (a != b), every triangle keeping
-   * its flip. */
+   * its flip: the smaller goes under the larger (under \a a when of one size). */
   void
   join (std::uint32_t a, std::uint32_t b)
   {
-    if (size_[a] < size_[b])
+    if ((link_[a] & size_mask) < (link_[b] & size_mask))
       std::swap (a, b);
     // b under a: b's triangles' flips are (their flips below b) ^ flip_[b]; under a
     // they get ^ (b's new flip) ^ flip_[a].
     flip_[b] ^= flip_[a];
-    parent_[b] = a;
-    size_[a] += size_[b];
+    link_[a] = root_bit | ((link_[a] & size_mask) + (link_[b] & size_mask));
+    link_[b] = a;
   }
 
   /** \brief One more triangle, alone in its component and not flipped. \return its
@@ -85,17 +88,18 @@ public:
   std::uint32_t
   add ()
   {
-    parent_.push_back (static_cast<std::uint32_t> (parent_.size()));
+    if (link_.size() >= size_mask)
+      throw std::length_error ("OrientationForest: more than 2^31 - 1 triangles");
+    link_.push_back (root_bit | 1u);
     flip_.push_back (0);
-    size_.push_back (1);
-    return (parent_.back());
+    return (static_cast<std::uint32_t> (link_.size() - 1));
   }
 
   /** \brief The number of triangles. */
   inline std::size_t
   size () const
   {
-    return (parent_.size());
+    return (link_.size());
   }
 
   /** \brief Set the flip of \a t, alone in its component. */
@@ -106,9 +110,18 @@ public:
   }
 
 private:
-  std::vector<std::uint32_t> parent_;
+  static constexpr std::uint32_t root_bit = 0x80000000u;
+  static constexpr std::uint32_t size_mask = root_bit - 1u;
+
+  inline bool
+  isRoot (std::uint32_t t) const
+  {
+    return ((link_[t] & root_bit) != 0);
+  }
+
+  /// per triangle: at a root, root_bit and its component's size; else its parent
+  std::vector<std::uint32_t> link_;
   std::vector<std::uint8_t> flip_;
-  std::vector<std::uint32_t> size_;
 };
 } // namespace manifold
 } // namespace fan_mesh
