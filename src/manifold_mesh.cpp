@@ -728,9 +728,12 @@ pcl::fan_mesh::buildManifoldMesh (const ManifoldParameters& parameters,
     }
     builder.removeExtraFans (positions.size());
     // Taking more can split fans only at the vertices of what it took.
-    const std::vector<std::uint32_t> retried = builder.freedOf (refused);
-    builder.takeInOrder (retried, nullptr);
-    builder.removeExtraFans (builder.extraFanVerticesOf (retried));
+    {
+      const std::vector<std::uint32_t> retried = builder.freedOf (refused);
+      std::vector<std::uint32_t>().swap (refused);
+      builder.takeInOrder (retried, nullptr);
+      builder.removeExtraFans (builder.extraFanVerticesOf (retried));
+    }
     builder.settleOrientation();
 
     // Each loop short enough is closed; a loop that cannot be is widened by a ring of
