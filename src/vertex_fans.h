@@ -162,11 +162,6 @@ public:
     return (frameOf (normals_[vertex]));
   }
 
-  /** \brief The tangent plane of the unit normal \a normal: two unit vectors, the
-   * first perpendicular to it along the axis it leans on least. */
-  static std::array<Eigen::Vector3f, 2>
-  frameOf (const Eigen::Vector3f& normal);
-
   inline const Triangle&
   candidate (std::uint32_t t) const
   {
@@ -206,6 +201,11 @@ private:
          const Corner& corner,
          index_t other,
          std::uint32_t& on_edge) const;
+
+  /** \brief The tangent plane of the unit normal \a normal: two unit vectors, the
+   * first perpendicular to it along the axis it leans on least. */
+  static std::array<Eigen::Vector3f, 2>
+  frameOf (const Eigen::Vector3f& normal);
 
   /** \brief The corner over the points \a a and \a b seen from \a vertex, in the
    * tangent plane \a frame; width 0 when degenerate. */
