@@ -649,7 +649,7 @@ void
 pcl::fan_mesh::buildManifoldMesh (const ManifoldParameters& parameters,
                                   const PointPositions& positions,
                                   const TriangleList& candidates,
-                                  const TriangleList& duplicates,
+                                  TriangleList duplicates,
                                   TriangleList& triangles,
                                   FanMeshStatistics& statistics)
 {
@@ -691,6 +691,7 @@ pcl::fan_mesh::buildManifoldMesh (const ManifoldParameters& parameters,
     {
       std::vector<std::uint32_t> order =
           voteOrder (positions, all, duplicates, builder.fans(), threads);
+      TriangleList().swap (duplicates); // counted: freed before the taking
       order.erase (
           std::remove_if (order.begin(),
                           order.end(),

@@ -81,14 +81,15 @@ struct ManifoldParameters {
  *
  * Candidates are taken by votes (the fans that proposed them: one, and one more for
  * each of \a duplicates, the fans' triangles the Triangle Selection Record dropped as
- * repeats), then by quality (regular first), ties in their order, each one kept unless
+ * repeats; a list freed once counted, so pass it by std::move where it is not needed
+ * after), then by quality (regular first), ties in their order, each one kept unless
  * it breaks one of the rules above; the result depends on the candidates alone,
  * never on the thread count. The figures are added to \a statistics. */
 PCL_FAN_MESH_EXPORTS void
 buildManifoldMesh (const ManifoldParameters& parameters,
                    const PointPositions& positions,
                    const TriangleList& candidates,
-                   const TriangleList& duplicates,
+                   TriangleList duplicates,
                    TriangleList& triangles,
                    FanMeshStatistics& statistics);
 } // namespace fan_mesh

@@ -218,7 +218,8 @@ pcl::FanMeshReconstruction<PointInT>::meshCloud (TriangleOutput& triangles,
   // The walk's order then the search's build, and the output cloud (the smoothed one
   // with smoothing), are independent steps: with threads, two take them in turn (the
   // first free thread the next one), and the first out of steps makes room for the
-  // output (prepareRoom) until the last step is done.
+  // output (prepareRoom) until the last step is done. A manifold mesh of a cloud makes
+  // none: its build, the run's peak, would hold that room all along.
   constexpr int steps = 2;
   const auto runStep = [&] (int step) {
     if (step == 0) {
@@ -232,7 +233,7 @@ pcl::FanMeshReconstruction<PointInT>::meshCloud (TriangleOutput& triangles,
   };
   if (fan_mesh::threadCount (threads_) > 1) {
     std::atomic<int> next{0}, done{0};
-    std::atomic<bool> preparing{false};
+    std::atomic<bool> preparing{output_mode_ == OutputMode::manifold && !image_grid};
 #pragma omp parallel num_threads(2)
     {
       for (int step = next++; step < steps; step = next++) {
@@ -324,9 +325,8 @@ pcl::FanMeshReconstruction<PointInT>::meshCloud (TriangleOutput& triangles,
     manifold.fixed = fixed_.get();
     std::vector<TriangleList> mesh (1);
     fan_mesh::buildManifoldMesh (
-        manifold, positions, candidates, duplicates, mesh[0], statistics_);
+        manifold, positions, candidates, std::move (duplicates), mesh[0], statistics_);
     TriangleList().swap (candidates);
-    TriangleList().swap (duplicates);
     fan_mesh::concatenate (mesh, triangles, fan_mesh::threadCount (threads_));
   }
   if (!far.empty()) {
