@@ -438,9 +438,13 @@ public:
   {
     std::vector<index_t> next (vertices, -1);
     const auto reversed = [&] (std::uint32_t t) { return (flipped_[t] != 0); };
-#pragma omp parallel for schedule(dynamic, 4096) num_threads(threads_)
-    for (long long v = 0; v < static_cast<long long> (vertices); ++v)
-      next[v] = fans_.borderOut (static_cast<index_t> (v), reversed);
+#pragma omp parallel num_threads(threads_)
+    {
+      std::vector<std::array<index_t, 2>> ends;
+#pragma omp for schedule(dynamic, 4096)
+      for (long long v = 0; v < static_cast<long long> (vertices); ++v)
+        next[v] = fans_.borderOut (static_cast<index_t> (v), reversed, ends);
+    }
     return (next);
   }
 

@@ -60,9 +60,7 @@ VertexFans::VertexFans (const PointPositions& positions, const TriangleList& can
     std::vector<std::size_t> next (first_.begin(), first_.end() - 1);
     for (std::size_t t = 0; t < candidates.size(); ++t)
       for (int i = 0; i < 3; ++i) {
-        Entry& entry = entries_[next[candidates[t][i]]++];
-        entry.triangle = static_cast<std::uint32_t> (t);
-        entry.others = {candidates[t][(i + 1) % 3], candidates[t][(i + 2) % 3]};
+        entries_[next[candidates[t][i]]++].triangle = static_cast<std::uint32_t> (t);
       }
   }
   taken_.assign (candidates.size(), 0);
@@ -82,7 +80,7 @@ VertexFans::frameVertices (const std::vector<std::uint8_t>& left_out, int thread
     for (std::size_t e = first_[v]; e < first_[v + 1]; ++e) {
       if (!left_out.empty() && left_out[entries_[e].triangle])
         continue;
-      const auto& others = entries_[e].others;
+      const auto others = othersOf (static_cast<index_t> (v), entries_[e].triangle);
       const Eigen::Vector3f cross = (Eigen::Vector3f (positions[others[0]]) - p0)
                                         .cross (positions[others[1]] - p0);
       if (reference.isZero())
@@ -104,7 +102,7 @@ VertexFans::edgeSpacings (int threads) const
       positions_,
       [&] (index_t v, const auto& add) {
         for (std::size_t e = first_[v]; e < first_[v + 1]; ++e)
-          for (const index_t u : entries_[e].others)
+          for (const index_t u : othersOf (v, entries_[e].triangle))
             add (u);
       },
       threads));
@@ -117,7 +115,8 @@ VertexFans::setNormal (index_t v, const Eigen::Vector3f& normal)
   const std::array<Eigen::Vector3f, 2> frame = frameOf (normal);
   for (std::size_t e = first_[v]; e < first_[v + 1]; ++e) {
     Entry& entry = entries_[e];
-    entry.corner = cornerAt (v, frame, entry.others[0], entry.others[1]);
+    const auto others = othersOf (v, entry.triangle);
+    entry.corner = cornerAt (v, frame, others[0], others[1]);
   }
 }
 
@@ -161,10 +160,12 @@ VertexFans::locate (index_t vertex, std::uint32_t t) const
 std::uint32_t
 VertexFans::find (index_t a, index_t b, index_t c) const
 {
+  if (a == b || b == c || c == a)
+    return (none);
   for (std::size_t e = first_[a]; e < first_[a + 1]; ++e) {
-    const auto& others = entries_[e].others;
-    if ((others[0] == b && others[1] == c) || (others[0] == c && others[1] == b))
-      return (entries_[e].triangle);
+    const std::uint32_t t = entries_[e].triangle;
+    if (hasVertex (t, b) && hasVertex (t, c))
+      return (t);
   }
   return (none);
 }
@@ -197,14 +198,12 @@ VertexFans::drop (std::uint32_t t)
 std::size_t
 VertexFans::takenFans (index_t vertex, std::vector<std::uint32_t>& fan_of) const
 {
-  // From the row's own copies of the other two vertices: no triangle is read.
   const std::size_t first = first_[vertex];
   return (fansAround (
       vertex,
       taken_at_[vertex],
-      [&] (std::size_t i) {
-        const auto& others = entries_[first + i].others;
-        return (Triangle{vertex, others[0], others[1]});
+      [&] (std::size_t i) -> const Triangle& {
+        return (candidates_[entries_[first + i].triangle]);
       },
       fan_of));
 }
@@ -215,7 +214,7 @@ VertexFans::takenOnEdge (index_t a, index_t b, std::uint32_t* triangles) const
   int found = 0;
   const std::size_t end = first_[a] + taken_at_[a];
   for (std::size_t e = first_[a]; e < end && found < 2; ++e)
-    if (entries_[e].has (b))
+    if (hasVertex (entries_[e].triangle, b))
       triangles[found++] = entries_[e].triangle;
   return (found);
 }
@@ -246,10 +245,19 @@ VertexFans::fitAt (index_t vertex,
     return (Fit::degenerate);
   int on_edges = 0;
   bool overlap = false;
+  // A triangle on the edge to other has a side of its corner where this corner has one
+  // (the same direction, worked out the same way): only such a triangle, or one whose
+  // corner has no sides, is read.
+  const Direction sides[2] = {corner.start,
+                              static_cast<Direction> (corner.start + corner.width)};
   const std::size_t end = first_[vertex] + taken_at_[vertex];
   for (std::size_t e = first_[vertex]; e < end; ++e) {
     const Entry& entry = entries_[e];
-    if (entry.has (other)) {
+    const Direction start = entry.corner.start,
+                    stop = static_cast<Direction> (start + entry.corner.width);
+    if ((entry.corner.width == 0 || start == sides[0] || start == sides[1] ||
+         stop == sides[0] || stop == sides[1]) &&
+        hasVertex (entry.triangle, other)) {
       if (on_edges++ == 0)
         on_edge = entry.triangle;
     }

@@ -131,21 +131,32 @@ public:
 
   /** \brief The vertex that the border edge from \a vertex runs to, as its taken
    * triangles run (triangle t against its candidate order where \a reversed (t)), or
-   * -1 where no border edge leaves it. A vertex that is one fan has at most one. */
+   * -1 where no border edge leaves it. A vertex that is one fan has at most one.
+   * \a ends is scratch room, for the ends of the edges that leave it. */
   template <typename Reversed>
   index_t
-  borderOut (index_t vertex, const Reversed& reversed) const
+  borderOut (index_t vertex,
+             const Reversed& reversed,
+             std::vector<std::array<index_t, 2>>& ends) const
   {
-    // takenOnEdge's count, inline: this runs over every vertex.
-    index_t out = -1;
+    // Each taken triangle's edges from the vertex, (the one it runs out on, the one
+    // it comes in on), read once: the edge out is on a border when no other triangle
+    // has its end.
+    ends.clear();
     const std::size_t begin = first_[vertex], end = begin + taken_at_[vertex];
     for (std::size_t e = begin; e < end; ++e) {
-      const index_t to = entries_[e].others[reversed (entries_[e].triangle) ? 1 : 0];
+      const std::uint32_t t = entries_[e].triangle;
+      const std::array<index_t, 2> others = othersOf (vertex, t);
+      ends.push_back (reversed (t) ? std::array<index_t, 2>{others[1], others[0]}
+                                   : others);
+    }
+    index_t out = -1;
+    for (const auto& edge : ends) {
       int on_edge = 0;
-      for (std::size_t f = begin; f < end; ++f)
-        on_edge += entries_[f].has (to);
+      for (const auto& other : ends)
+        on_edge += (other[0] == edge[0] || other[1] == edge[0]);
       if (on_edge == 1)
-        out = to;
+        out = edge[0];
     }
     return (out);
   }
@@ -175,19 +186,30 @@ public:
   }
 
 private:
-  /** \brief A candidate at a vertex: its other two vertices, and its corner. */
+  /** \brief A candidate at a vertex, and its corner there. */
   struct Entry {
     std::uint32_t triangle;
     Corner corner;
-    std::array<index_t, 2> others;
-
-    /** Whether the triangle has \a v besides the row's vertex: the edge to it. */
-    inline bool
-    has (index_t v) const
-    {
-      return (others[0] == v || others[1] == v);
-    }
   };
+
+  /** \brief The other two vertices of candidate \a t, one of whose vertices is \a
+   * vertex, in its order from there. */
+  inline std::array<index_t, 2>
+  othersOf (index_t vertex, std::uint32_t t) const
+  {
+    const Triangle& v = candidates_[t];
+    return (v[0] == vertex   ? std::array<index_t, 2>{v[1], v[2]}
+            : v[1] == vertex ? std::array<index_t, 2>{v[2], v[0]}
+                             : std::array<index_t, 2>{v[0], v[1]});
+  }
+
+  /** \brief Whether candidate \a t has the vertex \a v. */
+  inline bool
+  hasVertex (std::uint32_t t, index_t v) const
+  {
+    const Triangle& u = candidates_[t];
+    return (u[0] == v || u[1] == v || u[2] == v);
+  }
 
   /** \brief The entry of candidate \a t in \a vertex's row. */
   std::size_t

@@ -37,9 +37,9 @@ fansAround (index_t v,
       i = fan_of[i] = fan_of[fan_of[i]];
     return (i);
   };
-  for (std::size_t i = 0; i < n; ++i)
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::array<index_t, 3>& a = triangle (i);
     for (std::size_t j = i + 1; j < n; ++j) {
-      const std::array<index_t, 3>& a = triangle (i);
       const std::array<index_t, 3>& b = triangle (j);
       bool shared = false; // a vertex other than v
       for (const index_t x : a)
@@ -50,6 +50,7 @@ fansAround (index_t v,
         fan_of[std::max (ri, rj)] = std::min (ri, rj);
       }
     }
+  }
   // A root is its fan's first triangle (a join keeps the smaller): in index order, a
   // root takes the next number and any other the number its root took before it.
   for (std::size_t i = 0; i < n; ++i)
