@@ -387,7 +387,8 @@ public:
    * merged with the Triangle Selection Record; a batch's fans see every point, but its
    * centre rule counts only its own fans. The triangles depend on this size (and the
    * cloud's), never on the thread count. 0 means one batch. Default automatic_batches:
-   * the size pointsPerBatchFor () picks for the cloud. */
+   * the size pointsPerBatchFor () picks for the cloud. The manifold mesh is taken in
+   * parts of up to fan_mesh::manifold_part_points points of a batch. */
   inline void
   setPointsPerBatch (std::size_t points)
   {

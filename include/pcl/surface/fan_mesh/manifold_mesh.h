@@ -45,6 +45,13 @@ struct FixedTriangles {
   std::vector<std::uint8_t> reversed;
 };
 
+/** \brief The most points of a part of the mesh's taking (ManifoldParameters::part_of):
+ * its candidates are tried best first, in sweeps over the part, and a part this small
+ * keeps its vertices' index, candidates and points near the core that sweeps it
+ * (doc/performance.md: the time on a 3M-point scan, whose walk batches are 131072
+ * points, and the mesh's figures on a 300k-point one). */
+constexpr std::size_t manifold_part_points = 16384;
+
 /** \brief What buildManifoldMesh is told. */
 struct ManifoldParameters {
   /// boundary loops of up to this many edges are closed (0: none)
@@ -52,10 +59,11 @@ struct ManifoldParameters {
   /// an open component faces this point (the cloud's sensor origin)
   Eigen::Vector3f viewpoint = Eigen::Vector3f::Zero();
   unsigned int threads = 0; ///< 0: all cores
-  /// per cloud index, the part of the cloud it belongs to (the walk's batch), parts
-  /// taken in parallel; a candidate with vertices in two parts is taken after the
-  /// parts. Null, or with fixed triangles (whose components reach across parts): one
-  /// part. The mesh depends on the parts, never on the thread count.
+  /// per cloud index, the part of the cloud it belongs to (a run of the walk within a
+  /// batch: manifold_part_points), parts taken in parallel; a candidate with vertices
+  /// in two parts is taken after the parts. Null, or with fixed triangles (whose
+  /// components reach across parts): one part. The mesh depends on the parts, never on
+  /// the thread count.
   const std::vector<std::uint32_t>* part_of = nullptr;
   /// when set, the candidates a TriangleScreen with these parameters refuses (spikes
   /// and veils, by the spacing of the candidates) are left out, counted in the

@@ -307,12 +307,19 @@ pcl::FanMeshReconstruction<PointInT>::meshCloud (TriangleOutput& triangles,
   else {
     TriangleList candidates, duplicates;
     makeFans (candidates, &duplicates);
-    // The walk's batches are the mesh's parts. The walk and our own search are done
-    // with: their memory goes to the mesh (a search set by the user stays as it is).
+    // The mesh's parts are runs of the walk, within its batches. The walk and our own
+    // search are done with: their memory goes to the mesh (a search set by the user
+    // stays as it is).
+    const std::size_t part_points =
+        std::min (walk_parameters.points_per_batch, fan_mesh::manifold_part_points);
     std::vector<std::uint32_t> part_of (input_->size(), ~0u);
-    for (std::size_t w = 0; w < walk.size(); ++w)
-      part_of[walk[w]] =
-          static_cast<std::uint32_t> (w / walk_parameters.points_per_batch);
+    for (std::size_t w = 0; w < walk.size(); ++w) {
+      const std::size_t batch = w / walk_parameters.points_per_batch;
+      const std::size_t parts_before =
+          batch * ((walk_parameters.points_per_batch + part_points - 1) / part_points);
+      part_of[walk[w]] = static_cast<std::uint32_t> (
+          parts_before + (w % walk_parameters.points_per_batch) / part_points);
+    }
     search.reset();
     neighbors.reset();
     Indices().swap (walk);
