@@ -21,8 +21,9 @@ namespace pcl {
 namespace fan_mesh {
 /** \brief The fans at \a v of \a n triangles around it, the i-th \a triangle (i) (three
  * indices, one of them \a v): two triangles sharing a vertex other than \a v are of one
- * fan. \a fan_of[i] gets the i-th triangle's fan, the fans numbered from 0 in order of
- * their first triangle. \return their number. */
+ * fan (\a triangle (i) returns a copy, or a reference that stays valid while another
+ * is asked for). \a fan_of[i] gets the i-th triangle's fan, the fans numbered from 0
+ * in order of their first triangle. \return their number. */
 template <typename TriangleOf>
 std::size_t
 fansAround (index_t v,

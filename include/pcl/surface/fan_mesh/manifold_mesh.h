@@ -45,11 +45,10 @@ struct FixedTriangles {
   std::vector<std::uint8_t> reversed;
 };
 
-/** \brief The most points of a part of the mesh's taking (ManifoldParameters::part_of):
- * its candidates are tried best first, in sweeps over the part, and a part this small
- * keeps its vertices' index, candidates and points near the core that sweeps it
- * (doc/performance.md: the time on a 3M-point scan, whose walk batches are 131072
- * points, and the mesh's figures on a 300k-point one). */
+/** \brief The most points of a part of the mesh's taking (ManifoldParameters::part_of),
+ * cut from the walk's batches: on a 3M-point scan (batches of 131072 points) two
+ * threads share 185 parts instead of 24 and take the mesh about a tenth faster, with
+ * the same coverage and regularity (doc/performance.md). */
 constexpr std::size_t manifold_part_points = 16384;
 
 /** \brief What buildManifoldMesh is told. */
