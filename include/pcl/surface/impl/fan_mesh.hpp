@@ -231,9 +231,10 @@ pcl::FanMeshReconstruction<PointInT>::meshCloud (TriangleOutput& triangles,
     else
       convertCloud();
   };
+  const bool prepares_room = output_mode_ == OutputMode::fans || image_grid;
   if (fan_mesh::threadCount (threads_) > 1) {
     std::atomic<int> next{0}, done{0};
-    std::atomic<bool> preparing{output_mode_ == OutputMode::manifold && !image_grid};
+    std::atomic<bool> preparing{false};
 #pragma omp parallel num_threads(2)
     {
       for (int step = next++; step < steps; step = next++) {
@@ -242,7 +243,7 @@ pcl::FanMeshReconstruction<PointInT>::meshCloud (TriangleOutput& triangles,
       }
       // Room for up to a triangle a point, within room for 3.5 a point (scans give 3.2
       // to 3.3; more only moves the prepared room).
-      if (!preparing.exchange (true))
+      if (prepares_room && !preparing.exchange (true))
         fan_mesh::prepareRoom (triangles, valid.size(), valid.size() * 7 / 2, [&] {
           return (done.load() < steps);
         });
@@ -310,16 +311,14 @@ pcl::FanMeshReconstruction<PointInT>::meshCloud (TriangleOutput& triangles,
     // The mesh's parts are runs of the walk, within its batches. The walk and our own
     // search are done with: their memory goes to the mesh (a search set by the user
     // stays as it is).
+    const std::size_t batch_points = walk_parameters.points_per_batch;
     const std::size_t part_points =
-        std::min (walk_parameters.points_per_batch, fan_mesh::manifold_part_points);
+        std::min (batch_points, fan_mesh::manifold_part_points);
+    const std::size_t parts_per_batch = (batch_points + part_points - 1) / part_points;
     std::vector<std::uint32_t> part_of (input_->size(), ~0u);
-    for (std::size_t w = 0; w < walk.size(); ++w) {
-      const std::size_t batch = w / walk_parameters.points_per_batch;
-      const std::size_t parts_before =
-          batch * ((walk_parameters.points_per_batch + part_points - 1) / part_points);
+    for (std::size_t w = 0; w < walk.size(); ++w)
       part_of[walk[w]] = static_cast<std::uint32_t> (
-          parts_before + (w % walk_parameters.points_per_batch) / part_points);
-    }
+          w / batch_points * parts_per_batch + w % batch_points / part_points);
     search.reset();
     neighbors.reset();
     Indices().swap (walk);
